@@ -1,0 +1,12 @@
+/**
+ * @file auvmpc.h
+ * @brief Umbrella header: every public module of auvmpc.
+ */
+#ifndef AUVMPC_AUVMPC_H
+#define AUVMPC_AUVMPC_H
+
+#include "auvmpc/config.h"
+#include "auvmpc/status.h"
+#include "auvmpc/model.h"
+
+#endif /* AUVMPC_AUVMPC_H */

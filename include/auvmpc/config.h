@@ -1,0 +1,125 @@
+/**
+ * @file config.h
+ * @brief The one place that decides the real type, the math functions, the compile-time sizes
+ *        and the per-precision tolerances of auvmpc.
+ *
+ * Every `#if` about precision lives here; the rest of the library reads as plain C over
+ * `auvmpc_real`. A firmware build may predefine any `AUVMPC_*` macro below (for example
+ * `-DAUVMPC_SIN=my_fast_sinf`) to replace the libm call or a size.
+ */
+#ifndef AUVMPC_CONFIG_H
+#define AUVMPC_CONFIG_H
+
+/* ---- real type --------------------------------------------------------------------------- */
+/* AUVMPC_USE_FLOAT=1 selects single precision. CMake sets it from the option AUVMPC_REAL and
+ * exports it with the target, so that a consumer always sees the library's own type. */
+#ifndef AUVMPC_USE_FLOAT
+#define AUVMPC_USE_FLOAT 0
+#endif
+
+#if AUVMPC_USE_FLOAT
+typedef float auvmpc_real;
+/** A literal of type auvmpc_real, so float builds carry no double constants. */
+#define AUVMPC_R(x) x##f
+#define AUVMPC_REAL_NAME "float"
+/** Machine epsilon of auvmpc_real. */
+#define AUVMPC_EPS AUVMPC_R(1.1920929e-7)
+/** Largest magnitude the library treats as an ordinary number (well inside FLT_MAX). */
+#define AUVMPC_BIG AUVMPC_R(1.0e30)
+/** Forward-difference step of the C/GMRES directional derivative (about sqrt(eps)). */
+#define AUVMPC_FD_STEP AUVMPC_R(1.0e-3)
+/** Default relative tolerance of iterative routines (bisection, Newton). */
+#define AUVMPC_TOL AUVMPC_R(1.0e-5)
+#ifndef AUVMPC_SIN
+#define AUVMPC_SIN sinf
+#endif
+#ifndef AUVMPC_COS
+#define AUVMPC_COS cosf
+#endif
+#ifndef AUVMPC_TANH
+#define AUVMPC_TANH tanhf
+#endif
+#ifndef AUVMPC_ATAN
+#define AUVMPC_ATAN atanf
+#endif
+#ifndef AUVMPC_ATAN2
+#define AUVMPC_ATAN2 atan2f
+#endif
+#ifndef AUVMPC_ASIN
+#define AUVMPC_ASIN asinf
+#endif
+#ifndef AUVMPC_SQRT
+#define AUVMPC_SQRT sqrtf
+#endif
+#ifndef AUVMPC_FABS
+#define AUVMPC_FABS fabsf
+#endif
+#ifndef AUVMPC_EXP
+#define AUVMPC_EXP expf
+#endif
+#else
+typedef double auvmpc_real;
+#define AUVMPC_R(x) x
+#define AUVMPC_REAL_NAME "double"
+#define AUVMPC_EPS AUVMPC_R(2.220446049250313e-16)
+#define AUVMPC_BIG AUVMPC_R(1.0e150)
+#define AUVMPC_FD_STEP AUVMPC_R(1.0e-7)
+#define AUVMPC_TOL AUVMPC_R(1.0e-12)
+#ifndef AUVMPC_SIN
+#define AUVMPC_SIN sin
+#endif
+#ifndef AUVMPC_COS
+#define AUVMPC_COS cos
+#endif
+#ifndef AUVMPC_TANH
+#define AUVMPC_TANH tanh
+#endif
+#ifndef AUVMPC_ATAN
+#define AUVMPC_ATAN atan
+#endif
+#ifndef AUVMPC_ATAN2
+#define AUVMPC_ATAN2 atan2
+#endif
+#ifndef AUVMPC_ASIN
+#define AUVMPC_ASIN asin
+#endif
+#ifndef AUVMPC_SQRT
+#define AUVMPC_SQRT sqrt
+#endif
+#ifndef AUVMPC_FABS
+#define AUVMPC_FABS fabs
+#endif
+#ifndef AUVMPC_EXP
+#define AUVMPC_EXP exp
+#endif
+#endif
+
+/** Finiteness test. The default compares against AUVMPC_BIG instead of calling isfinite(), so
+ *  it also works for a fixed-point or fast-math build: NaN fails every comparison, infinities
+ *  and absurd magnitudes fail the bound. No control flow relies on IEEE special values. */
+#ifndef AUVMPC_ISFINITE
+#define AUVMPC_ISFINITE(x) (((x) < AUVMPC_BIG) && ((x) > -AUVMPC_BIG))
+#endif
+
+#define AUVMPC_PI AUVMPC_R(3.14159265358979323846)
+#define AUVMPC_DEG2RAD(d) ((d) * (AUVMPC_PI / AUVMPC_R(180.0)))
+
+/* ---- compile-time sizes (override with -D) ------------------------------------------------ */
+/** Largest number of horizon steps N a solver workspace holds. */
+#ifndef AUVMPC_N_MAX
+#define AUVMPC_N_MAX 40
+#endif
+/** Largest number of GMRES iterations kmax per update. */
+#ifndef AUVMPC_KMAX_MAX
+#define AUVMPC_KMAX_MAX 10
+#endif
+/** Largest number of waypoints an autopilot holds. */
+#ifndef AUVMPC_WAYPOINTS_MAX
+#define AUVMPC_WAYPOINTS_MAX 64
+#endif
+
+#if (AUVMPC_N_MAX < 1) || (AUVMPC_KMAX_MAX < 1) || (AUVMPC_WAYPOINTS_MAX < 2)
+#error "auvmpc: AUVMPC_N_MAX and AUVMPC_KMAX_MAX must be >= 1, AUVMPC_WAYPOINTS_MAX >= 2"
+#endif
+
+#endif /* AUVMPC_CONFIG_H */

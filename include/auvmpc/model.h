@@ -1,0 +1,168 @@
+/**
+ * @file model.h
+ * @brief 3-DOF horizontal-plane AUV model of the seed paper (Eqs. 1-7, 11).
+ *
+ * Conventions (data/PARAMETERS.md): NED frame, heading psi from north clockwise; body x forward,
+ * y starboard; the rudder force acts l_delta behind the origin. State
+ * x = [x, y, psi, u, v, r] (m, m, rad, m/s, m/s, rad/s) with u, v the velocities over ground;
+ * inputs [F_T, delta2, delta4] (N, rad, rad). Arrays are row-major and indexed by the enums below.
+ *
+ * Kinetics (Fossen 2011, irrotational constant current):
+ *   M nu_r_dot + C(nu_r) nu_r + D nu_r + D_q(nu_r) = tau(nu_r, inputs),  nu_r = nu - nu_c
+ * with M = M_RB + M_A, C = C_RB + C_A in the form independent of linear velocity, D linear and
+ * D_q = [D_quad tanh(10 u_r) u_r^2, 0, 0] (Eq. 4 without its double minus), and
+ *   tau = [F_T, q((d4 - d2) - 2 beta_f), q l_delta ((d2 - d4) + 2 beta_f)],
+ *   q = 0.5 rho C_L U_f^2, U_f = sqrt(u_r^2 + v_r^2), beta_f = atan(v_r / U_f)   (Eq. 5).
+ * The controller's model is the same without current (nu_r = nu), as in the paper.
+ */
+#ifndef AUVMPC_MODEL_H
+#define AUVMPC_MODEL_H
+
+#include "auvmpc/config.h"
+#include "auvmpc/status.h"
+
+#ifdef __cplusplus
+extern "C" {
+#endif
+
+/** Indices of the state vector. */
+enum auvmpc_state_index {
+    AUVMPC_X = 0, AUVMPC_Y = 1, AUVMPC_PSI = 2, AUVMPC_U = 3, AUVMPC_V = 4, AUVMPC_R = 5,
+    AUVMPC_NX = 6
+};
+
+/** Indices of the input vector. */
+enum auvmpc_input_index {
+    AUVMPC_FT = 0, AUVMPC_D2 = 1, AUVMPC_D4 = 2, AUVMPC_NU = 3
+};
+
+/** Every coefficient of the vehicle, SI units (data/c_auv4_surrogate.json holds one set).
+ *  Input bounds are in newtons and radians. */
+typedef struct auvmpc_model_params {
+    auvmpc_real rho;     /**< water density, kg/m^3 (> 0) */
+    auvmpc_real m;       /**< mass, kg (> 0) */
+    auvmpc_real Iz;      /**< yaw moment of inertia about the body origin, kg m^2 (> 0) */
+    auvmpc_real xg;      /**< x of the centre of gravity, m */
+    auvmpc_real X_udot;  /**< added mass derivatives (Fossen's sign convention: negative) */
+    auvmpc_real Y_vdot;
+    auvmpc_real Y_rdot;
+    auvmpc_real N_vdot;
+    auvmpc_real N_rdot;
+    auvmpc_real X_u;     /**< linear damping derivatives, D = -[[X_u,0,0],[0,Y_v,Y_r],[0,N_v,N_r]] */
+    auvmpc_real Y_v;
+    auvmpc_real Y_r;
+    auvmpc_real N_v;
+    auvmpc_real N_r;
+    auvmpc_real D_quad;  /**< quadratic surge drag coefficient, N s^2/m^2 (>= 0) */
+    auvmpc_real C_L;     /**< lift coefficient of one rudder, including its area, m^2 (>= 0) */
+    auvmpc_real l_delta; /**< distance of the rudder axis behind the origin, m */
+    auvmpc_real K_T;     /**< propeller thrust coefficient (> 0) */
+    auvmpc_real D_p;     /**< propeller diameter, m (> 0) */
+    auvmpc_real F_T_min; /**< thrust bounds, N (min < max) */
+    auvmpc_real F_T_max;
+    auvmpc_real delta2_min; /**< No. 2 (lower) rudder bounds, rad, inside (-pi/2, pi/2) */
+    auvmpc_real delta2_max;
+    auvmpc_real delta4_min; /**< No. 4 (upper) rudder bounds, rad, inside (-pi/2, pi/2) */
+    auvmpc_real delta4_max;
+} auvmpc_model_params;
+
+/** A validated model: the parameters plus the quantities derived from them once.
+ *  Create it with auvmpc_model_init(); treat it as read-only afterwards. */
+typedef struct auvmpc_model {
+    auvmpc_model_params p;
+    auvmpc_real M[9];         /**< M_RB + M_A, row-major */
+    auvmpc_real Minv[9];      /**< its inverse, row-major */
+    auvmpc_real lift_gain;    /**< 0.5 rho C_L */
+    auvmpc_real prop_gain;    /**< rho K_T D_p^4, thrust per (rev/s)^2 */
+    unsigned int magic;       /**< set by auvmpc_model_init */
+} auvmpc_model;
+
+/** An irrotational constant ocean current: speed (m/s, >= 0) and the NED direction it flows
+ *  toward (rad, from north clockwise). */
+typedef struct auvmpc_current {
+    auvmpc_real speed;
+    auvmpc_real direction;
+} auvmpc_current;
+
+/** Checks a parameter set: every value finite; rho, m, Iz, K_T, D_p positive; D_quad and C_L
+ *  non-negative; X_u <= 0 (surge damping dissipates); M positive definite; bounds ordered, rudder bounds inside (-pi/2, pi/2). */
+auvmpc_status auvmpc_model_params_validate(const auvmpc_model_params *params);
+
+/** Validates @p params and fills @p model. On error @p model is untouched. */
+auvmpc_status auvmpc_model_init(auvmpc_model *model, const auvmpc_model_params *params);
+
+/** Plant state derivative with current (Eqs. 2-6).
+ * @param[in]  model   initialised model
+ * @param[in]  x       state, AUVMPC_NX values (body velocities over ground)
+ * @param[in]  inputs  [F_T, delta2, delta4]
+ * @param[in]  current current, or NULL for still water
+ * @param[out] xdot    AUVMPC_NX values; written only on success */
+auvmpc_status auvmpc_model_plant_derivative(const auvmpc_model *model, const auvmpc_real x[],
+                                            const auvmpc_real inputs[],
+                                            const auvmpc_current *current, auvmpc_real xdot[]);
+
+/** One classical Runge-Kutta step of the plant with the inputs held over @p dt (> 0).
+ *  @p x_next may alias @p x. */
+auvmpc_status auvmpc_model_plant_rk4_step(const auvmpc_model *model, const auvmpc_real x[],
+                                          const auvmpc_real inputs[],
+                                          const auvmpc_current *current, auvmpc_real dt,
+                                          auvmpc_real x_next[]);
+
+/** The controller's model (Eq. 7, no current): derivative of the state. */
+auvmpc_status auvmpc_model_controller_derivative(const auvmpc_model *model,
+                                                 const auvmpc_real x[],
+                                                 const auvmpc_real inputs[],
+                                                 auvmpc_real xdot[]);
+
+/** Analytic Jacobians of the controller's model: @p dfdx is AUVMPC_NX x AUVMPC_NX and
+ *  @p dfdu is AUVMPC_NX x AUVMPC_NU, both row-major (row = derivative component). */
+auvmpc_status auvmpc_model_controller_jacobians(const auvmpc_model *model,
+                                                const auvmpc_real x[],
+                                                const auvmpc_real inputs[], auvmpc_real dfdx[],
+                                                auvmpc_real dfdu[]);
+
+/** Propeller speed for a thrust (Eq. 11), rev/s: sqrt(F_T / (rho K_T D_p^4)), and the negative
+ *  of sqrt(-F_T / ...) for reverse thrust. */
+auvmpc_status auvmpc_model_propeller_speed(const auvmpc_model *model, auvmpc_real thrust,
+                                           auvmpc_real *rev_per_s);
+
+/** Thrust that holds a steady straight-ahead water-relative surge speed: -X_u u + D_q(u). */
+auvmpc_status auvmpc_model_thrust_for_surge_speed(const auvmpc_model *model,
+                                                  auvmpc_real surge_speed, auvmpc_real *thrust);
+
+/** Steady straight-ahead water-relative surge speed for a thrust (bounded bisection; the inverse
+ *  of auvmpc_model_thrust_for_surge_speed). */
+auvmpc_status auvmpc_model_steady_surge_speed(const auvmpc_model *model, auvmpc_real thrust,
+                                              auvmpc_real *surge_speed);
+
+/* ---- building blocks of the solver's sweeps ---------------------------------------------- */
+
+/** Values of the kinetics at one point that its vector-Jacobian product reuses, so that the
+ *  backward sweep of the solver evaluates no transcendental function twice. */
+typedef struct auvmpc_kinetics_point {
+    auvmpc_real nu[3];       /**< [u, v, r] water-relative */
+    auvmpc_real tanh10u;     /**< tanh(10 u) */
+    auvmpc_real uf2;         /**< U_f^2 */
+    auvmpc_real uf;          /**< U_f */
+    auvmpc_real beta_f;      /**< atan(v / U_f), 0 at rest */
+    auvmpc_real rudder_diff; /**< delta2 - delta4 */
+} auvmpc_kinetics_point;
+
+/** Body acceleration of the controller's model, nu_dot = M^-1 g(nu, inputs) with
+ *  g = tau - C nu - D nu - D_q. Unchecked hot-path kernel: arguments must be valid. */
+void auvmpc_model_kinetics(const auvmpc_model *model, const auvmpc_real nu[3],
+                           const auvmpc_real inputs[3], auvmpc_kinetics_point *point,
+                           auvmpc_real nu_dot[3]);
+
+/** Vector-Jacobian products at @p point: with w = M^-T lambda,
+ *  out_nu = (d nu_dot / d nu)^T lambda and out_inputs = (d nu_dot / d inputs)^T lambda.
+ *  Unchecked hot-path kernel. */
+void auvmpc_model_kinetics_vjp(const auvmpc_model *model, const auvmpc_kinetics_point *point,
+                               const auvmpc_real lambda[3], auvmpc_real out_nu[3],
+                               auvmpc_real out_inputs[3]);
+
+#ifdef __cplusplus
+}
+#endif
+
+#endif /* AUVMPC_MODEL_H */

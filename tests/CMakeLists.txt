@@ -1,0 +1,54 @@
+# Every C test (tests/c/test_*.c) and every pytest file (tests/python/test_*.py) is registered
+# once per real type, so a single `ctest` runs the whole matrix. New test files need no edit here.
+
+file(GLOB AUVMPC_C_TESTS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/c/test_*.c)
+foreach(real ${AUVMPC_REALS})
+  auvmpc_library_for(${real} core)
+  auvmpc_sim_library_for(${real} sim)
+  foreach(src ${AUVMPC_C_TESTS})
+    get_filename_component(name ${src} NAME_WE)
+    set(exe ${name}_${real})
+    add_executable(${exe} ${src})
+    auvmpc_apply_c_settings(${exe})
+    target_include_directories(${exe} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/c)
+    if(TARGET ${sim})
+      target_link_libraries(${exe} PRIVATE ${sim} auvmpc_data)
+    else()
+      target_link_libraries(${exe} PRIVATE ${core} auvmpc_data)
+    endif()
+    target_compile_definitions(${exe} PRIVATE
+      AUVMPC_DATA_DIR="${PROJECT_SOURCE_DIR}/data")
+    add_test(NAME c.${name}.${real} COMMAND ${exe})
+    set_tests_properties(c.${name}.${real} PROPERTIES LABELS "c;${real}")
+  endforeach()
+endforeach()
+
+# The firmware library must not reference the heap: inspect the undefined symbols of every
+# object in the archive.
+foreach(real ${AUVMPC_REALS})
+  auvmpc_library_for(${real} core)
+  add_test(NAME c.no_heap.${real}
+    COMMAND ${CMAKE_COMMAND} -DNM=${CMAKE_NM} -DARCHIVE=$<TARGET_FILE:${core}>
+            -P ${PROJECT_SOURCE_DIR}/cmake/check_no_heap.cmake)
+  set_tests_properties(c.no_heap.${real} PROPERTIES LABELS "c;${real}")
+endforeach()
+
+if(AUVMPC_BUILD_PYTHON)
+  find_package(Python3 3.9 COMPONENTS Interpreter)
+  if(NOT Python3_FOUND)
+    message(WARNING "No Python 3 interpreter: the pytest suites are not registered")
+  else()
+    file(GLOB AUVMPC_PY_TESTS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/python/test_*.py)
+    foreach(real double float)
+      foreach(src ${AUVMPC_PY_TESTS})
+        get_filename_component(name ${src} NAME_WE)
+        add_test(NAME py.${name}.${real}
+          COMMAND ${Python3_EXECUTABLE} -m pytest -q -p no:cacheprovider ${src}
+          WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
+        set_tests_properties(py.${name}.${real} PROPERTIES
+          LABELS "python;${real}"
+          ENVIRONMENT "AUVMPC_BUILD_DIR=${PROJECT_BINARY_DIR};AUVMPC_TEST_REALS=${real};PYTHONPATH=${PROJECT_SOURCE_DIR}")
+      endforeach()
+    endforeach()
+  endif()
+endif()

@@ -1,0 +1,51 @@
+/* A minimal test harness for the C tests: checks count failures and name the line. */
+#ifndef AUVMPC_TEST_CHECK_H
+#define AUVMPC_TEST_CHECK_H
+
+#include <math.h>
+#include <stdio.h>
+
+#include "auvmpc/config.h"
+
+static int check_failures = 0;
+
+#define CHECK(cond)                                                                     \
+    do {                                                                                \
+        if (!(cond)) {                                                                  \
+            ++check_failures;                                                           \
+            fprintf(stderr, "%s:%d: CHECK failed: %s\n", __FILE__, __LINE__, #cond);    \
+        }                                                                               \
+    } while (0)
+
+/* |a - b| <= tol, printing both values on failure. */
+#define CHECK_CLOSE(a, b, tol)                                                          \
+    do {                                                                                \
+        double check_a_ = (double)(a), check_b_ = (double)(b);                          \
+        if (!(fabs(check_a_ - check_b_) <= (double)(tol))) {                            \
+            ++check_failures;                                                           \
+            fprintf(stderr, "%s:%d: CHECK_CLOSE failed: %s = %.9g, %s = %.9g, tol %.3g\n", \
+                    __FILE__, __LINE__, #a, check_a_, #b, check_b_, (double)(tol));     \
+        }                                                                               \
+    } while (0)
+
+#define CHECK_STATUS(call, expected)                                                    \
+    do {                                                                                \
+        int check_s_ = (int)(call);                                                     \
+        if (check_s_ != (int)(expected)) {                                              \
+            ++check_failures;                                                           \
+            fprintf(stderr, "%s:%d: %s returned %d, expected %d\n", __FILE__, __LINE__, \
+                    #call, check_s_, (int)(expected));                                  \
+        }                                                                               \
+    } while (0)
+
+static int check_report(const char *name)
+{
+    if (check_failures == 0) {
+        printf("%s [%s]: all checks passed\n", name, AUVMPC_REAL_NAME);
+        return 0;
+    }
+    printf("%s [%s]: %d checks failed\n", name, AUVMPC_REAL_NAME, check_failures);
+    return 1;
+}
+
+#endif

@@ -1,0 +1,163 @@
+/* Unit tests of the vehicle model: the checks listed in data/c_auv4_surrogate.json, symmetry,
+ * and argument validation. */
+#include <string.h>
+
+#include "auvmpc/c_auv4_surrogate.h"
+#include "auvmpc/model.h"
+#include "check.h"
+
+/* Tolerance for quantities computed in closed form, scaled to the real type. */
+#define CLOSE_REL (AUVMPC_USE_FLOAT ? 1e-4 : 1e-10)
+
+static auvmpc_model make_model(void)
+{
+    auvmpc_model_params p = AUVMPC_C_AUV4_SURROGATE_PARAMS;
+    auvmpc_model model;
+    memset(&model, 0, sizeof model);
+    CHECK_STATUS(auvmpc_model_init(&model, &p), AUVMPC_STATUS_OK);
+    return model;
+}
+
+static void test_steady_speeds(const auvmpc_model *model)
+{
+    /* Values of the parameter file's notes (PARAMETERS.md): within 1 %. */
+    static const double thrust[] = {50.0, 100.0, 150.0, 200.0, 249.8};
+    static const double speed[] = {1.078, 1.577, 1.962, 2.286, 2.571};
+    auvmpc_real u, f;
+    int i;
+    for (i = 0; i < 5; ++i) {
+        CHECK_STATUS(auvmpc_model_steady_surge_speed(model, (auvmpc_real)thrust[i], &u),
+                     AUVMPC_STATUS_OK);
+        CHECK_CLOSE(u, speed[i], 0.01 * speed[i]);
+        CHECK_STATUS(auvmpc_model_thrust_for_surge_speed(model, u, &f), AUVMPC_STATUS_OK);
+        CHECK_CLOSE(f, thrust[i], thrust[i] * (AUVMPC_USE_FLOAT ? 1e-4 : 1e-9));
+    }
+    CHECK_STATUS(auvmpc_model_thrust_for_surge_speed(model, AUVMPC_R(1.8), &f), AUVMPC_STATUS_OK);
+    CHECK_CLOSE(f, 127.7, 0.01 * 127.7);
+    CHECK_STATUS(auvmpc_model_steady_surge_speed(model, AUVMPC_R(-100.0), &u), AUVMPC_STATUS_OK);
+    CHECK_CLOSE(u, -1.577, 0.01 * 1.577);
+}
+
+/* Steady turn at cruise thrust with the rudders hard over: diameter and yaw rate. */
+static void test_turning_circle(const auvmpc_model *model)
+{
+    auvmpc_real x[AUVMPC_NX] = {0, 0, 0, AUVMPC_R(1.8), 0, 0};
+    auvmpc_real in[AUVMPC_NU];
+    auvmpc_real f;
+    double speed, diameter;
+    int i;
+    CHECK_STATUS(auvmpc_model_thrust_for_surge_speed(model, AUVMPC_R(1.8), &f), AUVMPC_STATUS_OK);
+    in[AUVMPC_FT] = f;
+    in[AUVMPC_D2] = AUVMPC_DEG2RAD(AUVMPC_R(15.0));
+    in[AUVMPC_D4] = -AUVMPC_DEG2RAD(AUVMPC_R(15.0));
+    for (i = 0; i < 3000; ++i) { /* 300 s at 0.1 s: far past every time constant */
+        CHECK_STATUS(auvmpc_model_plant_rk4_step(model, x, in, NULL, AUVMPC_R(0.1), x),
+                     AUVMPC_STATUS_OK);
+    }
+    speed = sqrt((double)(x[AUVMPC_U] * x[AUVMPC_U] + x[AUVMPC_V] * x[AUVMPC_V]));
+    diameter = 2.0 * speed / (double)x[AUVMPC_R];
+    printf("turn: diameter %.3f m, yaw rate %.4f rad/s, u %.3f m/s, drift %.2f deg\n", diameter,
+           (double)x[AUVMPC_R], (double)x[AUVMPC_U],
+           atan2(-(double)x[AUVMPC_V], (double)x[AUVMPC_U]) * 57.29577951308232);
+    CHECK_CLOSE(diameter, 16.07, 0.05 * 16.07);
+    CHECK_CLOSE(x[AUVMPC_R], 0.183, 0.05 * 0.183);
+    CHECK(x[AUVMPC_R] > 0); /* d2 = +d, d4 = -d turns to starboard */
+}
+
+static void test_equal_rudders_do_not_steer(const auvmpc_model *model)
+{
+    auvmpc_real x[AUVMPC_NX] = {AUVMPC_R(3.0), AUVMPC_R(-2.0), AUVMPC_R(0.7), AUVMPC_R(1.7), 0, 0};
+    auvmpc_real in[AUVMPC_NU] = {AUVMPC_R(120.0), AUVMPC_R(0.2), AUVMPC_R(0.2)};
+    auvmpc_real xd[AUVMPC_NX];
+    CHECK_STATUS(auvmpc_model_controller_derivative(model, x, in, xd), AUVMPC_STATUS_OK);
+    CHECK_CLOSE(xd[AUVMPC_V], 0.0, 1e-12);
+    CHECK_CLOSE(xd[AUVMPC_R], 0.0, 1e-12);
+}
+
+static void test_current_is_relative(const auvmpc_model *model)
+{
+    /* Drifting with the current and no thrust: the water-relative velocity is zero, so the
+     * vehicle keeps drifting (no force), and its ground velocity equals the current. */
+    auvmpc_current c = {AUVMPC_R(0.5), AUVMPC_DEG2RAD(AUVMPC_R(30.0))};
+    auvmpc_real psi = AUVMPC_DEG2RAD(AUVMPC_R(-40.0));
+    auvmpc_real x[AUVMPC_NX], xd[AUVMPC_NX];
+    auvmpc_real in[AUVMPC_NU] = {0, 0, 0};
+    x[AUVMPC_X] = 0;
+    x[AUVMPC_Y] = 0;
+    x[AUVMPC_PSI] = psi;
+    x[AUVMPC_U] = c.speed * AUVMPC_COS(c.direction - psi);
+    x[AUVMPC_V] = c.speed * AUVMPC_SIN(c.direction - psi);
+    x[AUVMPC_R] = 0;
+    CHECK_STATUS(auvmpc_model_plant_derivative(model, x, in, &c, xd), AUVMPC_STATUS_OK);
+    CHECK_CLOSE(xd[AUVMPC_X], c.speed * AUVMPC_COS(c.direction), 1e-5);
+    CHECK_CLOSE(xd[AUVMPC_Y], c.speed * AUVMPC_SIN(c.direction), 1e-5);
+    CHECK_CLOSE(xd[AUVMPC_U], 0.0, 1e-5);
+    CHECK_CLOSE(xd[AUVMPC_V], 0.0, 1e-5);
+    CHECK_CLOSE(xd[AUVMPC_R], 0.0, 1e-5);
+}
+
+static void test_bad_arguments(const auvmpc_model *model)
+{
+    auvmpc_model_params p = AUVMPC_C_AUV4_SURROGATE_PARAMS;
+    auvmpc_model other;
+    auvmpc_real x[AUVMPC_NX] = {0, 0, 0, AUVMPC_R(1.8), 0, 0};
+    auvmpc_real in[AUVMPC_NU] = {AUVMPC_R(100.0), 0, 0};
+    auvmpc_real out[AUVMPC_NX] = {AUVMPC_R(7.0), AUVMPC_R(7.0), AUVMPC_R(7.0),
+                                  AUVMPC_R(7.0), AUVMPC_R(7.0), AUVMPC_R(7.0)};
+    volatile auvmpc_real zero = 0;
+    int i;
+    memset(&other, 0, sizeof other);
+    CHECK_STATUS(auvmpc_model_plant_derivative(&other, x, in, NULL, out),
+                 AUVMPC_STATUS_NOT_INITIALIZED);
+    CHECK_STATUS(auvmpc_model_plant_derivative(NULL, x, in, NULL, out),
+                 AUVMPC_STATUS_INVALID_ARGUMENT);
+    CHECK_STATUS(auvmpc_model_plant_derivative(model, NULL, in, NULL, out),
+                 AUVMPC_STATUS_INVALID_ARGUMENT);
+    x[AUVMPC_V] = zero / zero;
+    CHECK_STATUS(auvmpc_model_plant_derivative(model, x, in, NULL, out), AUVMPC_STATUS_NON_FINITE);
+    x[AUVMPC_V] = 0;
+    in[AUVMPC_FT] = AUVMPC_R(1.0) / zero;
+    CHECK_STATUS(auvmpc_model_plant_rk4_step(model, x, in, NULL, AUVMPC_R(0.1), out),
+                 AUVMPC_STATUS_NON_FINITE);
+    in[AUVMPC_FT] = AUVMPC_R(100.0);
+    CHECK_STATUS(auvmpc_model_plant_rk4_step(model, x, in, NULL, AUVMPC_R(-0.1), out),
+                 AUVMPC_STATUS_OUT_OF_DOMAIN);
+    for (i = 0; i < AUVMPC_NX; ++i) {
+        CHECK(out[i] > AUVMPC_R(6.9) && out[i] < AUVMPC_R(7.1)); /* nothing written */
+    }
+    p.m = AUVMPC_R(-1.0);
+    CHECK_STATUS(auvmpc_model_init(&other, &p), AUVMPC_STATUS_OUT_OF_DOMAIN);
+    CHECK(other.magic == 0u);
+    p = (auvmpc_model_params)AUVMPC_C_AUV4_SURROGATE_PARAMS;
+    p.Y_vdot = AUVMPC_R(2000.0); /* m - Y_vdot < 0 */
+    CHECK_STATUS(auvmpc_model_init(&other, &p), AUVMPC_STATUS_NOT_POSITIVE_DEFINITE);
+    p = (auvmpc_model_params)AUVMPC_C_AUV4_SURROGATE_PARAMS;
+    p.delta2_min = p.delta2_max;
+    CHECK_STATUS(auvmpc_model_init(&other, &p), AUVMPC_STATUS_OUT_OF_DOMAIN);
+    p = (auvmpc_model_params)AUVMPC_C_AUV4_SURROGATE_PARAMS;
+    p.C_L = zero / zero;
+    CHECK_STATUS(auvmpc_model_init(&other, &p), AUVMPC_STATUS_NON_FINITE);
+}
+
+static void test_propeller(const auvmpc_model *model)
+{
+    auvmpc_real n;
+    CHECK_STATUS(auvmpc_model_propeller_speed(model, AUVMPC_R(127.7), &n), AUVMPC_STATUS_OK);
+    /* n = sqrt(F / (rho K_T D^4)) */
+    CHECK_CLOSE(n, sqrt(127.7 / (1025.0 * 0.18 * pow(0.32, 4))), 1e-4 * (double)n);
+    CHECK_STATUS(auvmpc_model_propeller_speed(model, AUVMPC_R(-127.7), &n), AUVMPC_STATUS_OK);
+    CHECK(n < 0);
+}
+
+int main(void)
+{
+    auvmpc_model model = make_model();
+    test_steady_speeds(&model);
+    test_turning_circle(&model);
+    test_equal_rudders_do_not_steer(&model);
+    test_current_is_relative(&model);
+    test_bad_arguments(&model);
+    test_propeller(&model);
+    (void)CLOSE_REL;
+    return check_report("test_model");
+}
