@@ -8,5 +8,7 @@
 #include "auvmpc/config.h"
 #include "auvmpc/status.h"
 #include "auvmpc/model.h"
+#include "auvmpc/gmres.h"
+#include "auvmpc/cgmres.h"
 
 #endif /* AUVMPC_AUVMPC_H */

@@ -107,7 +107,7 @@ typedef double auvmpc_real;
 /* ---- compile-time sizes (override with -D) ------------------------------------------------ */
 /** Largest number of horizon steps N a solver workspace holds. */
 #ifndef AUVMPC_N_MAX
-#define AUVMPC_N_MAX 40
+#define AUVMPC_N_MAX 32
 #endif
 /** Largest number of GMRES iterations kmax per update. */
 #ifndef AUVMPC_KMAX_MAX
@@ -120,6 +120,41 @@ typedef double auvmpc_real;
 
 #if (AUVMPC_N_MAX < 1) || (AUVMPC_KMAX_MAX < 1) || (AUVMPC_WAYPOINTS_MAX < 2)
 #error "auvmpc: AUVMPC_N_MAX and AUVMPC_KMAX_MAX must be >= 1, AUVMPC_WAYPOINTS_MAX >= 2"
+#endif
+
+/* ---- presets ------------------------------------------------------------------------------ */
+/** Named settings shared by every module that has them (solver weights, scheduler scheme):
+ *  AUVMPC_PRESET_PAPER is the seed paper's scheme as written, AUVMPC_PRESET_DEFAULT the best
+ *  scheme measured by this project (see README). */
+typedef enum auvmpc_preset {
+    AUVMPC_PRESET_DEFAULT = 0,
+    AUVMPC_PRESET_PAPER = 1
+} auvmpc_preset;
+
+/* ---- guidance and scheduler --------------------------------------------------------------- */
+/* fmod reduces an angle exactly (IEEE fmod has no rounding error), so the angle wrap needs no
+ * loop and stays correct for any finite angle. */
+#if AUVMPC_USE_FLOAT
+#ifndef AUVMPC_FMOD
+#define AUVMPC_FMOD fmodf
+#endif
+#else
+#ifndef AUVMPC_FMOD
+#define AUVMPC_FMOD fmod
+#endif
+#endif
+
+/** Largest number of RK4 steps of one straight-ahead surge simulation of the scheduler. */
+#ifndef AUVMPC_SCHEDULE_RK4_STEPS_MAX
+#define AUVMPC_SCHEDULE_RK4_STEPS_MAX 64
+#endif
+/** Largest number of thrust bisection iterations of one scheduler plan. */
+#ifndef AUVMPC_SCHEDULE_BISECTIONS_MAX
+#define AUVMPC_SCHEDULE_BISECTIONS_MAX 48
+#endif
+
+#if (AUVMPC_SCHEDULE_RK4_STEPS_MAX < 1) || (AUVMPC_SCHEDULE_BISECTIONS_MAX < 1)
+#error "auvmpc: AUVMPC_SCHEDULE_RK4_STEPS_MAX and AUVMPC_SCHEDULE_BISECTIONS_MAX must be >= 1"
 #endif
 
 #endif /* AUVMPC_CONFIG_H */

@@ -1,0 +1,212 @@
+#include "auvmpc/gmres.h"
+
+#include <math.h>
+#include <stddef.h>
+
+#define H_INDEX(row, col) ((row) * AUVMPC_KMAX_MAX + (col))
+
+static auvmpc_real dot(const auvmpc_real *a, const auvmpc_real *b, int n)
+{
+    auvmpc_real s = AUVMPC_R(0.0);
+    int i;
+    for (i = 0; i < n; ++i) {
+        s += a[i] * b[i];
+    }
+    return s;
+}
+
+static int vector_finite(const auvmpc_real *v, int n)
+{
+    int i;
+    for (i = 0; i < n; ++i) {
+        if (!AUVMPC_ISFINITE(v[i])) {
+            return 0;
+        }
+    }
+    return 1;
+}
+
+/* One Arnoldi step: basis[k+1] = A basis[k], orthogonalised against basis[0..k] by modified
+ * Gram-Schmidt, its coefficients in column k of the Hessenberg matrix. Returns the norm of the
+ * new vector before normalisation. */
+static auvmpc_real arnoldi_step(auvmpc_gmres_workspace *ws, int n, int k,
+                                auvmpc_gmres_operator op, void *context)
+{
+    auvmpc_real *w = &ws->basis[(k + 1) * AUVMPC_GMRES_DIM_MAX];
+    auvmpc_real norm;
+    int j, i;
+    op(context, &ws->basis[k * AUVMPC_GMRES_DIM_MAX], w);
+    for (j = 0; j <= k; ++j) {
+        const auvmpc_real *vj = &ws->basis[j * AUVMPC_GMRES_DIM_MAX];
+        const auvmpc_real h = dot(w, vj, n);
+        ws->hessenberg[H_INDEX(j, k)] = h;
+        for (i = 0; i < n; ++i) {
+            w[i] -= h * vj[i];
+        }
+    }
+    norm = AUVMPC_SQRT(dot(w, w, n));
+    ws->hessenberg[H_INDEX(k + 1, k)] = norm;
+    return norm;
+}
+
+/* Applies the earlier rotations to column k, then makes the rotation that zeroes its
+ * subdiagonal entry; updates the rotated right-hand side. */
+static void givens_step(auvmpc_gmres_workspace *ws, int k)
+{
+    int j;
+    auvmpc_real a, b, d;
+    for (j = 0; j < k; ++j) {
+        const auvmpc_real h0 = ws->hessenberg[H_INDEX(j, k)];
+        const auvmpc_real h1 = ws->hessenberg[H_INDEX(j + 1, k)];
+        ws->hessenberg[H_INDEX(j, k)] = ws->givens_cos[j] * h0 + ws->givens_sin[j] * h1;
+        ws->hessenberg[H_INDEX(j + 1, k)] = -ws->givens_sin[j] * h0 + ws->givens_cos[j] * h1;
+    }
+    a = ws->hessenberg[H_INDEX(k, k)];
+    b = ws->hessenberg[H_INDEX(k + 1, k)];
+    d = AUVMPC_SQRT(a * a + b * b);
+    if (d > AUVMPC_R(0.0)) {
+        ws->givens_cos[k] = a / d;
+        ws->givens_sin[k] = b / d;
+    } else {
+        ws->givens_cos[k] = AUVMPC_R(1.0);
+        ws->givens_sin[k] = AUVMPC_R(0.0);
+    }
+    ws->hessenberg[H_INDEX(k, k)] = d;
+    ws->hessenberg[H_INDEX(k + 1, k)] = AUVMPC_R(0.0);
+    ws->rhs[k + 1] = -ws->givens_sin[k] * ws->rhs[k];
+    ws->rhs[k] = ws->givens_cos[k] * ws->rhs[k];
+}
+
+/* Solves the triangular system R y = g of size m in place of ws->rhs; returns 0 if a pivot
+ * vanished or y is not finite. */
+static int back_substitute(auvmpc_gmres_workspace *ws, int m)
+{
+    int i, j;
+    for (i = m - 1; i >= 0; --i) {
+        auvmpc_real s = ws->rhs[i];
+        const auvmpc_real pivot = ws->hessenberg[H_INDEX(i, i)];
+        for (j = i + 1; j < m; ++j) {
+            s -= ws->hessenberg[H_INDEX(i, j)] * ws->rhs[j];
+        }
+        if (!(AUVMPC_FABS(pivot) > AUVMPC_R(0.0))) {
+            return 0;
+        }
+        ws->rhs[i] = s / pivot;
+    }
+    return vector_finite(ws->rhs, m);
+}
+
+static int arguments_ok(const auvmpc_gmres_workspace *ws, int n, auvmpc_gmres_operator op,
+                        const auvmpc_real *b, const auvmpc_real *x, int kmax,
+                        auvmpc_real tolerance)
+{
+    return ws != NULL && op != NULL && b != NULL && x != NULL && n >= 1 &&
+           n <= AUVMPC_GMRES_DIM_MAX && kmax >= 1 && kmax <= AUVMPC_KMAX_MAX &&
+           AUVMPC_ISFINITE(tolerance) && tolerance >= AUVMPC_R(0.0);
+}
+
+auvmpc_status auvmpc_gmres_solve(auvmpc_gmres_workspace *ws, int n, auvmpc_gmres_operator op,
+                                 void *context, const auvmpc_real *b, auvmpc_real *x, int kmax,
+                                 auvmpc_real tolerance, auvmpc_gmres_report *report,
+                                 auvmpc_real *history)
+{
+    auvmpc_real *v0;
+    auvmpc_real beta, bnorm, residual;
+    int i, j, k, m = 0;
+    if (!arguments_ok(ws, n, op, b, x, kmax, tolerance)) {
+        return AUVMPC_STATUS_INVALID_ARGUMENT;
+    }
+    if (!vector_finite(b, n) || !vector_finite(x, n)) {
+        return AUVMPC_STATUS_NON_FINITE;
+    }
+    v0 = ws->basis;
+    op(context, x, v0);
+    for (i = 0; i < n; ++i) {
+        v0[i] = b[i] - v0[i];
+    }
+    beta = AUVMPC_SQRT(dot(v0, v0, n));
+    bnorm = AUVMPC_SQRT(dot(b, b, n));
+    if (!AUVMPC_ISFINITE(beta)) {
+        return AUVMPC_STATUS_NON_FINITE;
+    }
+    residual = beta;
+    if (beta > AUVMPC_R(0.0)) {
+        for (i = 0; i < n; ++i) {
+            v0[i] /= beta;
+        }
+        ws->rhs[0] = beta;
+        for (k = 0; k < kmax; ++k) {
+            const auvmpc_real hnext = arnoldi_step(ws, n, k, op, context);
+            auvmpc_real *vnext = &ws->basis[(k + 1) * AUVMPC_GMRES_DIM_MAX];
+            if (!AUVMPC_ISFINITE(hnext)) {
+                return AUVMPC_STATUS_NON_FINITE;
+            }
+            givens_step(ws, k);
+            m = k + 1;
+            residual = AUVMPC_FABS(ws->rhs[k + 1]);
+            if (history != NULL) {
+                history[m] = residual;
+            }
+            /* A vanishing new direction is the "happy breakdown": the solution is exact. */
+            if (!(hnext > AUVMPC_EPS * beta) || residual <= tolerance * bnorm) {
+                break;
+            }
+            for (i = 0; i < n; ++i) {
+                vnext[i] /= hnext;
+            }
+        }
+        if (m > 0 && !back_substitute(ws, m)) {
+            return AUVMPC_STATUS_NON_FINITE;
+        }
+        for (j = 0; j < m; ++j) {
+            const auvmpc_real *vj = &ws->basis[j * AUVMPC_GMRES_DIM_MAX];
+            for (i = 0; i < n; ++i) {
+                x[i] += ws->rhs[j] * vj[i];
+            }
+        }
+    }
+    if (history != NULL) {
+        history[0] = beta;
+        for (k = m + 1; k <= kmax; ++k) {
+            history[k] = residual;
+        }
+    }
+    if (report != NULL) {
+        report->iterations = m;
+        report->operator_calls = m + 1;
+        report->initial_residual = beta;
+        report->residual = residual;
+    }
+    return AUVMPC_STATUS_OK;
+}
+
+typedef struct dense_operator {
+    const auvmpc_real *matrix;
+    int n;
+} dense_operator;
+
+static void dense_product(void *context, const auvmpc_real *v, auvmpc_real *out)
+{
+    const dense_operator *d = (const dense_operator *)context;
+    int i;
+    for (i = 0; i < d->n; ++i) {
+        out[i] = dot(&d->matrix[i * d->n], v, d->n);
+    }
+}
+
+auvmpc_status auvmpc_gmres_solve_dense(auvmpc_gmres_workspace *ws, int n,
+                                       const auvmpc_real *matrix, const auvmpc_real *b,
+                                       auvmpc_real *x, int kmax, auvmpc_real tolerance,
+                                       auvmpc_gmres_report *report, auvmpc_real *history)
+{
+    dense_operator d;
+    if (matrix == NULL || n < 1 || n > AUVMPC_GMRES_DIM_MAX) {
+        return AUVMPC_STATUS_INVALID_ARGUMENT;
+    }
+    if (!vector_finite(matrix, n * n)) {
+        return AUVMPC_STATUS_NON_FINITE;
+    }
+    d.matrix = matrix;
+    d.n = n;
+    return auvmpc_gmres_solve(ws, n, dense_product, &d, b, x, kmax, tolerance, report, history);
+}

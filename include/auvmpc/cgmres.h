@@ -1,0 +1,191 @@
+/**
+ * @file cgmres.h
+ * @brief NMPC of the seed paper (Eqs. 8-9) solved by Ohtsuka's continuation/GMRES method.
+ *
+ * Optimal control problem over the horizon T (N Euler steps of the controller's model, no
+ * current): minimise
+ *   1/2 e_N^T S_f e_N + sum_i dt { 1/2 [ e_i^T Q e_i + R_FT (F_T - F_Tn)^2 + R2 d2^2 + R4 d4^2 ]
+ *                                  - r_1 w_1 - r_2 w_2 - r_3 w_3 }
+ * with e = [u - u_d, v, wrap(psi - psi_d)], subject to the bound equalities of Eq. 9,
+ *   (u_j - c_j)^2 + w_j^2 - h_j^2 = 0   (c_j centre, h_j half range of input j, w_j dummy).
+ * The dummy penalties stand outside the factor 1/2 (Ohtsuka's form); the paper's Eq. 8 puts
+ * them inside, which is the same problem with r halved.
+ *
+ * Internally every unknown is normalised to order one: u_j = c_j + h_j uh_j, w_j = h_j wh_j,
+ * and the multiplier mu_j = r_j mt_j / h_j, so that the constraint reads uh^2 + wh^2 = 1 and the
+ * dummy condition 2 mt wh = 1. The stationarity row of input j is divided by
+ * s_j = R_j h_j^2 + r_j h_j. These are changes of variables and equation scalings only: the
+ * optimum is the one of the raw problem with the caller's raw weights (see README).
+ *
+ * The dummies and multipliers are condensed out of the linear system exactly (their rows are
+ * local and linear in their own rates), so GMRES runs over the 3N input rates alone.
+ */
+#ifndef AUVMPC_CGMRES_H
+#define AUVMPC_CGMRES_H
+
+#include "auvmpc/config.h"
+#include "auvmpc/gmres.h"
+#include "auvmpc/model.h"
+#include "auvmpc/status.h"
+
+#ifdef __cplusplus
+extern "C" {
+#endif
+
+/** Number of reduced states the solver predicts: [psi - psi_d, u, v, r]. Positions are left
+ *  out: neither the objective nor the dynamics of the others depend on them. */
+#define AUVMPC_CGMRES_NZ 4
+
+/** Weights of the objective, raw units (N, rad, m/s, rad/s). */
+typedef struct auvmpc_cgmres_weights {
+    auvmpc_real terminal[3];  /**< S_f on [u - u_d, v, psi - psi_d] */
+    auvmpc_real stage[3];     /**< Q on [u - u_d, v, psi - psi_d] */
+    auvmpc_real thrust;       /**< R_FT on (F_T - F_Tn)^2, 1/N^2 */
+    auvmpc_real rudder[2];    /**< R on [d2, d4], 1/rad^2 */
+    auvmpc_real dummy[3];     /**< r_1..r_3 on the dummies of [F_T, d2, d4], 1/N, 1/rad (> 0) */
+} auvmpc_cgmres_weights;
+
+/** Solver settings. Fill them with auvmpc_cgmres_settings_preset() and adjust. */
+typedef struct auvmpc_cgmres_settings {
+    auvmpc_cgmres_weights weights;
+    auvmpc_real horizon;          /**< T_f, s (> 0) */
+    int horizon_steps;            /**< N, 1..AUVMPC_N_MAX */
+    auvmpc_real sampling_time;    /**< control period dt, s (> 0) */
+    auvmpc_real zeta;             /**< continuation gain, 1/s; zeta dt in (0, 2) */
+    auvmpc_real horizon_growth;   /**< alpha of T(t) = T_f (1 - exp(-alpha t)), 1/s; 0: fixed */
+    int kmax;                     /**< GMRES iterations per update, 1..AUVMPC_KMAX_MAX */
+    auvmpc_real gmres_tolerance;  /**< relative early stop; 0 always runs kmax */
+    int newton_iterations;        /**< start-up / recovery Newton iterations, 1..100 */
+    int newton_restarts;          /**< GMRES(kmax_max) restarts per Newton iteration, 1..100 */
+    auvmpc_real newton_tolerance; /**< start-up residual norm to reach (> 0) */
+    auvmpc_real divergence_residual; /**< residual norm that counts as a bad update (> 0) */
+    int divergence_updates;       /**< consecutive bad updates before re-initialising (>= 1) */
+} auvmpc_cgmres_settings;
+
+/** What the objective tracks at this update. */
+typedef struct auvmpc_cgmres_reference {
+    auvmpc_real surge_speed; /**< u_d, m/s */
+    auvmpc_real heading;     /**< psi_d, rad (any value; the error is wrapped) */
+    auvmpc_real thrust;      /**< F_Tn, N */
+} auvmpc_cgmres_reference;
+
+/** Saturation flags of auvmpc_cgmres_output.saturated (one bit per input). */
+#define AUVMPC_SATURATED_FT 1
+#define AUVMPC_SATURATED_D2 2
+#define AUVMPC_SATURATED_D4 4
+
+/** The result of one update. */
+typedef struct auvmpc_cgmres_output {
+    auvmpc_real inputs[AUVMPC_NU];  /**< command for [t, t + dt): always inside the bounds */
+    auvmpc_real residual_before;    /**< ||F(U, x, t)|| of the solution the command comes from */
+    auvmpc_real residual_after;     /**< ||F|| of the advanced solution at the predicted state */
+    auvmpc_real gmres_residual;     /**< ||b - A dU/dt|| of the linear solve */
+    int saturated;                  /**< AUVMPC_SATURATED_* bits: a command was clamped */
+    int f_evaluations;              /**< optimality-function evaluations in this update */
+    int gmres_iterations;           /**< Krylov iterations in this update */
+    auvmpc_status status;           /**< the status the update returned */
+} auvmpc_cgmres_output;
+
+/** Solver state and workspace: caller-owned, sized by AUVMPC_N_MAX and AUVMPC_KMAX_MAX. */
+typedef struct auvmpc_cgmres {
+    auvmpc_model model;
+    auvmpc_cgmres_settings settings;
+    auvmpc_real centre[AUVMPC_NU];       /**< c_j */
+    auvmpc_real half_range[AUVMPC_NU];   /**< h_j */
+    auvmpc_real row_scale[AUVMPC_NU];    /**< 1 / s_j */
+    auvmpc_real barrier[AUVMPC_NU];      /**< a_j = r_j h_j / s_j */
+    /* the solution, normalised: inputs, dummies, multipliers, and the input rates */
+    auvmpc_real u[AUVMPC_GMRES_DIM_MAX];
+    auvmpc_real w[AUVMPC_GMRES_DIM_MAX];
+    auvmpc_real mu[AUVMPC_GMRES_DIM_MAX];
+    auvmpc_real u_rate[AUVMPC_GMRES_DIM_MAX];
+    /* scratch of one update */
+    auvmpc_real g_base[AUVMPC_GMRES_DIM_MAX];    /**< G at (U, x, t) */
+    auvmpc_real g_shift[AUVMPC_GMRES_DIM_MAX];   /**< G at (U, x + h xdot, t + h) */
+    auvmpc_real g_probe[AUVMPC_GMRES_DIM_MAX];   /**< G at a probe point */
+    auvmpc_real u_probe[AUVMPC_GMRES_DIM_MAX];
+    auvmpc_real rhs[AUVMPC_GMRES_DIM_MAX];
+    auvmpc_real diag[AUVMPC_GMRES_DIM_MAX];      /**< condensed constraint curvature */
+    auvmpc_real z[(AUVMPC_N_MAX + 1) * AUVMPC_CGMRES_NZ];
+    auvmpc_kinetics_point points[AUVMPC_N_MAX];
+    auvmpc_gmres_workspace gmres;
+    /* context of the operator of the current linear solve */
+    auvmpc_real op_z0[AUVMPC_CGMRES_NZ];
+    auvmpc_real op_time;
+    auvmpc_cgmres_reference ref;
+    auvmpc_real t0;                      /**< time of initialisation (horizon growth) */
+    auvmpc_real last_inputs[AUVMPC_NU];  /**< last command returned (held on failure) */
+    int bad_updates;                     /**< consecutive updates above divergence_residual */
+    int f_evaluations;
+    unsigned int magic;
+} auvmpc_cgmres;
+
+/** Fills @p settings with a preset. AUVMPC_PRESET_PAPER: S_f = Q = diag(20, 10, 10),
+ *  R = diag(50, 50), R_FT = 50, r = 10 on every dummy, T = 2.5 s, dt = 0.1 s, N = 25.
+ *  AUVMPC_PRESET_DEFAULT: the same weights with the choices documented in the README. */
+auvmpc_status auvmpc_cgmres_settings_preset(auvmpc_preset preset,
+                                            auvmpc_cgmres_settings *settings);
+
+/** Checks settings against the model's compile-time limits (see the field comments). */
+auvmpc_status auvmpc_cgmres_settings_validate(const auvmpc_cgmres_settings *settings);
+
+/** Validates, copies model and settings into @p solver and marks it uninitialised; the first
+ *  auvmpc_cgmres_initialize() must follow. On error @p solver is untouched. */
+auvmpc_status auvmpc_cgmres_setup(auvmpc_cgmres *solver, const auvmpc_model *model,
+                                  const auvmpc_cgmres_settings *settings);
+
+/** Start-up: solves F(U, x, t) = 0 by Newton-GMRES from dummies placed off the singular
+ *  point. Returns OK, or NOT_CONVERGED with the best iterate kept (still usable). */
+auvmpc_status auvmpc_cgmres_initialize(auvmpc_cgmres *solver, auvmpc_real t,
+                                       const auvmpc_real x[AUVMPC_NX],
+                                       const auvmpc_cgmres_reference *reference,
+                                       auvmpc_cgmres_output *output);
+
+/** One control update at time t with the measured state: returns the command for
+ *  [t, t + dt) from the current solution and advances the solution by the continuation
+ *  dU/dt = ... solved with GMRES. Status OK, SATURATED (command clamped), RECOVERED
+ *  (diverged and re-initialised), DIVERGED (re-initialisation failed: last good command
+ *  repeated), NON_FINITE / INVALID_ARGUMENT (rejected: nothing changed, output untouched). */
+auvmpc_status auvmpc_cgmres_update(auvmpc_cgmres *solver, auvmpc_real t,
+                                   const auvmpc_real x[AUVMPC_NX],
+                                   const auvmpc_cgmres_reference *reference,
+                                   auvmpc_cgmres_output *output);
+
+/* ---- inspection, for tests and tuning ------------------------------------------------------ */
+
+/** Copies the solution in raw units: inputs, dummies and multipliers, 3 per step (N steps).
+ *  Any pointer may be NULL. */
+auvmpc_status auvmpc_cgmres_get_solution(const auvmpc_cgmres *solver, auvmpc_real *inputs,
+                                         auvmpc_real *dummies, auvmpc_real *multipliers);
+
+/** Replaces the solution (raw units). NULL dummies or multipliers are derived from the inputs
+ *  as at start-up. Inputs must be strictly inside their bounds. */
+auvmpc_status auvmpc_cgmres_set_solution(auvmpc_cgmres *solver, const auvmpc_real *inputs,
+                                         const auvmpc_real *dummies,
+                                         const auvmpc_real *multipliers);
+
+/** The normalised optimality function F (9N values: per step the 3 stationarity rows, then the
+ *  3 dummy rows, then the 3 constraint rows) at the current solution, and its norm. */
+auvmpc_status auvmpc_cgmres_optimality(auvmpc_cgmres *solver, auvmpc_real t,
+                                       const auvmpc_real x[AUVMPC_NX],
+                                       const auvmpc_cgmres_reference *reference,
+                                       auvmpc_real *values, auvmpc_real *norm);
+
+/** The discretised objective at the current solution (raw units, dummy terms included). */
+auvmpc_status auvmpc_cgmres_cost(auvmpc_cgmres *solver, auvmpc_real t,
+                                 const auvmpc_real x[AUVMPC_NX],
+                                 const auvmpc_cgmres_reference *reference, auvmpc_real *cost);
+
+/** The condensed matrix-free product A v of the continuation's linear system at (x, t): the
+ *  forward-difference directional derivative of the normalised stationarity rows plus the
+ *  condensed constraint curvature. @p v and @p out hold 3N values. */
+auvmpc_status auvmpc_cgmres_product(auvmpc_cgmres *solver, auvmpc_real t,
+                                    const auvmpc_real x[AUVMPC_NX],
+                                    const auvmpc_cgmres_reference *reference,
+                                    const auvmpc_real *v, auvmpc_real *out);
+
+#ifdef __cplusplus
+}
+#endif
+
+#endif /* AUVMPC_CGMRES_H */
