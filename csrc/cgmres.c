@@ -252,7 +252,7 @@ auvmpc_status auvmpc_cgmres_settings_preset(auvmpc_preset preset,
     s.sampling_time = AUVMPC_R(0.1);
     s.zeta = AUVMPC_R(1.0) / s.sampling_time; /* deadbeat Euler on dF/dt = -zeta F */
     s.horizon_growth = AUVMPC_R(0.0);
-    s.kmax = 5;
+    s.kmax = 3; /* residuals equal those of kmax = 5 and 10 in the benchmark loop (README) */
     s.gmres_tolerance = AUVMPC_R(0.0);
     s.newton_iterations = 30;
     s.newton_restarts = 10;
@@ -649,21 +649,16 @@ static int advance_solution(auvmpc_cgmres *s)
     return 1;
 }
 
-/* ||F|| of the advanced solution at the state the model predicts one period ahead. */
-static auvmpc_real predicted_residual(auvmpc_cgmres *s, const auvmpc_real z0[NZ],
-                                      const auvmpc_real command[AUVMPC_NU], auvmpc_real t)
+/* The residual the update leaves, to first order: dF/dt = -zeta F + r with r the GMRES
+ * residual, so one Euler period leaves at most |1 - zeta dt| ||F|| + dt ||r|| (triangle
+ * inequality). Evaluating F again would cost one more sweep pair per update (a seventh of the
+ * update at kmax = 3); the exact value at the measured state is the next update's
+ * residual_before. */
+static auvmpc_real predicted_residual(const auvmpc_cgmres *s, auvmpc_real before,
+                                      auvmpc_real gmres_residual)
 {
-    auvmpc_kinetics_point pt;
-    auvmpc_real znext[NZ], nu_dot[3];
     const auvmpc_real dt = s->settings.sampling_time;
-    int k;
-    auvmpc_model_kinetics(&s->model, &z0[Z_U], command, &pt, nu_dot);
-    znext[Z_E] = z0[Z_E] + dt * z0[Z_R];
-    for (k = 0; k < 3; ++k) {
-        znext[Z_U + k] = z0[Z_U + k] + dt * nu_dot[k];
-    }
-    evaluate_g(s, s->u, znext, t + dt, s->g_probe);
-    return optimality_norm(s, s->g_probe);
+    return AUVMPC_FABS(AUVMPC_R(1.0) - s->settings.zeta * dt) * before + dt * gmres_residual;
 }
 
 /* Diverged: re-initialise by Newton at the measured state. */
@@ -718,7 +713,7 @@ auvmpc_status auvmpc_cgmres_update(auvmpc_cgmres *solver, auvmpc_real t,
     if (healthy) {
         out.gmres_residual = rep.residual;
         out.gmres_iterations = rep.iterations;
-        out.residual_after = predicted_residual(solver, z0, out.inputs, t);
+        out.residual_after = predicted_residual(solver, out.residual_before, rep.residual);
         solver->bad_updates = out.residual_before > solver->settings.divergence_residual
                                   ? solver->bad_updates + 1
                                   : 0;

@@ -5,14 +5,22 @@
 
 #define H_INDEX(row, col) ((row) * AUVMPC_KMAX_MAX + (col))
 
+/* Four partial sums: independent chains the processor can overlap (the compiler may not
+ * reassociate a single sum); the order is fixed, so results are deterministic. */
 static auvmpc_real dot(const auvmpc_real *a, const auvmpc_real *b, int n)
 {
-    auvmpc_real s = AUVMPC_R(0.0);
+    auvmpc_real s0 = AUVMPC_R(0.0), s1 = AUVMPC_R(0.0), s2 = AUVMPC_R(0.0), s3 = AUVMPC_R(0.0);
     int i;
-    for (i = 0; i < n; ++i) {
-        s += a[i] * b[i];
+    for (i = 0; i + 3 < n; i += 4) {
+        s0 += a[i] * b[i];
+        s1 += a[i + 1] * b[i + 1];
+        s2 += a[i + 2] * b[i + 2];
+        s3 += a[i + 3] * b[i + 3];
     }
-    return s;
+    for (; i < n; ++i) {
+        s0 += a[i] * b[i];
+    }
+    return (s0 + s1) + (s2 + s3);
 }
 
 static int vector_finite(const auvmpc_real *v, int n)

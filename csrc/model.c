@@ -145,6 +145,16 @@ auvmpc_status auvmpc_model_init(auvmpc_model *model, const auvmpc_model_params *
     built.lift_gain = AUVMPC_R(0.5) * params->rho * params->C_L;
     d2 = params->D_p * params->D_p;
     built.prop_gain = params->rho * params->K_T * d2 * d2;
+    built.c_vr = params->m - params->Y_vdot;
+    built.c_rr = params->m * params->xg - params->Y_rdot;
+    built.c_ur = params->m - params->X_udot;
+    built.c_nur = params->Y_rdot - params->m * params->xg;
+    built.c_munk = params->Y_vdot - params->X_udot;
+    built.surge_inv = built.Minv[0];
+    built.sway_yaw_inv[0] = built.Minv[4];
+    built.sway_yaw_inv[1] = built.Minv[5];
+    built.sway_yaw_inv[2] = built.Minv[7];
+    built.sway_yaw_inv[3] = built.Minv[8];
     built.magic = MODEL_MAGIC;
     *model = built;
     return AUVMPC_STATUS_OK;
@@ -152,13 +162,29 @@ auvmpc_status auvmpc_model_init(auvmpc_model *model, const auvmpc_model_params *
 
 /* ---- kinetics ----------------------------------------------------------------------------- */
 
+/* tanh(10 u). Away from zero it is evaluated through one exp, which is several times cheaper
+ * than libm's tanh and as accurate there (no cancellation for |10 u| >= 0.5); near zero, where
+ * 1 - exp(-2y) would cancel, libm's tanh is used. */
+static auvmpc_real tanh10(auvmpc_real u)
+{
+    const auvmpc_real y = AUVMPC_R(10.0) * u;
+    const auvmpc_real a = AUVMPC_FABS(y);
+    auvmpc_real t, th;
+    if (a < AUVMPC_R(0.5)) {
+        return AUVMPC_TANH(y);
+    }
+    t = a < AUVMPC_R(40.0) ? AUVMPC_EXP(AUVMPC_R(-2.0) * a) : AUVMPC_R(0.0);
+    th = (AUVMPC_R(1.0) - t) / (AUVMPC_R(1.0) + t);
+    return y < AUVMPC_R(0.0) ? -th : th;
+}
+
 static void fill_point(const auvmpc_real nu[3], const auvmpc_real inputs[3],
                        auvmpc_kinetics_point *pt)
 {
     pt->nu[0] = nu[0];
     pt->nu[1] = nu[1];
     pt->nu[2] = nu[2];
-    pt->tanh10u = AUVMPC_TANH(AUVMPC_R(10.0) * nu[0]);
+    pt->tanh10u = tanh10(nu[0]);
     pt->uf2 = nu[0] * nu[0] + nu[1] * nu[1];
     if (pt->uf2 > REST_SPEED_SQ) {
         pt->uf = AUVMPC_SQRT(pt->uf2);
@@ -170,7 +196,11 @@ static void fill_point(const auvmpc_real nu[3], const auvmpc_real inputs[3],
     pt->rudder_diff = inputs[AUVMPC_D2] - inputs[AUVMPC_D4];
 }
 
-/* g = tau - C(nu) nu - D nu - D_q, written out component by component (see model.h). */
+/* g = tau - C(nu) nu - D nu - D_q, written out with the coefficients collected in
+ * auvmpc_model_init (see model.h for the matrices):
+ *   g0 = F_T + (m - Y_vdot) r v + (m x_g - Y_rdot) r^2 + X_u u - D_quad tanh(10u) u^2
+ *   g1 = Y_rudder - (m - X_udot) u r + Y_v v + Y_r r
+ *   g2 = -l_delta Y_rudder + (Y_rdot - m x_g) u r + (Y_vdot - X_udot) u v + N_v v + N_r r */
 static void force_vector(const auvmpc_model *model, const auvmpc_kinetics_point *pt,
                          auvmpc_real thrust, auvmpc_real g[3])
 {
@@ -179,46 +209,56 @@ static void force_vector(const auvmpc_model *model, const auvmpc_kinetics_point 
     /* Rudder sway force Y = q((d4 - d2) - 2 beta_f); its yaw moment is -l_delta Y. */
     const auvmpc_real y_rudder =
         model->lift_gain * pt->uf2 * (-pt->rudder_diff - AUVMPC_R(2.0) * pt->beta_f);
-    const auvmpc_real mxg = p->m * p->xg;
-    g[0] = thrust + p->m * r * v + mxg * r * r - p->Y_vdot * v * r - p->Y_rdot * r * r +
-           p->X_u * u - p->D_quad * pt->tanh10u * u * u;
-    g[1] = y_rudder - (p->m - p->X_udot) * u * r + p->Y_v * v + p->Y_r * r;
-    g[2] = -p->l_delta * y_rudder - mxg * u * r + (p->Y_vdot - p->X_udot) * u * v +
-           p->Y_rdot * u * r + p->N_v * v + p->N_r * r;
+    g[0] = thrust + (model->c_vr * v + model->c_rr * r) * r +
+           (p->X_u - p->D_quad * pt->tanh10u * u) * u;
+    g[1] = y_rudder - model->c_ur * u * r + p->Y_v * v + p->Y_r * r;
+    g[2] = -p->l_delta * y_rudder + (model->c_nur * r + model->c_munk * v) * u + p->N_v * v +
+           p->N_r * r;
 }
 
-/* Partial derivatives of g with respect to nu and to the inputs. */
+/* Partial derivatives of the rudder sway force Y with respect to u and v. */
+static void rudder_force_gradient(const auvmpc_model *model, const auvmpc_kinetics_point *pt,
+                                  auvmpc_real *y_u, auvmpc_real *y_v)
+{
+    const auvmpc_real u = pt->nu[0], v = pt->nu[1];
+    auvmpc_real g_u = AUVMPC_R(0.0), g_v = AUVMPC_R(0.0);
+    if (pt->uf2 > REST_SPEED_SQ) {
+        /* G = U_f^2 atan(v/U_f): dG/du = 2u atan - u v U_f/(U_f^2 + v^2),
+         *                       dG/dv = 2v atan + u^2 U_f/(U_f^2 + v^2). */
+        const auvmpc_real k = pt->uf / (pt->uf2 + v * v);
+        g_u = AUVMPC_R(2.0) * u * pt->beta_f - u * v * k;
+        g_v = AUVMPC_R(2.0) * v * pt->beta_f + u * u * k;
+    }
+    *y_u = AUVMPC_R(-2.0) * model->lift_gain * (u * pt->rudder_diff + g_u);
+    *y_v = AUVMPC_R(-2.0) * model->lift_gain * (v * pt->rudder_diff + g_v);
+}
+
+/* d/du of the surge resistance X_u u - D_quad tanh(10u) u^2. */
+static auvmpc_real surge_force_slope(const auvmpc_model *model, const auvmpc_kinetics_point *pt)
+{
+    const auvmpc_real u = pt->nu[0], th = pt->tanh10u;
+    return model->p.X_u -
+           model->p.D_quad * (AUVMPC_R(10.0) * (AUVMPC_R(1.0) - th * th) * u + AUVMPC_R(2.0) * th) * u;
+}
+
+/* Partial derivatives of g with respect to nu and to the inputs (row-major 3 x 3). */
 static void force_jacobian(const auvmpc_model *model, const auvmpc_kinetics_point *pt,
                            auvmpc_real dg_dnu[9], auvmpc_real dg_din[9])
 {
     const auvmpc_model_params *p = &model->p;
     const auvmpc_real u = pt->nu[0], v = pt->nu[1], r = pt->nu[2];
-    const auvmpc_real k = model->lift_gain;
-    const auvmpc_real mxg = p->m * p->xg;
-    const auvmpc_real th = pt->tanh10u;
-    auvmpc_real beta_u = AUVMPC_R(0.0), beta_v = AUVMPC_R(0.0);
-    auvmpc_real yr_u, yr_v, lift;
-    if (pt->uf2 > REST_SPEED_SQ) {
-        /* d/du and d/dv of G = U_f^2 atan(v/U_f), using d atan(v/U_f) = (u dv - v du) U_f/(U_f^2 + v^2) / U_f^2 ... */
-        const auvmpc_real den = pt->uf2 + v * v;
-        beta_u = AUVMPC_R(2.0) * u * pt->beta_f - v * u * pt->uf / den;
-        beta_v = AUVMPC_R(2.0) * v * pt->beta_f + pt->uf * u * u / den;
-    }
-    yr_u = k * (-AUVMPC_R(2.0) * u * pt->rudder_diff - AUVMPC_R(2.0) * beta_u);
-    yr_v = k * (-AUVMPC_R(2.0) * v * pt->rudder_diff - AUVMPC_R(2.0) * beta_v);
-
-    dg_dnu[0] = p->X_u - p->D_quad * (AUVMPC_R(10.0) * (AUVMPC_R(1.0) - th * th) * u * u +
-                                         AUVMPC_R(2.0) * u * th);
-    dg_dnu[1] = (p->m - p->Y_vdot) * r;
-    dg_dnu[2] = (p->m - p->Y_vdot) * v + AUVMPC_R(2.0) * (mxg - p->Y_rdot) * r;
-    dg_dnu[3] = yr_u - (p->m - p->X_udot) * r;
-    dg_dnu[4] = yr_v + p->Y_v;
-    dg_dnu[5] = -(p->m - p->X_udot) * u + p->Y_r;
-    dg_dnu[6] = -p->l_delta * yr_u - mxg * r + (p->Y_vdot - p->X_udot) * v + p->Y_rdot * r;
-    dg_dnu[7] = -p->l_delta * yr_v + (p->Y_vdot - p->X_udot) * u + p->N_v;
-    dg_dnu[8] = -mxg * u + p->Y_rdot * u + p->N_r;
-
-    lift = k * pt->uf2;
+    const auvmpc_real lift = model->lift_gain * pt->uf2;
+    auvmpc_real y_u, y_v;
+    rudder_force_gradient(model, pt, &y_u, &y_v);
+    dg_dnu[0] = surge_force_slope(model, pt);
+    dg_dnu[1] = model->c_vr * r;
+    dg_dnu[2] = model->c_vr * v + AUVMPC_R(2.0) * model->c_rr * r;
+    dg_dnu[3] = y_u - model->c_ur * r;
+    dg_dnu[4] = y_v + p->Y_v;
+    dg_dnu[5] = -model->c_ur * u + p->Y_r;
+    dg_dnu[6] = -p->l_delta * y_u + model->c_nur * r + model->c_munk * v;
+    dg_dnu[7] = -p->l_delta * y_v + model->c_munk * u + p->N_v;
+    dg_dnu[8] = model->c_nur * u + p->N_r;
     dg_din[0] = AUVMPC_R(1.0);
     dg_din[1] = AUVMPC_R(0.0);
     dg_din[2] = AUVMPC_R(0.0);
@@ -230,20 +270,24 @@ static void force_jacobian(const auvmpc_model *model, const auvmpc_kinetics_poin
     dg_din[8] = -p->l_delta * lift;
 }
 
-static void mat3_vec(const auvmpc_real a[9], const auvmpc_real x[3], auvmpc_real y[3])
+/* y = M^-1 x, using the block structure of M (surge decoupled from sway-yaw). */
+static void apply_inverse_inertia(const auvmpc_model *model, const auvmpc_real x[3],
+                                  auvmpc_real y[3])
 {
-    int i;
-    for (i = 0; i < 3; ++i) {
-        y[i] = a[(i) * 3 + (0)] * x[0] + a[(i) * 3 + (1)] * x[1] + a[(i) * 3 + (2)] * x[2];
-    }
+    const auvmpc_real *b = model->sway_yaw_inv;
+    y[0] = model->surge_inv * x[0];
+    y[1] = b[0] * x[1] + b[1] * x[2];
+    y[2] = b[2] * x[1] + b[3] * x[2];
 }
 
-static void mat3_tvec(const auvmpc_real a[9], const auvmpc_real x[3], auvmpc_real y[3])
+/* y = M^-T x. */
+static void apply_inverse_inertia_transposed(const auvmpc_model *model, const auvmpc_real x[3],
+                                             auvmpc_real y[3])
 {
-    int i;
-    for (i = 0; i < 3; ++i) {
-        y[i] = a[(0) * 3 + (i)] * x[0] + a[(1) * 3 + (i)] * x[1] + a[(2) * 3 + (i)] * x[2];
-    }
+    const auvmpc_real *b = model->sway_yaw_inv;
+    y[0] = model->surge_inv * x[0];
+    y[1] = b[0] * x[1] + b[2] * x[2];
+    y[2] = b[1] * x[1] + b[3] * x[2];
 }
 
 void auvmpc_model_kinetics(const auvmpc_model *model, const auvmpc_real nu[3],
@@ -253,19 +297,30 @@ void auvmpc_model_kinetics(const auvmpc_model *model, const auvmpc_real nu[3],
     auvmpc_real g[3];
     fill_point(nu, inputs, point);
     force_vector(model, point, inputs[AUVMPC_FT], g);
-    mat3_vec(model->Minv, g, nu_dot);
+    apply_inverse_inertia(model, g, nu_dot);
 }
 
+/* (d g / d nu)^T w and (d g / d inputs)^T w written out, without forming the Jacobian: the
+ * rudder terms enter through w1 - l_delta w2 only. */
 void auvmpc_model_kinetics_vjp(const auvmpc_model *model, const auvmpc_kinetics_point *point,
                                const auvmpc_real lambda[3], auvmpc_real out_nu[3],
                                auvmpc_real out_inputs[3])
 {
-    auvmpc_real w[3];
-    auvmpc_real dg_dnu[9], dg_din[9];
-    force_jacobian(model, point, dg_dnu, dg_din);
-    mat3_tvec(model->Minv, lambda, w);
-    mat3_tvec(dg_dnu, w, out_nu);
-    mat3_tvec(dg_din, w, out_inputs);
+    const auvmpc_model_params *p = &model->p;
+    const auvmpc_real u = point->nu[0], v = point->nu[1], r = point->nu[2];
+    auvmpc_real w[3], y_u, y_v, lever;
+    apply_inverse_inertia_transposed(model, lambda, w);
+    rudder_force_gradient(model, point, &y_u, &y_v);
+    lever = w[1] - p->l_delta * w[2];
+    out_nu[0] = surge_force_slope(model, point) * w[0] + y_u * lever - model->c_ur * r * w[1] +
+                (model->c_nur * r + model->c_munk * v) * w[2];
+    out_nu[1] = model->c_vr * r * w[0] + y_v * lever + p->Y_v * w[1] +
+                (model->c_munk * u + p->N_v) * w[2];
+    out_nu[2] = (model->c_vr * v + AUVMPC_R(2.0) * model->c_rr * r) * w[0] +
+                (p->Y_r - model->c_ur * u) * w[1] + (model->c_nur * u + p->N_r) * w[2];
+    out_inputs[0] = w[0];
+    out_inputs[1] = -model->lift_gain * point->uf2 * lever;
+    out_inputs[2] = -out_inputs[1];
 }
 
 /* ---- state derivatives --------------------------------------------------------------------- */

@@ -78,7 +78,8 @@ typedef struct auvmpc_cgmres_reference {
 typedef struct auvmpc_cgmres_output {
     auvmpc_real inputs[AUVMPC_NU];  /**< command for [t, t + dt): always inside the bounds */
     auvmpc_real residual_before;    /**< ||F(U, x, t)|| of the solution the command comes from */
-    auvmpc_real residual_after;     /**< ||F|| of the advanced solution at the predicted state */
+    auvmpc_real residual_after;     /**< first-order bound on ||F|| after the update:
+                                         |1 - zeta dt| residual_before + dt gmres_residual */
     auvmpc_real gmres_residual;     /**< ||b - A dU/dt|| of the linear solve */
     int saturated;                  /**< AUVMPC_SATURATED_* bits: a command was clamped */
     int f_evaluations;              /**< optimality-function evaluations in this update */

@@ -74,6 +74,15 @@ typedef struct auvmpc_model {
     auvmpc_real Minv[9];      /**< its inverse, row-major */
     auvmpc_real lift_gain;    /**< 0.5 rho C_L */
     auvmpc_real prop_gain;    /**< rho K_T D_p^4, thrust per (rev/s)^2 */
+    /* Coefficients of g = tau - C nu - D nu - D_q collected once (see model.c). M is
+     * block-diagonal (surge apart from sway-yaw) by its form, which the kernels exploit. */
+    auvmpc_real c_vr;         /**< m - Y_vdot: surge force per r v */
+    auvmpc_real c_rr;         /**< m x_g - Y_rdot: surge force per r^2 */
+    auvmpc_real c_ur;         /**< m - X_udot: sway force per -u r */
+    auvmpc_real c_nur;        /**< Y_rdot - m x_g: yaw moment per u r */
+    auvmpc_real c_munk;       /**< Y_vdot - X_udot: yaw moment per u v (Munk moment) */
+    auvmpc_real surge_inv;    /**< 1 / M[0][0] */
+    auvmpc_real sway_yaw_inv[4]; /**< inverse of the sway-yaw block of M, row-major */
     unsigned int magic;       /**< set by auvmpc_model_init */
 } auvmpc_model;
 

@@ -1,0 +1,120 @@
+/* Closed-loop benchmark of the C/GMRES update.
+ *
+ * The plant (RK4, no current) follows a heading reference that steps by +-60 deg every 30 s and
+ * a speed reference that alternates between 1.8 and 1.4 m/s every 45 s, so the solver works
+ * through turns and speed changes. Prints wall time per update (median, p99, max), optimality
+ * evaluations per update, an analytic count of floating-point operations per update, and
+ * residual statistics. Usage: auvmpc_bench [updates] [N] [kmax]. */
+#define _POSIX_C_SOURCE 199309L
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <time.h>
+
+#include "auvmpc/c_auv4_surrogate.h"
+#include "auvmpc/cgmres.h"
+
+#define MAX_UPDATES 200000
+
+static double now_us(void)
+{
+    struct timespec ts;
+    clock_gettime(CLOCK_MONOTONIC, &ts);
+    return (double)ts.tv_sec * 1e6 + (double)ts.tv_nsec * 1e-3;
+}
+
+static int compare_doubles(const void *a, const void *b)
+{
+    const double x = *(const double *)a, y = *(const double *)b;
+    return (x > y) - (x < y);
+}
+
+/* Floating-point operations of one update, counted from the source of cgmres.c, gmres.c and
+ * model.c (additions, multiplications, divisions and square roots each count 1; tanh and atan
+ * count 1 each, though libm spends tens of instructions on them). Per horizon step: forward
+ * sweep 85 (kinetics 68, raw inputs 6, Euler 8, tanh/atan/sqrt 3), backward sweep 150 (force
+ * Jacobian 70, three 3x3 transposed products 45, the rest 35). */
+static double flops_per_update(int n_steps, int kmax, int evaluations)
+{
+    const double n = 3.0 * n_steps;
+    const double per_eval = 235.0 * n_steps + 12.0;
+    const double arnoldi = 2.0 * n * kmax * (kmax + 1) + 3.0 * n * kmax + 2.0 * n * kmax;
+    const double products = (kmax + 1) * 5.0 * n;    /* probe point and difference quotient */
+    const double system = 20.0 * n + 24.0 * n + 20.0 * n; /* rhs, advance, two norms */
+    return evaluations * per_eval + arnoldi + products + system;
+}
+
+static double percentile(double *sorted, int count, double p)
+{
+    int index = (int)(p * (double)(count - 1) + 0.5);
+    return sorted[index];
+}
+
+int main(int argc, char **argv)
+{
+    static double times[MAX_UPDATES], residuals[MAX_UPDATES];
+    static auvmpc_cgmres solver;
+    auvmpc_model_params params = AUVMPC_C_AUV4_SURROGATE_PARAMS;
+    auvmpc_model model;
+    auvmpc_cgmres_settings set;
+    auvmpc_cgmres_reference ref;
+    auvmpc_cgmres_output out;
+    auvmpc_real x[AUVMPC_NX] = {0, 0, 0, AUVMPC_R(1.8), 0, 0};
+    int updates = argc > 1 ? atoi(argv[1]) : 3000;
+    long evaluations = 0, iterations = 0;
+    int k, bad = 0;
+    if (updates < 1 || updates > MAX_UPDATES) {
+        fprintf(stderr, "updates must be 1..%d\n", MAX_UPDATES);
+        return 2;
+    }
+    if (auvmpc_model_init(&model, &params) != AUVMPC_STATUS_OK ||
+        auvmpc_cgmres_settings_preset(AUVMPC_PRESET_DEFAULT, &set) != AUVMPC_STATUS_OK) {
+        return 1;
+    }
+    if (argc > 2) {
+        set.horizon_steps = atoi(argv[2]);
+    }
+    if (argc > 3) {
+        set.kmax = atoi(argv[3]);
+    }
+    if (auvmpc_cgmres_setup(&solver, &model, &set) != AUVMPC_STATUS_OK) {
+        fprintf(stderr, "settings rejected (N <= %d, kmax <= %d)\n", AUVMPC_N_MAX, AUVMPC_KMAX_MAX);
+        return 2;
+    }
+    ref.surge_speed = AUVMPC_R(1.8);
+    ref.heading = AUVMPC_R(0.0);
+    auvmpc_model_thrust_for_surge_speed(&model, ref.surge_speed, &ref.thrust);
+    auvmpc_cgmres_initialize(&solver, 0, x, &ref, &out);
+    for (k = 0; k < updates; ++k) {
+        const auvmpc_real t = (auvmpc_real)k * set.sampling_time;
+        const int turn = k / 300, speed = k / 450;
+        double t0, t1;
+        ref.heading = AUVMPC_DEG2RAD((auvmpc_real)((turn % 2 == 0 ? 0 : 60) + (turn % 4 == 3 ? -120 : 0)));
+        ref.surge_speed = speed % 2 == 0 ? AUVMPC_R(1.8) : AUVMPC_R(1.4);
+        auvmpc_model_thrust_for_surge_speed(&model, ref.surge_speed, &ref.thrust);
+        t0 = now_us();
+        if (auvmpc_cgmres_update(&solver, t, x, &ref, &out) > AUVMPC_STATUS_SATURATED) {
+            ++bad;
+        }
+        t1 = now_us();
+        times[k] = t1 - t0;
+        residuals[k] = (double)out.residual_before;
+        evaluations += out.f_evaluations;
+        iterations += out.gmres_iterations;
+        auvmpc_model_plant_rk4_step(&model, x, out.inputs, NULL, set.sampling_time, x);
+    }
+    qsort(times, (size_t)updates, sizeof times[0], compare_doubles);
+    qsort(residuals, (size_t)updates, sizeof residuals[0], compare_doubles);
+    printf("auvmpc_bench real=%s N=%d kmax=%d updates=%d workspace=%zu bytes\n", AUVMPC_REAL_NAME,
+           set.horizon_steps, set.kmax, updates, sizeof solver);
+    printf("time_us median=%.2f p99=%.2f max=%.2f\n", percentile(times, updates, 0.5),
+           percentile(times, updates, 0.99), times[updates - 1]);
+    printf("f_evaluations/update=%.2f gmres_iterations/update=%.2f flops/update=%.0f\n",
+           (double)evaluations / updates, (double)iterations / updates,
+           flops_per_update(set.horizon_steps, set.kmax,
+                            (int)((evaluations + updates / 2) / updates)));
+    printf("residual median=%.3g p99=%.3g max=%.3g bad_status=%d\n",
+           percentile(residuals, updates, 0.5), percentile(residuals, updates, 0.99),
+           residuals[updates - 1], bad);
+    return bad == 0 ? 0 : 1;
+}
