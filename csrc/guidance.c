@@ -1,0 +1,426 @@
+#include "auvmpc/guidance.h"
+
+#include <math.h>
+#include <stddef.h>
+
+/* Marks an initialised waypoint manager; a zeroed or garbage struct is refused. */
+#define MANAGER_MAGIC 0x57504d47u
+
+static int all_finite(const auvmpc_real *values, int count)
+{
+    int i;
+    for (i = 0; i < count; ++i) {
+        if (!AUVMPC_ISFINITE(values[i])) {
+            return 0;
+        }
+    }
+    return 1;
+}
+
+/* Unchecked wrap to (-pi, pi]. fmod is exact, so w is a - k 2pi without rounding and lies in
+ * (-2pi, 2pi); one shift then lands in (-pi, pi]. Both shifts subtract numbers within a
+ * factor two of each other, which is exact too (Sterbenz), so the bounds hold in floating
+ * point. */
+static auvmpc_real wrap(auvmpc_real a)
+{
+    const auvmpc_real two_pi = AUVMPC_R(2.0) * AUVMPC_PI;
+    auvmpc_real w = AUVMPC_FMOD(a, two_pi);
+    if (w > AUVMPC_PI) {
+        w -= two_pi;
+    } else if (w <= -AUVMPC_PI) {
+        w += two_pi;
+    }
+    return w;
+}
+
+static auvmpc_real clamp(auvmpc_real value, auvmpc_real lo, auvmpc_real hi)
+{
+    return value < lo ? lo : (value > hi ? hi : value);
+}
+
+auvmpc_status auvmpc_wrap_angle(auvmpc_real angle, auvmpc_real *wrapped)
+{
+    if (wrapped == NULL) {
+        return AUVMPC_STATUS_INVALID_ARGUMENT;
+    }
+    if (!AUVMPC_ISFINITE(angle)) {
+        return AUVMPC_STATUS_NON_FINITE;
+    }
+    *wrapped = wrap(angle);
+    return AUVMPC_STATUS_OK;
+}
+
+auvmpc_status auvmpc_guidance_settings_default(auvmpc_guidance_settings *settings)
+{
+    if (settings == NULL) {
+        return AUVMPC_STATUS_INVALID_ARGUMENT;
+    }
+    settings->law = AUVMPC_GUIDANCE_LOS;
+    settings->lookahead = AUVMPC_GUIDANCE_LOOKAHEAD_DEFAULT;
+    settings->min_speed = AUVMPC_GUIDANCE_MIN_SPEED_DEFAULT;
+    return AUVMPC_STATUS_OK;
+}
+
+auvmpc_status auvmpc_guidance_settings_validate(const auvmpc_guidance_settings *settings)
+{
+    if (settings == NULL) {
+        return AUVMPC_STATUS_INVALID_ARGUMENT;
+    }
+    if (settings->law != AUVMPC_GUIDANCE_LOS && settings->law != AUVMPC_GUIDANCE_PURE_PURSUIT) {
+        return AUVMPC_STATUS_INVALID_ARGUMENT;
+    }
+    if (!AUVMPC_ISFINITE(settings->lookahead) || !AUVMPC_ISFINITE(settings->min_speed)) {
+        return AUVMPC_STATUS_NON_FINITE;
+    }
+    if (settings->lookahead <= AUVMPC_R(0.0) || settings->min_speed <= AUVMPC_R(0.0)) {
+        return AUVMPC_STATUS_OUT_OF_DOMAIN;
+    }
+    return AUVMPC_STATUS_OK;
+}
+
+/* ---- leg geometry ------------------------------------------------------------------------ */
+
+static int waypoint_finite(const auvmpc_waypoint *w)
+{
+    return AUVMPC_ISFINITE(w->x) && AUVMPC_ISFINITE(w->y) && AUVMPC_ISFINITE(w->t);
+}
+
+/* Unchecked: the leg has a non-zero length and every value is finite. */
+static void leg_geometry(const auvmpc_waypoint *from, const auvmpc_waypoint *to, auvmpc_real x,
+                         auvmpc_real y, auvmpc_leg *leg)
+{
+    const auvmpc_real lx = to->x - from->x, ly = to->y - from->y;
+    const auvmpc_real length = AUVMPC_SQRT(lx * lx + ly * ly);
+    /* The unit vector from the components instead of cos/sin of the course: exact to
+     * rounding and two transcendental calls cheaper. */
+    const auvmpc_real cx = lx / length, cy = ly / length;
+    const auvmpc_real dx = x - from->x, dy = y - from->y;
+    const auvmpc_real tx = to->x - x, ty = to->y - y;
+    leg->along = dx * cx + dy * cy;
+    leg->cross = -dx * cy + dy * cx;
+    leg->length = length;
+    leg->course = wrap(AUVMPC_ATAN2(ly, lx));
+    leg->distance = AUVMPC_SQRT(tx * tx + ty * ty);
+}
+
+/* Leg lengths must be far from zero and squares must not overflow: positions up to 1e15 m
+ * (double) or 1e14 m (float's AUVMPC_BIG = 1e30 bounds the squares) are accepted. */
+static int positions_in_range(auvmpc_real a, auvmpc_real b)
+{
+    const auvmpc_real limit = AUVMPC_USE_FLOAT ? AUVMPC_R(1.0e14) : AUVMPC_R(1.0e15);
+    return AUVMPC_FABS(a) <= limit && AUVMPC_FABS(b) <= limit;
+}
+
+static auvmpc_status leg_arguments(const auvmpc_waypoint *from, const auvmpc_waypoint *to,
+                                   auvmpc_real x, auvmpc_real y)
+{
+    if (from == NULL || to == NULL) {
+        return AUVMPC_STATUS_INVALID_ARGUMENT;
+    }
+    if (!waypoint_finite(from) || !waypoint_finite(to) || !AUVMPC_ISFINITE(x) ||
+        !AUVMPC_ISFINITE(y)) {
+        return AUVMPC_STATUS_NON_FINITE;
+    }
+    if (!positions_in_range(from->x, from->y) || !positions_in_range(to->x, to->y) ||
+        !positions_in_range(x, y)) {
+        return AUVMPC_STATUS_OUT_OF_DOMAIN;
+    }
+    /* A leg of zero length has no course. */
+    if (!(AUVMPC_FABS(to->x - from->x) > AUVMPC_R(0.0) ||
+          AUVMPC_FABS(to->y - from->y) > AUVMPC_R(0.0))) {
+        return AUVMPC_STATUS_OUT_OF_DOMAIN;
+    }
+    return AUVMPC_STATUS_OK;
+}
+
+auvmpc_status auvmpc_guidance_leg_geometry(const auvmpc_waypoint *from, const auvmpc_waypoint *to,
+                                           auvmpc_real x, auvmpc_real y, auvmpc_leg *leg)
+{
+    auvmpc_status status = leg_arguments(from, to, x, y);
+    if (status != AUVMPC_STATUS_OK) {
+        return status;
+    }
+    if (leg == NULL) {
+        return AUVMPC_STATUS_INVALID_ARGUMENT;
+    }
+    leg_geometry(from, to, x, y, leg);
+    return AUVMPC_STATUS_OK;
+}
+
+/* ---- guidance laws ----------------------------------------------------------------------- */
+
+/* Crab angle beta = asin(v / max(U, U_min)); the ratio is clamped because rounding can push
+ * |v| / U past one, and the clamp is a comparison, not a NaN test. */
+static auvmpc_real sideslip(auvmpc_real u, auvmpc_real v, auvmpc_real min_speed)
+{
+    auvmpc_real speed = AUVMPC_SQRT(u * u + v * v);
+    if (speed < min_speed) {
+        speed = min_speed;
+    }
+    return AUVMPC_ASIN(clamp(v / speed, AUVMPC_R(-1.0), AUVMPC_R(1.0)));
+}
+
+static auvmpc_real los_course(const auvmpc_leg *leg, auvmpc_real lookahead)
+{
+    return leg->course + AUVMPC_ATAN(-leg->cross / lookahead);
+}
+
+/* Pure pursuit; on top of the waypoint the bearing is undefined, so keep the leg course. */
+static auvmpc_real pursuit_course(const auvmpc_leg *leg, const auvmpc_waypoint *to,
+                                  auvmpc_real x, auvmpc_real y)
+{
+    if (leg->distance <= AUVMPC_EPS * leg->length) {
+        return leg->course;
+    }
+    return AUVMPC_ATAN2(to->y - y, to->x - x);
+}
+
+/* Unchecked: arguments validated, the leg already computed. */
+static void reference_on_leg(const auvmpc_guidance_settings *settings, auvmpc_guidance_law law,
+                             const auvmpc_waypoint *to, const auvmpc_real x[],
+                             const auvmpc_leg *leg, auvmpc_guidance_ref *ref)
+{
+    auvmpc_real chi;
+    if (law == AUVMPC_GUIDANCE_PURE_PURSUIT) {
+        chi = pursuit_course(leg, to, x[AUVMPC_X], x[AUVMPC_Y]);
+    } else {
+        chi = los_course(leg, settings->lookahead);
+    }
+    ref->leg = *leg;
+    ref->chi_d = wrap(chi);
+    ref->beta = sideslip(x[AUVMPC_U], x[AUVMPC_V], settings->min_speed);
+    ref->psi_d = wrap(ref->chi_d - ref->beta);
+}
+
+/* Validates everything auvmpc_guidance_compute and the update need besides the leg. */
+static auvmpc_status state_arguments(const auvmpc_guidance_settings *settings,
+                                     const auvmpc_real x[], const void *out)
+{
+    auvmpc_status status = auvmpc_guidance_settings_validate(settings);
+    if (status != AUVMPC_STATUS_OK) {
+        return status;
+    }
+    if (x == NULL || out == NULL) {
+        return AUVMPC_STATUS_INVALID_ARGUMENT;
+    }
+    if (!all_finite(x, AUVMPC_NX)) {
+        return AUVMPC_STATUS_NON_FINITE;
+    }
+    /* Speeds beyond this are no vehicle's; it also keeps u^2 + v^2 finite in float. */
+    if (AUVMPC_FABS(x[AUVMPC_U]) > AUVMPC_R(1.0e6) || AUVMPC_FABS(x[AUVMPC_V]) > AUVMPC_R(1.0e6)) {
+        return AUVMPC_STATUS_OUT_OF_DOMAIN;
+    }
+    return AUVMPC_STATUS_OK;
+}
+
+auvmpc_status auvmpc_guidance_compute(const auvmpc_guidance_settings *settings,
+                                      const auvmpc_waypoint *from, const auvmpc_waypoint *to,
+                                      const auvmpc_real x[], auvmpc_guidance_ref *ref)
+{
+    auvmpc_leg leg;
+    auvmpc_guidance_ref result;
+    auvmpc_status status = state_arguments(settings, x, ref);
+    if (status != AUVMPC_STATUS_OK) {
+        return status;
+    }
+    status = leg_arguments(from, to, x[AUVMPC_X], x[AUVMPC_Y]);
+    if (status != AUVMPC_STATUS_OK) {
+        return status;
+    }
+    leg_geometry(from, to, x[AUVMPC_X], x[AUVMPC_Y], &leg);
+    reference_on_leg(settings, settings->law, to, x, &leg, &result);
+    *ref = result;
+    return AUVMPC_STATUS_OK;
+}
+
+/* ---- waypoint manager -------------------------------------------------------------------- */
+
+static int manager_is_ready(const auvmpc_waypoint_manager *m)
+{
+    return m != NULL && m->magic == MANAGER_MAGIC && m->count >= 2 &&
+           m->count <= AUVMPC_WAYPOINTS_MAX && m->active >= 1 && m->active < m->count;
+}
+
+static auvmpc_status check_mission(const auvmpc_waypoint waypoints[], int count,
+                                   auvmpc_real radius)
+{
+    int i;
+    if (waypoints == NULL || count < 2 || count > AUVMPC_WAYPOINTS_MAX) {
+        return AUVMPC_STATUS_INVALID_ARGUMENT;
+    }
+    if (!AUVMPC_ISFINITE(radius)) {
+        return AUVMPC_STATUS_NON_FINITE;
+    }
+    for (i = 0; i < count; ++i) {
+        if (!waypoint_finite(&waypoints[i])) {
+            return AUVMPC_STATUS_NON_FINITE;
+        }
+        if (!positions_in_range(waypoints[i].x, waypoints[i].y)) {
+            return AUVMPC_STATUS_OUT_OF_DOMAIN;
+        }
+    }
+    if (radius <= AUVMPC_R(0.0)) {
+        return AUVMPC_STATUS_OUT_OF_DOMAIN;
+    }
+    for (i = 1; i < count; ++i) {
+        const auvmpc_real dx = waypoints[i].x - waypoints[i - 1].x;
+        const auvmpc_real dy = waypoints[i].y - waypoints[i - 1].y;
+        /* Spacing within the radius would switch at once; a time that does not grow would
+         * make the schedule meaningless. */
+        if (!(waypoints[i].t > waypoints[i - 1].t) || !(dx * dx + dy * dy > radius * radius)) {
+            return AUVMPC_STATUS_OUT_OF_DOMAIN;
+        }
+    }
+    return AUVMPC_STATUS_OK;
+}
+
+auvmpc_status auvmpc_waypoint_manager_init(auvmpc_waypoint_manager *manager,
+                                           const auvmpc_waypoint waypoints[], int count,
+                                           auvmpc_real acceptance_radius)
+{
+    int i;
+    auvmpc_status status;
+    if (manager == NULL) {
+        return AUVMPC_STATUS_INVALID_ARGUMENT;
+    }
+    status = check_mission(waypoints, count, acceptance_radius);
+    if (status != AUVMPC_STATUS_OK) {
+        return status;
+    }
+    for (i = 0; i < AUVMPC_WAYPOINTS_MAX; ++i) {
+        if (i < count) {
+            manager->waypoints[i] = waypoints[i];
+        } else {
+            manager->waypoints[i] = waypoints[count - 1];
+        }
+        manager->arrival[i] = AUVMPC_R(0.0);
+        manager->missed[i] = 0u;
+    }
+    manager->arrival[0] = waypoints[0].t;
+    manager->count = count;
+    manager->active = 1;
+    manager->complete = 0;
+    manager->misses = 0;
+    manager->acceptance_radius = acceptance_radius;
+    manager->magic = MANAGER_MAGIC;
+    return AUVMPC_STATUS_OK;
+}
+
+static auvmpc_status manager_status(const auvmpc_waypoint_manager *manager)
+{
+    if (manager == NULL) {
+        return AUVMPC_STATUS_INVALID_ARGUMENT;
+    }
+    return manager_is_ready(manager) ? AUVMPC_STATUS_OK : AUVMPC_STATUS_NOT_INITIALIZED;
+}
+
+auvmpc_status auvmpc_waypoint_manager_check(const auvmpc_waypoint_manager *manager)
+{
+    return manager_status(manager);
+}
+
+auvmpc_status auvmpc_waypoint_manager_active_leg(const auvmpc_waypoint_manager *manager,
+                                                 auvmpc_real x, auvmpc_real y, auvmpc_leg *leg)
+{
+    auvmpc_status status = manager_status(manager);
+    if (status != AUVMPC_STATUS_OK) {
+        return status;
+    }
+    return auvmpc_guidance_leg_geometry(&manager->waypoints[manager->active - 1],
+                                        &manager->waypoints[manager->active], x, y, leg);
+}
+
+auvmpc_status auvmpc_waypoint_manager_arrival(const auvmpc_waypoint_manager *manager, int index,
+                                              int *reached, auvmpc_real *time, int *missed)
+{
+    int is_reached;
+    auvmpc_status status = manager_status(manager);
+    if (status != AUVMPC_STATUS_OK) {
+        return status;
+    }
+    if (reached == NULL || time == NULL || missed == NULL) {
+        return AUVMPC_STATUS_INVALID_ARGUMENT;
+    }
+    if (index < 0 || index >= manager->count) {
+        return AUVMPC_STATUS_OUT_OF_DOMAIN;
+    }
+    /* Waypoints are reached in order, so the active index alone says which are done. */
+    is_reached = index < manager->active || manager->complete;
+    *reached = is_reached;
+    *time = is_reached ? manager->arrival[index] : AUVMPC_R(0.0);
+    *missed = is_reached ? (int)manager->missed[index] : 0;
+    return AUVMPC_STATUS_OK;
+}
+
+/* Switching decision on the active leg: 0 none, 1 inside the circle, 2 passed by. */
+static int switch_kind(const auvmpc_waypoint_manager *m, const auvmpc_leg *leg)
+{
+    if (leg->distance <= m->acceptance_radius) {
+        return 1;
+    }
+    if (leg->along > leg->length) {
+        return 2;
+    }
+    return 0;
+}
+
+/* Records the arrival at the active waypoint and moves on; the caller has checked that the
+ * mission is not complete. */
+static void advance(auvmpc_waypoint_manager *m, int kind, auvmpc_real t)
+{
+    const int k = m->active;
+    m->arrival[k] = t;
+    m->missed[k] = (unsigned char)(kind == 2 ? 1u : 0u);
+    if (kind == 2) {
+        ++m->misses;
+    }
+    if (k + 1 < m->count) {
+        m->active = k + 1;
+    } else {
+        m->complete = 1;
+    }
+}
+
+auvmpc_status auvmpc_guidance_update(auvmpc_waypoint_manager *manager,
+                                     const auvmpc_guidance_settings *settings, auvmpc_real t,
+                                     const auvmpc_real x[], auvmpc_guidance_output *out)
+{
+    auvmpc_leg leg;
+    auvmpc_guidance_output result;
+    auvmpc_waypoint_manager *m = manager;
+    int kind = 0;
+    auvmpc_status status = manager_status(manager);
+    if (status == AUVMPC_STATUS_OK) {
+        status = state_arguments(settings, x, out);
+    }
+    if (status == AUVMPC_STATUS_OK && !AUVMPC_ISFINITE(t)) {
+        status = AUVMPC_STATUS_NON_FINITE;
+    }
+    if (status == AUVMPC_STATUS_OK && !positions_in_range(x[AUVMPC_X], x[AUVMPC_Y])) {
+        status = AUVMPC_STATUS_OUT_OF_DOMAIN;
+    }
+    if (status != AUVMPC_STATUS_OK) {
+        return status;
+    }
+    /* Everything is validated: from here on the call cannot fail, so it may change state. */
+    leg_geometry(&m->waypoints[m->active - 1], &m->waypoints[m->active], x[AUVMPC_X],
+                 x[AUVMPC_Y], &leg);
+    if (!m->complete) {
+        kind = switch_kind(m, &leg);
+        if (kind != 0) {
+            advance(m, kind, t);
+            leg_geometry(&m->waypoints[m->active - 1], &m->waypoints[m->active], x[AUVMPC_X],
+                         x[AUVMPC_Y], &leg);
+        }
+    }
+    /* After the last waypoint, hold the last leg's line: pure pursuit of a waypoint the
+     * vehicle is sitting on would swing the heading around. */
+    reference_on_leg(settings, m->complete ? AUVMPC_GUIDANCE_LOS : settings->law,
+                     &m->waypoints[m->active], x, &leg, &result.ref);
+    result.active = m->active;
+    result.switched = kind != 0;
+    result.missed = kind == 2;
+    result.complete = m->complete;
+    *out = result;
+    return m->complete ? AUVMPC_STATUS_MISSION_COMPLETE : AUVMPC_STATUS_OK;
+}

@@ -1,0 +1,243 @@
+/**
+ * @file schedule.h
+ * @brief Arrival-time scheduler (seed paper Sec. 2.2) and the current estimator it uses.
+ *
+ * The paper updates the desired surge speed u_d and the nominal thrust F_Tn "every 20 s by
+ * using straight-ahead simulation results". Here a plan is: the constant thrust F_Tn that,
+ * applied from now until the active waypoint's scheduled time, makes the straight-ahead surge
+ * model (v = r = 0)
+ *     (m - X_udot) du_r/dt = F + X_u u_r - D_quad tanh(10 u_r) u_r^2,   ds/dt = u_r + c_a
+ * cover the distance left, starting from the present water-relative surge speed u_r (c_a is
+ * the along-track current, 0 when the settings ignore the current). F_Tn is found by bisection
+ * between the thrust that holds the floor speed and the maximum thrust; u_d is the steady
+ * water-relative surge speed that F_Tn holds, so the two references the NMPC tracks agree with
+ * each other once the speed has settled.
+ *
+ * Distance left (settings.distance):
+ *   STRAIGHT  |waypoint - vehicle| - R               (straight line to the acceptance circle)
+ *   PATH      max(0, L - R - s) + |e|               (along the leg to where the circle crosses
+ *                                                    it, plus the cross-track offset LOS flies)
+ * with L the leg length, s the along-track and e the cross-track distance, R the acceptance
+ * radius. Aiming at the circle rather than at the waypoint matters: the switch (the recorded
+ * arrival) happens R earlier, and aiming at the waypoint arrived 9-21 s early in a reference
+ * study of the Table 2 mission.
+ *
+ * A schedule that cannot be met is reported, never hidden: the call returns
+ * AUVMPC_STATUS_SCHEDULE_INFEASIBLE and still writes the best plan (full thrust when late,
+ * the floor speed when early) with the reason. Every output is finite and bounded.
+ *
+ * Cost of one plan (auvmpc_schedule_compute): at most 3 + bisection_iterations straight-ahead
+ * simulations (full thrust, floor thrust, the bisection, the final check) of rk4_steps RK4
+ * steps, each step 4 evaluations of the surge force (one tanh each). With the compile-time
+ * maxima (48 x 64) that is 51 x 64 x 4 = 13 056 tanh calls; the defaults (24 iterations x 32
+ * steps) need at most 27 x 32 x 4 = 3 456, plus about 100 resistance evaluations of the
+ * fixed-count speed inversions (measured on a desktop x86-64: ~0.15 ms default, ~0.6 ms at the
+ * maxima). The computation is a separate pure function so that a caller
+ * may run it outside the control step, or amortise it; auvmpc_scheduler_step() combines
+ * "is it due", the request, the plan and its bookkeeping for the simple case.
+ */
+#ifndef AUVMPC_SCHEDULE_H
+#define AUVMPC_SCHEDULE_H
+
+#include "auvmpc/config.h"
+#include "auvmpc/guidance.h"
+#include "auvmpc/model.h"
+#include "auvmpc/status.h"
+
+#ifdef __cplusplus
+extern "C" {
+#endif
+
+/** Default schedule period, s (the seed paper's value). */
+#define AUVMPC_SCHEDULE_PERIOD_DEFAULT AUVMPC_R(20.0)
+/** Default floor on u_d, m/s: the rudder force scales with U^2, and below about 1.2 m/s the
+ *  optimal rudder for a large heading error becomes too small to turn in time. */
+#define AUVMPC_SCHEDULE_MIN_SPEED_DEFAULT AUVMPC_R(1.2)
+/** Default time constant of the current estimator, s. */
+#define AUVMPC_CURRENT_TIME_CONSTANT_DEFAULT AUVMPC_R(30.0)
+/** Largest distance and time left a plan accepts (m, s): keeps every product finite in float. */
+#define AUVMPC_SCHEDULE_SPAN_MAX AUVMPC_R(1.0e7)
+/** Largest speed (surge, current, velocity sample) the scheduler and estimator accept, m/s. */
+#define AUVMPC_SCHEDULE_SPEED_MAX AUVMPC_R(100.0)
+
+/** Which distance the scheduler plans to cover (see the file comment). */
+typedef enum auvmpc_schedule_distance {
+    AUVMPC_SCHEDULE_DISTANCE_STRAIGHT = 0, /**< straight line to the acceptance circle */
+    AUVMPC_SCHEDULE_DISTANCE_PATH = 1      /**< along the leg to the circle plus |cross-track| */
+} auvmpc_schedule_distance;
+
+/** Why a plan does not meet its schedule. */
+typedef enum auvmpc_schedule_reason {
+    AUVMPC_SCHEDULE_ON_TIME = 0,   /**< feasible: the plan arrives on time */
+    AUVMPC_SCHEDULE_TOO_LATE = 1,  /**< even full thrust arrives after the scheduled time */
+    AUVMPC_SCHEDULE_PAST_DUE = 2,  /**< the scheduled time has already passed */
+    AUVMPC_SCHEDULE_TOO_EARLY = 3  /**< even the floor speed arrives before the scheduled time */
+} auvmpc_schedule_reason;
+
+/** Scheduler settings. Fill with auvmpc_schedule_settings_preset() and adjust. */
+typedef struct auvmpc_schedule_settings {
+    auvmpc_real period;               /**< s between periodic plans (> 0) */
+    auvmpc_schedule_distance distance; /**< distance left to plan for */
+    int use_current;                  /**< 1: add the estimated along-track current */
+    int replan_at_switch;             /**< 1: plan again at each waypoint switch (and restart
+                                           the period there); 0: fixed grid t0 + k period */
+    auvmpc_real min_surge_speed;      /**< floor on u_d, m/s (>= 0) */
+    int rk4_steps;                    /**< 1..AUVMPC_SCHEDULE_RK4_STEPS_MAX */
+    int bisection_iterations;         /**< 1..AUVMPC_SCHEDULE_BISECTIONS_MAX */
+} auvmpc_schedule_settings;
+
+/** What one plan is asked to do: plain numbers, so it can be computed anywhere. */
+typedef struct auvmpc_schedule_request {
+    auvmpc_real distance;      /**< ground distance left, m (<= 0: already there) */
+    auvmpc_real time_left;     /**< time until the scheduled arrival, s (<= 0: past due) */
+    auvmpc_real surge_speed;   /**< present water-relative surge speed u_r, m/s */
+    auvmpc_real current_along; /**< along-track current added to the ground speed, m/s */
+    int target;                /**< waypoint index the plan is for (bookkeeping only) */
+} auvmpc_schedule_request;
+
+/** A plan. */
+typedef struct auvmpc_schedule_plan {
+    auvmpc_real thrust;       /**< nominal thrust F_Tn, N, within the model's bounds */
+    auvmpc_real surge_speed;  /**< u_d: steady water-relative surge speed held by F_Tn, m/s */
+    auvmpc_real covered;      /**< ground distance the simulation covers in time_left, m */
+    auvmpc_real distance;     /**< the request's distance, m */
+    auvmpc_real time_left;    /**< the request's time left, s */
+    auvmpc_schedule_reason reason; /**< ON_TIME when feasible */
+    int feasible;             /**< 1 when reason is ON_TIME */
+    int simulations;          /**< straight-ahead simulations this plan ran (cost) */
+    int target;               /**< the request's target waypoint */
+} auvmpc_schedule_plan;
+
+/** Bookkeeping of the periodic scheduler: when the next plan is due and the latest plan. */
+typedef struct auvmpc_scheduler {
+    auvmpc_schedule_plan plan; /**< latest plan (valid when has_plan) */
+    auvmpc_real anchor;        /**< start of the period grid, s */
+    auvmpc_real next_time;     /**< time of the next periodic plan, s */
+    int has_plan;              /**< 1 after the first plan */
+    unsigned int updates;      /**< plans made */
+    unsigned int infeasible;   /**< plans that could not meet their schedule */
+    unsigned int magic;        /**< set by auvmpc_scheduler_init */
+} auvmpc_scheduler;
+
+/** First-order low-pass estimate of the ocean current from DVL velocities. */
+typedef struct auvmpc_current_estimator {
+    auvmpc_real north;         /**< estimated current, NED north component, m/s */
+    auvmpc_real east;          /**< estimated current, NED east component, m/s */
+    auvmpc_real time_constant; /**< filter time constant, s (> 0) */
+    unsigned int samples;      /**< accepted samples (saturates) */
+    unsigned int magic;        /**< set by auvmpc_current_estimator_init */
+} auvmpc_current_estimator;
+
+/** Settings of a preset.
+ *  AUVMPC_PRESET_PAPER: 20 s fixed grid, no replanning at switches, straight-line distance to
+ *  the circle, no current. AUVMPC_PRESET_DEFAULT: 20 s period restarted at each switch with a
+ *  plan there, path distance, along-track current. Both: floor 1.2 m/s, 32 RK4 steps, 24
+ *  bisection iterations.
+ * @param[in]  preset   which preset
+ * @param[out] settings filled on success */
+auvmpc_status auvmpc_schedule_settings_preset(auvmpc_preset preset,
+                                              auvmpc_schedule_settings *settings);
+
+/** Checks settings: finite positive period, known distance mode, flags 0 or 1, finite
+ *  non-negative floor (at most AUVMPC_SCHEDULE_SPEED_MAX), step and iteration counts in range.
+ * @param[in] settings settings to check */
+auvmpc_status auvmpc_schedule_settings_validate(const auvmpc_schedule_settings *settings);
+
+/** Builds the request for the manager's active waypoint from the vehicle state.
+ * @param[in]  settings  scheduler settings (distance mode, use of the current)
+ * @param[in]  manager   initialised waypoint manager, mission not complete
+ * @param[in]  t         time, s
+ * @param[in]  x         vehicle state, AUVMPC_NX values (u over ground)
+ * @param[in]  estimator current estimate, or NULL (no current known); ignored unless
+ *                       settings->use_current
+ * @param[out] request   written only on success
+ * @return MISSION_COMPLETE (nothing written) once the mission is complete */
+auvmpc_status auvmpc_schedule_request_build(const auvmpc_schedule_settings *settings,
+                                            const auvmpc_waypoint_manager *manager,
+                                            auvmpc_real t, const auvmpc_real x[],
+                                            const auvmpc_current_estimator *estimator,
+                                            auvmpc_schedule_request *request);
+
+/** Computes a plan (pure: no state). Bounded cost, see the file comment.
+ * @param[in]  model    initialised model (surge coefficients and thrust bounds)
+ * @param[in]  settings scheduler settings (floor speed, step and iteration counts)
+ * @param[in]  request  |distance|, time_left at most AUVMPC_SCHEDULE_SPAN_MAX; speeds at most
+ *                      AUVMPC_SCHEDULE_SPEED_MAX in magnitude
+ * @param[out] plan     written on OK and on SCHEDULE_INFEASIBLE
+ * @return OK, SCHEDULE_INFEASIBLE (plan written, see plan->reason), or an argument error
+ *         (nothing written; OUT_OF_DOMAIN also when the model has no steady speed) */
+auvmpc_status auvmpc_schedule_compute(const auvmpc_model *model,
+                                      const auvmpc_schedule_settings *settings,
+                                      const auvmpc_schedule_request *request,
+                                      auvmpc_schedule_plan *plan);
+
+/** Starts a scheduler: no plan yet, so the first step plans.
+ * @param[out] scheduler filled on success */
+auvmpc_status auvmpc_scheduler_init(auvmpc_scheduler *scheduler);
+
+/** Whether a plan is due at @p t: no plan yet, the period has elapsed (a slack of 1e-4
+ *  period absorbs the rounding of accumulated time), or (replan_at_switch) the active waypoint
+ *  differs from the latest plan's target. Never due once the mission is complete.
+ * @param[in]  scheduler initialised scheduler
+ * @param[in]  settings  scheduler settings
+ * @param[in]  manager   initialised waypoint manager
+ * @param[in]  t         time, s
+ * @param[out] due       1 if due, else 0 */
+auvmpc_status auvmpc_scheduler_is_due(const auvmpc_scheduler *scheduler,
+                                      const auvmpc_schedule_settings *settings,
+                                      const auvmpc_waypoint_manager *manager, auvmpc_real t,
+                                      int *due);
+
+/** Records a plan computed for time @p t and advances the period clock.
+ * @param[in,out] scheduler initialised scheduler
+ * @param[in]     settings  scheduler settings
+ * @param[in]     t         time the plan was requested at, s
+ * @param[in]     plan      a plan from auvmpc_schedule_compute */
+auvmpc_status auvmpc_scheduler_accept(auvmpc_scheduler *scheduler,
+                                      const auvmpc_schedule_settings *settings, auvmpc_real t,
+                                      const auvmpc_schedule_plan *plan);
+
+/** One control step of the scheduler: if due, builds the request, computes and records the
+ *  plan. The latest plan stays in scheduler->plan.
+ * @param[in,out] scheduler initialised scheduler
+ * @param[in]     model     initialised model
+ * @param[in]     settings  scheduler settings
+ * @param[in]     manager   initialised waypoint manager (after this step's guidance update)
+ * @param[in]     t         time, s
+ * @param[in]     x         vehicle state, AUVMPC_NX values
+ * @param[in]     estimator current estimate or NULL
+ * @param[out]    updated   1 if a new plan was made this step
+ * @return OK; SCHEDULE_INFEASIBLE if a plan was made this step and cannot meet its schedule;
+ *         MISSION_COMPLETE (nothing changed) once the mission is complete; or an argument
+ *         error (nothing changed) */
+auvmpc_status auvmpc_scheduler_step(auvmpc_scheduler *scheduler, const auvmpc_model *model,
+                                    const auvmpc_schedule_settings *settings,
+                                    const auvmpc_waypoint_manager *manager, auvmpc_real t,
+                                    const auvmpc_real x[],
+                                    const auvmpc_current_estimator *estimator, int *updated);
+
+/** Starts a current estimator with a zero estimate.
+ * @param[out] estimator     filled on success
+ * @param[in]  time_constant low-pass time constant, s (finite, > 0) */
+auvmpc_status auvmpc_current_estimator_init(auvmpc_current_estimator *estimator,
+                                            auvmpc_real time_constant);
+
+/** Feeds one DVL sample: current in NED = R(psi) (nu_ground - nu_water), low-pass filtered
+ *  with gain 1 - exp(-dt / tau) (exact for a sample held over dt); the first sample is taken
+ *  as it is. A rejected sample (non-finite, or a speed above AUVMPC_SCHEDULE_SPEED_MAX) leaves
+ *  the estimator untouched.
+ * @param[in,out] estimator initialised estimator
+ * @param[in]     dt        time since the previous sample, s (> 0)
+ * @param[in]     psi       heading, rad
+ * @param[in]     nu_ground body velocity over ground [u, v], m/s
+ * @param[in]     nu_water  body velocity through the water [u_r, v_r], m/s */
+auvmpc_status auvmpc_current_estimator_update(auvmpc_current_estimator *estimator,
+                                              auvmpc_real dt, auvmpc_real psi,
+                                              const auvmpc_real nu_ground[2],
+                                              const auvmpc_real nu_water[2]);
+
+#ifdef __cplusplus
+}
+#endif
+
+#endif /* AUVMPC_SCHEDULE_H */
