@@ -50,6 +50,9 @@ endif()
 auvmpc_generate_params_header(${PROJECT_SOURCE_DIR}/data/c_auv4_surrogate.json
                               ${PROJECT_BINARY_DIR}/generated/auvmpc/c_auv4_surrogate.h
                               AUVMPC_C_AUV4_SURROGATE)
+auvmpc_generate_mission_header(${PROJECT_SOURCE_DIR}/data/c_auv4_table2.json
+                               ${PROJECT_BINARY_DIR}/generated/auvmpc/c_auv4_table2.h
+                               AUVMPC_C_AUV4_TABLE2)
 add_library(auvmpc_data INTERFACE)
 target_include_directories(auvmpc_data INTERFACE
   $<BUILD_INTERFACE:${PROJECT_BINARY_DIR}/generated> $<INSTALL_INTERFACE:include>)

@@ -10,5 +10,9 @@
 #include "auvmpc/model.h"
 #include "auvmpc/gmres.h"
 #include "auvmpc/cgmres.h"
+#include "auvmpc/autopilot.h"
+#include "auvmpc/sim.h"
+#include "auvmpc/guidance.h"
+#include "auvmpc/schedule.h"
 
 #endif /* AUVMPC_AUVMPC_H */

@@ -1,0 +1,259 @@
+#include "auvmpc/autopilot.h"
+
+#include <stddef.h>
+#include <string.h>
+
+#define AUTOPILOT_MAGIC 0x4155544fu
+
+static int autopilot_ready(const auvmpc_autopilot *ap)
+{
+    return ap != NULL && ap->magic == AUTOPILOT_MAGIC;
+}
+
+static auvmpc_real clamp(auvmpc_real v, auvmpc_real lo, auvmpc_real hi)
+{
+    return v < lo ? lo : (v > hi ? hi : v);
+}
+
+auvmpc_status auvmpc_autopilot_settings_preset(auvmpc_preset preset, auvmpc_guidance_law law,
+                                               auvmpc_autopilot_settings *settings)
+{
+    auvmpc_autopilot_settings s;
+    if (settings == NULL ||
+        (law != AUVMPC_GUIDANCE_LOS && law != AUVMPC_GUIDANCE_PURE_PURSUIT)) {
+        return AUVMPC_STATUS_INVALID_ARGUMENT;
+    }
+    if (auvmpc_cgmres_settings_preset(preset, &s.solver) != AUVMPC_STATUS_OK ||
+        auvmpc_schedule_settings_preset(preset, &s.schedule) != AUVMPC_STATUS_OK ||
+        auvmpc_guidance_settings_default(&s.guidance) != AUVMPC_STATUS_OK) {
+        return AUVMPC_STATUS_INVALID_ARGUMENT;
+    }
+    s.guidance.law = law;
+    /* Pure pursuit flies straight at the waypoint, cutting the corner the path distance
+     * assumes; measured on Table 2, the straight-line distance suits it (README). */
+    if (preset == AUVMPC_PRESET_DEFAULT && law == AUVMPC_GUIDANCE_PURE_PURSUIT) {
+        s.schedule.distance = AUVMPC_SCHEDULE_DISTANCE_STRAIGHT;
+    }
+    s.acceptance_radius = AUVMPC_GUIDANCE_ACCEPTANCE_RADIUS_DEFAULT;
+    s.current_time_constant = AUVMPC_CURRENT_TIME_CONSTANT_DEFAULT;
+    *settings = s;
+    return AUVMPC_STATUS_OK;
+}
+
+auvmpc_status auvmpc_autopilot_init(auvmpc_autopilot *autopilot, const auvmpc_model *model,
+                                    const auvmpc_autopilot_settings *settings,
+                                    const auvmpc_waypoint waypoints[], int count)
+{
+    /* Built in the caller's object only once everything validated: a failed init must leave
+     * it untouched, and the struct is too large to stage on a microcontroller's stack. */
+    auvmpc_waypoint_manager manager;
+    auvmpc_scheduler scheduler;
+    auvmpc_current_estimator estimator;
+    auvmpc_status status;
+    if (autopilot == NULL || model == NULL || settings == NULL) {
+        return AUVMPC_STATUS_INVALID_ARGUMENT;
+    }
+    status = auvmpc_guidance_settings_validate(&settings->guidance);
+    if (status == AUVMPC_STATUS_OK) {
+        status = auvmpc_schedule_settings_validate(&settings->schedule);
+    }
+    if (status == AUVMPC_STATUS_OK) {
+        status = auvmpc_cgmres_settings_validate(&settings->solver);
+    }
+    if (status == AUVMPC_STATUS_OK) {
+        status = auvmpc_model_params_validate(&model->p);
+    }
+    if (status == AUVMPC_STATUS_OK) {
+        status = auvmpc_waypoint_manager_init(&manager, waypoints, count,
+                                              settings->acceptance_radius);
+    }
+    if (status == AUVMPC_STATUS_OK) {
+        status = auvmpc_current_estimator_init(&estimator, settings->current_time_constant);
+    }
+    if (status == AUVMPC_STATUS_OK) {
+        status = auvmpc_scheduler_init(&scheduler);
+    }
+    if (status != AUVMPC_STATUS_OK) {
+        return status;
+    }
+    status = auvmpc_cgmres_setup(&autopilot->solver, model, &settings->solver);
+    if (status != AUVMPC_STATUS_OK) {
+        return status;
+    }
+    autopilot->model = *model;
+    autopilot->settings = *settings;
+    autopilot->manager = manager;
+    autopilot->scheduler = scheduler;
+    autopilot->estimator = estimator;
+    autopilot->last_time = AUVMPC_R(0.0);
+    autopilot->steps = 0;
+    autopilot->magic = AUTOPILOT_MAGIC;
+    return AUVMPC_STATUS_OK;
+}
+
+static int measurement_finite(const auvmpc_measurement *m)
+{
+    int i;
+    for (i = 0; i < AUVMPC_NX; ++i) {
+        if (!AUVMPC_ISFINITE(m->state[i])) {
+            return 0;
+        }
+    }
+    return 1;
+}
+
+/* Latest nominal thrust (zero before the first plan) with the rudders centred. */
+static void safe_command(const auvmpc_autopilot *ap, int thrust_on, auvmpc_real inputs[3])
+{
+    const auvmpc_model_params *p = &ap->model.p;
+    const auvmpc_real thrust =
+        thrust_on && ap->scheduler.has_plan ? ap->scheduler.plan.thrust : AUVMPC_R(0.0);
+    inputs[AUVMPC_FT] = clamp(thrust, p->F_T_min, p->F_T_max);
+    inputs[AUVMPC_D2] = clamp(AUVMPC_R(0.0), p->delta2_min, p->delta2_max);
+    inputs[AUVMPC_D4] = clamp(AUVMPC_R(0.0), p->delta4_min, p->delta4_max);
+}
+
+static void clear_output(auvmpc_autopilot_output *out)
+{
+    memset(out, 0, sizeof *out);
+    out->solver_status = AUVMPC_STATUS_OK;
+    out->schedule_status = AUVMPC_STATUS_OK;
+}
+
+/* The DVL sample, if any; a non-finite one is skipped (the estimator rejects it). */
+static void estimate_current(auvmpc_autopilot *ap, auvmpc_real t, const auvmpc_measurement *m)
+{
+    const auvmpc_real dt = t - ap->last_time;
+    auvmpc_real ground[2];
+    if (!m->has_water_velocity || ap->steps == 0 || !(dt > AUVMPC_R(0.0))) {
+        return;
+    }
+    ground[0] = m->state[AUVMPC_U];
+    ground[1] = m->state[AUVMPC_V];
+    (void)auvmpc_current_estimator_update(&ap->estimator, dt, m->state[AUVMPC_PSI], ground,
+                                          m->water_velocity);
+}
+
+static void fill_guidance(const auvmpc_guidance_output *g, auvmpc_autopilot_output *out)
+{
+    out->psi_d = g->ref.psi_d;
+    out->chi_d = g->ref.chi_d;
+    out->cross_track = g->ref.leg.cross;
+    out->along_track = g->ref.leg.along;
+    out->active_waypoint = g->active;
+    out->switched = g->switched;
+    out->missed = g->missed;
+    out->complete = g->complete;
+}
+
+/* The NMPC update, with its start-up at the first step. */
+static auvmpc_status run_solver(auvmpc_autopilot *ap, auvmpc_real t, const auvmpc_real x[],
+                                const auvmpc_cgmres_reference *ref, auvmpc_autopilot_output *out)
+{
+    auvmpc_cgmres_output so;
+    auvmpc_status status;
+    if (ap->steps == 0) {
+        (void)auvmpc_cgmres_initialize(&ap->solver, t, x, ref, &so);
+    }
+    status = auvmpc_cgmres_update(&ap->solver, t, x, ref, &so);
+    out->inputs[0] = so.inputs[0];
+    out->inputs[1] = so.inputs[1];
+    out->inputs[2] = so.inputs[2];
+    out->residual = so.residual_before;
+    out->residual_after = so.residual_after;
+    out->gmres_residual = so.gmres_residual;
+    out->saturated = so.saturated;
+    out->f_evaluations = so.f_evaluations;
+    out->solver_status = status;
+    return status;
+}
+
+static auvmpc_status combined_status(const auvmpc_autopilot_output *out)
+{
+    if (out->solver_status == AUVMPC_STATUS_RECOVERED ||
+        out->solver_status == AUVMPC_STATUS_DIVERGED) {
+        return out->solver_status;
+    }
+    if (out->schedule_status == AUVMPC_STATUS_SCHEDULE_INFEASIBLE) {
+        return AUVMPC_STATUS_SCHEDULE_INFEASIBLE;
+    }
+    return out->solver_status;
+}
+
+static auvmpc_status step_arguments(const auvmpc_autopilot *ap, auvmpc_real t,
+                                    const auvmpc_measurement *m,
+                                    const auvmpc_autopilot_output *out)
+{
+    if (ap == NULL || m == NULL || out == NULL) {
+        return AUVMPC_STATUS_INVALID_ARGUMENT;
+    }
+    if (!autopilot_ready(ap)) {
+        return AUVMPC_STATUS_NOT_INITIALIZED;
+    }
+    if (m->has_water_velocity != 0 && m->has_water_velocity != 1) {
+        return AUVMPC_STATUS_INVALID_ARGUMENT;
+    }
+    if (!AUVMPC_ISFINITE(t)) {
+        return AUVMPC_STATUS_NON_FINITE;
+    }
+    if (ap->steps > 0 && t < ap->last_time) {
+        return AUVMPC_STATUS_OUT_OF_DOMAIN;
+    }
+    return AUVMPC_STATUS_OK;
+}
+
+auvmpc_status auvmpc_autopilot_step(auvmpc_autopilot *autopilot, auvmpc_real t,
+                                    const auvmpc_measurement *measurement,
+                                    auvmpc_autopilot_output *output)
+{
+    auvmpc_autopilot *ap = autopilot;
+    auvmpc_autopilot_output out;
+    auvmpc_guidance_output g;
+    auvmpc_cgmres_reference ref;
+    auvmpc_status status = step_arguments(ap, t, measurement, output);
+    int updated = 0;
+    if (status != AUVMPC_STATUS_OK) {
+        return status;
+    }
+    clear_output(&out);
+    if (!measurement_finite(measurement)) {
+        safe_command(ap, 1, out.inputs);
+        out.active_waypoint = ap->manager.active;
+        out.complete = ap->manager.complete;
+        out.thrust_nominal = out.inputs[AUVMPC_FT];
+        *output = out;
+        return AUVMPC_STATUS_NON_FINITE;
+    }
+    status = auvmpc_guidance_update(&ap->manager, &ap->settings.guidance, t, measurement->state,
+                                    &g);
+    if (status != AUVMPC_STATUS_OK && status != AUVMPC_STATUS_MISSION_COMPLETE) {
+        return status; /* nothing changed: the manager rejects before it writes */
+    }
+    estimate_current(ap, t, measurement);
+    fill_guidance(&g, &out);
+    out.current[0] = ap->estimator.north;
+    out.current[1] = ap->estimator.east;
+    if (status == AUVMPC_STATUS_MISSION_COMPLETE) {
+        safe_command(ap, 0, out.inputs);
+        out.surge_speed_d = ap->scheduler.plan.surge_speed;
+        ap->last_time = t;
+        ++ap->steps;
+        *output = out;
+        return AUVMPC_STATUS_MISSION_COMPLETE;
+    }
+    out.schedule_status = auvmpc_scheduler_step(&ap->scheduler, &ap->model, &ap->settings.schedule,
+                                                &ap->manager, t, measurement->state,
+                                                &ap->estimator, &updated);
+    out.schedule_updated = updated;
+    out.schedule_feasible = ap->scheduler.plan.feasible;
+    ref.surge_speed = ap->scheduler.plan.surge_speed;
+    ref.thrust = ap->scheduler.plan.thrust;
+    ref.heading = g.ref.psi_d;
+    out.surge_speed_d = ref.surge_speed;
+    out.thrust_nominal = ref.thrust;
+    (void)run_solver(ap, t, measurement->state, &ref, &out);
+    ap->last_time = t;
+    ++ap->steps;
+    *output = out;
+    return combined_status(&out);
+}

@@ -1,0 +1,206 @@
+/* The host-side closed loop. POSIX clock_gettime times each step; sim.c is not part of the
+ * firmware library. */
+#define _POSIX_C_SOURCE 199309L
+#include "auvmpc/sim.h"
+
+#include <math.h>
+#include <stddef.h>
+#include <string.h>
+#include <time.h>
+
+/* Longest run, in control steps: bounds the loop and keeps int counters safe. */
+#define SIM_STEPS_MAX 100000000
+
+static double wall_time_us(void)
+{
+    struct timespec ts;
+    if (clock_gettime(CLOCK_MONOTONIC, &ts) != 0) {
+        return 0.0;
+    }
+    return (double)ts.tv_sec * 1e6 + (double)ts.tv_nsec * 1e-3;
+}
+
+auvmpc_status auvmpc_sim_config_default(auvmpc_sim_config *config)
+{
+    auvmpc_sim_config c;
+    if (config == NULL) {
+        return AUVMPC_STATUS_INVALID_ARGUMENT;
+    }
+    memset(&c, 0, sizeof c);
+    c.plant_substeps = 1;
+    c.water_velocity = 1;
+    c.stop_at_completion = 1;
+    *config = c;
+    return AUVMPC_STATUS_OK;
+}
+
+static int config_ok(const auvmpc_sim_config *c)
+{
+    int i;
+    for (i = 0; i < AUVMPC_NX; ++i) {
+        if (!AUVMPC_ISFINITE(c->initial_state[i])) {
+            return 0;
+        }
+    }
+    return AUVMPC_ISFINITE(c->start_time) && AUVMPC_ISFINITE(c->duration) &&
+           c->duration > AUVMPC_R(0.0) && AUVMPC_ISFINITE(c->current.speed) &&
+           AUVMPC_ISFINITE(c->current.direction) && c->current.speed >= AUVMPC_R(0.0) &&
+           c->plant_substeps >= 1 && c->plant_substeps <= AUVMPC_SIM_SUBSTEPS_MAX &&
+           (c->water_velocity == 0 || c->water_velocity == 1) &&
+           (c->stop_at_completion == 0 || c->stop_at_completion == 1);
+}
+
+auvmpc_status auvmpc_sim_steps(const auvmpc_autopilot *autopilot, const auvmpc_sim_config *config,
+                               int *steps)
+{
+    auvmpc_real dt, count;
+    if (autopilot == NULL || config == NULL || steps == NULL) {
+        return AUVMPC_STATUS_INVALID_ARGUMENT;
+    }
+    if (!config_ok(config)) {
+        return AUVMPC_STATUS_OUT_OF_DOMAIN;
+    }
+    dt = autopilot->settings.solver.sampling_time;
+    count = config->duration / dt;
+    if (!(count < (auvmpc_real)SIM_STEPS_MAX)) {
+        return AUVMPC_STATUS_OUT_OF_DOMAIN;
+    }
+    /* A step starts at every k dt < duration (a relative slack absorbs rounding of the ratio). */
+    *steps = (int)(count - count * AUVMPC_EPS * AUVMPC_R(8.0)) + 1;
+    return AUVMPC_STATUS_OK;
+}
+
+/* What the navigation system reports: the plant's state, and the DVL water track
+ * nu - nu_c(body) when configured. */
+static void measure(const auvmpc_sim_config *c, const auvmpc_real x[AUVMPC_NX],
+                    auvmpc_measurement *m)
+{
+    const auvmpc_real rel = c->current.direction - x[AUVMPC_PSI];
+    int i;
+    for (i = 0; i < AUVMPC_NX; ++i) {
+        m->state[i] = x[i];
+    }
+    m->has_water_velocity = c->water_velocity;
+    m->water_velocity[0] = x[AUVMPC_U] - c->current.speed * AUVMPC_COS(rel);
+    m->water_velocity[1] = x[AUVMPC_V] - c->current.speed * AUVMPC_SIN(rel);
+}
+
+static void record(const auvmpc_real x[AUVMPC_NX], auvmpc_real t,
+                   const auvmpc_autopilot_output *o, auvmpc_status status, double micros,
+                   auvmpc_sim_sample *s)
+{
+    int i;
+    s->t = t;
+    for (i = 0; i < AUVMPC_NX; ++i) {
+        s->state[i] = x[i];
+    }
+    for (i = 0; i < AUVMPC_NU; ++i) {
+        s->inputs[i] = o->inputs[i];
+    }
+    s->psi_d = o->psi_d;
+    s->chi_d = o->chi_d;
+    s->surge_speed_d = o->surge_speed_d;
+    s->thrust_nominal = o->thrust_nominal;
+    s->cross_track = o->cross_track;
+    s->residual = o->residual;
+    s->gmres_residual = o->gmres_residual;
+    s->current[0] = o->current[0];
+    s->current[1] = o->current[1];
+    s->step_time_us = (auvmpc_real)micros;
+    s->active_waypoint = o->active_waypoint;
+    s->switched = o->switched;
+    s->missed = o->missed;
+    s->schedule_updated = o->schedule_updated;
+    s->schedule_feasible = o->schedule_feasible;
+    s->saturated = o->saturated;
+    s->f_evaluations = o->f_evaluations;
+    s->status = (int)status;
+    s->solver_status = (int)o->solver_status;
+}
+
+static int command_in_bounds(const auvmpc_model *m, const auvmpc_real in[AUVMPC_NU])
+{
+    return in[0] >= m->p.F_T_min && in[0] <= m->p.F_T_max && in[1] >= m->p.delta2_min &&
+           in[1] <= m->p.delta2_max && in[2] >= m->p.delta4_min && in[2] <= m->p.delta4_max;
+}
+
+/* Advances the plant over one control period with the command held. */
+static auvmpc_status advance_plant(const auvmpc_model *model, const auvmpc_sim_config *c,
+                                   const auvmpc_real in[AUVMPC_NU], auvmpc_real dt,
+                                   auvmpc_real x[AUVMPC_NX])
+{
+    const auvmpc_real h = dt / (auvmpc_real)c->plant_substeps;
+    int k;
+    for (k = 0; k < c->plant_substeps; ++k) {
+        const auvmpc_status s = auvmpc_model_plant_rk4_step(model, x, in, &c->current, h, x);
+        if (s != AUVMPC_STATUS_OK) {
+            return s;
+        }
+    }
+    return AUVMPC_STATUS_OK;
+}
+
+auvmpc_status auvmpc_sim_run(auvmpc_autopilot *autopilot, const auvmpc_model *model,
+                             const auvmpc_sim_config *config, auvmpc_sim_sample *samples,
+                             int capacity, auvmpc_sim_result *result)
+{
+    auvmpc_sim_result res;
+    auvmpc_real x[AUVMPC_NX];
+    auvmpc_real dt;
+    auvmpc_status status;
+    int steps, k, i;
+    if (model == NULL || result == NULL || (samples == NULL && capacity != 0) || capacity < 0) {
+        return AUVMPC_STATUS_INVALID_ARGUMENT;
+    }
+    status = auvmpc_sim_steps(autopilot, config, &steps);
+    if (status != AUVMPC_STATUS_OK) {
+        return status;
+    }
+    if (samples != NULL && capacity < steps) {
+        return AUVMPC_STATUS_BUFFER_TOO_SMALL;
+    }
+    memset(&res, 0, sizeof res);
+    dt = autopilot->settings.solver.sampling_time;
+    for (i = 0; i < AUVMPC_NX; ++i) {
+        x[i] = config->initial_state[i];
+    }
+    res.plant_status = AUVMPC_STATUS_OK;
+    for (k = 0; k < steps; ++k) {
+        const auvmpc_real t = config->start_time + (auvmpc_real)k * dt;
+        auvmpc_measurement m;
+        auvmpc_autopilot_output out;
+        double t0, t1;
+        measure(config, x, &m);
+        t0 = wall_time_us();
+        status = auvmpc_autopilot_step(autopilot, t, &m, &out);
+        t1 = wall_time_us();
+        if ((int)status < 0 || (int)status >= (int)AUVMPC_STATUS_COUNT ||
+            status == AUVMPC_STATUS_INVALID_ARGUMENT || status == AUVMPC_STATUS_OUT_OF_DOMAIN ||
+            status == AUVMPC_STATUS_NOT_INITIALIZED) {
+            return status; /* the autopilot refused the run itself */
+        }
+        ++res.status_counts[status];
+        res.steps = k + 1;
+        if (!command_in_bounds(model, out.inputs)) {
+            ++res.out_of_bounds;
+        }
+        if (samples != NULL) {
+            record(x, t, &out, status, t1 - t0, &samples[k]);
+            res.samples = k + 1;
+        }
+        res.plant_status = advance_plant(model, config, out.inputs, dt, x);
+        res.end_time = t + dt;
+        if (res.plant_status != AUVMPC_STATUS_OK) {
+            ++res.non_finite;
+            break;
+        }
+        if (out.complete) {
+            res.completed = 1;
+            if (config->stop_at_completion) {
+                break;
+            }
+        }
+    }
+    *result = res;
+    return AUVMPC_STATUS_OK;
+}

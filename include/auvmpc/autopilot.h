@@ -1,0 +1,107 @@
+/**
+ * @file autopilot.h
+ * @brief The function firmware calls once per control period: waypoint manager, arrival-time
+ *        scheduler, guidance and the C/GMRES NMPC combined.
+ *
+ * One step, in order: validate the measurement; feed the current estimator (when the DVL's
+ * water-relative velocity is given); switch waypoints and compute psi_d (guidance); plan u_d
+ * and F_Tn when due (scheduler); update the NMPC and return its command.
+ *
+ * Safe commands: while a measurement is not finite the step returns NON_FINITE and commands the
+ * latest nominal thrust F_Tn with the rudders centred, changing no state; after the last
+ * waypoint it returns MISSION_COMPLETE and commands zero thrust with the rudders centred.
+ */
+#ifndef AUVMPC_AUTOPILOT_H
+#define AUVMPC_AUTOPILOT_H
+
+#include "auvmpc/cgmres.h"
+#include "auvmpc/config.h"
+#include "auvmpc/guidance.h"
+#include "auvmpc/model.h"
+#include "auvmpc/schedule.h"
+#include "auvmpc/status.h"
+
+#ifdef __cplusplus
+extern "C" {
+#endif
+
+/** Everything an autopilot can be tuned with. Fill with auvmpc_autopilot_settings_preset(). */
+typedef struct auvmpc_autopilot_settings {
+    auvmpc_cgmres_settings solver;
+    auvmpc_guidance_settings guidance;
+    auvmpc_schedule_settings schedule;
+    auvmpc_real acceptance_radius;      /**< m (> 0) */
+    auvmpc_real current_time_constant;  /**< s, low-pass of the current estimate (> 0) */
+} auvmpc_autopilot_settings;
+
+/** One measurement: the navigation state and, when the DVL has water track, the velocity
+ *  through the water. */
+typedef struct auvmpc_measurement {
+    auvmpc_real state[AUVMPC_NX]; /**< x, y (NED, m), psi (rad), u, v over ground (m/s), r */
+    auvmpc_real water_velocity[2]; /**< u_r, v_r through the water, m/s (if has_water_velocity) */
+    int has_water_velocity;        /**< 1 if water_velocity is valid */
+} auvmpc_measurement;
+
+/** Command and telemetry of one step. */
+typedef struct auvmpc_autopilot_output {
+    auvmpc_real inputs[AUVMPC_NU]; /**< F_T (N), delta2, delta4 (rad): always inside bounds */
+    auvmpc_real psi_d;          /**< desired heading, rad */
+    auvmpc_real chi_d;          /**< desired course, rad */
+    auvmpc_real surge_speed_d;  /**< u_d, m/s */
+    auvmpc_real thrust_nominal; /**< F_Tn, N */
+    auvmpc_real cross_track;    /**< m, positive: vehicle to starboard of the active leg */
+    auvmpc_real along_track;    /**< m along the active leg */
+    auvmpc_real residual;       /**< NMPC optimality residual before the update */
+    auvmpc_real residual_after; /**< first-order bound after the update */
+    auvmpc_real gmres_residual;
+    auvmpc_real current[2];     /**< estimated current, NED north and east, m/s */
+    int active_waypoint;        /**< index of the target waypoint */
+    int switched;               /**< 1 if this step switched waypoints */
+    int missed;                 /**< 1 if that switch was a pass-by */
+    int complete;               /**< 1 once the mission is complete */
+    int schedule_updated;       /**< 1 if the scheduler planned in this step */
+    int schedule_feasible;      /**< 1 if the latest plan meets its scheduled time */
+    int saturated;              /**< AUVMPC_SATURATED_* bits of the NMPC command */
+    int f_evaluations;          /**< NMPC optimality evaluations in this step */
+    auvmpc_status solver_status;   /**< status of the NMPC update */
+    auvmpc_status schedule_status; /**< status of the scheduler step */
+} auvmpc_autopilot_output;
+
+/** An autopilot: caller-owned, fixed size. Create it with auvmpc_autopilot_init(). */
+typedef struct auvmpc_autopilot {
+    auvmpc_model model;
+    auvmpc_autopilot_settings settings;
+    auvmpc_waypoint_manager manager;
+    auvmpc_scheduler scheduler;
+    auvmpc_current_estimator estimator;
+    auvmpc_cgmres solver;
+    auvmpc_real last_time;    /**< time of the latest accepted step */
+    int steps;                /**< accepted steps */
+    unsigned int magic;
+} auvmpc_autopilot;
+
+/** Settings of a preset for a guidance law: the solver's, the scheduler's and the guidance
+ *  defaults (see the README for what differs between AUVMPC_PRESET_PAPER and _DEFAULT). */
+auvmpc_status auvmpc_autopilot_settings_preset(auvmpc_preset preset, auvmpc_guidance_law law,
+                                               auvmpc_autopilot_settings *settings);
+
+/** Validates everything and starts a mission; the NMPC is initialised at the first step.
+ *  On error @p autopilot is untouched. */
+auvmpc_status auvmpc_autopilot_init(auvmpc_autopilot *autopilot, const auvmpc_model *model,
+                                    const auvmpc_autopilot_settings *settings,
+                                    const auvmpc_waypoint waypoints[], int count);
+
+/** One control step at time @p t (s, not decreasing between steps).
+ * @return OK, SATURATED (command clamped), SCHEDULE_INFEASIBLE (planned, cannot be met),
+ *         RECOVERED / DIVERGED (solver), MISSION_COMPLETE, NON_FINITE (measurement rejected:
+ *         the safe command is written, no state changes), INVALID_ARGUMENT / OUT_OF_DOMAIN
+ *         (nothing written, no state changes). */
+auvmpc_status auvmpc_autopilot_step(auvmpc_autopilot *autopilot, auvmpc_real t,
+                                    const auvmpc_measurement *measurement,
+                                    auvmpc_autopilot_output *output);
+
+#ifdef __cplusplus
+}
+#endif
+
+#endif /* AUVMPC_AUTOPILOT_H */

@@ -1,0 +1,78 @@
+/* The Table 2 mission flown in C: completes, arrives close to schedule, commands in bounds. */
+#include <string.h>
+
+#include "auvmpc/c_auv4_surrogate.h"
+#include "auvmpc/c_auv4_table2.h"
+#include "auvmpc/sim.h"
+#include "check.h"
+
+#define MAX_SAMPLES 30000
+
+static auvmpc_autopilot autopilot;
+static auvmpc_sim_sample samples[MAX_SAMPLES];
+
+static void fly(auvmpc_preset preset, auvmpc_guidance_law law, double max_lag_allowed)
+{
+    static const auvmpc_waypoint waypoints[] = AUVMPC_C_AUV4_TABLE2_WAYPOINTS;
+    const int count = AUVMPC_C_AUV4_TABLE2_WAYPOINT_COUNT;
+    auvmpc_model_params p = AUVMPC_C_AUV4_SURROGATE_PARAMS;
+    auvmpc_model model;
+    auvmpc_autopilot_settings settings;
+    auvmpc_sim_config config;
+    auvmpc_sim_result result;
+    const auvmpc_real x0[AUVMPC_NX] = AUVMPC_C_AUV4_TABLE2_INITIAL_STATE;
+    double max_lag = 0.0, sum_sq = 0.0;
+    int i, reached = 0;
+    CHECK_STATUS(auvmpc_model_init(&model, &p), AUVMPC_STATUS_OK);
+    CHECK_STATUS(auvmpc_autopilot_settings_preset(preset, law, &settings), AUVMPC_STATUS_OK);
+    settings.acceptance_radius = AUVMPC_C_AUV4_TABLE2_ACCEPTANCE_RADIUS;
+    CHECK_STATUS(auvmpc_autopilot_init(&autopilot, &model, &settings, waypoints, count),
+                 AUVMPC_STATUS_OK);
+    CHECK_STATUS(auvmpc_sim_config_default(&config), AUVMPC_STATUS_OK);
+    config.current.speed = AUVMPC_C_AUV4_TABLE2_CURRENT_SPEED;
+    config.current.direction = AUVMPC_C_AUV4_TABLE2_CURRENT_DIRECTION;
+    memcpy(config.initial_state, x0, sizeof x0);
+    config.duration = waypoints[count - 1].t + AUVMPC_R(120.0);
+    CHECK_STATUS(auvmpc_sim_run(&autopilot, &model, &config, samples, MAX_SAMPLES, &result),
+                 AUVMPC_STATUS_OK);
+    for (i = 1; i < count; ++i) {
+        int got = 0, missed = 0;
+        auvmpc_real when = 0;
+        CHECK_STATUS(auvmpc_waypoint_manager_arrival(&autopilot.manager, i, &got, &when, &missed),
+                     AUVMPC_STATUS_OK);
+        if (got) {
+            const double lag = (double)(when - waypoints[i].t);
+            ++reached;
+            sum_sq += lag * lag;
+            if (fabs(lag) > max_lag) {
+                max_lag = fabs(lag);
+            }
+            printf("  wp %2d scheduled %7.1f actual %7.1f lag %+6.2f%s\n", i + 1,
+                   (double)waypoints[i].t, (double)when, lag, missed ? " (missed)" : "");
+        }
+    }
+    printf("%s %s: completed %d, steps %d, max |lag| %.2f s, rms %.2f s, out of bounds %d\n",
+           preset == AUVMPC_PRESET_PAPER ? "paper" : "default",
+           law == AUVMPC_GUIDANCE_LOS ? "los" : "pp", result.completed, result.steps, max_lag,
+           sqrt(sum_sq / (reached > 0 ? reached : 1)), result.out_of_bounds);
+    for (i = 0; i < AUVMPC_STATUS_COUNT; ++i) {
+        if (result.status_counts[i] > 0) {
+            printf("    status %-20s %d\n", auvmpc_status_name((auvmpc_status)i),
+                   result.status_counts[i]);
+        }
+    }
+    CHECK(result.completed == 1);
+    CHECK(reached == count - 1);
+    CHECK(result.out_of_bounds == 0);
+    CHECK(result.non_finite == 0);
+    CHECK(max_lag <= max_lag_allowed);
+}
+
+int main(void)
+{
+    fly(AUVMPC_PRESET_DEFAULT, AUVMPC_GUIDANCE_LOS, 1.0);
+    fly(AUVMPC_PRESET_DEFAULT, AUVMPC_GUIDANCE_PURE_PURSUIT, 2.0);
+    fly(AUVMPC_PRESET_PAPER, AUVMPC_GUIDANCE_LOS, 10.0);
+    fly(AUVMPC_PRESET_PAPER, AUVMPC_GUIDANCE_PURE_PURSUIT, 10.0);
+    return check_report("test_mission");
+}
