@@ -1,0 +1,110 @@
+# Packaging of auvmpc, included at the end of the top-level CMakeLists.txt.
+#
+# A firmware project uses the library in one of two ways:
+#   add_subdirectory(path/to/auvmpc)              # the aliases below
+#   find_package(auvmpc 0.1 CONFIG REQUIRED)      # after `cmake --install <build> --prefix <p>`
+# and then links auvmpc::auvmpc (plus auvmpc::data for the shipped vehicle's parameter header,
+# auvmpc::sim for the host-side simulator). The library's include directory and its
+# AUVMPC_USE_FLOAT definition travel with the target either way, so a consumer always compiles
+# against the real type the library was built with.
+#
+# Installed: the firmware library (real type AUVMPC_REAL), the simulator if it is built, the
+# public headers and the generated parameter headers into <prefix>/include/auvmpc/, and the
+# package files into <prefix>/<libdir>/cmake/auvmpc/. The other real type's library and the
+# Python harness's shared libraries are build-tree artefacts and are not installed.
+
+include(GNUInstallDirs)
+include(CMakePackageConfigHelpers)
+
+# ---- names of the exported targets, and the same names for add_subdirectory() --------------
+set_target_properties(auvmpc PROPERTIES EXPORT_NAME auvmpc)
+set_target_properties(auvmpc_data PROPERTIES EXPORT_NAME data)
+if(NOT TARGET auvmpc::data)
+  add_library(auvmpc::data ALIAS auvmpc_data)
+endif()
+set(AUVMPC_INSTALL_TARGETS auvmpc auvmpc_data)
+if(TARGET auvmpc_sim)
+  set_target_properties(auvmpc_sim PROPERTIES EXPORT_NAME sim)
+  if(NOT TARGET auvmpc::sim)
+    add_library(auvmpc::sim ALIAS auvmpc_sim)
+  endif()
+  list(APPEND AUVMPC_INSTALL_TARGETS auvmpc_sim)
+endif()
+
+# A parent project that vendors auvmpc with add_subdirectory() usually installs its own
+# firmware image, not this library; it can still ask for the rules with -DAUVMPC_INSTALL=ON.
+option(AUVMPC_INSTALL "Generate the install rules and the CMake package of auvmpc"
+       ${AUVMPC_TOP_LEVEL})
+
+if(AUVMPC_INSTALL)
+  set(AUVMPC_INSTALL_CMAKEDIR ${CMAKE_INSTALL_LIBDIR}/cmake/auvmpc)
+
+  install(TARGETS ${AUVMPC_INSTALL_TARGETS} EXPORT auvmpcTargets
+    ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
+    LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}
+    RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+  # The directories are copied at install time, so a new header needs no edit here.
+  install(DIRECTORY ${PROJECT_SOURCE_DIR}/include/auvmpc
+    DESTINATION ${CMAKE_INSTALL_INCLUDEDIR} FILES_MATCHING PATTERN "*.h")
+  install(DIRECTORY ${PROJECT_BINARY_DIR}/generated/auvmpc
+    DESTINATION ${CMAKE_INSTALL_INCLUDEDIR} FILES_MATCHING PATTERN "*.h")
+
+  install(EXPORT auvmpcTargets NAMESPACE auvmpc:: FILE auvmpcTargets.cmake
+    DESTINATION ${AUVMPC_INSTALL_CMAKEDIR})
+  configure_package_config_file(${PROJECT_SOURCE_DIR}/cmake/auvmpcConfig.cmake.in
+    ${PROJECT_BINARY_DIR}/auvmpcConfig.cmake
+    INSTALL_DESTINATION ${AUVMPC_INSTALL_CMAKEDIR})
+  write_basic_package_version_file(${PROJECT_BINARY_DIR}/auvmpcConfigVersion.cmake
+    VERSION ${PROJECT_VERSION} COMPATIBILITY SameMajorVersion)
+  install(FILES ${PROJECT_BINARY_DIR}/auvmpcConfig.cmake
+                ${PROJECT_BINARY_DIR}/auvmpcConfigVersion.cmake
+    DESTINATION ${AUVMPC_INSTALL_CMAKEDIR})
+endif()
+
+# ---- tests: a tiny consumer project, built against this tree both ways ----------------------
+# Each test is one `cmake -P cmake/run_consumer_test.cmake` that configures, builds and runs
+# tests/consumer in its own directory under <build>/consumer/. Between them the two ways cover
+# both real types: find_package() uses the installed package (real type AUVMPC_REAL), and
+# add_subdirectory() builds auvmpc afresh with the other real type.
+if(AUVMPC_BUILD_TESTS AND AUVMPC_TOP_LEVEL)
+  set(AUVMPC_CONSUMER_ROOT ${PROJECT_BINARY_DIR}/consumer)
+  if(AUVMPC_REAL STREQUAL "double")
+    set(AUVMPC_CONSUMER_SUBDIR_REAL float)
+  else()
+    set(AUVMPC_CONSUMER_SUBDIR_REAL double)
+  endif()
+  if(TARGET auvmpc_sim)
+    set(AUVMPC_CONSUMER_WITH_SIM ON)
+  else()
+    set(AUVMPC_CONSUMER_WITH_SIM OFF)
+  endif()
+  set(AUVMPC_CONSUMER_DRIVER
+    ${CMAKE_COMMAND} -DSOURCE_DIR=${PROJECT_SOURCE_DIR}
+    -DCONSUMER_SOURCE_DIR=${PROJECT_SOURCE_DIR}/tests/consumer
+    -DGENERATOR=${CMAKE_GENERATOR} -DC_COMPILER=${CMAKE_C_COMPILER} -DCONFIG=$<CONFIG>
+    -DWITH_SIM=${AUVMPC_CONSUMER_WITH_SIM})
+
+  add_test(NAME consumer.add_subdirectory
+    COMMAND ${AUVMPC_CONSUMER_DRIVER} -DMODE=add_subdirectory
+            -DREAL=${AUVMPC_CONSUMER_SUBDIR_REAL}
+            -DWORK_DIR=${AUVMPC_CONSUMER_ROOT}/add_subdirectory
+            -P ${PROJECT_SOURCE_DIR}/cmake/run_consumer_test.cmake)
+  set_tests_properties(consumer.add_subdirectory PROPERTIES
+    LABELS "consumer;${AUVMPC_CONSUMER_SUBDIR_REAL}" TIMEOUT 120)
+
+  if(AUVMPC_INSTALL)
+    add_test(NAME consumer.install
+      COMMAND ${AUVMPC_CONSUMER_DRIVER} -DMODE=install -DBINARY_DIR=${PROJECT_BINARY_DIR}
+              -DPREFIX=${AUVMPC_CONSUMER_ROOT}/prefix
+              -P ${PROJECT_SOURCE_DIR}/cmake/run_consumer_test.cmake)
+    set_tests_properties(consumer.install PROPERTIES
+      LABELS "consumer" TIMEOUT 60 FIXTURES_SETUP auvmpc_installed)
+    add_test(NAME consumer.find_package
+      COMMAND ${AUVMPC_CONSUMER_DRIVER} -DMODE=find_package -DREAL=${AUVMPC_REAL}
+              -DPREFIX=${AUVMPC_CONSUMER_ROOT}/prefix -DVERSION=${PROJECT_VERSION}
+              -DWORK_DIR=${AUVMPC_CONSUMER_ROOT}/find_package
+              -P ${PROJECT_SOURCE_DIR}/cmake/run_consumer_test.cmake)
+    set_tests_properties(consumer.find_package PROPERTIES
+      LABELS "consumer;${AUVMPC_REAL}" TIMEOUT 120 FIXTURES_REQUIRED auvmpc_installed)
+  endif()
+endif()

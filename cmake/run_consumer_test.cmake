@@ -1,0 +1,103 @@
+# ctest driver of the consumer tests (registered by cmake/auvmpc_install.cmake): one step of
+# building tests/consumer against auvmpc, run as `cmake -D... -P run_consumer_test.cmake`.
+#
+# MODE=install           cmake --install BINARY_DIR into a fresh PREFIX, then check its files.
+# MODE=add_subdirectory  configure, build and run the consumer with add_subdirectory(SOURCE_DIR),
+#                        auvmpc built with AUVMPC_REAL=REAL.
+# MODE=find_package      the same with find_package(auvmpc VERSION CONFIG) from PREFIX; checks
+#                        that the package was found there and not elsewhere.
+# Common: CONSUMER_SOURCE_DIR, WORK_DIR (emptied first), GENERATOR, C_COMPILER, CONFIG (may be
+# empty), WITH_SIM (ON: the consumer also requires and links auvmpc::sim).
+cmake_minimum_required(VERSION 3.19)
+
+# Runs one command, echoing it; stops the test with its exit status on failure.
+function(run_step what)
+  list(JOIN ARGN " " shown)
+  message(STATUS "${what}: ${shown}")
+  execute_process(COMMAND ${ARGN} RESULT_VARIABLE rc)
+  if(NOT rc EQUAL 0)
+    message(FATAL_ERROR "${what} failed (${rc}): ${shown}")
+  endif()
+endfunction()
+
+if(NOT DEFINED MODE)
+  message(FATAL_ERROR "run_consumer_test.cmake: MODE is not set")
+endif()
+set(config_args "")
+if(CONFIG)
+  set(config_args --config ${CONFIG})
+endif()
+
+if(MODE STREQUAL "install")
+  file(REMOVE_RECURSE ${PREFIX})
+  run_step("install" ${CMAKE_COMMAND} --install ${BINARY_DIR} --prefix ${PREFIX} ${config_args})
+  foreach(pattern include/auvmpc/auvmpc.h include/auvmpc/config.h
+                  include/auvmpc/c_auv4_surrogate.h
+                  lib*/cmake/auvmpc/auvmpcConfig.cmake
+                  lib*/cmake/auvmpc/auvmpcConfigVersion.cmake
+                  lib*/cmake/auvmpc/auvmpcTargets.cmake)
+    file(GLOB found ${PREFIX}/${pattern})
+    if(NOT found)
+      message(FATAL_ERROR "the install into ${PREFIX} has no ${pattern}")
+    endif()
+  endforeach()
+  message(STATUS "installed into ${PREFIX}")
+  return()
+endif()
+
+if(NOT MODE MATCHES "^(add_subdirectory|find_package)$")
+  message(FATAL_ERROR "run_consumer_test.cmake: unknown MODE '${MODE}'")
+endif()
+
+set(configure_args
+  -S ${CONSUMER_SOURCE_DIR} -B ${WORK_DIR} -G ${GENERATOR}
+  -DCMAKE_C_COMPILER=${C_COMPILER}
+  -DCONSUMER_EXPECTED_REAL=${REAL}
+  -DCONSUMER_WITH_SIM=${WITH_SIM})
+if(CONFIG)
+  list(APPEND configure_args -DCMAKE_BUILD_TYPE=${CONFIG})
+endif()
+if(MODE STREQUAL "find_package")
+  list(APPEND configure_args -DCONSUMER_USE_FIND_PACKAGE=ON -DCMAKE_PREFIX_PATH=${PREFIX}
+       -DCONSUMER_AUVMPC_VERSION=${VERSION})
+else()
+  list(APPEND configure_args -DCONSUMER_USE_FIND_PACKAGE=OFF -DAUVMPC_SOURCE_DIR=${SOURCE_DIR}
+       -DAUVMPC_REAL=${REAL})
+endif()
+
+file(REMOVE_RECURSE ${WORK_DIR})
+run_step("configure" ${CMAKE_COMMAND} ${configure_args})
+run_step("build" ${CMAKE_COMMAND} --build ${WORK_DIR} --parallel 2 ${config_args})
+
+if(MODE STREQUAL "find_package")
+  # The package must come from the fresh install, not from a stray copy on the machine.
+  file(STRINGS ${WORK_DIR}/CMakeCache.txt dir_line REGEX "^auvmpc_DIR:")
+  string(REGEX REPLACE "^[^=]*=" "" auvmpc_dir "${dir_line}")
+  file(REAL_PATH "${auvmpc_dir}" auvmpc_dir)
+  file(REAL_PATH "${PREFIX}" prefix_real)
+  string(FIND "${auvmpc_dir}/" "${prefix_real}/" at)
+  if(NOT at EQUAL 0)
+    message(FATAL_ERROR "auvmpc was found in '${auvmpc_dir}', not under ${PREFIX}")
+  endif()
+  message(STATUS "auvmpc package found in ${auvmpc_dir}")
+endif()
+
+set(exe "")
+foreach(candidate ${WORK_DIR}/${CONFIG}/auvmpc_consumer ${WORK_DIR}/${CONFIG}/auvmpc_consumer.exe
+                  ${WORK_DIR}/auvmpc_consumer ${WORK_DIR}/auvmpc_consumer.exe)
+  if(NOT exe AND EXISTS ${candidate} AND NOT IS_DIRECTORY ${candidate})
+    set(exe ${candidate})
+  endif()
+endforeach()
+if(NOT exe)
+  message(FATAL_ERROR "no auvmpc_consumer executable under ${WORK_DIR}")
+endif()
+execute_process(COMMAND ${exe} RESULT_VARIABLE rc OUTPUT_VARIABLE out ERROR_VARIABLE err)
+message("${out}${err}")
+if(NOT rc EQUAL 0)
+  message(FATAL_ERROR "${exe} failed (${rc})")
+endif()
+if(NOT out MATCHES "real type: ${REAL}\n")
+  message(FATAL_ERROR "${exe} did not report the real type ${REAL}")
+endif()
+message(STATUS "consumer via ${MODE} (${REAL}): ok")
