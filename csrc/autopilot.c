@@ -29,6 +29,13 @@ auvmpc_status auvmpc_autopilot_settings_preset(auvmpc_preset preset, auvmpc_guid
         return AUVMPC_STATUS_INVALID_ARGUMENT;
     }
     s.guidance.law = law;
+    /* Measured on Table 2 (README): LOS flies the leg, so the path distance suits it; pure
+     * pursuit flies straight at the waypoint, cutting the corner the path distance assumes,
+     * so the straight-line distance suits it (max lags 0.8 / 0.7 s against 6.0 / 4.4 s with
+     * the distances swapped). */
+    if (preset == AUVMPC_PRESET_DEFAULT && law == AUVMPC_GUIDANCE_PURE_PURSUIT) {
+        s.schedule.distance = AUVMPC_SCHEDULE_DISTANCE_STRAIGHT;
+    }
     /* Pure pursuit flies straight at the waypoint, cutting the corner the path distance
      * assumes; measured on Table 2, the straight-line distance suits it (README). */
     if (preset == AUVMPC_PRESET_DEFAULT && law == AUVMPC_GUIDANCE_PURE_PURSUIT) {

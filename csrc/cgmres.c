@@ -245,8 +245,12 @@ auvmpc_status auvmpc_cgmres_settings_preset(auvmpc_preset preset,
         s.weights.dummy[j] = AUVMPC_R(10.0);
     }
     s.weights.thrust = AUVMPC_R(50.0);
-    s.weights.rudder[0] = AUVMPC_R(50.0);
-    s.weights.rudder[1] = AUVMPC_R(50.0);
+    /* The paper's R = 50 per rad^2 on each rudder; the default preset uses 30: the rudder
+     * force scales with U^2, and with 50 a vehicle slowed by its schedule at the start of a
+     * short leg turned too little to arrive on time (Table 2 pure pursuit, wp 17: 6.2 s
+     * late). Lags stay within 1 s (LOS) and 2 s (PP) for R from 25 to 35 (README). */
+    s.weights.rudder[0] = preset == AUVMPC_PRESET_PAPER ? AUVMPC_R(50.0) : AUVMPC_R(30.0);
+    s.weights.rudder[1] = s.weights.rudder[0];
     s.horizon = AUVMPC_R(2.5);
     s.horizon_steps = 25;
     s.sampling_time = AUVMPC_R(0.1);
