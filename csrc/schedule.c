@@ -50,6 +50,9 @@ auvmpc_status auvmpc_schedule_settings_preset(auvmpc_preset preset,
     s.rk4_steps = AUVMPC_SCHEDULE_RK4_STEPS_MAX < 32 ? AUVMPC_SCHEDULE_RK4_STEPS_MAX : 32;
     s.bisection_iterations =
         AUVMPC_SCHEDULE_BISECTIONS_MAX < 24 ? AUVMPC_SCHEDULE_BISECTIONS_MAX : 24;
+    /* A plan of 27 simulations over 7 control steps: each step then costs about as much as
+     * 1.3 NMPC updates instead of 30 (README, embedded budget). */
+    s.simulations_per_step = 4;
     if (preset == AUVMPC_PRESET_PAPER) {
         /* Sec. 2.2 as written: "updated every 20 s by using straight-ahead simulation". */
         s.distance = AUVMPC_SCHEDULE_DISTANCE_STRAIGHT;
@@ -76,7 +79,9 @@ auvmpc_status auvmpc_schedule_settings_validate(const auvmpc_schedule_settings *
          s->distance != AUVMPC_SCHEDULE_DISTANCE_PATH) ||
         !is_flag(s->use_current) || !is_flag(s->replan_at_switch) || s->rk4_steps < 1 ||
         s->rk4_steps > AUVMPC_SCHEDULE_RK4_STEPS_MAX || s->bisection_iterations < 1 ||
-        s->bisection_iterations > AUVMPC_SCHEDULE_BISECTIONS_MAX) {
+        s->bisection_iterations > AUVMPC_SCHEDULE_BISECTIONS_MAX ||
+        s->simulations_per_step < 0 ||
+        s->simulations_per_step > AUVMPC_SCHEDULE_BISECTIONS_MAX + 3) {
         return AUVMPC_STATUS_INVALID_ARGUMENT;
     }
     if (!AUVMPC_ISFINITE(s->period) || !AUVMPC_ISFINITE(s->min_surge_speed)) {
@@ -142,30 +147,26 @@ static auvmpc_real steady_speed(const auvmpc_model_params *p, auvmpc_real thrust
     return thrust < AUVMPC_R(0.0) ? -mid : mid;
 }
 
-/* What every simulation of one plan shares. */
+/* What every simulation of one plan shares: auvmpc_schedule_sim (schedule.h) plus the
+ * model's parameters. */
 typedef struct surge_sim {
     const auvmpc_model_params *p;
-    auvmpc_real inv_mass;  /* 1 / (m - X_udot) */
-    auvmpc_real u0;        /* initial water-relative surge speed */
-    auvmpc_real current;   /* along-track current */
-    auvmpc_real h;         /* RK4 step */
-    auvmpc_real remainder; /* time left after the RK4 steps, covered at the final speed */
-    int steps;
+    const auvmpc_schedule_sim *s;
 } surge_sim;
 
 static auvmpc_real surge_accel(const surge_sim *sim, auvmpc_real thrust, auvmpc_real u)
 {
-    return (thrust - resistance(sim->p, u)) * sim->inv_mass;
+    return (thrust - resistance(sim->p, u)) * sim->s->inv_mass;
 }
 
 /* Ground distance covered at constant thrust: RK4 on (u, s) with s' = u + c, then the rest of
  * the time at the settled speed. Cost: 4 steps' worth of force evaluations per step. */
 static auvmpc_real simulate(const surge_sim *sim, auvmpc_real thrust)
 {
-    auvmpc_real u = sim->u0, s = AUVMPC_R(0.0);
-    const auvmpc_real h = sim->h, h6 = sim->h / AUVMPC_R(6.0);
+    auvmpc_real u = sim->s->u0, s = AUVMPC_R(0.0);
+    const auvmpc_real h = sim->s->h, h6 = sim->s->h / AUVMPC_R(6.0);
     int i;
-    for (i = 0; i < sim->steps; ++i) {
+    for (i = 0; i < sim->s->steps; ++i) {
         const auvmpc_real k1 = surge_accel(sim, thrust, u);
         const auvmpc_real u1 = u + AUVMPC_R(0.5) * h * k1;
         const auvmpc_real k2 = surge_accel(sim, thrust, u1);
@@ -173,17 +174,18 @@ static auvmpc_real simulate(const surge_sim *sim, auvmpc_real thrust)
         const auvmpc_real k3 = surge_accel(sim, thrust, u2);
         const auvmpc_real u3 = u + h * k3;
         const auvmpc_real k4 = surge_accel(sim, thrust, u3);
-        s += h6 * (u + AUVMPC_R(2.0) * (u1 + u2) + u3) + h * sim->current;
+        s += h6 * (u + AUVMPC_R(2.0) * (u1 + u2) + u3) + h * sim->s->current;
         u += h6 * (k1 + AUVMPC_R(2.0) * (k2 + k3) + k4);
     }
-    return s + sim->remainder * (u + sim->current);
+    return s + sim->s->remainder * (u + sim->s->current);
 }
 
 /* Step size: the time left over the step count, capped by the stiffness at the fastest speed
  * the simulation can see (the start speed or the top speed: the speed moves monotonically from
  * the one toward the steady speed of the thrust, which is at most the other). */
 static void setup_sim(const auvmpc_model *model, const auvmpc_schedule_settings *settings,
-                      const auvmpc_schedule_request *req, auvmpc_real u_max, surge_sim *sim)
+                      const auvmpc_schedule_request *req, auvmpc_real u_max,
+                      auvmpc_schedule_sim *sim)
 {
     const auvmpc_real u_ref = AUVMPC_FABS(req->surge_speed) > AUVMPC_FABS(u_max)
                                   ? AUVMPC_FABS(req->surge_speed)
@@ -191,7 +193,6 @@ static void setup_sim(const auvmpc_model *model, const auvmpc_schedule_settings 
     const auvmpc_real slope = resistance_slope(&model->p, u_ref);
     const auvmpc_real n = (auvmpc_real)settings->rk4_steps;
     const auvmpc_real mass = model->M[0];
-    sim->p = &model->p;
     sim->inv_mass = AUVMPC_R(1.0) / mass;
     sim->u0 = req->surge_speed;
     sim->current = req->current_along;
@@ -226,11 +227,11 @@ static auvmpc_status check_request(const auvmpc_schedule_request *r)
 static auvmpc_status check_compute_args(const auvmpc_model *model,
                                         const auvmpc_schedule_settings *settings,
                                         const auvmpc_schedule_request *request,
-                                        const auvmpc_schedule_plan *plan)
+                                        const auvmpc_schedule_job *job)
 {
     auvmpc_status status;
     auvmpc_real probe;
-    if (model == NULL || request == NULL || plan == NULL) {
+    if (model == NULL || request == NULL || job == NULL) {
         return AUVMPC_STATUS_INVALID_ARGUMENT;
     }
     /* The model's own check of its initialisation (NOT_INITIALIZED for a stray struct). */
@@ -245,51 +246,168 @@ static auvmpc_status check_compute_args(const auvmpc_model *model,
     return check_request(request);
 }
 
-/* Bisection on the thrust over a bracket that depends on the model and settings only, with a
- * fixed iteration count: a later deadline (more distance at every thrust) can only move the
- * bracket down, so F_Tn is monotone in the deadline. Returns the distance at the result. */
-static auvmpc_real bisect_thrust(const surge_sim *sim, auvmpc_real distance, auvmpc_real lo,
-                                 auvmpc_real hi, int iterations, auvmpc_real *thrust)
+/* ---- plan, in bounded pieces ------------------------------------------------------------
+ * A plan is a small state machine so that a caller can spread it over several control steps:
+ * check full thrust (too late?), check the floor thrust (too early?), then a fixed number of
+ * bisection halvings and a final simulation. The bisection bracket depends on the model and
+ * settings only and the iteration count is fixed: a later deadline (more distance at every
+ * thrust) can only move the result down, so F_Tn is monotone in the deadline. */
+
+enum job_stage {
+    JOB_CHECK_TOP = 1,
+    JOB_CHECK_FLOOR = 2,
+    JOB_BISECT = 3,
+    JOB_FINAL = 4,
+    JOB_DONE = 5
+};
+
+#define JOB_MAGIC 0x4a4f4253u
+
+/* The result once the thrust is known: u_d, feasibility, finiteness. */
+static auvmpc_status finish_job(const auvmpc_model *model, auvmpc_schedule_job *job)
 {
-    int i;
-    for (i = 0; i < iterations; ++i) {
-        const auvmpc_real mid = AUVMPC_R(0.5) * (lo + hi);
-        if (simulate(sim, mid) < distance) {
-            lo = mid;
-        } else {
-            hi = mid;
-        }
+    auvmpc_schedule_plan *plan = &job->plan;
+    plan->surge_speed =
+        clamp(steady_speed(&model->p, plan->thrust, job->top), job->u_floor, job->u_max);
+    plan->feasible = plan->reason == AUVMPC_SCHEDULE_ON_TIME;
+    job->stage = JOB_DONE;
+    if (!AUVMPC_ISFINITE(plan->covered) || !AUVMPC_ISFINITE(plan->thrust) ||
+        !AUVMPC_ISFINITE(plan->surge_speed)) {
+        return AUVMPC_STATUS_NON_FINITE; /* cannot happen inside the validated domain */
     }
-    *thrust = AUVMPC_R(0.5) * (lo + hi);
-    return simulate(sim, *thrust);
+    return plan->feasible ? AUVMPC_STATUS_OK : AUVMPC_STATUS_SCHEDULE_INFEASIBLE;
 }
 
-/* Fills thrust, covered, reason and the simulation count; the time left is positive. */
-static void solve_thrust(const surge_sim *sim, const auvmpc_schedule_settings *settings,
-                         auvmpc_real distance, auvmpc_real f_lo, auvmpc_real f_hi,
-                         auvmpc_schedule_plan *plan)
+/* One simulation's worth of work; returns 1 when the thrust is final. */
+static int job_advance(const auvmpc_model *model, auvmpc_schedule_job *job)
 {
-    const auvmpc_real d_hi = simulate(sim, f_hi);
-    auvmpc_real d_lo;
-    if (d_hi < distance) {
-        plan->thrust = f_hi;
-        plan->covered = d_hi;
-        plan->reason = AUVMPC_SCHEDULE_TOO_LATE;
-        plan->simulations = 1;
-        return;
+    surge_sim sim;
+    auvmpc_schedule_plan *plan = &job->plan;
+    auvmpc_real d;
+    sim.p = &model->p;
+    sim.s = &job->sim;
+    switch (job->stage) {
+    case JOB_CHECK_TOP:
+        d = simulate(&sim, job->f_hi);
+        if (d < job->request.distance) {
+            plan->thrust = job->f_hi;
+            plan->covered = d;
+            plan->reason = AUVMPC_SCHEDULE_TOO_LATE;
+            return 1;
+        }
+        job->stage = JOB_CHECK_FLOOR;
+        return 0;
+    case JOB_CHECK_FLOOR:
+        d = simulate(&sim, job->f_lo);
+        if (d > job->request.distance) {
+            plan->thrust = job->f_lo;
+            plan->covered = d;
+            plan->reason = AUVMPC_SCHEDULE_TOO_EARLY;
+            return 1;
+        }
+        job->lo = job->f_lo;
+        job->hi = job->f_hi;
+        job->stage = job->iterations > 0 ? JOB_BISECT : JOB_FINAL;
+        return 0;
+    case JOB_BISECT: {
+        const auvmpc_real mid = AUVMPC_R(0.5) * (job->lo + job->hi);
+        if (simulate(&sim, mid) < job->request.distance) {
+            job->lo = mid;
+        } else {
+            job->hi = mid;
+        }
+        if (++job->iteration >= job->iterations) {
+            job->stage = JOB_FINAL;
+        }
+        return 0;
     }
-    d_lo = simulate(sim, f_lo);
-    if (d_lo > distance) {
-        plan->thrust = f_lo;
-        plan->covered = d_lo;
-        plan->reason = AUVMPC_SCHEDULE_TOO_EARLY;
-        plan->simulations = 2;
-        return;
+    default:
+        plan->thrust = AUVMPC_R(0.5) * (job->lo + job->hi);
+        plan->covered = simulate(&sim, plan->thrust);
+        plan->reason = AUVMPC_SCHEDULE_ON_TIME;
+        return 1;
     }
-    plan->covered = bisect_thrust(sim, distance, f_lo, f_hi, settings->bisection_iterations,
-                                  &plan->thrust);
-    plan->reason = AUVMPC_SCHEDULE_ON_TIME;
-    plan->simulations = 3 + settings->bisection_iterations;
+}
+
+auvmpc_status auvmpc_schedule_job_start(auvmpc_schedule_job *job, const auvmpc_model *model,
+                                        const auvmpc_schedule_settings *settings,
+                                        const auvmpc_schedule_request *request)
+{
+    auvmpc_schedule_job j;
+    const auvmpc_model_params *p;
+    auvmpc_status status = check_compute_args(model, settings, request, job);
+    if (status != AUVMPC_STATUS_OK) {
+        return status;
+    }
+    p = &model->p;
+    j.top = speed_bracket_top(model);
+    if (!(j.top > AUVMPC_R(0.0))) {
+        return AUVMPC_STATUS_OUT_OF_DOMAIN;
+    }
+    /* The thrust bracket: from what holds the floor speed (within the bounds) to full thrust. */
+    j.f_hi = p->F_T_max;
+    j.f_lo = clamp(resistance(p, clamp(settings->min_surge_speed, AUVMPC_R(0.0), j.top)),
+                   p->F_T_min, p->F_T_max);
+    j.lo = j.f_lo;
+    j.hi = j.f_hi;
+    j.u_max = steady_speed(p, j.f_hi, j.top);
+    j.u_floor = settings->min_surge_speed < j.u_max ? settings->min_surge_speed : j.u_max;
+    j.request = *request;
+    j.iterations = settings->bisection_iterations;
+    j.iteration = 0;
+    j.plan.distance = request->distance;
+    j.plan.time_left = request->time_left;
+    j.plan.target = request->target;
+    j.plan.simulations = 0;
+    j.plan.covered = AUVMPC_R(0.0);
+    j.plan.thrust = j.f_hi;
+    j.plan.surge_speed = j.u_max;
+    j.plan.reason = AUVMPC_SCHEDULE_PAST_DUE;
+    j.plan.feasible = 0;
+    j.stage = JOB_CHECK_TOP;
+    if (request->time_left > AUVMPC_R(0.0)) {
+        setup_sim(model, settings, request, j.u_max, &j.sim);
+    } else {
+        j.sim.inv_mass = AUVMPC_R(0.0);
+        j.sim.u0 = AUVMPC_R(0.0);
+        j.sim.current = AUVMPC_R(0.0);
+        j.sim.h = AUVMPC_R(0.0);
+        j.sim.remainder = AUVMPC_R(0.0);
+        j.sim.steps = 0;
+        j.stage = JOB_FINAL; /* late already: full thrust, nothing to simulate */
+    }
+    j.magic = JOB_MAGIC;
+    *job = j;
+    return AUVMPC_STATUS_OK;
+}
+
+auvmpc_status auvmpc_schedule_job_run(auvmpc_schedule_job *job, const auvmpc_model *model,
+                                      int max_simulations, int *done)
+{
+    int k;
+    if (job == NULL || model == NULL || done == NULL || max_simulations < 1) {
+        return AUVMPC_STATUS_INVALID_ARGUMENT;
+    }
+    if (job->magic != JOB_MAGIC) {
+        return AUVMPC_STATUS_NOT_INITIALIZED;
+    }
+    *done = job->stage == JOB_DONE;
+    if (*done) {
+        return job->plan.feasible ? AUVMPC_STATUS_OK : AUVMPC_STATUS_SCHEDULE_INFEASIBLE;
+    }
+    if (job->stage == JOB_FINAL && !(job->request.time_left > AUVMPC_R(0.0))) {
+        *done = 1;
+        return finish_job(model, job);
+    }
+    /* Each pass is one simulation; a job needs at most 3 + iterations of them. */
+    for (k = 0; k < max_simulations && k < AUVMPC_SCHEDULE_BISECTIONS_MAX + 3; ++k) {
+        ++job->plan.simulations;
+        if (job_advance(model, job)) {
+            *done = 1;
+            return finish_job(model, job);
+        }
+    }
+    return AUVMPC_STATUS_OK;
 }
 
 auvmpc_status auvmpc_schedule_compute(const auvmpc_model *model,
@@ -297,46 +415,22 @@ auvmpc_status auvmpc_schedule_compute(const auvmpc_model *model,
                                       const auvmpc_schedule_request *request,
                                       auvmpc_schedule_plan *plan)
 {
-    auvmpc_schedule_plan result;
-    surge_sim sim;
-    auvmpc_real top, f_lo, f_hi, u_max, u_floor;
-    const auvmpc_model_params *p;
-    auvmpc_status status = check_compute_args(model, settings, request, plan);
+    auvmpc_schedule_job job;
+    auvmpc_status status;
+    int done = 0;
+    if (plan == NULL) {
+        return AUVMPC_STATUS_INVALID_ARGUMENT;
+    }
+    status = auvmpc_schedule_job_start(&job, model, settings, request);
     if (status != AUVMPC_STATUS_OK) {
         return status;
     }
-    p = &model->p;
-    top = speed_bracket_top(model);
-    if (!(top > AUVMPC_R(0.0))) {
-        return AUVMPC_STATUS_OUT_OF_DOMAIN;
+    status = auvmpc_schedule_job_run(&job, model, AUVMPC_SCHEDULE_BISECTIONS_MAX + 3, &done);
+    if (status != AUVMPC_STATUS_OK && status != AUVMPC_STATUS_SCHEDULE_INFEASIBLE) {
+        return status;
     }
-    /* The thrust bracket: from what holds the floor speed (within the bounds) to full thrust. */
-    f_hi = p->F_T_max;
-    f_lo = clamp(resistance(p, clamp(settings->min_surge_speed, AUVMPC_R(0.0), top)),
-                 p->F_T_min, p->F_T_max);
-    u_max = steady_speed(p, f_hi, top);
-    u_floor = settings->min_surge_speed < u_max ? settings->min_surge_speed : u_max;
-    result.distance = request->distance;
-    result.time_left = request->time_left;
-    result.target = request->target;
-    if (!(request->time_left > AUVMPC_R(0.0))) {
-        /* Late already: go as fast as possible. */
-        result.thrust = f_hi;
-        result.covered = AUVMPC_R(0.0);
-        result.reason = AUVMPC_SCHEDULE_PAST_DUE;
-        result.simulations = 0;
-    } else {
-        setup_sim(model, settings, request, u_max, &sim);
-        solve_thrust(&sim, settings, request->distance, f_lo, f_hi, &result);
-    }
-    result.surge_speed = clamp(steady_speed(p, result.thrust, top), u_floor, u_max);
-    result.feasible = result.reason == AUVMPC_SCHEDULE_ON_TIME;
-    if (!AUVMPC_ISFINITE(result.covered) || !AUVMPC_ISFINITE(result.thrust) ||
-        !AUVMPC_ISFINITE(result.surge_speed)) {
-        return AUVMPC_STATUS_NON_FINITE; /* cannot happen inside the validated domain */
-    }
-    *plan = result;
-    return result.feasible ? AUVMPC_STATUS_OK : AUVMPC_STATUS_SCHEDULE_INFEASIBLE;
+    *plan = job.plan;
+    return status;
 }
 
 /* ---- request from the mission state ------------------------------------------------------- */
@@ -451,6 +545,8 @@ auvmpc_status auvmpc_scheduler_init(auvmpc_scheduler *scheduler)
     s.anchor = AUVMPC_R(0.0);
     s.next_time = AUVMPC_R(0.0);
     s.has_plan = 0;
+    s.job_active = 0;
+    s.job.magic = 0u;
     s.updates = 0u;
     s.infeasible = 0u;
     s.magic = SCHEDULER_MAGIC;
@@ -548,6 +644,35 @@ auvmpc_status auvmpc_scheduler_accept(auvmpc_scheduler *scheduler,
     return AUVMPC_STATUS_OK;
 }
 
+/* Runs the plan in progress by the step's budget and records it once done. */
+static auvmpc_status continue_job(auvmpc_scheduler *scheduler, const auvmpc_model *model,
+                                  const auvmpc_schedule_settings *settings, int *updated)
+{
+    const int whole = AUVMPC_SCHEDULE_BISECTIONS_MAX + 3;
+    const int budget = !scheduler->has_plan || settings->simulations_per_step == 0
+                           ? whole
+                           : settings->simulations_per_step;
+    int done = 0;
+    auvmpc_status status, plan_status;
+    plan_status = auvmpc_schedule_job_run(&scheduler->job, model, budget, &done);
+    if (plan_status != AUVMPC_STATUS_OK && plan_status != AUVMPC_STATUS_SCHEDULE_INFEASIBLE) {
+        scheduler->job_active = 0;
+        return plan_status;
+    }
+    *updated = 0;
+    if (!done) {
+        return AUVMPC_STATUS_OK;
+    }
+    scheduler->job_active = 0;
+    status = auvmpc_scheduler_accept(scheduler, settings, scheduler->job.requested_at,
+                                     &scheduler->job.plan);
+    if (status != AUVMPC_STATUS_OK) {
+        return status;
+    }
+    *updated = 1;
+    return plan_status;
+}
+
 auvmpc_status auvmpc_scheduler_step(auvmpc_scheduler *scheduler, const auvmpc_model *model,
                                     const auvmpc_schedule_settings *settings,
                                     const auvmpc_waypoint_manager *manager, auvmpc_real t,
@@ -555,9 +680,9 @@ auvmpc_status auvmpc_scheduler_step(auvmpc_scheduler *scheduler, const auvmpc_mo
                                     const auvmpc_current_estimator *estimator, int *updated)
 {
     auvmpc_schedule_request request;
-    auvmpc_schedule_plan plan;
+    auvmpc_schedule_job job;
     int due = 0;
-    auvmpc_status status, plan_status;
+    auvmpc_status status;
     if (updated == NULL) {
         return AUVMPC_STATUS_INVALID_ARGUMENT;
     }
@@ -567,27 +692,27 @@ auvmpc_status auvmpc_scheduler_step(auvmpc_scheduler *scheduler, const auvmpc_mo
     }
     /* Build even when not due, so that bad arguments are reported on every call. */
     status = auvmpc_schedule_request_build(settings, manager, t, x, estimator, &request);
-    if (status == AUVMPC_STATUS_MISSION_COMPLETE) {
-        *updated = 0;
-        return status;
-    }
     if (status != AUVMPC_STATUS_OK) {
-        return status;
+        return status; /* MISSION_COMPLETE included: nothing changes */
+    }
+    /* A plan in progress for a waypoint that is behind us now is dropped. */
+    if (scheduler->job_active &&
+        !(settings->replan_at_switch && scheduler->job.request.target != request.target)) {
+        return continue_job(scheduler, model, settings, updated);
     }
     if (!due) {
+        scheduler->job_active = 0;
         *updated = 0;
         return AUVMPC_STATUS_OK;
     }
-    plan_status = auvmpc_schedule_compute(model, settings, &request, &plan);
-    if (plan_status != AUVMPC_STATUS_OK && plan_status != AUVMPC_STATUS_SCHEDULE_INFEASIBLE) {
-        return plan_status;
-    }
-    status = auvmpc_scheduler_accept(scheduler, settings, t, &plan);
+    status = auvmpc_schedule_job_start(&job, model, settings, &request);
     if (status != AUVMPC_STATUS_OK) {
         return status;
     }
-    *updated = 1;
-    return plan_status;
+    job.requested_at = t;
+    scheduler->job = job;
+    scheduler->job_active = 1;
+    return continue_job(scheduler, model, settings, updated);
 }
 
 /* ---- current estimator -------------------------------------------------------------------- */

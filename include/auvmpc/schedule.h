@@ -84,6 +84,10 @@ typedef struct auvmpc_schedule_settings {
     auvmpc_real min_surge_speed;      /**< floor on u_d, m/s (>= 0) */
     int rk4_steps;                    /**< 1..AUVMPC_SCHEDULE_RK4_STEPS_MAX */
     int bisection_iterations;         /**< 1..AUVMPC_SCHEDULE_BISECTIONS_MAX */
+    /** Straight-ahead simulations auvmpc_scheduler_step() runs per call once a first plan
+     *  exists (a plan needs at most 3 + bisection_iterations): spreads a plan over a few
+     *  control steps so none of them costs much more than the others. 0: whole plans. */
+    int simulations_per_step;
 } auvmpc_schedule_settings;
 
 /** What one plan is asked to do: plain numbers, so it can be computed anywhere. */
@@ -108,8 +112,35 @@ typedef struct auvmpc_schedule_plan {
     int target;               /**< the request's target waypoint */
 } auvmpc_schedule_plan;
 
+/** The straight-ahead simulation one plan runs many times (internal to a job). */
+typedef struct auvmpc_schedule_sim {
+    auvmpc_real inv_mass;  /**< 1 / (m - X_udot) */
+    auvmpc_real u0;        /**< initial water-relative surge speed, m/s */
+    auvmpc_real current;   /**< along-track current, m/s */
+    auvmpc_real h;         /**< RK4 step, s */
+    auvmpc_real remainder; /**< time left after the RK4 steps, covered at the final speed, s */
+    int steps;             /**< RK4 steps */
+} auvmpc_schedule_sim;
+
+/** A plan in progress: auvmpc_schedule_job_run() advances it by a bounded number of
+ *  straight-ahead simulations per call, so a control step's cost stays bounded. */
+typedef struct auvmpc_schedule_job {
+    auvmpc_schedule_request request;
+    auvmpc_schedule_plan plan; /**< the result once done (plan.simulations counts the work) */
+    auvmpc_schedule_sim sim;
+    auvmpc_real f_lo, f_hi;    /**< thrust bracket: floor-speed thrust, full thrust */
+    auvmpc_real lo, hi;        /**< current bisection bracket */
+    auvmpc_real top;           /**< top of the steady-speed bracket, m/s */
+    auvmpc_real u_max, u_floor;
+    auvmpc_real requested_at;  /**< time the request describes, s (set by the scheduler) */
+    int iterations, iteration, stage;
+    unsigned int magic;
+} auvmpc_schedule_job;
+
 /** Bookkeeping of the periodic scheduler: when the next plan is due and the latest plan. */
 typedef struct auvmpc_scheduler {
+    auvmpc_schedule_job job;   /**< the plan being computed (when job_active) */
+    int job_active;            /**< 1 while a plan is spread over steps */
     auvmpc_schedule_plan plan; /**< latest plan (valid when has_plan) */
     auvmpc_real anchor;        /**< start of the period grid, s */
     auvmpc_real next_time;     /**< time of the next periodic plan, s */
@@ -171,6 +202,19 @@ auvmpc_status auvmpc_schedule_compute(const auvmpc_model *model,
                                       const auvmpc_schedule_request *request,
                                       auvmpc_schedule_plan *plan);
 
+/** Starts a plan for @p request (validated like auvmpc_schedule_compute); no simulation yet.
+ * @param[out] job      written only on success */
+auvmpc_status auvmpc_schedule_job_start(auvmpc_schedule_job *job, const auvmpc_model *model,
+                                        const auvmpc_schedule_settings *settings,
+                                        const auvmpc_schedule_request *request);
+
+/** Runs at most @p max_simulations (>= 1) simulations of a started job.
+ * @param[out] done 1 once job->plan holds the result
+ * @return OK while running or when done and feasible; SCHEDULE_INFEASIBLE when done and the
+ *         schedule cannot be met; an argument error otherwise */
+auvmpc_status auvmpc_schedule_job_run(auvmpc_schedule_job *job, const auvmpc_model *model,
+                                      int max_simulations, int *done);
+
 /** Starts a scheduler: no plan yet, so the first step plans.
  * @param[out] scheduler filled on success */
 auvmpc_status auvmpc_scheduler_init(auvmpc_scheduler *scheduler);
@@ -197,8 +241,11 @@ auvmpc_status auvmpc_scheduler_accept(auvmpc_scheduler *scheduler,
                                       const auvmpc_schedule_settings *settings, auvmpc_real t,
                                       const auvmpc_schedule_plan *plan);
 
-/** One control step of the scheduler: if due, builds the request, computes and records the
- *  plan. The latest plan stays in scheduler->plan.
+/** One control step of the scheduler: if due, builds the request and starts a plan; runs
+ *  settings->simulations_per_step simulations of the plan in progress (all of them for the
+ *  first plan, or when 0) and records the plan once done. A switch to another waypoint
+ *  abandons a plan in progress for the old one (with replan_at_switch). The latest finished
+ *  plan stays in scheduler->plan; a plan finished later describes the time it was requested.
  * @param[in,out] scheduler initialised scheduler
  * @param[in]     model     initialised model
  * @param[in]     settings  scheduler settings

@@ -416,6 +416,7 @@ static void test_period_clock(const auvmpc_model *model)
         auvmpc_real t = 0;
         double plan_times[64], expected, t_switch = -1.0, px = 0.0, py = 0.0;
         int n_plans = 0, k, updated;
+        s.simulations_per_step = 0; /* whole plans: the clock itself (test_spread_plan) */
         CHECK_STATUS(auvmpc_guidance_settings_default(&gs), AUVMPC_STATUS_OK);
         CHECK_STATUS(auvmpc_waypoint_manager_init(&m, leg_mission, 3, AUVMPC_R(25.0)),
                      AUVMPC_STATUS_OK);
@@ -622,6 +623,49 @@ static void test_bad_arguments(const auvmpc_model *model)
     CHECK(updated == 1 && sch.has_plan && sch.updates == 1u);
 }
 
+/* A plan spread over steps: done after ceil(simulations / budget) steps, identical to the
+ * plan computed at once, anchored at the time it was requested. */
+static void test_spread_plan(const auvmpc_model *model)
+{
+    auvmpc_schedule_settings s = preset(AUVMPC_PRESET_DEFAULT);
+    auvmpc_guidance_settings gs;
+    auvmpc_waypoint_manager m;
+    auvmpc_scheduler sch;
+    auvmpc_guidance_output out;
+    auvmpc_schedule_request req;
+    auvmpc_schedule_plan whole;
+    auvmpc_real x[AUVMPC_NX];
+    int k, updated = 0, steps_taken = 0;
+    const int expected_steps = (3 + s.bisection_iterations + s.simulations_per_step - 1) /
+                               s.simulations_per_step;
+    CHECK_STATUS(auvmpc_guidance_settings_default(&gs), AUVMPC_STATUS_OK);
+    CHECK_STATUS(auvmpc_waypoint_manager_init(&m, leg_mission, 3, AUVMPC_R(25.0)),
+                 AUVMPC_STATUS_OK);
+    CHECK_STATUS(auvmpc_scheduler_init(&sch), AUVMPC_STATUS_OK);
+    set_state(x, 0.0, 0.0, 0.0, 1.5, 0.0);
+    CHECK_STATUS(auvmpc_guidance_update(&m, &gs, 0, x, &out), AUVMPC_STATUS_OK);
+    /* The first plan is made whole: there is nothing to hold meanwhile. */
+    CHECK_STATUS(auvmpc_scheduler_step(&sch, model, &s, &m, 0, x, NULL, &updated),
+                 AUVMPC_STATUS_OK);
+    CHECK(updated == 1 && sch.has_plan);
+    /* The next one, due at 20 s, is spread; the state is held at the request's. */
+    set_state(x, 30.0, 0.0, 0.0, 1.5, 0.0);
+    CHECK_STATUS(auvmpc_schedule_request_build(&s, &m, AUVMPC_R(20.0), x, NULL, &req),
+                 AUVMPC_STATUS_OK);
+    CHECK_STATUS(auvmpc_schedule_compute(model, &s, &req, &whole), AUVMPC_STATUS_OK);
+    for (k = 0; k < 20 && steps_taken == 0; ++k) {
+        const auvmpc_real t = AUVMPC_R(20.0) + (auvmpc_real)k * AUVMPC_R(0.1);
+        CHECK_STATUS(auvmpc_scheduler_step(&sch, model, &s, &m, t, x, NULL, &updated),
+                     AUVMPC_STATUS_OK);
+        if (updated) {
+            steps_taken = k + 1;
+        }
+    }
+    CHECK(steps_taken == expected_steps);
+    CHECK(memcmp(&sch.plan, &whole, sizeof whole) == 0);
+    CHECK_CLOSE(sch.next_time, 40.0, 0.01);
+}
+
 /* Closed loop on a two-leg mission with the plant, a current, LOS, a PD rudder controller and
  * thrust F_Tn (the paper's R_FT = 50 pins F_T to F_Tn, so this is what its NMPC does to the
  * surge): both presets arrive, and the default preset on time. */
@@ -708,6 +752,7 @@ int main(void)
     test_request_build();
     test_presets_plan_differently(&model);
     test_period_clock(&model);
+    test_spread_plan(&model);
     test_estimator();
     test_bad_arguments(&model);
     test_mission_on_time(&model);
