@@ -19,6 +19,8 @@
 #define INIT_INPUT_LIMIT AUVMPC_R(0.95)
 /* Backtracking halvings per Newton step. */
 #define NEWTON_BACKTRACKS 8
+/* A residual this many times divergence_residual triggers re-initialisation at once. */
+#define AUVMPC_DIVERGENCE_FACTOR AUVMPC_R(100.0)
 
 /* ---- small helpers ------------------------------------------------------------------------- */
 
@@ -349,6 +351,7 @@ auvmpc_status auvmpc_cgmres_setup(auvmpc_cgmres *solver, const auvmpc_model *mod
         solver->last_inputs[j] = clamp(AUVMPC_R(0.0), lo[j], hi[j]);
     }
     solver->bad_updates = 0;
+    solver->last_step_fraction = AUVMPC_R(1.0);
     solver->f_evaluations = 0;
     solver->t0 = AUVMPC_R(0.0);
     solver->magic = CGMRES_MAGIC;
@@ -554,6 +557,7 @@ static void clear_output(auvmpc_cgmres_output *out)
     out->saturated = 0;
     out->f_evaluations = 0;
     out->gmres_iterations = 0;
+    out->step_fraction = AUVMPC_R(1.0);
     out->status = AUVMPC_STATUS_OK;
 }
 
@@ -626,30 +630,57 @@ static auvmpc_status continuation_direction(auvmpc_cgmres *s, const auvmpc_real 
                               s->settings.kmax, s->settings.gmres_tolerance, rep, NULL);
 }
 
-/* Advances the solution by one sampling period along the rates; refuses (returns 0 and
- * changes nothing) if any new value would not be finite. */
+/* Largest step fraction in (0, 1] that keeps every dummy and multiplier above half its
+ * value: the interior-point "fraction to the boundary" rule. A full Euler step with
+ * zeta dt = 1 is a Newton step of the linearised system; after a large reference jump (a
+ * nominal thrust moving off its bound, where the dummy is small) it can cross w = 0, where the
+ * constraint is singular, and the iteration blows up. */
+static auvmpc_real step_fraction(const auvmpc_real *value, const auvmpc_real *change, int n)
+{
+    auvmpc_real alpha = AUVMPC_R(1.0);
+    int k;
+    for (k = 0; k < n; ++k) {
+        if (change[k] < AUVMPC_R(0.0) && value[k] + change[k] < AUVMPC_R(0.5) * value[k]) {
+            const auvmpc_real a = AUVMPC_R(0.5) * value[k] / -change[k];
+            alpha = a < alpha ? a : alpha;
+        }
+    }
+    return alpha;
+}
+
+/* Advances the solution by one sampling period along the rates, shortened by step_fraction();
+ * refuses (returns 0 and changes nothing) if any new value would not be finite. */
 static int advance_solution(auvmpc_cgmres *s)
 {
     const auvmpc_real dt = s->settings.sampling_time;
     const auvmpc_real zeta = s->settings.zeta;
     const int n = dimension(s);
+    auvmpc_real *w_step = s->g_probe, *mu_step = s->rhs; /* free once the rates are known */
+    auvmpc_real alpha;
     int k;
     for (k = 0; k < n; ++k) {
         auvmpc_real wdot, mudot;
         dual_rates(s, k, zeta, s->g_base[k], s->u_rate[k], &wdot, &mudot);
-        s->u_probe[k] = s->u[k] + dt * s->u_rate[k];
-        s->g_probe[k] = s->w[k] + dt * wdot;   /* new dummies, staged */
-        s->rhs[k] = s->mu[k] + dt * mudot;     /* new multipliers, staged */
+        w_step[k] = dt * wdot;
+        mu_step[k] = dt * mudot;
     }
-    if (!finite_vector(s->u_probe, n) || !finite_vector(s->g_probe, n) ||
-        !finite_vector(s->rhs, n)) {
+    if (!finite_vector(w_step, n) || !finite_vector(mu_step, n) ||
+        !finite_vector(s->u_rate, n)) {
         return 0;
     }
-    for (k = 0; k < n; ++k) {
-        s->u[k] = s->u_probe[k];
-        s->w[k] = s->g_probe[k] > DUMMY_FLOOR ? s->g_probe[k] : DUMMY_FLOOR;
-        s->mu[k] = s->rhs[k] > AUVMPC_R(0.0) ? s->rhs[k] : AUVMPC_R(0.0);
+    alpha = step_fraction(s->w, w_step, n);
+    {
+        const auvmpc_real beta = step_fraction(s->mu, mu_step, n);
+        alpha = beta < alpha ? beta : alpha;
     }
+    for (k = 0; k < n; ++k) {
+        const auvmpc_real w = s->w[k] + alpha * w_step[k];
+        const auvmpc_real mu = s->mu[k] + alpha * mu_step[k];
+        s->u[k] += alpha * dt * s->u_rate[k];
+        s->w[k] = w > DUMMY_FLOOR ? w : DUMMY_FLOOR;
+        s->mu[k] = mu > AUVMPC_R(0.0) ? mu : AUVMPC_R(0.0);
+    }
+    s->last_step_fraction = alpha;
     return 1;
 }
 
@@ -709,7 +740,13 @@ auvmpc_status auvmpc_cgmres_update(auvmpc_cgmres *solver, auvmpc_real t,
     evaluate_g(solver, solver->u, z0, t, solver->g_base);
     out.residual_before = optimality_norm(solver, solver->g_base);
     out.saturated = first_command(solver, out.inputs);
-    healthy = AUVMPC_ISFINITE(out.residual_before);
+    /* A residual far above the threshold is a divergence now, not after divergence_updates. */
+    healthy = AUVMPC_ISFINITE(out.residual_before) &&
+              out.residual_before <
+                  solver->settings.divergence_residual * AUVMPC_DIVERGENCE_FACTOR;
+    if (!AUVMPC_ISFINITE(out.residual_before)) {
+        out.residual_before = AUVMPC_BIG; /* reported, never returned as NaN or inf */
+    }
     if (healthy) {
         healthy = continuation_direction(solver, z0, t, &rep) == AUVMPC_STATUS_OK &&
                   advance_solution(solver);
@@ -717,6 +754,7 @@ auvmpc_status auvmpc_cgmres_update(auvmpc_cgmres *solver, auvmpc_real t,
     if (healthy) {
         out.gmres_residual = rep.residual;
         out.gmres_iterations = rep.iterations;
+        out.step_fraction = solver->last_step_fraction;
         out.residual_after = predicted_residual(solver, out.residual_before, rep.residual);
         solver->bad_updates = out.residual_before > solver->settings.divergence_residual
                                   ? solver->bad_updates + 1

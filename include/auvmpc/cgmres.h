@@ -58,7 +58,8 @@ typedef struct auvmpc_cgmres_settings {
     int newton_iterations;        /**< start-up / recovery Newton iterations, 1..100 */
     int newton_restarts;          /**< GMRES(kmax_max) restarts per Newton iteration, 1..100 */
     auvmpc_real newton_tolerance; /**< start-up residual norm to reach (> 0) */
-    auvmpc_real divergence_residual; /**< residual norm that counts as a bad update (> 0) */
+    auvmpc_real divergence_residual; /**< residual norm that counts as a bad update (> 0); 100
+                                          times it re-initialises at once */
     int divergence_updates;       /**< consecutive bad updates before re-initialising (>= 1) */
 } auvmpc_cgmres_settings;
 
@@ -77,7 +78,10 @@ typedef struct auvmpc_cgmres_reference {
 /** The result of one update. */
 typedef struct auvmpc_cgmres_output {
     auvmpc_real inputs[AUVMPC_NU];  /**< command for [t, t + dt): always inside the bounds */
-    auvmpc_real residual_before;    /**< ||F(U, x, t)|| of the solution the command comes from */
+    auvmpc_real residual_before;    /**< ||F(U, x, t)|| of the solution the command comes from
+                                         (AUVMPC_BIG if it was not finite) */
+    auvmpc_real step_fraction;      /**< fraction of the continuation step taken, (0, 1]: below
+                                         1 when a full step would near a dummy's zero */
     auvmpc_real residual_after;     /**< first-order bound on ||F|| after the update:
                                          |1 - zeta dt| residual_before + dt gmres_residual */
     auvmpc_real gmres_residual;     /**< ||b - A dU/dt|| of the linear solve */
@@ -117,6 +121,7 @@ typedef struct auvmpc_cgmres {
     auvmpc_real t0;                      /**< time of initialisation (horizon growth) */
     auvmpc_real last_inputs[AUVMPC_NU];  /**< last command returned (held on failure) */
     int bad_updates;                     /**< consecutive updates above divergence_residual */
+    auvmpc_real last_step_fraction;      /**< fraction of the Euler step the last update took */
     int f_evaluations;
     unsigned int magic;
 } auvmpc_cgmres;

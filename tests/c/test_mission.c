@@ -65,6 +65,9 @@ static void fly(auvmpc_preset preset, auvmpc_guidance_law law, double max_lag_al
     CHECK(reached == count - 1);
     CHECK(result.out_of_bounds == 0);
     CHECK(result.non_finite == 0);
+    /* The solver never needed its recovery on this mission. */
+    CHECK(result.status_counts[AUVMPC_STATUS_RECOVERED] == 0);
+    CHECK(result.status_counts[AUVMPC_STATUS_DIVERGED] == 0);
     CHECK(max_lag <= max_lag_allowed);
 }
 
