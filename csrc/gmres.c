@@ -36,14 +36,17 @@ static int vector_finite(const auvmpc_real *v, int n)
 
 /* One Arnoldi step: basis[k+1] = A basis[k], orthogonalised against basis[0..k] by modified
  * Gram-Schmidt, its coefficients in column k of the Hessenberg matrix. Returns the norm of the
- * new vector before normalisation. */
+ * new vector before normalisation; @p product_norm gets ||A basis[k]|| before the
+ * orthogonalisation, the scale the breakdown test compares with. */
 static auvmpc_real arnoldi_step(auvmpc_gmres_workspace *ws, int n, int k,
-                                auvmpc_gmres_operator op, void *context)
+                                auvmpc_gmres_operator op, void *context,
+                                auvmpc_real *product_norm)
 {
     auvmpc_real *w = &ws->basis[(k + 1) * AUVMPC_GMRES_DIM_MAX];
     auvmpc_real norm;
     int j, i;
     op(context, &ws->basis[k * AUVMPC_GMRES_DIM_MAX], w);
+    *product_norm = AUVMPC_SQRT(dot(w, w, n));
     for (j = 0; j <= k; ++j) {
         const auvmpc_real *vj = &ws->basis[j * AUVMPC_GMRES_DIM_MAX];
         const auvmpc_real h = dot(w, vj, n);
@@ -144,7 +147,8 @@ auvmpc_status auvmpc_gmres_solve(auvmpc_gmres_workspace *ws, int n, auvmpc_gmres
         }
         ws->rhs[0] = beta;
         for (k = 0; k < kmax; ++k) {
-            const auvmpc_real hnext = arnoldi_step(ws, n, k, op, context);
+            auvmpc_real product_norm;
+            const auvmpc_real hnext = arnoldi_step(ws, n, k, op, context, &product_norm);
             auvmpc_real *vnext = &ws->basis[(k + 1) * AUVMPC_GMRES_DIM_MAX];
             if (!AUVMPC_ISFINITE(hnext)) {
                 return AUVMPC_STATUS_NON_FINITE;
@@ -155,8 +159,10 @@ auvmpc_status auvmpc_gmres_solve(auvmpc_gmres_workspace *ws, int n, auvmpc_gmres
             if (history != NULL) {
                 history[m] = residual;
             }
-            /* A vanishing new direction is the "happy breakdown": the solution is exact. */
-            if (!(hnext > AUVMPC_EPS * beta) || residual <= tolerance * bnorm) {
+            /* A new direction that vanishes against the product it came from is the "happy
+             * breakdown": the Krylov space is invariant and the solution exact. (Compared with
+             * ||A v_k||, not with ||b||, so that scaling b alone changes nothing.) */
+            if (!(hnext > AUVMPC_EPS * product_norm) || residual <= tolerance * bnorm) {
                 break;
             }
             for (i = 0; i < n; ++i) {
