@@ -69,6 +69,19 @@ static void fly(auvmpc_preset preset, auvmpc_guidance_law law, double max_lag_al
     CHECK(result.status_counts[AUVMPC_STATUS_RECOVERED] == 0);
     CHECK(result.status_counts[AUVMPC_STATUS_DIVERGED] == 0);
     CHECK(max_lag <= max_lag_allowed);
+    if (preset == AUVMPC_PRESET_DEFAULT) {
+        /* No weaving: 113-133 s after the switch at WP 2 (on the 463 m leg to WP 3) the
+         * rudders are still. The paper's heading weight with LOS left +-1 deg there. */
+        double rudder = 0.0;
+        for (i = 0; i < result.samples; ++i) {
+            if (samples[i].t > AUVMPC_R(300.0) && samples[i].t < AUVMPC_R(320.0) &&
+                fabs((double)samples[i].inputs[AUVMPC_D2]) > rudder) {
+                rudder = fabs((double)samples[i].inputs[AUVMPC_D2]);
+            }
+        }
+        printf("    max |delta2| in 300-320 s: %.3f deg\n", rudder * 57.29577951308232);
+        CHECK(rudder * 57.29577951308232 < 0.1);
+    }
 }
 
 int main(void)
