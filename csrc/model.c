@@ -25,13 +25,16 @@ static int all_finite(const auvmpc_real *values, int count)
     return 1;
 }
 
-static int current_is_valid(const auvmpc_current *current)
+/* OK for no current or a finite current with speed >= 0. */
+static auvmpc_status current_status(const auvmpc_current *current)
 {
     if (current == NULL) {
-        return 1;
+        return AUVMPC_STATUS_OK;
     }
-    return AUVMPC_ISFINITE(current->speed) && AUVMPC_ISFINITE(current->direction) &&
-           current->speed >= AUVMPC_R(0.0);
+    if (!AUVMPC_ISFINITE(current->speed) || !AUVMPC_ISFINITE(current->direction)) {
+        return AUVMPC_STATUS_NON_FINITE;
+    }
+    return current->speed >= AUVMPC_R(0.0) ? AUVMPC_STATUS_OK : AUVMPC_STATUS_OUT_OF_DOMAIN;
 }
 
 static int model_is_ready(const auvmpc_model *model)
@@ -381,8 +384,11 @@ auvmpc_status auvmpc_model_plant_derivative(const auvmpc_model *model, const auv
         return model != NULL && !model_is_ready(model) ? AUVMPC_STATUS_NOT_INITIALIZED
                                                        : AUVMPC_STATUS_INVALID_ARGUMENT;
     }
-    if (!arguments_ok(x, inputs) || !current_is_valid(current)) {
+    if (!arguments_ok(x, inputs)) {
         return AUVMPC_STATUS_NON_FINITE;
+    }
+    if (current_status(current) != AUVMPC_STATUS_OK) {
+        return current_status(current);
     }
     derivative_with_current(model, x, inputs, current, out);
     return publish(out, AUVMPC_NX, xdot);
@@ -404,12 +410,12 @@ auvmpc_status auvmpc_model_plant_rk4_step(const auvmpc_model *model, const auvmp
     static const auvmpc_real stage_step[3] = {AUVMPC_R(0.5), AUVMPC_R(0.5), AUVMPC_R(1.0)};
     int stage, i;
     auvmpc_status status;
-    if (model != NULL && model_is_ready(model) && !(AUVMPC_ISFINITE(dt) && dt > AUVMPC_R(0.0))) {
-        return AUVMPC_ISFINITE(dt) ? AUVMPC_STATUS_OUT_OF_DOMAIN : AUVMPC_STATUS_NON_FINITE;
+    if (x_next == NULL) {
+        return AUVMPC_STATUS_INVALID_ARGUMENT;
     }
     status = auvmpc_model_plant_derivative(model, x, inputs, current, k[0]);
-    if (x_next == NULL && status == AUVMPC_STATUS_OK) {
-        return AUVMPC_STATUS_INVALID_ARGUMENT;
+    if (status == AUVMPC_STATUS_OK && !(AUVMPC_ISFINITE(dt) && dt > AUVMPC_R(0.0))) {
+        return AUVMPC_ISFINITE(dt) ? AUVMPC_STATUS_OUT_OF_DOMAIN : AUVMPC_STATUS_NON_FINITE;
     }
     for (stage = 0; stage < 3 && status == AUVMPC_STATUS_OK; ++stage) {
         for (i = 0; i < AUVMPC_NX; ++i) {
@@ -530,8 +536,12 @@ auvmpc_status auvmpc_model_steady_surge_speed(const auvmpc_model *model, auvmpc_
     if (!AUVMPC_ISFINITE(thrust)) {
         return AUVMPC_STATUS_NON_FINITE;
     }
-    /* The resistance is odd in u; it is monotone when X_u <= 0 and D_quad >= 0 (validated
-     * for D_quad). Bracket by doubling, then bisect: both loops have fixed bounds. */
+    if (!(AUVMPC_FABS(thrust) > AUVMPC_R(0.0))) {
+        *surge_speed = AUVMPC_R(0.0);
+        return AUVMPC_STATUS_OK;
+    }
+    /* The resistance is odd in u and monotone (X_u <= 0 and D_quad >= 0 are validated).
+     * Bracket by doubling, then bisect: both loops have fixed bounds. */
     hi = AUVMPC_R(1.0);
     for (i = 0; i < 64 && surge_resistance(model, hi) < AUVMPC_FABS(thrust); ++i) {
         hi *= AUVMPC_R(2.0);

@@ -1,0 +1,91 @@
+"""Standard manoeuvres measured by simulating the C plant: the numbers of data/PARAMETERS.md.
+
+These are measurements on trajectories (or on the C Jacobian), not models of their own: the
+dynamics are always the library's, so the same functions serve the demo and the tests.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+import numpy as np
+
+from pyharness.model import R, U, V, Model
+
+RISE_FRACTION = 1.0 - math.exp(-1.0)
+"""A first-order response covers this fraction of a step in one time constant."""
+
+
+@dataclass(frozen=True)
+class TurningCircle:
+    """A steady turn: diameter of the path (m), yaw rate (rad/s), speed over ground (m/s) and
+    drift angle atan2(v, u) (rad)."""
+
+    diameter: float
+    yaw_rate: float
+    speed: float
+    drift_angle: float
+
+
+def cruise_state(speed: float) -> np.ndarray:
+    """Straight ahead at @p speed, heading north, at the origin."""
+    return np.array([0.0, 0.0, 0.0, speed, 0.0, 0.0])
+
+
+def simulated_steady_speed(model: Model, thrust: float, dt: float = 0.1,
+                           duration: float = 200.0) -> float:
+    """Surge speed after @p duration s straight ahead from rest at constant @p thrust (long
+    enough for the slowest surge time constant, about 7 s at 50 N, to die out)."""
+    steps = round(duration / dt)
+    trajectory = model.simulate(cruise_state(0.0), [thrust, 0.0, 0.0], dt, steps)
+    return float(trajectory[-1, U])
+
+
+def fit_circle(xy: np.ndarray) -> tuple[np.ndarray, float]:
+    """(centre, radius) of the least-squares circle through points @p xy (n x 2), by the
+    linear (Kasa) fit x^2 + y^2 = 2 a x + 2 b y + c."""
+    points = np.asarray(xy, dtype=np.float64)
+    design = np.column_stack([2.0 * points, np.ones(len(points))])
+    rhs = np.sum(points**2, axis=1)
+    (a, b, c), *_ = np.linalg.lstsq(design, rhs, rcond=None)
+    return np.array([a, b]), float(math.sqrt(c + a * a + b * b))
+
+
+def turning_circle(model: Model, rudder: float, thrust: float, dt: float = 0.05,
+                   settle: float = 200.0) -> TurningCircle:
+    """Steady turn with delta2 = +rudder, delta4 = -rudder (rad) at constant @p thrust, from a
+    straight run at the steady speed of that thrust. After @p settle s the path of one more
+    revolution is fitted with a circle."""
+    inputs = [thrust, rudder, -rudder]
+    start = cruise_state(model.steady_surge_speed(thrust))
+    settled = model.simulate(start, inputs, dt, round(settle / dt))[-1]
+    period = 2.0 * math.pi / abs(float(settled[R]))
+    lap = model.simulate(settled, inputs, dt, math.ceil(period / dt))
+    _, radius = fit_circle(lap[:, :2])
+    u, v, r = (float(settled[i]) for i in (U, V, R))
+    return TurningCircle(diameter=2.0 * radius, yaw_rate=r, speed=math.hypot(u, v),
+                         drift_angle=math.atan2(v, u))
+
+
+def surge_time_constant(model: Model, speed: float, relative_step: float = 0.01,
+                        dt: float = 0.02, duration: float = 40.0) -> float:
+    """Time (s) the surge speed takes to cover 1 - 1/e of its change after a small thrust step
+    (@p relative_step of the thrust that holds @p speed), i.e. the linearised time constant."""
+    thrust = model.thrust_for_surge_speed(speed)
+    stepped = thrust * (1.0 + relative_step)
+    target = speed + RISE_FRACTION * (model.steady_surge_speed(stepped) - speed)
+    u = model.simulate(cruise_state(speed), [stepped, 0.0, 0.0], dt,
+                       round(duration / dt))[:, U].astype(np.float64)
+    k = int(np.argmax(u >= target))
+    if k == 0:
+        raise ValueError("the surge speed did not rise through its target; lengthen duration")
+    return dt * (k - 1 + (target - u[k - 1]) / (u[k] - u[k - 1]))
+
+
+def sway_yaw_eigenvalues(model: Model, speed: float) -> np.ndarray:
+    """Eigenvalues (1/s, ascending real part) of the (v, r) block of the C library's analytic
+    Jacobian, straight ahead at @p speed with the thrust that holds it."""
+    dfdx, _ = model.jacobians(cruise_state(speed), [model.thrust_for_surge_speed(speed), 0, 0])
+    block = dfdx[V:R + 1, V:R + 1].astype(np.float64)
+    return np.sort_complex(np.linalg.eigvals(block))

@@ -1,0 +1,168 @@
+"""Loading the CMake-built shared libraries with cffi in ABI mode, one per real type.
+
+The tests must exercise the very binaries CMake built with the project's warning flags, so
+nothing is compiled here: the declarations come from ``auvmpc_cdef_<real>.h`` (the public
+headers run through the C preprocessor by the build) and the code from
+``libauvmpc_py_<real>.so``. Both real types live side by side in one process, each with its own
+``cffi.FFI`` (``auvmpc_real`` differs) and opened with ``RTLD_LOCAL`` so that the identically
+named symbols of the two libraries never resolve to each other.
+
+If the files are missing and the package sits in a checkout, the first ``load`` configures and
+builds them with CMake (a fresh clone works after ``pip install -e .``); see ``pyharness.paths``
+for the directories and their environment overrides. Files that exist are used as they are,
+never rebuilt (concurrent test processes share them): rebuild after changing the C code.
+"""
+
+from __future__ import annotations
+
+import shutil
+import subprocess
+import sys
+from collections.abc import Collection, Iterable
+from dataclasses import dataclass
+from functools import lru_cache
+from pathlib import Path
+from typing import Any
+
+import cffi
+import numpy as np
+
+from pyharness import paths
+
+REAL_TYPES: tuple[str, ...] = ("double", "float")
+_NP_DTYPES = {"double": np.float64, "float": np.float32}
+_LIBRARY_NAMES = ("lib{stem}.so", "lib{stem}.dylib", "{stem}.dll")
+
+
+class AuvmpcError(RuntimeError):
+    """A library call returned a status other than ``AUVMPC_STATUS_OK``."""
+
+    def __init__(self, status_code: int, status_name: str, function: str) -> None:
+        super().__init__(f"{function} returned {status_name} ({status_code})")
+        self.status_code = status_code
+        self.status_name = status_name
+        self.function = function
+
+
+@dataclass(frozen=True)
+class Native:
+    """One loaded real type: its ``ffi``, its ``lib`` and the numpy view of ``auvmpc_real``.
+
+    This is the only place that moves numbers between numpy and C buffers.
+    """
+
+    real: str
+    ffi: cffi.FFI
+    lib: Any
+    path: Path
+
+    @property
+    def np_dtype(self) -> type[np.floating]:
+        """numpy scalar type of ``auvmpc_real``."""
+        return _NP_DTYPES[self.real]
+
+    @property
+    def eps(self) -> float:
+        """Machine epsilon of ``auvmpc_real`` (tolerances of the tests derive from it)."""
+        return float(np.finfo(self.np_dtype).eps)
+
+    # ---- buffers --------------------------------------------------------------------------
+    def reals(self, values: Iterable[float] | np.ndarray | float, count: int | None = None) -> Any:
+        """A new ``auvmpc_real[]`` holding @p values (flattened, row-major), checked to hold
+        exactly @p count numbers when given, so a wrong shape fails here and not in C."""
+        array = np.ascontiguousarray(np.asarray(values, dtype=self.np_dtype).ravel())
+        if count is not None and array.size != count:
+            raise ValueError(f"expected {count} values, got {array.size}")
+        buffer = self.ffi.new("auvmpc_real[]", max(array.size, 1))
+        self.ffi.memmove(buffer, array, array.nbytes)
+        return buffer
+
+    def empty(self, count: int) -> Any:
+        """A zeroed ``auvmpc_real[count]`` for a function to write into."""
+        return self.ffi.new("auvmpc_real[]", count)
+
+    def to_numpy(self, buffer: Any, shape: int | tuple[int, ...] | None = None) -> np.ndarray:
+        """A numpy copy (dtype ``np_dtype``) of a C array of ``auvmpc_real``."""
+        array = np.frombuffer(self.ffi.buffer(buffer), dtype=self.np_dtype).copy()
+        return array if shape is None else array.reshape(shape)
+
+    # ---- calls ----------------------------------------------------------------------------
+    def status_name(self, status: int) -> str:
+        """The library's own name of a status code ("ok", "non_finite", ...)."""
+        return self.ffi.string(self.lib.auvmpc_status_name(status)).decode("ascii")
+
+    def status(self, function: str, *args: Any) -> int:
+        """Calls ``lib.<function>(*args)`` and returns its raw status (tests of bad input)."""
+        return int(getattr(self.lib, function)(*args))
+
+    def call(self, function: str, *args: Any, accept: Collection[int] = ()) -> int:
+        """Calls ``lib.<function>(*args)``; raises AuvmpcError unless it returns OK or a code
+        in @p accept (for informative statuses such as "saturated"). Returns the status."""
+        status = self.status(function, *args)
+        if status != self.lib.AUVMPC_STATUS_OK and status not in accept:
+            raise AuvmpcError(status, self.status_name(status), function)
+        return status
+
+
+def _find_library(directory: Path, real: str) -> Path | None:
+    for pattern in _LIBRARY_NAMES:
+        candidate = directory / pattern.format(stem=f"auvmpc_py_{real}")
+        if candidate.is_file():
+            return candidate
+    return None
+
+
+def _artifacts(build: Path, real: str) -> tuple[Path | None, Path]:
+    directory = build / "pyharness"
+    return _find_library(directory, real), directory / f"auvmpc_cdef_{real}.h"
+
+
+def _run(command: list[str]) -> None:
+    """Runs a build step with its output on stderr, keeping stdout for the caller's results."""
+    print("pyharness:", " ".join(command), file=sys.stderr, flush=True)
+    try:
+        sink = sys.stderr.fileno()
+    except (AttributeError, OSError, ValueError):  # a captured stderr has no descriptor
+        sink = None
+    subprocess.run(command, check=True, stdout=sink)
+
+
+def build_libraries(build: Path) -> None:
+    """Configures @p build from the checkout and builds the harness libraries of both real
+    types (only their targets, so this is quick and touches nothing else)."""
+    source = paths.source_dir()
+    cmake = shutil.which("cmake")
+    if source is None or cmake is None:
+        raise FileNotFoundError(
+            f"no auvmpc harness libraries in {build / 'pyharness'} and no way to build them "
+            f"({'cmake not found' if cmake is None else 'package is not in a checkout'}); "
+            f"build the project with CMake and set {paths.BUILD_DIR_ENV} to its build dir")
+    _run([cmake, "-S", str(source), "-B", str(build)])
+    targets = [arg for real in REAL_TYPES for arg in ("--target", f"auvmpc_py_{real}")]
+    _run([cmake, "--build", str(build), *targets])
+
+
+def _ensure_built(build: Path, real: str) -> tuple[Path, Path]:
+    library, cdef = _artifacts(build, real)
+    if library is None or not cdef.is_file():
+        build_libraries(build)
+        library, cdef = _artifacts(build, real)
+    if library is None or not cdef.is_file():
+        raise FileNotFoundError(f"build of {build} produced no auvmpc_py_{real} library")
+    return library, cdef
+
+
+@lru_cache(maxsize=None)
+def _load(real: str, build: Path) -> Native:
+    library, cdef = _ensure_built(build, real)
+    ffi = cffi.FFI()
+    ffi.cdef(cdef.read_text())
+    lib = ffi.dlopen(str(library), ffi.RTLD_NOW | ffi.RTLD_LOCAL)
+    return Native(real=real, ffi=ffi, lib=lib, path=library)
+
+
+def load(real: str = "double") -> Native:
+    """The library of real type @p real ("double" or "float"), loaded once per build dir."""
+    if real not in REAL_TYPES:
+        raise ValueError(f"real type must be one of {REAL_TYPES}, not {real!r}")
+    return _load(real, paths.build_dir())
