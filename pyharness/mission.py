@@ -1,0 +1,473 @@
+"""Mission files (docs/MISSION_FORMAT.md): loading and validation before anything runs.
+
+``load_mission(path)`` parses a mission file and checks every rule of the format; any breach
+raises :class:`MissionError`, whose message names the file, the field (a JSON path such as
+``waypoints[3].t`` or ``controller.weights.stage[1]``) and the rule, e.g.::
+
+    c_auv4_table2.json: waypoints[3].t: times must be strictly increasing (1018.5 after 1216.8)
+
+Rules checked here (pure Python, no library call):
+
+* the file exists and is JSON whose top level is an object; no key appears twice in an object;
+* missing required field (``name``, ``waypoints``, ``waypoints[i].x/.y/.t``, and
+  ``current.speed`` / ``current.direction_deg`` once ``current`` is given);
+* unknown field, at every level (top level, ``current``, ``initial_state``, each waypoint,
+  ``controller``, ``controller.weights``);
+* wrong type (a number must be a JSON number, not a boolean or a string; an integer setting
+  must be an integer; a string, object or array where one is expected);
+* non-finite number (Python's json parser accepts ``NaN``, ``Infinity`` and overflows such as
+  ``1e999``: all rejected);
+* at least 2 and at most ``waypoints_max`` waypoints (the C constant AUVMPC_WAYPOINTS_MAX, 64 by
+  default: :func:`library_limits` reads it from the loaded library's struct layout);
+* waypoint times strictly increasing; consecutive waypoints farther apart than the acceptance
+  radius (the C waypoint manager's rule);
+* ``acceptance_radius`` > 0, ``current.speed`` >= 0, ``duration`` > 0;
+* ``model``: the name of a parameter file ``<name>.json`` in the data directory (see
+  ``pyharness.paths``; a JSON file with a ``bounds`` object, so a mission file there is not a
+  model), or an inline object (its keys are checked against the C struct when the
+  run is prepared, see ``pyharness.runner.prepare``);
+* controller values of the right kind and in range (below).
+
+Defaults (format spec): ``acceptance_radius`` 25 m; no current; ``initial_state`` at the first
+waypoint, heading to the second, at rest (u = v = r = 0; the spec's default, kept although the
+C autopilot is tuned for a running vehicle); a partial ``initial_state`` takes the missing
+components from that default; ``duration`` runs from the first waypoint's time (the start) to the
+last scheduled time plus :data:`DURATION_MARGIN` (120 s); ``model`` the shipped
+``c_auv4_surrogate``.
+
+Controller overrides (``controller`` object; every key optional, unknown keys are an error):
+
+==================== ============================================ =========================
+key                  meaning (C field)                            rule
+==================== ============================================ =========================
+preset               "default" or "paper" (auvmpc_preset)         one of the two
+guidance             "los" or "pp" (auvmpc_guidance_law)          one of the two
+lookahead            LOS lookahead Delta, m (guidance.lookahead)  > 0
+horizon              prediction horizon T_f, s (solver.horizon)   > 0
+horizon_steps        N (solver.horizon_steps)                     integer 1..AUVMPC_N_MAX
+kmax                 GMRES iterations (solver.kmax)               integer 1..AUVMPC_KMAX_MAX
+weights              object, any of: terminal [3], stage [3]      finite; dummy > 0,
+                     (on [u - u_d, v, psi - psi_d]), thrust,      the others >= 0
+                     rudder [2], dummy [3] (solver.weights)
+schedule_period      s between scheduler plans (schedule.period)  > 0, at most 1e7
+min_surge_speed      floor on u_d, m/s (schedule.min_surge_speed) 0..100
+schedule_distance    "path" or "straight" (schedule.distance)     one of the two
+replan_at_switch     plan at each switch (schedule.replan_...)    boolean
+use_current          add the estimated current (schedule.use_...) boolean
+==================== ============================================ =========================
+
+``acceptance_radius`` is a top-level field, not a controller key. Command-line options (e.g.
+``--guidance both``) override ``preset`` and ``guidance`` of the file. Checks that need the
+library run in ``pyharness.runner.prepare`` and raise the same MissionError, still before any
+run: an inline model's keys and ranges (field ``model``), and the C validators of the settings
+(field ``controller``; e.g. a weight too large for the real type, 1e200 in either build).
+"""
+
+from __future__ import annotations
+
+import json
+import math
+from collections.abc import Mapping, Sequence
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import Any, Optional, Union
+
+from pyharness import paths
+
+DURATION_MARGIN = 120.0
+"""s simulated after the last scheduled time when the mission gives no duration."""
+DEFAULT_ACCEPTANCE_RADIUS = 25.0
+"""m, the format's default (equal to AUVMPC_GUIDANCE_ACCEPTANCE_RADIUS_DEFAULT)."""
+DEFAULT_MODEL = "c_auv4_surrogate"
+
+GUIDANCE_LAWS = ("los", "pp")
+PRESETS = ("default", "paper")
+SCHEDULE_DISTANCES = ("path", "straight")
+SCHEDULE_SPEED_MAX = 100.0
+"""m/s, AUVMPC_SCHEDULE_SPEED_MAX: the largest floor speed the scheduler accepts."""
+SCHEDULE_SPAN_MAX = 1.0e7
+"""s, AUVMPC_SCHEDULE_SPAN_MAX: the longest schedule period the scheduler accepts."""
+
+TOP_LEVEL_FIELDS = ("name", "description", "acceptance_radius", "current", "initial_state",
+                    "waypoints", "duration", "model", "controller")
+TOP_LEVEL_REQUIRED = ("name", "waypoints")
+CURRENT_FIELDS = ("speed", "direction_deg")
+INITIAL_STATE_FIELDS = ("x", "y", "psi_deg", "u", "v", "r")
+WAYPOINT_FIELDS = ("x", "y", "t")
+CONTROLLER_FIELDS = ("preset", "guidance", "lookahead", "horizon", "horizon_steps", "kmax",
+                     "weights", "schedule_period", "min_surge_speed", "schedule_distance",
+                     "replan_at_switch", "use_current")
+WEIGHT_SIZES = {"terminal": 3, "stage": 3, "thrust": None, "rudder": 2, "dummy": 3}
+"""Keys of controller.weights and their lengths (None: a single number)."""
+
+
+class MissionError(ValueError):
+    """A mission file breaks a rule of docs/MISSION_FORMAT.md. ``str()`` is
+    ``"<file>: <field>: <rule>"``; the parts are kept as attributes."""
+
+    def __init__(self, file: str, field_path: str, rule: str) -> None:
+        super().__init__(f"{file}: {field_path}: {rule}")
+        self.file = file
+        self.field = field_path
+        self.rule = rule
+
+
+@dataclass(frozen=True)
+class Limits:
+    """Compile-time sizes of the library a mission must fit (config.h)."""
+
+    waypoints_max: int = 64   # AUVMPC_WAYPOINTS_MAX
+    horizon_steps_max: int = 32  # AUVMPC_N_MAX
+    kmax_max: int = 10        # AUVMPC_KMAX_MAX
+
+
+def library_limits(native: Any) -> Limits:
+    """The sizes compiled into a loaded library, read from its struct layout (the macros are
+    not visible to cffi, the arrays they size are)."""
+    def length(struct: str, member: str) -> int:
+        return int(dict(native.ffi.typeof(struct).fields)[member].type.length)
+
+    return Limits(waypoints_max=length("auvmpc_waypoint_manager", "waypoints"),
+                  horizon_steps_max=length("auvmpc_cgmres", "points"),
+                  kmax_max=length("auvmpc_gmres_workspace", "givens_cos"))
+
+
+@dataclass(frozen=True)
+class Waypoint:
+    x: float
+    y: float
+    t: float
+
+
+@dataclass(frozen=True)
+class Mission:
+    """A validated mission with every default filled in (SI units, angles in degrees as in the
+    file)."""
+
+    file: str                      # the path as given, used in messages and reports
+    name: str
+    description: str
+    acceptance_radius: float       # m
+    current_speed: float           # m/s (0: no current)
+    current_direction_deg: float   # deg, the direction the water flows toward
+    has_current: bool
+    initial_state: dict[str, float]  # x, y, psi_deg, u, v, r
+    waypoints: tuple[Waypoint, ...]
+    duration: float                # s simulated from waypoints[0].t
+    model: Union[str, dict[str, Any]]  # a data-file name or an inline parameter object
+    controller: dict[str, Any] = field(default_factory=dict)  # validated overrides
+
+    @property
+    def start_time(self) -> float:
+        return self.waypoints[0].t
+
+    def model_path(self) -> Optional[Path]:
+        """The parameter file of a named model, None for an inline one."""
+        return model_file(self.model) if isinstance(self.model, str) else None
+
+
+# ---- JSON with duplicate-key detection ---------------------------------------------------------
+class _Object(dict):
+    """A JSON object that remembers keys given twice (json keeps the last silently)."""
+
+    duplicates: tuple[str, ...] = ()
+
+
+def _object_pairs(pairs: list[tuple[str, Any]]) -> _Object:
+    obj = _Object()
+    seen: list[str] = []
+    for key, value in pairs:
+        if key in obj:
+            seen.append(key)
+        obj[key] = value
+    obj.duplicates = tuple(seen)
+    return obj
+
+
+# ---- the checker -------------------------------------------------------------------------------
+def _kind(value: Any) -> str:
+    if value is None:
+        return "null"
+    if isinstance(value, bool):
+        return "a boolean"
+    if isinstance(value, (int, float)):
+        return "a number"
+    if isinstance(value, str):
+        return f"a string ({value!r})" if len(value) <= 40 else "a string"
+    if isinstance(value, Mapping):
+        return "an object"
+    if isinstance(value, (list, tuple)):
+        return "an array"
+    return type(value).__name__
+
+
+def _fmt(value: float) -> str:
+    return f"{value:g}"
+
+
+class _Checker:
+    def __init__(self, file: str, limits: Limits) -> None:
+        self.file = file
+        self.limits = limits
+
+    def fail(self, where: str, rule: str) -> MissionError:
+        return MissionError(self.file, where, rule)
+
+    # -- shapes
+    def obj(self, where: str, value: Any, known: Sequence[str],
+            required: Sequence[str] = ()) -> Mapping[str, Any]:
+        if not isinstance(value, Mapping):
+            raise self.fail(where, f"must be an object, not {_kind(value)}")
+        prefix = f"{where}." if where else ""
+        for key in getattr(value, "duplicates", ()):
+            raise self.fail(prefix + key, "field given twice")
+        for key in value:
+            if key not in known:
+                raise self.fail(prefix + key, f"unknown field (known: {', '.join(known)})")
+        for key in required:
+            if key not in value:
+                raise self.fail(prefix + key, "missing required field")
+        return value
+
+    def number(self, where: str, value: Any) -> float:
+        if isinstance(value, bool) or not isinstance(value, (int, float)):
+            raise self.fail(where, f"must be a number, not {_kind(value)}")
+        number = float(value)
+        if not math.isfinite(number):
+            raise self.fail(where, f"must be a finite number, not {value!r}")
+        return number
+
+    def positive(self, where: str, value: Any, what: str = "") -> float:
+        number = self.number(where, value)
+        if not number > 0.0:
+            raise self.fail(where, f"{what or 'must be'} > 0 (got {_fmt(number)})")
+        return number
+
+    def non_negative(self, where: str, value: Any) -> float:
+        number = self.number(where, value)
+        if number < 0.0:
+            raise self.fail(where, f"must be >= 0 (got {_fmt(number)})")
+        return number
+
+    def integer(self, where: str, value: Any, lo: int, hi: int, limit: str) -> int:
+        if isinstance(value, bool) or not isinstance(value, int):
+            if isinstance(value, float) and not math.isfinite(value):
+                raise self.fail(where, f"must be a finite integer, not {value!r}")
+            raise self.fail(where, f"must be an integer, not {_kind(value)}"
+                            + (f" {value!r}" if isinstance(value, float) else ""))
+        if not lo <= value <= hi:
+            raise self.fail(where, f"must be in {lo}..{hi} ({limit}), got {value}")
+        return int(value)
+
+    def string(self, where: str, value: Any) -> str:
+        if not isinstance(value, str):
+            raise self.fail(where, f"must be a string, not {_kind(value)}")
+        return value
+
+    def choice(self, where: str, value: Any, choices: Sequence[str]) -> str:
+        text = self.string(where, value)
+        if text not in choices:
+            raise self.fail(where, f"must be one of {', '.join(map(repr, choices))}, "
+                            f"not {text!r}")
+        return text
+
+    def boolean(self, where: str, value: Any) -> bool:
+        if not isinstance(value, bool):
+            raise self.fail(where, f"must be true or false, not {_kind(value)}")
+        return value
+
+    def vector(self, where: str, value: Any, size: int) -> list[float]:
+        if not isinstance(value, (list, tuple)):
+            raise self.fail(where, f"must be an array of {size} numbers, not {_kind(value)}")
+        if len(value) != size:
+            raise self.fail(where, f"must hold {size} numbers, not {len(value)}")
+        return [self.number(f"{where}[{i}]", v) for i, v in enumerate(value)]
+
+    # -- sections
+    def current(self, value: Any) -> tuple[float, float]:
+        obj = self.obj("current", value, CURRENT_FIELDS, CURRENT_FIELDS)
+        speed = self.number("current.speed", obj["speed"])
+        if speed < 0.0:
+            raise self.fail("current.speed", f"speed must be >= 0 (got {_fmt(speed)})")
+        return speed, self.number("current.direction_deg", obj["direction_deg"])
+
+    def waypoints(self, value: Any, radius: float) -> tuple[Waypoint, ...]:
+        if not isinstance(value, (list, tuple)):
+            raise self.fail("waypoints", f"must be an array of waypoints, not {_kind(value)}")
+        if len(value) < 2:
+            raise self.fail("waypoints", f"at least 2 waypoints are required (got {len(value)})")
+        if len(value) > self.limits.waypoints_max:
+            raise self.fail("waypoints", f"at most {self.limits.waypoints_max} waypoints fit the "
+                            f"library (AUVMPC_WAYPOINTS_MAX), got {len(value)}")
+        points: list[Waypoint] = []
+        for i, item in enumerate(value):
+            where = f"waypoints[{i}]"
+            obj = self.obj(where, item, WAYPOINT_FIELDS, WAYPOINT_FIELDS)
+            point = Waypoint(*(self.number(f"{where}.{k}", obj[k]) for k in WAYPOINT_FIELDS))
+            if points:
+                prev = points[-1]
+                if not point.t > prev.t:
+                    raise self.fail(f"{where}.t", "times must be strictly increasing "
+                                    f"({_fmt(point.t)} after {_fmt(prev.t)})")
+                gap = math.hypot(point.x - prev.x, point.y - prev.y)
+                if not gap > radius:
+                    raise self.fail(where, f"consecutive waypoints must be farther apart than "
+                                    f"the acceptance radius ({gap:.3g} m from waypoints[{i - 1}],"
+                                    f" radius {_fmt(radius)} m)")
+            points.append(point)
+        return tuple(points)
+
+    def initial_state(self, value: Any, default: dict[str, float]) -> dict[str, float]:
+        obj = self.obj("initial_state", value, INITIAL_STATE_FIELDS)
+        state = dict(default)
+        for key in INITIAL_STATE_FIELDS:
+            if key in obj:
+                state[key] = self.number(f"initial_state.{key}", obj[key])
+        return state
+
+    def model(self, value: Any) -> Union[str, dict[str, Any]]:
+        if isinstance(value, Mapping):
+            return dict(value)
+        name = self.string("model", value)
+        stem = name[:-5] if name.endswith(".json") else name
+        if model_file(name) is None or stem not in known_models():
+            known = ", ".join(known_models()) or "none"
+            raise self.fail("model", f"unknown model {name!r}: no parameter file "
+                            f"{name}.json in {paths.data_dir()} (known: {known})")
+        return name
+
+    def weights(self, value: Any) -> dict[str, Any]:
+        obj = self.obj("controller.weights", value, tuple(WEIGHT_SIZES))
+        out: dict[str, Any] = {}
+        for key, size in WEIGHT_SIZES.items():
+            if key not in obj:
+                continue
+            where = f"controller.weights.{key}"
+            values = ([self.number(where, obj[key])] if size is None
+                      else self.vector(where, obj[key], size))
+            for i, v in enumerate(values):
+                at = where if size is None else f"{where}[{i}]"
+                if key == "dummy" and not v > 0.0:
+                    raise self.fail(at, f"dummy weights must be > 0 (got {_fmt(v)})")
+                if v < 0.0:
+                    raise self.fail(at, f"weights must be >= 0 (got {_fmt(v)})")
+            out[key] = values[0] if size is None else values
+        return out
+
+    def controller(self, value: Any) -> dict[str, Any]:
+        obj = self.obj("controller", value, CONTROLLER_FIELDS)
+        lim = self.limits
+        out: dict[str, Any] = {}
+        for key, item in obj.items():
+            where = f"controller.{key}"
+            if key == "preset":
+                out[key] = self.choice(where, item, PRESETS)
+            elif key == "guidance":
+                out[key] = self.choice(where, item, GUIDANCE_LAWS)
+            elif key == "schedule_distance":
+                out[key] = self.choice(where, item, SCHEDULE_DISTANCES)
+            elif key in ("lookahead", "horizon"):
+                out[key] = self.positive(where, item)
+            elif key == "schedule_period":
+                period = self.positive(where, item)
+                if period > SCHEDULE_SPAN_MAX:
+                    raise self.fail(where, f"must be at most {_fmt(SCHEDULE_SPAN_MAX)} s "
+                                    f"(AUVMPC_SCHEDULE_SPAN_MAX), got {_fmt(period)}")
+                out[key] = period
+            elif key == "horizon_steps":
+                out[key] = self.integer(where, item, 1, lim.horizon_steps_max, "AUVMPC_N_MAX")
+            elif key == "kmax":
+                out[key] = self.integer(where, item, 1, lim.kmax_max, "AUVMPC_KMAX_MAX")
+            elif key == "min_surge_speed":
+                speed = self.non_negative(where, item)
+                if speed > SCHEDULE_SPEED_MAX:
+                    raise self.fail(where, f"must be at most {_fmt(SCHEDULE_SPEED_MAX)} m/s "
+                                    f"(AUVMPC_SCHEDULE_SPEED_MAX), got {_fmt(speed)}")
+                out[key] = speed
+            elif key in ("replan_at_switch", "use_current"):
+                out[key] = self.boolean(where, item)
+            elif key == "weights":
+                out[key] = self.weights(item)
+        return out
+
+    def mission(self, document: Any) -> Mission:
+        doc = self.obj("", document, TOP_LEVEL_FIELDS, TOP_LEVEL_REQUIRED) \
+            if isinstance(document, Mapping) else None
+        if doc is None:
+            raise self.fail("(top level)", f"must be an object, not {_kind(document)}")
+        name = self.string("name", doc["name"])
+        if not name.strip():
+            raise self.fail("name", "must not be empty")
+        description = self.string("description", doc.get("description", ""))
+        radius = (self.positive("acceptance_radius", doc["acceptance_radius"],
+                                "acceptance radius must be")
+                  if "acceptance_radius" in doc else DEFAULT_ACCEPTANCE_RADIUS)
+        has_current = "current" in doc
+        speed, direction = self.current(doc["current"]) if has_current else (0.0, 0.0)
+        waypoints = self.waypoints(doc["waypoints"], radius)
+        first, second = waypoints[0], waypoints[1]
+        default_state = {"x": first.x, "y": first.y,
+                         "psi_deg": math.degrees(math.atan2(second.y - first.y,
+                                                            second.x - first.x)),
+                         "u": 0.0, "v": 0.0, "r": 0.0}
+        state = (self.initial_state(doc["initial_state"], default_state)
+                 if "initial_state" in doc else default_state)
+        duration = (self.positive("duration", doc["duration"], "duration must be")
+                    if "duration" in doc
+                    else waypoints[-1].t - waypoints[0].t + DURATION_MARGIN)
+        model = self.model(doc["model"]) if "model" in doc else DEFAULT_MODEL
+        controller = self.controller(doc["controller"]) if "controller" in doc else {}
+        return Mission(file=self.file, name=name, description=description,
+                       acceptance_radius=radius, current_speed=speed,
+                       current_direction_deg=direction, has_current=has_current,
+                       initial_state=state, waypoints=waypoints, duration=duration,
+                       model=model, controller=controller)
+
+
+# ---- models ------------------------------------------------------------------------------------
+def model_file(name: str) -> Optional[Path]:
+    """``<data dir>/<name>.json`` if @p name is a plain file name that exists there."""
+    stem = name[:-5] if name.endswith(".json") else name
+    if not stem or "/" in stem or "\\" in stem or stem.startswith("."):
+        return None
+    path = paths.data_dir() / f"{stem}.json"
+    return path if path.is_file() else None
+
+
+def known_models() -> list[str]:
+    """Names of the parameter files in the data directory (files with a "bounds" object)."""
+    names = []
+    for path in sorted(paths.data_dir().glob("*.json")):
+        try:
+            document = json.loads(path.read_text())
+        except (OSError, ValueError):
+            continue
+        if isinstance(document, dict) and isinstance(document.get("bounds"), dict):
+            names.append(path.stem)
+    return names
+
+
+# ---- entry points ------------------------------------------------------------------------------
+def parse_mission(text: str, file: str = "<mission>", limits: Optional[Limits] = None) -> Mission:
+    """Validates the JSON text of a mission; @p file names it in messages."""
+    try:
+        document = json.loads(text, object_pairs_hook=_object_pairs)
+    except json.JSONDecodeError as exc:
+        raise MissionError(file, f"line {exc.lineno} column {exc.colno}",
+                           f"not valid JSON: {exc.msg}") from None
+    except RecursionError:
+        raise MissionError(file, "(top level)", "not valid JSON: nested too deeply") from None
+    return _Checker(file, limits or Limits()).mission(document)
+
+
+def load_mission(path: Union[str, Path], limits: Optional[Limits] = None) -> Mission:
+    """Reads and validates the mission file @p path; raises MissionError on any breach.
+    @p limits: the library's sizes (``library_limits(native)``); default: config.h's defaults."""
+    file = str(path)
+    try:
+        text = Path(path).read_text(encoding="utf-8")
+    except FileNotFoundError:
+        raise MissionError(file, "(file)", "file not found") from None
+    except (OSError, UnicodeDecodeError) as exc:
+        raise MissionError(file, "(file)", f"cannot be read: {exc}") from None
+    return parse_mission(text, file, limits)

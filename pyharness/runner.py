@@ -1,0 +1,365 @@
+"""Runs a validated mission through the C library: the autopilot flying the plant in C
+(``auvmpc_sim_run``, include/auvmpc/sim.h), samples and arrivals back as numpy.
+
+Two phases, so that every error surfaces before anything runs:
+
+``prepare(mission, guidance, preset, real)``
+    builds the ``auvmpc_model`` (a parameter file of the data directory or the mission's inline
+    object, via ``pyharness.params``), the ``auvmpc_autopilot_settings`` of the preset and the
+    guidance law with the mission's overrides written into the cffi struct, the waypoints, and
+    the ``auvmpc_sim_config``; then runs ``auvmpc_autopilot_init`` and ``auvmpc_sim_steps`` on
+    it once as a dry check. Any rejection raises ``MissionError`` naming the field.
+``execute(prepared)``
+    one ``auvmpc_sim_run`` over the whole mission into a buffer of ``auvmpc_sim_steps`` samples,
+    converted to a :class:`Run` (dict of numpy arrays plus the summary).
+
+Choices: ``plant_substeps = 1`` (one RK4 step of the plant per 0.1 s control period, allowed by
+the issue); the DVL water track is measured (``water_velocity = 1``, the library default);
+``stop_at_completion = 1``: the run ends at the step that completes the mission (the last
+sample is that step, so the plots end on the arrival at the last waypoint), and the statistics
+of the result file cover the mission only, not a drift after it.
+
+Progress: ``auvmpc_sim_run`` cannot be continued from Python in chunks without re-integrating
+(its result does not return the plant state after the last step), so progress is shown per
+run, see :func:`run_all`.
+"""
+
+from __future__ import annotations
+
+import math
+import sys
+import time
+from collections.abc import Callable, Iterable, Sequence
+from dataclasses import dataclass, field
+from typing import Any, Optional
+
+import numpy as np
+
+from pyharness import params as params_module
+from pyharness.mission import Mission, MissionError, library_limits
+from pyharness.native import AuvmpcError, Native, load
+
+LAW_CODES = {"los": "AUVMPC_GUIDANCE_LOS", "pp": "AUVMPC_GUIDANCE_PURE_PURSUIT"}
+PRESET_CODES = {"default": "AUVMPC_PRESET_DEFAULT", "paper": "AUVMPC_PRESET_PAPER"}
+DISTANCE_CODES = {"path": "AUVMPC_SCHEDULE_DISTANCE_PATH",
+                  "straight": "AUVMPC_SCHEDULE_DISTANCE_STRAIGHT"}
+LAW_NAMES = {"los": "LOS", "pp": "PP"}
+
+# controller key -> (member path in auvmpc_autopilot_settings)
+_SCALAR_OVERRIDES = {
+    "lookahead": ("guidance", "lookahead"),
+    "horizon": ("solver", "horizon"),
+    "horizon_steps": ("solver", "horizon_steps"),
+    "kmax": ("solver", "kmax"),
+    "schedule_period": ("schedule", "period"),
+    "min_surge_speed": ("schedule", "min_surge_speed"),
+}
+_FLAG_OVERRIDES = {"replan_at_switch": ("schedule", "replan_at_switch"),
+                   "use_current": ("schedule", "use_current")}
+
+
+def cdata_to_python(ffi: Any, value: Any) -> Any:
+    """A cffi struct or array (or a scalar) as plain dicts, lists and numbers."""
+    if isinstance(value, (int, float)):
+        return value
+    ctype = ffi.typeof(value)
+    if ctype.kind == "struct":
+        return {name: cdata_to_python(ffi, getattr(value, name)) for name, _ in ctype.fields}
+    if ctype.kind == "array":
+        return [cdata_to_python(ffi, item) for item in value]
+    return value
+
+
+def _sample_dtype(native: Native) -> np.dtype:
+    """numpy view of ``auvmpc_sim_sample`` built from cffi's layout (names, offsets, size)."""
+    ffi = native.ffi
+    names, formats, offsets = [], [], []
+    for name, fld in ffi.typeof("auvmpc_sim_sample").fields:
+        ctype = fld.type
+        shape: tuple[int, ...] = ()
+        if ctype.kind == "array":
+            shape, ctype = (ctype.length,), ctype.item
+        if ctype.kind == "enum" or ctype.cname == "int":
+            base = np.dtype(f"i{ffi.sizeof('int')}")
+        elif ctype.cname in ("double", "float"):
+            base = np.dtype(np.float64 if ctype.cname == "double" else np.float32)
+        else:
+            raise TypeError(f"auvmpc_sim_sample.{name}: unexpected type {ctype.cname}")
+        names.append(name)
+        formats.append((base, shape) if shape else base)
+        offsets.append(fld.offset)
+    return np.dtype({"names": names, "formats": formats, "offsets": offsets,
+                     "itemsize": ffi.sizeof("auvmpc_sim_sample")})
+
+
+@dataclass
+class Prepared:
+    """Everything one run needs, validated by the library."""
+
+    mission: Mission
+    guidance: str
+    preset: str
+    native: Native
+    model: Any        # auvmpc_model * (controller and plant: the same vehicle)
+    settings: Any     # auvmpc_autopilot_settings *
+    waypoints: Any    # auvmpc_waypoint[]
+    config: Any       # auvmpc_sim_config *
+    steps: int        # samples the run needs at most
+
+    @property
+    def real(self) -> str:
+        return self.native.real
+
+    @property
+    def label(self) -> str:
+        return f"{self.guidance}/{self.preset}/{self.real}"
+
+
+@dataclass
+class Arrival:
+    wp: int                  # numbered from 1 as in Table 2 (wp 1 is the start)
+    scheduled: float         # s
+    actual: Optional[float]  # s, None if never reached
+    missed: bool             # reached by a pass-by without entering the circle
+
+    @property
+    def lag(self) -> Optional[float]:
+        return None if self.actual is None else self.actual - self.scheduled
+
+
+@dataclass
+class Run:
+    """One finished run: the samples as numpy arrays (one entry per control step) and the
+    summary. ``data`` holds every member of ``auvmpc_sim_sample`` under its C name (``state``
+    N x 6, ``inputs`` N x 3, ``psi_d``, ``surge_speed_d``, ``thrust_nominal``, ``cross_track``,
+    ``residual``, ``step_time_us``, ``active_waypoint``, ``switched``, ``status``, ...) plus
+    ``rpm`` (propeller speed from the commanded thrust, Eq. 11, rev/min)."""
+
+    mission: Mission
+    guidance: str
+    preset: str
+    real: str
+    data: dict[str, np.ndarray]
+    arrivals: list[Arrival]
+    completed: bool
+    steps: int
+    end_time: float
+    out_of_bounds: int
+    non_finite: int
+    step_status_counts: dict[str, int]
+    plant_status: str
+    schedule_updates: int
+    schedule_infeasible: int
+    bounds: dict[str, tuple[float, float]]  # F_T (N), delta2, delta4 (rad)
+    settings: dict[str, Any]
+    sampling_time: float
+    wall_s: float
+    status_names: dict[int, str] = field(default_factory=dict)
+
+    def __getitem__(self, key: str) -> np.ndarray:
+        return self.data[key]
+
+    @property
+    def t(self) -> np.ndarray:
+        return self.data["t"]
+
+    @property
+    def label(self) -> str:
+        return f"{self.guidance}/{self.preset}/{self.real}"
+
+    def update_mask(self) -> np.ndarray:
+        """Steps in which the NMPC updated (not the completion step, not a rejected
+        measurement)."""
+        skip = [code for code, name in self.status_names.items()
+                if name in ("mission_complete", "non_finite")]
+        return ~np.isin(self.data["status"], skip)
+
+    def arrival_time(self, wp: int) -> Optional[float]:
+        """Arrival time of waypoint @p wp (numbered from 1; wp 1 is the start time)."""
+        if wp == 1:
+            return self.mission.waypoints[0].t
+        return self.arrivals[wp - 2].actual
+
+
+# ---- building the C inputs ---------------------------------------------------------------------
+def _model(native: Native, mission: Mission) -> Any:
+    source = mission.model_path() if isinstance(mission.model, str) else mission.model
+    try:
+        return params_module.build_model(native, source)
+    except params_module.ParameterError as exc:
+        raise MissionError(mission.file, "model", f"bad parameters: {exc}") from None
+    except AuvmpcError as exc:
+        raise MissionError(mission.file, "model",
+                           f"rejected by the library ({exc.status_name})") from None
+
+
+def _settings(native: Native, mission: Mission, guidance: str, preset: str) -> Any:
+    lib, ffi = native.lib, native.ffi
+    settings = ffi.new("auvmpc_autopilot_settings *")
+    native.call("auvmpc_autopilot_settings_preset", getattr(lib, PRESET_CODES[preset]),
+                getattr(lib, LAW_CODES[guidance]), settings)
+    overrides = mission.controller
+    for key, (group, member) in _SCALAR_OVERRIDES.items():
+        if key in overrides:
+            setattr(getattr(settings, group), member, overrides[key])
+    for key, (group, member) in _FLAG_OVERRIDES.items():
+        if key in overrides:
+            setattr(getattr(settings, group), member, int(bool(overrides[key])))
+    if "schedule_distance" in overrides:
+        settings.schedule.distance = getattr(lib, DISTANCE_CODES[overrides["schedule_distance"]])
+    weights = settings.solver.weights
+    for key, value in overrides.get("weights", {}).items():
+        if isinstance(value, list):
+            for i, v in enumerate(value):
+                getattr(weights, key)[i] = v
+        else:
+            setattr(weights, key, value)
+    settings.acceptance_radius = mission.acceptance_radius
+    return settings
+
+
+def _check_settings(native: Native, mission: Mission, settings: Any) -> None:
+    """The C validators of each settings group, so a rejection names its group."""
+    checks = (("auvmpc_guidance_settings_validate", "guidance"),
+              ("auvmpc_schedule_settings_validate", "schedule"),
+              ("auvmpc_cgmres_settings_validate", "solver"))
+    for function, group in checks:
+        status = native.status(function, native.ffi.addressof(settings, group))
+        if status != native.lib.AUVMPC_STATUS_OK:
+            raise MissionError(mission.file, "controller", f"{group} settings rejected by the "
+                               f"{native.real} library ({function}: "
+                               f"{native.status_name(status)})")
+
+
+def _config(native: Native, mission: Mission) -> Any:
+    config = native.ffi.new("auvmpc_sim_config *")
+    native.call("auvmpc_sim_config_default", config)
+    config.current.speed = mission.current_speed
+    config.current.direction = math.radians(mission.current_direction_deg)
+    s = mission.initial_state
+    for i, value in enumerate((s["x"], s["y"], math.radians(s["psi_deg"]), s["u"], s["v"],
+                               s["r"])):
+        config.initial_state[i] = value
+    config.start_time = mission.start_time
+    config.duration = mission.duration
+    config.plant_substeps = 1
+    config.water_velocity = 1
+    config.stop_at_completion = 1
+    return config
+
+
+def prepare(mission: Mission, guidance: str, preset: str, real: str = "double") -> Prepared:
+    """Builds and checks one run (see the module doc). Raises MissionError on any rejection."""
+    native = load(real)
+    limits = library_limits(native)
+    if len(mission.waypoints) > limits.waypoints_max:
+        raise MissionError(mission.file, "waypoints", f"at most {limits.waypoints_max} "
+                           f"waypoints fit the {real} library (AUVMPC_WAYPOINTS_MAX), got "
+                           f"{len(mission.waypoints)}")
+    model = _model(native, mission)
+    settings = _settings(native, mission, guidance, preset)
+    _check_settings(native, mission, settings)
+    waypoints = native.ffi.new("auvmpc_waypoint[]", [
+        {"x": w.x, "y": w.y, "t": w.t} for w in mission.waypoints])
+    config = _config(native, mission)
+    probe = native.ffi.new("auvmpc_autopilot *")
+    status = native.status("auvmpc_autopilot_init", probe, model, settings, waypoints,
+                           len(mission.waypoints))
+    if status != native.lib.AUVMPC_STATUS_OK:
+        raise MissionError(mission.file, "waypoints", "mission rejected by the library "
+                           f"(auvmpc_autopilot_init: {native.status_name(status)})")
+    steps = native.ffi.new("int *")
+    status = native.status("auvmpc_sim_steps", probe, config, steps)
+    if status != native.lib.AUVMPC_STATUS_OK:
+        raise MissionError(mission.file, "duration", "run rejected by the library "
+                           f"(auvmpc_sim_steps: {native.status_name(status)})")
+    return Prepared(mission=mission, guidance=guidance, preset=preset, native=native,
+                    model=model, settings=settings, waypoints=waypoints, config=config,
+                    steps=int(steps[0]))
+
+
+# ---- running -----------------------------------------------------------------------------------
+def execute(prepared: Prepared) -> Run:
+    """Initialises a fresh autopilot and flies the whole mission in one ``auvmpc_sim_run``."""
+    native, mission = prepared.native, prepared.mission
+    ffi, lib = native.ffi, native.lib
+    autopilot = ffi.new("auvmpc_autopilot *")  # ~24 kB: on the heap, never on a stack
+    native.call("auvmpc_autopilot_init", autopilot, prepared.model, prepared.settings,
+                prepared.waypoints, len(mission.waypoints))
+    samples = ffi.new("auvmpc_sim_sample[]", prepared.steps)
+    result = ffi.new("auvmpc_sim_result *")
+    start = time.perf_counter()
+    native.call("auvmpc_sim_run", autopilot, prepared.model, prepared.config, samples,
+                prepared.steps, result)
+    wall_s = time.perf_counter() - start
+
+    count = int(result.samples)
+    raw = np.frombuffer(ffi.buffer(samples), dtype=_sample_dtype(native), count=count)
+    data = {name: np.array(raw[name]) for name in raw.dtype.names}
+    rev = ffi.new("auvmpc_real *")
+    rpm = np.empty(count, dtype=native.np_dtype)
+    for k, thrust in enumerate(data["inputs"][:, 0].tolist()):
+        native.call("auvmpc_model_propeller_speed", prepared.model, thrust, rev)
+        rpm[k] = rev[0] * 60.0
+    data["rpm"] = rpm
+
+    arrivals = []
+    reached, when, missed = ffi.new("int *"), ffi.new("auvmpc_real *"), ffi.new("int *")
+    for i in range(1, len(mission.waypoints)):
+        native.call("auvmpc_waypoint_manager_arrival", ffi.addressof(autopilot.manager), i,
+                    reached, when, missed)
+        arrivals.append(Arrival(wp=i + 1, scheduled=mission.waypoints[i].t,
+                                actual=float(when[0]) if reached[0] else None,
+                                missed=bool(missed[0])))
+
+    names = {code: native.status_name(code) for code in range(lib.AUVMPC_STATUS_COUNT)}
+    p = prepared.model.p
+    return Run(
+        mission=mission, guidance=prepared.guidance, preset=prepared.preset, real=native.real,
+        data=data, arrivals=arrivals, completed=bool(result.completed), steps=int(result.steps),
+        end_time=float(result.end_time), out_of_bounds=int(result.out_of_bounds),
+        non_finite=int(result.non_finite),
+        step_status_counts={names[c]: int(result.status_counts[c]) for c in names
+                            if result.status_counts[c] > 0},
+        plant_status=native.status_name(result.plant_status),
+        schedule_updates=int(autopilot.scheduler.updates),
+        schedule_infeasible=int(autopilot.scheduler.infeasible),
+        bounds={"F_T": (float(p.F_T_min), float(p.F_T_max)),
+                "delta2": (float(p.delta2_min), float(p.delta2_max)),
+                "delta4": (float(p.delta4_min), float(p.delta4_max))},
+        settings=cdata_to_python(ffi, prepared.settings[0]),
+        sampling_time=float(prepared.settings.solver.sampling_time), wall_s=wall_s,
+        status_names=names)
+
+
+def _progress(items: Sequence[Prepared]) -> Iterable[Prepared]:
+    """@p items with a tqdm bar (one tick per run) when tqdm is installed and both stdout and
+    stderr are terminals; the items unchanged otherwise."""
+    if not (sys.stdout.isatty() and sys.stderr.isatty()) or len(items) < 1:
+        return items
+    try:
+        from tqdm import tqdm
+    except ImportError:
+        return items
+    return tqdm(items, desc="mission runs", unit="run", leave=False)
+
+
+def run_all(prepared: Sequence[Prepared],
+            on_run: Optional[Callable[[Run], None]] = None) -> list[Run]:
+    """Executes every prepared run in order (a progress bar per run, see _progress)."""
+    runs = []
+    bar = _progress(prepared)
+    for item in bar:
+        if hasattr(bar, "set_postfix_str"):
+            bar.set_postfix_str(item.label)
+        run = execute(item)
+        runs.append(run)
+        if on_run is not None:
+            on_run(run)
+    return runs
+
+
+def fly(mission: Mission, guidance: str = "los", preset: str = "default",
+        real: str = "double") -> Run:
+    """prepare + execute of one run (for scripts and tests)."""
+    return execute(prepare(mission, guidance, preset, real))
