@@ -500,9 +500,9 @@ auvmpc_status auvmpc_model_propeller_speed(const auvmpc_model *model, auvmpc_rea
     return AUVMPC_STATUS_OK;
 }
 
-static auvmpc_real surge_resistance(const auvmpc_model *model, auvmpc_real u)
+auvmpc_real auvmpc_model_surge_resistance(const auvmpc_model *model, auvmpc_real u)
 {
-    return -model->p.X_u * u + model->p.D_quad * AUVMPC_TANH(AUVMPC_R(10.0) * u) * u * u;
+    return (-model->p.X_u + model->p.D_quad * tanh10(u) * u) * u;
 }
 
 auvmpc_status auvmpc_model_thrust_for_surge_speed(const auvmpc_model *model,
@@ -516,7 +516,7 @@ auvmpc_status auvmpc_model_thrust_for_surge_speed(const auvmpc_model *model,
     if (!AUVMPC_ISFINITE(surge_speed)) {
         return AUVMPC_STATUS_NON_FINITE;
     }
-    f = surge_resistance(model, surge_speed);
+    f = auvmpc_model_surge_resistance(model, surge_speed);
     if (!AUVMPC_ISFINITE(f)) {
         return AUVMPC_STATUS_NON_FINITE;
     }
@@ -543,16 +543,16 @@ auvmpc_status auvmpc_model_steady_surge_speed(const auvmpc_model *model, auvmpc_
     /* The resistance is odd in u and monotone (X_u <= 0 and D_quad >= 0 are validated).
      * Bracket by doubling, then bisect: both loops have fixed bounds. */
     hi = AUVMPC_R(1.0);
-    for (i = 0; i < 64 && surge_resistance(model, hi) < AUVMPC_FABS(thrust); ++i) {
+    for (i = 0; i < 64 && auvmpc_model_surge_resistance(model, hi) < AUVMPC_FABS(thrust); ++i) {
         hi *= AUVMPC_R(2.0);
     }
-    if (surge_resistance(model, hi) < AUVMPC_FABS(thrust)) {
+    if (auvmpc_model_surge_resistance(model, hi) < AUVMPC_FABS(thrust)) {
         return AUVMPC_STATUS_NO_SOLUTION;
     }
     lo = AUVMPC_R(0.0);
     for (i = 0; i < SURGE_BISECTION_ITERATIONS; ++i) {
         mid = AUVMPC_R(0.5) * (lo + hi);
-        if (surge_resistance(model, mid) < AUVMPC_FABS(thrust)) {
+        if (auvmpc_model_surge_resistance(model, mid) < AUVMPC_FABS(thrust)) {
             lo = mid;
         } else {
             hi = mid;

@@ -45,13 +45,14 @@ auvmpc_status auvmpc_schedule_settings_preset(auvmpc_preset preset,
     }
     s.period = AUVMPC_SCHEDULE_PERIOD_DEFAULT;
     s.min_surge_speed = AUVMPC_SCHEDULE_MIN_SPEED_DEFAULT;
-    /* 32 steps: 3 mm over any horizon (see STEP_PER_TAU). 24 halvings of the ~190 N thrust
-     * bracket: 1e-5 N, a few hundredths of a millimetre of distance. */
-    s.rk4_steps = AUVMPC_SCHEDULE_RK4_STEPS_MAX < 32 ? AUVMPC_SCHEDULE_RK4_STEPS_MAX : 32;
+    /* 16 steps: 2.5 cm over any horizon (3 mm with 32, see STEP_PER_TAU), far below what the
+     * vehicle's arrival resolves (one control period is 18 cm) at half the cost. 24 halvings
+     * of the ~190 N thrust bracket: 1e-5 N, a few hundredths of a millimetre of distance. */
+    s.rk4_steps = AUVMPC_SCHEDULE_RK4_STEPS_MAX < 16 ? AUVMPC_SCHEDULE_RK4_STEPS_MAX : 16;
     s.bisection_iterations =
         AUVMPC_SCHEDULE_BISECTIONS_MAX < 24 ? AUVMPC_SCHEDULE_BISECTIONS_MAX : 24;
-    /* A plan of 27 simulations over 7 control steps: each step then costs about as much as
-     * 1.3 NMPC updates instead of 30 (README, embedded budget). */
+    /* A plan of 27 simulations over 7 control steps instead of one: a step that carries a
+     * part of a plan then costs less than twice a plain step (README). */
     s.simulations_per_step = 4;
     if (preset == AUVMPC_PRESET_PAPER) {
         /* Sec. 2.2 as written: "updated every 20 s by using straight-ahead simulation". */
@@ -96,11 +97,11 @@ auvmpc_status auvmpc_schedule_settings_validate(const auvmpc_schedule_settings *
 
 /* ---- straight-ahead surge model ----------------------------------------------------------- */
 
-/* Surge resistance -X_u u + D_quad tanh(10 u) u^2: odd and increasing in u (X_u <= 0 and
+/* Surge resistance: the model's own kernel, odd and increasing in u (X_u <= 0 and
  * D_quad >= 0 are validated by the model). */
-static auvmpc_real resistance(const auvmpc_model_params *p, auvmpc_real u)
+static auvmpc_real resistance(const auvmpc_model *model, auvmpc_real u)
 {
-    return -p->X_u * u + p->D_quad * AUVMPC_TANH(AUVMPC_R(10.0) * u) * u * u;
+    return auvmpc_model_surge_resistance(model, u);
 }
 
 /* d(resistance)/du at u >= 0; it grows with u, so its value at the top speed bounds the
@@ -117,19 +118,20 @@ static auvmpc_real resistance_slope(const auvmpc_model_params *p, auvmpc_real u)
 static auvmpc_real speed_bracket_top(const auvmpc_model *model)
 {
     const auvmpc_model_params *p = &model->p;
+    const auvmpc_model *m = model;
     const auvmpc_real f = AUVMPC_FABS(p->F_T_max) > AUVMPC_FABS(p->F_T_min)
                               ? AUVMPC_FABS(p->F_T_max)
                               : AUVMPC_FABS(p->F_T_min);
     auvmpc_real top = AUVMPC_R(1.0);
     int i;
-    for (i = 0; i < SPEED_DOUBLINGS && resistance(p, top) < f; ++i) {
+    for (i = 0; i < SPEED_DOUBLINGS && resistance(m, top) < f; ++i) {
         top *= AUVMPC_R(2.0);
     }
-    return resistance(p, top) < f ? AUVMPC_R(0.0) : top;
+    return resistance(m, top) < f ? AUVMPC_R(0.0) : top;
 }
 
 /* Steady straight-ahead speed for a thrust: fixed-count bisection on [0, top]. */
-static auvmpc_real steady_speed(const auvmpc_model_params *p, auvmpc_real thrust,
+static auvmpc_real steady_speed(const auvmpc_model *model, auvmpc_real thrust,
                                 auvmpc_real top)
 {
     const auvmpc_real f = AUVMPC_FABS(thrust);
@@ -137,7 +139,7 @@ static auvmpc_real steady_speed(const auvmpc_model_params *p, auvmpc_real thrust
     int i;
     for (i = 0; i < SPEED_BISECTIONS; ++i) {
         mid = AUVMPC_R(0.5) * (lo + hi);
-        if (resistance(p, mid) < f) {
+        if (resistance(model, mid) < f) {
             lo = mid;
         } else {
             hi = mid;
@@ -150,13 +152,13 @@ static auvmpc_real steady_speed(const auvmpc_model_params *p, auvmpc_real thrust
 /* What every simulation of one plan shares: auvmpc_schedule_sim (schedule.h) plus the
  * model's parameters. */
 typedef struct surge_sim {
-    const auvmpc_model_params *p;
+    const auvmpc_model *model;
     const auvmpc_schedule_sim *s;
 } surge_sim;
 
 static auvmpc_real surge_accel(const surge_sim *sim, auvmpc_real thrust, auvmpc_real u)
 {
-    return (thrust - resistance(sim->p, u)) * sim->s->inv_mass;
+    return (thrust - resistance(sim->model, u)) * sim->s->inv_mass;
 }
 
 /* Ground distance covered at constant thrust: RK4 on (u, s) with s' = u + c, then the rest of
@@ -268,7 +270,7 @@ static auvmpc_status finish_job(const auvmpc_model *model, auvmpc_schedule_job *
 {
     auvmpc_schedule_plan *plan = &job->plan;
     plan->surge_speed =
-        clamp(steady_speed(&model->p, plan->thrust, job->top), job->u_floor, job->u_max);
+        clamp(steady_speed(model, plan->thrust, job->top), job->u_floor, job->u_max);
     plan->feasible = plan->reason == AUVMPC_SCHEDULE_ON_TIME;
     job->stage = JOB_DONE;
     if (!AUVMPC_ISFINITE(plan->covered) || !AUVMPC_ISFINITE(plan->thrust) ||
@@ -284,7 +286,7 @@ static int job_advance(const auvmpc_model *model, auvmpc_schedule_job *job)
     surge_sim sim;
     auvmpc_schedule_plan *plan = &job->plan;
     auvmpc_real d;
-    sim.p = &model->p;
+    sim.model = model;
     sim.s = &job->sim;
     switch (job->stage) {
     case JOB_CHECK_TOP:
@@ -346,11 +348,11 @@ auvmpc_status auvmpc_schedule_job_start(auvmpc_schedule_job *job, const auvmpc_m
     }
     /* The thrust bracket: from what holds the floor speed (within the bounds) to full thrust. */
     j.f_hi = p->F_T_max;
-    j.f_lo = clamp(resistance(p, clamp(settings->min_surge_speed, AUVMPC_R(0.0), j.top)),
+    j.f_lo = clamp(resistance(model, clamp(settings->min_surge_speed, AUVMPC_R(0.0), j.top)),
                    p->F_T_min, p->F_T_max);
     j.lo = j.f_lo;
     j.hi = j.f_hi;
-    j.u_max = steady_speed(p, j.f_hi, j.top);
+    j.u_max = steady_speed(model, j.f_hi, j.top);
     j.u_floor = settings->min_surge_speed < j.u_max ? settings->min_surge_speed : j.u_max;
     j.request = *request;
     j.iterations = settings->bisection_iterations;

@@ -163,6 +163,11 @@ void auvmpc_model_kinetics(const auvmpc_model *model, const auvmpc_real nu[3],
                            const auvmpc_real inputs[3], auvmpc_kinetics_point *point,
                            auvmpc_real nu_dot[3]);
 
+/** Straight-ahead surge resistance -X_u u + D_quad tanh(10 u) u^2 at the water-relative surge
+ *  speed @p u (N): odd and increasing in u. The scheduler's straight-ahead simulations use it.
+ *  Unchecked hot-path kernel. */
+auvmpc_real auvmpc_model_surge_resistance(const auvmpc_model *model, auvmpc_real u);
+
 /** Vector-Jacobian products at @p point: with w = M^-T lambda,
  *  out_nu = (d nu_dot / d nu)^T lambda and out_inputs = (d nu_dot / d inputs)^T lambda.
  *  Unchecked hot-path kernel. */
