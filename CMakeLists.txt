@@ -26,6 +26,7 @@ option(AUVMPC_BUILD_BENCH "Build the benchmark programs" ${AUVMPC_TOP_LEVEL})
 option(AUVMPC_WERROR "Treat warnings as errors" ON)
 
 include(cmake/auvmpc_variants.cmake)
+include(cmake/auvmpc_robustness.cmake OPTIONAL)
 
 # The firmware library: everything but the simulator.
 file(GLOB AUVMPC_ALL_SOURCES CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/csrc/*.c)
@@ -57,7 +58,8 @@ add_library(auvmpc_data INTERFACE)
 target_include_directories(auvmpc_data INTERFACE
   $<BUILD_INTERFACE:${PROJECT_BINARY_DIR}/generated> $<INSTALL_INTERFACE:include>)
 
-if(EXISTS ${AUVMPC_SIM_SOURCES})
+# The simulator is host-side (POSIX clock): not built for a bare-metal cross target.
+if(EXISTS ${AUVMPC_SIM_SOURCES} AND NOT CMAKE_SYSTEM_NAME STREQUAL "Generic")
   foreach(real ${AUVMPC_REALS})
     auvmpc_library_for(${real} core)
     auvmpc_sim_library_for(${real} sim)
@@ -80,6 +82,8 @@ endif()
 if(AUVMPC_BUILD_BENCH AND EXISTS ${PROJECT_SOURCE_DIR}/bench/CMakeLists.txt)
   add_subdirectory(bench)
 endif()
+
+include(cmake/auvmpc_embedded.cmake OPTIONAL)
 
 if(EXISTS ${PROJECT_SOURCE_DIR}/cmake/auvmpc_install.cmake)
   include(cmake/auvmpc_install.cmake)

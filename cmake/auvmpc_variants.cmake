@@ -27,6 +27,11 @@ function(auvmpc_add_library target real kind sources)
   endif()
   set_target_properties(${target} PROPERTIES POSITION_INDEPENDENT_CODE ON)
   auvmpc_apply_c_settings(${target})
+  # The library never reads errno, so libm may skip setting it: sqrt becomes one instruction
+  # (VSQRT on a Cortex-M4F) instead of a call with an error path. Results are unchanged.
+  if(CMAKE_C_COMPILER_ID MATCHES "GNU|Clang")
+    target_compile_options(${target} PRIVATE -fno-math-errno)
+  endif()
   if(NOT WIN32)
     target_link_libraries(${target} PUBLIC m)
   endif()

@@ -123,7 +123,7 @@ auvmpc_status auvmpc_gmres_solve(auvmpc_gmres_workspace *ws, int n, auvmpc_gmres
 {
     auvmpc_real *v0;
     auvmpc_real beta, bnorm, residual;
-    int i, j, k, m = 0;
+    int i, k, m = 0;
     if (!arguments_ok(ws, n, op, b, x, kmax, tolerance)) {
         return AUVMPC_STATUS_INVALID_ARGUMENT;
     }
@@ -142,6 +142,7 @@ auvmpc_status auvmpc_gmres_solve(auvmpc_gmres_workspace *ws, int n, auvmpc_gmres
     }
     residual = beta;
     if (beta > AUVMPC_R(0.0)) {
+        int j;
         for (i = 0; i < n; ++i) {
             v0[i] /= beta;
         }

@@ -170,11 +170,13 @@ auvmpc_status auvmpc_sim_run(auvmpc_autopilot *autopilot, const auvmpc_model *mo
         auvmpc_measurement m;
         auvmpc_autopilot_output out;
         double t0, t1;
+        int code;
         measure(config, x, &m);
         t0 = wall_time_us();
         status = auvmpc_autopilot_step(autopilot, t, &m, &out);
         t1 = wall_time_us();
-        if ((int)status < 0 || (int)status >= (int)AUVMPC_STATUS_COUNT ||
+        code = (int)status;
+        if (code < 0 || code >= (int)AUVMPC_STATUS_COUNT ||
             status == AUVMPC_STATUS_INVALID_ARGUMENT || status == AUVMPC_STATUS_OUT_OF_DOMAIN ||
             status == AUVMPC_STATUS_NOT_INITIALIZED) {
             return status; /* the autopilot refused the run itself */

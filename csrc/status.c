@@ -19,8 +19,11 @@ const char *auvmpc_status_name(auvmpc_status status)
         "mission_complete",
         "buffer_too_small",
     };
-    if ((int)status < 0 || (int)status >= (int)AUVMPC_STATUS_COUNT) {
+    /* Through an int: with short enums (arm-none-eabi) the enum is unsigned and a direct
+     * comparison with 0 would be always false (-Wtype-limits). */
+    const int code = (int)status;
+    if (code < 0 || code >= (int)AUVMPC_STATUS_COUNT) {
         return "unknown";
     }
-    return names[status];
+    return names[code];
 }
