@@ -1,0 +1,63 @@
+# CMake toolchain file: bare-metal Arm Cortex-M4F with the GNU Arm Embedded toolchain
+# (Debian: gcc-arm-none-eabi, libnewlib-arm-none-eabi).
+#
+#   cmake -S . -B build-m4 -DCMAKE_TOOLCHAIN_FILE=cmake/toolchain-arm-none-eabi.cmake \
+#         -DCMAKE_BUILD_TYPE=Release -DAUVMPC_REAL=float -DAUVMPC_ALL_REAL_TYPES=OFF \
+#         -DAUVMPC_BUILD_PYTHON=OFF -DAUVMPC_BUILD_TESTS=OFF -DAUVMPC_BUILD_BENCH=OFF
+#
+# Optional cache variables:
+#   AUVMPC_ARM_TOOLCHAIN_PREFIX  prefix of the tools, default "arm-none-eabi-" (may hold a path)
+#   AUVMPC_ARM_CPU_FLAGS         target flags, default Cortex-M4 with the single-precision FPU
+#
+# Compiler checks only compile a static library (no linker script is needed to configure), and
+# nothing uses try_run, so configuring needs no emulator.
+#
+# The project sets POSITION_INDEPENDENT_CODE on its libraries (the host build makes shared
+# libraries from the same function); bare-metal firmware is linked at fixed addresses, so this
+# file also clears the PIC/PIE flags: it names itself as CMAKE_USER_MAKE_RULES_OVERRIDE, which
+# CMake includes after the compiler's defaults are loaded (the block at the end).
+
+if(NOT CMAKE_C_COMPILER_LOADED AND NOT CMAKE_ASM_COMPILER_LOADED)
+  # Included as the toolchain file (before any compiler is known).
+  set(CMAKE_SYSTEM_NAME Generic)
+  set(CMAKE_SYSTEM_PROCESSOR arm)
+
+  set(AUVMPC_ARM_TOOLCHAIN_PREFIX "arm-none-eabi-" CACHE STRING "Prefix of the Arm GNU tools")
+  set(AUVMPC_ARM_CPU_FLAGS "-mcpu=cortex-m4 -mthumb -mfpu=fpv4-sp-d16 -mfloat-abi=hard"
+      CACHE STRING "Target flags of the Arm build")
+  # Forward the two settings to the compiler checks' own projects.
+  list(APPEND CMAKE_TRY_COMPILE_PLATFORM_VARIABLES
+       AUVMPC_ARM_TOOLCHAIN_PREFIX AUVMPC_ARM_CPU_FLAGS)
+
+  set(CMAKE_C_COMPILER ${AUVMPC_ARM_TOOLCHAIN_PREFIX}gcc)
+  set(CMAKE_ASM_COMPILER ${AUVMPC_ARM_TOOLCHAIN_PREFIX}gcc)
+  set(CMAKE_CXX_COMPILER ${AUVMPC_ARM_TOOLCHAIN_PREFIX}g++)
+  set(CMAKE_TRY_COMPILE_TARGET_TYPE STATIC_LIBRARY)
+
+  set(CMAKE_C_FLAGS_INIT "${AUVMPC_ARM_CPU_FLAGS} -ffunction-sections -fdata-sections")
+  set(CMAKE_ASM_FLAGS_INIT "${AUVMPC_ARM_CPU_FLAGS}")
+  set(CMAKE_EXE_LINKER_FLAGS_INIT "${AUVMPC_ARM_CPU_FLAGS} -Wl,--gc-sections")
+
+  # Libraries and headers come from the toolchain's sysroot only, programs from the host.
+  set(CMAKE_FIND_ROOT_PATH_MODE_PROGRAM NEVER)
+  set(CMAKE_FIND_ROOT_PATH_MODE_LIBRARY ONLY)
+  set(CMAKE_FIND_ROOT_PATH_MODE_INCLUDE ONLY)
+  set(CMAKE_FIND_ROOT_PATH_MODE_PACKAGE ONLY)
+
+  set(CMAKE_USER_MAKE_RULES_OVERRIDE ${CMAKE_CURRENT_LIST_FILE})
+else()
+  # Included as CMAKE_USER_MAKE_RULES_OVERRIDE, after the compiler's defaults: no -fPIC/-fPIE.
+  # A CMAKE_C_FLAGS given on the command line replaces CMAKE_C_FLAGS_INIT: keep the target
+  # flags in front of it then (a soft-float build would silently link __aeabi_f* helpers).
+  foreach(var CMAKE_C_FLAGS CMAKE_ASM_FLAGS CMAKE_EXE_LINKER_FLAGS)
+    if(DEFINED ${var} AND NOT "${${var}}" MATCHES "-mcpu=")
+      set(${var} "${AUVMPC_ARM_CPU_FLAGS} ${${var}}")
+    endif()
+  endforeach()
+  foreach(lang C CXX ASM)
+    set(CMAKE_${lang}_COMPILE_OPTIONS_PIC "")
+    set(CMAKE_${lang}_COMPILE_OPTIONS_PIE "")
+    set(CMAKE_${lang}_LINK_OPTIONS_PIE "")
+    set(CMAKE_${lang}_LINK_OPTIONS_NO_PIE "")
+  endforeach()
+endif()
