@@ -88,6 +88,7 @@ auvmpc_status auvmpc_autopilot_init(auvmpc_autopilot *autopilot, const auvmpc_mo
     if (status == AUVMPC_STATUS_OK) {
         status = auvmpc_model_params_validate(&model->p);
     }
+
     if (status == AUVMPC_STATUS_OK) {
         status = auvmpc_waypoint_manager_init(&manager, waypoints, count,
                                               settings->acceptance_radius);
@@ -107,11 +108,14 @@ auvmpc_status auvmpc_autopilot_init(auvmpc_autopilot *autopilot, const auvmpc_mo
     }
     autopilot->model = *model;
     autopilot->settings = *settings;
+    /* The scheduler is called once per control period (schedule.h, step_period). */
+    autopilot->settings.schedule.step_period = settings->solver.sampling_time;
     autopilot->manager = manager;
     autopilot->scheduler = scheduler;
     autopilot->estimator = estimator;
     autopilot->last_time = AUVMPC_R(0.0);
     autopilot->steps = 0;
+    autopilot->started = 0;
     autopilot->magic = AUTOPILOT_MAGIC;
     return AUVMPC_STATUS_OK;
 }
@@ -177,8 +181,9 @@ static auvmpc_status run_solver(auvmpc_autopilot *ap, auvmpc_real t, const auvmp
 {
     auvmpc_cgmres_output so;
     auvmpc_status status;
-    if (ap->steps == 0) {
+    if (!ap->started) {
         (void)auvmpc_cgmres_initialize(&ap->solver, t, x, ref, &so);
+        ap->started = 1;
     }
     status = auvmpc_cgmres_update(&ap->solver, t, x, ref, &so);
     out->inputs[0] = so.inputs[0];
@@ -206,10 +211,9 @@ static auvmpc_status combined_status(const auvmpc_autopilot_output *out)
 }
 
 static auvmpc_status step_arguments(const auvmpc_autopilot *ap, auvmpc_real t,
-                                    const auvmpc_measurement *m,
-                                    const auvmpc_autopilot_output *out)
+                                    const auvmpc_measurement *m)
 {
-    if (ap == NULL || m == NULL || out == NULL) {
+    if (ap == NULL || m == NULL) {
         return AUVMPC_STATUS_INVALID_ARGUMENT;
     }
     if (!autopilot_ready(ap)) {
@@ -227,26 +231,68 @@ static auvmpc_status step_arguments(const auvmpc_autopilot *ap, auvmpc_real t,
     return AUVMPC_STATUS_OK;
 }
 
-auvmpc_status auvmpc_autopilot_step(auvmpc_autopilot *autopilot, auvmpc_real t,
-                                    const auvmpc_measurement *measurement,
-                                    auvmpc_autopilot_output *output)
+auvmpc_status auvmpc_autopilot_start(auvmpc_autopilot *autopilot, auvmpc_real t,
+                                     const auvmpc_measurement *measurement)
 {
     auvmpc_autopilot *ap = autopilot;
-    auvmpc_autopilot_output out;
-    auvmpc_guidance_output g;
+    auvmpc_guidance_ref g;
     auvmpc_cgmres_reference ref;
-    auvmpc_status status = step_arguments(ap, t, measurement, output);
+    auvmpc_status status = step_arguments(ap, t, measurement);
     int updated = 0;
     if (status != AUVMPC_STATUS_OK) {
         return status;
     }
-    clear_output(&out);
+    if (ap->started || ap->manager.complete) {
+        return AUVMPC_STATUS_OK; /* nothing left to do ahead of the loop */
+    }
     if (!measurement_finite(measurement)) {
-        safe_command(ap, 1, out.inputs);
-        out.active_waypoint = ap->manager.active;
-        out.complete = ap->manager.complete;
-        out.thrust_nominal = out.inputs[AUVMPC_FT];
-        *output = out;
+        return AUVMPC_STATUS_NON_FINITE;
+    }
+    status = auvmpc_guidance_compute(&ap->settings.guidance,
+                                     &ap->manager.waypoints[ap->manager.active - 1],
+                                     &ap->manager.waypoints[ap->manager.active],
+                                     measurement->state, &g);
+    if (status != AUVMPC_STATUS_OK) {
+        return status;
+    }
+    status = auvmpc_scheduler_step(&ap->scheduler, &ap->model, &ap->settings.schedule,
+                                   &ap->manager, t, measurement->state, &ap->estimator,
+                                   &updated);
+    if (status != AUVMPC_STATUS_OK && status != AUVMPC_STATUS_SCHEDULE_INFEASIBLE) {
+        return status;
+    }
+    ref.surge_speed = ap->scheduler.plan.surge_speed;
+    ref.thrust = ap->scheduler.plan.thrust;
+    ref.heading = g.psi_d;
+    (void)auvmpc_cgmres_initialize(&ap->solver, t, measurement->state, &ref, NULL);
+    ap->started = 1;
+    return status;
+}
+
+auvmpc_status auvmpc_autopilot_step(auvmpc_autopilot *autopilot, auvmpc_real t,
+                                    const auvmpc_measurement *measurement,
+                                    auvmpc_autopilot_output *output)
+{
+    /* The output is written in place once the call can no longer be rejected: a copy staged
+     * on the stack would cost a microcontroller 100 bytes of its budget. */
+    auvmpc_autopilot *ap = autopilot;
+    auvmpc_autopilot_output *out = output;
+    auvmpc_guidance_output g;
+    auvmpc_cgmres_reference ref;
+    auvmpc_status status = step_arguments(ap, t, measurement);
+    int updated = 0;
+    if (status == AUVMPC_STATUS_OK && output == NULL) {
+        status = AUVMPC_STATUS_INVALID_ARGUMENT;
+    }
+    if (status != AUVMPC_STATUS_OK) {
+        return status;
+    }
+    if (!measurement_finite(measurement)) {
+        clear_output(out);
+        safe_command(ap, 1, out->inputs);
+        out->active_waypoint = ap->manager.active;
+        out->complete = ap->manager.complete;
+        out->thrust_nominal = out->inputs[AUVMPC_FT];
         return AUVMPC_STATUS_NON_FINITE;
     }
     status = auvmpc_guidance_update(&ap->manager, &ap->settings.guidance, t, measurement->state,
@@ -255,30 +301,27 @@ auvmpc_status auvmpc_autopilot_step(auvmpc_autopilot *autopilot, auvmpc_real t,
         return status; /* nothing changed: the manager rejects before it writes */
     }
     estimate_current(ap, t, measurement);
-    fill_guidance(&g, &out);
-    out.current[0] = ap->estimator.north;
-    out.current[1] = ap->estimator.east;
+    clear_output(out);
+    fill_guidance(&g, out);
+    out->current[0] = ap->estimator.north;
+    out->current[1] = ap->estimator.east;
+    ap->last_time = t;
+    ++ap->steps;
     if (status == AUVMPC_STATUS_MISSION_COMPLETE) {
-        safe_command(ap, 0, out.inputs);
-        out.surge_speed_d = ap->scheduler.plan.surge_speed;
-        ap->last_time = t;
-        ++ap->steps;
-        *output = out;
+        safe_command(ap, 0, out->inputs);
+        out->surge_speed_d = ap->scheduler.plan.surge_speed;
         return AUVMPC_STATUS_MISSION_COMPLETE;
     }
-    out.schedule_status = auvmpc_scheduler_step(&ap->scheduler, &ap->model, &ap->settings.schedule,
-                                                &ap->manager, t, measurement->state,
-                                                &ap->estimator, &updated);
-    out.schedule_updated = updated;
-    out.schedule_feasible = ap->scheduler.plan.feasible;
+    out->schedule_status =
+        auvmpc_scheduler_step(&ap->scheduler, &ap->model, &ap->settings.schedule, &ap->manager,
+                              t, measurement->state, &ap->estimator, &updated);
+    out->schedule_updated = updated;
+    out->schedule_feasible = ap->scheduler.plan.feasible;
     ref.surge_speed = ap->scheduler.plan.surge_speed;
     ref.thrust = ap->scheduler.plan.thrust;
     ref.heading = g.ref.psi_d;
-    out.surge_speed_d = ref.surge_speed;
-    out.thrust_nominal = ref.thrust;
-    (void)run_solver(ap, t, measurement->state, &ref, &out);
-    ap->last_time = t;
-    ++ap->steps;
-    *output = out;
-    return combined_status(&out);
+    out->surge_speed_d = ref.surge_speed;
+    out->thrust_nominal = ref.thrust;
+    (void)run_solver(ap, t, measurement->state, &ref, out);
+    return combined_status(out);
 }

@@ -722,8 +722,9 @@ auvmpc_status auvmpc_cgmres_update(auvmpc_cgmres *solver, auvmpc_real t,
                                    const auvmpc_cgmres_reference *reference,
                                    auvmpc_cgmres_output *output)
 {
+    /* Past the argument checks every path writes the output, so it is filled in place. */
+    auvmpc_cgmres_output *out = output;
     auvmpc_status status;
-    auvmpc_cgmres_output out;
     auvmpc_gmres_report rep;
     auvmpc_real z0[NZ];
     int evaluations, j, healthy;
@@ -734,44 +735,43 @@ auvmpc_status auvmpc_cgmres_update(auvmpc_cgmres *solver, auvmpc_real t,
         return AUVMPC_STATUS_INVALID_ARGUMENT;
     }
     evaluations = solver->f_evaluations;
-    clear_output(&out);
+    clear_output(out);
     solver->ref = *reference;
     reduced_state(x, reference, z0);
     evaluate_g(solver, solver->u, z0, t, solver->g_base);
-    out.residual_before = optimality_norm(solver, solver->g_base);
-    out.saturated = first_command(solver, out.inputs);
+    out->residual_before = optimality_norm(solver, solver->g_base);
+    out->saturated = first_command(solver, out->inputs);
     /* A residual far above the threshold is a divergence now, not after divergence_updates. */
-    healthy = AUVMPC_ISFINITE(out.residual_before) &&
-              out.residual_before <
+    healthy = AUVMPC_ISFINITE(out->residual_before) &&
+              out->residual_before <
                   solver->settings.divergence_residual * AUVMPC_DIVERGENCE_FACTOR;
-    if (!AUVMPC_ISFINITE(out.residual_before)) {
-        out.residual_before = AUVMPC_BIG; /* reported, never returned as NaN or inf */
+    if (!AUVMPC_ISFINITE(out->residual_before)) {
+        out->residual_before = AUVMPC_BIG; /* reported, never returned as NaN or inf */
     }
     if (healthy) {
         healthy = continuation_direction(solver, z0, t, &rep) == AUVMPC_STATUS_OK &&
                   advance_solution(solver);
     }
     if (healthy) {
-        out.gmres_residual = rep.residual;
-        out.gmres_iterations = rep.iterations;
-        out.step_fraction = solver->last_step_fraction;
-        out.residual_after = predicted_residual(solver, out.residual_before, rep.residual);
-        solver->bad_updates = out.residual_before > solver->settings.divergence_residual
+        out->gmres_residual = rep.residual;
+        out->gmres_iterations = rep.iterations;
+        out->step_fraction = solver->last_step_fraction;
+        out->residual_after = predicted_residual(solver, out->residual_before, rep.residual);
+        solver->bad_updates = out->residual_before > solver->settings.divergence_residual
                                   ? solver->bad_updates + 1
                                   : 0;
-        healthy = AUVMPC_ISFINITE(out.residual_after) &&
+        healthy = AUVMPC_ISFINITE(out->residual_after) &&
                   solver->bad_updates < solver->settings.divergence_updates;
-        status = out.saturated != 0 ? AUVMPC_STATUS_SATURATED : AUVMPC_STATUS_OK;
+        status = out->saturated != 0 ? AUVMPC_STATUS_SATURATED : AUVMPC_STATUS_OK;
     }
     if (!healthy) {
-        status = recover(solver, z0, t, &out);
+        status = recover(solver, z0, t, out);
     }
     for (j = 0; j < AUVMPC_NU; ++j) {
-        solver->last_inputs[j] = out.inputs[j];
+        solver->last_inputs[j] = out->inputs[j];
     }
-    out.f_evaluations = solver->f_evaluations - evaluations;
-    out.status = status;
-    *output = out;
+    out->f_evaluations = solver->f_evaluations - evaluations;
+    out->status = status;
     return status;
 }
 

@@ -77,6 +77,7 @@ typedef struct auvmpc_autopilot {
     auvmpc_cgmres solver;
     auvmpc_real last_time;    /**< time of the latest accepted step */
     int steps;                /**< accepted steps */
+    int started;              /**< 1 once the NMPC has been initialised */
     unsigned int magic;
 } auvmpc_autopilot;
 
@@ -90,6 +91,16 @@ auvmpc_status auvmpc_autopilot_settings_preset(auvmpc_preset preset, auvmpc_guid
 auvmpc_status auvmpc_autopilot_init(auvmpc_autopilot *autopilot, const auvmpc_model *model,
                                     const auvmpc_autopilot_settings *settings,
                                     const auvmpc_waypoint waypoints[], int count);
+
+/** Optional: the start-up work of the first step (the first arrival-time plan and the NMPC's
+ *  Newton initialisation, several times an ordinary step's cost) done ahead of the control
+ *  loop, e.g. before the mission clock starts, so that every auvmpc_autopilot_step() of the
+ *  loop costs about the same. Without it the first step does this work. A second call, or a
+ *  call after the first step, does nothing.
+ * @return OK, SCHEDULE_INFEASIBLE (planned, cannot be met), NON_FINITE (measurement rejected,
+ *         nothing changed), or an argument error (nothing changed) */
+auvmpc_status auvmpc_autopilot_start(auvmpc_autopilot *autopilot, auvmpc_real t,
+                                     const auvmpc_measurement *measurement);
 
 /** One control step at time @p t (s, not decreasing between steps).
  * @return OK, SATURATED (command clamped), SCHEDULE_INFEASIBLE (planned, cannot be met),

@@ -109,9 +109,11 @@ typedef double auvmpc_real;
 #ifndef AUVMPC_N_MAX
 #define AUVMPC_N_MAX 32
 #endif
-/** Largest number of GMRES iterations kmax per update. */
+/** Largest number of GMRES iterations kmax per update; also the Krylov size of the start-up
+ *  Newton-GMRES. 8 keeps one float autopilot within 12 KiB; a 179 deg heading error needs 114
+ *  evaluations to start at 8, 56 at 10 and 717 at 6. */
 #ifndef AUVMPC_KMAX_MAX
-#define AUVMPC_KMAX_MAX 10
+#define AUVMPC_KMAX_MAX 8
 #endif
 /** Largest number of waypoints an autopilot holds. */
 #ifndef AUVMPC_WAYPOINTS_MAX
