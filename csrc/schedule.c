@@ -17,8 +17,9 @@
 /* RK4 step cap, as a multiple of the fastest surge time constant tau (at the top speed): one
  * tau keeps RK4 well inside its stability limit (2.8 tau) and lets 32 steps span ~100 s, long
  * enough for the speed to settle, after which the rest of the time is extrapolated at the
- * settled speed. Measured against the plant at 0.001 s on horizons of 1.5-900 s: 3 mm with
- * 32 steps, 2.5 cm with 16 (a half-tau cap gives 0.1 mm with 64 steps but 2 cm with 32). */
+ * settled speed. Measured against the plant: 3 mm with 32 steps from cruise, up to 14 mm
+ * from rest to full thrust (the early, large steps cross the whole transient), 5.5 cm with
+ * 16 steps (tests/python/test_guidance_properties.py). */
 #define STEP_PER_TAU AUVMPC_R(1.0)
 /* Slack of the period clock, as a fraction of the period: absorbs the rounding of a time that
  * a caller accumulates step by step, so that a plan due at 20 s is not taken at 20.1 s. */
@@ -45,15 +46,16 @@ auvmpc_status auvmpc_schedule_settings_preset(auvmpc_preset preset,
     }
     s.period = AUVMPC_SCHEDULE_PERIOD_DEFAULT;
     s.min_surge_speed = AUVMPC_SCHEDULE_MIN_SPEED_DEFAULT;
-    /* 16 steps: 2.5 cm over any horizon (3 mm with 32, see STEP_PER_TAU), far below what the
-     * vehicle's arrival resolves (one control period is 18 cm) at half the cost. 24 halvings
-     * of the ~190 N thrust bracket: 1e-5 N, a few hundredths of a millimetre of distance. */
-    s.rk4_steps = AUVMPC_SCHEDULE_RK4_STEPS_MAX < 16 ? AUVMPC_SCHEDULE_RK4_STEPS_MAX : 16;
+    /* 32 steps: within 14 mm of the plant from rest to full thrust, the worst case (16 steps
+     * left 5.5 cm, see STEP_PER_TAU). 24 halvings of the ~190 N thrust bracket: 1e-5 N, a few
+     * hundredths of a millimetre of distance. */
+    s.rk4_steps = AUVMPC_SCHEDULE_RK4_STEPS_MAX < 32 ? AUVMPC_SCHEDULE_RK4_STEPS_MAX : 32;
     s.bisection_iterations =
         AUVMPC_SCHEDULE_BISECTIONS_MAX < 24 ? AUVMPC_SCHEDULE_BISECTIONS_MAX : 24;
-    /* A plan of 27 simulations over 7 control steps instead of one: a step that carries a
-     * part of a plan then costs less than twice a plain step (README). */
-    s.simulations_per_step = 4;
+    /* A plan of 27 simulations over 9 control steps (0.9 s, led by that much) instead of one,
+     * so that no step costs much more than another (README, embedded budget). */
+    s.simulations_per_step = 3;
+    s.step_period = AUVMPC_R(0.0);
     if (preset == AUVMPC_PRESET_PAPER) {
         /* Sec. 2.2 as written: "updated every 20 s by using straight-ahead simulation". */
         s.distance = AUVMPC_SCHEDULE_DISTANCE_STRAIGHT;
@@ -85,8 +87,12 @@ auvmpc_status auvmpc_schedule_settings_validate(const auvmpc_schedule_settings *
         s->simulations_per_step > AUVMPC_SCHEDULE_BISECTIONS_MAX + 3) {
         return AUVMPC_STATUS_INVALID_ARGUMENT;
     }
-    if (!AUVMPC_ISFINITE(s->period) || !AUVMPC_ISFINITE(s->min_surge_speed)) {
+    if (!AUVMPC_ISFINITE(s->period) || !AUVMPC_ISFINITE(s->min_surge_speed) ||
+        !AUVMPC_ISFINITE(s->step_period)) {
         return AUVMPC_STATUS_NON_FINITE;
+    }
+    if (s->step_period < AUVMPC_R(0.0) || s->step_period > s->period) {
+        return AUVMPC_STATUS_OUT_OF_DOMAIN;
     }
     if (s->period <= AUVMPC_R(0.0) || s->period > AUVMPC_SCHEDULE_SPAN_MAX ||
         s->min_surge_speed < AUVMPC_R(0.0) || s->min_surge_speed > AUVMPC_SCHEDULE_SPEED_MAX) {
@@ -675,6 +681,27 @@ static auvmpc_status continue_job(auvmpc_scheduler *scheduler, const auvmpc_mode
     return plan_status;
 }
 
+/* A plan spread over k steps takes effect k - 1 step periods after its request: plan for
+ * then, assuming the present ground speed meanwhile (the plan in force holds it). */
+static void lead_request(const auvmpc_scheduler *scheduler,
+                         const auvmpc_schedule_settings *settings,
+                         auvmpc_schedule_request *request)
+{
+    const int per_step = settings->simulations_per_step;
+    auvmpc_real lead;
+    int steps;
+    if (!scheduler->has_plan || per_step == 0) {
+        return; /* made at once: no lead */
+    }
+    steps = (3 + settings->bisection_iterations + per_step - 1) / per_step;
+    lead = (auvmpc_real)(steps - 1) * settings->step_period;
+    if (!(lead < request->time_left)) {
+        return; /* too close to the deadline to lead it */
+    }
+    request->distance -= (request->surge_speed + request->current_along) * lead;
+    request->time_left -= lead;
+}
+
 auvmpc_status auvmpc_scheduler_step(auvmpc_scheduler *scheduler, const auvmpc_model *model,
                                     const auvmpc_schedule_settings *settings,
                                     const auvmpc_waypoint_manager *manager, auvmpc_real t,
@@ -707,6 +734,7 @@ auvmpc_status auvmpc_scheduler_step(auvmpc_scheduler *scheduler, const auvmpc_mo
         *updated = 0;
         return AUVMPC_STATUS_OK;
     }
+    lead_request(scheduler, settings, &request);
     status = auvmpc_schedule_job_start(&job, model, settings, &request);
     if (status != AUVMPC_STATUS_OK) {
         return status;

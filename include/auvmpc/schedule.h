@@ -88,6 +88,10 @@ typedef struct auvmpc_schedule_settings {
      *  exists (a plan needs at most 3 + bisection_iterations): spreads a plan over a few
      *  control steps so none of them costs much more than the others. 0: whole plans. */
     int simulations_per_step;
+    /** Period at which auvmpc_scheduler_step() is called, s (>= 0): a plan spread over k
+     *  steps is made for k - 1 periods after its request. 0: no lead. The autopilot sets it
+     *  to its control period. */
+    auvmpc_real step_period;
 } auvmpc_schedule_settings;
 
 /** What one plan is asked to do: plain numbers, so it can be computed anywhere. */
@@ -243,9 +247,12 @@ auvmpc_status auvmpc_scheduler_accept(auvmpc_scheduler *scheduler,
 
 /** One control step of the scheduler: if due, builds the request and starts a plan; runs
  *  settings->simulations_per_step simulations of the plan in progress (all of them for the
- *  first plan, or when 0) and records the plan once done. A switch to another waypoint
- *  abandons a plan in progress for the old one (with replan_at_switch). The latest finished
- *  plan stays in scheduler->plan; a plan finished later describes the time it was requested.
+ *  first plan, or when 0) and records the plan once done. A spread plan takes effect some
+ *  steps after its request, so it is made for that time: the distance the vehicle covers
+ *  meanwhile at its present speed (settings->step_period per step) is taken off the
+ *  distance and the time left. A switch to another waypoint abandons a plan in
+ *  progress for the old one (with replan_at_switch). The latest finished plan stays in
+ *  scheduler->plan.
  * @param[in,out] scheduler initialised scheduler
  * @param[in]     model     initialised model
  * @param[in]     settings  scheduler settings

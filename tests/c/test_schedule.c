@@ -664,6 +664,30 @@ static void test_spread_plan(const auvmpc_model *model)
     CHECK(steps_taken == expected_steps);
     CHECK(memcmp(&sch.plan, &whole, sizeof whole) == 0);
     CHECK_CLOSE(sch.next_time, 40.0, 0.01);
+
+    /* With the step period known, the plan is made for when it takes effect: k - 1 periods
+     * later, the distance covered meanwhile at the present speed taken off. */
+    s.step_period = AUVMPC_R(0.1);
+    CHECK_STATUS(auvmpc_scheduler_init(&sch), AUVMPC_STATUS_OK);
+    CHECK_STATUS(auvmpc_scheduler_step(&sch, model, &s, &m, 0, x, NULL, &updated),
+                 AUVMPC_STATUS_OK);
+    {
+        const auvmpc_real lead = (auvmpc_real)(expected_steps - 1) * s.step_period;
+        req.distance -= req.surge_speed * lead;
+        req.time_left -= lead;
+    }
+    CHECK_STATUS(auvmpc_schedule_compute(model, &s, &req, &whole), AUVMPC_STATUS_OK);
+    steps_taken = 0;
+    for (k = 0; k < 20 && steps_taken == 0; ++k) {
+        const auvmpc_real t = AUVMPC_R(20.0) + (auvmpc_real)k * AUVMPC_R(0.1);
+        CHECK_STATUS(auvmpc_scheduler_step(&sch, model, &s, &m, t, x, NULL, &updated),
+                     AUVMPC_STATUS_OK);
+        if (updated) {
+            steps_taken = k + 1;
+        }
+    }
+    CHECK(steps_taken == expected_steps);
+    CHECK(memcmp(&sch.plan, &whole, sizeof whole) == 0);
 }
 
 /* Closed loop on a two-leg mission with the plant, a current, LOS, a PD rudder controller and
