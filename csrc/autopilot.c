@@ -23,6 +23,7 @@ auvmpc_status auvmpc_autopilot_settings_preset(auvmpc_preset preset, auvmpc_guid
         (law != AUVMPC_GUIDANCE_LOS && law != AUVMPC_GUIDANCE_PURE_PURSUIT)) {
         return AUVMPC_STATUS_INVALID_ARGUMENT;
     }
+    memset(&s, 0, sizeof s); /* defined padding (see auvmpc_model_init) */
     if (auvmpc_cgmres_settings_preset(preset, &s.solver) != AUVMPC_STATUS_OK ||
         auvmpc_schedule_settings_preset(preset, &s.schedule) != AUVMPC_STATUS_OK ||
         auvmpc_guidance_settings_default(&s.guidance) != AUVMPC_STATUS_OK) {
@@ -78,6 +79,10 @@ auvmpc_status auvmpc_autopilot_init(auvmpc_autopilot *autopilot, const auvmpc_mo
     if (autopilot == NULL || model == NULL || settings == NULL) {
         return AUVMPC_STATUS_INVALID_ARGUMENT;
     }
+    /* defined padding (see auvmpc_model_init) */
+    memset(&manager, 0, sizeof manager);
+    memset(&scheduler, 0, sizeof scheduler);
+    memset(&estimator, 0, sizeof estimator);
     status = auvmpc_guidance_settings_validate(&settings->guidance);
     if (status == AUVMPC_STATUS_OK) {
         status = auvmpc_schedule_settings_validate(&settings->schedule);
@@ -284,16 +289,20 @@ auvmpc_status auvmpc_autopilot_step(auvmpc_autopilot *autopilot, auvmpc_real t,
     if (status == AUVMPC_STATUS_OK && output == NULL) {
         status = AUVMPC_STATUS_INVALID_ARGUMENT;
     }
-    if (status != AUVMPC_STATUS_OK) {
-        return status;
+    if (status == AUVMPC_STATUS_OK && !measurement_finite(measurement)) {
+        status = AUVMPC_STATUS_NON_FINITE;
     }
-    if (!measurement_finite(measurement)) {
+    /* A non-finite time is refused like a non-finite measurement: with the safe command. */
+    if (status == AUVMPC_STATUS_NON_FINITE && output != NULL) {
         clear_output(out);
         safe_command(ap, 1, out->inputs);
         out->active_waypoint = ap->manager.active;
         out->complete = ap->manager.complete;
         out->thrust_nominal = out->inputs[AUVMPC_FT];
         return AUVMPC_STATUS_NON_FINITE;
+    }
+    if (status != AUVMPC_STATUS_OK) {
+        return status;
     }
     status = auvmpc_guidance_update(&ap->manager, &ap->settings.guidance, t, measurement->state,
                                     &g);

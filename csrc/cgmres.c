@@ -2,6 +2,7 @@
 
 #include <math.h>
 #include <stddef.h>
+#include <string.h>
 
 #define CGMRES_MAGIC 0x43474d52u
 #define NZ AUVMPC_CGMRES_NZ
@@ -239,6 +240,7 @@ auvmpc_status auvmpc_cgmres_settings_preset(auvmpc_preset preset,
     if (settings == NULL || (preset != AUVMPC_PRESET_PAPER && preset != AUVMPC_PRESET_DEFAULT)) {
         return AUVMPC_STATUS_INVALID_ARGUMENT;
     }
+    memset(&s, 0, sizeof s); /* defined padding (see auvmpc_model_init) */
     s.weights.terminal[0] = AUVMPC_R(20.0);
     s.weights.terminal[1] = AUVMPC_R(10.0);
     s.weights.terminal[2] = AUVMPC_R(10.0);
@@ -582,8 +584,9 @@ auvmpc_status auvmpc_cgmres_initialize(auvmpc_cgmres *solver, auvmpc_real t,
     norm = newton_solve(solver, z0, t);
     clear_output(&out);
     out.saturated = first_command(solver, out.inputs);
-    out.residual_before = norm;
-    out.residual_after = norm;
+    /* reported, never returned as NaN or inf (as in auvmpc_cgmres_update) */
+    out.residual_before = AUVMPC_ISFINITE(norm) ? norm : AUVMPC_BIG;
+    out.residual_after = out.residual_before;
     out.f_evaluations = solver->f_evaluations - evaluations;
     status = norm <= solver->settings.newton_tolerance ? AUVMPC_STATUS_OK
                                                        : AUVMPC_STATUS_NOT_CONVERGED;
@@ -713,7 +716,7 @@ static auvmpc_status recover(auvmpc_cgmres *s, const auvmpc_real z0[NZ], auvmpc_
     for (j = 0; j < AUVMPC_NU; ++j) {
         out->inputs[j] = s->last_inputs[j];
     }
-    out->residual_after = norm;
+    out->residual_after = AUVMPC_ISFINITE(norm) ? norm : AUVMPC_BIG;
     return AUVMPC_STATUS_DIVERGED;
 }
 
@@ -816,9 +819,24 @@ auvmpc_status auvmpc_cgmres_set_solution(auvmpc_cgmres *solver, const auvmpc_rea
     }
     for (k = 0; k < n; ++k) {
         const int j = k % AUVMPC_NU;
-        const auvmpc_real uh = (inputs[k] - solver->centre[j]) / solver->half_range[j];
+        const auvmpc_real h = solver->half_range[j];
+        const auvmpc_real uh = (inputs[k] - solver->centre[j]) / h;
         if (!(uh > AUVMPC_R(-1.0) && uh < AUVMPC_R(1.0)) ||
-            (dummies != NULL && !(dummies[k] > AUVMPC_R(0.0)))) {
+            (dummies != NULL && !(dummies[k] > AUVMPC_R(0.0))) ||
+            (multipliers != NULL && multipliers[k] < AUVMPC_R(0.0))) {
+            return AUVMPC_STATUS_OUT_OF_DOMAIN;
+        }
+        /* The normalised dummy and multiplier must be finite too: a subnormal dummy would
+         * give the multiplier 1 / (2 w) = inf. (Multipliers are >= 0, as every update keeps
+         * them.) */
+        if (dummies != NULL) {
+            const auvmpc_real w = dummies[k] / h;
+            if (!(w > AUVMPC_R(0.0)) || !AUVMPC_ISFINITE(AUVMPC_R(1.0) / (AUVMPC_R(2.0) * w))) {
+                return AUVMPC_STATUS_OUT_OF_DOMAIN;
+            }
+        }
+        if (multipliers != NULL &&
+            !AUVMPC_ISFINITE(multipliers[k] * h / solver->settings.weights.dummy[j])) {
             return AUVMPC_STATUS_OUT_OF_DOMAIN;
         }
     }
@@ -845,7 +863,7 @@ auvmpc_status auvmpc_cgmres_optimality(auvmpc_cgmres *solver, auvmpc_real t,
                                        auvmpc_real *values, auvmpc_real *norm)
 {
     auvmpc_status status;
-    auvmpc_real z0[NZ];
+    auvmpc_real z0[NZ], total;
     int k;
     if (!call_ok(solver, t, x, reference, &status)) {
         return status;
@@ -853,6 +871,11 @@ auvmpc_status auvmpc_cgmres_optimality(auvmpc_cgmres *solver, auvmpc_real t,
     solver->ref = *reference;
     reduced_state(x, reference, z0);
     evaluate_g(solver, solver->u, z0, t, solver->g_base);
+    /* Every row is at most the norm: a finite norm means finite values. */
+    total = optimality_norm(solver, solver->g_base);
+    if (!AUVMPC_ISFINITE(total)) {
+        return AUVMPC_STATUS_NON_FINITE; /* values and norm untouched */
+    }
     for (k = 0; k < dimension(solver) && values != NULL; ++k) {
         const int i = k / AUVMPC_NU, j = k % AUVMPC_NU;
         auvmpc_real *row = &values[3 * AUVMPC_NU * i];
@@ -860,7 +883,7 @@ auvmpc_status auvmpc_cgmres_optimality(auvmpc_cgmres *solver, auvmpc_real t,
                    &row[2 * AUVMPC_NU + j]);
     }
     if (norm != NULL) {
-        *norm = optimality_norm(solver, solver->g_base);
+        *norm = total;
     }
     return AUVMPC_STATUS_OK;
 }
@@ -903,8 +926,11 @@ auvmpc_status auvmpc_cgmres_cost(auvmpc_cgmres *solver, auvmpc_real t,
         }
         sum += l;
     }
+    if (!AUVMPC_ISFINITE(sum)) {
+        return AUVMPC_STATUS_NON_FINITE; /* *cost untouched, as on every error */
+    }
     *cost = sum;
-    return AUVMPC_ISFINITE(sum) ? AUVMPC_STATUS_OK : AUVMPC_STATUS_NON_FINITE;
+    return AUVMPC_STATUS_OK;
 }
 
 auvmpc_status auvmpc_cgmres_product(auvmpc_cgmres *solver, auvmpc_real t,

@@ -123,6 +123,8 @@ auvmpc_status auvmpc_gmres_solve(auvmpc_gmres_workspace *ws, int n, auvmpc_gmres
 {
     auvmpc_real *v0;
     auvmpc_real beta, bnorm, residual;
+    /* The residuals are published only on success: a failed call leaves history untouched. */
+    auvmpc_real residuals[AUVMPC_KMAX_MAX + 1];
     int i, k, m = 0;
     if (!arguments_ok(ws, n, op, b, x, kmax, tolerance)) {
         return AUVMPC_STATUS_INVALID_ARGUMENT;
@@ -157,9 +159,7 @@ auvmpc_status auvmpc_gmres_solve(auvmpc_gmres_workspace *ws, int n, auvmpc_gmres
             givens_step(ws, k);
             m = k + 1;
             residual = AUVMPC_FABS(ws->rhs[k + 1]);
-            if (history != NULL) {
-                history[m] = residual;
-            }
+            residuals[m] = residual;
             /* A new direction that vanishes against the product it came from is the "happy
              * breakdown": the Krylov space is invariant and the solution exact. (Compared with
              * ||A v_k||, not with ||b||, so that scaling b alone changes nothing.) */
@@ -182,8 +182,8 @@ auvmpc_status auvmpc_gmres_solve(auvmpc_gmres_workspace *ws, int n, auvmpc_gmres
     }
     if (history != NULL) {
         history[0] = beta;
-        for (k = m + 1; k <= kmax; ++k) {
-            history[k] = residual;
+        for (k = 1; k <= kmax; ++k) {
+            history[k] = k <= m ? residuals[k] : residual;
         }
     }
     if (report != NULL) {

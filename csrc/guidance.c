@@ -125,10 +125,13 @@ static auvmpc_status leg_arguments(const auvmpc_waypoint *from, const auvmpc_way
         !positions_in_range(x, y)) {
         return AUVMPC_STATUS_OUT_OF_DOMAIN;
     }
-    /* A leg of zero length has no course. */
-    if (!(AUVMPC_FABS(to->x - from->x) > AUVMPC_R(0.0) ||
-          AUVMPC_FABS(to->y - from->y) > AUVMPC_R(0.0))) {
-        return AUVMPC_STATUS_OUT_OF_DOMAIN;
+    /* A leg of zero length has no course; nor has one whose squared length underflows to
+     * zero (a subnormal offset), for which the unit vector would divide by zero. */
+    {
+        const auvmpc_real lx = to->x - from->x, ly = to->y - from->y;
+        if (!(lx * lx + ly * ly > AUVMPC_R(0.0))) {
+            return AUVMPC_STATUS_OUT_OF_DOMAIN;
+        }
     }
     return AUVMPC_STATUS_OK;
 }

@@ -2,6 +2,7 @@
 
 #include <math.h>
 #include <stddef.h>
+#include <string.h>
 
 /* Marks an initialised model; a zeroed or garbage struct is refused by the checked calls. */
 #define MODEL_MAGIC 0x4d4f444cu
@@ -127,6 +128,22 @@ auvmpc_status auvmpc_model_params_validate(const auvmpc_model_params *p)
     if (!is_positive_definite(M)) {
         return AUVMPC_STATUS_NOT_POSITIVE_DEFINITE;
     }
+    /* Finite parameters can still make the quantities auvmpc_model_init derives overflow (or
+     * the thrust gain underflow to zero): refuse them here, so an initialised model is finite. */
+    {
+        auvmpc_real Minv[9];
+        const auvmpc_real d2 = p->D_p * p->D_p;
+        const auvmpc_real prop_gain = p->rho * p->K_T * d2 * d2;
+        const auvmpc_real derived[] = {AUVMPC_R(0.5) * p->rho * p->C_L, prop_gain,
+                                       p->m * p->xg - p->Y_rdot, p->Y_vdot - p->X_udot,
+                                       p->m - p->Y_vdot, p->m - p->X_udot};
+        invert3(M, Minv);
+        if (!all_finite(M, 9) || !all_finite(Minv, 9) ||
+            !all_finite(derived, (int)(sizeof derived / sizeof derived[0])) ||
+            !(prop_gain > AUVMPC_R(0.0))) {
+            return AUVMPC_STATUS_OUT_OF_DOMAIN;
+        }
+    }
     return AUVMPC_STATUS_OK;
 }
 
@@ -142,6 +159,7 @@ auvmpc_status auvmpc_model_init(auvmpc_model *model, const auvmpc_model_params *
     if (status != AUVMPC_STATUS_OK) {
         return status;
     }
+    memset(&built, 0, sizeof built); /* defined padding: models made alike are byte-identical */
     built.p = *params;
     inertia_matrix(params, built.M);
     invert3(built.M, built.Minv);
@@ -496,6 +514,9 @@ auvmpc_status auvmpc_model_propeller_speed(const auvmpc_model *model, auvmpc_rea
         return AUVMPC_STATUS_NON_FINITE;
     }
     n = AUVMPC_SQRT(AUVMPC_FABS(thrust) / model->prop_gain);
+    if (!AUVMPC_ISFINITE(n)) {
+        return AUVMPC_STATUS_NON_FINITE; /* a huge thrust over a tiny gain */
+    }
     *rev_per_s = thrust < AUVMPC_R(0.0) ? -n : n;
     return AUVMPC_STATUS_OK;
 }

@@ -3,6 +3,7 @@
 #include <limits.h>
 #include <math.h>
 #include <stddef.h>
+#include <string.h>
 
 /* Marks initialised schedulers and estimators; a zeroed or garbage struct is refused. */
 #define SCHEDULER_MAGIC 0x53434844u
@@ -44,6 +45,7 @@ auvmpc_status auvmpc_schedule_settings_preset(auvmpc_preset preset,
     if (settings == NULL || (preset != AUVMPC_PRESET_DEFAULT && preset != AUVMPC_PRESET_PAPER)) {
         return AUVMPC_STATUS_INVALID_ARGUMENT;
     }
+    memset(&s, 0, sizeof s); /* defined padding (see auvmpc_model_init) */
     s.period = AUVMPC_SCHEDULE_PERIOD_DEFAULT;
     s.min_surge_speed = AUVMPC_SCHEDULE_MIN_SPEED_DEFAULT;
     /* 32 steps: within 14 mm of the plant from rest to full thrust, the worst case (16 steps
@@ -348,6 +350,7 @@ auvmpc_status auvmpc_schedule_job_start(auvmpc_schedule_job *job, const auvmpc_m
         return status;
     }
     p = &model->p;
+    memset(&j, 0, sizeof j); /* defined padding (see auvmpc_model_init) */
     j.top = speed_bracket_top(model);
     if (!(j.top > AUVMPC_R(0.0))) {
         return AUVMPC_STATUS_OUT_OF_DOMAIN;
@@ -518,6 +521,7 @@ auvmpc_status auvmpc_schedule_request_build(const auvmpc_schedule_settings *sett
     if (manager->complete) {
         return AUVMPC_STATUS_MISSION_COMPLETE;
     }
+    memset(&req, 0, sizeof req); /* defined padding (see auvmpc_model_init) */
     req.target = manager->active;
     req.time_left = manager->waypoints[manager->active].t - t;
     if (!AUVMPC_ISFINITE(req.time_left)) {
@@ -541,6 +545,7 @@ auvmpc_status auvmpc_scheduler_init(auvmpc_scheduler *scheduler)
     if (scheduler == NULL) {
         return AUVMPC_STATUS_INVALID_ARGUMENT;
     }
+    memset(&s, 0, sizeof s); /* the job is unused until a plan starts: defined all the same */
     s.plan.thrust = AUVMPC_R(0.0);
     s.plan.surge_speed = AUVMPC_R(0.0);
     s.plan.covered = AUVMPC_R(0.0);
@@ -735,6 +740,7 @@ auvmpc_status auvmpc_scheduler_step(auvmpc_scheduler *scheduler, const auvmpc_mo
         return AUVMPC_STATUS_OK;
     }
     lead_request(scheduler, settings, &request);
+    memset(&job, 0, sizeof job); /* defined padding (see auvmpc_model_init) */
     status = auvmpc_schedule_job_start(&job, model, settings, &request);
     if (status != AUVMPC_STATUS_OK) {
         return status;

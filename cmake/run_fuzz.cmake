@@ -1,0 +1,53 @@
+# ctest driver of the libFuzzer tests (registered by cmake/auvmpc_robustness.cmake).
+#
+# MODE=build  configures fuzz/ (its own CMake project, compiler CLANG) in WORK_DIR and builds
+#             fuzz_api_double and fuzz_api_float (-fsanitize=fuzzer,address,undefined).
+# MODE=run    runs WORK_DIR/fuzz_api_REAL for SECONDS (-max_total_time) on a working copy of
+#             fuzz/corpus plus fuzz/regressions. New inputs stay in WORK_DIR/corpus-REAL; a
+#             crashing input is written to WORK_DIR/artifacts-REAL/ and fails the test: copy it
+#             to fuzz/regressions/ once the cause is fixed.
+# Common: SOURCE_DIR, WORK_DIR, GENERATOR, MAKE_PROGRAM (may be empty).
+cmake_minimum_required(VERSION 3.19)
+
+function(run_step what)
+  list(JOIN ARGN " " shown)
+  message(STATUS "${what}: ${shown}")
+  execute_process(COMMAND ${ARGN} RESULT_VARIABLE rc)
+  if(NOT rc EQUAL 0)
+    message(FATAL_ERROR "${what} failed (${rc}): ${shown}")
+  endif()
+endfunction()
+
+if(MODE STREQUAL "build")
+  set(args -S ${SOURCE_DIR}/fuzz -B ${WORK_DIR} -G ${GENERATOR} -DCMAKE_C_COMPILER=${CLANG}
+           -DCMAKE_BUILD_TYPE=RelWithDebInfo)
+  if(MAKE_PROGRAM)
+    list(APPEND args -DCMAKE_MAKE_PROGRAM=${MAKE_PROGRAM})
+  endif()
+  run_step("configure (clang, libFuzzer)" ${CMAKE_COMMAND} ${args})
+  run_step("build" ${CMAKE_COMMAND} --build ${WORK_DIR} --parallel 2)
+  return()
+endif()
+
+if(NOT MODE STREQUAL "run")
+  message(FATAL_ERROR "run_fuzz.cmake: unknown MODE '${MODE}'")
+endif()
+set(fuzzer ${WORK_DIR}/fuzz_api_${REAL})
+if(NOT EXISTS ${fuzzer})
+  message(FATAL_ERROR "no fuzzer ${fuzzer}: run the fuzz.build test first")
+endif()
+if(NOT SECONDS)
+  set(SECONDS 60)
+endif()
+set(corpus ${WORK_DIR}/corpus-${REAL})
+set(artifacts ${WORK_DIR}/artifacts-${REAL})
+file(MAKE_DIRECTORY ${corpus} ${artifacts})
+# -timeout: one input may take this long (the slowest legal settings run Newton 100 x 100);
+# -rss_limit_mb: the harness allocates nothing, so growth would be a leak.
+set(ENV{ASAN_OPTIONS} "detect_leaks=1:abort_on_error=1")
+set(ENV{UBSAN_OPTIONS} "print_stacktrace=1:halt_on_error=1")
+run_step("fuzz ${REAL} for ${SECONDS} s" ${fuzzer}
+  -max_total_time=${SECONDS} -timeout=60 -rss_limit_mb=1024 -max_len=2048
+  -print_final_stats=1 -artifact_prefix=${artifacts}/
+  ${corpus} ${SOURCE_DIR}/fuzz/corpus ${SOURCE_DIR}/fuzz/regressions)
+message(STATUS "fuzz ${REAL}: no crash, hang or failed check in ${SECONDS} s")

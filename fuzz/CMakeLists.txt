@@ -1,0 +1,34 @@
+# libFuzzer build of the API harness (docs/ROBUSTNESS.md). A project of its own, because it needs
+# clang while the main build may use gcc:
+#
+#   cmake -S fuzz -B build-fuzz -DCMAKE_C_COMPILER=clang -DCMAKE_BUILD_TYPE=RelWithDebInfo
+#   cmake --build build-fuzz -j2
+#   build-fuzz/fuzz_api_double -max_total_time=600 build-fuzz/corpus fuzz/corpus fuzz/regressions
+#
+# ctest runs the same through cmake/run_fuzz.cmake (tests fuzz.build, fuzz.api.<real>).
+cmake_minimum_required(VERSION 3.19)
+project(auvmpc_fuzz LANGUAGES C)
+
+if(NOT CMAKE_C_COMPILER_ID MATCHES "Clang")
+  message(FATAL_ERROR "the libFuzzer harness needs clang (-DCMAKE_C_COMPILER=clang)")
+endif()
+
+# auvmpc itself, both real types, libraries only.
+set(AUVMPC_ALL_REAL_TYPES ON CACHE BOOL "Build both real types" FORCE)
+set(AUVMPC_REAL double CACHE STRING "Real type of the auvmpc target")
+add_subdirectory(${CMAKE_CURRENT_SOURCE_DIR}/.. auvmpc EXCLUDE_FROM_ALL)
+
+set(sanitizers -fsanitize=address,undefined -fno-sanitize-recover=all -fno-omit-frame-pointer)
+foreach(real double float)
+  auvmpc_library_for(${real} core)
+  auvmpc_sim_library_for(${real} sim)
+  # The library is instrumented for coverage feedback (fuzzer-no-link) and the sanitizers.
+  foreach(lib ${core} ${sim})
+    target_compile_options(${lib} PRIVATE -fsanitize=fuzzer-no-link ${sanitizers})
+  endforeach()
+  add_executable(fuzz_api_${real} fuzz_api.c)
+  auvmpc_apply_c_settings(fuzz_api_${real})
+  target_compile_options(fuzz_api_${real} PRIVATE -fsanitize=fuzzer ${sanitizers})
+  target_link_options(fuzz_api_${real} PRIVATE -fsanitize=fuzzer ${sanitizers})
+  target_link_libraries(fuzz_api_${real} PRIVATE ${sim} auvmpc_data)
+endforeach()
