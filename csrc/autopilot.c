@@ -32,22 +32,8 @@ auvmpc_status auvmpc_autopilot_settings_preset(auvmpc_preset preset, auvmpc_guid
     s.guidance.law = law;
     /* Measured on Table 2 (README): LOS flies the leg, so the path distance suits it; pure
      * pursuit flies straight at the waypoint, cutting the corner the path distance assumes,
-     * so the straight-line distance suits it (max lags 0.8 / 0.7 s against 6.0 / 4.4 s with
+     * so the straight-line distance suits it (max lags 6.0 s for LOS and 4.4 s for PP with
      * the distances swapped). */
-    if (preset == AUVMPC_PRESET_DEFAULT && law == AUVMPC_GUIDANCE_PURE_PURSUIT) {
-        s.schedule.distance = AUVMPC_SCHEDULE_DISTANCE_STRAIGHT;
-    }
-    /* LOS with the paper's 5 m lookahead (1.3 vehicle lengths) is a fast outer loop: with the
-     * heading weight 10 the vehicle weaved about every leg after a switch (rudder still
-     * +-1 deg 120 s later). A heading weight of 80 damps it (0.0 deg after 120 s) and brings
-     * the Table 2 lags to 0.9 s max, 0.23 s rms; 70 to 100 behave alike. Pure pursuit has no
-     * cross-track loop to damp, and a stiffer heading made its WP 17 arrival 4.9 s late. */
-    if (preset == AUVMPC_PRESET_DEFAULT && law == AUVMPC_GUIDANCE_LOS) {
-        s.solver.weights.stage[2] = AUVMPC_R(80.0);
-        s.solver.weights.terminal[2] = AUVMPC_R(80.0);
-    }
-    /* Pure pursuit flies straight at the waypoint, cutting the corner the path distance
-     * assumes; measured on Table 2, the straight-line distance suits it (README). */
     if (preset == AUVMPC_PRESET_DEFAULT && law == AUVMPC_GUIDANCE_PURE_PURSUIT) {
         s.schedule.distance = AUVMPC_SCHEDULE_DISTANCE_STRAIGHT;
     }

@@ -355,6 +355,7 @@ auvmpc_status auvmpc_cgmres_setup(auvmpc_cgmres *solver, const auvmpc_model *mod
     solver->bad_updates = 0;
     solver->last_step_fraction = AUVMPC_R(1.0);
     solver->f_evaluations = 0;
+    solver->has_solution = 0;
     solver->t0 = AUVMPC_R(0.0);
     solver->magic = CGMRES_MAGIC;
     return AUVMPC_STATUS_OK;
@@ -578,6 +579,7 @@ auvmpc_status auvmpc_cgmres_initialize(auvmpc_cgmres *solver, auvmpc_real t,
     evaluations = solver->f_evaluations;
     solver->ref = *reference;
     solver->t0 = t;
+    solver->has_solution = 1;
     solver->bad_updates = 0;
     reduced_state(x, reference, z0);
     initial_guess(solver);
@@ -734,6 +736,9 @@ auvmpc_status auvmpc_cgmres_update(auvmpc_cgmres *solver, auvmpc_real t,
     if (!call_ok(solver, t, x, reference, &status)) {
         return status;
     }
+    if (!solver->has_solution) {
+        return AUVMPC_STATUS_NOT_INITIALIZED; /* set up, but neither initialised nor set */
+    }
     if (output == NULL) {
         return AUVMPC_STATUS_INVALID_ARGUMENT;
     }
@@ -845,6 +850,7 @@ auvmpc_status auvmpc_cgmres_set_solution(auvmpc_cgmres *solver, const auvmpc_rea
         const auvmpc_real h = solver->half_range[j];
         solver->u[k] = (inputs[k] - solver->centre[j]) / h;
         solver->u_rate[k] = AUVMPC_R(0.0);
+        solver->has_solution = 1;
         place_duals(solver, k);
         if (dummies != NULL) {
             solver->w[k] = dummies[k] / h;

@@ -123,6 +123,7 @@ typedef struct auvmpc_cgmres {
     int bad_updates;                     /**< consecutive updates above divergence_residual */
     auvmpc_real last_step_fraction;      /**< fraction of the Euler step the last update took */
     int f_evaluations;
+    int has_solution;                    /**< 1 after initialize or set_solution */
     unsigned int magic;
 } auvmpc_cgmres;
 
@@ -151,7 +152,8 @@ auvmpc_status auvmpc_cgmres_initialize(auvmpc_cgmres *solver, auvmpc_real t,
  *  [t, t + dt) from the current solution and advances the solution by the continuation
  *  dU/dt = ... solved with GMRES. Status OK, SATURATED (command clamped), RECOVERED
  *  (diverged and re-initialised), DIVERGED (re-initialisation failed: last good command
- *  repeated), NON_FINITE / INVALID_ARGUMENT (rejected: nothing changed, output untouched). */
+ *  repeated), NON_FINITE / INVALID_ARGUMENT (rejected: nothing changed, output untouched),
+ *  NOT_INITIALIZED (set up but neither initialised nor given a solution). */
 auvmpc_status auvmpc_cgmres_update(auvmpc_cgmres *solver, auvmpc_real t,
                                    const auvmpc_real x[AUVMPC_NX],
                                    const auvmpc_cgmres_reference *reference,

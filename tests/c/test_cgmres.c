@@ -104,6 +104,8 @@ static void test_rejects_bad_input(const auvmpc_model *model)
     CHECK_STATUS(auvmpc_cgmres_settings_validate(&set), AUVMPC_STATUS_OUT_OF_DOMAIN);
     set.weights.dummy[1] = AUVMPC_R(10.0);
     CHECK_STATUS(auvmpc_cgmres_setup(s, model, &set), AUVMPC_STATUS_OK);
+    /* Set up but without a solution yet: an update has nothing to continue from. */
+    CHECK_STATUS(auvmpc_cgmres_update(s, 0, x, &ref, &out), AUVMPC_STATUS_NOT_INITIALIZED);
     CHECK_STATUS(auvmpc_cgmres_initialize(s, 0, x, &ref, &out), AUVMPC_STATUS_OK);
     CHECK_STATUS(auvmpc_cgmres_get_solution(s, u_before, NULL, NULL), AUVMPC_STATUS_OK);
     memset(&before, 0x5a, sizeof before);
