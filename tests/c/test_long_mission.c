@@ -101,6 +101,7 @@ static long resident_kb(void)
 }
 
 typedef struct window_stats {
+    long rss_kb; /* resident set at the window's first step */
     int steps, arrivals, recovered, infeasible;
     double lag_sq, lag_max, cross_abs, residual_sq, residual_max;
 } window_stats;
@@ -145,9 +146,9 @@ int main(int argc, char **argv)
     auvmpc_current current;
     auvmpc_real x[AUVMPC_NX] = {0, 0, 0, AUVMPC_R(1.8), 0, 0};
     auvmpc_real dt;
-    long first = 0, steps, k, rss_start = 0, rss_end;
+    long first = 0, steps, k, rss_start = 0, rss_end, rss_reference = 0;
     int batches = 1, windows, non_finite = 0, out_of_bounds = 0, diverged = 0, refused = 0;
-    int w, last;
+    int w, last, reference_window = 1;
     struct timespec c0, c1;
     double cpu;
     if (!(hours > 0.0) || hours > 1000.0) {
@@ -195,7 +196,10 @@ int main(int argc, char **argv)
             break;
         }
         if (k == 100) {
-            rss_start = resident_kb(); /* everything is touched by now */
+            rss_start = resident_kb();
+        }
+        if (s->steps == 0) {
+            s->rss_kb = resident_kb();
         }
         if (!all_finite(out.inputs, AUVMPC_NU) || !isfinite(out.residual) ||
             !isfinite(out.cross_track) || !isfinite(out.psi_d)) {
@@ -237,6 +241,9 @@ int main(int argc, char **argv)
             CHECK_STATUS(auvmpc_autopilot_init(&ap, &model, &settings, wp, AUVMPC_WAYPOINTS_MAX),
                          AUVMPC_STATUS_OK);
             ++batches;
+            if (batches == 2) {
+                reference_window = w + 1; /* the hand-over's code has run by then */
+            }
         }
     }
     clock_gettime(CLOCK_MONOTONIC, &c1);
@@ -245,10 +252,10 @@ int main(int argc, char **argv)
     for (w = 0; w < windows; ++w) {
         const window_stats *s = &win[w];
         printf("  %5.1f-%5.1f h: %3d arrivals, lag rms %5.2f s max %5.2f s, mean |cross| %5.2f m, "
-               "residual rms %.3g max %.3g, recovered %d, infeasible plans %d\n",
+               "residual rms %.3g max %.3g, recovered %d, infeasible plans %d, resident %ld kB\n",
                w * window / 3600.0, (w + 1) * window / 3600.0, s->arrivals, rms_lag(s),
                s->lag_max, mean_cross(s), rms_residual(s), s->residual_max, s->recovered,
-               s->infeasible);
+               s->infeasible, s->rss_kb);
     }
     printf("  %ld steps in %.1f s wall (%.1f us/step), %d batches, non-finite %d, out of bounds "
            "%d, diverged %d, refused %d, resident %ld kB -> %ld kB\n",
@@ -263,11 +270,19 @@ int main(int argc, char **argv)
     CHECK(win[last].lag_max <= 2.0 * win[0].lag_max + 2.0);
     CHECK(mean_cross(&win[last]) <= 2.0 * mean_cross(&win[0]) + 0.5);
     CHECK(rms_residual(&win[last]) <= 2.0 * rms_residual(&win[0]) + 0.05);
-    /* the library allocates nothing: the resident set stays where it was after start-up */
+    /* The library allocates nothing: once every code path has run (the first window, and the
+     * first batch hand-over if there is one), the resident set stays where it was. */
+    if (reference_window < windows) {
+        rss_reference = win[reference_window].rss_kb;
+    } else {
+        rss_reference = win[windows - 1].rss_kb;
+    }
+    printf("  resident set: %ld kB at window %d, %ld kB at the end\n", rss_reference,
+           reference_window, rss_end);
     if (UNDER_ASAN) {
         printf("  (resident set not checked under AddressSanitizer)\n");
     } else {
-        CHECK(rss_end - rss_start <= 64);
+        CHECK(rss_end - rss_reference <= 64);
     }
     return check_report("test_long_mission");
 }
