@@ -12,6 +12,8 @@
  *     SCHEDULE_INFEASIBLE writes its plan);
  *   - on success: finite outputs inside their documented bounds; every command inside the
  *     model's input bounds, whatever the status.
+ * Arguments are read one per statement, so the bytes map to the same calls under any compiler
+ * (fuzz/make_regressions.py writes its inputs by hand from this reading order).
  * A failed check prints the line and aborts, which libFuzzer records as a crash. The same file
  * is linked with fuzz/replay_main.c into fuzz_replay_<real> (ctest fuzz.regressions.<real>). */
 #include <float.h>
@@ -850,13 +852,14 @@ static void op_solver_inspect(reader *r)
         }
         return;
     }
-    case 2: /* optimality */
+    case 2: { /* optimality (arguments read one per statement: a fixed byte order) */
+        const auvmpc_real t = rd_real(r, W.t);
+        const int with_values = (int)(rd_byte(r) & 1u);
         memset(values, 0x5a, sizeof values);
         memcpy(values_copy, values, sizeof values);
         memset(&norm, 0x5a, sizeof norm);
         norm_copy = norm;
-        s = auvmpc_cgmres_optimality(sv, rd_real(r, W.t), x, &ref,
-                                     rd_byte(r) & 1u ? values : NULL, &norm);
+        s = auvmpc_cgmres_optimality(sv, t, x, &ref, with_values ? values : NULL, &norm);
         EXPECT(s, ST(OK) | REJECTS);
         if (s == AUVMPC_STATUS_OK) {
             CHECK(finite(norm) && norm >= AUVMPC_R(0.0));
@@ -866,6 +869,7 @@ static void op_solver_inspect(reader *r)
             CHECK(memcmp(values, values_copy, sizeof values) == 0);
         }
         break;
+    }
     case 3: /* cost */
         memset(&value, 0x5a, sizeof value);
         value_copy = value;
