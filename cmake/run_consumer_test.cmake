@@ -10,15 +10,7 @@
 # empty), WITH_SIM (ON: the consumer also requires and links auvmpc::sim).
 cmake_minimum_required(VERSION 3.19)
 
-# Runs one command, echoing it; stops the test with its exit status on failure.
-function(run_step what)
-  list(JOIN ARGN " " shown)
-  message(STATUS "${what}: ${shown}")
-  execute_process(COMMAND ${ARGN} RESULT_VARIABLE rc)
-  if(NOT rc EQUAL 0)
-    message(FATAL_ERROR "${what} failed (${rc}): ${shown}")
-  endif()
-endfunction()
+include(${CMAKE_CURRENT_LIST_DIR}/auvmpc_run_step.cmake)
 
 if(NOT DEFINED MODE)
   message(FATAL_ERROR "run_consumer_test.cmake: MODE is not set")

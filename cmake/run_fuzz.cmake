@@ -9,14 +9,7 @@
 # Common: SOURCE_DIR, WORK_DIR, GENERATOR, MAKE_PROGRAM (may be empty).
 cmake_minimum_required(VERSION 3.19)
 
-function(run_step what)
-  list(JOIN ARGN " " shown)
-  message(STATUS "${what}: ${shown}")
-  execute_process(COMMAND ${ARGN} RESULT_VARIABLE rc)
-  if(NOT rc EQUAL 0)
-    message(FATAL_ERROR "${what} failed (${rc}): ${shown}")
-  endif()
-endfunction()
+include(${CMAKE_CURRENT_LIST_DIR}/auvmpc_run_step.cmake)
 
 if(MODE STREQUAL "build")
   set(args -S ${SOURCE_DIR}/fuzz -B ${WORK_DIR} -G ${GENERATOR} -DCMAKE_C_COMPILER=${CLANG}

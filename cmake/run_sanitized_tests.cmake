@@ -10,14 +10,7 @@
 # The work directory is kept between runs (incremental rebuilds); delete it to start afresh.
 cmake_minimum_required(VERSION 3.19)
 
-function(run_step what)
-  list(JOIN ARGN " " shown)
-  message(STATUS "${what}: ${shown}")
-  execute_process(COMMAND ${ARGN} RESULT_VARIABLE rc)
-  if(NOT rc EQUAL 0)
-    message(FATAL_ERROR "${what} failed (${rc}): ${shown}")
-  endif()
-endfunction()
+include(${CMAKE_CURRENT_LIST_DIR}/auvmpc_run_step.cmake)
 
 foreach(required SOURCE_DIR WORK_DIR GENERATOR C_COMPILER)
   if(NOT DEFINED ${required})

@@ -17,14 +17,7 @@
 # BUILD_TYPE, GENERATOR, MAKE_PROGRAM (may be empty), PYTHON, QEMU, TIMEOUT.
 cmake_minimum_required(VERSION 3.19)
 
-function(run_step what)
-  list(JOIN ARGN " " shown)
-  message(STATUS "${what}: ${shown}")
-  execute_process(COMMAND ${ARGN} RESULT_VARIABLE rc)
-  if(NOT rc EQUAL 0)
-    message(FATAL_ERROR "${what} failed (${rc}): ${shown}")
-  endif()
-endfunction()
+include(${CMAKE_CURRENT_LIST_DIR}/../cmake/auvmpc_run_step.cmake)
 
 # Runs the image under QEMU with extra arguments (ARGN), stdout into `out`.
 function(run_qemu out)
