@@ -1570,7 +1570,11 @@ static void op_sim(reader *r)
     static auvmpc_sim_result result, result_copy;
     auvmpc_sim_config c;
     auvmpc_autopilot *ap = &autopilot_trial;
-    const int capacity = rd_int(r, 0, SIM_CAPACITY);
+    /* The fuzzer may draw values just outside the range; above the buffer's real size the
+     * harness would lie about its capacity (the caller's error, not the library's), so those
+     * are clamped; negative ones stay, to test the rejection. */
+    const int drawn_capacity = rd_int(r, 0, SIM_CAPACITY);
+    const int capacity = drawn_capacity > SIM_CAPACITY ? SIM_CAPACITY : drawn_capacity;
     const int with_buffer = (int)(rd_byte(r) % 8u != 0u);
     int steps = 0x5a5a, k, sum;
     auvmpc_status s, s_steps;
