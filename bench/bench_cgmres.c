@@ -68,7 +68,7 @@ int main(int argc, char **argv)
         return 2;
     }
     if (auvmpc_model_init(&model, &params) != AUVMPC_STATUS_OK ||
-        auvmpc_cgmres_settings_preset(AUVMPC_PRESET_DEFAULT, &set) != AUVMPC_STATUS_OK) {
+        auvmpc_cgmres_settings_default(AUVMPC_PRESET_DEFAULT, &set) != AUVMPC_STATUS_OK) {
         return 1;
     }
     if (argc > 2) {
@@ -77,14 +77,14 @@ int main(int argc, char **argv)
     if (argc > 3) {
         set.kmax = atoi(argv[3]);
     }
-    if (auvmpc_cgmres_setup(&solver, &model, &set) != AUVMPC_STATUS_OK) {
+    if (auvmpc_cgmres_init(&solver, &model, &set) != AUVMPC_STATUS_OK) {
         fprintf(stderr, "settings rejected (N <= %d, kmax <= %d)\n", AUVMPC_N_MAX, AUVMPC_KMAX_MAX);
         return 2;
     }
     ref.surge_speed = AUVMPC_R(1.8);
     ref.heading = AUVMPC_R(0.0);
     auvmpc_model_thrust_for_surge_speed(&model, ref.surge_speed, &ref.thrust);
-    auvmpc_cgmres_initialize(&solver, 0, x, &ref, &out);
+    auvmpc_cgmres_start(&solver, 0, x, &ref, &out);
     for (k = 0; k < updates; ++k) {
         const auvmpc_real t = (auvmpc_real)k * set.sampling_time;
         const int turn = k / 300, speed = k / 450;

@@ -147,7 +147,7 @@ function(auvmpc_generate_mission_header json out macro)
 #define ${macro}_H
 #include \"auvmpc/config.h\"
 #define ${macro}_WAYPOINT_COUNT ${count}
-/** Initializer of auvmpc_waypoint[${macro}_WAYPOINT_COUNT]. */
+/** Initializer of auvmpc_guidance_waypoint[${macro}_WAYPOINT_COUNT]. */
 #define ${macro}_WAYPOINTS { \\
 ${body}}
 #define ${macro}_CURRENT_SPEED AUVMPC_R(${speed})

@@ -15,7 +15,7 @@ static auvmpc_real clamp(auvmpc_real v, auvmpc_real lo, auvmpc_real hi)
     return v < lo ? lo : (v > hi ? hi : v);
 }
 
-auvmpc_status auvmpc_autopilot_settings_preset(auvmpc_preset preset, auvmpc_guidance_law law,
+auvmpc_status auvmpc_autopilot_settings_default(auvmpc_preset preset, auvmpc_guidance_law law,
                                                auvmpc_autopilot_settings *settings)
 {
     auvmpc_autopilot_settings s;
@@ -24,8 +24,8 @@ auvmpc_status auvmpc_autopilot_settings_preset(auvmpc_preset preset, auvmpc_guid
         return AUVMPC_STATUS_INVALID_ARGUMENT;
     }
     memset(&s, 0, sizeof s); /* defined padding (see auvmpc_model_init) */
-    if (auvmpc_cgmres_settings_preset(preset, &s.solver) != AUVMPC_STATUS_OK ||
-        auvmpc_schedule_settings_preset(preset, &s.schedule) != AUVMPC_STATUS_OK ||
+    if (auvmpc_cgmres_settings_default(preset, &s.solver) != AUVMPC_STATUS_OK ||
+        auvmpc_schedule_settings_default(preset, &s.schedule) != AUVMPC_STATUS_OK ||
         auvmpc_guidance_settings_default(&s.guidance) != AUVMPC_STATUS_OK) {
         return AUVMPC_STATUS_INVALID_ARGUMENT;
     }
@@ -47,20 +47,20 @@ auvmpc_status auvmpc_autopilot_settings_preset(auvmpc_preset preset, auvmpc_guid
         s.solver.weights.terminal[2] = AUVMPC_R(80.0);
     }
     s.acceptance_radius = AUVMPC_GUIDANCE_ACCEPTANCE_RADIUS_DEFAULT;
-    s.current_time_constant = AUVMPC_CURRENT_TIME_CONSTANT_DEFAULT;
+    s.current_time_constant = AUVMPC_ESTIMATOR_TIME_CONSTANT_DEFAULT;
     *settings = s;
     return AUVMPC_STATUS_OK;
 }
 
 auvmpc_status auvmpc_autopilot_init(auvmpc_autopilot *autopilot, const auvmpc_model *model,
                                     const auvmpc_autopilot_settings *settings,
-                                    const auvmpc_waypoint waypoints[], int count)
+                                    const auvmpc_guidance_waypoint waypoints[], int count)
 {
     /* Built in the caller's object only once everything validated: a failed init must leave
      * it untouched, and the struct is too large to stage on a microcontroller's stack. */
-    auvmpc_waypoint_manager manager;
-    auvmpc_scheduler scheduler;
-    auvmpc_current_estimator estimator;
+    auvmpc_guidance_manager manager;
+    auvmpc_schedule scheduler;
+    auvmpc_estimator estimator;
     auvmpc_status status;
     if (autopilot == NULL || model == NULL || settings == NULL) {
         return AUVMPC_STATUS_INVALID_ARGUMENT;
@@ -81,19 +81,19 @@ auvmpc_status auvmpc_autopilot_init(auvmpc_autopilot *autopilot, const auvmpc_mo
     }
 
     if (status == AUVMPC_STATUS_OK) {
-        status = auvmpc_waypoint_manager_init(&manager, waypoints, count,
+        status = auvmpc_guidance_manager_init(&manager, waypoints, count,
                                               settings->acceptance_radius);
     }
     if (status == AUVMPC_STATUS_OK) {
-        status = auvmpc_current_estimator_init(&estimator, settings->current_time_constant);
+        status = auvmpc_estimator_init(&estimator, settings->current_time_constant);
     }
     if (status == AUVMPC_STATUS_OK) {
-        status = auvmpc_scheduler_init(&scheduler);
+        status = auvmpc_schedule_init(&scheduler);
     }
     if (status != AUVMPC_STATUS_OK) {
         return status;
     }
-    status = auvmpc_cgmres_setup(&autopilot->solver, model, &settings->solver);
+    status = auvmpc_cgmres_init(&autopilot->solver, model, &settings->solver);
     if (status != AUVMPC_STATUS_OK) {
         return status;
     }
@@ -111,7 +111,7 @@ auvmpc_status auvmpc_autopilot_init(auvmpc_autopilot *autopilot, const auvmpc_mo
     return AUVMPC_STATUS_OK;
 }
 
-static int measurement_finite(const auvmpc_measurement *m)
+static int measurement_finite(const auvmpc_autopilot_measurement *m)
 {
     int i;
     for (i = 0; i < AUVMPC_NX; ++i) {
@@ -141,7 +141,7 @@ static void clear_output(auvmpc_autopilot_output *out)
 }
 
 /* The DVL sample, if any; a non-finite one is skipped (the estimator rejects it). */
-static void estimate_current(auvmpc_autopilot *ap, auvmpc_real t, const auvmpc_measurement *m)
+static void estimate_current(auvmpc_autopilot *ap, auvmpc_real t, const auvmpc_autopilot_measurement *m)
 {
     const auvmpc_real dt = t - ap->last_time;
     auvmpc_real ground[2];
@@ -150,7 +150,7 @@ static void estimate_current(auvmpc_autopilot *ap, auvmpc_real t, const auvmpc_m
     }
     ground[0] = m->state[AUVMPC_U];
     ground[1] = m->state[AUVMPC_V];
-    (void)auvmpc_current_estimator_update(&ap->estimator, dt, m->state[AUVMPC_PSI], ground,
+    (void)auvmpc_estimator_update(&ap->estimator, dt, m->state[AUVMPC_PSI], ground,
                                           m->water_velocity);
 }
 
@@ -173,7 +173,7 @@ static auvmpc_status run_solver(auvmpc_autopilot *ap, auvmpc_real t, const auvmp
     auvmpc_cgmres_output so;
     auvmpc_status status;
     if (!ap->started) {
-        (void)auvmpc_cgmres_initialize(&ap->solver, t, x, ref, &so);
+        (void)auvmpc_cgmres_start(&ap->solver, t, x, ref, &so);
         ap->started = 1;
     }
     status = auvmpc_cgmres_update(&ap->solver, t, x, ref, &so);
@@ -202,7 +202,7 @@ static auvmpc_status combined_status(const auvmpc_autopilot_output *out)
 }
 
 static auvmpc_status step_arguments(const auvmpc_autopilot *ap, auvmpc_real t,
-                                    const auvmpc_measurement *m)
+                                    const auvmpc_autopilot_measurement *m)
 {
     if (ap == NULL || m == NULL) {
         return AUVMPC_STATUS_INVALID_ARGUMENT;
@@ -223,7 +223,7 @@ static auvmpc_status step_arguments(const auvmpc_autopilot *ap, auvmpc_real t,
 }
 
 auvmpc_status auvmpc_autopilot_start(auvmpc_autopilot *autopilot, auvmpc_real t,
-                                     const auvmpc_measurement *measurement)
+                                     const auvmpc_autopilot_measurement *measurement)
 {
     auvmpc_autopilot *ap = autopilot;
     auvmpc_guidance_ref g;
@@ -246,7 +246,7 @@ auvmpc_status auvmpc_autopilot_start(auvmpc_autopilot *autopilot, auvmpc_real t,
     if (status != AUVMPC_STATUS_OK) {
         return status;
     }
-    status = auvmpc_scheduler_step(&ap->scheduler, &ap->model, &ap->settings.schedule,
+    status = auvmpc_schedule_step(&ap->scheduler, &ap->model, &ap->settings.schedule,
                                    &ap->manager, t, measurement->state, &ap->estimator,
                                    &updated);
     if (status != AUVMPC_STATUS_OK && status != AUVMPC_STATUS_SCHEDULE_INFEASIBLE) {
@@ -255,13 +255,13 @@ auvmpc_status auvmpc_autopilot_start(auvmpc_autopilot *autopilot, auvmpc_real t,
     ref.surge_speed = ap->scheduler.plan.surge_speed;
     ref.thrust = ap->scheduler.plan.thrust;
     ref.heading = g.psi_d;
-    (void)auvmpc_cgmres_initialize(&ap->solver, t, measurement->state, &ref, NULL);
+    (void)auvmpc_cgmres_start(&ap->solver, t, measurement->state, &ref, NULL);
     ap->started = 1;
     return status;
 }
 
 auvmpc_status auvmpc_autopilot_step(auvmpc_autopilot *autopilot, auvmpc_real t,
-                                    const auvmpc_measurement *measurement,
+                                    const auvmpc_autopilot_measurement *measurement,
                                     auvmpc_autopilot_output *output)
 {
     /* The output is written in place once the call can no longer be rejected: a copy staged
@@ -290,7 +290,7 @@ auvmpc_status auvmpc_autopilot_step(auvmpc_autopilot *autopilot, auvmpc_real t,
     if (status != AUVMPC_STATUS_OK) {
         return status;
     }
-    status = auvmpc_guidance_update(&ap->manager, &ap->settings.guidance, t, measurement->state,
+    status = auvmpc_guidance_manager_step(&ap->manager, &ap->settings.guidance, t, measurement->state,
                                     &g);
     if (status != AUVMPC_STATUS_OK && status != AUVMPC_STATUS_MISSION_COMPLETE) {
         return status; /* nothing changed: the manager rejects before it writes */
@@ -308,7 +308,7 @@ auvmpc_status auvmpc_autopilot_step(auvmpc_autopilot *autopilot, auvmpc_real t,
         return AUVMPC_STATUS_MISSION_COMPLETE;
     }
     out->schedule_status =
-        auvmpc_scheduler_step(&ap->scheduler, &ap->model, &ap->settings.schedule, &ap->manager,
+        auvmpc_schedule_step(&ap->scheduler, &ap->model, &ap->settings.schedule, &ap->manager,
                               t, measurement->state, &ap->estimator, &updated);
     out->schedule_updated = updated;
     out->schedule_feasible = ap->scheduler.plan.feasible;

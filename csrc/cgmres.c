@@ -232,7 +232,7 @@ static void dual_rates(const auvmpc_cgmres *s, int k, auvmpc_real zeta, auvmpc_r
 
 /* ---- settings --------------------------------------------------------------------------- */
 
-auvmpc_status auvmpc_cgmres_settings_preset(auvmpc_preset preset,
+auvmpc_status auvmpc_cgmres_settings_default(auvmpc_preset preset,
                                             auvmpc_cgmres_settings *settings)
 {
     auvmpc_cgmres_settings s;
@@ -316,7 +316,7 @@ auvmpc_status auvmpc_cgmres_settings_validate(const auvmpc_cgmres_settings *s)
     return AUVMPC_STATUS_OK;
 }
 
-auvmpc_status auvmpc_cgmres_setup(auvmpc_cgmres *solver, const auvmpc_model *model,
+auvmpc_status auvmpc_cgmres_init(auvmpc_cgmres *solver, const auvmpc_model *model,
                                   const auvmpc_cgmres_settings *settings)
 {
     auvmpc_status status;
@@ -534,7 +534,7 @@ static int first_command(const auvmpc_cgmres *s, auvmpc_real out[AUVMPC_NU])
 {
     const auvmpc_real lo[3] = {s->model.p.F_T_min, s->model.p.delta2_min, s->model.p.delta4_min};
     const auvmpc_real hi[3] = {s->model.p.F_T_max, s->model.p.delta2_max, s->model.p.delta4_max};
-    static const int bit[3] = {AUVMPC_SATURATED_FT, AUVMPC_SATURATED_D2, AUVMPC_SATURATED_D4};
+    static const int bit[3] = {AUVMPC_CGMRES_SATURATED_FT, AUVMPC_CGMRES_SATURATED_D2, AUVMPC_CGMRES_SATURATED_D4};
     auvmpc_real raw[3];
     int j, flags = 0;
     raw_inputs(s, s->u, raw);
@@ -564,7 +564,7 @@ static void clear_output(auvmpc_cgmres_output *out)
     out->status = AUVMPC_STATUS_OK;
 }
 
-auvmpc_status auvmpc_cgmres_initialize(auvmpc_cgmres *solver, auvmpc_real t,
+auvmpc_status auvmpc_cgmres_start(auvmpc_cgmres *solver, auvmpc_real t,
                                        const auvmpc_real x[AUVMPC_NX],
                                        const auvmpc_cgmres_reference *reference,
                                        auvmpc_cgmres_output *output)
@@ -610,7 +610,7 @@ auvmpc_status auvmpc_cgmres_initialize(auvmpc_cgmres *solver, auvmpc_real t,
 /* Rate of the reduced state under the command being applied (the controller's model). */
 static void reduced_rate(auvmpc_cgmres *s, const auvmpc_real z0[NZ], auvmpc_real zdot[NZ])
 {
-    auvmpc_kinetics_point pt;
+    auvmpc_model_kinetics_point pt;
     auvmpc_real in[3];
     raw_inputs(s, s->u, in);
     auvmpc_model_kinetics(&s->model, &z0[Z_U], in, &pt, &zdot[Z_U]);

@@ -38,7 +38,7 @@ static auvmpc_real clamp(auvmpc_real value, auvmpc_real lo, auvmpc_real hi)
     return value < lo ? lo : (value > hi ? hi : value);
 }
 
-auvmpc_status auvmpc_wrap_angle(auvmpc_real angle, auvmpc_real *wrapped)
+auvmpc_status auvmpc_guidance_wrap_angle(auvmpc_real angle, auvmpc_real *wrapped)
 {
     if (wrapped == NULL) {
         return AUVMPC_STATUS_INVALID_ARGUMENT;
@@ -80,14 +80,14 @@ auvmpc_status auvmpc_guidance_settings_validate(const auvmpc_guidance_settings *
 
 /* ---- leg geometry ------------------------------------------------------------------------ */
 
-static int waypoint_finite(const auvmpc_waypoint *w)
+static int waypoint_finite(const auvmpc_guidance_waypoint *w)
 {
     return AUVMPC_ISFINITE(w->x) && AUVMPC_ISFINITE(w->y) && AUVMPC_ISFINITE(w->t);
 }
 
 /* Unchecked: the leg has a non-zero length and every value is finite. */
-static void leg_geometry(const auvmpc_waypoint *from, const auvmpc_waypoint *to, auvmpc_real x,
-                         auvmpc_real y, auvmpc_leg *leg)
+static void leg_geometry(const auvmpc_guidance_waypoint *from, const auvmpc_guidance_waypoint *to, auvmpc_real x,
+                         auvmpc_real y, auvmpc_guidance_leg *leg)
 {
     const auvmpc_real lx = to->x - from->x, ly = to->y - from->y;
     const auvmpc_real length = AUVMPC_SQRT(lx * lx + ly * ly);
@@ -111,7 +111,7 @@ static int positions_in_range(auvmpc_real a, auvmpc_real b)
     return AUVMPC_FABS(a) <= limit && AUVMPC_FABS(b) <= limit;
 }
 
-static auvmpc_status leg_arguments(const auvmpc_waypoint *from, const auvmpc_waypoint *to,
+static auvmpc_status leg_arguments(const auvmpc_guidance_waypoint *from, const auvmpc_guidance_waypoint *to,
                                    auvmpc_real x, auvmpc_real y)
 {
     if (from == NULL || to == NULL) {
@@ -136,8 +136,8 @@ static auvmpc_status leg_arguments(const auvmpc_waypoint *from, const auvmpc_way
     return AUVMPC_STATUS_OK;
 }
 
-auvmpc_status auvmpc_guidance_leg_geometry(const auvmpc_waypoint *from, const auvmpc_waypoint *to,
-                                           auvmpc_real x, auvmpc_real y, auvmpc_leg *leg)
+auvmpc_status auvmpc_guidance_leg_geometry(const auvmpc_guidance_waypoint *from, const auvmpc_guidance_waypoint *to,
+                                           auvmpc_real x, auvmpc_real y, auvmpc_guidance_leg *leg)
 {
     auvmpc_status status = leg_arguments(from, to, x, y);
     if (status != AUVMPC_STATUS_OK) {
@@ -163,13 +163,13 @@ static auvmpc_real sideslip(auvmpc_real u, auvmpc_real v, auvmpc_real min_speed)
     return AUVMPC_ASIN(clamp(v / speed, AUVMPC_R(-1.0), AUVMPC_R(1.0)));
 }
 
-static auvmpc_real los_course(const auvmpc_leg *leg, auvmpc_real lookahead)
+static auvmpc_real los_course(const auvmpc_guidance_leg *leg, auvmpc_real lookahead)
 {
     return leg->course + AUVMPC_ATAN(-leg->cross / lookahead);
 }
 
 /* Pure pursuit; on top of the waypoint the bearing is undefined, so keep the leg course. */
-static auvmpc_real pursuit_course(const auvmpc_leg *leg, const auvmpc_waypoint *to,
+static auvmpc_real pursuit_course(const auvmpc_guidance_leg *leg, const auvmpc_guidance_waypoint *to,
                                   auvmpc_real x, auvmpc_real y)
 {
     if (leg->distance <= AUVMPC_EPS * leg->length) {
@@ -180,8 +180,8 @@ static auvmpc_real pursuit_course(const auvmpc_leg *leg, const auvmpc_waypoint *
 
 /* Unchecked: arguments validated, the leg already computed. */
 static void reference_on_leg(const auvmpc_guidance_settings *settings, auvmpc_guidance_law law,
-                             const auvmpc_waypoint *to, const auvmpc_real x[],
-                             const auvmpc_leg *leg, auvmpc_guidance_ref *ref)
+                             const auvmpc_guidance_waypoint *to, const auvmpc_real x[],
+                             const auvmpc_guidance_leg *leg, auvmpc_guidance_ref *ref)
 {
     auvmpc_real chi;
     if (law == AUVMPC_GUIDANCE_PURE_PURSUIT) {
@@ -217,10 +217,10 @@ static auvmpc_status state_arguments(const auvmpc_guidance_settings *settings,
 }
 
 auvmpc_status auvmpc_guidance_compute(const auvmpc_guidance_settings *settings,
-                                      const auvmpc_waypoint *from, const auvmpc_waypoint *to,
+                                      const auvmpc_guidance_waypoint *from, const auvmpc_guidance_waypoint *to,
                                       const auvmpc_real x[], auvmpc_guidance_ref *ref)
 {
-    auvmpc_leg leg;
+    auvmpc_guidance_leg leg;
     auvmpc_guidance_ref result;
     auvmpc_status status = state_arguments(settings, x, ref);
     if (status != AUVMPC_STATUS_OK) {
@@ -238,13 +238,13 @@ auvmpc_status auvmpc_guidance_compute(const auvmpc_guidance_settings *settings,
 
 /* ---- waypoint manager -------------------------------------------------------------------- */
 
-static int manager_is_ready(const auvmpc_waypoint_manager *m)
+static int manager_is_ready(const auvmpc_guidance_manager *m)
 {
     return m != NULL && m->magic == MANAGER_MAGIC && m->count >= 2 &&
            m->count <= AUVMPC_WAYPOINTS_MAX && m->active >= 1 && m->active < m->count;
 }
 
-static auvmpc_status check_mission(const auvmpc_waypoint waypoints[], int count,
+static auvmpc_status check_mission(const auvmpc_guidance_waypoint waypoints[], int count,
                                    auvmpc_real radius)
 {
     int i;
@@ -277,8 +277,8 @@ static auvmpc_status check_mission(const auvmpc_waypoint waypoints[], int count,
     return AUVMPC_STATUS_OK;
 }
 
-auvmpc_status auvmpc_waypoint_manager_init(auvmpc_waypoint_manager *manager,
-                                           const auvmpc_waypoint waypoints[], int count,
+auvmpc_status auvmpc_guidance_manager_init(auvmpc_guidance_manager *manager,
+                                           const auvmpc_guidance_waypoint waypoints[], int count,
                                            auvmpc_real acceptance_radius)
 {
     int i;
@@ -309,7 +309,7 @@ auvmpc_status auvmpc_waypoint_manager_init(auvmpc_waypoint_manager *manager,
     return AUVMPC_STATUS_OK;
 }
 
-static auvmpc_status manager_status(const auvmpc_waypoint_manager *manager)
+static auvmpc_status manager_status(const auvmpc_guidance_manager *manager)
 {
     if (manager == NULL) {
         return AUVMPC_STATUS_INVALID_ARGUMENT;
@@ -317,13 +317,13 @@ static auvmpc_status manager_status(const auvmpc_waypoint_manager *manager)
     return manager_is_ready(manager) ? AUVMPC_STATUS_OK : AUVMPC_STATUS_NOT_INITIALIZED;
 }
 
-auvmpc_status auvmpc_waypoint_manager_check(const auvmpc_waypoint_manager *manager)
+auvmpc_status auvmpc_guidance_manager_check(const auvmpc_guidance_manager *manager)
 {
     return manager_status(manager);
 }
 
-auvmpc_status auvmpc_waypoint_manager_active_leg(const auvmpc_waypoint_manager *manager,
-                                                 auvmpc_real x, auvmpc_real y, auvmpc_leg *leg)
+auvmpc_status auvmpc_guidance_manager_active_leg(const auvmpc_guidance_manager *manager,
+                                                 auvmpc_real x, auvmpc_real y, auvmpc_guidance_leg *leg)
 {
     auvmpc_status status = manager_status(manager);
     if (status != AUVMPC_STATUS_OK) {
@@ -333,7 +333,7 @@ auvmpc_status auvmpc_waypoint_manager_active_leg(const auvmpc_waypoint_manager *
                                         &manager->waypoints[manager->active], x, y, leg);
 }
 
-auvmpc_status auvmpc_waypoint_manager_arrival(const auvmpc_waypoint_manager *manager, int index,
+auvmpc_status auvmpc_guidance_manager_arrival(const auvmpc_guidance_manager *manager, int index,
                                               int *reached, auvmpc_real *time, int *missed)
 {
     int is_reached;
@@ -356,7 +356,7 @@ auvmpc_status auvmpc_waypoint_manager_arrival(const auvmpc_waypoint_manager *man
 }
 
 /* Switching decision on the active leg: 0 none, 1 inside the circle, 2 passed by. */
-static int switch_kind(const auvmpc_waypoint_manager *m, const auvmpc_leg *leg)
+static int switch_kind(const auvmpc_guidance_manager *m, const auvmpc_guidance_leg *leg)
 {
     if (leg->distance <= m->acceptance_radius) {
         return 1;
@@ -369,7 +369,7 @@ static int switch_kind(const auvmpc_waypoint_manager *m, const auvmpc_leg *leg)
 
 /* Records the arrival at the active waypoint and moves on; the caller has checked that the
  * mission is not complete. */
-static void advance(auvmpc_waypoint_manager *m, int kind, auvmpc_real t)
+static void advance(auvmpc_guidance_manager *m, int kind, auvmpc_real t)
 {
     const int k = m->active;
     m->arrival[k] = t;
@@ -384,13 +384,13 @@ static void advance(auvmpc_waypoint_manager *m, int kind, auvmpc_real t)
     }
 }
 
-auvmpc_status auvmpc_guidance_update(auvmpc_waypoint_manager *manager,
+auvmpc_status auvmpc_guidance_manager_step(auvmpc_guidance_manager *manager,
                                      const auvmpc_guidance_settings *settings, auvmpc_real t,
                                      const auvmpc_real x[], auvmpc_guidance_output *out)
 {
-    auvmpc_leg leg;
+    auvmpc_guidance_leg leg;
     auvmpc_guidance_output result;
-    auvmpc_waypoint_manager *m = manager;
+    auvmpc_guidance_manager *m = manager;
     int kind = 0;
     auvmpc_status status = manager_status(manager);
     if (status == AUVMPC_STATUS_OK) {

@@ -27,7 +27,7 @@ static int all_finite(const auvmpc_real *values, int count)
 }
 
 /* OK for no current or a finite current with speed >= 0. */
-static auvmpc_status current_status(const auvmpc_current *current)
+static auvmpc_status current_status(const auvmpc_model_current *current)
 {
     if (current == NULL) {
         return AUVMPC_STATUS_OK;
@@ -200,7 +200,7 @@ static auvmpc_real tanh10(auvmpc_real u)
 }
 
 static void fill_point(const auvmpc_real nu[3], const auvmpc_real inputs[3],
-                       auvmpc_kinetics_point *pt)
+                       auvmpc_model_kinetics_point *pt)
 {
     pt->nu[0] = nu[0];
     pt->nu[1] = nu[1];
@@ -222,7 +222,7 @@ static void fill_point(const auvmpc_real nu[3], const auvmpc_real inputs[3],
  *   g0 = F_T + (m - Y_vdot) r v + (m x_g - Y_rdot) r^2 + X_u u - D_quad tanh(10u) u^2
  *   g1 = Y_rudder - (m - X_udot) u r + Y_v v + Y_r r
  *   g2 = -l_delta Y_rudder + (Y_rdot - m x_g) u r + (Y_vdot - X_udot) u v + N_v v + N_r r */
-static void force_vector(const auvmpc_model *model, const auvmpc_kinetics_point *pt,
+static void force_vector(const auvmpc_model *model, const auvmpc_model_kinetics_point *pt,
                          auvmpc_real thrust, auvmpc_real g[3])
 {
     const auvmpc_model_params *p = &model->p;
@@ -238,7 +238,7 @@ static void force_vector(const auvmpc_model *model, const auvmpc_kinetics_point 
 }
 
 /* Partial derivatives of the rudder sway force Y with respect to u and v. */
-static void rudder_force_gradient(const auvmpc_model *model, const auvmpc_kinetics_point *pt,
+static void rudder_force_gradient(const auvmpc_model *model, const auvmpc_model_kinetics_point *pt,
                                   auvmpc_real *y_u, auvmpc_real *y_v)
 {
     const auvmpc_real u = pt->nu[0], v = pt->nu[1];
@@ -255,7 +255,7 @@ static void rudder_force_gradient(const auvmpc_model *model, const auvmpc_kineti
 }
 
 /* d/du of the surge resistance X_u u - D_quad tanh(10u) u^2. */
-static auvmpc_real surge_force_slope(const auvmpc_model *model, const auvmpc_kinetics_point *pt)
+static auvmpc_real surge_force_slope(const auvmpc_model *model, const auvmpc_model_kinetics_point *pt)
 {
     const auvmpc_real u = pt->nu[0], th = pt->tanh10u;
     return model->p.X_u -
@@ -263,7 +263,7 @@ static auvmpc_real surge_force_slope(const auvmpc_model *model, const auvmpc_kin
 }
 
 /* Partial derivatives of g with respect to nu and to the inputs (row-major 3 x 3). */
-static void force_jacobian(const auvmpc_model *model, const auvmpc_kinetics_point *pt,
+static void force_jacobian(const auvmpc_model *model, const auvmpc_model_kinetics_point *pt,
                            auvmpc_real dg_dnu[9], auvmpc_real dg_din[9])
 {
     const auvmpc_model_params *p = &model->p;
@@ -312,7 +312,7 @@ static void apply_inverse_inertia_transposed(const auvmpc_model *model, const au
 }
 
 void auvmpc_model_kinetics(const auvmpc_model *model, const auvmpc_real nu[3],
-                           const auvmpc_real inputs[3], auvmpc_kinetics_point *point,
+                           const auvmpc_real inputs[3], auvmpc_model_kinetics_point *point,
                            auvmpc_real nu_dot[3])
 {
     auvmpc_real g[3];
@@ -323,7 +323,7 @@ void auvmpc_model_kinetics(const auvmpc_model *model, const auvmpc_real nu[3],
 
 /* (d g / d nu)^T w and (d g / d inputs)^T w written out, without forming the Jacobian: the
  * rudder terms enter through w1 - l_delta w2 only. */
-void auvmpc_model_kinetics_vjp(const auvmpc_model *model, const auvmpc_kinetics_point *point,
+void auvmpc_model_kinetics_vjp(const auvmpc_model *model, const auvmpc_model_kinetics_point *point,
                                const auvmpc_real lambda[3], auvmpc_real out_nu[3],
                                auvmpc_real out_inputs[3])
 {
@@ -353,10 +353,10 @@ static int arguments_ok(const auvmpc_real x[], const auvmpc_real inputs[])
 
 /* Derivative with the body current nu_c (zero for the controller's model). */
 static void derivative_with_current(const auvmpc_model *model, const auvmpc_real x[],
-                                    const auvmpc_real inputs[], const auvmpc_current *current,
+                                    const auvmpc_real inputs[], const auvmpc_model_current *current,
                                     auvmpc_real out[AUVMPC_NX])
 {
-    auvmpc_kinetics_point pt;
+    auvmpc_model_kinetics_point pt;
     auvmpc_real nu_r[3], nu_dot_r[3];
     auvmpc_real uc = AUVMPC_R(0.0), vc = AUVMPC_R(0.0);
     const auvmpc_real c = AUVMPC_COS(x[AUVMPC_PSI]);
@@ -395,7 +395,7 @@ static auvmpc_status publish(const auvmpc_real *value, int count, auvmpc_real *o
 
 auvmpc_status auvmpc_model_plant_derivative(const auvmpc_model *model, const auvmpc_real x[],
                                             const auvmpc_real inputs[],
-                                            const auvmpc_current *current, auvmpc_real xdot[])
+                                            const auvmpc_model_current *current, auvmpc_real xdot[])
 {
     auvmpc_real out[AUVMPC_NX];
     if (!model_is_ready(model) || x == NULL || inputs == NULL || xdot == NULL) {
@@ -421,7 +421,7 @@ auvmpc_status auvmpc_model_controller_derivative(const auvmpc_model *model,
 
 auvmpc_status auvmpc_model_plant_rk4_step(const auvmpc_model *model, const auvmpc_real x[],
                                           const auvmpc_real inputs[],
-                                          const auvmpc_current *current, auvmpc_real dt,
+                                          const auvmpc_model_current *current, auvmpc_real dt,
                                           auvmpc_real x_next[])
 {
     auvmpc_real k[4][AUVMPC_NX], probe[AUVMPC_NX], out[AUVMPC_NX];
@@ -456,7 +456,7 @@ auvmpc_status auvmpc_model_controller_jacobians(const auvmpc_model *model,
                                                 const auvmpc_real inputs[], auvmpc_real dfdx[],
                                                 auvmpc_real dfdu[])
 {
-    auvmpc_kinetics_point pt;
+    auvmpc_model_kinetics_point pt;
     auvmpc_real dg_dnu[9], dg_din[9], nu[3];
     auvmpc_real jx[AUVMPC_NX * AUVMPC_NX] = {0}, ju[AUVMPC_NX * AUVMPC_NU] = {0};
     auvmpc_real c, s;

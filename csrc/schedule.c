@@ -38,7 +38,7 @@ static int is_flag(int value)
 
 /* ---- settings ----------------------------------------------------------------------------- */
 
-auvmpc_status auvmpc_schedule_settings_preset(auvmpc_preset preset,
+auvmpc_status auvmpc_schedule_settings_default(auvmpc_preset preset,
                                               auvmpc_schedule_settings *settings)
 {
     auvmpc_schedule_settings s;
@@ -392,7 +392,7 @@ auvmpc_status auvmpc_schedule_job_start(auvmpc_schedule_job *job, const auvmpc_m
     return AUVMPC_STATUS_OK;
 }
 
-auvmpc_status auvmpc_schedule_job_run(auvmpc_schedule_job *job, const auvmpc_model *model,
+auvmpc_status auvmpc_schedule_job_step(auvmpc_schedule_job *job, const auvmpc_model *model,
                                       int max_simulations, int *done)
 {
     int k;
@@ -436,7 +436,7 @@ auvmpc_status auvmpc_schedule_compute(const auvmpc_model *model,
     if (status != AUVMPC_STATUS_OK) {
         return status;
     }
-    status = auvmpc_schedule_job_run(&job, model, AUVMPC_SCHEDULE_BISECTIONS_MAX + 3, &done);
+    status = auvmpc_schedule_job_step(&job, model, AUVMPC_SCHEDULE_BISECTIONS_MAX + 3, &done);
     if (status != AUVMPC_STATUS_OK && status != AUVMPC_STATUS_SCHEDULE_INFEASIBLE) {
         return status;
     }
@@ -446,12 +446,12 @@ auvmpc_status auvmpc_schedule_compute(const auvmpc_model *model,
 
 /* ---- request from the mission state ------------------------------------------------------- */
 
-static int estimator_is_ready(const auvmpc_current_estimator *e)
+static int estimator_is_ready(const auvmpc_estimator *e)
 {
     return e != NULL && e->magic == ESTIMATOR_MAGIC;
 }
 
-static auvmpc_real path_distance(const auvmpc_leg *leg, auvmpc_real radius)
+static auvmpc_real path_distance(const auvmpc_guidance_leg *leg, auvmpc_real radius)
 {
     const auvmpc_real along_left = leg->length - radius - leg->along;
     return (along_left > AUVMPC_R(0.0) ? along_left : AUVMPC_R(0.0)) + AUVMPC_FABS(leg->cross);
@@ -459,7 +459,7 @@ static auvmpc_real path_distance(const auvmpc_leg *leg, auvmpc_real radius)
 
 /* The along-track current and the present water-relative surge speed. */
 static void current_terms(const auvmpc_schedule_settings *settings,
-                          const auvmpc_current_estimator *estimator, const auvmpc_leg *leg,
+                          const auvmpc_estimator *estimator, const auvmpc_guidance_leg *leg,
                           const auvmpc_real x[], auvmpc_schedule_request *req)
 {
     req->current_along = AUVMPC_R(0.0);
@@ -474,9 +474,9 @@ static void current_terms(const auvmpc_schedule_settings *settings,
 }
 
 static auvmpc_status check_build_args(const auvmpc_schedule_settings *settings,
-                                      const auvmpc_waypoint_manager *manager, auvmpc_real t,
+                                      const auvmpc_guidance_manager *manager, auvmpc_real t,
                                       const auvmpc_real x[],
-                                      const auvmpc_current_estimator *estimator,
+                                      const auvmpc_estimator *estimator,
                                       const auvmpc_schedule_request *request)
 {
     int i;
@@ -502,19 +502,19 @@ static auvmpc_status check_build_args(const auvmpc_schedule_settings *settings,
 }
 
 auvmpc_status auvmpc_schedule_request_build(const auvmpc_schedule_settings *settings,
-                                            const auvmpc_waypoint_manager *manager,
+                                            const auvmpc_guidance_manager *manager,
                                             auvmpc_real t, const auvmpc_real x[],
-                                            const auvmpc_current_estimator *estimator,
+                                            const auvmpc_estimator *estimator,
                                             auvmpc_schedule_request *request)
 {
     auvmpc_schedule_request req;
-    auvmpc_leg leg;
+    auvmpc_guidance_leg leg;
     auvmpc_status status = check_build_args(settings, manager, t, x, estimator, request);
     if (status != AUVMPC_STATUS_OK) {
         return status;
     }
     /* Validates the manager and the position. */
-    status = auvmpc_waypoint_manager_active_leg(manager, x[AUVMPC_X], x[AUVMPC_Y], &leg);
+    status = auvmpc_guidance_manager_active_leg(manager, x[AUVMPC_X], x[AUVMPC_Y], &leg);
     if (status != AUVMPC_STATUS_OK) {
         return status;
     }
@@ -539,9 +539,9 @@ auvmpc_status auvmpc_schedule_request_build(const auvmpc_schedule_settings *sett
 
 /* ---- periodic scheduler ------------------------------------------------------------------- */
 
-auvmpc_status auvmpc_scheduler_init(auvmpc_scheduler *scheduler)
+auvmpc_status auvmpc_schedule_init(auvmpc_schedule *scheduler)
 {
-    auvmpc_scheduler s;
+    auvmpc_schedule s;
     if (scheduler == NULL) {
         return AUVMPC_STATUS_INVALID_ARGUMENT;
     }
@@ -567,7 +567,7 @@ auvmpc_status auvmpc_scheduler_init(auvmpc_scheduler *scheduler)
     return AUVMPC_STATUS_OK;
 }
 
-static auvmpc_status scheduler_status(const auvmpc_scheduler *scheduler)
+static auvmpc_status scheduler_status(const auvmpc_schedule *scheduler)
 {
     if (scheduler == NULL) {
         return AUVMPC_STATUS_INVALID_ARGUMENT;
@@ -576,9 +576,9 @@ static auvmpc_status scheduler_status(const auvmpc_scheduler *scheduler)
                                                : AUVMPC_STATUS_NOT_INITIALIZED;
 }
 
-auvmpc_status auvmpc_scheduler_is_due(const auvmpc_scheduler *scheduler,
+auvmpc_status auvmpc_schedule_is_due(const auvmpc_schedule *scheduler,
                                       const auvmpc_schedule_settings *settings,
-                                      const auvmpc_waypoint_manager *manager, auvmpc_real t,
+                                      const auvmpc_guidance_manager *manager, auvmpc_real t,
                                       int *due)
 {
     int is_due;
@@ -593,7 +593,7 @@ auvmpc_status auvmpc_scheduler_is_due(const auvmpc_scheduler *scheduler,
         status = AUVMPC_STATUS_NON_FINITE;
     }
     if (status == AUVMPC_STATUS_OK) {
-        status = auvmpc_waypoint_manager_check(manager);
+        status = auvmpc_guidance_manager_check(manager);
     }
     if (status != AUVMPC_STATUS_OK) {
         return status;
@@ -622,7 +622,7 @@ static unsigned int saturating_increment(unsigned int count)
     return count < UINT_MAX ? count + 1u : count;
 }
 
-auvmpc_status auvmpc_scheduler_accept(auvmpc_scheduler *scheduler,
+auvmpc_status auvmpc_schedule_accept(auvmpc_schedule *scheduler,
                                       const auvmpc_schedule_settings *settings, auvmpc_real t,
                                       const auvmpc_schedule_plan *plan)
 {
@@ -658,7 +658,7 @@ auvmpc_status auvmpc_scheduler_accept(auvmpc_scheduler *scheduler,
 }
 
 /* Runs the plan in progress by the step's budget and records it once done. */
-static auvmpc_status continue_job(auvmpc_scheduler *scheduler, const auvmpc_model *model,
+static auvmpc_status continue_job(auvmpc_schedule *scheduler, const auvmpc_model *model,
                                   const auvmpc_schedule_settings *settings, int *updated)
 {
     const int whole = AUVMPC_SCHEDULE_BISECTIONS_MAX + 3;
@@ -667,7 +667,7 @@ static auvmpc_status continue_job(auvmpc_scheduler *scheduler, const auvmpc_mode
                            : settings->simulations_per_step;
     int done = 0;
     auvmpc_status status, plan_status;
-    plan_status = auvmpc_schedule_job_run(&scheduler->job, model, budget, &done);
+    plan_status = auvmpc_schedule_job_step(&scheduler->job, model, budget, &done);
     if (plan_status != AUVMPC_STATUS_OK && plan_status != AUVMPC_STATUS_SCHEDULE_INFEASIBLE) {
         scheduler->job_active = 0;
         return plan_status;
@@ -677,7 +677,7 @@ static auvmpc_status continue_job(auvmpc_scheduler *scheduler, const auvmpc_mode
         return AUVMPC_STATUS_OK;
     }
     scheduler->job_active = 0;
-    status = auvmpc_scheduler_accept(scheduler, settings, scheduler->job.requested_at,
+    status = auvmpc_schedule_accept(scheduler, settings, scheduler->job.requested_at,
                                      &scheduler->job.plan);
     if (status != AUVMPC_STATUS_OK) {
         return status;
@@ -688,7 +688,7 @@ static auvmpc_status continue_job(auvmpc_scheduler *scheduler, const auvmpc_mode
 
 /* A plan spread over k steps takes effect k - 1 step periods after its request: plan for
  * then, assuming the present ground speed meanwhile (the plan in force holds it). */
-static void lead_request(const auvmpc_scheduler *scheduler,
+static void lead_request(const auvmpc_schedule *scheduler,
                          const auvmpc_schedule_settings *settings,
                          auvmpc_schedule_request *request)
 {
@@ -707,11 +707,11 @@ static void lead_request(const auvmpc_scheduler *scheduler,
     request->time_left -= lead;
 }
 
-auvmpc_status auvmpc_scheduler_step(auvmpc_scheduler *scheduler, const auvmpc_model *model,
+auvmpc_status auvmpc_schedule_step(auvmpc_schedule *scheduler, const auvmpc_model *model,
                                     const auvmpc_schedule_settings *settings,
-                                    const auvmpc_waypoint_manager *manager, auvmpc_real t,
+                                    const auvmpc_guidance_manager *manager, auvmpc_real t,
                                     const auvmpc_real x[],
-                                    const auvmpc_current_estimator *estimator, int *updated)
+                                    const auvmpc_estimator *estimator, int *updated)
 {
     auvmpc_schedule_request request;
     auvmpc_schedule_job job;
@@ -720,7 +720,7 @@ auvmpc_status auvmpc_scheduler_step(auvmpc_scheduler *scheduler, const auvmpc_mo
     if (updated == NULL) {
         return AUVMPC_STATUS_INVALID_ARGUMENT;
     }
-    status = auvmpc_scheduler_is_due(scheduler, settings, manager, t, &due);
+    status = auvmpc_schedule_is_due(scheduler, settings, manager, t, &due);
     if (status != AUVMPC_STATUS_OK) {
         return status;
     }
@@ -753,7 +753,7 @@ auvmpc_status auvmpc_scheduler_step(auvmpc_scheduler *scheduler, const auvmpc_mo
 
 /* ---- current estimator -------------------------------------------------------------------- */
 
-auvmpc_status auvmpc_current_estimator_init(auvmpc_current_estimator *estimator,
+auvmpc_status auvmpc_estimator_init(auvmpc_estimator *estimator,
                                             auvmpc_real time_constant)
 {
     if (estimator == NULL) {
@@ -802,7 +802,7 @@ static auvmpc_real filter_gain(auvmpc_real dt, auvmpc_real tau)
     return AUVMPC_R(1.0) - AUVMPC_EXP(-dt / tau);
 }
 
-auvmpc_status auvmpc_current_estimator_update(auvmpc_current_estimator *estimator,
+auvmpc_status auvmpc_estimator_update(auvmpc_estimator *estimator,
                                               auvmpc_real dt, auvmpc_real psi,
                                               const auvmpc_real nu_ground[2],
                                               const auvmpc_real nu_water[2])

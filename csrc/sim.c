@@ -20,21 +20,21 @@ static double wall_time_us(void)
     return (double)ts.tv_sec * 1e6 + (double)ts.tv_nsec * 1e-3;
 }
 
-auvmpc_status auvmpc_sim_config_default(auvmpc_sim_config *config)
+auvmpc_status auvmpc_sim_settings_default(auvmpc_sim_settings *settings)
 {
-    auvmpc_sim_config c;
-    if (config == NULL) {
+    auvmpc_sim_settings c;
+    if (settings == NULL) {
         return AUVMPC_STATUS_INVALID_ARGUMENT;
     }
     memset(&c, 0, sizeof c);
     c.plant_substeps = 1;
     c.water_velocity = 1;
     c.stop_at_completion = 1;
-    *config = c;
+    *settings = c;
     return AUVMPC_STATUS_OK;
 }
 
-static int config_ok(const auvmpc_sim_config *c)
+static int settings_ok(const auvmpc_sim_settings *c)
 {
     int i;
     for (i = 0; i < AUVMPC_NX; ++i) {
@@ -50,18 +50,18 @@ static int config_ok(const auvmpc_sim_config *c)
            (c->stop_at_completion == 0 || c->stop_at_completion == 1);
 }
 
-auvmpc_status auvmpc_sim_steps(const auvmpc_autopilot *autopilot, const auvmpc_sim_config *config,
+auvmpc_status auvmpc_sim_steps(const auvmpc_autopilot *autopilot, const auvmpc_sim_settings *settings,
                                int *steps)
 {
     auvmpc_real dt, count;
-    if (autopilot == NULL || config == NULL || steps == NULL) {
+    if (autopilot == NULL || settings == NULL || steps == NULL) {
         return AUVMPC_STATUS_INVALID_ARGUMENT;
     }
-    if (!config_ok(config)) {
+    if (!settings_ok(settings)) {
         return AUVMPC_STATUS_OUT_OF_DOMAIN;
     }
     dt = autopilot->settings.solver.sampling_time;
-    count = config->duration / dt;
+    count = settings->duration / dt;
     if (!(count < (auvmpc_real)SIM_STEPS_MAX)) {
         return AUVMPC_STATUS_OUT_OF_DOMAIN;
     }
@@ -72,8 +72,8 @@ auvmpc_status auvmpc_sim_steps(const auvmpc_autopilot *autopilot, const auvmpc_s
 
 /* What the navigation system reports: the plant's state, and the DVL water track
  * nu - nu_c(body) when configured. */
-static void measure(const auvmpc_sim_config *c, const auvmpc_real x[AUVMPC_NX],
-                    auvmpc_measurement *m)
+static void measure(const auvmpc_sim_settings *c, const auvmpc_real x[AUVMPC_NX],
+                    auvmpc_autopilot_measurement *m)
 {
     const auvmpc_real rel = c->current.direction - x[AUVMPC_PSI];
     int i;
@@ -125,7 +125,7 @@ static int command_in_bounds(const auvmpc_model *m, const auvmpc_real in[AUVMPC_
 }
 
 /* Advances the plant over one control period with the command held. */
-static auvmpc_status advance_plant(const auvmpc_model *model, const auvmpc_sim_config *c,
+static auvmpc_status advance_plant(const auvmpc_model *model, const auvmpc_sim_settings *c,
                                    const auvmpc_real in[AUVMPC_NU], auvmpc_real dt,
                                    auvmpc_real x[AUVMPC_NX])
 {
@@ -141,7 +141,7 @@ static auvmpc_status advance_plant(const auvmpc_model *model, const auvmpc_sim_c
 }
 
 auvmpc_status auvmpc_sim_run(auvmpc_autopilot *autopilot, const auvmpc_model *model,
-                             const auvmpc_sim_config *config, auvmpc_sim_sample *samples,
+                             const auvmpc_sim_settings *settings, auvmpc_sim_sample *samples,
                              int capacity, auvmpc_sim_result *result)
 {
     auvmpc_sim_result res;
@@ -152,7 +152,7 @@ auvmpc_status auvmpc_sim_run(auvmpc_autopilot *autopilot, const auvmpc_model *mo
     if (model == NULL || result == NULL || (samples == NULL && capacity != 0) || capacity < 0) {
         return AUVMPC_STATUS_INVALID_ARGUMENT;
     }
-    status = auvmpc_sim_steps(autopilot, config, &steps);
+    status = auvmpc_sim_steps(autopilot, settings, &steps);
     if (status != AUVMPC_STATUS_OK) {
         return status;
     }
@@ -162,16 +162,16 @@ auvmpc_status auvmpc_sim_run(auvmpc_autopilot *autopilot, const auvmpc_model *mo
     memset(&res, 0, sizeof res);
     dt = autopilot->settings.solver.sampling_time;
     for (i = 0; i < AUVMPC_NX; ++i) {
-        x[i] = config->initial_state[i];
+        x[i] = settings->initial_state[i];
     }
     res.plant_status = AUVMPC_STATUS_OK;
     for (k = 0; k < steps; ++k) {
-        const auvmpc_real t = config->start_time + (auvmpc_real)k * dt;
-        auvmpc_measurement m;
+        const auvmpc_real t = settings->start_time + (auvmpc_real)k * dt;
+        auvmpc_autopilot_measurement m;
         auvmpc_autopilot_output out;
         double t0, t1;
         int code;
-        measure(config, x, &m);
+        measure(settings, x, &m);
         t0 = wall_time_us();
         status = auvmpc_autopilot_step(autopilot, t, &m, &out);
         t1 = wall_time_us();
@@ -190,7 +190,7 @@ auvmpc_status auvmpc_sim_run(auvmpc_autopilot *autopilot, const auvmpc_model *mo
             record(x, t, &out, status, t1 - t0, &samples[k]);
             res.samples = k + 1;
         }
-        res.plant_status = advance_plant(model, config, out.inputs, dt, x);
+        res.plant_status = advance_plant(model, settings, out.inputs, dt, x);
         res.end_time = t + dt;
         if (res.plant_status != AUVMPC_STATUS_OK) {
             ++res.non_finite;
@@ -198,7 +198,7 @@ auvmpc_status auvmpc_sim_run(auvmpc_autopilot *autopilot, const auvmpc_model *mo
         }
         if (out.complete) {
             res.completed = 1;
-            if (config->stop_at_completion) {
+            if (settings->stop_at_completion) {
                 break;
             }
         }

@@ -13,7 +13,7 @@
  *   E steps=<n> switches=<n> plans=<n> nonfinite=<n> outofbounds=<n> stack=<bytes|-1>
  * <wp> is the active waypoint (0-based), <planned> 1 when a scheduler plan completed in the
  * step, <planning> 1 when a plan spread over several steps is still in progress after it
- * (auvmpc_scheduler.job_active), so a step did scheduler work when either is 1; x..r is the
+ * (auvmpc_schedule.job_active), so a step did scheduler work when either is 1; x..r is the
  * measured state of step k. On the M4 the stack below the call of auvmpc_autopilot_step is painted before every
  * step and scanned after it: `stack` is the deepest use of one step (with the markers).
  *
@@ -123,8 +123,8 @@ static char out_buffer[4096];
 
 /* What the navigation system reports (as csrc/sim.c): the plant state and the DVL water track,
  * the over-ground velocity minus the current in body axes. */
-static void measure(const auvmpc_current *c, const auvmpc_real x[AUVMPC_NX],
-                    auvmpc_measurement *m)
+static void measure(const auvmpc_model_current *c, const auvmpc_real x[AUVMPC_NX],
+                    auvmpc_autopilot_measurement *m)
 {
     const auvmpc_real rel = c->direction - x[AUVMPC_PSI];
     int i;
@@ -145,13 +145,13 @@ static int finite_and_in_bounds(const auvmpc_model *m, const auvmpc_real in[AUVM
 
 int main(void)
 {
-    static const auvmpc_waypoint waypoints[] = AUVMPC_C_AUV4_TABLE2_WAYPOINTS;
+    static const auvmpc_guidance_waypoint waypoints[] = AUVMPC_C_AUV4_TABLE2_WAYPOINTS;
     const int count = AUVMPC_C_AUV4_TABLE2_WAYPOINT_COUNT;
     const auvmpc_model_params params = AUVMPC_C_AUV4_SURROGATE_PARAMS;
     const auvmpc_real x0[AUVMPC_NX] = AUVMPC_C_AUV4_TABLE2_INITIAL_STATE;
     auvmpc_model model;
     auvmpc_autopilot_settings settings;
-    auvmpc_current current;
+    auvmpc_model_current current;
     auvmpc_real x[AUVMPC_NX];
     auvmpc_real dt;
     long stack_max = -1;
@@ -160,7 +160,7 @@ int main(void)
 
     setvbuf(stdout, out_buffer, _IOFBF, sizeof out_buffer);
     if (auvmpc_model_init(&model, &params) != AUVMPC_STATUS_OK ||
-        auvmpc_autopilot_settings_preset(AUVMPC_PRESET_DEFAULT, AUVMPC_GUIDANCE_LOS,
+        auvmpc_autopilot_settings_default(AUVMPC_PRESET_DEFAULT, AUVMPC_GUIDANCE_LOS,
                                          &settings) != AUVMPC_STATUS_OK) {
         fputs("error: model or settings\n", stdout);
         return 2;
@@ -192,7 +192,7 @@ int main(void)
      * firmware would do before the mission clock starts: every measured step is then an
      * ordinary control update. */
     {
-        auvmpc_measurement m0;
+        auvmpc_autopilot_measurement m0;
         auvmpc_status started;
         measure(&current, x, &m0);
         started = auvmpc_autopilot_start(&autopilot, AUVMPC_R(0.0), &m0);
@@ -203,7 +203,7 @@ int main(void)
     }
     for (k = 0; k < steps; ++k) {
         const auvmpc_real t = (auvmpc_real)k * dt;
-        auvmpc_measurement m;
+        auvmpc_autopilot_measurement m;
         auvmpc_autopilot_output out;
         auvmpc_status status;
 #if defined(__arm__) && defined(AUVMPC_M4_IMAGE)

@@ -126,7 +126,7 @@ static void scan(const auvmpc_autopilot *ap, const auvmpc_real x[AUVMPC_NX],
     const auvmpc_cgmres *s = &ap->solver;
     const int n = 3 * s->settings.horizon_steps, kmax = s->settings.kmax;
     const auvmpc_gmres_workspace *g = &s->gmres;
-    const auvmpc_scheduler *sc = &ap->scheduler;
+    const auvmpc_schedule *sc = &ap->scheduler;
     int i, j;
     for (i = 0; i < AUVMPC_NX; ++i) {
         track1(state_names[i], "measured state", x[i]);
@@ -159,7 +159,7 @@ static void scan(const auvmpc_autopilot *ap, const auvmpc_real x[AUVMPC_NX],
     track("solver.op_z0", "cgmres", s->op_z0, AUVMPC_CGMRES_NZ, 1);
     track1("solver.op_time", "cgmres", s->op_time);
     for (i = 0; i < s->settings.horizon_steps; ++i) {
-        const auvmpc_kinetics_point *p = &s->points[i];
+        const auvmpc_model_kinetics_point *p = &s->points[i];
         track("points.nu", "kinetics point", p->nu, 3, 1);
         track1("points.tanh10u", "kinetics point", p->tanh10u);
         track1("points.uf2", "kinetics point", p->uf2);
@@ -238,19 +238,19 @@ static int integer_bits(double max)
 
 int main(int argc, char **argv)
 {
-    static const auvmpc_waypoint waypoints[] = AUVMPC_C_AUV4_TABLE2_WAYPOINTS;
+    static const auvmpc_guidance_waypoint waypoints[] = AUVMPC_C_AUV4_TABLE2_WAYPOINTS;
     const int count = AUVMPC_C_AUV4_TABLE2_WAYPOINT_COUNT;
     const auvmpc_model_params params = AUVMPC_C_AUV4_SURROGATE_PARAMS;
     const auvmpc_real x0[AUVMPC_NX] = AUVMPC_C_AUV4_TABLE2_INITIAL_STATE;
     const int markdown = argc > 1 && strcmp(argv[1], "--markdown") == 0;
     auvmpc_model model;
     auvmpc_autopilot_settings settings;
-    auvmpc_current current;
+    auvmpc_model_current current;
     auvmpc_real x[AUVMPC_NX], dt;
     int i, k, steps, completed = 0;
 
     if (auvmpc_model_init(&model, &params) != AUVMPC_STATUS_OK ||
-        auvmpc_autopilot_settings_preset(AUVMPC_PRESET_DEFAULT, AUVMPC_GUIDANCE_LOS,
+        auvmpc_autopilot_settings_default(AUVMPC_PRESET_DEFAULT, AUVMPC_GUIDANCE_LOS,
                                          &settings) != AUVMPC_STATUS_OK) {
         fprintf(stderr, "ranges: model or settings rejected\n");
         return 2;
@@ -271,7 +271,7 @@ int main(int argc, char **argv)
     for (k = 0; k < steps && !completed; ++k) {
         const auvmpc_real t = (auvmpc_real)k * dt;
         const auvmpc_real rel = current.direction - x[AUVMPC_PSI];
-        auvmpc_measurement m;
+        auvmpc_autopilot_measurement m;
         auvmpc_autopilot_output out;
         auvmpc_status status;
         for (i = 0; i < AUVMPC_NX; ++i) {

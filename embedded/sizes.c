@@ -9,12 +9,12 @@
     X(auvmpc_model)                                                                            \
     X(auvmpc_cgmres)                                                                           \
     X(auvmpc_gmres_workspace)                                                                  \
-    X(auvmpc_waypoint_manager)                                                                 \
-    X(auvmpc_scheduler)                                                                        \
-    X(auvmpc_current_estimator)                                                                \
+    X(auvmpc_guidance_manager)                                                                 \
+    X(auvmpc_schedule)                                                                        \
+    X(auvmpc_estimator)                                                                \
     X(auvmpc_autopilot_settings)                                                               \
     X(auvmpc_autopilot)                                                                        \
-    X(auvmpc_measurement)                                                                      \
+    X(auvmpc_autopilot_measurement)                                                                      \
     X(auvmpc_autopilot_output)
 
 #define AUVMPC_SIZE_SYMBOL(type) unsigned char auvmpc_sizeof_##type[sizeof(type)];

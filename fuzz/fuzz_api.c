@@ -229,19 +229,19 @@ static auvmpc_real rd_real(reader *r, auvmpc_real typical)
 typedef struct world {
     auvmpc_model model;
     auvmpc_autopilot_settings settings;
-    auvmpc_waypoint waypoints[MISSION_MAX];
+    auvmpc_guidance_waypoint waypoints[MISSION_MAX];
     int count;
     auvmpc_cgmres_settings solver_settings;
     auvmpc_cgmres solver;
     int solver_started;
-    auvmpc_waypoint_manager manager;
-    auvmpc_scheduler scheduler;
-    auvmpc_current_estimator estimator;
+    auvmpc_guidance_manager manager;
+    auvmpc_schedule scheduler;
+    auvmpc_estimator estimator;
     auvmpc_autopilot autopilot;
     auvmpc_real x[AUVMPC_NX]; /* plant state the autopilot flies */
     auvmpc_real t;            /* time of its next step */
     auvmpc_real dt;
-    auvmpc_current current;
+    auvmpc_model_current current;
     int water;
 } world;
 
@@ -252,9 +252,9 @@ static auvmpc_autopilot autopilot_copy, autopilot_trial;
 static const auvmpc_model zero_model;
 static const auvmpc_cgmres zero_solver;
 static const auvmpc_autopilot zero_autopilot;
-static const auvmpc_waypoint_manager zero_manager;
-static const auvmpc_scheduler zero_scheduler;
-static const auvmpc_current_estimator zero_estimator;
+static const auvmpc_guidance_manager zero_manager;
+static const auvmpc_schedule zero_scheduler;
+static const auvmpc_estimator zero_estimator;
 static auvmpc_schedule_job zero_job; /* never written: the calls refuse it */
 static auvmpc_gmres_workspace gmres_ws;
 static auvmpc_real gmres_matrix[AUVMPC_GMRES_DIM_MAX * AUVMPC_GMRES_DIM_MAX];
@@ -274,9 +274,9 @@ static void initial_state(auvmpc_real x[AUVMPC_NX])
 }
 
 /* A short mission consistent with the vehicle (about 1.8 m/s). */
-static int short_mission(auvmpc_waypoint *w)
+static int short_mission(auvmpc_guidance_waypoint *w)
 {
-    static const auvmpc_waypoint m[3] = {{AUVMPC_R(0.0), AUVMPC_R(0.0), AUVMPC_R(0.0)},
+    static const auvmpc_guidance_waypoint m[3] = {{AUVMPC_R(0.0), AUVMPC_R(0.0), AUVMPC_R(0.0)},
                                          {AUVMPC_R(120.0), AUVMPC_R(0.0), AUVMPC_R(70.0)},
                                          {AUVMPC_R(120.0), AUVMPC_R(90.0), AUVMPC_R(125.0)}};
     memcpy(w, m, sizeof m);
@@ -285,13 +285,13 @@ static int short_mission(auvmpc_waypoint *w)
 
 static void reset_world(unsigned flags)
 {
-    static const auvmpc_waypoint table2[] = AUVMPC_C_AUV4_TABLE2_WAYPOINTS;
+    static const auvmpc_guidance_waypoint table2[] = AUVMPC_C_AUV4_TABLE2_WAYPOINTS;
     const auvmpc_model_params p = AUVMPC_C_AUV4_SURROGATE_PARAMS;
     const auvmpc_preset preset = (flags & 1u) ? AUVMPC_PRESET_PAPER : AUVMPC_PRESET_DEFAULT;
     const auvmpc_guidance_law law =
         (flags & 2u) ? AUVMPC_GUIDANCE_PURE_PURSUIT : AUVMPC_GUIDANCE_LOS;
     must(auvmpc_model_init(&W.model, &p));
-    must(auvmpc_autopilot_settings_preset(preset, law, &W.settings));
+    must(auvmpc_autopilot_settings_default(preset, law, &W.settings));
     if (flags & 4u) {
         W.count = AUVMPC_C_AUV4_TABLE2_WAYPOINT_COUNT;
         memcpy(W.waypoints, table2, sizeof table2);
@@ -299,12 +299,12 @@ static void reset_world(unsigned flags)
         W.count = short_mission(W.waypoints);
     }
     W.solver_settings = W.settings.solver;
-    must(auvmpc_cgmres_setup(&W.solver, &W.model, &W.solver_settings));
+    must(auvmpc_cgmres_init(&W.solver, &W.model, &W.solver_settings));
     W.solver_started = 0;
-    must(auvmpc_waypoint_manager_init(&W.manager, W.waypoints, W.count,
+    must(auvmpc_guidance_manager_init(&W.manager, W.waypoints, W.count,
                                       W.settings.acceptance_radius));
-    must(auvmpc_scheduler_init(&W.scheduler));
-    must(auvmpc_current_estimator_init(&W.estimator, W.settings.current_time_constant));
+    must(auvmpc_schedule_init(&W.scheduler));
+    must(auvmpc_estimator_init(&W.estimator, W.settings.current_time_constant));
     must(auvmpc_autopilot_init(&W.autopilot, &W.model, &W.settings, W.waypoints, W.count));
     initial_state(W.x);
     W.t = AUVMPC_R(0.0);
@@ -379,7 +379,7 @@ static void op_params(reader *r)
             /* later operations use the odd but valid model; a plan in progress belongs to the
              * model it was started with, so the scheduler starts afresh */
             W.model = trial;
-            must(auvmpc_scheduler_init(&W.scheduler));
+            must(auvmpc_schedule_init(&W.scheduler));
         }
     }
     CHECK(auvmpc_model_params_validate(NULL) == AUVMPC_STATUS_INVALID_ARGUMENT);
@@ -399,8 +399,8 @@ static void op_model_eval(reader *r)
     auvmpc_real alias[AUVMPC_NX], alias_copy[AUVMPC_NX];
     auvmpc_real dfdx[AUVMPC_NX * AUVMPC_NX + 1], dfdu[AUVMPC_NX * AUVMPC_NU + 1];
     auvmpc_real dfdx_copy[AUVMPC_NX * AUVMPC_NX + 1], dfdu_copy[AUVMPC_NX * AUVMPC_NU + 1];
-    auvmpc_current current;
-    const auvmpc_current *cur = NULL;
+    auvmpc_model_current current;
+    const auvmpc_model_current *cur = NULL;
     auvmpc_real dt, value, value_copy;
     auvmpc_status s, s_alias;
     int i;
@@ -703,7 +703,7 @@ static void solver_call(reader *r, int update)
         s = auvmpc_cgmres_update(sv, t, x, &ref, null_output ? NULL : &out);
         EXPECT(s, ST(OK) | ST(SATURATED) | ST(RECOVERED) | ST(DIVERGED) | REJECTS);
     } else {
-        s = auvmpc_cgmres_initialize(sv, t, x, &ref, null_output ? NULL : &out);
+        s = auvmpc_cgmres_start(sv, t, x, &ref, null_output ? NULL : &out);
         EXPECT(s, ST(OK) | ST(NOT_CONVERGED) | REJECTS);
     }
     if (is_rejection(s)) {
@@ -734,7 +734,7 @@ static void ensure_started(void)
     ref.surge_speed = AUVMPC_R(1.6);
     ref.heading = AUVMPC_R(0.0);
     ref.thrust = AUVMPC_R(60.0);
-    s = auvmpc_cgmres_initialize(&W.solver, W.t, W.x, &ref, &out);
+    s = auvmpc_cgmres_start(&W.solver, W.t, W.x, &ref, &out);
     EXPECT(s, ST(OK) | ST(NOT_CONVERGED));
     check_solver_output(&out, &W.solver.model.p, s);
     W.solver_started = 1;
@@ -755,7 +755,7 @@ static void op_solver_settings(reader *r)
     EXPECT(v, ST(OK) | ST(NON_FINITE) | ST(OUT_OF_DOMAIN));
     memset(&solver_trial, 0x5a, sizeof solver_trial);
     solver_copy = solver_trial;
-    status = auvmpc_cgmres_setup(&solver_trial, m, &s);
+    status = auvmpc_cgmres_init(&solver_trial, m, &s);
     EXPECT(status, ST(OK) | REJECTS);
     if (m == &W.model) {
         CHECK(status == v);
@@ -769,7 +769,7 @@ static void op_solver_settings(reader *r)
     }
     memset(&s, 0x5a, sizeof s);
     s_copy = s;
-    status = auvmpc_cgmres_settings_preset((auvmpc_preset)preset, &s);
+    status = auvmpc_cgmres_settings_default((auvmpc_preset)preset, &s);
     if (preset == 0 || preset == 1) {
         CHECK(status == AUVMPC_STATUS_OK);
         CHECK(auvmpc_cgmres_settings_validate(&s) == AUVMPC_STATUS_OK);
@@ -777,7 +777,7 @@ static void op_solver_settings(reader *r)
         CHECK(status == AUVMPC_STATUS_INVALID_ARGUMENT && SAME(s, s_copy));
     }
     CHECK(auvmpc_cgmres_settings_validate(NULL) == AUVMPC_STATUS_INVALID_ARGUMENT);
-    CHECK(auvmpc_cgmres_setup(NULL, &W.model, &W.solver_settings) ==
+    CHECK(auvmpc_cgmres_init(NULL, &W.model, &W.solver_settings) ==
           AUVMPC_STATUS_INVALID_ARGUMENT);
 }
 
@@ -926,7 +926,7 @@ static void op_corrupt_solver(reader *r)
 
 /* ---- guidance ---------------------------------------------------------------------------- */
 
-static void check_leg(const auvmpc_leg *leg)
+static void check_leg(const auvmpc_guidance_leg *leg)
 {
     CHECK(finite(leg->along) && finite(leg->cross));
     CHECK(finite(leg->length) && leg->length > AUVMPC_R(0.0));
@@ -941,7 +941,7 @@ static void check_ref(const auvmpc_guidance_ref *ref)
     CHECK(ref->beta >= -AUVMPC_PI * AUVMPC_R(0.5) && ref->beta <= AUVMPC_PI * AUVMPC_R(0.5));
 }
 
-static void rd_waypoint(reader *r, const auvmpc_waypoint *around, auvmpc_waypoint *w)
+static void rd_waypoint(reader *r, const auvmpc_guidance_waypoint *around, auvmpc_guidance_waypoint *w)
 {
     w->x = rd_real(r, around->x);
     w->y = rd_real(r, around->y);
@@ -961,8 +961,8 @@ static void rd_guidance_settings(reader *r, auvmpc_guidance_settings *g)
 static void op_guidance(reader *r)
 {
     auvmpc_guidance_settings g;
-    auvmpc_waypoint from, to;
-    auvmpc_leg leg, leg_copy;
+    auvmpc_guidance_waypoint from, to;
+    auvmpc_guidance_leg leg, leg_copy;
     auvmpc_guidance_ref ref, ref_copy;
     auvmpc_real x[AUVMPC_NX], angle = rd_real(r, AUVMPC_R(3.0)), w, w_copy;
     auvmpc_status s, v;
@@ -974,10 +974,10 @@ static void op_guidance(reader *r)
 
     memset(&w, 0x5a, sizeof w);
     w_copy = w;
-    s = auvmpc_wrap_angle(angle, &w);
+    s = auvmpc_guidance_wrap_angle(angle, &w);
     EXPECT(s, ST(OK) | ST(NON_FINITE));
     CHECK(s == AUVMPC_STATUS_OK ? wrapped(w) : SAME(w, w_copy));
-    CHECK(auvmpc_wrap_angle(angle, NULL) == AUVMPC_STATUS_INVALID_ARGUMENT);
+    CHECK(auvmpc_guidance_wrap_angle(angle, NULL) == AUVMPC_STATUS_INVALID_ARGUMENT);
 
     v = auvmpc_guidance_settings_validate(&g);
     EXPECT(v, ST(OK) | REJECTS);
@@ -1008,7 +1008,7 @@ static void op_guidance(reader *r)
 }
 
 /* A mission read from the input: consistent legs of about 100 m at 1.7 m/s, then edits. */
-static int rd_mission(reader *r, auvmpc_waypoint *w)
+static int rd_mission(reader *r, auvmpc_guidance_waypoint *w)
 {
     const int count = rd_byte(r) % 8u == 0u ? rd_int(r, 0, AUVMPC_WAYPOINTS_MAX + 1)
                                             : rd_int(r, 2, 6);
@@ -1029,7 +1029,7 @@ static int rd_mission(reader *r, auvmpc_waypoint *w)
     return count;
 }
 
-static auvmpc_waypoint_manager *pick_manager(reader *r, auvmpc_waypoint_manager *scratch)
+static auvmpc_guidance_manager *pick_manager(reader *r, auvmpc_guidance_manager *scratch)
 {
     const unsigned b = rd_byte(r) % 16u;
     if (b == 14u) {
@@ -1041,45 +1041,45 @@ static auvmpc_waypoint_manager *pick_manager(reader *r, auvmpc_waypoint_manager 
 
 static void op_manager_init(reader *r)
 {
-    static auvmpc_waypoint_manager trial, copy;
-    auvmpc_waypoint w[MISSION_MAX];
+    static auvmpc_guidance_manager trial, copy;
+    auvmpc_guidance_waypoint w[MISSION_MAX];
     const int count = rd_mission(r, w);
     const auvmpc_real radius = rd_real(r, AUVMPC_R(25.0));
     auvmpc_status s;
     memset(&trial, 0x5a, sizeof trial);
     copy = trial;
-    s = auvmpc_waypoint_manager_init(&trial, w, count, radius);
+    s = auvmpc_guidance_manager_init(&trial, w, count, radius);
     EXPECT(s, ST(OK) | REJECTS);
     if (s != AUVMPC_STATUS_OK) {
         CHECK(SAME(trial, copy));
     } else {
         CHECK(trial.count == count && trial.active == 1 && trial.complete == 0);
-        CHECK(auvmpc_waypoint_manager_check(&trial) == AUVMPC_STATUS_OK);
+        CHECK(auvmpc_guidance_manager_check(&trial) == AUVMPC_STATUS_OK);
         if (rd_byte(r) & 1u) {
             W.manager = trial;
         }
     }
-    CHECK(auvmpc_waypoint_manager_check(NULL) == AUVMPC_STATUS_INVALID_ARGUMENT);
-    CHECK(auvmpc_waypoint_manager_check(&zero_manager) == AUVMPC_STATUS_NOT_INITIALIZED);
-    CHECK(auvmpc_waypoint_manager_init(NULL, w, count, radius) ==
+    CHECK(auvmpc_guidance_manager_check(NULL) == AUVMPC_STATUS_INVALID_ARGUMENT);
+    CHECK(auvmpc_guidance_manager_check(&zero_manager) == AUVMPC_STATUS_NOT_INITIALIZED);
+    CHECK(auvmpc_guidance_manager_init(NULL, w, count, radius) ==
           AUVMPC_STATUS_INVALID_ARGUMENT);
 }
 
 /* A position for the manager's active leg: at the target, past it, or anywhere. */
-static void rd_position_on_mission(reader *r, const auvmpc_waypoint_manager *m,
+static void rd_position_on_mission(reader *r, const auvmpc_guidance_manager *m,
                                    auvmpc_real x[AUVMPC_NX])
 {
     const unsigned where = rd_byte(r) % 4u;
     rd_state(r, W.x, x);
     if (m != NULL && m->count >= 2 && m->count <= AUVMPC_WAYPOINTS_MAX && m->active >= 1 &&
         m->active < m->count && where < 2u) {
-        const auvmpc_waypoint *to = &m->waypoints[m->active];
+        const auvmpc_guidance_waypoint *to = &m->waypoints[m->active];
         x[AUVMPC_X] = to->x + (where == 0u ? AUVMPC_R(3.0) : AUVMPC_R(60.0));
         x[AUVMPC_Y] = to->y - AUVMPC_R(2.0);
     }
 }
 
-static void check_guidance_output(const auvmpc_waypoint_manager *m,
+static void check_guidance_output(const auvmpc_guidance_manager *m,
                                   const auvmpc_guidance_output *o, auvmpc_status s)
 {
     check_ref(&o->ref);
@@ -1091,11 +1091,11 @@ static void check_guidance_output(const auvmpc_waypoint_manager *m,
 
 static void op_manager_update(reader *r)
 {
-    static auvmpc_waypoint_manager scratch, copy;
+    static auvmpc_guidance_manager scratch, copy;
     auvmpc_guidance_settings g;
     auvmpc_guidance_output out, out_copy;
-    auvmpc_leg leg, leg_copy;
-    auvmpc_waypoint_manager *m = pick_manager(r, &scratch);
+    auvmpc_guidance_leg leg, leg_copy;
+    auvmpc_guidance_manager *m = pick_manager(r, &scratch);
     auvmpc_real x[AUVMPC_NX], t = W.t, when, when_copy;
     const int steps = 1 + (int)(rd_byte(r) % 16u);
     int k, reached, missed, reached_copy, missed_copy, index;
@@ -1109,7 +1109,7 @@ static void op_manager_update(reader *r)
         }
         memset(&out, 0x5a, sizeof out);
         out_copy = out;
-        s = auvmpc_guidance_update(m, &g, t, x, &out);
+        s = auvmpc_guidance_manager_step(m, &g, t, x, &out);
         EXPECT(s, ST(OK) | ST(MISSION_COMPLETE) | REJECTS);
         if (is_rejection(s)) {
             CHECK(SAME(out, out_copy));
@@ -1122,9 +1122,9 @@ static void op_manager_update(reader *r)
     memset(&when, 0x5a, sizeof when);
     when_copy = when;
     reached = missed = reached_copy = missed_copy = 0x5a5a;
-    CHECK(auvmpc_waypoint_manager_arrival(m, index, NULL, &when, &missed) != AUVMPC_STATUS_OK);
+    CHECK(auvmpc_guidance_manager_arrival(m, index, NULL, &when, &missed) != AUVMPC_STATUS_OK);
     CHECK(SAME(when, when_copy) && missed == missed_copy);
-    s = auvmpc_waypoint_manager_arrival(m, index, &reached, &when, &missed);
+    s = auvmpc_guidance_manager_arrival(m, index, &reached, &when, &missed);
     EXPECT(s, ST(OK) | REJECTS);
     if (s == AUVMPC_STATUS_OK) {
         CHECK(is_flag(reached) && is_flag(missed) && finite(when));
@@ -1135,7 +1135,7 @@ static void op_manager_update(reader *r)
     rd_state(r, W.x, x);
     memset(&leg, 0x5a, sizeof leg);
     leg_copy = leg;
-    s = auvmpc_waypoint_manager_active_leg(m, x[AUVMPC_X], x[AUVMPC_Y], &leg);
+    s = auvmpc_guidance_manager_active_leg(m, x[AUVMPC_X], x[AUVMPC_Y], &leg);
     EXPECT(s, ST(OK) | REJECTS);
     if (s == AUVMPC_STATUS_OK) {
         check_leg(&leg);
@@ -1219,7 +1219,7 @@ static void op_schedule(reader *r)
         return;
     }
     for (i = 0; i < 2 * (AUVMPC_SCHEDULE_BISECTIONS_MAX + 3) && !done; ++i) {
-        sj = auvmpc_schedule_job_run(&job, m, chunk, &done);
+        sj = auvmpc_schedule_job_step(&job, m, chunk, &done);
         EXPECT(sj, ST(OK) | ST(SCHEDULE_INFEASIBLE) | ST(INVALID_ARGUMENT));
         if (sj == AUVMPC_STATUS_INVALID_ARGUMENT) {
             CHECK(chunk < 1);
@@ -1231,21 +1231,21 @@ static void op_schedule(reader *r)
         CHECK(sj == s);
         CHECK(SAME(job.plan, plan));
         /* a finished job only repeats its status */
-        CHECK(auvmpc_schedule_job_run(&job, m, 1, &done) == s && done == 1);
+        CHECK(auvmpc_schedule_job_step(&job, m, 1, &done) == s && done == 1);
     }
-    CHECK(auvmpc_schedule_job_run(&zero_job, &W.model, 1, &done) ==
+    CHECK(auvmpc_schedule_job_step(&zero_job, &W.model, 1, &done) ==
           AUVMPC_STATUS_NOT_INITIALIZED);
 }
 
 static void op_scheduler(reader *r)
 {
-    static auvmpc_scheduler copy, scratch;
+    static auvmpc_schedule copy, scratch;
     auvmpc_schedule_settings settings = W.settings.schedule;
     auvmpc_schedule_request q, q_copy;
     auvmpc_schedule_plan plan;
     auvmpc_real x[AUVMPC_NX];
-    auvmpc_scheduler *sc = &W.scheduler;
-    const auvmpc_current_estimator *est = rd_byte(r) % 4u == 0u ? NULL : &W.estimator;
+    auvmpc_schedule *sc = &W.scheduler;
+    const auvmpc_estimator *est = rd_byte(r) % 4u == 0u ? NULL : &W.estimator;
     const auvmpc_real t = rd_real(r, W.t + AUVMPC_R(1.0));
     const unsigned pick = rd_byte(r) % 16u;
     int due = 0x5a5a, updated = 0x5a5a;
@@ -1261,7 +1261,7 @@ static void op_scheduler(reader *r)
     }
     rd_position_on_mission(r, &W.manager, x);
 
-    s = auvmpc_scheduler_is_due(sc, &settings, &W.manager, t, &due);
+    s = auvmpc_schedule_is_due(sc, &settings, &W.manager, t, &due);
     EXPECT(s, ST(OK) | REJECTS);
     CHECK(s == AUVMPC_STATUS_OK ? is_flag(due) : due == 0x5a5a);
 
@@ -1280,7 +1280,7 @@ static void op_scheduler(reader *r)
     if (sc != NULL) {
         copy = *sc;
     }
-    s = auvmpc_scheduler_step(sc, &W.model, &settings, &W.manager, t, x, est, &updated);
+    s = auvmpc_schedule_step(sc, &W.model, &settings, &W.manager, t, x, est, &updated);
     EXPECT(s, ST(OK) | ST(SCHEDULE_INFEASIBLE) | ST(MISSION_COMPLETE) | REJECTS);
     if (s == AUVMPC_STATUS_OK || s == AUVMPC_STATUS_SCHEDULE_INFEASIBLE) {
         CHECK(is_flag(updated));
@@ -1301,7 +1301,7 @@ static void op_scheduler(reader *r)
     if (sc != NULL) {
         copy = *sc;
     }
-    s = auvmpc_scheduler_accept(sc, &settings, rd_real(r, t), &plan);
+    s = auvmpc_schedule_accept(sc, &settings, rd_real(r, t), &plan);
     EXPECT(s, ST(OK) | REJECTS);
     if (s != AUVMPC_STATUS_OK && sc != NULL) {
         CHECK(SAME(*sc, copy));
@@ -1313,8 +1313,8 @@ static void op_scheduler(reader *r)
 
 static void op_estimator(reader *r)
 {
-    static auvmpc_current_estimator trial, copy;
-    auvmpc_current_estimator *e = &W.estimator;
+    static auvmpc_estimator trial, copy;
+    auvmpc_estimator *e = &W.estimator;
     const auvmpc_real tau = rd_real(r, AUVMPC_R(30.0));
     auvmpc_real g[2], w[2];
     auvmpc_status s;
@@ -1323,7 +1323,7 @@ static void op_estimator(reader *r)
     const int samples = 1 + (int)(rd_byte(r) % 8u);
     memset(&trial, 0x5a, sizeof trial);
     copy = trial;
-    s = auvmpc_current_estimator_init(&trial, tau);
+    s = auvmpc_estimator_init(&trial, tau);
     EXPECT(s, ST(OK) | REJECTS);
     if (s != AUVMPC_STATUS_OK) {
         CHECK(SAME(trial, copy));
@@ -1346,7 +1346,7 @@ static void op_estimator(reader *r)
         if (e != NULL) {
             copy = *e;
         }
-        s = auvmpc_current_estimator_update(e, dt, psi, g, w);
+        s = auvmpc_estimator_update(e, dt, psi, g, w);
         EXPECT(s, ST(OK) | REJECTS);
         if (s != AUVMPC_STATUS_OK) {
             CHECK(e == NULL || SAME(*e, copy));
@@ -1380,7 +1380,7 @@ static void mutate_autopilot_settings(reader *r, auvmpc_autopilot_settings *s)
 static void op_autopilot_init(reader *r)
 {
     auvmpc_autopilot_settings s, s_copy;
-    auvmpc_waypoint w[MISSION_MAX];
+    auvmpc_guidance_waypoint w[MISSION_MAX];
     const int preset = rd_int(r, -1, 2), law = rd_int(r, -1, 2);
     const int changes = (int)(rd_byte(r) % 4u);
     const int own_mission = (int)(rd_byte(r) % 4u == 0u);
@@ -1389,7 +1389,7 @@ static void op_autopilot_init(reader *r)
     auvmpc_status st;
     memset(&s, 0x5a, sizeof s);
     s_copy = s;
-    st = auvmpc_autopilot_settings_preset((auvmpc_preset)preset, (auvmpc_guidance_law)law, &s);
+    st = auvmpc_autopilot_settings_default((auvmpc_preset)preset, (auvmpc_guidance_law)law, &s);
     if ((preset == 0 || preset == 1) && (law == 0 || law == 1)) {
         CHECK(st == AUVMPC_STATUS_OK);
     } else {
@@ -1451,7 +1451,7 @@ static void check_autopilot_output(const auvmpc_autopilot *ap, const auvmpc_auto
 }
 
 /* A measurement of the plant state, sometimes with a fault. */
-static void rd_measurement(reader *r, auvmpc_measurement *m)
+static void rd_measurement(reader *r, auvmpc_autopilot_measurement *m)
 {
     const unsigned fault = rd_byte(r);
     const auvmpc_real rel = W.current.direction - W.x[AUVMPC_PSI];
@@ -1473,7 +1473,7 @@ static void rd_measurement(reader *r, auvmpc_measurement *m)
         m->has_water_velocity = rd_int(r, 0, 1);
         break;
     case 2: { /* next to the active waypoint: the mission moves on */
-        const auvmpc_waypoint_manager *mg = &W.autopilot.manager;
+        const auvmpc_guidance_manager *mg = &W.autopilot.manager;
         if (mg->active >= 1 && mg->active < mg->count) {
             m->state[AUVMPC_X] = mg->waypoints[mg->active].x + AUVMPC_R(2.0);
             m->state[AUVMPC_Y] = mg->waypoints[mg->active].y;
@@ -1499,7 +1499,7 @@ static auvmpc_autopilot *pick_autopilot(reader *r)
 static void op_autopilot_start(reader *r)
 {
     auvmpc_autopilot *ap = pick_autopilot(r);
-    auvmpc_measurement m;
+    auvmpc_autopilot_measurement m;
     auvmpc_status s;
     rd_measurement(r, &m);
     if (ap != NULL) {
@@ -1518,7 +1518,7 @@ static void op_autopilot_step(reader *r)
     int k;
     for (k = 0; k < steps && k < 48; ++k) {
         auvmpc_autopilot *ap = pick_autopilot(r);
-        auvmpc_measurement m;
+        auvmpc_autopilot_measurement m;
         auvmpc_autopilot_output out, out_copy;
         const unsigned timing = rd_byte(r);
         const auvmpc_real t = timing % 8u == 7u ? rd_real(r, W.t) : W.t;
@@ -1568,7 +1568,7 @@ static void op_autopilot_step(reader *r)
 static void op_sim(reader *r)
 {
     static auvmpc_sim_result result, result_copy;
-    auvmpc_sim_config c;
+    auvmpc_sim_settings c;
     auvmpc_autopilot *ap = &autopilot_trial;
     /* The fuzzer may draw values just outside the range; above the buffer's real size the
      * harness would lie about its capacity (the caller's error, not the library's), so those
@@ -1578,8 +1578,8 @@ static void op_sim(reader *r)
     const int with_buffer = (int)(rd_byte(r) % 8u != 0u);
     int steps = 0x5a5a, k, sum;
     auvmpc_status s, s_steps;
-    CHECK(auvmpc_sim_config_default(NULL) == AUVMPC_STATUS_INVALID_ARGUMENT);
-    CHECK(auvmpc_sim_config_default(&c) == AUVMPC_STATUS_OK);
+    CHECK(auvmpc_sim_settings_default(NULL) == AUVMPC_STATUS_INVALID_ARGUMENT);
+    CHECK(auvmpc_sim_settings_default(&c) == AUVMPC_STATUS_OK);
     c.current.speed = rd_real(r, W.current.speed);
     c.current.direction = rd_real(r, W.current.direction);
     rd_state(r, W.x, c.initial_state);

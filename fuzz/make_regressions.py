@@ -53,7 +53,7 @@ REGRESSIONS = {
         BASELINE, SOLVER_INSPECT, 2,  # which: optimality
         0,
     ] + HUGE_SURGE_STATE + TYPICAL_REFERENCE + [TYPICAL, 1],  # t, with values
-    # cgmres.c: auvmpc_cgmres_initialize reported a NaN residual (AUVMPC_BIG documented).
+    # cgmres.c: auvmpc_cgmres_start reported a NaN residual (AUVMPC_BIG documented).
     "cgmres-initialize-reports-non-finite-residual": [
         BASELINE, SOLVER_INIT,
         0,        # the world's solver

@@ -40,7 +40,7 @@ SPEED_MAX = 100.0
 """AUVMPC_SCHEDULE_SPEED_MAX: largest |speed| the scheduler accepts, m/s."""
 
 Waypoint = Union[Sequence[float], np.ndarray, Any]
-"""(x, y) or (x, y, t), or an ``auvmpc_waypoint *`` / ``auvmpc_waypoint`` cdata."""
+"""(x, y) or (x, y, t), or an ``auvmpc_guidance_waypoint *`` / ``auvmpc_guidance_waypoint`` cdata."""
 ScheduleSettings = Union[str, Mapping[str, Any], Any, None]
 """A preset name, a mapping of field overrides (optionally with a "preset" key, default
 "default"), an ``auvmpc_schedule_settings *``, or None (the default preset)."""
@@ -49,22 +49,22 @@ ScheduleSettings = Union[str, Mapping[str, Any], Any, None]
 # ---- small conversions -----------------------------------------------------------------------
 
 def waypoints_array(native: Native, rows: Any) -> Any:
-    """A new ``auvmpc_waypoint[]`` from an N x 3 array of (x, y, t) (N >= 1)."""
+    """A new ``auvmpc_guidance_waypoint[]`` from an N x 3 array of (x, y, t) (N >= 1)."""
     table = np.asarray(rows, dtype=np.float64)
     if table.ndim != 2 or table.shape[1] != 3 or table.shape[0] < 1:
         raise ValueError(f"waypoints must be an N x 3 array of (x, y, t), not {table.shape}")
-    return native.ffi.new("auvmpc_waypoint[]", [tuple(map(float, row)) for row in table])
+    return native.ffi.new("auvmpc_guidance_waypoint[]", [tuple(map(float, row)) for row in table])
 
 
 def waypoint(native: Native, value: Waypoint) -> Any:
-    """An ``auvmpc_waypoint *`` for (x, y[, t]); cdata is passed through unchanged."""
+    """An ``auvmpc_guidance_waypoint *`` for (x, y[, t]); cdata is passed through unchanged."""
     if isinstance(value, native.ffi.CData):
         return value
     values = [float(v) for v in np.asarray(value, dtype=np.float64).ravel()]
     if len(values) not in (2, 3):
         raise ValueError(f"a waypoint is (x, y) or (x, y, t), not {len(values)} values")
     x, y, t = (values + [0.0])[:3]
-    return native.ffi.new("auvmpc_waypoint *", {"x": x, "y": y, "t": t})
+    return native.ffi.new("auvmpc_guidance_waypoint *", {"x": x, "y": y, "t": t})
 
 
 def _real_out(native: Native) -> Any:
@@ -72,9 +72,9 @@ def _real_out(native: Native) -> Any:
 
 
 def wrap_angle(native: Native, angle: float) -> float:
-    """``auvmpc_wrap_angle``: @p angle wrapped to (-pi, pi]."""
+    """``auvmpc_guidance_wrap_angle``: @p angle wrapped to (-pi, pi]."""
     out = _real_out(native)
-    native.call("auvmpc_wrap_angle", angle, out)
+    native.call("auvmpc_guidance_wrap_angle", angle, out)
     return float(out[0])
 
 
@@ -82,7 +82,7 @@ def wrap_angle(native: Native, angle: float) -> float:
 
 @dataclass(frozen=True)
 class Leg:
-    """The fields of ``auvmpc_leg``."""
+    """The fields of ``auvmpc_guidance_leg``."""
 
     along: float
     cross: float
@@ -143,7 +143,7 @@ def guidance_settings(native: Native, law: str = "los", lookahead: float | None 
 def leg_geometry(native: Native, from_wp: Waypoint, to_wp: Waypoint, x: float,
                  y: float) -> Leg:
     """``auvmpc_guidance_leg_geometry`` of the position (x, y) on the leg from -> to."""
-    out = native.ffi.new("auvmpc_leg *")
+    out = native.ffi.new("auvmpc_guidance_leg *")
     native.call("auvmpc_guidance_leg_geometry", waypoint(native, from_wp),
                 waypoint(native, to_wp), x, y, out)
     return _leg(out)
@@ -176,7 +176,7 @@ class Update:
 
 @dataclass(frozen=True)
 class Arrival:
-    """``auvmpc_waypoint_manager_arrival`` of one waypoint."""
+    """``auvmpc_guidance_manager_arrival`` of one waypoint."""
 
     reached: bool
     time: float
@@ -184,15 +184,15 @@ class Arrival:
 
 
 class WaypointManager:
-    """An ``auvmpc_waypoint_manager`` of one real type, initialised from an N x 3 array of
+    """An ``auvmpc_guidance_manager`` of one real type, initialised from an N x 3 array of
     (x, y, t) and an acceptance radius (m)."""
 
     def __init__(self, native: Native, waypoints: Any,
                  acceptance_radius: float = ACCEPTANCE_RADIUS_DEFAULT) -> None:
         self.native = native
-        self.ptr = native.ffi.new("auvmpc_waypoint_manager *")
+        self.ptr = native.ffi.new("auvmpc_guidance_manager *")
         rows = waypoints_array(native, waypoints)
-        native.call("auvmpc_waypoint_manager_init", self.ptr, rows, len(rows),
+        native.call("auvmpc_guidance_manager_init", self.ptr, rows, len(rows),
                     acceptance_radius)
 
     @property
@@ -218,11 +218,11 @@ class WaypointManager:
 
     def update(self, t: float, state: Any, law: str = "los", lookahead: float | None = None,
                min_speed: float | None = None) -> Update:
-        """``auvmpc_guidance_update`` at time @p t; "mission_complete" is a result, not an
+        """``auvmpc_guidance_manager_step`` at time @p t; "mission_complete" is a result, not an
         error (the output is valid then too)."""
         n = self.native
         out = n.ffi.new("auvmpc_guidance_output *")
-        status = n.call("auvmpc_guidance_update", self.ptr,
+        status = n.call("auvmpc_guidance_manager_step", self.ptr,
                         guidance_settings(n, law, lookahead, min_speed), t, n.reals(state, NX),
                         out, accept=(n.lib.AUVMPC_STATUS_MISSION_COMPLETE,))
         return Update(ref=_reference(out.ref), active=int(out.active),
@@ -230,16 +230,16 @@ class WaypointManager:
                       complete=bool(out.complete), status=n.status_name(status))
 
     def active_leg(self, x: float, y: float) -> Leg:
-        """``auvmpc_waypoint_manager_active_leg`` at (x, y)."""
-        out = self.native.ffi.new("auvmpc_leg *")
-        self.native.call("auvmpc_waypoint_manager_active_leg", self.ptr, x, y, out)
+        """``auvmpc_guidance_manager_active_leg`` at (x, y)."""
+        out = self.native.ffi.new("auvmpc_guidance_leg *")
+        self.native.call("auvmpc_guidance_manager_active_leg", self.ptr, x, y, out)
         return _leg(out)
 
     def arrival(self, index: int) -> Arrival:
-        """``auvmpc_waypoint_manager_arrival`` of waypoint @p index."""
+        """``auvmpc_guidance_manager_arrival`` of waypoint @p index."""
         ffi = self.native.ffi
         reached, time, missed = ffi.new("int *"), ffi.new("auvmpc_real *"), ffi.new("int *")
-        self.native.call("auvmpc_waypoint_manager_arrival", self.ptr, index, reached, time,
+        self.native.call("auvmpc_guidance_manager_arrival", self.ptr, index, reached, time,
                          missed)
         return Arrival(reached=bool(reached[0]), time=float(time[0]), missed=bool(missed[0]))
 
@@ -261,7 +261,7 @@ def schedule_settings(native: Native, settings: ScheduleSettings = None) -> Any:
     preset = settings if isinstance(settings, str) else overrides.pop("preset", "default")
     if preset not in PRESETS:
         raise ValueError(f"preset must be one of {sorted(PRESETS)}, not {preset!r}")
-    native.call("auvmpc_schedule_settings_preset", getattr(lib, PRESETS[preset]), out)
+    native.call("auvmpc_schedule_settings_default", getattr(lib, PRESETS[preset]), out)
     fields = {name for name, _ in ffi.typeof("auvmpc_schedule_settings").fields}
     for name, value in overrides.items():
         if name not in fields:
@@ -325,7 +325,7 @@ def schedule_request(native: Native, settings: ScheduleSettings, manager: Waypoi
                      t: float, state: Any, estimator: Any = None) -> dict[str, Any]:
     """``auvmpc_schedule_request_build`` for the manager's active waypoint. Raises
     AuvmpcError ("mission_complete" included) when no request can be built. @p estimator is
-    an ``auvmpc_current_estimator *`` or None."""
+    an ``auvmpc_estimator *`` or None."""
     ffi = native.ffi
     out = ffi.new("auvmpc_schedule_request *")
     native.call("auvmpc_schedule_request_build", schedule_settings(native, settings),
@@ -343,8 +343,8 @@ def _ptr(native: Native, value: Any) -> Any:
 
 
 def wrap_angle_raw(native: Native, angle: float, out: Any) -> int:
-    """Raw status of ``auvmpc_wrap_angle(angle, out)``; @p out an ``auvmpc_real *`` or None."""
-    return native.status("auvmpc_wrap_angle", angle, _ptr(native, out))
+    """Raw status of ``auvmpc_guidance_wrap_angle(angle, out)``; @p out an ``auvmpc_real *`` or None."""
+    return native.status("auvmpc_guidance_wrap_angle", angle, _ptr(native, out))
 
 
 def leg_geometry_raw(native: Native, from_wp: Any, to_wp: Any, x: float, y: float,
@@ -372,7 +372,7 @@ def guidance_compute_raw(native: Native, settings: Any, from_wp: Any, to_wp: Any
 
 def manager_init_raw(native: Native, manager: Any, waypoints: Any, count: int | None,
                      acceptance_radius: float) -> int:
-    """Raw status of ``auvmpc_waypoint_manager_init``; @p waypoints an N x 3 array (or cdata,
+    """Raw status of ``auvmpc_guidance_manager_init``; @p waypoints an N x 3 array (or cdata,
     None for NULL), @p count None for its length."""
     n = native
     rows = waypoints
@@ -380,17 +380,17 @@ def manager_init_raw(native: Native, manager: Any, waypoints: Any, count: int | 
         rows = waypoints_array(n, waypoints)
     if count is None:
         count = 0 if rows is None else len(rows)
-    return n.status("auvmpc_waypoint_manager_init", _ptr(n, manager), _ptr(n, rows), count,
+    return n.status("auvmpc_guidance_manager_init", _ptr(n, manager), _ptr(n, rows), count,
                     acceptance_radius)
 
 
 def guidance_update_raw(native: Native, manager: Any, settings: Any, t: float, state: Any,
                         out: Any) -> int:
-    """Raw status of ``auvmpc_guidance_update`` (arguments as C takes them, None for NULL)."""
+    """Raw status of ``auvmpc_guidance_manager_step`` (arguments as C takes them, None for NULL)."""
     n = native
     x = None if state is None else (state if isinstance(state, n.ffi.CData)
                                     else n.reals(state, NX))
-    return n.status("auvmpc_guidance_update", _ptr(n, manager), _ptr(n, settings), t,
+    return n.status("auvmpc_guidance_manager_step", _ptr(n, manager), _ptr(n, settings), t,
                     _ptr(n, x), _ptr(n, out))
 
 

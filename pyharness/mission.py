@@ -127,7 +127,7 @@ def library_limits(native: Any) -> Limits:
     def length(struct: str, member: str) -> int:
         return int(dict(native.ffi.typeof(struct).fields)[member].type.length)
 
-    return Limits(waypoints_max=length("auvmpc_waypoint_manager", "waypoints"),
+    return Limits(waypoints_max=length("auvmpc_guidance_manager", "waypoints"),
                   horizon_steps_max=length("auvmpc_cgmres", "points"),
                   kmax_max=length("auvmpc_gmres_workspace", "givens_cos"))
 

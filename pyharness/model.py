@@ -27,8 +27,8 @@ InputSchedule = Union[np.ndarray, Sequence[Sequence[float]], Callable[[float, np
 
 
 def check_layout(lib: Any) -> None:
-    """Confirms that the index constants above are the C enums (auvmpc_state_index,
-    auvmpc_input_index), so Python code can index arrays by name without retyping risk."""
+    """Confirms that the index constants above are the C enums (auvmpc_model_state_index,
+    auvmpc_model_input_index), so Python code can index arrays by name without retyping risk."""
     expected = {**{f"AUVMPC_{n}": i for i, n in enumerate(STATE_NAMES)}, "AUVMPC_NX": NX,
                 **{f"AUVMPC_{n}": i for i, n in enumerate(INPUT_NAMES)}, "AUVMPC_NU": NU}
     wrong = {name: getattr(lib, name) for name, i in expected.items() if getattr(lib, name) != i}
@@ -58,11 +58,11 @@ class Model:
                 np.array([p.F_T_max, p.delta2_max, p.delta4_max]))
 
     def current(self, current: Current) -> Any:
-        """``auvmpc_current *`` for a (speed, direction) pair, ffi.NULL for None."""
+        """``auvmpc_model_current *`` for a (speed, direction) pair, ffi.NULL for None."""
         if current is None:
             return self.native.ffi.NULL
         speed, direction = current
-        return self.native.ffi.new("auvmpc_current *", {"speed": speed, "direction": direction})
+        return self.native.ffi.new("auvmpc_model_current *", {"speed": speed, "direction": direction})
 
     # ---- derivatives ----------------------------------------------------------------------
     def derivative(self, x: Any, u: Any, current: Current = None) -> np.ndarray:
@@ -93,14 +93,14 @@ class Model:
     def kinetics(self, nu: Any, u: Any) -> np.ndarray:
         """Body acceleration of the controller's model at body velocity @p nu (3 values)."""
         n = self.native
-        point, out = n.ffi.new("auvmpc_kinetics_point *"), n.empty(3)
+        point, out = n.ffi.new("auvmpc_model_kinetics_point *"), n.empty(3)
         n.lib.auvmpc_model_kinetics(self.ptr, n.reals(nu, 3), n.reals(u, NU), point, out)
         return n.to_numpy(out)
 
     def kinetics_vjp(self, nu: Any, u: Any, lam: Any) -> tuple[np.ndarray, np.ndarray]:
         """(d nu_dot / d nu)^T lam and (d nu_dot / d inputs)^T lam at (@p nu, @p u)."""
         n = self.native
-        point, acc = n.ffi.new("auvmpc_kinetics_point *"), n.empty(3)
+        point, acc = n.ffi.new("auvmpc_model_kinetics_point *"), n.empty(3)
         out_nu, out_inputs = n.empty(3), n.empty(NU)
         n.lib.auvmpc_model_kinetics(self.ptr, n.reals(nu, 3), n.reals(u, NU), point, acc)
         n.lib.auvmpc_model_kinetics_vjp(self.ptr, point, n.reals(lam, 3), out_nu, out_inputs)

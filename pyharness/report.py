@@ -5,7 +5,7 @@ plus extra fields (allowed by the format) marked below:
 
 * ``arrivals``: one entry per waypoint after the first, numbered from 1 as in Table 2 of the
   paper (wp 1 is the start, so the list holds wp 2..17 for the Table 2 mission); ``actual`` is
-  the switching time recorded by the C waypoint manager (``auvmpc_waypoint_manager_arrival``),
+  the switching time recorded by the C waypoint manager (``auvmpc_guidance_manager_arrival``),
   ``null`` if never reached. Extra: ``missed`` (reached by a pass-by, not inside the circle).
 * ``lag``: ``max_abs`` and ``rms`` over the reached waypoints (``null`` if none). Extra:
   ``mean``, ``reached``.

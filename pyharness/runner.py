@@ -7,7 +7,7 @@ Two phases, so that every error surfaces before anything runs:
     builds the ``auvmpc_model`` (a parameter file of the data directory or the mission's inline
     object, via ``pyharness.params``), the ``auvmpc_autopilot_settings`` of the preset and the
     guidance law with the mission's overrides written into the cffi struct, the waypoints, and
-    the ``auvmpc_sim_config``; then runs ``auvmpc_autopilot_init`` and ``auvmpc_sim_steps`` on
+    the ``auvmpc_sim_settings``; then runs ``auvmpc_autopilot_init`` and ``auvmpc_sim_steps`` on
     it once as a dry check. Any rejection raises ``MissionError`` naming the field.
 ``execute(prepared)``
     one ``auvmpc_sim_run`` over the whole mission into a buffer of ``auvmpc_sim_steps`` samples,
@@ -102,8 +102,8 @@ class Prepared:
     native: Native
     model: Any        # auvmpc_model * (controller and plant: the same vehicle)
     settings: Any     # auvmpc_autopilot_settings *
-    waypoints: Any    # auvmpc_waypoint[]
-    config: Any       # auvmpc_sim_config *
+    waypoints: Any    # auvmpc_guidance_waypoint[]
+    sim_settings: Any       # auvmpc_sim_settings *
     steps: int        # samples the run needs at most
 
     @property
@@ -196,7 +196,7 @@ def _model(native: Native, mission: Mission) -> Any:
 def _settings(native: Native, mission: Mission, guidance: str, preset: str) -> Any:
     lib, ffi = native.lib, native.ffi
     settings = ffi.new("auvmpc_autopilot_settings *")
-    native.call("auvmpc_autopilot_settings_preset", getattr(lib, PRESET_CODES[preset]),
+    native.call("auvmpc_autopilot_settings_default", getattr(lib, PRESET_CODES[preset]),
                 getattr(lib, LAW_CODES[guidance]), settings)
     overrides = mission.controller
     for key, (group, member) in _SCALAR_OVERRIDES.items():
@@ -231,21 +231,21 @@ def _check_settings(native: Native, mission: Mission, settings: Any) -> None:
                                f"{native.status_name(status)})")
 
 
-def _config(native: Native, mission: Mission) -> Any:
-    config = native.ffi.new("auvmpc_sim_config *")
-    native.call("auvmpc_sim_config_default", config)
-    config.current.speed = mission.current_speed
-    config.current.direction = math.radians(mission.current_direction_deg)
+def _sim_settings(native: Native, mission: Mission) -> Any:
+    sim_settings = native.ffi.new("auvmpc_sim_settings *")
+    native.call("auvmpc_sim_settings_default", sim_settings)
+    sim_settings.current.speed = mission.current_speed
+    sim_settings.current.direction = math.radians(mission.current_direction_deg)
     s = mission.initial_state
     for i, value in enumerate((s["x"], s["y"], math.radians(s["psi_deg"]), s["u"], s["v"],
                                s["r"])):
-        config.initial_state[i] = value
-    config.start_time = mission.start_time
-    config.duration = mission.duration
-    config.plant_substeps = 1
-    config.water_velocity = 1
-    config.stop_at_completion = 1
-    return config
+        sim_settings.initial_state[i] = value
+    sim_settings.start_time = mission.start_time
+    sim_settings.duration = mission.duration
+    sim_settings.plant_substeps = 1
+    sim_settings.water_velocity = 1
+    sim_settings.stop_at_completion = 1
+    return sim_settings
 
 
 def prepare(mission: Mission, guidance: str, preset: str, real: str = "double") -> Prepared:
@@ -259,9 +259,9 @@ def prepare(mission: Mission, guidance: str, preset: str, real: str = "double") 
     model = _model(native, mission)
     settings = _settings(native, mission, guidance, preset)
     _check_settings(native, mission, settings)
-    waypoints = native.ffi.new("auvmpc_waypoint[]", [
+    waypoints = native.ffi.new("auvmpc_guidance_waypoint[]", [
         {"x": w.x, "y": w.y, "t": w.t} for w in mission.waypoints])
-    config = _config(native, mission)
+    sim_settings = _sim_settings(native, mission)
     probe = native.ffi.new("auvmpc_autopilot *")
     status = native.status("auvmpc_autopilot_init", probe, model, settings, waypoints,
                            len(mission.waypoints))
@@ -269,12 +269,12 @@ def prepare(mission: Mission, guidance: str, preset: str, real: str = "double") 
         raise MissionError(mission.file, "waypoints", "mission rejected by the library "
                            f"(auvmpc_autopilot_init: {native.status_name(status)})")
     steps = native.ffi.new("int *")
-    status = native.status("auvmpc_sim_steps", probe, config, steps)
+    status = native.status("auvmpc_sim_steps", probe, sim_settings, steps)
     if status != native.lib.AUVMPC_STATUS_OK:
         raise MissionError(mission.file, "duration", "run rejected by the library "
                            f"(auvmpc_sim_steps: {native.status_name(status)})")
     return Prepared(mission=mission, guidance=guidance, preset=preset, native=native,
-                    model=model, settings=settings, waypoints=waypoints, config=config,
+                    model=model, settings=settings, waypoints=waypoints, sim_settings=sim_settings,
                     steps=int(steps[0]))
 
 
@@ -289,7 +289,7 @@ def execute(prepared: Prepared) -> Run:
     samples = ffi.new("auvmpc_sim_sample[]", prepared.steps)
     result = ffi.new("auvmpc_sim_result *")
     start = time.perf_counter()
-    native.call("auvmpc_sim_run", autopilot, prepared.model, prepared.config, samples,
+    native.call("auvmpc_sim_run", autopilot, prepared.model, prepared.sim_settings, samples,
                 prepared.steps, result)
     wall_s = time.perf_counter() - start
 
@@ -306,7 +306,7 @@ def execute(prepared: Prepared) -> Run:
     arrivals = []
     reached, when, missed = ffi.new("int *"), ffi.new("auvmpc_real *"), ffi.new("int *")
     for i in range(1, len(mission.waypoints)):
-        native.call("auvmpc_waypoint_manager_arrival", ffi.addressof(autopilot.manager), i,
+        native.call("auvmpc_guidance_manager_arrival", ffi.addressof(autopilot.manager), i,
                     reached, when, missed)
         arrivals.append(Arrival(wp=i + 1, scheduled=mission.waypoints[i].t,
                                 actual=float(when[0]) if reached[0] else None,

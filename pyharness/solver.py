@@ -8,7 +8,7 @@ are ``[F_T, delta2, delta4]`` in N and rad, one row per horizon step.
 Settings are a ``auvmpc_cgmres_settings`` struct filled from a preset; they can be edited as a
 nested Python mapping (``{"kmax": 5, "weights": {"dummy": [5, 5, 5]}}``, the field names of
 the C struct) or through the cffi struct itself (``solver.settings.kmax = 5`` followed by
-``solver.setup()``).
+``solver.init()``).
 """
 
 from __future__ import annotations
@@ -24,7 +24,7 @@ from pyharness.native import AuvmpcError, Native
 
 PRESETS = {"default": "AUVMPC_PRESET_DEFAULT", "paper": "AUVMPC_PRESET_PAPER"}
 SATURATED_BITS = (1, 2, 4)
-"""AUVMPC_SATURATED_FT, _D2, _D4 of cgmres.h (macros, which the cffi declarations do not carry;
+"""AUVMPC_CGMRES_SATURATED_FT, _D2, _D4 of cgmres.h (macros, which the cffi declarations do not carry;
 tests/python/test_cgmres_pieces.py checks them against the header)."""
 Reference = Union[Sequence[float], np.ndarray]
 SettingsSource = Union[Mapping[str, Any], Any, None]
@@ -81,7 +81,7 @@ def settings_struct(native: Native, overrides: SettingsSource = None,
         return settings
     if preset not in PRESETS:
         raise ValueError(f"preset must be one of {sorted(PRESETS)}, not {preset!r}")
-    native.call("auvmpc_cgmres_settings_preset", getattr(lib, PRESETS[preset]), settings)
+    native.call("auvmpc_cgmres_settings_default", getattr(lib, PRESETS[preset]), settings)
     if overrides:
         _apply(ffi, settings, overrides, "settings")
     return settings
@@ -170,17 +170,17 @@ class Solver:
         self.settings = settings_struct(native, settings, preset)
         self.ptr = native.ffi.new("auvmpc_cgmres *")  # tens of KB: heap, not the stack
         self._accept = [getattr(native.lib, name) for name in self.INFORMATIVE]
-        self.setup()
+        self.init()
 
-    def setup(self, settings: SettingsSource = None) -> None:
-        """(Re-)runs ``auvmpc_cgmres_setup`` with self.settings (after applying @p settings,
+    def init(self, settings: SettingsSource = None) -> None:
+        """(Re-)runs ``auvmpc_cgmres_init`` with self.settings (after applying @p settings,
         a mapping of overrides); the solver must then be initialised again."""
         if settings is not None:
             if isinstance(settings, Mapping):
                 _apply(self.native.ffi, self.settings, settings, "settings")
             else:
                 self.settings = settings_struct(self.native, settings)
-        self.native.call("auvmpc_cgmres_setup", self.ptr, self.model.ptr, self.settings)
+        self.native.call("auvmpc_cgmres_init", self.ptr, self.model.ptr, self.settings)
 
     # ---- sizes and scalings -------------------------------------------------------------
     @property
@@ -215,10 +215,10 @@ class Solver:
                                    {"surge_speed": u_d, "heading": heading, "thrust": thrust})
 
     # ---- the control calls --------------------------------------------------------------
-    def initialize(self, t: float, x: Any, ref: Reference) -> Output:
+    def start(self, t: float, x: Any, ref: Reference) -> Output:
         """Start-up Newton-GMRES at (t, x); status "ok" or "not_converged"."""
         out = self.native.ffi.new("auvmpc_cgmres_output *")
-        self.native.call("auvmpc_cgmres_initialize", self.ptr, t, self._state(x), self._ref(ref),
+        self.native.call("auvmpc_cgmres_start", self.ptr, t, self._state(x), self._ref(ref),
                          out, accept=self._accept)
         return _output(self.native, out)
 
@@ -308,11 +308,11 @@ class Solver:
 
     # ---- raw calls for tests of bad input -----------------------------------------------
     def status(self, function: str, t: float, x: Any, ref: Reference) -> str:
-        """Status name of initialize/update/optimality/cost called with possibly non-finite
+        """Status name of start/update/optimality/cost called with possibly non-finite
         arguments (nothing raised)."""
         n = self.native
         args: list[Any] = [self.ptr, t, self._state(x), self._ref(ref)]
-        if function in ("initialize", "update"):
+        if function in ("start", "update"):
             args.append(n.ffi.new("auvmpc_cgmres_output *"))
         elif function == "optimality":
             args += [n.empty(3 * NU * self.steps), n.ffi.new("auvmpc_real *")]

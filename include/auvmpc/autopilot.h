@@ -25,7 +25,7 @@
 extern "C" {
 #endif
 
-/** Everything an autopilot can be tuned with. Fill with auvmpc_autopilot_settings_preset(). */
+/** Everything an autopilot can be tuned with. Fill with auvmpc_autopilot_settings_default(). */
 typedef struct auvmpc_autopilot_settings {
     auvmpc_cgmres_settings solver;
     auvmpc_guidance_settings guidance;
@@ -36,11 +36,11 @@ typedef struct auvmpc_autopilot_settings {
 
 /** One measurement: the navigation state and, when the DVL has water track, the velocity
  *  through the water. */
-typedef struct auvmpc_measurement {
+typedef struct auvmpc_autopilot_measurement {
     auvmpc_real state[AUVMPC_NX]; /**< x, y (NED, m), psi (rad), u, v over ground (m/s), r */
     auvmpc_real water_velocity[2]; /**< u_r, v_r through the water, m/s (if has_water_velocity) */
     int has_water_velocity;        /**< 1 if water_velocity is valid */
-} auvmpc_measurement;
+} auvmpc_autopilot_measurement;
 
 /** Command and telemetry of one step. */
 typedef struct auvmpc_autopilot_output {
@@ -71,9 +71,9 @@ typedef struct auvmpc_autopilot_output {
 typedef struct auvmpc_autopilot {
     auvmpc_model model;
     auvmpc_autopilot_settings settings;
-    auvmpc_waypoint_manager manager;
-    auvmpc_scheduler scheduler;
-    auvmpc_current_estimator estimator;
+    auvmpc_guidance_manager manager;
+    auvmpc_schedule scheduler;
+    auvmpc_estimator estimator;
     auvmpc_cgmres solver;
     auvmpc_real last_time;    /**< time of the latest accepted step */
     int steps;                /**< accepted steps */
@@ -83,14 +83,14 @@ typedef struct auvmpc_autopilot {
 
 /** Settings of a preset for a guidance law: the solver's, the scheduler's and the guidance
  *  defaults (see the README for what differs between AUVMPC_PRESET_PAPER and _DEFAULT). */
-auvmpc_status auvmpc_autopilot_settings_preset(auvmpc_preset preset, auvmpc_guidance_law law,
+auvmpc_status auvmpc_autopilot_settings_default(auvmpc_preset preset, auvmpc_guidance_law law,
                                                auvmpc_autopilot_settings *settings);
 
 /** Validates everything and starts a mission; the NMPC is initialised at the first step.
  *  On error @p autopilot is untouched. */
 auvmpc_status auvmpc_autopilot_init(auvmpc_autopilot *autopilot, const auvmpc_model *model,
                                     const auvmpc_autopilot_settings *settings,
-                                    const auvmpc_waypoint waypoints[], int count);
+                                    const auvmpc_guidance_waypoint waypoints[], int count);
 
 /** Optional: the start-up work of the first step (the first arrival-time plan and the NMPC's
  *  Newton initialisation, several times an ordinary step's cost) done ahead of the control
@@ -100,7 +100,7 @@ auvmpc_status auvmpc_autopilot_init(auvmpc_autopilot *autopilot, const auvmpc_mo
  * @return OK, SCHEDULE_INFEASIBLE (planned, cannot be met), NON_FINITE (measurement rejected,
  *         nothing changed), or an argument error (nothing changed) */
 auvmpc_status auvmpc_autopilot_start(auvmpc_autopilot *autopilot, auvmpc_real t,
-                                     const auvmpc_measurement *measurement);
+                                     const auvmpc_autopilot_measurement *measurement);
 
 /** One control step at time @p t (s, not decreasing between steps).
  * @return OK, SATURATED (command clamped), SCHEDULE_INFEASIBLE (planned, cannot be met),
@@ -108,7 +108,7 @@ auvmpc_status auvmpc_autopilot_start(auvmpc_autopilot *autopilot, auvmpc_real t,
  *         the safe command is written, no state changes), INVALID_ARGUMENT / OUT_OF_DOMAIN
  *         (nothing written, no state changes). */
 auvmpc_status auvmpc_autopilot_step(auvmpc_autopilot *autopilot, auvmpc_real t,
-                                    const auvmpc_measurement *measurement,
+                                    const auvmpc_autopilot_measurement *measurement,
                                     auvmpc_autopilot_output *output);
 
 #ifdef __cplusplus

@@ -45,7 +45,7 @@ typedef struct auvmpc_cgmres_weights {
     auvmpc_real dummy[3];     /**< r_1..r_3 on the dummies of [F_T, d2, d4], 1/N, 1/rad (> 0) */
 } auvmpc_cgmres_weights;
 
-/** Solver settings. Fill them with auvmpc_cgmres_settings_preset() and adjust. */
+/** Solver settings. Fill them with auvmpc_cgmres_settings_default() and adjust. */
 typedef struct auvmpc_cgmres_settings {
     auvmpc_cgmres_weights weights;
     auvmpc_real horizon;          /**< T_f, s (> 0) */
@@ -71,9 +71,9 @@ typedef struct auvmpc_cgmres_reference {
 } auvmpc_cgmres_reference;
 
 /** Saturation flags of auvmpc_cgmres_output.saturated (one bit per input). */
-#define AUVMPC_SATURATED_FT 1
-#define AUVMPC_SATURATED_D2 2
-#define AUVMPC_SATURATED_D4 4
+#define AUVMPC_CGMRES_SATURATED_FT 1
+#define AUVMPC_CGMRES_SATURATED_D2 2
+#define AUVMPC_CGMRES_SATURATED_D4 4
 
 /** The result of one update. */
 typedef struct auvmpc_cgmres_output {
@@ -112,7 +112,7 @@ typedef struct auvmpc_cgmres {
     auvmpc_real rhs[AUVMPC_GMRES_DIM_MAX];
     auvmpc_real diag[AUVMPC_GMRES_DIM_MAX];      /**< condensed constraint curvature */
     auvmpc_real z[(AUVMPC_N_MAX + 1) * AUVMPC_CGMRES_NZ];
-    auvmpc_kinetics_point points[AUVMPC_N_MAX];
+    auvmpc_model_kinetics_point points[AUVMPC_N_MAX];
     auvmpc_gmres_workspace gmres;
     /* context of the operator of the current linear solve */
     auvmpc_real op_z0[AUVMPC_CGMRES_NZ];
@@ -130,20 +130,20 @@ typedef struct auvmpc_cgmres {
 /** Fills @p settings with a preset. AUVMPC_PRESET_PAPER: S_f = Q = diag(20, 10, 10),
  *  R = diag(50, 50), R_FT = 50, r = 10 on every dummy, T = 2.5 s, dt = 0.1 s, N = 25.
  *  AUVMPC_PRESET_DEFAULT: the same weights with the choices documented in the README. */
-auvmpc_status auvmpc_cgmres_settings_preset(auvmpc_preset preset,
+auvmpc_status auvmpc_cgmres_settings_default(auvmpc_preset preset,
                                             auvmpc_cgmres_settings *settings);
 
 /** Checks settings against the model's compile-time limits (see the field comments). */
 auvmpc_status auvmpc_cgmres_settings_validate(const auvmpc_cgmres_settings *settings);
 
 /** Validates, copies model and settings into @p solver and marks it uninitialised; the first
- *  auvmpc_cgmres_initialize() must follow. On error @p solver is untouched. */
-auvmpc_status auvmpc_cgmres_setup(auvmpc_cgmres *solver, const auvmpc_model *model,
+ *  auvmpc_cgmres_start() must follow. On error @p solver is untouched. */
+auvmpc_status auvmpc_cgmres_init(auvmpc_cgmres *solver, const auvmpc_model *model,
                                   const auvmpc_cgmres_settings *settings);
 
 /** Start-up: solves F(U, x, t) = 0 by Newton-GMRES from dummies placed off the singular
  *  point. Returns OK, or NOT_CONVERGED with the best iterate kept (still usable). */
-auvmpc_status auvmpc_cgmres_initialize(auvmpc_cgmres *solver, auvmpc_real t,
+auvmpc_status auvmpc_cgmres_start(auvmpc_cgmres *solver, auvmpc_real t,
                                        const auvmpc_real x[AUVMPC_NX],
                                        const auvmpc_cgmres_reference *reference,
                                        auvmpc_cgmres_output *output);

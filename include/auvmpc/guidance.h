@@ -43,11 +43,11 @@ typedef enum auvmpc_guidance_law {
 } auvmpc_guidance_law;
 
 /** A waypoint: NED position (m) and scheduled arrival time (s). */
-typedef struct auvmpc_waypoint {
+typedef struct auvmpc_guidance_waypoint {
     auvmpc_real x;
     auvmpc_real y;
     auvmpc_real t;
-} auvmpc_waypoint;
+} auvmpc_guidance_waypoint;
 
 /** Settings of the guidance law. Fill with auvmpc_guidance_settings_default() and adjust. */
 typedef struct auvmpc_guidance_settings {
@@ -57,17 +57,17 @@ typedef struct auvmpc_guidance_settings {
 } auvmpc_guidance_settings;
 
 /** Geometry of the vehicle relative to one leg (see the file comment for the formulas). */
-typedef struct auvmpc_leg {
+typedef struct auvmpc_guidance_leg {
     auvmpc_real along;    /**< along-track distance from the leg's start, m */
     auvmpc_real cross;    /**< cross-track error, m, positive = vehicle to starboard of path */
     auvmpc_real length;   /**< leg length, m */
     auvmpc_real course;   /**< leg course chi_p, rad, (-pi, pi] */
     auvmpc_real distance; /**< straight-line distance to the leg's end waypoint, m */
-} auvmpc_leg;
+} auvmpc_guidance_leg;
 
 /** What a guidance law asks for on one leg. */
 typedef struct auvmpc_guidance_ref {
-    auvmpc_leg leg;     /**< geometry of the leg the reference was computed on */
+    auvmpc_guidance_leg leg;     /**< geometry of the leg the reference was computed on */
     auvmpc_real chi_d;  /**< desired course over ground, rad, (-pi, pi] */
     auvmpc_real beta;   /**< sideslip (crab) angle asin(v / U), rad */
     auvmpc_real psi_d;  /**< desired heading chi_d - beta, rad, (-pi, pi] */
@@ -83,9 +83,9 @@ typedef struct auvmpc_guidance_output {
 } auvmpc_guidance_output;
 
 /** The waypoint manager: a caller-owned copy of the mission and its progress.
- *  Create it with auvmpc_waypoint_manager_init(); only the guidance functions change it. */
-typedef struct auvmpc_waypoint_manager {
-    auvmpc_waypoint waypoints[AUVMPC_WAYPOINTS_MAX]; /**< the mission, wp0 = start */
+ *  Create it with auvmpc_guidance_manager_init(); only the guidance functions change it. */
+typedef struct auvmpc_guidance_manager {
+    auvmpc_guidance_waypoint waypoints[AUVMPC_WAYPOINTS_MAX]; /**< the mission, wp0 = start */
     auvmpc_real arrival[AUVMPC_WAYPOINTS_MAX];  /**< switching time of each reached waypoint */
     unsigned char missed[AUVMPC_WAYPOINTS_MAX]; /**< 1 if reached by pass-by, not the circle */
     int count;           /**< number of waypoints, 2..AUVMPC_WAYPOINTS_MAX */
@@ -93,13 +93,13 @@ typedef struct auvmpc_waypoint_manager {
     int complete;        /**< 1 once the last waypoint has been reached */
     int misses;          /**< number of pass-by switches so far */
     auvmpc_real acceptance_radius; /**< switch inside this distance of the target, m (> 0) */
-    unsigned int magic;  /**< set by auvmpc_waypoint_manager_init */
-} auvmpc_waypoint_manager;
+    unsigned int magic;  /**< set by auvmpc_guidance_manager_init */
+} auvmpc_guidance_manager;
 
 /** Wraps an angle to (-pi, pi] with one exact fmod (no loop, any finite angle).
  * @param[in]  angle   rad, finite
  * @param[out] wrapped rad, (-pi, pi]; written only on success */
-auvmpc_status auvmpc_wrap_angle(auvmpc_real angle, auvmpc_real *wrapped);
+auvmpc_status auvmpc_guidance_wrap_angle(auvmpc_real angle, auvmpc_real *wrapped);
 
 /** Default guidance settings: LOS, lookahead 5 m, sideslip fade-out below 0.05 m/s.
  * @param[out] settings filled on success */
@@ -115,8 +115,8 @@ auvmpc_status auvmpc_guidance_settings_validate(const auvmpc_guidance_settings *
  * @param[in]  x     north position of the vehicle, m
  * @param[in]  y     east position of the vehicle, m
  * @param[out] leg   geometry; written only on success */
-auvmpc_status auvmpc_guidance_leg_geometry(const auvmpc_waypoint *from, const auvmpc_waypoint *to,
-                                           auvmpc_real x, auvmpc_real y, auvmpc_leg *leg);
+auvmpc_status auvmpc_guidance_leg_geometry(const auvmpc_guidance_waypoint *from, const auvmpc_guidance_waypoint *to,
+                                           auvmpc_real x, auvmpc_real y, auvmpc_guidance_leg *leg);
 
 /** Guidance law on one leg, without any waypoint switching (pure function).
  * @param[in]  settings guidance settings
@@ -125,7 +125,7 @@ auvmpc_status auvmpc_guidance_leg_geometry(const auvmpc_waypoint *from, const au
  * @param[in]  x        vehicle state, AUVMPC_NX values (u, v over ground)
  * @param[out] ref      reference; written only on success */
 auvmpc_status auvmpc_guidance_compute(const auvmpc_guidance_settings *settings,
-                                      const auvmpc_waypoint *from, const auvmpc_waypoint *to,
+                                      const auvmpc_guidance_waypoint *from, const auvmpc_guidance_waypoint *to,
                                       const auvmpc_real x[], auvmpc_guidance_ref *ref);
 
 /** Validates a mission and starts it: target wp1 on the leg wp0 -> wp1, no arrivals yet
@@ -136,22 +136,22 @@ auvmpc_status auvmpc_guidance_compute(const auvmpc_guidance_settings *settings,
  * @param[in]  waypoints         @p count waypoints, copied
  * @param[in]  count             number of waypoints
  * @param[in]  acceptance_radius m (> 0) */
-auvmpc_status auvmpc_waypoint_manager_init(auvmpc_waypoint_manager *manager,
-                                           const auvmpc_waypoint waypoints[], int count,
+auvmpc_status auvmpc_guidance_manager_init(auvmpc_guidance_manager *manager,
+                                           const auvmpc_guidance_waypoint waypoints[], int count,
                                            auvmpc_real acceptance_radius);
 
-/** Checks that @p manager was made by auvmpc_waypoint_manager_init and is consistent.
+/** Checks that @p manager was made by auvmpc_guidance_manager_init and is consistent.
  * @param[in] manager manager to check
  * @return OK, INVALID_ARGUMENT (NULL) or NOT_INITIALIZED */
-auvmpc_status auvmpc_waypoint_manager_check(const auvmpc_waypoint_manager *manager);
+auvmpc_status auvmpc_guidance_manager_check(const auvmpc_guidance_manager *manager);
 
 /** Geometry of the vehicle relative to the manager's active leg.
  * @param[in]  manager initialised manager
  * @param[in]  x       north position, m
  * @param[in]  y       east position, m
  * @param[out] leg     geometry; written only on success */
-auvmpc_status auvmpc_waypoint_manager_active_leg(const auvmpc_waypoint_manager *manager,
-                                                 auvmpc_real x, auvmpc_real y, auvmpc_leg *leg);
+auvmpc_status auvmpc_guidance_manager_active_leg(const auvmpc_guidance_manager *manager,
+                                                 auvmpc_real x, auvmpc_real y, auvmpc_guidance_leg *leg);
 
 /** Arrival record of one waypoint (arrival = switching time; for the last waypoint, the time
  *  of entering its circle; for wp0, its scheduled time).
@@ -160,7 +160,7 @@ auvmpc_status auvmpc_waypoint_manager_active_leg(const auvmpc_waypoint_manager *
  * @param[out] reached 1 if the waypoint has been reached
  * @param[out] time    arrival time, s; 0 when not reached
  * @param[out] missed  1 if reached by pass-by without entering the circle */
-auvmpc_status auvmpc_waypoint_manager_arrival(const auvmpc_waypoint_manager *manager, int index,
+auvmpc_status auvmpc_guidance_manager_arrival(const auvmpc_guidance_manager *manager, int index,
                                               int *reached, auvmpc_real *time, int *missed);
 
 /** One control step: switching, then guidance on the (possibly new) active leg.
@@ -177,7 +177,7 @@ auvmpc_status auvmpc_waypoint_manager_arrival(const auvmpc_waypoint_manager *man
  * @param[in]     x        vehicle state, AUVMPC_NX values
  * @param[out]    out      result; written on OK and on MISSION_COMPLETE
  * @return OK, MISSION_COMPLETE, or an argument error (then nothing is written) */
-auvmpc_status auvmpc_guidance_update(auvmpc_waypoint_manager *manager,
+auvmpc_status auvmpc_guidance_manager_step(auvmpc_guidance_manager *manager,
                                      const auvmpc_guidance_settings *settings, auvmpc_real t,
                                      const auvmpc_real x[], auvmpc_guidance_output *out);
 

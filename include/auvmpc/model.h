@@ -26,13 +26,13 @@ extern "C" {
 #endif
 
 /** Indices of the state vector. */
-enum auvmpc_state_index {
+enum auvmpc_model_state_index {
     AUVMPC_X = 0, AUVMPC_Y = 1, AUVMPC_PSI = 2, AUVMPC_U = 3, AUVMPC_V = 4, AUVMPC_R = 5,
     AUVMPC_NX = 6
 };
 
 /** Indices of the input vector. */
-enum auvmpc_input_index {
+enum auvmpc_model_input_index {
     AUVMPC_FT = 0, AUVMPC_D2 = 1, AUVMPC_D4 = 2, AUVMPC_NU = 3
 };
 
@@ -88,10 +88,10 @@ typedef struct auvmpc_model {
 
 /** An irrotational constant ocean current: speed (m/s, >= 0) and the NED direction it flows
  *  toward (rad, from north clockwise). */
-typedef struct auvmpc_current {
+typedef struct auvmpc_model_current {
     auvmpc_real speed;
     auvmpc_real direction;
-} auvmpc_current;
+} auvmpc_model_current;
 
 /** Checks a parameter set: every value finite; rho, m, Iz, K_T, D_p positive; D_quad and C_L
  *  non-negative; X_u <= 0 (surge damping dissipates); M positive definite; bounds ordered, rudder bounds inside (-pi/2, pi/2). */
@@ -108,13 +108,13 @@ auvmpc_status auvmpc_model_init(auvmpc_model *model, const auvmpc_model_params *
  * @param[out] xdot    AUVMPC_NX values; written only on success */
 auvmpc_status auvmpc_model_plant_derivative(const auvmpc_model *model, const auvmpc_real x[],
                                             const auvmpc_real inputs[],
-                                            const auvmpc_current *current, auvmpc_real xdot[]);
+                                            const auvmpc_model_current *current, auvmpc_real xdot[]);
 
 /** One classical Runge-Kutta step of the plant with the inputs held over @p dt (> 0).
  *  @p x_next may alias @p x. */
 auvmpc_status auvmpc_model_plant_rk4_step(const auvmpc_model *model, const auvmpc_real x[],
                                           const auvmpc_real inputs[],
-                                          const auvmpc_current *current, auvmpc_real dt,
+                                          const auvmpc_model_current *current, auvmpc_real dt,
                                           auvmpc_real x_next[]);
 
 /** The controller's model (Eq. 7, no current): derivative of the state. */
@@ -148,19 +148,19 @@ auvmpc_status auvmpc_model_steady_surge_speed(const auvmpc_model *model, auvmpc_
 
 /** Values of the kinetics at one point that its vector-Jacobian product reuses, so that the
  *  backward sweep of the solver evaluates no transcendental function twice. */
-typedef struct auvmpc_kinetics_point {
+typedef struct auvmpc_model_kinetics_point {
     auvmpc_real nu[3];       /**< [u, v, r] water-relative */
     auvmpc_real tanh10u;     /**< tanh(10 u) */
     auvmpc_real uf2;         /**< U_f^2 */
     auvmpc_real uf;          /**< U_f */
     auvmpc_real beta_f;      /**< atan(v / U_f), 0 at rest */
     auvmpc_real rudder_diff; /**< delta2 - delta4 */
-} auvmpc_kinetics_point;
+} auvmpc_model_kinetics_point;
 
 /** Body acceleration of the controller's model, nu_dot = M^-1 g(nu, inputs) with
  *  g = tau - C nu - D nu - D_q. Unchecked hot-path kernel: arguments must be valid. */
 void auvmpc_model_kinetics(const auvmpc_model *model, const auvmpc_real nu[3],
-                           const auvmpc_real inputs[3], auvmpc_kinetics_point *point,
+                           const auvmpc_real inputs[3], auvmpc_model_kinetics_point *point,
                            auvmpc_real nu_dot[3]);
 
 /** Straight-ahead surge resistance -X_u u + D_quad tanh(10 u) u^2 at the water-relative surge
@@ -171,7 +171,7 @@ auvmpc_real auvmpc_model_surge_resistance(const auvmpc_model *model, auvmpc_real
 /** Vector-Jacobian products at @p point: with w = M^-T lambda,
  *  out_nu = (d nu_dot / d nu)^T lambda and out_inputs = (d nu_dot / d inputs)^T lambda.
  *  Unchecked hot-path kernel. */
-void auvmpc_model_kinetics_vjp(const auvmpc_model *model, const auvmpc_kinetics_point *point,
+void auvmpc_model_kinetics_vjp(const auvmpc_model *model, const auvmpc_model_kinetics_point *point,
                                const auvmpc_real lambda[3], auvmpc_real out_nu[3],
                                auvmpc_real out_inputs[3]);
 

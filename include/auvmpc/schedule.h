@@ -33,7 +33,7 @@
  * steps) need at most 27 x 32 x 4 = 3 456, plus about 100 resistance evaluations of the
  * fixed-count speed inversions (measured on a desktop x86-64: ~0.15 ms default, ~0.6 ms at the
  * maxima). The computation is a separate pure function so that a caller
- * may run it outside the control step, or amortise it; auvmpc_scheduler_step() combines
+ * may run it outside the control step, or amortise it; auvmpc_schedule_step() combines
  * "is it due", the request, the plan and its bookkeeping for the simple case.
  */
 #ifndef AUVMPC_SCHEDULE_H
@@ -54,7 +54,7 @@ extern "C" {
  *  optimal rudder for a large heading error becomes too small to turn in time. */
 #define AUVMPC_SCHEDULE_MIN_SPEED_DEFAULT AUVMPC_R(1.2)
 /** Default time constant of the current estimator, s. */
-#define AUVMPC_CURRENT_TIME_CONSTANT_DEFAULT AUVMPC_R(30.0)
+#define AUVMPC_ESTIMATOR_TIME_CONSTANT_DEFAULT AUVMPC_R(30.0)
 /** Largest distance and time left a plan accepts (m, s): keeps every product finite in float. */
 #define AUVMPC_SCHEDULE_SPAN_MAX AUVMPC_R(1.0e7)
 /** Largest speed (surge, current, velocity sample) the scheduler and estimator accept, m/s. */
@@ -74,7 +74,7 @@ typedef enum auvmpc_schedule_reason {
     AUVMPC_SCHEDULE_TOO_EARLY = 3  /**< even the floor speed arrives before the scheduled time */
 } auvmpc_schedule_reason;
 
-/** Scheduler settings. Fill with auvmpc_schedule_settings_preset() and adjust. */
+/** Scheduler settings. Fill with auvmpc_schedule_settings_default() and adjust. */
 typedef struct auvmpc_schedule_settings {
     auvmpc_real period;               /**< s between periodic plans (> 0) */
     auvmpc_schedule_distance distance; /**< distance left to plan for */
@@ -84,11 +84,11 @@ typedef struct auvmpc_schedule_settings {
     auvmpc_real min_surge_speed;      /**< floor on u_d, m/s (>= 0) */
     int rk4_steps;                    /**< 1..AUVMPC_SCHEDULE_RK4_STEPS_MAX */
     int bisection_iterations;         /**< 1..AUVMPC_SCHEDULE_BISECTIONS_MAX */
-    /** Straight-ahead simulations auvmpc_scheduler_step() runs per call once a first plan
+    /** Straight-ahead simulations auvmpc_schedule_step() runs per call once a first plan
      *  exists (a plan needs at most 3 + bisection_iterations): spreads a plan over a few
      *  control steps so none of them costs much more than the others. 0: whole plans. */
     int simulations_per_step;
-    /** Period at which auvmpc_scheduler_step() is called, s (>= 0): a plan spread over k
+    /** Period at which auvmpc_schedule_step() is called, s (>= 0): a plan spread over k
      *  steps is made for k - 1 periods after its request. 0: no lead. The autopilot sets it
      *  to its control period. */
     auvmpc_real step_period;
@@ -126,7 +126,7 @@ typedef struct auvmpc_schedule_sim {
     int steps;             /**< RK4 steps */
 } auvmpc_schedule_sim;
 
-/** A plan in progress: auvmpc_schedule_job_run() advances it by a bounded number of
+/** A plan in progress: auvmpc_schedule_job_step() advances it by a bounded number of
  *  straight-ahead simulations per call, so a control step's cost stays bounded. */
 typedef struct auvmpc_schedule_job {
     auvmpc_schedule_request request;
@@ -142,7 +142,7 @@ typedef struct auvmpc_schedule_job {
 } auvmpc_schedule_job;
 
 /** Bookkeeping of the periodic scheduler: when the next plan is due and the latest plan. */
-typedef struct auvmpc_scheduler {
+typedef struct auvmpc_schedule {
     auvmpc_schedule_job job;   /**< the plan being computed (when job_active) */
     int job_active;            /**< 1 while a plan is spread over steps */
     auvmpc_schedule_plan plan; /**< latest plan (valid when has_plan) */
@@ -151,17 +151,17 @@ typedef struct auvmpc_scheduler {
     int has_plan;              /**< 1 after the first plan */
     unsigned int updates;      /**< plans made */
     unsigned int infeasible;   /**< plans that could not meet their schedule */
-    unsigned int magic;        /**< set by auvmpc_scheduler_init */
-} auvmpc_scheduler;
+    unsigned int magic;        /**< set by auvmpc_schedule_init */
+} auvmpc_schedule;
 
 /** First-order low-pass estimate of the ocean current from DVL velocities. */
-typedef struct auvmpc_current_estimator {
+typedef struct auvmpc_estimator {
     auvmpc_real north;         /**< estimated current, NED north component, m/s */
     auvmpc_real east;          /**< estimated current, NED east component, m/s */
     auvmpc_real time_constant; /**< filter time constant, s (> 0) */
     unsigned int samples;      /**< accepted samples (saturates) */
-    unsigned int magic;        /**< set by auvmpc_current_estimator_init */
-} auvmpc_current_estimator;
+    unsigned int magic;        /**< set by auvmpc_estimator_init */
+} auvmpc_estimator;
 
 /** Settings of a preset.
  *  AUVMPC_PRESET_PAPER: 20 s fixed grid, no replanning at switches, straight-line distance to
@@ -170,7 +170,7 @@ typedef struct auvmpc_current_estimator {
  *  bisection iterations.
  * @param[in]  preset   which preset
  * @param[out] settings filled on success */
-auvmpc_status auvmpc_schedule_settings_preset(auvmpc_preset preset,
+auvmpc_status auvmpc_schedule_settings_default(auvmpc_preset preset,
                                               auvmpc_schedule_settings *settings);
 
 /** Checks settings: finite positive period, known distance mode, flags 0 or 1, finite
@@ -188,9 +188,9 @@ auvmpc_status auvmpc_schedule_settings_validate(const auvmpc_schedule_settings *
  * @param[out] request   written only on success
  * @return MISSION_COMPLETE (nothing written) once the mission is complete */
 auvmpc_status auvmpc_schedule_request_build(const auvmpc_schedule_settings *settings,
-                                            const auvmpc_waypoint_manager *manager,
+                                            const auvmpc_guidance_manager *manager,
                                             auvmpc_real t, const auvmpc_real x[],
-                                            const auvmpc_current_estimator *estimator,
+                                            const auvmpc_estimator *estimator,
                                             auvmpc_schedule_request *request);
 
 /** Computes a plan (pure: no state). Bounded cost, see the file comment.
@@ -216,12 +216,12 @@ auvmpc_status auvmpc_schedule_job_start(auvmpc_schedule_job *job, const auvmpc_m
  * @param[out] done 1 once job->plan holds the result
  * @return OK while running or when done and feasible; SCHEDULE_INFEASIBLE when done and the
  *         schedule cannot be met; an argument error otherwise */
-auvmpc_status auvmpc_schedule_job_run(auvmpc_schedule_job *job, const auvmpc_model *model,
+auvmpc_status auvmpc_schedule_job_step(auvmpc_schedule_job *job, const auvmpc_model *model,
                                       int max_simulations, int *done);
 
 /** Starts a scheduler: no plan yet, so the first step plans.
  * @param[out] scheduler filled on success */
-auvmpc_status auvmpc_scheduler_init(auvmpc_scheduler *scheduler);
+auvmpc_status auvmpc_schedule_init(auvmpc_schedule *scheduler);
 
 /** Whether a plan is due at @p t: no plan yet, the period has elapsed (a slack of 1e-4
  *  period absorbs the rounding of accumulated time), or (replan_at_switch) the active waypoint
@@ -231,9 +231,9 @@ auvmpc_status auvmpc_scheduler_init(auvmpc_scheduler *scheduler);
  * @param[in]  manager   initialised waypoint manager
  * @param[in]  t         time, s
  * @param[out] due       1 if due, else 0 */
-auvmpc_status auvmpc_scheduler_is_due(const auvmpc_scheduler *scheduler,
+auvmpc_status auvmpc_schedule_is_due(const auvmpc_schedule *scheduler,
                                       const auvmpc_schedule_settings *settings,
-                                      const auvmpc_waypoint_manager *manager, auvmpc_real t,
+                                      const auvmpc_guidance_manager *manager, auvmpc_real t,
                                       int *due);
 
 /** Records a plan computed for time @p t and advances the period clock.
@@ -241,7 +241,7 @@ auvmpc_status auvmpc_scheduler_is_due(const auvmpc_scheduler *scheduler,
  * @param[in]     settings  scheduler settings
  * @param[in]     t         time the plan was requested at, s
  * @param[in]     plan      a plan from auvmpc_schedule_compute */
-auvmpc_status auvmpc_scheduler_accept(auvmpc_scheduler *scheduler,
+auvmpc_status auvmpc_schedule_accept(auvmpc_schedule *scheduler,
                                       const auvmpc_schedule_settings *settings, auvmpc_real t,
                                       const auvmpc_schedule_plan *plan);
 
@@ -264,16 +264,16 @@ auvmpc_status auvmpc_scheduler_accept(auvmpc_scheduler *scheduler,
  * @return OK; SCHEDULE_INFEASIBLE if a plan was made this step and cannot meet its schedule;
  *         MISSION_COMPLETE (nothing changed) once the mission is complete; or an argument
  *         error (nothing changed) */
-auvmpc_status auvmpc_scheduler_step(auvmpc_scheduler *scheduler, const auvmpc_model *model,
+auvmpc_status auvmpc_schedule_step(auvmpc_schedule *scheduler, const auvmpc_model *model,
                                     const auvmpc_schedule_settings *settings,
-                                    const auvmpc_waypoint_manager *manager, auvmpc_real t,
+                                    const auvmpc_guidance_manager *manager, auvmpc_real t,
                                     const auvmpc_real x[],
-                                    const auvmpc_current_estimator *estimator, int *updated);
+                                    const auvmpc_estimator *estimator, int *updated);
 
 /** Starts a current estimator with a zero estimate.
  * @param[out] estimator     filled on success
  * @param[in]  time_constant low-pass time constant, s (finite, > 0) */
-auvmpc_status auvmpc_current_estimator_init(auvmpc_current_estimator *estimator,
+auvmpc_status auvmpc_estimator_init(auvmpc_estimator *estimator,
                                             auvmpc_real time_constant);
 
 /** Feeds one DVL sample: current in NED = R(psi) (nu_ground - nu_water), low-pass filtered
@@ -285,7 +285,7 @@ auvmpc_status auvmpc_current_estimator_init(auvmpc_current_estimator *estimator,
  * @param[in]     psi       heading, rad
  * @param[in]     nu_ground body velocity over ground [u, v], m/s
  * @param[in]     nu_water  body velocity through the water [u_r, v_r], m/s */
-auvmpc_status auvmpc_current_estimator_update(auvmpc_current_estimator *estimator,
+auvmpc_status auvmpc_estimator_update(auvmpc_estimator *estimator,
                                               auvmpc_real dt, auvmpc_real psi,
                                               const auvmpc_real nu_ground[2],
                                               const auvmpc_real nu_water[2]);

@@ -22,15 +22,15 @@ extern "C" {
 #define AUVMPC_SIM_SUBSTEPS_MAX 100
 
 /** How a mission is simulated. */
-typedef struct auvmpc_sim_config {
-    auvmpc_current current;               /**< the plant's current (the controller's model has none) */
+typedef struct auvmpc_sim_settings {
+    auvmpc_model_current current;               /**< the plant's current (the controller's model has none) */
     auvmpc_real initial_state[AUVMPC_NX]; /**< plant state at start_time */
     auvmpc_real start_time;               /**< s */
     auvmpc_real duration;                 /**< simulated time, s (> 0) */
     int plant_substeps;                   /**< RK4 steps per control period, 1..AUVMPC_SIM_SUBSTEPS_MAX */
     int water_velocity;                   /**< 1: measurements carry the DVL water track */
     int stop_at_completion;               /**< 1: stop at the step that completes the mission */
-} auvmpc_sim_config;
+} auvmpc_sim_settings;
 
 /** One control step of a run. */
 typedef struct auvmpc_sim_sample {
@@ -69,26 +69,26 @@ typedef struct auvmpc_sim_result {
     auvmpc_status plant_status; /**< OK, or the plant integration's failure (run stopped) */
 } auvmpc_sim_result;
 
-/** Fills @p config with the defaults: no current, at rest at the origin, 1 sub-step,
+/** Fills @p settings with the defaults: no current, at rest at the origin, 1 sub-step,
  *  water velocity measured, stop at completion; duration must still be set. */
-auvmpc_status auvmpc_sim_config_default(auvmpc_sim_config *config);
+auvmpc_status auvmpc_sim_settings_default(auvmpc_sim_settings *settings);
 
 /** Runs the closed loop. The autopilot must be freshly initialised (or continued on purpose);
  *  its control period is settings.solver.sampling_time.
  * @param[in,out] autopilot initialised autopilot
  * @param[in]     model     the plant's model (may differ from the controller's)
- * @param[in]     config    run settings
+ * @param[in]     settings    run settings
  * @param[out]    samples   buffer of @p capacity samples, or NULL with capacity 0
  * @param[in]     capacity  samples the buffer holds; fewer than the run needs:
  *                          BUFFER_TOO_SMALL before anything runs
  * @param[out]    result    summary
  * @return OK (also when the mission did not complete: see result->completed), or an error */
 auvmpc_status auvmpc_sim_run(auvmpc_autopilot *autopilot, const auvmpc_model *model,
-                             const auvmpc_sim_config *config, auvmpc_sim_sample *samples,
+                             const auvmpc_sim_settings *settings, auvmpc_sim_sample *samples,
                              int capacity, auvmpc_sim_result *result);
 
-/** Number of control steps a run of @p config takes at most (for sizing the sample buffer). */
-auvmpc_status auvmpc_sim_steps(const auvmpc_autopilot *autopilot, const auvmpc_sim_config *config,
+/** Number of control steps a run of @p settings takes at most (for sizing the sample buffer). */
+auvmpc_status auvmpc_sim_steps(const auvmpc_autopilot *autopilot, const auvmpc_sim_settings *settings,
                                int *steps);
 
 #ifdef __cplusplus

@@ -1,9 +1,18 @@
 /**
  * @file status.h
- * @brief The status codes every public auvmpc function returns, and their names.
+ * @brief The status codes every public auvmpc function returns, their names, and the detail a
+ *        validate function gives about the first field it refused.
+ *
+ * A firmware library should say which field is wrong without printing and without carrying
+ * strings it never shows: validate functions fill an auvmpc_status_detail with small codes
+ * (AUVMPC_FIELD_*, AUVMPC_RULE_*) and the bounds that were broken. The code-to-text tables
+ * (auvmpc_status_field_name(), auvmpc_status_rule_text()) live in their own source, linked only
+ * into programs that call them (the Python harness, a ground-station tool).
  */
 #ifndef AUVMPC_STATUS_H
 #define AUVMPC_STATUS_H
+
+#include "auvmpc/config.h"
 
 #ifdef __cplusplus
 extern "C" {
@@ -33,6 +42,131 @@ typedef enum auvmpc_status {
 /** The status's name, e.g. "ok" or "non_finite"; "unknown" for a value out of range.
  *  The returned string is static and must not be freed. */
 const char *auvmpc_status_name(auvmpc_status status);
+
+/** Every field a validate function can refuse: X(CODE, "module.field"). One list, so the codes
+ *  and their names cannot drift apart. */
+#define AUVMPC_FIELD_LIST(X)                                                                  \
+    X(NONE, "")                                                                               \
+    /* model.h: auvmpc_model_params */                                                        \
+    X(MODEL_RHO, "model.rho")                                                                 \
+    X(MODEL_M, "model.m")                                                                     \
+    X(MODEL_IZ, "model.Iz")                                                                   \
+    X(MODEL_XG, "model.xg")                                                                   \
+    X(MODEL_X_UDOT, "model.X_udot")                                                           \
+    X(MODEL_Y_VDOT, "model.Y_vdot")                                                           \
+    X(MODEL_Y_RDOT, "model.Y_rdot")                                                           \
+    X(MODEL_N_VDOT, "model.N_vdot")                                                           \
+    X(MODEL_N_RDOT, "model.N_rdot")                                                           \
+    X(MODEL_X_U, "model.X_u")                                                                 \
+    X(MODEL_Y_V, "model.Y_v")                                                                 \
+    X(MODEL_Y_R, "model.Y_r")                                                                 \
+    X(MODEL_N_V, "model.N_v")                                                                 \
+    X(MODEL_N_R, "model.N_r")                                                                 \
+    X(MODEL_D_QUAD, "model.D_quad")                                                           \
+    X(MODEL_C_L, "model.C_L")                                                                 \
+    X(MODEL_L_DELTA, "model.l_delta")                                                         \
+    X(MODEL_K_T, "model.K_T")                                                                 \
+    X(MODEL_D_P, "model.D_p")                                                                 \
+    X(MODEL_F_T_MIN, "model.F_T_min")                                                         \
+    X(MODEL_F_T_MAX, "model.F_T_max")                                                         \
+    X(MODEL_DELTA2_MIN, "model.delta2_min")                                                   \
+    X(MODEL_DELTA2_MAX, "model.delta2_max")                                                   \
+    X(MODEL_DELTA4_MIN, "model.delta4_min")                                                   \
+    X(MODEL_DELTA4_MAX, "model.delta4_max")                                                   \
+    X(MODEL_MASS_MATRIX, "model.M")                                                           \
+    X(MODEL_DERIVED_GAINS, "model.derived_gains")                                             \
+    /* cgmres.h: auvmpc_cgmres_settings */                                                    \
+    X(CGMRES_TERMINAL_WEIGHT, "cgmres.weights.terminal")                                      \
+    X(CGMRES_STAGE_WEIGHT, "cgmres.weights.stage")                                            \
+    X(CGMRES_THRUST_WEIGHT, "cgmres.weights.thrust")                                          \
+    X(CGMRES_RUDDER_WEIGHT, "cgmres.weights.rudder")                                          \
+    X(CGMRES_DUMMY_WEIGHT, "cgmres.weights.dummy")                                            \
+    X(CGMRES_HORIZON, "cgmres.horizon")                                                       \
+    X(CGMRES_HORIZON_STEPS, "cgmres.horizon_steps")                                           \
+    X(CGMRES_SAMPLING_TIME, "cgmres.sampling_time")                                           \
+    X(CGMRES_ZETA, "cgmres.zeta")                                                             \
+    X(CGMRES_HORIZON_GROWTH, "cgmres.horizon_growth")                                         \
+    X(CGMRES_KMAX, "cgmres.kmax")                                                             \
+    X(CGMRES_GMRES_TOLERANCE, "cgmres.gmres_tolerance")                                       \
+    X(CGMRES_NEWTON_ITERATIONS, "cgmres.newton_iterations")                                   \
+    X(CGMRES_NEWTON_RESTARTS, "cgmres.newton_restarts")                                       \
+    X(CGMRES_NEWTON_TOLERANCE, "cgmres.newton_tolerance")                                     \
+    X(CGMRES_DIVERGENCE_RESIDUAL, "cgmres.divergence_residual")                               \
+    X(CGMRES_DIVERGENCE_UPDATES, "cgmres.divergence_updates")                                 \
+    /* guidance.h: auvmpc_guidance_settings and the mission of auvmpc_guidance_manager_init */ \
+    X(GUIDANCE_LAW, "guidance.law")                                                           \
+    X(GUIDANCE_LOOKAHEAD, "guidance.lookahead")                                               \
+    X(GUIDANCE_MIN_SPEED, "guidance.min_speed")                                               \
+    X(GUIDANCE_WAYPOINT_COUNT, "guidance.waypoint_count")                                     \
+    X(GUIDANCE_WAYPOINT_POSITION, "guidance.waypoints.position")                              \
+    X(GUIDANCE_WAYPOINT_TIME, "guidance.waypoints.t")                                         \
+    X(GUIDANCE_ACCEPTANCE_RADIUS, "guidance.acceptance_radius")                               \
+    /* schedule.h: auvmpc_schedule_settings */                                                \
+    X(SCHEDULE_PERIOD, "schedule.period")                                                     \
+    X(SCHEDULE_DISTANCE, "schedule.distance")                                                 \
+    X(SCHEDULE_USE_CURRENT, "schedule.use_current")                                           \
+    X(SCHEDULE_REPLAN_AT_SWITCH, "schedule.replan_at_switch")                                 \
+    X(SCHEDULE_MIN_SURGE_SPEED, "schedule.min_surge_speed")                                   \
+    X(SCHEDULE_RK4_STEPS, "schedule.rk4_steps")                                               \
+    X(SCHEDULE_BISECTION_ITERATIONS, "schedule.bisection_iterations")                         \
+    X(SCHEDULE_SIMULATIONS_PER_STEP, "schedule.simulations_per_step")                         \
+    X(SCHEDULE_STEP_PERIOD, "schedule.step_period")                                           \
+    /* estimator.h: auvmpc_estimator_settings */                                              \
+    X(ESTIMATOR_TIME_CONSTANT, "estimator.time_constant")                                     \
+    /* sim.h: auvmpc_sim_settings */                                                          \
+    X(SIM_CURRENT_SPEED, "sim.current.speed")                                                 \
+    X(SIM_CURRENT_DIRECTION, "sim.current.direction")                                         \
+    X(SIM_INITIAL_STATE, "sim.initial_state")                                                 \
+    X(SIM_START_TIME, "sim.start_time")                                                       \
+    X(SIM_DURATION, "sim.duration")                                                           \
+    X(SIM_PLANT_SUBSTEPS, "sim.plant_substeps")                                               \
+    X(SIM_WATER_VELOCITY, "sim.water_velocity")                                               \
+    X(SIM_STOP_AT_COMPLETION, "sim.stop_at_completion")
+
+/** Every rule a validate function can report: X(CODE, "text"). low and high are the detail's
+ *  bounds where the text names them. */
+#define AUVMPC_RULE_LIST(X)                                                                   \
+    X(NONE, "")                                                                               \
+    X(FINITE, "must be finite")                                                               \
+    X(POSITIVE, "must be > 0")                                                                \
+    X(NON_NEGATIVE, "must be >= 0")                                                           \
+    X(NON_POSITIVE, "must be <= 0")                                                           \
+    X(CLOSED_RANGE, "must be in [low, high]")                                                 \
+    X(OPEN_RANGE, "must be in (low, high)")                                                   \
+    X(FLAG, "must be 0 or 1")                                                                 \
+    X(KNOWN_VALUE, "must be one of its named constants")                                      \
+    X(BELOW_MAXIMUM, "must be below the matching maximum")                                    \
+    X(POSITIVE_DEFINITE, "must be positive definite")                                         \
+    X(REPRESENTABLE, "must give derived values representable in auvmpc_real")                 \
+    X(INCREASING, "must increase strictly from one waypoint to the next")                     \
+    X(SEPARATED, "must be farther from the previous waypoint than the acceptance radius")
+
+#define AUVMPC_FIELD_ENUM_(code, name) AUVMPC_FIELD_##code,
+#define AUVMPC_RULE_ENUM_(code, text) AUVMPC_RULE_##code,
+/** Field codes of auvmpc_status_detail.field. */
+enum auvmpc_status_field { AUVMPC_FIELD_LIST(AUVMPC_FIELD_ENUM_) AUVMPC_FIELD_COUNT };
+/** Rule codes of auvmpc_status_detail.rule. */
+enum auvmpc_status_rule { AUVMPC_RULE_LIST(AUVMPC_RULE_ENUM_) AUVMPC_RULE_COUNT };
+#undef AUVMPC_FIELD_ENUM_
+#undef AUVMPC_RULE_ENUM_
+
+/** What a validate function refused: the first failing field in declaration order, the rule it
+ *  broke and, for range rules, the bounds. Plain ints, not enums, so that the layout does not
+ *  depend on -fshort-enums. A validate function that returns OK sets field and rule to NONE. */
+typedef struct auvmpc_status_detail {
+    int field;        /**< AUVMPC_FIELD_* */
+    int rule;         /**< AUVMPC_RULE_* */
+    int index;        /**< element of an array field (a waypoint, a weight component), or -1 */
+    auvmpc_real low;  /**< lower bound of a range rule, else 0 */
+    auvmpc_real high; /**< upper bound of a range rule, else 0 */
+} auvmpc_status_detail;
+
+/** The name of a field code, "module.field" (e.g. "cgmres.horizon_steps"); "unknown" out of
+ *  range. Static string. */
+const char *auvmpc_status_field_name(int field);
+
+/** The text of a rule code (e.g. "must be > 0"); "unknown" out of range. Static string. */
+const char *auvmpc_status_rule_text(int rule);
 
 #ifdef __cplusplus
 }

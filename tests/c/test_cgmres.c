@@ -32,13 +32,13 @@ static void test_heading_step(const auvmpc_model *model, double target_deg)
     auvmpc_real x[AUVMPC_NX] = {0, 0, 0, AUVMPC_R(1.8), 0, 0};
     double max_overshoot = 0.0, max_residual = 0.0, psi_deg = 0.0, min_heading = 0.0;
     int k, bad_status = 0, out_of_bounds = 0;
-    CHECK_STATUS(auvmpc_cgmres_settings_preset(AUVMPC_PRESET_PAPER, &set), AUVMPC_STATUS_OK);
-    CHECK_STATUS(auvmpc_cgmres_setup(s, model, &set), AUVMPC_STATUS_OK);
+    CHECK_STATUS(auvmpc_cgmres_settings_default(AUVMPC_PRESET_PAPER, &set), AUVMPC_STATUS_OK);
+    CHECK_STATUS(auvmpc_cgmres_init(s, model, &set), AUVMPC_STATUS_OK);
     ref.surge_speed = AUVMPC_R(1.8);
     ref.heading = (auvmpc_real)(target_deg * 3.14159265358979 / 180.0);
     CHECK_STATUS(auvmpc_model_thrust_for_surge_speed(model, ref.surge_speed, &ref.thrust),
                  AUVMPC_STATUS_OK);
-    CHECK_STATUS(auvmpc_cgmres_initialize(s, 0, x, &ref, &out), AUVMPC_STATUS_OK);
+    CHECK_STATUS(auvmpc_cgmres_start(s, 0, x, &ref, &out), AUVMPC_STATUS_OK);
     printf("init: residual %.3g, evaluations %d, first command %.2f N %.2f %.2f deg\n",
            (double)out.residual_before, out.f_evaluations, (double)out.inputs[0],
            (double)out.inputs[1] * 57.2958, (double)out.inputs[2] * 57.2958);
@@ -93,7 +93,7 @@ static void test_rejects_bad_input(const auvmpc_model *model)
     auvmpc_real x[AUVMPC_NX] = {0, 0, 0, AUVMPC_R(1.8), 0, 0};
     auvmpc_real u_before[3 * AUVMPC_N_MAX], u_after[3 * AUVMPC_N_MAX];
     volatile auvmpc_real zero = 0;
-    CHECK_STATUS(auvmpc_cgmres_settings_preset(AUVMPC_PRESET_PAPER, &set), AUVMPC_STATUS_OK);
+    CHECK_STATUS(auvmpc_cgmres_settings_default(AUVMPC_PRESET_PAPER, &set), AUVMPC_STATUS_OK);
     set.zeta = AUVMPC_R(2.0) / set.sampling_time;
     CHECK_STATUS(auvmpc_cgmres_settings_validate(&set), AUVMPC_STATUS_OUT_OF_DOMAIN);
     set.zeta = AUVMPC_R(10.0);
@@ -103,10 +103,10 @@ static void test_rejects_bad_input(const auvmpc_model *model)
     set.weights.dummy[1] = AUVMPC_R(0.0);
     CHECK_STATUS(auvmpc_cgmres_settings_validate(&set), AUVMPC_STATUS_OUT_OF_DOMAIN);
     set.weights.dummy[1] = AUVMPC_R(10.0);
-    CHECK_STATUS(auvmpc_cgmres_setup(s, model, &set), AUVMPC_STATUS_OK);
+    CHECK_STATUS(auvmpc_cgmres_init(s, model, &set), AUVMPC_STATUS_OK);
     /* Set up but without a solution yet: an update has nothing to continue from. */
     CHECK_STATUS(auvmpc_cgmres_update(s, 0, x, &ref, &out), AUVMPC_STATUS_NOT_INITIALIZED);
-    CHECK_STATUS(auvmpc_cgmres_initialize(s, 0, x, &ref, &out), AUVMPC_STATUS_OK);
+    CHECK_STATUS(auvmpc_cgmres_start(s, 0, x, &ref, &out), AUVMPC_STATUS_OK);
     CHECK_STATUS(auvmpc_cgmres_get_solution(s, u_before, NULL, NULL), AUVMPC_STATUS_OK);
     memset(&before, 0x5a, sizeof before);
     out = before;

@@ -32,12 +32,12 @@ static auvmpc_model make_model(void)
 static void init_table2(auvmpc_autopilot *ap, const auvmpc_model *m, auvmpc_preset preset,
                         auvmpc_guidance_law law)
 {
-    static const auvmpc_waypoint wp[] = AUVMPC_C_AUV4_TABLE2_WAYPOINTS;
+    static const auvmpc_guidance_waypoint wp[] = AUVMPC_C_AUV4_TABLE2_WAYPOINTS;
     static auvmpc_autopilot_settings made[2][2];
     static int ready[2][2];
     auvmpc_autopilot_settings *s = &made[preset == AUVMPC_PRESET_PAPER][law != 0];
     if (!ready[preset == AUVMPC_PRESET_PAPER][law != 0]) {
-        CHECK_STATUS(auvmpc_autopilot_settings_preset(preset, law, s), AUVMPC_STATUS_OK);
+        CHECK_STATUS(auvmpc_autopilot_settings_default(preset, law, s), AUVMPC_STATUS_OK);
         s->acceptance_radius = AUVMPC_C_AUV4_TABLE2_ACCEPTANCE_RADIUS;
         ready[preset == AUVMPC_PRESET_PAPER][law != 0] = 1;
     }
@@ -48,23 +48,23 @@ static void init_table2(auvmpc_autopilot *ap, const auvmpc_model *m, auvmpc_pres
 /* A second mission: a small box, flown with pure pursuit and the paper's preset. */
 static void init_box(auvmpc_autopilot *ap, const auvmpc_model *m)
 {
-    static const auvmpc_waypoint wp[] = {{AUVMPC_R(0.0), AUVMPC_R(0.0), AUVMPC_R(0.0)},
+    static const auvmpc_guidance_waypoint wp[] = {{AUVMPC_R(0.0), AUVMPC_R(0.0), AUVMPC_R(0.0)},
                                          {AUVMPC_R(0.0), AUVMPC_R(300.0), AUVMPC_R(170.0)},
                                          {AUVMPC_R(-200.0), AUVMPC_R(300.0), AUVMPC_R(285.0)},
                                          {AUVMPC_R(-200.0), AUVMPC_R(0.0), AUVMPC_R(455.0)},
                                          {AUVMPC_R(0.0), AUVMPC_R(0.0), AUVMPC_R(570.0)}};
     auvmpc_autopilot_settings s;
-    CHECK_STATUS(auvmpc_autopilot_settings_preset(AUVMPC_PRESET_PAPER,
+    CHECK_STATUS(auvmpc_autopilot_settings_default(AUVMPC_PRESET_PAPER,
                                                   AUVMPC_GUIDANCE_PURE_PURSUIT, &s),
                  AUVMPC_STATUS_OK);
     CHECK_STATUS(auvmpc_autopilot_init(ap, m, &s, wp, (int)(sizeof wp / sizeof wp[0])),
                  AUVMPC_STATUS_OK);
 }
 
-static void sim_config(auvmpc_sim_config *c)
+static void sim_config(auvmpc_sim_settings *c)
 {
     const auvmpc_real x0[AUVMPC_NX] = AUVMPC_C_AUV4_TABLE2_INITIAL_STATE;
-    CHECK_STATUS(auvmpc_sim_config_default(c), AUVMPC_STATUS_OK);
+    CHECK_STATUS(auvmpc_sim_settings_default(c), AUVMPC_STATUS_OK);
     c->current.speed = AUVMPC_C_AUV4_TABLE2_CURRENT_SPEED;
     c->current.direction = AUVMPC_C_AUV4_TABLE2_CURRENT_DIRECTION;
     memcpy(c->initial_state, x0, sizeof x0);
@@ -73,7 +73,7 @@ static void sim_config(auvmpc_sim_config *c)
 
 static void two_runs_identical(const auvmpc_model *m)
 {
-    auvmpc_sim_config c;
+    auvmpc_sim_settings c;
     auvmpc_sim_result ra, rb;
     int i, first_difference = -1;
     sim_config(&c);
@@ -102,7 +102,7 @@ static void two_runs_identical(const auvmpc_model *m)
 typedef struct vehicle {
     auvmpc_autopilot *ap;
     const auvmpc_model *model;
-    auvmpc_current current;
+    auvmpc_model_current current;
     auvmpc_real x[AUVMPC_NX];
     int k;
     int done;
@@ -124,7 +124,7 @@ static void vehicle_start(vehicle *v, auvmpc_autopilot *ap, const auvmpc_model *
 static void vehicle_step(vehicle *v, auvmpc_autopilot_output *out)
 {
     const auvmpc_real dt = v->ap->settings.solver.sampling_time;
-    auvmpc_measurement m;
+    auvmpc_autopilot_measurement m;
     const auvmpc_real rel = v->current.direction - v->x[AUVMPC_PSI];
     memcpy(m.state, v->x, sizeof v->x);
     m.has_water_velocity = 1;

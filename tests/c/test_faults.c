@@ -25,15 +25,15 @@
 typedef struct flight flight;
 /* Called before each step with the measurement about to be given (it may change it, the plant
  * state, the current or the autopilot itself). */
-typedef void (*fault_hook)(flight *f, int k, auvmpc_real t, auvmpc_measurement *m);
+typedef void (*fault_hook)(flight *f, int k, auvmpc_real t, auvmpc_autopilot_measurement *m);
 
 struct flight {
     const char *name;
     auvmpc_model model;
     auvmpc_autopilot ap;
-    auvmpc_waypoint wp[AUVMPC_WAYPOINTS_MAX];
+    auvmpc_guidance_waypoint wp[AUVMPC_WAYPOINTS_MAX];
     int count;
-    auvmpc_current current;
+    auvmpc_model_current current;
     auvmpc_real x[AUVMPC_NX];
     auvmpc_real dt;
     fault_hook hook;
@@ -66,7 +66,7 @@ static int finite3(const auvmpc_real in[AUVMPC_NU])
 /* Table 2 with the surrogate vehicle and the default preset (LOS); no current unless set. */
 static void prepare(const char *name, fault_hook hook)
 {
-    static const auvmpc_waypoint table2[] = AUVMPC_C_AUV4_TABLE2_WAYPOINTS;
+    static const auvmpc_guidance_waypoint table2[] = AUVMPC_C_AUV4_TABLE2_WAYPOINTS;
     const auvmpc_real x0[AUVMPC_NX] = AUVMPC_C_AUV4_TABLE2_INITIAL_STATE;
     const auvmpc_model_params p = AUVMPC_C_AUV4_SURROGATE_PARAMS;
     memset(&F, 0, sizeof F);
@@ -90,14 +90,14 @@ static void start(const auvmpc_autopilot_settings *settings)
 static void start_default(void)
 {
     auvmpc_autopilot_settings s;
-    CHECK_STATUS(auvmpc_autopilot_settings_preset(AUVMPC_PRESET_DEFAULT, AUVMPC_GUIDANCE_LOS, &s),
+    CHECK_STATUS(auvmpc_autopilot_settings_default(AUVMPC_PRESET_DEFAULT, AUVMPC_GUIDANCE_LOS, &s),
                  AUVMPC_STATUS_OK);
     s.acceptance_radius = AUVMPC_C_AUV4_TABLE2_ACCEPTANCE_RADIUS;
     start(&s);
 }
 
 /* The navigation solution and the DVL water track of the plant state. */
-static void measure(auvmpc_measurement *m)
+static void measure(auvmpc_autopilot_measurement *m)
 {
     const auvmpc_real rel = F.current.direction - F.x[AUVMPC_PSI];
     memcpy(m->state, F.x, sizeof F.x);
@@ -111,7 +111,7 @@ static void measure(auvmpc_measurement *m)
 static auvmpc_status step_once(int k, auvmpc_autopilot_output *out, int *stop)
 {
     const auvmpc_real t = (auvmpc_real)k * F.dt;
-    auvmpc_measurement m;
+    auvmpc_autopilot_measurement m;
     auvmpc_status s;
     int code;
     measure(&m);
@@ -178,7 +178,7 @@ static double report(void)
     for (i = 1; i < F.count; ++i) {
         int got = 0, missed = 0;
         auvmpc_real when = 0;
-        CHECK_STATUS(auvmpc_waypoint_manager_arrival(&F.ap.manager, i, &got, &when, &missed),
+        CHECK_STATUS(auvmpc_guidance_manager_arrival(&F.ap.manager, i, &got, &when, &missed),
                      AUVMPC_STATUS_OK);
         if (got) {
             const double lag = (double)(when - F.wp[i].t);
@@ -213,7 +213,7 @@ static double report(void)
 #define NF_FIRST 1500 /* t = 150 s, on the first leg */
 #define NF_LAST 1509
 
-static void hook_nonfinite(flight *f, int k, auvmpc_real t, auvmpc_measurement *m)
+static void hook_nonfinite(flight *f, int k, auvmpc_real t, auvmpc_autopilot_measurement *m)
 {
     (void)t;
     if (k >= NF_FIRST && k <= NF_LAST) {
@@ -257,7 +257,7 @@ static void case_nonfinite(void)
     }
     /* a NaN time is refused the same way (safe command, nothing changed) */
     {
-        auvmpc_measurement m;
+        auvmpc_autopilot_measurement m;
         auvmpc_autopilot_output out;
         measure(&m);
         memcpy(&snapshot, &F.ap, sizeof snapshot);
@@ -283,7 +283,7 @@ static void case_nonfinite(void)
 
 #define JUMP_STEP 3000 /* t = 300 s, on the 463 m leg to WP 3 */
 
-static void hook_jump(flight *f, int k, auvmpc_real t, auvmpc_measurement *m)
+static void hook_jump(flight *f, int k, auvmpc_real t, auvmpc_autopilot_measurement *m)
 {
     (void)t;
     if (k == JUMP_STEP) {
@@ -308,7 +308,7 @@ static void case_jump(void)
     start_default();
     /* the optional start-up ahead of the loop */
     {
-        auvmpc_measurement m;
+        auvmpc_autopilot_measurement m;
         measure(&m);
         CHECK_STATUS(auvmpc_autopilot_start(&F.ap, 0, &m), AUVMPC_STATUS_OK);
     }
@@ -328,7 +328,7 @@ static void case_jump(void)
 
 #define CURRENT_STEP 3000 /* t = 300 s, mid-leg to WP 3 */
 
-static void hook_current(flight *f, int k, auvmpc_real t, auvmpc_measurement *m)
+static void hook_current(flight *f, int k, auvmpc_real t, auvmpc_autopilot_measurement *m)
 {
     (void)t;
     (void)m;
@@ -363,7 +363,7 @@ static void case_current(void)
 
 #define DIVERGE_STEP 2000
 
-static void hook_diverge(flight *f, int k, auvmpc_real t, auvmpc_measurement *m)
+static void hook_diverge(flight *f, int k, auvmpc_real t, auvmpc_autopilot_measurement *m)
 {
     (void)t;
     (void)m;
@@ -398,7 +398,7 @@ static void case_strict(void)
     auvmpc_autopilot_settings s;
     double lag;
     prepare("strict", NULL);
-    CHECK_STATUS(auvmpc_autopilot_settings_preset(AUVMPC_PRESET_DEFAULT, AUVMPC_GUIDANCE_LOS, &s),
+    CHECK_STATUS(auvmpc_autopilot_settings_default(AUVMPC_PRESET_DEFAULT, AUVMPC_GUIDANCE_LOS, &s),
                  AUVMPC_STATUS_OK);
     s.acceptance_radius = AUVMPC_C_AUV4_TABLE2_ACCEPTANCE_RADIUS;
     s.solver.divergence_residual = AUVMPC_R(0.01); /* flight residuals are 0.01 to 1 */

@@ -26,7 +26,7 @@ static auvmpc_guidance_settings los_settings(void)
 static double wrapd(double a)
 {
     auvmpc_real w = 0;
-    CHECK_STATUS(auvmpc_wrap_angle((auvmpc_real)a, &w), AUVMPC_STATUS_OK);
+    CHECK_STATUS(auvmpc_guidance_wrap_angle((auvmpc_real)a, &w), AUVMPC_STATUS_OK);
     return (double)w;
 }
 
@@ -62,9 +62,9 @@ static void test_wrap(void)
     CHECK(wrapd(3.0 * (double)AUVMPC_PI) > 0.0);
     /* Huge angles are still reduced into range (meaningless, but bounded and finite). */
     CHECK(fabs(wrapd(AUVMPC_USE_FLOAT ? 1e29 : 1e140)) <= (double)AUVMPC_PI);
-    CHECK_STATUS(auvmpc_wrap_angle(zero / zero, &w), AUVMPC_STATUS_NON_FINITE);
-    CHECK_STATUS(auvmpc_wrap_angle(AUVMPC_R(1.0) / zero, &w), AUVMPC_STATUS_NON_FINITE);
-    CHECK_STATUS(auvmpc_wrap_angle(AUVMPC_R(1.0), NULL), AUVMPC_STATUS_INVALID_ARGUMENT);
+    CHECK_STATUS(auvmpc_guidance_wrap_angle(zero / zero, &w), AUVMPC_STATUS_NON_FINITE);
+    CHECK_STATUS(auvmpc_guidance_wrap_angle(AUVMPC_R(1.0) / zero, &w), AUVMPC_STATUS_NON_FINITE);
+    CHECK_STATUS(auvmpc_guidance_wrap_angle(AUVMPC_R(1.0), NULL), AUVMPC_STATUS_INVALID_ARGUMENT);
     CHECK(w > AUVMPC_R(8.9)); /* nothing written */
 }
 
@@ -72,9 +72,9 @@ static void test_leg_geometry(void)
 {
     /* Leg north-east at 45 deg from (10, 20), 100 m long. */
     const double c = sqrt(0.5);
-    auvmpc_waypoint a = {AUVMPC_R(10.0), AUVMPC_R(20.0), 0};
-    auvmpc_waypoint b = {0, 0, AUVMPC_R(100.0)};
-    auvmpc_leg leg;
+    auvmpc_guidance_waypoint a = {AUVMPC_R(10.0), AUVMPC_R(20.0), 0};
+    auvmpc_guidance_waypoint b = {0, 0, AUVMPC_R(100.0)};
+    auvmpc_guidance_leg leg;
     b.x = (auvmpc_real)(10.0 + 100.0 * c);
     b.y = (auvmpc_real)(20.0 + 100.0 * c);
     /* 30 m along, then 4 m to the right of the track: south-east, i.e. -x (south), +y (east). */
@@ -103,7 +103,7 @@ static void test_leg_geometry(void)
 static void test_los_and_sideslip_formulas(void)
 {
     auvmpc_guidance_settings s = los_settings();
-    auvmpc_waypoint a = {0, 0, 0}, b = {AUVMPC_R(300.0), 0, AUVMPC_R(100.0)};
+    auvmpc_guidance_waypoint a = {0, 0, 0}, b = {AUVMPC_R(300.0), 0, AUVMPC_R(100.0)};
     auvmpc_real x[AUVMPC_NX];
     auvmpc_guidance_ref ref;
     double beta;
@@ -141,7 +141,7 @@ static void test_los_and_sideslip_formulas(void)
 static void test_pure_pursuit(void)
 {
     auvmpc_guidance_settings s = los_settings();
-    auvmpc_waypoint a = {0, 0, 0}, b = {AUVMPC_R(200.0), AUVMPC_R(150.0), AUVMPC_R(100.0)};
+    auvmpc_guidance_waypoint a = {0, 0, 0}, b = {AUVMPC_R(200.0), AUVMPC_R(150.0), AUVMPC_R(100.0)};
     auvmpc_real x[AUVMPC_NX];
     auvmpc_guidance_ref ref;
     static const double pos[][2] = {{0, 0}, {50, -40}, {-30, 80}, {190, 160}, {250, 100}};
@@ -165,7 +165,7 @@ static void test_pure_pursuit(void)
 static void test_los_converges_unicycle(void)
 {
     auvmpc_guidance_settings s = los_settings();
-    auvmpc_waypoint a = {0, 0, 0}, b = {AUVMPC_R(2000.0), AUVMPC_R(500.0), AUVMPC_R(1000.0)};
+    auvmpc_guidance_waypoint a = {0, 0, 0}, b = {AUVMPC_R(2000.0), AUVMPC_R(500.0), AUVMPC_R(1000.0)};
     auvmpc_real x[AUVMPC_NX];
     auvmpc_guidance_ref ref;
     double px = 0.0, py = 40.0, psi = 1.2, e_first = 0.0, e_mid = 0.0, e_max_late = 0.0;
@@ -206,8 +206,8 @@ static void test_los_converges_unicycle(void)
 static double plant_run(const auvmpc_model *model, int compensate, double *beta_late)
 {
     auvmpc_guidance_settings s = los_settings();
-    auvmpc_waypoint a = {0, 0, 0}, b = {AUVMPC_R(3000.0), 0, AUVMPC_R(2000.0)};
-    auvmpc_current current = {AUVMPC_R(0.3), AUVMPC_R(1.5707963)}; /* toward the east */
+    auvmpc_guidance_waypoint a = {0, 0, 0}, b = {AUVMPC_R(3000.0), 0, AUVMPC_R(2000.0)};
+    auvmpc_model_current current = {AUVMPC_R(0.3), AUVMPC_R(1.5707963)}; /* toward the east */
     auvmpc_real x[AUVMPC_NX] = {0, AUVMPC_R(-30.0), 0, AUVMPC_R(1.8), 0, 0};
     auvmpc_real in[AUVMPC_NU];
     auvmpc_guidance_ref ref;
@@ -260,7 +260,7 @@ static void test_invariance(void)
         s.law = law == 0 ? AUVMPC_GUIDANCE_LOS : AUVMPC_GUIDANCE_PURE_PURSUIT;
         for (trial = 0; trial < 200; ++trial) {
             double r[9], th, c, sn, tx, ty;
-            auvmpc_waypoint a, b, a2, b2;
+            auvmpc_guidance_waypoint a, b, a2, b2;
             auvmpc_real x[AUVMPC_NX], x2[AUVMPC_NX];
             auvmpc_guidance_ref ref, ref2;
             int i;
@@ -311,15 +311,15 @@ static void test_invariance(void)
     }
 }
 
-static auvmpc_waypoint_manager make_manager(const auvmpc_waypoint *w, int count)
+static auvmpc_guidance_manager make_manager(const auvmpc_guidance_waypoint *w, int count)
 {
-    auvmpc_waypoint_manager m;
+    auvmpc_guidance_manager m;
     memset(&m, 0, sizeof m);
-    CHECK_STATUS(auvmpc_waypoint_manager_init(&m, w, count, AUVMPC_R(25.0)), AUVMPC_STATUS_OK);
+    CHECK_STATUS(auvmpc_guidance_manager_init(&m, w, count, AUVMPC_R(25.0)), AUVMPC_STATUS_OK);
     return m;
 }
 
-static const auvmpc_waypoint square[4] = {
+static const auvmpc_guidance_waypoint square[4] = {
     {0, 0, 0},
     {AUVMPC_R(200.0), 0, AUVMPC_R(100.0)},
     {AUVMPC_R(200.0), AUVMPC_R(200.0), AUVMPC_R(200.0)},
@@ -328,33 +328,33 @@ static const auvmpc_waypoint square[4] = {
 static void test_switching(void)
 {
     auvmpc_guidance_settings s = los_settings();
-    auvmpc_waypoint_manager m = make_manager(square, 4);
+    auvmpc_guidance_manager m = make_manager(square, 4);
     auvmpc_guidance_output out;
     auvmpc_real x[AUVMPC_NX];
     auvmpc_real t;
     int reached, missed;
     CHECK(m.active == 1 && m.count == 4 && !m.complete && m.misses == 0);
-    CHECK_STATUS(auvmpc_waypoint_manager_arrival(&m, 0, &reached, &t, &missed), AUVMPC_STATUS_OK);
+    CHECK_STATUS(auvmpc_guidance_manager_arrival(&m, 0, &reached, &t, &missed), AUVMPC_STATUS_OK);
     CHECK(reached == 1 && missed == 0);
     CHECK_CLOSE(t, 0.0, 0.0);
     /* 26 m short of wp1: no switch. */
     set_state(x, 174.0, 0.0, 0.0, 1.8, 0.0);
-    CHECK_STATUS(auvmpc_guidance_update(&m, &s, AUVMPC_R(96.0), x, &out), AUVMPC_STATUS_OK);
+    CHECK_STATUS(auvmpc_guidance_manager_step(&m, &s, AUVMPC_R(96.0), x, &out), AUVMPC_STATUS_OK);
     CHECK(out.active == 1 && !out.switched && !out.complete);
     CHECK_CLOSE(out.ref.leg.distance, 26.0, 1e-4);
-    CHECK_STATUS(auvmpc_waypoint_manager_arrival(&m, 1, &reached, &t, &missed), AUVMPC_STATUS_OK);
+    CHECK_STATUS(auvmpc_guidance_manager_arrival(&m, 1, &reached, &t, &missed), AUVMPC_STATUS_OK);
     CHECK(reached == 0);
     /* 24 m short: switch, arrival recorded, the reference is already on the next leg. */
     set_state(x, 176.0, 0.0, 0.0, 1.8, 0.0);
-    CHECK_STATUS(auvmpc_guidance_update(&m, &s, AUVMPC_R(97.5), x, &out), AUVMPC_STATUS_OK);
+    CHECK_STATUS(auvmpc_guidance_manager_step(&m, &s, AUVMPC_R(97.5), x, &out), AUVMPC_STATUS_OK);
     CHECK(out.active == 2 && out.switched && !out.missed && !out.complete);
     CHECK_CLOSE(out.ref.leg.course, 0.5 * (double)AUVMPC_PI, ANGLE_TOL);
-    CHECK_STATUS(auvmpc_waypoint_manager_arrival(&m, 1, &reached, &t, &missed), AUVMPC_STATUS_OK);
+    CHECK_STATUS(auvmpc_guidance_manager_arrival(&m, 1, &reached, &t, &missed), AUVMPC_STATUS_OK);
     CHECK(reached == 1 && missed == 0);
     CHECK_CLOSE(t, 97.5, 0.0);
     /* The next step does not switch again. */
     set_state(x, 177.0, 0.0, 0.5, 1.8, 0.0);
-    CHECK_STATUS(auvmpc_guidance_update(&m, &s, AUVMPC_R(97.6), x, &out), AUVMPC_STATUS_OK);
+    CHECK_STATUS(auvmpc_guidance_manager_step(&m, &s, AUVMPC_R(97.6), x, &out), AUVMPC_STATUS_OK);
     CHECK(out.active == 2 && !out.switched);
     CHECK(m.misses == 0);
 }
@@ -362,38 +362,38 @@ static void test_switching(void)
 static void test_pass_by_and_completion(void)
 {
     auvmpc_guidance_settings s = los_settings();
-    auvmpc_waypoint_manager m = make_manager(square, 4);
+    auvmpc_guidance_manager m = make_manager(square, 4);
     auvmpc_guidance_output out;
     auvmpc_real x[AUVMPC_NX];
     auvmpc_real t;
     int reached, missed, k;
     /* Past wp1 along the leg but 30 m off to port (outside the circle): a miss. */
     set_state(x, 200.5, -30.0, 0.0, 1.8, 0.0);
-    CHECK_STATUS(auvmpc_guidance_update(&m, &s, AUVMPC_R(101.0), x, &out), AUVMPC_STATUS_OK);
+    CHECK_STATUS(auvmpc_guidance_manager_step(&m, &s, AUVMPC_R(101.0), x, &out), AUVMPC_STATUS_OK);
     CHECK(out.switched && out.missed && out.active == 2);
     CHECK(m.misses == 1);
-    CHECK_STATUS(auvmpc_waypoint_manager_arrival(&m, 1, &reached, &t, &missed), AUVMPC_STATUS_OK);
+    CHECK_STATUS(auvmpc_guidance_manager_arrival(&m, 1, &reached, &t, &missed), AUVMPC_STATUS_OK);
     CHECK(reached == 1 && missed == 1);
     CHECK_CLOSE(t, 101.0, 0.0);
     /* wp2 through its circle. */
     set_state(x, 210.0, 190.0, 1.5, 1.8, 0.0);
-    CHECK_STATUS(auvmpc_guidance_update(&m, &s, AUVMPC_R(205.0), x, &out), AUVMPC_STATUS_OK);
+    CHECK_STATUS(auvmpc_guidance_manager_step(&m, &s, AUVMPC_R(205.0), x, &out), AUVMPC_STATUS_OK);
     CHECK(out.switched && !out.missed && out.active == 3);
     /* The last waypoint: completion, reported from now on; its arrival is not overwritten. */
     set_state(x, 20.0, 200.0, 3.1, 1.8, 0.0);
-    CHECK_STATUS(auvmpc_guidance_update(&m, &s, AUVMPC_R(299.0), x, &out),
+    CHECK_STATUS(auvmpc_guidance_manager_step(&m, &s, AUVMPC_R(299.0), x, &out),
                  AUVMPC_STATUS_MISSION_COMPLETE);
     CHECK(out.switched && out.complete && out.active == 3);
     for (k = 0; k < 5; ++k) {
         set_state(x, 10.0 - 5.0 * k, 203.0, 3.1, 1.8, 0.0);
-        CHECK_STATUS(auvmpc_guidance_update(&m, &s, (auvmpc_real)(300.0 + k), x, &out),
+        CHECK_STATUS(auvmpc_guidance_manager_step(&m, &s, (auvmpc_real)(300.0 + k), x, &out),
                      AUVMPC_STATUS_MISSION_COMPLETE);
         CHECK(!out.switched && out.complete);
         /* Holding the last leg's line (southbound): LOS corrects the 3 m offset to port by
          * steering to starboard, west of south. */
         CHECK(out.ref.chi_d > AUVMPC_R(2.5) || out.ref.chi_d < AUVMPC_R(-2.5));
     }
-    CHECK_STATUS(auvmpc_waypoint_manager_arrival(&m, 3, &reached, &t, &missed), AUVMPC_STATUS_OK);
+    CHECK_STATUS(auvmpc_guidance_manager_arrival(&m, 3, &reached, &t, &missed), AUVMPC_STATUS_OK);
     CHECK(reached == 1 && missed == 0);
     CHECK_CLOSE(t, 299.0, 0.0);
     CHECK(m.misses == 1);
@@ -409,8 +409,8 @@ static void test_mission_unicycle(void)
         {778.6, 398.4, 1526.5}, {278.6, 398.4, 1804.3}, {-47.0, 341.0, 1988.0},
         {-47.0, 549.8, 2104.0}, {21.4, 549.8, 2142.0}, {257.9, 786.3, 2327.8},
         {71.8, 972.4, 2474.0}, {32.3, 932.9, 2505.0}};
-    auvmpc_waypoint w[17];
-    auvmpc_waypoint_manager m;
+    auvmpc_guidance_waypoint w[17];
+    auvmpc_guidance_manager m;
     auvmpc_guidance_settings s = los_settings();
     auvmpc_guidance_output out;
     auvmpc_real x[AUVMPC_NX];
@@ -430,7 +430,7 @@ static void test_mission_unicycle(void)
         for (k = 0; k < 30000 && st == AUVMPC_STATUS_OK; ++k) {
             double rate;
             set_state(x, px, py, psi, 1.8, 0.0);
-            st = auvmpc_guidance_update(&m, &s, (auvmpc_real)(0.1 * k), x, &out);
+            st = auvmpc_guidance_manager_step(&m, &s, (auvmpc_real)(0.1 * k), x, &out);
             switches += out.switched;
             rate = 0.5 * wrapd((double)out.ref.psi_d - psi);
             rate = rate > 0.18 ? 0.18 : (rate < -0.18 ? -0.18 : rate);
@@ -448,8 +448,8 @@ static void test_mission_unicycle(void)
 
 static void test_init_validation(void)
 {
-    auvmpc_waypoint w[AUVMPC_WAYPOINTS_MAX + 1];
-    auvmpc_waypoint_manager m, before;
+    auvmpc_guidance_waypoint w[AUVMPC_WAYPOINTS_MAX + 1];
+    auvmpc_guidance_manager m, before;
     volatile auvmpc_real zero = 0;
     int i;
     for (i = 0; i <= AUVMPC_WAYPOINTS_MAX; ++i) {
@@ -459,33 +459,33 @@ static void test_init_validation(void)
     }
     memset(&m, 0xA5, sizeof m);
     before = m;
-    CHECK_STATUS(auvmpc_waypoint_manager_init(&m, w, 1, AUVMPC_R(25.0)),
+    CHECK_STATUS(auvmpc_guidance_manager_init(&m, w, 1, AUVMPC_R(25.0)),
                  AUVMPC_STATUS_INVALID_ARGUMENT);
-    CHECK_STATUS(auvmpc_waypoint_manager_init(&m, w, AUVMPC_WAYPOINTS_MAX + 1, AUVMPC_R(25.0)),
+    CHECK_STATUS(auvmpc_guidance_manager_init(&m, w, AUVMPC_WAYPOINTS_MAX + 1, AUVMPC_R(25.0)),
                  AUVMPC_STATUS_INVALID_ARGUMENT);
-    CHECK_STATUS(auvmpc_waypoint_manager_init(&m, NULL, 3, AUVMPC_R(25.0)),
+    CHECK_STATUS(auvmpc_guidance_manager_init(&m, NULL, 3, AUVMPC_R(25.0)),
                  AUVMPC_STATUS_INVALID_ARGUMENT);
-    CHECK_STATUS(auvmpc_waypoint_manager_init(NULL, w, 3, AUVMPC_R(25.0)),
+    CHECK_STATUS(auvmpc_guidance_manager_init(NULL, w, 3, AUVMPC_R(25.0)),
                  AUVMPC_STATUS_INVALID_ARGUMENT);
-    CHECK_STATUS(auvmpc_waypoint_manager_init(&m, w, 3, AUVMPC_R(0.0)),
+    CHECK_STATUS(auvmpc_guidance_manager_init(&m, w, 3, AUVMPC_R(0.0)),
                  AUVMPC_STATUS_OUT_OF_DOMAIN);
-    CHECK_STATUS(auvmpc_waypoint_manager_init(&m, w, 3, zero / zero), AUVMPC_STATUS_NON_FINITE);
-    CHECK_STATUS(auvmpc_waypoint_manager_init(&m, w, 3, AUVMPC_R(100.0)), /* spacing = radius */
+    CHECK_STATUS(auvmpc_guidance_manager_init(&m, w, 3, zero / zero), AUVMPC_STATUS_NON_FINITE);
+    CHECK_STATUS(auvmpc_guidance_manager_init(&m, w, 3, AUVMPC_R(100.0)), /* spacing = radius */
                  AUVMPC_STATUS_OUT_OF_DOMAIN);
     w[2].t = w[1].t; /* times must increase strictly */
-    CHECK_STATUS(auvmpc_waypoint_manager_init(&m, w, 3, AUVMPC_R(25.0)),
+    CHECK_STATUS(auvmpc_guidance_manager_init(&m, w, 3, AUVMPC_R(25.0)),
                  AUVMPC_STATUS_OUT_OF_DOMAIN);
     w[2].t = AUVMPC_R(120.0);
     w[1].y = AUVMPC_R(1.0) / zero;
-    CHECK_STATUS(auvmpc_waypoint_manager_init(&m, w, 3, AUVMPC_R(25.0)),
+    CHECK_STATUS(auvmpc_guidance_manager_init(&m, w, 3, AUVMPC_R(25.0)),
                  AUVMPC_STATUS_NON_FINITE);
     w[1].y = 0;
     w[2].x = AUVMPC_R(110.0); /* 10 m from wp1 */
-    CHECK_STATUS(auvmpc_waypoint_manager_init(&m, w, 3, AUVMPC_R(25.0)),
+    CHECK_STATUS(auvmpc_guidance_manager_init(&m, w, 3, AUVMPC_R(25.0)),
                  AUVMPC_STATUS_OUT_OF_DOMAIN);
     CHECK(memcmp(&m, &before, sizeof m) == 0); /* nothing written by any rejected call */
     w[2].x = AUVMPC_R(200.0);
-    CHECK_STATUS(auvmpc_waypoint_manager_init(&m, w, AUVMPC_WAYPOINTS_MAX, AUVMPC_R(25.0)),
+    CHECK_STATUS(auvmpc_guidance_manager_init(&m, w, AUVMPC_WAYPOINTS_MAX, AUVMPC_R(25.0)),
                  AUVMPC_STATUS_OK);
     CHECK(m.count == AUVMPC_WAYPOINTS_MAX);
 }
@@ -493,7 +493,7 @@ static void test_init_validation(void)
 static void test_update_validation(void)
 {
     auvmpc_guidance_settings s = los_settings(), bad;
-    auvmpc_waypoint_manager m = make_manager(square, 4), before, stray;
+    auvmpc_guidance_manager m = make_manager(square, 4), before, stray;
     auvmpc_guidance_output out, out_before;
     auvmpc_guidance_ref ref, ref_before;
     auvmpc_real x[AUVMPC_NX];
@@ -508,35 +508,35 @@ static void test_update_validation(void)
     memset(&stray, 0, sizeof stray);
     /* A position inside wp1's circle: any accepted call would switch. */
     set_state(x, 190.0, 0.0, 0.0, 1.8, 0.0);
-    CHECK_STATUS(auvmpc_guidance_update(&stray, &s, 0, x, &out), AUVMPC_STATUS_NOT_INITIALIZED);
-    CHECK_STATUS(auvmpc_guidance_update(NULL, &s, 0, x, &out), AUVMPC_STATUS_INVALID_ARGUMENT);
-    CHECK_STATUS(auvmpc_guidance_update(&m, NULL, 0, x, &out), AUVMPC_STATUS_INVALID_ARGUMENT);
-    CHECK_STATUS(auvmpc_guidance_update(&m, &s, 0, NULL, &out), AUVMPC_STATUS_INVALID_ARGUMENT);
-    CHECK_STATUS(auvmpc_guidance_update(&m, &s, 0, x, NULL), AUVMPC_STATUS_INVALID_ARGUMENT);
-    CHECK_STATUS(auvmpc_guidance_update(&m, &s, zero / zero, x, &out), AUVMPC_STATUS_NON_FINITE);
+    CHECK_STATUS(auvmpc_guidance_manager_step(&stray, &s, 0, x, &out), AUVMPC_STATUS_NOT_INITIALIZED);
+    CHECK_STATUS(auvmpc_guidance_manager_step(NULL, &s, 0, x, &out), AUVMPC_STATUS_INVALID_ARGUMENT);
+    CHECK_STATUS(auvmpc_guidance_manager_step(&m, NULL, 0, x, &out), AUVMPC_STATUS_INVALID_ARGUMENT);
+    CHECK_STATUS(auvmpc_guidance_manager_step(&m, &s, 0, NULL, &out), AUVMPC_STATUS_INVALID_ARGUMENT);
+    CHECK_STATUS(auvmpc_guidance_manager_step(&m, &s, 0, x, NULL), AUVMPC_STATUS_INVALID_ARGUMENT);
+    CHECK_STATUS(auvmpc_guidance_manager_step(&m, &s, zero / zero, x, &out), AUVMPC_STATUS_NON_FINITE);
     x[AUVMPC_V] = zero / zero;
-    CHECK_STATUS(auvmpc_guidance_update(&m, &s, 0, x, &out), AUVMPC_STATUS_NON_FINITE);
+    CHECK_STATUS(auvmpc_guidance_manager_step(&m, &s, 0, x, &out), AUVMPC_STATUS_NON_FINITE);
     CHECK_STATUS(auvmpc_guidance_compute(&s, &square[0], &square[1], x, &ref),
                  AUVMPC_STATUS_NON_FINITE);
     x[AUVMPC_V] = 0;
     x[AUVMPC_PSI] = AUVMPC_R(1.0) / zero;
-    CHECK_STATUS(auvmpc_guidance_update(&m, &s, 0, x, &out), AUVMPC_STATUS_NON_FINITE);
+    CHECK_STATUS(auvmpc_guidance_manager_step(&m, &s, 0, x, &out), AUVMPC_STATUS_NON_FINITE);
     x[AUVMPC_PSI] = 0;
     x[AUVMPC_X] = AUVMPC_R(1.0e20); /* finite but absurd */
-    CHECK_STATUS(auvmpc_guidance_update(&m, &s, 0, x, &out), AUVMPC_STATUS_OUT_OF_DOMAIN);
+    CHECK_STATUS(auvmpc_guidance_manager_step(&m, &s, 0, x, &out), AUVMPC_STATUS_OUT_OF_DOMAIN);
     x[AUVMPC_X] = AUVMPC_R(190.0);
     bad = s;
     bad.lookahead = 0;
-    CHECK_STATUS(auvmpc_guidance_update(&m, &bad, 0, x, &out), AUVMPC_STATUS_OUT_OF_DOMAIN);
+    CHECK_STATUS(auvmpc_guidance_manager_step(&m, &bad, 0, x, &out), AUVMPC_STATUS_OUT_OF_DOMAIN);
     bad.lookahead = zero / zero;
     CHECK_STATUS(auvmpc_guidance_compute(&bad, &square[0], &square[1], x, &ref),
                  AUVMPC_STATUS_NON_FINITE);
     bad = s;
     bad.min_speed = AUVMPC_R(-1.0);
-    CHECK_STATUS(auvmpc_guidance_update(&m, &bad, 0, x, &out), AUVMPC_STATUS_OUT_OF_DOMAIN);
+    CHECK_STATUS(auvmpc_guidance_manager_step(&m, &bad, 0, x, &out), AUVMPC_STATUS_OUT_OF_DOMAIN);
     bad = s;
     bad.law = (auvmpc_guidance_law)7;
-    CHECK_STATUS(auvmpc_guidance_update(&m, &bad, 0, x, &out), AUVMPC_STATUS_INVALID_ARGUMENT);
+    CHECK_STATUS(auvmpc_guidance_manager_step(&m, &bad, 0, x, &out), AUVMPC_STATUS_INVALID_ARGUMENT);
     CHECK_STATUS(auvmpc_guidance_compute(&s, &square[0], &square[0], x, &ref),
                  AUVMPC_STATUS_OUT_OF_DOMAIN);
     CHECK_STATUS(auvmpc_guidance_compute(&s, NULL, &square[0], x, &ref),
@@ -544,17 +544,17 @@ static void test_update_validation(void)
     CHECK(memcmp(&m, &before, sizeof m) == 0);
     CHECK(memcmp(&out, &out_before, sizeof out) == 0);
     CHECK(memcmp(&ref, &ref_before, sizeof ref) == 0);
-    CHECK_STATUS(auvmpc_waypoint_manager_arrival(&m, 4, &reached, &t, &missed),
+    CHECK_STATUS(auvmpc_guidance_manager_arrival(&m, 4, &reached, &t, &missed),
                  AUVMPC_STATUS_OUT_OF_DOMAIN);
-    CHECK_STATUS(auvmpc_waypoint_manager_arrival(&m, -1, &reached, &t, &missed),
+    CHECK_STATUS(auvmpc_guidance_manager_arrival(&m, -1, &reached, &t, &missed),
                  AUVMPC_STATUS_OUT_OF_DOMAIN);
-    CHECK_STATUS(auvmpc_waypoint_manager_arrival(&stray, 0, &reached, &t, &missed),
+    CHECK_STATUS(auvmpc_guidance_manager_arrival(&stray, 0, &reached, &t, &missed),
                  AUVMPC_STATUS_NOT_INITIALIZED);
-    CHECK_STATUS(auvmpc_waypoint_manager_check(&m), AUVMPC_STATUS_OK);
-    CHECK_STATUS(auvmpc_waypoint_manager_check(&stray), AUVMPC_STATUS_NOT_INITIALIZED);
+    CHECK_STATUS(auvmpc_guidance_manager_check(&m), AUVMPC_STATUS_OK);
+    CHECK_STATUS(auvmpc_guidance_manager_check(&stray), AUVMPC_STATUS_NOT_INITIALIZED);
     CHECK_STATUS(auvmpc_guidance_settings_default(NULL), AUVMPC_STATUS_INVALID_ARGUMENT);
     /* The valid call after all that switches as it should. */
-    CHECK_STATUS(auvmpc_guidance_update(&m, &s, AUVMPC_R(95.0), x, &out), AUVMPC_STATUS_OK);
+    CHECK_STATUS(auvmpc_guidance_manager_step(&m, &s, AUVMPC_R(95.0), x, &out), AUVMPC_STATUS_OK);
     CHECK(out.switched && out.active == 2);
 }
 
@@ -563,7 +563,7 @@ static void test_extremes_stay_finite(void)
 {
     auvmpc_guidance_settings s = los_settings();
     const double big = AUVMPC_USE_FLOAT ? 1e13 : 1e14;
-    auvmpc_waypoint a = {0, 0, 0}, b = {0, 0, AUVMPC_R(1.0)};
+    auvmpc_guidance_waypoint a = {0, 0, 0}, b = {0, 0, AUVMPC_R(1.0)};
     auvmpc_real x[AUVMPC_NX];
     auvmpc_guidance_ref ref;
     int law;

@@ -68,7 +68,7 @@ static double pattern_distance(long i) /* from waypoint i - 1 to i */
 }
 
 /* A batch: waypoints first .. first + AUVMPC_WAYPOINTS_MAX - 1, the first at time t0. */
-static int make_batch(long first, double t0, auvmpc_waypoint *wp)
+static int make_batch(long first, double t0, auvmpc_guidance_waypoint *wp)
 {
     double t = t0;
     int i;
@@ -135,7 +135,7 @@ static int all_finite(const auvmpc_real *v, int n)
 int main(int argc, char **argv)
 {
     static window_stats win[WINDOWS_MAX];
-    static auvmpc_waypoint wp[AUVMPC_WAYPOINTS_MAX];
+    static auvmpc_guidance_waypoint wp[AUVMPC_WAYPOINTS_MAX];
     const auvmpc_model_params p = AUVMPC_C_AUV4_SURROGATE_PARAMS;
     const char *env = getenv("AUVMPC_LONG_MISSION_HOURS");
     const double hours = argc > 1 ? atof(argv[1]) : (env != NULL ? atof(env) : 10.0);
@@ -143,7 +143,7 @@ int main(int argc, char **argv)
     const double window = duration / 4.0 < 3600.0 ? duration / 4.0 : 3600.0;
     auvmpc_model model;
     auvmpc_autopilot_settings settings;
-    auvmpc_current current;
+    auvmpc_model_current current;
     auvmpc_real x[AUVMPC_NX] = {0, 0, 0, AUVMPC_R(1.8), 0, 0};
     auvmpc_real dt;
     long first = 0, steps, k, rss_start = 0, rss_end, rss_reference = 0;
@@ -160,7 +160,7 @@ int main(int argc, char **argv)
         windows = WINDOWS_MAX;
     }
     CHECK_STATUS(auvmpc_model_init(&model, &p), AUVMPC_STATUS_OK);
-    CHECK_STATUS(auvmpc_autopilot_settings_preset(AUVMPC_PRESET_DEFAULT, AUVMPC_GUIDANCE_LOS,
+    CHECK_STATUS(auvmpc_autopilot_settings_default(AUVMPC_PRESET_DEFAULT, AUVMPC_GUIDANCE_LOS,
                                                   &settings),
                  AUVMPC_STATUS_OK);
     dt = settings.solver.sampling_time;
@@ -179,7 +179,7 @@ int main(int argc, char **argv)
         const auvmpc_real t = (auvmpc_real)k * dt;
         const double td = (double)k * (double)dt;
         window_stats *s;
-        auvmpc_measurement m;
+        auvmpc_autopilot_measurement m;
         auvmpc_autopilot_output out;
         auvmpc_status status;
         const auvmpc_real rel = current.direction - x[AUVMPC_PSI];

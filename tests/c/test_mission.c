@@ -13,22 +13,22 @@ static auvmpc_sim_sample samples[MAX_SAMPLES];
 
 static void fly(auvmpc_preset preset, auvmpc_guidance_law law, double max_lag_allowed)
 {
-    static const auvmpc_waypoint waypoints[] = AUVMPC_C_AUV4_TABLE2_WAYPOINTS;
+    static const auvmpc_guidance_waypoint waypoints[] = AUVMPC_C_AUV4_TABLE2_WAYPOINTS;
     const int count = AUVMPC_C_AUV4_TABLE2_WAYPOINT_COUNT;
     auvmpc_model_params p = AUVMPC_C_AUV4_SURROGATE_PARAMS;
     auvmpc_model model;
     auvmpc_autopilot_settings settings;
-    auvmpc_sim_config config;
+    auvmpc_sim_settings config;
     auvmpc_sim_result result;
     const auvmpc_real x0[AUVMPC_NX] = AUVMPC_C_AUV4_TABLE2_INITIAL_STATE;
     double max_lag = 0.0, sum_sq = 0.0;
     int i, reached = 0;
     CHECK_STATUS(auvmpc_model_init(&model, &p), AUVMPC_STATUS_OK);
-    CHECK_STATUS(auvmpc_autopilot_settings_preset(preset, law, &settings), AUVMPC_STATUS_OK);
+    CHECK_STATUS(auvmpc_autopilot_settings_default(preset, law, &settings), AUVMPC_STATUS_OK);
     settings.acceptance_radius = AUVMPC_C_AUV4_TABLE2_ACCEPTANCE_RADIUS;
     CHECK_STATUS(auvmpc_autopilot_init(&autopilot, &model, &settings, waypoints, count),
                  AUVMPC_STATUS_OK);
-    CHECK_STATUS(auvmpc_sim_config_default(&config), AUVMPC_STATUS_OK);
+    CHECK_STATUS(auvmpc_sim_settings_default(&config), AUVMPC_STATUS_OK);
     config.current.speed = AUVMPC_C_AUV4_TABLE2_CURRENT_SPEED;
     config.current.direction = AUVMPC_C_AUV4_TABLE2_CURRENT_DIRECTION;
     memcpy(config.initial_state, x0, sizeof x0);
@@ -38,7 +38,7 @@ static void fly(auvmpc_preset preset, auvmpc_guidance_law law, double max_lag_al
     for (i = 1; i < count; ++i) {
         int got = 0, missed = 0;
         auvmpc_real when = 0;
-        CHECK_STATUS(auvmpc_waypoint_manager_arrival(&autopilot.manager, i, &got, &when, &missed),
+        CHECK_STATUS(auvmpc_guidance_manager_arrival(&autopilot.manager, i, &got, &when, &missed),
                      AUVMPC_STATUS_OK);
         if (got) {
             const double lag = (double)(when - waypoints[i].t);

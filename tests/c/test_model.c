@@ -78,7 +78,7 @@ static void test_current_is_relative(const auvmpc_model *model)
 {
     /* Drifting with the current and no thrust: the water-relative velocity is zero, so the
      * vehicle keeps drifting (no force), and its ground velocity equals the current. */
-    auvmpc_current c = {AUVMPC_R(0.5), AUVMPC_DEG2RAD(AUVMPC_R(30.0))};
+    auvmpc_model_current c = {AUVMPC_R(0.5), AUVMPC_DEG2RAD(AUVMPC_R(30.0))};
     auvmpc_real psi = AUVMPC_DEG2RAD(AUVMPC_R(-40.0));
     auvmpc_real x[AUVMPC_NX], xd[AUVMPC_NX];
     auvmpc_real in[AUVMPC_NU] = {0, 0, 0};

@@ -35,14 +35,14 @@ static auvmpc_model make_model(void)
 static double wrapd_local(double a)
 {
     auvmpc_real w = 0;
-    CHECK_STATUS(auvmpc_wrap_angle((auvmpc_real)a, &w), AUVMPC_STATUS_OK);
+    CHECK_STATUS(auvmpc_guidance_wrap_angle((auvmpc_real)a, &w), AUVMPC_STATUS_OK);
     return (double)w;
 }
 
 static auvmpc_schedule_settings preset(auvmpc_preset which)
 {
     auvmpc_schedule_settings s;
-    CHECK_STATUS(auvmpc_schedule_settings_preset(which, &s), AUVMPC_STATUS_OK);
+    CHECK_STATUS(auvmpc_schedule_settings_default(which, &s), AUVMPC_STATUS_OK);
     CHECK_STATUS(auvmpc_schedule_settings_validate(&s), AUVMPC_STATUS_OK);
     return s;
 }
@@ -72,9 +72,9 @@ static void test_presets(void)
     CHECK(def.rk4_steps >= 1 && def.rk4_steps <= AUVMPC_SCHEDULE_RK4_STEPS_MAX);
     CHECK(def.bisection_iterations >= 1 &&
           def.bisection_iterations <= AUVMPC_SCHEDULE_BISECTIONS_MAX);
-    CHECK_STATUS(auvmpc_schedule_settings_preset((auvmpc_preset)5, &def),
+    CHECK_STATUS(auvmpc_schedule_settings_default((auvmpc_preset)5, &def),
                  AUVMPC_STATUS_INVALID_ARGUMENT);
-    CHECK_STATUS(auvmpc_schedule_settings_preset(AUVMPC_PRESET_PAPER, NULL),
+    CHECK_STATUS(auvmpc_schedule_settings_default(AUVMPC_PRESET_PAPER, NULL),
                  AUVMPC_STATUS_INVALID_ARGUMENT);
 }
 
@@ -83,10 +83,10 @@ static void test_presets(void)
 static double plant_distance(const auvmpc_model *model, double thrust, double T, double u0,
                              double c)
 {
-    auvmpc_current current;
+    auvmpc_model_current current;
     auvmpc_real x[AUVMPC_NX] = {0, 0, 0, 0, 0, 0};
     auvmpc_real in[AUVMPC_NU] = {0, 0, 0};
-    auvmpc_current *cp = NULL;
+    auvmpc_model_current *cp = NULL;
     const double dt = 0.05;
     double t = 0.0, travelled = 0.0;
     int k;
@@ -313,7 +313,7 @@ static void test_cost(const auvmpc_model *model)
     CHECK(plan.simulations == 11);
 }
 
-static const auvmpc_waypoint leg_mission[3] = {
+static const auvmpc_guidance_waypoint leg_mission[3] = {
     {0, 0, 0},
     {AUVMPC_R(400.0), 0, AUVMPC_R(250.0)},
     {AUVMPC_R(400.0), AUVMPC_R(300.0), AUVMPC_R(435.0)}};
@@ -333,17 +333,17 @@ static void test_request_build(void)
 {
     auvmpc_schedule_settings paper = preset(AUVMPC_PRESET_PAPER);
     auvmpc_schedule_settings def = preset(AUVMPC_PRESET_DEFAULT);
-    auvmpc_waypoint_manager m;
-    auvmpc_current_estimator est;
+    auvmpc_guidance_manager m;
+    auvmpc_estimator est;
     auvmpc_schedule_request r;
     auvmpc_real x[AUVMPC_NX];
     const auvmpc_real ground[2] = {AUVMPC_R(1.8), AUVMPC_R(0.1)};
     const auvmpc_real water[2] = {AUVMPC_R(2.0), AUVMPC_R(0.1)};
-    CHECK_STATUS(auvmpc_waypoint_manager_init(&m, leg_mission, 3, AUVMPC_R(25.0)),
+    CHECK_STATUS(auvmpc_guidance_manager_init(&m, leg_mission, 3, AUVMPC_R(25.0)),
                  AUVMPC_STATUS_OK);
-    CHECK_STATUS(auvmpc_current_estimator_init(&est, AUVMPC_R(30.0)), AUVMPC_STATUS_OK);
+    CHECK_STATUS(auvmpc_estimator_init(&est, AUVMPC_R(30.0)), AUVMPC_STATUS_OK);
     /* Heading north: ground - water = -0.2 m/s surge, a 0.2 m/s current toward the south. */
-    CHECK_STATUS(auvmpc_current_estimator_update(&est, AUVMPC_R(0.1), 0, ground, water),
+    CHECK_STATUS(auvmpc_estimator_update(&est, AUVMPC_R(0.1), 0, ground, water),
                  AUVMPC_STATUS_OK);
     CHECK_CLOSE(est.north, -0.2, EST_TOL);
     CHECK_CLOSE(est.east, 0.0, EST_TOL);
@@ -379,17 +379,17 @@ static void test_presets_plan_differently(const auvmpc_model *model)
 {
     auvmpc_schedule_settings paper = preset(AUVMPC_PRESET_PAPER);
     auvmpc_schedule_settings def = preset(AUVMPC_PRESET_DEFAULT);
-    auvmpc_waypoint_manager m;
-    auvmpc_current_estimator est;
+    auvmpc_guidance_manager m;
+    auvmpc_estimator est;
     auvmpc_schedule_request rp, rd;
     auvmpc_schedule_plan pp, pd;
     auvmpc_real x[AUVMPC_NX];
     const auvmpc_real ground[2] = {AUVMPC_R(1.6), 0};
     const auvmpc_real water[2] = {AUVMPC_R(1.8), 0};
-    CHECK_STATUS(auvmpc_waypoint_manager_init(&m, leg_mission, 3, AUVMPC_R(25.0)),
+    CHECK_STATUS(auvmpc_guidance_manager_init(&m, leg_mission, 3, AUVMPC_R(25.0)),
                  AUVMPC_STATUS_OK);
-    CHECK_STATUS(auvmpc_current_estimator_init(&est, AUVMPC_R(30.0)), AUVMPC_STATUS_OK);
-    CHECK_STATUS(auvmpc_current_estimator_update(&est, AUVMPC_R(0.1), 0, ground, water),
+    CHECK_STATUS(auvmpc_estimator_init(&est, AUVMPC_R(30.0)), AUVMPC_STATUS_OK);
+    CHECK_STATUS(auvmpc_estimator_update(&est, AUVMPC_R(0.1), 0, ground, water),
                  AUVMPC_STATUS_OK);
     set_state(x, 0.0, 0.0, 0.0, 1.6, 0.0);
     CHECK_STATUS(auvmpc_schedule_request_build(&paper, &m, 0, x, &est, &rp), AUVMPC_STATUS_OK);
@@ -409,8 +409,8 @@ static void test_period_clock(const auvmpc_model *model)
         const auvmpc_preset which = preset_index == 0 ? AUVMPC_PRESET_PAPER : AUVMPC_PRESET_DEFAULT;
         auvmpc_schedule_settings s = preset(which);
         auvmpc_guidance_settings gs;
-        auvmpc_waypoint_manager m;
-        auvmpc_scheduler sch;
+        auvmpc_guidance_manager m;
+        auvmpc_schedule sch;
         auvmpc_guidance_output out;
         auvmpc_real x[AUVMPC_NX];
         auvmpc_real t = 0;
@@ -418,20 +418,20 @@ static void test_period_clock(const auvmpc_model *model)
         int n_plans = 0, k, updated;
         s.simulations_per_step = 0; /* whole plans: the clock itself (test_spread_plan) */
         CHECK_STATUS(auvmpc_guidance_settings_default(&gs), AUVMPC_STATUS_OK);
-        CHECK_STATUS(auvmpc_waypoint_manager_init(&m, leg_mission, 3, AUVMPC_R(25.0)),
+        CHECK_STATUS(auvmpc_guidance_manager_init(&m, leg_mission, 3, AUVMPC_R(25.0)),
                      AUVMPC_STATUS_OK);
-        CHECK_STATUS(auvmpc_scheduler_init(&sch), AUVMPC_STATUS_OK);
+        CHECK_STATUS(auvmpc_schedule_init(&sch), AUVMPC_STATUS_OK);
         /* Drive the legs at 1.5 m/s (on schedule), the time accumulated step by step as a
          * caller would. */
         for (k = 0; k < 4000; ++k) {
             auvmpc_status st;
             set_state(x, px, py, t_switch < 0.0 ? 0.0 : 1.5707963, 1.5, 0.0);
-            st = auvmpc_guidance_update(&m, &gs, t, x, &out);
+            st = auvmpc_guidance_manager_step(&m, &gs, t, x, &out);
             CHECK(st == AUVMPC_STATUS_OK);
             if (out.switched) {
                 t_switch = (double)t;
             }
-            st = auvmpc_scheduler_step(&sch, model, &s, &m, t, x, NULL, &updated);
+            st = auvmpc_schedule_step(&sch, model, &s, &m, t, x, NULL, &updated);
             CHECK(st == AUVMPC_STATUS_OK);
             if (updated && n_plans < 64) {
                 plan_times[n_plans++] = (double)t;
@@ -465,13 +465,13 @@ static void test_period_clock(const auvmpc_model *model)
 
 static void test_estimator(void)
 {
-    auvmpc_current_estimator est, before;
+    auvmpc_estimator est, before;
     const double cn = 0.194 * cos(-2.740167), ce = 0.194 * sin(-2.740167); /* -157 deg */
     volatile auvmpc_real zero = 0;
     auvmpc_real g[2], w[2];
     double psi = 0.0, e10 = 0.0;
     int k;
-    CHECK_STATUS(auvmpc_current_estimator_init(&est, AUVMPC_R(30.0)), AUVMPC_STATUS_OK);
+    CHECK_STATUS(auvmpc_estimator_init(&est, AUVMPC_R(30.0)), AUVMPC_STATUS_OK);
     CHECK(est.samples == 0u);
     /* A biased first sample (+0.1 m/s north), then true samples while the vehicle turns: the
      * estimate decays to the truth with the time constant. */
@@ -483,7 +483,7 @@ static void test_estimator(void)
         w[1] = AUVMPC_R(0.05);
         g[0] = (auvmpc_real)(1.8 + c * (cn + bias) + s * ce);
         g[1] = (auvmpc_real)(0.05 - s * (cn + bias) + c * ce);
-        CHECK_STATUS(auvmpc_current_estimator_update(&est, AUVMPC_R(0.1), (auvmpc_real)psi, g, w),
+        CHECK_STATUS(auvmpc_estimator_update(&est, AUVMPC_R(0.1), (auvmpc_real)psi, g, w),
                      AUVMPC_STATUS_OK);
         if (k == 0) {
             CHECK_CLOSE(est.north, cn + 0.1, EST_TOL * 10.0); /* first sample taken as is */
@@ -495,21 +495,21 @@ static void test_estimator(void)
         if (k % 1000 == 500) {
             before = est;
             g[0] = zero / zero;
-            CHECK_STATUS(auvmpc_current_estimator_update(&est, AUVMPC_R(0.1), 0, g, w),
+            CHECK_STATUS(auvmpc_estimator_update(&est, AUVMPC_R(0.1), 0, g, w),
                          AUVMPC_STATUS_NON_FINITE);
             g[0] = AUVMPC_R(1.0);
             w[1] = AUVMPC_R(1.0) / zero;
-            CHECK_STATUS(auvmpc_current_estimator_update(&est, AUVMPC_R(0.1), 0, g, w),
+            CHECK_STATUS(auvmpc_estimator_update(&est, AUVMPC_R(0.1), 0, g, w),
                          AUVMPC_STATUS_NON_FINITE);
             w[1] = AUVMPC_R(500.0);
-            CHECK_STATUS(auvmpc_current_estimator_update(&est, AUVMPC_R(0.1), 0, g, w),
+            CHECK_STATUS(auvmpc_estimator_update(&est, AUVMPC_R(0.1), 0, g, w),
                          AUVMPC_STATUS_OUT_OF_DOMAIN);
             w[1] = 0;
-            CHECK_STATUS(auvmpc_current_estimator_update(&est, zero / zero, 0, g, w),
+            CHECK_STATUS(auvmpc_estimator_update(&est, zero / zero, 0, g, w),
                          AUVMPC_STATUS_NON_FINITE);
-            CHECK_STATUS(auvmpc_current_estimator_update(&est, AUVMPC_R(0.1), zero / zero, g, w),
+            CHECK_STATUS(auvmpc_estimator_update(&est, AUVMPC_R(0.1), zero / zero, g, w),
                          AUVMPC_STATUS_NON_FINITE);
-            CHECK_STATUS(auvmpc_current_estimator_update(&est, 0, 0, g, w),
+            CHECK_STATUS(auvmpc_estimator_update(&est, 0, 0, g, w),
                          AUVMPC_STATUS_OUT_OF_DOMAIN);
             CHECK(memcmp(&est, &before, sizeof est) == 0);
         }
@@ -519,16 +519,16 @@ static void test_estimator(void)
     CHECK_CLOSE(e10, 0.1 * exp(-1.0), 1e-4);
     CHECK_CLOSE(est.north, cn, 1e-5);
     CHECK_CLOSE(est.east, ce, 1e-5);
-    CHECK_STATUS(auvmpc_current_estimator_init(&est, 0), AUVMPC_STATUS_OUT_OF_DOMAIN);
-    CHECK_STATUS(auvmpc_current_estimator_init(&est, zero / zero), AUVMPC_STATUS_NON_FINITE);
-    CHECK_STATUS(auvmpc_current_estimator_init(NULL, 30), AUVMPC_STATUS_INVALID_ARGUMENT);
+    CHECK_STATUS(auvmpc_estimator_init(&est, 0), AUVMPC_STATUS_OUT_OF_DOMAIN);
+    CHECK_STATUS(auvmpc_estimator_init(&est, zero / zero), AUVMPC_STATUS_NON_FINITE);
+    CHECK_STATUS(auvmpc_estimator_init(NULL, 30), AUVMPC_STATUS_INVALID_ARGUMENT);
     memset(&before, 0, sizeof before);
-    CHECK_STATUS(auvmpc_current_estimator_update(&before, AUVMPC_R(0.1), 0, g, w),
+    CHECK_STATUS(auvmpc_estimator_update(&before, AUVMPC_R(0.1), 0, g, w),
                  AUVMPC_STATUS_NOT_INITIALIZED);
-    CHECK_STATUS(auvmpc_current_estimator_update(&est, AUVMPC_R(0.1), 0, NULL, w),
+    CHECK_STATUS(auvmpc_estimator_update(&est, AUVMPC_R(0.1), 0, NULL, w),
                  AUVMPC_STATUS_INVALID_ARGUMENT);
     /* A gap of hours: the gain saturates at 1 instead of evaluating exp of a huge number. */
-    CHECK_STATUS(auvmpc_current_estimator_update(&est, AUVMPC_R(1.0e6), 0, g, w),
+    CHECK_STATUS(auvmpc_estimator_update(&est, AUVMPC_R(1.0e6), 0, g, w),
                  AUVMPC_STATUS_OK);
     CHECK_CLOSE(est.north, (double)(g[0] - w[0]), EST_TOL);
 }
@@ -539,8 +539,8 @@ static void test_bad_arguments(const auvmpc_model *model)
     auvmpc_schedule_request r = request(300.0, 200.0, 1.8, 0.0), rb;
     auvmpc_schedule_plan plan, before;
     auvmpc_model stray;
-    auvmpc_scheduler sch, sch_before;
-    auvmpc_waypoint_manager m;
+    auvmpc_schedule sch, sch_before;
+    auvmpc_guidance_manager m;
     auvmpc_real x[AUVMPC_NX] = {0, 0, 0, AUVMPC_R(1.8), 0, 0};
     volatile auvmpc_real zero = 0;
     int updated = 7, due = 7;
@@ -590,35 +590,35 @@ static void test_bad_arguments(const auvmpc_model *model)
     CHECK(memcmp(&plan, &before, sizeof plan) == 0);
 
     /* The scheduler: a rejected step changes nothing. */
-    CHECK_STATUS(auvmpc_waypoint_manager_init(&m, leg_mission, 3, AUVMPC_R(25.0)),
+    CHECK_STATUS(auvmpc_guidance_manager_init(&m, leg_mission, 3, AUVMPC_R(25.0)),
                  AUVMPC_STATUS_OK);
-    CHECK_STATUS(auvmpc_scheduler_init(&sch), AUVMPC_STATUS_OK);
+    CHECK_STATUS(auvmpc_schedule_init(&sch), AUVMPC_STATUS_OK);
     sch_before = sch;
     x[AUVMPC_U] = zero / zero;
-    CHECK_STATUS(auvmpc_scheduler_step(&sch, model, &s, &m, 0, x, NULL, &updated),
+    CHECK_STATUS(auvmpc_schedule_step(&sch, model, &s, &m, 0, x, NULL, &updated),
                  AUVMPC_STATUS_NON_FINITE);
     x[AUVMPC_U] = AUVMPC_R(1.8);
-    CHECK_STATUS(auvmpc_scheduler_step(&sch, &stray, &s, &m, 0, x, NULL, &updated),
+    CHECK_STATUS(auvmpc_schedule_step(&sch, &stray, &s, &m, 0, x, NULL, &updated),
                  AUVMPC_STATUS_NOT_INITIALIZED);
-    CHECK_STATUS(auvmpc_scheduler_step(&sch, model, &s, &m, zero / zero, x, NULL, &updated),
+    CHECK_STATUS(auvmpc_schedule_step(&sch, model, &s, &m, zero / zero, x, NULL, &updated),
                  AUVMPC_STATUS_NON_FINITE);
-    CHECK_STATUS(auvmpc_scheduler_step(&sch, model, &s, &m, 0, x, NULL, NULL),
+    CHECK_STATUS(auvmpc_schedule_step(&sch, model, &s, &m, 0, x, NULL, NULL),
                  AUVMPC_STATUS_INVALID_ARGUMENT);
     {
-        auvmpc_current_estimator stray_est;
+        auvmpc_estimator stray_est;
         memset(&stray_est, 0, sizeof stray_est);
-        CHECK_STATUS(auvmpc_scheduler_step(&sch, model, &s, &m, 0, x, &stray_est, &updated),
+        CHECK_STATUS(auvmpc_schedule_step(&sch, model, &s, &m, 0, x, &stray_est, &updated),
                      AUVMPC_STATUS_NOT_INITIALIZED);
     }
     CHECK(memcmp(&sch, &sch_before, sizeof sch) == 0);
     CHECK(updated == 7);
     memset(&sch_before, 0, sizeof sch_before);
-    CHECK_STATUS(auvmpc_scheduler_is_due(&sch_before, &s, &m, 0, &due),
+    CHECK_STATUS(auvmpc_schedule_is_due(&sch_before, &s, &m, 0, &due),
                  AUVMPC_STATUS_NOT_INITIALIZED);
     CHECK(due == 7);
-    CHECK_STATUS(auvmpc_scheduler_accept(&sch, &s, 0, NULL), AUVMPC_STATUS_INVALID_ARGUMENT);
+    CHECK_STATUS(auvmpc_schedule_accept(&sch, &s, 0, NULL), AUVMPC_STATUS_INVALID_ARGUMENT);
     /* A good step plans. */
-    CHECK_STATUS(auvmpc_scheduler_step(&sch, model, &s, &m, 0, x, NULL, &updated),
+    CHECK_STATUS(auvmpc_schedule_step(&sch, model, &s, &m, 0, x, NULL, &updated),
                  AUVMPC_STATUS_OK);
     CHECK(updated == 1 && sch.has_plan && sch.updates == 1u);
 }
@@ -629,8 +629,8 @@ static void test_spread_plan(const auvmpc_model *model)
 {
     auvmpc_schedule_settings s = preset(AUVMPC_PRESET_DEFAULT);
     auvmpc_guidance_settings gs;
-    auvmpc_waypoint_manager m;
-    auvmpc_scheduler sch;
+    auvmpc_guidance_manager m;
+    auvmpc_schedule sch;
     auvmpc_guidance_output out;
     auvmpc_schedule_request req;
     auvmpc_schedule_plan whole;
@@ -639,13 +639,13 @@ static void test_spread_plan(const auvmpc_model *model)
     const int expected_steps = (3 + s.bisection_iterations + s.simulations_per_step - 1) /
                                s.simulations_per_step;
     CHECK_STATUS(auvmpc_guidance_settings_default(&gs), AUVMPC_STATUS_OK);
-    CHECK_STATUS(auvmpc_waypoint_manager_init(&m, leg_mission, 3, AUVMPC_R(25.0)),
+    CHECK_STATUS(auvmpc_guidance_manager_init(&m, leg_mission, 3, AUVMPC_R(25.0)),
                  AUVMPC_STATUS_OK);
-    CHECK_STATUS(auvmpc_scheduler_init(&sch), AUVMPC_STATUS_OK);
+    CHECK_STATUS(auvmpc_schedule_init(&sch), AUVMPC_STATUS_OK);
     set_state(x, 0.0, 0.0, 0.0, 1.5, 0.0);
-    CHECK_STATUS(auvmpc_guidance_update(&m, &gs, 0, x, &out), AUVMPC_STATUS_OK);
+    CHECK_STATUS(auvmpc_guidance_manager_step(&m, &gs, 0, x, &out), AUVMPC_STATUS_OK);
     /* The first plan is made whole: there is nothing to hold meanwhile. */
-    CHECK_STATUS(auvmpc_scheduler_step(&sch, model, &s, &m, 0, x, NULL, &updated),
+    CHECK_STATUS(auvmpc_schedule_step(&sch, model, &s, &m, 0, x, NULL, &updated),
                  AUVMPC_STATUS_OK);
     CHECK(updated == 1 && sch.has_plan);
     /* The next one, due at 20 s, is spread; the state is held at the request's. */
@@ -655,7 +655,7 @@ static void test_spread_plan(const auvmpc_model *model)
     CHECK_STATUS(auvmpc_schedule_compute(model, &s, &req, &whole), AUVMPC_STATUS_OK);
     for (k = 0; k < 20 && steps_taken == 0; ++k) {
         const auvmpc_real t = AUVMPC_R(20.0) + (auvmpc_real)k * AUVMPC_R(0.1);
-        CHECK_STATUS(auvmpc_scheduler_step(&sch, model, &s, &m, t, x, NULL, &updated),
+        CHECK_STATUS(auvmpc_schedule_step(&sch, model, &s, &m, t, x, NULL, &updated),
                      AUVMPC_STATUS_OK);
         if (updated) {
             steps_taken = k + 1;
@@ -668,8 +668,8 @@ static void test_spread_plan(const auvmpc_model *model)
     /* With the step period known, the plan is made for when it takes effect: k - 1 periods
      * later, the distance covered meanwhile at the present speed taken off. */
     s.step_period = AUVMPC_R(0.1);
-    CHECK_STATUS(auvmpc_scheduler_init(&sch), AUVMPC_STATUS_OK);
-    CHECK_STATUS(auvmpc_scheduler_step(&sch, model, &s, &m, 0, x, NULL, &updated),
+    CHECK_STATUS(auvmpc_schedule_init(&sch), AUVMPC_STATUS_OK);
+    CHECK_STATUS(auvmpc_schedule_step(&sch, model, &s, &m, 0, x, NULL, &updated),
                  AUVMPC_STATUS_OK);
     {
         const auvmpc_real lead = (auvmpc_real)(expected_steps - 1) * s.step_period;
@@ -680,7 +680,7 @@ static void test_spread_plan(const auvmpc_model *model)
     steps_taken = 0;
     for (k = 0; k < 20 && steps_taken == 0; ++k) {
         const auvmpc_real t = AUVMPC_R(20.0) + (auvmpc_real)k * AUVMPC_R(0.1);
-        CHECK_STATUS(auvmpc_scheduler_step(&sch, model, &s, &m, t, x, NULL, &updated),
+        CHECK_STATUS(auvmpc_schedule_step(&sch, model, &s, &m, t, x, NULL, &updated),
                      AUVMPC_STATUS_OK);
         if (updated) {
             steps_taken = k + 1;
@@ -696,18 +696,18 @@ static void test_spread_plan(const auvmpc_model *model)
 static void test_mission_on_time(const auvmpc_model *model)
 {
     /* Two legs of 400 m in 230 s and 350 m in 200 s with a 90 deg turn, Table 2's current. */
-    static const auvmpc_waypoint w[3] = {
+    static const auvmpc_guidance_waypoint w[3] = {
         {0, 0, 0}, {AUVMPC_R(400.0), 0, AUVMPC_R(230.0)},
         {AUVMPC_R(400.0), AUVMPC_R(350.0), AUVMPC_R(430.0)}};
-    const auvmpc_current current = {AUVMPC_R(0.194), AUVMPC_R(-2.740167)};
+    const auvmpc_model_current current = {AUVMPC_R(0.194), AUVMPC_R(-2.740167)};
     int which;
     for (which = 0; which < 2; ++which) {
         auvmpc_schedule_settings s = preset(which == 0 ? AUVMPC_PRESET_PAPER
                                                        : AUVMPC_PRESET_DEFAULT);
         auvmpc_guidance_settings gs;
-        auvmpc_waypoint_manager m;
-        auvmpc_scheduler sch;
-        auvmpc_current_estimator est;
+        auvmpc_guidance_manager m;
+        auvmpc_schedule sch;
+        auvmpc_estimator est;
         auvmpc_guidance_output out;
         auvmpc_real x[AUVMPC_NX] = {0, 0, 0, AUVMPC_R(1.8), 0, 0};
         auvmpc_real in[AUVMPC_NU] = {0, 0, 0};
@@ -715,9 +715,9 @@ static void test_mission_on_time(const auvmpc_model *model)
         int k, updated, reached, missed;
         auvmpc_status st = AUVMPC_STATUS_OK;
         CHECK_STATUS(auvmpc_guidance_settings_default(&gs), AUVMPC_STATUS_OK);
-        CHECK_STATUS(auvmpc_waypoint_manager_init(&m, w, 3, AUVMPC_R(25.0)), AUVMPC_STATUS_OK);
-        CHECK_STATUS(auvmpc_scheduler_init(&sch), AUVMPC_STATUS_OK);
-        CHECK_STATUS(auvmpc_current_estimator_init(&est, AUVMPC_R(30.0)), AUVMPC_STATUS_OK);
+        CHECK_STATUS(auvmpc_guidance_manager_init(&m, w, 3, AUVMPC_R(25.0)), AUVMPC_STATUS_OK);
+        CHECK_STATUS(auvmpc_schedule_init(&sch), AUVMPC_STATUS_OK);
+        CHECK_STATUS(auvmpc_estimator_init(&est, AUVMPC_R(30.0)), AUVMPC_STATUS_OK);
         for (k = 0; k < 6000 && st != AUVMPC_STATUS_MISSION_COMPLETE; ++k) {
             const auvmpc_real t = (auvmpc_real)(0.1 * k);
             auvmpc_real water[2];
@@ -726,15 +726,15 @@ static void test_mission_on_time(const auvmpc_model *model)
             /* The DVL: ground velocity and velocity through the water. */
             water[0] = x[AUVMPC_U] - current.speed * AUVMPC_COS(rel);
             water[1] = x[AUVMPC_V] - current.speed * AUVMPC_SIN(rel);
-            CHECK_STATUS(auvmpc_current_estimator_update(&est, AUVMPC_R(0.1), x[AUVMPC_PSI],
+            CHECK_STATUS(auvmpc_estimator_update(&est, AUVMPC_R(0.1), x[AUVMPC_PSI],
                                                          &x[AUVMPC_U], water),
                          AUVMPC_STATUS_OK);
-            st = auvmpc_guidance_update(&m, &gs, t, x, &out);
+            st = auvmpc_guidance_manager_step(&m, &gs, t, x, &out);
             if (st == AUVMPC_STATUS_MISSION_COMPLETE) {
                 break;
             }
             CHECK(st == AUVMPC_STATUS_OK);
-            (void)auvmpc_scheduler_step(&sch, model, &s, &m, t, x, &est, &updated);
+            (void)auvmpc_schedule_step(&sch, model, &s, &m, t, x, &est, &updated);
             in[AUVMPC_FT] = sch.plan.thrust;
             err = wrapd_local((double)(out.ref.psi_d - x[AUVMPC_PSI]));
             d = 1.0 * err - 1.5 * (double)x[AUVMPC_R];
@@ -746,7 +746,7 @@ static void test_mission_on_time(const auvmpc_model *model)
         }
         for (k = 1; k <= 2; ++k) {
             auvmpc_real t_arr;
-            CHECK_STATUS(auvmpc_waypoint_manager_arrival(&m, k, &reached, &t_arr, &missed),
+            CHECK_STATUS(auvmpc_guidance_manager_arrival(&m, k, &reached, &t_arr, &missed),
                          AUVMPC_STATUS_OK);
             CHECK(reached && !missed);
             if (reached) {

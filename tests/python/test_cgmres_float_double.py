@@ -65,7 +65,7 @@ def sensitivity(solver: Solver, x: np.ndarray, ref: tuple[float, float, float]) 
         for sign in (1.0, -1.0):
             moved = x.copy()
             moved[k] += sign * step
-            assert solver.initialize(0.0, moved, ref).status == "ok"
+            assert solver.start(0.0, moved, ref).status == "ok"
             firsts.append(solver.normalised()[0][0])
         worst = max(worst, float(np.max(np.abs(firsts[0] - firsts[1]))) / (2 * step))
     return worst
@@ -80,7 +80,7 @@ def run(lib: Native, model: Model, x0: np.ndarray, ref: tuple[float, float, floa
         preset: str) -> dict[str, Any]:
     solver = Solver(lib, model, preset=preset)
     dt = float(solver.ptr.settings.sampling_time)
-    start = solver.initialize(0.0, x0, ref)
+    start = solver.start(0.0, x0, ref)
     assert start.status == "ok", start
     uh0 = solver.normalised()
     result: dict[str, Any] = {"solver": solver, "start": start.inputs.astype(np.float64),
@@ -112,7 +112,7 @@ def agreement(pair: dict[str, tuple[Native, Model]], x0: np.ndarray,
     solver = d["solver"]
     h = solver.half_range
     # kappa and the sensitivity at the start (double build, at its own solution).
-    solver.initialize(0.0, x0, ref)
+    solver.start(0.0, x0, ref)
     kappa = 1.0 / np.linalg.svd(solver.condensed_matrix(0.0, x0, ref), compute_uv=False)[-1]
     slope = sensitivity(solver, np.asarray(x0, dtype=np.float64), ref)
     n = solver.steps

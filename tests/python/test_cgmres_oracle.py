@@ -5,7 +5,7 @@ Nothing of the C library enters the CasADi problem except the stored vehicle coe
 input data, read back as the library holds them so both solvers see the same numbers): the
 kinetics, the Euler prediction, the objective and the bound equalities of Eq. 9 are written
 here from the documentation. IPOPT solves the problem with the raw inputs and raw dummies as
-decision variables; C/GMRES solves it by Newton-GMRES at start-up (auvmpc_cgmres_initialize,
+decision variables; C/GMRES solves it by Newton-GMRES at start-up (auvmpc_cgmres_start,
 which converges in this whole domain: it must return "ok", nothing is repeated).
 
 Agreement is judged in the normalised metric of cgmres.h, where the condensed Jacobian A of
@@ -219,7 +219,7 @@ def compare(lib: Native, model: Model, x: np.ndarray,
     """Solves one case with both solvers, asserts their agreement and returns the figures."""
     solver = Solver(lib, model, preset="paper")
     n, dt = solver.steps, solver.dt
-    out = solver.initialize(0.0, x, ref)
+    out = solver.start(0.0, x, ref)
     assert out.status == "ok", out
     c_point = examine(solver, x, ref)
     a_mat = solver.condensed_matrix(0.0, x, ref)
@@ -341,7 +341,7 @@ def test_dummies_command_less_rudder_than_hard_bounds(lib: Native, model: Model)
     ref = (1.8, 0.0, model.thrust_for_surge_speed(1.8))
     figures = compare(lib, model, x, ref)
     solver = Solver(lib, model, preset="paper")
-    first = solver.initialize(0.0, x, ref).inputs
+    first = solver.start(0.0, x, ref).inputs
     box = oracle(model, dummies=False).solve(reduced_state(lib, x, ref), ref)
     assert box["status"] == "Solve_Succeeded"
     dummy = oracle(model, dummies=True).solve(reduced_state(lib, x, ref), ref)

@@ -346,7 +346,7 @@ def test_settings_edit_as_dict_or_struct(lib: Native, model: Model) -> None:
     solver = Solver(lib, model, {"kmax": 5, "weights": {"dummy": [1.0, 2.0, 3.0]}}, "paper")
     assert solver.ptr.settings.kmax == 5 and solver.weights()["dummy"] == [1.0, 2.0, 3.0]
     solver.settings.horizon_steps = 20
-    solver.setup()
+    solver.init()
     assert solver.steps == 20 and solver.solution()[0].shape == (20, NU)
     with pytest.raises(KeyError):
         Solver(lib, model, {"no_such_field": 1})
@@ -358,7 +358,7 @@ def test_saturation_bits_are_the_headers() -> None:
         pytest.skip("not in a checkout")
     header = (source / "include" / "auvmpc" / "cgmres.h").read_text()
     found = [int(m) for m in
-             (re.search(rf"#define AUVMPC_SATURATED_{name} (\d+)", header).group(1)
+             (re.search(rf"#define AUVMPC_CGMRES_SATURATED_{name} (\d+)", header).group(1)
               for name in ("FT", "D2", "D4"))]
     assert tuple(found) == SATURATED_BITS
 
@@ -376,7 +376,7 @@ def solver_bytes(solver: Solver) -> bytes:
 @settings(max_examples=EXAMPLES)
 @given(case=states, speed=_floats(1.2, 2.0), where=st.integers(0, NX + 3),
        bad=st.sampled_from(BAD_VALUES),
-       function=st.sampled_from(["initialize", "update", "optimality", "cost", "product"]))
+       function=st.sampled_from(["start", "update", "optimality", "cost", "product"]))
 def test_non_finite_arguments_change_nothing(lib: Native, model: Model, case: tuple[float, ...],
                                              speed: float, where: int, bad: float,
                                              function: str) -> None:
@@ -386,7 +386,7 @@ def test_non_finite_arguments_change_nothing(lib: Native, model: Model, case: tu
     ffi = lib.ffi
     solver = Solver(lib, model, preset="paper")
     x, ref = point(model, case, speed, 0.0)
-    assert solver.initialize(0.0, x, ref).status == "ok"
+    assert solver.start(0.0, x, ref).status == "ok"
     solver.update(0.1, x, ref)
     t, ref = 0.2, list(ref)
     if where < NX:
@@ -398,7 +398,7 @@ def test_non_finite_arguments_change_nothing(lib: Native, model: Model, case: tu
     before = solver_bytes(solver)
     args: list[Any] = [solver.ptr, t, None, solver._ref(ref)]
     out = None
-    if function in ("initialize", "update"):
+    if function in ("start", "update"):
         out = ffi.new("auvmpc_cgmres_output *")
         ffi.memmove(out, bytes([SENTINEL_BYTE]) * ffi.sizeof(out[0]), ffi.sizeof(out[0]))
         args.append(out)
@@ -424,7 +424,7 @@ def test_non_finite_arguments_change_nothing(lib: Native, model: Model, case: tu
 def test_product_rejects_non_finite_direction(lib: Native, model: Model) -> None:
     solver = Solver(lib, model, preset="paper")
     x, ref = point(model, (0.3, 20.0, 1.8, 0.0, 0.0), 1.8, 0.0)
-    solver.initialize(0.0, x, ref)
+    solver.start(0.0, x, ref)
     before = solver_bytes(solver)
     v = np.ones(NU * solver.steps)
     v[7] = math.nan
@@ -484,12 +484,12 @@ def _bad_settings(lib: Native, n_max: int, kmax_max: int) -> st.SearchStrategy[d
 @given(data=st.data())
 def test_settings_out_of_domain_are_refused(lib: Native, model: Model, sizes: dict[str, int],
                                             data: st.DataObject) -> None:
-    """validate and setup return OUT_OF_DOMAIN, and setup leaves the solver untouched."""
+    """validate and init return OUT_OF_DOMAIN, and init leaves the solver untouched."""
     bad = data.draw(_bad_settings(lib, sizes["N_MAX"], sizes["KMAX_MAX"]), label="bad")
     assert validate_settings(lib, bad, "paper") == "out_of_domain"
     solver = Solver(lib, model, preset="paper")
     before = solver_bytes(solver)
-    status = lib.status("auvmpc_cgmres_setup", solver.ptr, model.ptr,
+    status = lib.status("auvmpc_cgmres_init", solver.ptr, model.ptr,
                         settings_struct(lib, bad, "paper"))
     assert lib.status_name(status) == "out_of_domain"
     assert solver_bytes(solver) == before
@@ -527,7 +527,7 @@ def test_commands_stay_inside_the_bounds(lib: Native, model: Model, first: tuple
                                          jumps: list[tuple[float, ...]], preset: str,
                                          updates: int) -> None:
     """From any state, for any reference (thrust beyond the bounds included), and through
-    jumps of the measured state, every command initialize and update return is inside the
+    jumps of the measured state, every command start and update return is inside the
     bounds, and a saturation flag is set only on a command that sits on the bound it was
     clamped to."""
     lo, hi = (np.asarray(b, dtype=lib.np_dtype) for b in model.input_bounds)
@@ -535,7 +535,7 @@ def test_commands_stay_inside_the_bounds(lib: Native, model: Model, first: tuple
     bits = SATURATED_BITS
     allowed = {"ok", "not_converged", "saturated", "recovered", "diverged"}
     t = 0.0
-    out = solver.initialize(t, [0.0, 0.0, *first], ref)
+    out = solver.start(t, [0.0, 0.0, *first], ref)
     outputs = [out]
     for state in jumps:
         x = np.array([0.0, 0.0, *state])

@@ -713,7 +713,7 @@ def test_wrap_and_leg_geometry_refuse_bad_input(lib: Native, data: st.DataObject
             values[data.draw(st.sampled_from([0, 1, 3, 4, 6, 7]))] = 1e16 * data.draw(
                 st.sampled_from([1.0, -1.0]))
         expected = "out_of_domain"
-    leg = filled(lib, "auvmpc_leg")
+    leg = filled(lib, "auvmpc_guidance_leg")
     before = snapshot(lib, leg)
     status = gd.leg_geometry_raw(lib, values[0:3], values[3:6], values[6], values[7], leg)
     assert lib.status_name(status) == expected
@@ -778,7 +778,7 @@ def test_manager_init_refuses_bad_missions(lib: Native, data: st.DataObject,
     """Non-finite values are NON_FINITE; times not increasing, waypoints within the radius of
     each other, positions out of range and a radius <= 0 OUT_OF_DOMAIN; a count < 2 or beyond
     AUVMPC_WAYPOINTS_MAX or NULL INVALID_ARGUMENT; the manager keeps its sentinel bytes."""
-    assert lib.ffi.typeof("auvmpc_waypoint_manager").fields[0][1].type.length == MAX_WAYPOINTS
+    assert lib.ffi.typeof("auvmpc_guidance_manager").fields[0][1].type.length == MAX_WAYPOINTS
     wps, radius = mission[0].copy(), mission[1]
     n = len(wps)
     count: int | None = None
@@ -816,7 +816,7 @@ def test_manager_init_refuses_bad_missions(lib: Native, data: st.DataObject,
         expected = "invalid_argument"
     else:
         expected = "invalid_argument"
-    manager = filled(lib, "auvmpc_waypoint_manager")
+    manager = filled(lib, "auvmpc_guidance_manager")
     before = snapshot(lib, manager)
     with np.errstate(over="ignore"):
         if case == "null":
@@ -855,9 +855,9 @@ def test_manager_calls_refuse_misuse_and_change_nothing(lib: Native, data: st.Da
                 "far": "out_of_domain", "settings": "out_of_domain"}.get(case,
                                                                          "invalid_argument")
     if case == "zeroed":
-        target = ffi.new("auvmpc_waypoint_manager *")
+        target = ffi.new("auvmpc_guidance_manager *")
     elif case == "garbage":
-        target = filled(lib, "auvmpc_waypoint_manager")
+        target = filled(lib, "auvmpc_guidance_manager")
     elif case == "magic":
         manager.ptr.magic ^= 1 << data.draw(st.integers(0, 31))
     elif case == "active":
@@ -902,16 +902,16 @@ def test_manager_calls_refuse_misuse_and_change_nothing(lib: Native, data: st.Da
     manager_arg = ffi.NULL if target is None else target
     if target is None:
         expected_other = "invalid_argument"
-    status = lib.status("auvmpc_waypoint_manager_arrival", manager_arg, index, reached, when,
+    status = lib.status("auvmpc_guidance_manager_arrival", manager_arg, index, reached, when,
                         missed)
     assert lib.status_name(status) == expected_other
     assert [snapshot(lib, reached), snapshot(lib, when), snapshot(lib, missed)] == outs
     if expected_other != "out_of_domain":
-        leg = filled(lib, "auvmpc_leg")
+        leg = filled(lib, "auvmpc_guidance_leg")
         leg_before = snapshot(lib, leg)
-        status = lib.status("auvmpc_waypoint_manager_active_leg", manager_arg, 0.0, 0.0, leg)
+        status = lib.status("auvmpc_guidance_manager_active_leg", manager_arg, 0.0, 0.0, leg)
         assert lib.status_name(status) == expected_other
-        assert lib.status_name(lib.status("auvmpc_waypoint_manager_check", manager_arg)) == \
+        assert lib.status_name(lib.status("auvmpc_guidance_manager_check", manager_arg)) == \
             expected_other
         assert snapshot(lib, leg) == leg_before
 
@@ -988,7 +988,7 @@ def test_schedule_request_after_completion_writes_nothing(lib: Native) -> None:
     state = [100.0, 0.0, 0.0, 1.5, 0.0, 0.0]
     assert manager.update(10.0, state).status == "mission_complete"
     for target, expected in ((manager.ptr, "mission_complete"),
-                             (lib.ffi.new("auvmpc_waypoint_manager *"), "not_initialized")):
+                             (lib.ffi.new("auvmpc_guidance_manager *"), "not_initialized")):
         request = filled(lib, "auvmpc_schedule_request")
         before = snapshot(lib, request)
         status = lib.status("auvmpc_schedule_request_build", gd.schedule_settings(lib),

@@ -82,7 +82,7 @@ def test_cdef_matches_the_real_type(lib: Native) -> None:
     assert names[:2] == ["p", "M"] and ffi.offsetof("auvmpc_model", "M") == ffi.sizeof(
         "auvmpc_model_params")
     assert ffi.sizeof(ffi.new("auvmpc_model *").M) == 9 * real_size
-    assert ffi.sizeof("auvmpc_current") == 2 * real_size
+    assert ffi.sizeof("auvmpc_model_current") == 2 * real_size
     assert (lib.lib.AUVMPC_NX, lib.lib.AUVMPC_NU) == (NX, NU)
 
 

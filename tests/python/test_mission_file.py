@@ -127,7 +127,7 @@ def test_too_many_waypoints(tmp_path: Path, table2: dict, limits: Limits) -> Non
 
 def test_library_limits_are_read_from_the_struct_layout(lib: Native) -> None:
     limits = library_limits(lib)
-    fields = dict(lib.ffi.typeof("auvmpc_waypoint_manager").fields)
+    fields = dict(lib.ffi.typeof("auvmpc_guidance_manager").fields)
     assert limits.waypoints_max == fields["arrival"].type.length >= 2
     assert limits.horizon_steps_max >= 25 and limits.kmax_max >= 3  # the presets fit
 

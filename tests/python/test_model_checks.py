@@ -104,7 +104,7 @@ def cruise_arguments(model: Model) -> tuple[np.ndarray, np.ndarray]:
 
 
 def current_ptr(lib: Native, speed: float, direction: float) -> Any:
-    return lib.ffi.new("auvmpc_current *", {"speed": speed, "direction": direction})
+    return lib.ffi.new("auvmpc_model_current *", {"speed": speed, "direction": direction})
 
 
 def plant_status(model: Model, x: Any, u: Any, current: Any = None) -> tuple[int, bool]:

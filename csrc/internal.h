@@ -1,0 +1,51 @@
+/* Private helpers shared by every module of the library (not installed, not part of the API).
+ * Module-private headers (cgmres_internal.h, schedule_internal.h) include this one. */
+#ifndef AUVMPC_INTERNAL_H
+#define AUVMPC_INTERNAL_H
+
+#include <stddef.h>
+
+#include "auvmpc/config.h"
+#include "auvmpc/status.h"
+
+/* 1 if every one of the @p count values passes AUVMPC_ISFINITE. */
+static inline int auvmpc_all_finite(const auvmpc_real *values, int count)
+{
+    int i;
+    for (i = 0; i < count; ++i) {
+        if (!AUVMPC_ISFINITE(values[i])) {
+            return 0;
+        }
+    }
+    return 1;
+}
+
+static inline auvmpc_real auvmpc_clamp(auvmpc_real value, auvmpc_real lo, auvmpc_real hi)
+{
+    return value < lo ? lo : (value > hi ? hi : value);
+}
+
+/* Records the first refused field of a validation in @p detail (may be NULL) and returns
+ * @p status, so that a validate function reads `return auvmpc_refuse(...)`. */
+static inline auvmpc_status auvmpc_refuse(auvmpc_status_detail *detail, auvmpc_status status,
+                                          int field, int rule, int index, auvmpc_real low,
+                                          auvmpc_real high)
+{
+    if (detail != NULL) {
+        detail->field = field;
+        detail->rule = rule;
+        detail->index = index;
+        detail->low = low;
+        detail->high = high;
+    }
+    return status;
+}
+
+/* Marks a validation as passed. */
+static inline auvmpc_status auvmpc_accept(auvmpc_status_detail *detail)
+{
+    return auvmpc_refuse(detail, AUVMPC_STATUS_OK, AUVMPC_FIELD_NONE, AUVMPC_RULE_NONE, -1,
+                         AUVMPC_R(0.0), AUVMPC_R(0.0));
+}
+
+#endif /* AUVMPC_INTERNAL_H */
