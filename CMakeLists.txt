@@ -1,10 +1,13 @@
 # auvmpc: NMPC (C/GMRES) waypoint autopilot with arrival times for AUVs, in C99.
 #
-# Targets
-#   auvmpc (alias auvmpc::auvmpc)  static library for firmware, real type AUVMPC_REAL
-#   auvmpc_sim                     host-side plant + closed-loop mission runner (not for firmware)
-#   auvmpc_<other real>            the other real type, when AUVMPC_ALL_REAL_TYPES (tests)
-#   auvmpc_py_double/_float        shared libraries loaded by the Python harness (pyharness)
+# Targets (fixed names; AUVMPC_REAL only picks which variant the plain names mean)
+#   auvmpc_double, auvmpc_float   static firmware libraries, one per real type: AUVMPC_REAL's is
+#                                 always built, the other one too when AUVMPC_ALL_REAL_TYPES
+#   auvmpc (alias auvmpc::auvmpc) INTERFACE library linking auvmpc_<AUVMPC_REAL>
+#   auvmpc_sim_double, _float     host-side plant + closed-loop mission runner (not for firmware)
+#   auvmpc_sim (auvmpc::sim)      INTERFACE library linking auvmpc_sim_<AUVMPC_REAL>
+#   auvmpc_data (auvmpc::data)    generated headers of the shipped vehicle and the Table 2 mission
+#   auvmpc_py_double/_float       shared libraries loaded by the Python harness (pyharness)
 cmake_minimum_required(VERSION 3.19) # string(JSON) for the generated parameter header
 project(auvmpc VERSION 0.1.0 LANGUAGES C)
 
@@ -13,20 +16,36 @@ if(CMAKE_SOURCE_DIR STREQUAL PROJECT_SOURCE_DIR)
 else()
   set(AUVMPC_TOP_LEVEL OFF)
 endif()
+# Host-only parts (Python libraries, tests, benchmarks, the embedded and robustness checks) are
+# on by default in a top-level host build only: a cross build (CMAKE_CROSSCOMPILING, e.g. with
+# cmake/toolchain-arm-none-eabi.cmake) makes the firmware library and nothing else.
+if(AUVMPC_TOP_LEVEL AND NOT CMAKE_CROSSCOMPILING)
+  set(AUVMPC_HOST_DEFAULT ON)
+else()
+  set(AUVMPC_HOST_DEFAULT OFF)
+endif()
+if(CMAKE_CROSSCOMPILING)
+  set(AUVMPC_REAL_DEFAULT float)   # the microcontroller's FPU is single precision
+else()
+  set(AUVMPC_REAL_DEFAULT double)
+endif()
 
-set(AUVMPC_REAL "double" CACHE STRING "Real type of the auvmpc target: double or float")
+set(AUVMPC_REAL ${AUVMPC_REAL_DEFAULT} CACHE STRING
+    "Real type of the auvmpc target: double or float")
 set_property(CACHE AUVMPC_REAL PROPERTY STRINGS double float)
 if(NOT AUVMPC_REAL MATCHES "^(double|float)$")
   message(FATAL_ERROR "AUVMPC_REAL must be double or float, not '${AUVMPC_REAL}'")
 endif()
-option(AUVMPC_ALL_REAL_TYPES "Also build the other real type (for tests)" ${AUVMPC_TOP_LEVEL})
-option(AUVMPC_BUILD_PYTHON "Build the shared libraries of the Python harness" ${AUVMPC_TOP_LEVEL})
-option(AUVMPC_BUILD_TESTS "Build and register the C and Python tests" ${AUVMPC_TOP_LEVEL})
-option(AUVMPC_BUILD_BENCH "Build the benchmark programs" ${AUVMPC_TOP_LEVEL})
-option(AUVMPC_WERROR "Treat warnings as errors" ON)
+option(AUVMPC_ALL_REAL_TYPES "Also build the other real type (for tests)" ${AUVMPC_HOST_DEFAULT})
+option(AUVMPC_BUILD_PYTHON "Build the shared libraries of the Python harness" ${AUVMPC_HOST_DEFAULT})
+option(AUVMPC_BUILD_TESTS "Build and register the C and Python tests" ${AUVMPC_HOST_DEFAULT})
+option(AUVMPC_BUILD_BENCH "Build the benchmark programs" ${AUVMPC_HOST_DEFAULT})
+# -Werror is this project's own discipline, not something to force on a parent project (or on
+# an unfamiliar compiler of one): ON only when auvmpc is the top-level project.
+option(AUVMPC_WERROR "Treat warnings as errors" ${AUVMPC_TOP_LEVEL})
 
 include(cmake/auvmpc_variants.cmake)
-include(cmake/auvmpc_robustness.cmake OPTIONAL)
+include(cmake/auvmpc_robustness.cmake)
 
 # The firmware library: everything but the simulator.
 file(GLOB AUVMPC_ALL_SOURCES CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/csrc/*.c)
@@ -34,17 +53,23 @@ set(AUVMPC_SIM_SOURCES ${PROJECT_SOURCE_DIR}/csrc/sim.c)
 set(AUVMPC_CORE_SOURCES ${AUVMPC_ALL_SOURCES})
 list(REMOVE_ITEM AUVMPC_CORE_SOURCES ${AUVMPC_SIM_SOURCES})
 
-auvmpc_add_library(auvmpc ${AUVMPC_REAL} STATIC "${AUVMPC_CORE_SOURCES}")
-add_library(auvmpc::auvmpc ALIAS auvmpc)
+# The real types built, AUVMPC_REAL first.
 set(AUVMPC_REALS ${AUVMPC_REAL})
 if(AUVMPC_ALL_REAL_TYPES)
   foreach(real double float)
     if(NOT real STREQUAL AUVMPC_REAL)
-      auvmpc_add_library(auvmpc_${real} ${real} STATIC "${AUVMPC_CORE_SOURCES}")
       list(APPEND AUVMPC_REALS ${real})
     endif()
   endforeach()
 endif()
+
+foreach(real ${AUVMPC_REALS})
+  auvmpc_add_library(auvmpc_${real} ${real} STATIC "${AUVMPC_CORE_SOURCES}")
+  add_library(auvmpc::auvmpc_${real} ALIAS auvmpc_${real})
+endforeach()
+add_library(auvmpc INTERFACE)
+target_link_libraries(auvmpc INTERFACE auvmpc_${AUVMPC_REAL})
+add_library(auvmpc::auvmpc ALIAS auvmpc)
 
 # Parameters of the shipped vehicle as a C initializer, generated from the JSON file so the data
 # has one source.
@@ -61,11 +86,13 @@ target_include_directories(auvmpc_data INTERFACE
 # The simulator is host-side (POSIX clock): not built for a bare-metal cross target.
 if(EXISTS ${AUVMPC_SIM_SOURCES} AND NOT CMAKE_SYSTEM_NAME STREQUAL "Generic")
   foreach(real ${AUVMPC_REALS})
-    auvmpc_library_for(${real} core)
-    auvmpc_sim_library_for(${real} sim)
-    auvmpc_add_library(${sim} ${real} STATIC "${AUVMPC_SIM_SOURCES}")
-    target_link_libraries(${sim} PUBLIC ${core})
+    auvmpc_add_library(auvmpc_sim_${real} ${real} STATIC "${AUVMPC_SIM_SOURCES}")
+    target_link_libraries(auvmpc_sim_${real} PUBLIC auvmpc_${real})
+    add_library(auvmpc::sim_${real} ALIAS auvmpc_sim_${real})
   endforeach()
+  add_library(auvmpc_sim INTERFACE)
+  target_link_libraries(auvmpc_sim INTERFACE auvmpc_sim_${AUVMPC_REAL})
+  add_library(auvmpc::sim ALIAS auvmpc_sim)
 endif()
 
 if(AUVMPC_BUILD_PYTHON)
@@ -79,12 +106,14 @@ if(AUVMPC_BUILD_TESTS)
   add_subdirectory(tests)
 endif()
 
-if(AUVMPC_BUILD_BENCH AND EXISTS ${PROJECT_SOURCE_DIR}/bench/CMakeLists.txt)
+if(AUVMPC_BUILD_BENCH)
   add_subdirectory(bench)
 endif()
 
-include(cmake/auvmpc_embedded.cmake OPTIONAL)
+include(cmake/auvmpc_embedded.cmake)
+include(cmake/auvmpc_install.cmake)
 
-if(EXISTS ${PROJECT_SOURCE_DIR}/cmake/auvmpc_install.cmake)
-  include(cmake/auvmpc_install.cmake)
-endif()
+# Last, when every target exists: the sanitizer/coverage instrumentation of the libraries and
+# test programs, and the tool-driven tests (sanitize.*, valgrind.*, fuzz.*, static.*).
+auvmpc_robustness_register()
+

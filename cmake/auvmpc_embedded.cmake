@@ -33,18 +33,16 @@ set(AUVMPC_M4_DRIVER ${PROJECT_SOURCE_DIR}/embedded/run_m4.cmake)
 # ---- host programs --------------------------------------------------------------------------
 foreach(real double float)
   if(real IN_LIST AUVMPC_REALS)
-    auvmpc_library_for(${real} core)
     add_executable(auvmpc_sizes_${real} ${PROJECT_SOURCE_DIR}/embedded/sizes.c)
     auvmpc_apply_c_settings(auvmpc_sizes_${real})
     target_compile_definitions(auvmpc_sizes_${real} PRIVATE AUVMPC_SIZES_MAIN=1)
-    target_link_libraries(auvmpc_sizes_${real} PRIVATE ${core})
+    target_link_libraries(auvmpc_sizes_${real} PRIVATE auvmpc_${real})
   endif()
 endforeach()
 if("double" IN_LIST AUVMPC_REALS)
-  auvmpc_library_for(double core)
   add_executable(auvmpc_ranges ${PROJECT_SOURCE_DIR}/embedded/ranges.c)
   auvmpc_apply_c_settings(auvmpc_ranges)
-  target_link_libraries(auvmpc_ranges PRIVATE ${core} auvmpc_data)
+  target_link_libraries(auvmpc_ranges PRIVATE auvmpc_double auvmpc_data)
 endif()
 
 # ---- the cross toolchain and the emulator ---------------------------------------------------
@@ -122,10 +120,9 @@ add_custom_target(auvmpc_m4_insn_bench
 if(NOT AUVMPC_BUILD_TESTS OR NOT "float" IN_LIST AUVMPC_REALS)
   return()
 endif()
-auvmpc_library_for(float core)
 add_executable(auvmpc_m4_mission_host ${PROJECT_SOURCE_DIR}/embedded/m4_mission.c)
 auvmpc_apply_c_settings(auvmpc_m4_mission_host)
-target_link_libraries(auvmpc_m4_mission_host PRIVATE ${core} auvmpc_data)
+target_link_libraries(auvmpc_m4_mission_host PRIVATE auvmpc_float auvmpc_data)
 
 # The bit-exact twin: a float library of its own with the parity math hooks.
 set(parity_header ${PROJECT_SOURCE_DIR}/embedded/parity_math.h)

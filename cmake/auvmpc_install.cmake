@@ -8,27 +8,26 @@
 # AUVMPC_USE_FLOAT definition travel with the target either way, so a consumer always compiles
 # against the real type the library was built with.
 #
-# Installed: the firmware library (real type AUVMPC_REAL), the simulator if it is built, the
-# public headers and the generated parameter headers into <prefix>/include/auvmpc/, and the
-# package files into <prefix>/<libdir>/cmake/auvmpc/. The other real type's library and the
-# Python harness's shared libraries are build-tree artefacts and are not installed.
+# Installed: the firmware library of AUVMPC_REAL (auvmpc_<real>, lib/libauvmpc_<real>.a, as
+# auvmpc::auvmpc_<real>) and the INTERFACE target auvmpc::auvmpc that links it; the simulator
+# (auvmpc_sim_<real> as auvmpc::sim_<real>, and auvmpc::sim) if it is built; the public headers
+# and the generated parameter headers into <prefix>/include/auvmpc/; the package files into
+# <prefix>/<libdir>/cmake/auvmpc/. The other real type's library and the Python harness's
+# shared libraries are build-tree artefacts and are not installed.
 
 include(GNUInstallDirs)
 include(CMakePackageConfigHelpers)
 
-# ---- names of the exported targets, and the same names for add_subdirectory() --------------
+# ---- names of the exported targets (the same names are aliases for add_subdirectory) -------
 set_target_properties(auvmpc PROPERTIES EXPORT_NAME auvmpc)
+set_target_properties(auvmpc_${AUVMPC_REAL} PROPERTIES EXPORT_NAME auvmpc_${AUVMPC_REAL})
 set_target_properties(auvmpc_data PROPERTIES EXPORT_NAME data)
-if(NOT TARGET auvmpc::data)
-  add_library(auvmpc::data ALIAS auvmpc_data)
-endif()
-set(AUVMPC_INSTALL_TARGETS auvmpc auvmpc_data)
+add_library(auvmpc::data ALIAS auvmpc_data)
+set(AUVMPC_INSTALL_TARGETS auvmpc auvmpc_${AUVMPC_REAL} auvmpc_data)
 if(TARGET auvmpc_sim)
   set_target_properties(auvmpc_sim PROPERTIES EXPORT_NAME sim)
-  if(NOT TARGET auvmpc::sim)
-    add_library(auvmpc::sim ALIAS auvmpc_sim)
-  endif()
-  list(APPEND AUVMPC_INSTALL_TARGETS auvmpc_sim)
+  set_target_properties(auvmpc_sim_${AUVMPC_REAL} PROPERTIES EXPORT_NAME sim_${AUVMPC_REAL})
+  list(APPEND AUVMPC_INSTALL_TARGETS auvmpc_sim auvmpc_sim_${AUVMPC_REAL})
 endif()
 
 # A parent project that vendors auvmpc with add_subdirectory() usually installs its own

@@ -1,5 +1,6 @@
 # Robustness tooling (docs/ROBUSTNESS.md), included by the top-level CMakeLists.txt right after
-# auvmpc_variants.cmake, before any target exists.
+# auvmpc_variants.cmake, before any target exists; its last line calls
+# auvmpc_robustness_register() once every target exists.
 #
 # Options
 #   AUVMPC_SANITIZE  build the firmware and simulator libraries and the C test programs with
@@ -22,8 +23,9 @@
 #   static.cppcheck          cppcheck on csrc/ and include/ (.cppcheck-suppressions)
 #   static.clang_tidy        clang-tidy on csrc/ and include/ (.clang-tidy)
 #
-# The instrumentation is applied by auvmpc_robustness_instrument() at the end of the top-level
-# directory (a deferred call), when every target of the project exists.
+# The instrumentation (auvmpc_robustness_instrument() on each library and test program) and the
+# tests above are added by auvmpc_robustness_register(), which the top-level CMakeLists.txt calls
+# at its end, when every target of the project exists.
 
 option(AUVMPC_SANITIZE "Build the libraries and C tests with ASan + UBSan" OFF)
 option(AUVMPC_COVERAGE "Build the libraries and tests with gcov instrumentation" OFF)
@@ -107,7 +109,7 @@ endfunction()
 # The replay program of the fuzz harness, per real type, with the project's compiler.
 function(auvmpc_add_fuzz_replay)
   foreach(real ${AUVMPC_REALS})
-    auvmpc_sim_library_for(${real} sim)
+    set(sim auvmpc_sim_${real})
     if(NOT TARGET ${sim})
       continue()
     endif()
@@ -215,17 +217,15 @@ endfunction()
 set(AUVMPC_COVERAGE_LABELS "^(c|python)$" CACHE STRING
     "ctest label regex of the tests auvmpc_coverage runs")
 
-# Runs when the whole top-level directory has been processed: every target exists then.
-function(auvmpc_robustness_finalize)
+# Called explicitly at the end of the top-level CMakeLists.txt, when every target exists.
+function(auvmpc_robustness_register)
   if(AUVMPC_BUILD_TESTS AND EXISTS ${PROJECT_SOURCE_DIR}/fuzz/fuzz_api.c)
     auvmpc_add_fuzz_replay()
   endif()
   if(AUVMPC_SANITIZE OR AUVMPC_COVERAGE)
     set(targets "")
     foreach(real ${AUVMPC_REALS})
-      auvmpc_library_for(${real} core)
-      auvmpc_sim_library_for(${real} sim)
-      list(APPEND targets ${core} ${sim} fuzz_replay_${real})
+      list(APPEND targets auvmpc_${real} auvmpc_sim_${real} fuzz_replay_${real})
     endforeach()
     if(AUVMPC_BUILD_TESTS AND EXISTS ${PROJECT_SOURCE_DIR}/tests/CMakeLists.txt)
       get_property(test_targets DIRECTORY ${PROJECT_SOURCE_DIR}/tests
@@ -251,5 +251,3 @@ function(auvmpc_robustness_finalize)
     auvmpc_add_tool_tests()
   endif()
 endfunction()
-
-cmake_language(DEFER CALL auvmpc_robustness_finalize)

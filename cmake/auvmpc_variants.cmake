@@ -16,16 +16,28 @@ function(auvmpc_apply_c_settings target)
   endif()
 endfunction()
 
-function(auvmpc_add_library target real kind sources)
-  add_library(${target} ${kind} ${sources})
-  target_include_directories(${target} PUBLIC
+# The usage requirements of the library headers for one real type, with @p scope (PUBLIC for a
+# library, PRIVATE for a program compiled against the headers only): the include directories
+# and AUVMPC_USE_FLOAT.
+function(auvmpc_use_headers target scope real)
+  target_include_directories(${target} ${scope}
     $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/include> $<INSTALL_INTERFACE:include>)
   if(real STREQUAL "float")
-    target_compile_definitions(${target} PUBLIC AUVMPC_USE_FLOAT=1)
+    target_compile_definitions(${target} ${scope} AUVMPC_USE_FLOAT=1)
   else()
-    target_compile_definitions(${target} PUBLIC AUVMPC_USE_FLOAT=0)
+    target_compile_definitions(${target} ${scope} AUVMPC_USE_FLOAT=0)
   endif()
-  set_target_properties(${target} PROPERTIES POSITION_INDEPENDENT_CODE ON)
+endfunction()
+
+function(auvmpc_add_library target real kind sources)
+  add_library(${target} ${kind} ${sources})
+  auvmpc_use_headers(${target} PUBLIC ${real})
+  # Position-independent code only where it is needed: the shared libraries of the Python
+  # harness. The firmware and simulator archives are linked at fixed addresses (or into a PIE
+  # executable by a compiler that defaults to -fPIE), so they get the compiler's default.
+  if(kind MATCHES "^(SHARED|MODULE)$")
+    set_target_properties(${target} PROPERTIES POSITION_INDEPENDENT_CODE ON)
+  endif()
   auvmpc_apply_c_settings(${target})
   # The library never reads errno, so libm may skip setting it: sqrt becomes one instruction
   # (VSQRT on a Cortex-M4F) instead of a call with an error path. Results are unchanged.
@@ -34,24 +46,6 @@ function(auvmpc_add_library target real kind sources)
   endif()
   if(NOT WIN32)
     target_link_libraries(${target} PUBLIC m)
-  endif()
-endfunction()
-
-# Name of the core (firmware) library target for a real type.
-function(auvmpc_library_for real out)
-  if(real STREQUAL AUVMPC_REAL)
-    set(${out} auvmpc PARENT_SCOPE)
-  else()
-    set(${out} auvmpc_${real} PARENT_SCOPE)
-  endif()
-endfunction()
-
-# Name of the simulator library target for a real type.
-function(auvmpc_sim_library_for real out)
-  if(real STREQUAL AUVMPC_REAL)
-    set(${out} auvmpc_sim PARENT_SCOPE)
-  else()
-    set(${out} auvmpc_sim_${real} PARENT_SCOPE)
   endif()
 endfunction()
 

@@ -2,8 +2,12 @@
 # (Debian: gcc-arm-none-eabi, libnewlib-arm-none-eabi).
 #
 #   cmake -S . -B build-m4 -DCMAKE_TOOLCHAIN_FILE=cmake/toolchain-arm-none-eabi.cmake \
-#         -DCMAKE_BUILD_TYPE=Release -DAUVMPC_REAL=float -DAUVMPC_ALL_REAL_TYPES=OFF \
-#         -DAUVMPC_BUILD_PYTHON=OFF -DAUVMPC_BUILD_TESTS=OFF -DAUVMPC_BUILD_BENCH=OFF
+#         -DCMAKE_BUILD_TYPE=Release
+#   cmake --build build-m4          # build-m4/libauvmpc_float.a
+#
+# A cross build turns the host-only parts of the project off by default (Python libraries,
+# tests, benchmarks, simulator) and picks AUVMPC_REAL=float; ctest build.arm_toolchain (host
+# build) runs exactly these two commands.
 #
 # Optional cache variables:
 #   AUVMPC_ARM_TOOLCHAIN_PREFIX  prefix of the tools, default "arm-none-eabi-" (may hold a path)
@@ -12,10 +16,10 @@
 # Compiler checks only compile a static library (no linker script is needed to configure), and
 # nothing uses try_run, so configuring needs no emulator.
 #
-# The project sets POSITION_INDEPENDENT_CODE on its libraries (the host build makes shared
-# libraries from the same function); bare-metal firmware is linked at fixed addresses, so this
-# file also clears the PIC/PIE flags: it names itself as CMAKE_USER_MAKE_RULES_OVERRIDE, which
-# CMake includes after the compiler's defaults are loaded (the block at the end).
+# The file also names itself as CMAKE_USER_MAKE_RULES_OVERRIDE, which CMake includes after the
+# compiler's defaults are loaded (the block at the end), to keep the target flags in front of a
+# CMAKE_C_FLAGS given on the command line. The firmware library is not position-independent
+# (only the host's shared libraries set POSITION_INDEPENDENT_CODE), so no PIC flag is cleared.
 
 if(NOT CMAKE_C_COMPILER_LOADED AND NOT CMAKE_ASM_COMPILER_LOADED)
   # Included as the toolchain file (before any compiler is known).
@@ -46,18 +50,12 @@ if(NOT CMAKE_C_COMPILER_LOADED AND NOT CMAKE_ASM_COMPILER_LOADED)
 
   set(CMAKE_USER_MAKE_RULES_OVERRIDE ${CMAKE_CURRENT_LIST_FILE})
 else()
-  # Included as CMAKE_USER_MAKE_RULES_OVERRIDE, after the compiler's defaults: no -fPIC/-fPIE.
+  # Included as CMAKE_USER_MAKE_RULES_OVERRIDE, after the compiler's defaults.
   # A CMAKE_C_FLAGS given on the command line replaces CMAKE_C_FLAGS_INIT: keep the target
   # flags in front of it then (a soft-float build would silently link __aeabi_f* helpers).
   foreach(var CMAKE_C_FLAGS CMAKE_ASM_FLAGS CMAKE_EXE_LINKER_FLAGS)
     if(DEFINED ${var} AND NOT "${${var}}" MATCHES "-mcpu=")
       set(${var} "${AUVMPC_ARM_CPU_FLAGS} ${${var}}")
     endif()
-  endforeach()
-  foreach(lang C CXX ASM)
-    set(CMAKE_${lang}_COMPILE_OPTIONS_PIC "")
-    set(CMAKE_${lang}_COMPILE_OPTIONS_PIE "")
-    set(CMAKE_${lang}_LINK_OPTIONS_PIE "")
-    set(CMAKE_${lang}_LINK_OPTIONS_NO_PIE "")
   endforeach()
 endif()

@@ -13,8 +13,9 @@
 # The ctest embedded.m4_mission (cmake/auvmpc_embedded.cmake) drives all of this.
 #
 # Targets: auvmpc_m4_mission (.elf on the M4), auvmpc_m4_sizes (object whose symbol sizes are
-# the sizeof of every workspace struct, read with nm -S), and the library auvmpc itself, built
-# with -fstack-usage -fcallgraph-info=su for the stack analysis.
+# the sizeof of every workspace struct, read with nm -S), and the library itself,
+# auvmpc_<AUVMPC_REAL> (auvmpc_float: <build>/auvmpc/libauvmpc_float.a), built with
+# -fstack-usage -fcallgraph-info=su for the stack analysis.
 cmake_minimum_required(VERSION 3.19)
 project(auvmpc_embedded LANGUAGES C)
 
@@ -30,6 +31,9 @@ if(AUVMPC_IMAGE_PARITY_MATH)
   add_compile_options(-include ${CMAKE_CURRENT_SOURCE_DIR}/parity_math.h)
 endif()
 
+# Our own image: keep the project's -Werror (auvmpc turns it off by default when it is a
+# subdirectory, so as not to force it on a firmware project).
+set(AUVMPC_WERROR ON CACHE BOOL "Treat warnings as errors")
 # Only the targets the image needs are built (the host simulator in the same tree is not).
 add_subdirectory(${AUVMPC_SOURCE_DIR} auvmpc EXCLUDE_FROM_ALL)
 # The project's warning set (AUVMPC_WARNING_FLAGS, -Werror unless AUVMPC_WERROR is OFF) for the
@@ -39,7 +43,7 @@ include(${AUVMPC_SOURCE_DIR}/cmake/auvmpc_variants.cmake)
 if(CMAKE_C_COMPILER_ID STREQUAL "GNU")
   # Stack usage per function (.su) and the call graph with it (.ci, GCC >= 10), next to the
   # objects, for `m4_report.py stack`.
-  target_compile_options(auvmpc PRIVATE -fstack-usage -fcallgraph-info=su)
+  target_compile_options(auvmpc_${AUVMPC_REAL} PRIVATE -fstack-usage -fcallgraph-info=su)
 endif()
 
 # arm-none-eabi-gcc uses short enums (AAPCS bare-metal ABI), so a cast of an auvmpc_status to

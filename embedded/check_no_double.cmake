@@ -1,6 +1,6 @@
 # No software-emulated double in a float build for a single-precision FPU (Cortex-M4F).
 #
-#   cmake -DNM=arm-none-eabi-nm -DARCHIVE=<libauvmpc.a> [-DELF=<image.elf>] -P check_no_double.cmake
+#   cmake -DNM=arm-none-eabi-nm -DARCHIVE=<libauvmpc_float.a> [-DELF=<image.elf>] -P check_no_double.cmake
 #
 # ARCHIVE: no object may reference a double helper of the run-time ABI (__aeabi_d*, the
 # float<->double and int<->double conversions, libgcc's __*df* names) or a double libm

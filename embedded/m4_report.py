@@ -255,13 +255,13 @@ def cmd_libm(a) -> int:
         m = re.match(r"^\s+0x([0-9a-f]+)\s+([A-Za-z_][\w.]*)$", line)
         if m and current:
             symbols[current].append(m.group(2))
-    for lib in ("libauvmpc.a", "libm.a", "libc.a", "libc_nano.a"):
+    for lib in ("libauvmpc_float.a", "libauvmpc_double.a", "libm.a", "libc.a", "libc_nano.a"):
         members = sorted(k for k in sizes if k[0] == lib and len(k) == 2)
         if not members:
             continue
         total = sum(sizes[k] for k in members)
         ro = sum(sizes.get(k + ("rodata",), 0) for k in members)
-        what = " (the library as linked: unused functions dropped)" if lib == "libauvmpc.a" else ""
+        what = " (the library as linked: unused functions dropped)" if lib.startswith("libauvmpc") else ""
         print(f"{lib}{what}: {len(members)} members, .text {total} bytes, .rodata {ro} bytes")
         for k in members:
             funcs = ", ".join(symbols.get(k, [])) or "-"

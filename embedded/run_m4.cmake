@@ -56,8 +56,8 @@ endif()
 run_step("configure the image" ${CMAKE_COMMAND} ${configure_args})
 run_step("build the image" ${CMAKE_COMMAND} --build ${WORK_DIR} --parallel 4)
 set(image ${WORK_DIR}/auvmpc_m4_mission.elf)
-set(archive ${WORK_DIR}/auvmpc/libauvmpc.a)
-set(objects_dir ${WORK_DIR}/auvmpc/CMakeFiles/auvmpc.dir/csrc)
+# The image build's library target is auvmpc_float (embedded/CMakeLists.txt, AUVMPC_REAL float).
+set(archive ${WORK_DIR}/auvmpc/libauvmpc_float.a)
 
 if(MODE STREQUAL "parity")
   foreach(var QEMU HOST_TWIN PYTHON)

@@ -18,17 +18,19 @@ host_double=${4:-}
 python=${5:-python3}
 run_out=${6:-}
 here=$(cd "$(dirname "$0")" && pwd)
-archive=$dir/auvmpc/libauvmpc.a
+real=$(sed -n 's/^AUVMPC_REAL:[A-Z]*=//p' "$dir/CMakeCache.txt")
+lib=auvmpc_${real:-float}   # the library target of the image build, e.g. auvmpc_float
+archive=$dir/auvmpc/lib$lib.a
 sizes_obj=$(find "$dir/CMakeFiles" \( -name 'sizes.c.o' -o -name 'sizes.c.obj' \) | head -n 1)
-objects=$dir/auvmpc/CMakeFiles/auvmpc.dir/csrc
+objects=$dir/auvmpc/CMakeFiles/$lib.dir/csrc
 image=$dir/auvmpc_m4_mission.elf
 build_type=$(sed -n 's/^CMAKE_BUILD_TYPE:[A-Z]*=//p' "$dir/CMakeCache.txt")
 cpu=$(sed -n 's/^AUVMPC_ARM_CPU_FLAGS:[A-Z]*=//p' "$dir/CMakeCache.txt")
 
 echo "== auvmpc on the Cortex-M4F: build type ${build_type:-?}, ${cpu:-?}, $("${prefix}gcc" --version | head -n 1)"
 echo
-echo "== library sections (${prefix}size on libauvmpc.a: every function, libm and libc excluded)"
-"${prefix}size" -t "$archive" | sed "s|$archive|libauvmpc.a|"
+echo "== library sections (${prefix}size on lib$lib.a: every function, libm and libc excluded)"
+"${prefix}size" -t "$archive" | sed "s|$archive|lib$lib.a|"
 text=$("${prefix}size" -t "$archive" | tail -n 1 | awk '{print $1 + $2}')
 echo "flash (library .text + .data): $text bytes = $(awk "BEGIN{printf \"%.1f\", $text/1024}") KiB; budget 24 KiB: $( [ "$text" -le 24576 ] && echo ok || echo EXCEEDED)"
 echo

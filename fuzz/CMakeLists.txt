@@ -16,12 +16,14 @@ endif()
 # auvmpc itself, both real types, libraries only.
 set(AUVMPC_ALL_REAL_TYPES ON CACHE BOOL "Build both real types" FORCE)
 set(AUVMPC_REAL double CACHE STRING "Real type of the auvmpc target")
+# Our own harness: keep the project's -Werror (off by default under add_subdirectory).
+set(AUVMPC_WERROR ON CACHE BOOL "Treat warnings as errors")
 add_subdirectory(${CMAKE_CURRENT_SOURCE_DIR}/.. auvmpc EXCLUDE_FROM_ALL)
 
 set(sanitizers -fsanitize=address,undefined -fno-sanitize-recover=all -fno-omit-frame-pointer)
 foreach(real double float)
-  auvmpc_library_for(${real} core)
-  auvmpc_sim_library_for(${real} sim)
+  set(core auvmpc_${real})
+  set(sim auvmpc_sim_${real})
   # The library is instrumented for coverage feedback (fuzzer-no-link) and the sanitizers.
   foreach(lib ${core} ${sim})
     target_compile_options(${lib} PRIVATE -fsanitize=fuzzer-no-link ${sanitizers})

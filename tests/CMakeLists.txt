@@ -3,8 +3,8 @@
 
 file(GLOB AUVMPC_C_TESTS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/c/test_*.c)
 foreach(real ${AUVMPC_REALS})
-  auvmpc_library_for(${real} core)
-  auvmpc_sim_library_for(${real} sim)
+  set(core auvmpc_${real})
+  set(sim auvmpc_sim_${real})
   foreach(src ${AUVMPC_C_TESTS})
     get_filename_component(name ${src} NAME_WE)
     set(exe ${name}_${real})
@@ -26,9 +26,8 @@ endforeach()
 # The firmware library must not reference the heap: inspect the undefined symbols of every
 # object in the archive.
 foreach(real ${AUVMPC_REALS})
-  auvmpc_library_for(${real} core)
   add_test(NAME c.no_heap.${real}
-    COMMAND ${CMAKE_COMMAND} -DNM=${CMAKE_NM} -DARCHIVE=$<TARGET_FILE:${core}>
+    COMMAND ${CMAKE_COMMAND} -DNM=${CMAKE_NM} -DARCHIVE=$<TARGET_FILE:auvmpc_${real}>
             -P ${PROJECT_SOURCE_DIR}/cmake/check_no_heap.cmake)
   set_tests_properties(c.no_heap.${real} PROPERTIES LABELS "c;${real}")
 endforeach()
@@ -51,4 +50,24 @@ if(AUVMPC_BUILD_PYTHON)
       endforeach()
     endforeach()
   endif()
+endif()
+
+# The top-level project configured with the bundled Arm toolchain file and default options must
+# build the float firmware library with every host-only part off by itself (and without -fPIC).
+# The test does exactly that in <build>/arm-toolchain (emptied first).
+find_program(AUVMPC_ARM_GCC arm-none-eabi-gcc)
+if(AUVMPC_ARM_GCC)
+  get_filename_component(arm_dir ${AUVMPC_ARM_GCC} DIRECTORY)
+  add_test(NAME build.arm_toolchain
+    COMMAND ${CMAKE_COMMAND} -DSOURCE_DIR=${PROJECT_SOURCE_DIR}
+            -DWORK_DIR=${PROJECT_BINARY_DIR}/arm-toolchain -DGENERATOR=${CMAKE_GENERATOR}
+            -DMAKE_PROGRAM=${CMAKE_MAKE_PROGRAM} -DARM_PREFIX=${arm_dir}/arm-none-eabi-
+            -P ${PROJECT_SOURCE_DIR}/cmake/run_cross_build_test.cmake)
+  set_tests_properties(build.arm_toolchain PROPERTIES LABELS "build;embedded" TIMEOUT 600)
+else()
+  set(why "arm-none-eabi-gcc not found (Debian: gcc-arm-none-eabi libnewlib-arm-none-eabi)")
+  add_test(NAME build.arm_toolchain COMMAND ${CMAKE_COMMAND} -E echo "SKIPPED: ${why}")
+  set_tests_properties(build.arm_toolchain PROPERTIES
+    SKIP_REGULAR_EXPRESSION "SKIPPED: " LABELS "build;embedded")
+  message(STATUS "auvmpc: build.arm_toolchain skipped: ${why}")
 endif()
