@@ -8,6 +8,9 @@
 #   auvmpc_sim (auvmpc::sim)      INTERFACE library linking auvmpc_sim_<AUVMPC_REAL>
 #   auvmpc_data (auvmpc::data)    generated headers of the shipped vehicle and the Table 2 mission
 #   auvmpc_py_double/_float       shared libraries loaded by the Python harness (pyharness)
+#
+# Compile-time sizes (AUVMPC_N_MAX, ...) are cache options recorded in the generated header
+# <build>/generated/auvmpc/build_config.h, installed with the headers.
 cmake_minimum_required(VERSION 3.19) # string(JSON) for the generated parameter header
 project(auvmpc VERSION 0.1.0 LANGUAGES C)
 
@@ -43,6 +46,30 @@ option(AUVMPC_BUILD_BENCH "Build the benchmark programs" ${AUVMPC_HOST_DEFAULT})
 # -Werror is this project's own discipline, not something to force on a parent project (or on
 # an unfamiliar compiler of one): ON only when auvmpc is the top-level project.
 option(AUVMPC_WERROR "Treat warnings as errors" ${AUVMPC_TOP_LEVEL})
+
+# ---- compile-time sizes -----------------------------------------------------------------------
+# They set the sizes of the workspace structs, so the library and everything compiled against
+# it must agree: CMake writes them into auvmpc/build_config.h, which config.h includes when the
+# target exports AUVMPC_HAVE_BUILD_CONFIG=1, and which refuses a conflicting -D with #error.
+set(AUVMPC_N_MAX 32 CACHE STRING "Largest number of horizon steps N a solver workspace holds")
+set(AUVMPC_KMAX_MAX 8 CACHE STRING "Largest number of GMRES iterations kmax per update")
+set(AUVMPC_WAYPOINTS_MAX 64 CACHE STRING "Largest number of waypoints an autopilot holds")
+set(AUVMPC_SCHEDULE_RK4_STEPS_MAX 64 CACHE STRING
+    "Largest number of RK4 steps of one scheduler surge simulation")
+set(AUVMPC_SCHEDULE_BISECTIONS_MAX 48 CACHE STRING
+    "Largest number of thrust bisection iterations of one scheduler plan")
+set(AUVMPC_SIZE_OPTIONS AUVMPC_N_MAX AUVMPC_KMAX_MAX AUVMPC_WAYPOINTS_MAX
+    AUVMPC_SCHEDULE_RK4_STEPS_MAX AUVMPC_SCHEDULE_BISECTIONS_MAX)
+foreach(size ${AUVMPC_SIZE_OPTIONS})
+  if(NOT ${size} MATCHES "^[1-9][0-9]*$")
+    message(FATAL_ERROR "${size} must be a positive integer, not '${${size}}'")
+  endif()
+endforeach()
+if(AUVMPC_WAYPOINTS_MAX LESS 2)
+  message(FATAL_ERROR "AUVMPC_WAYPOINTS_MAX must be >= 2, not ${AUVMPC_WAYPOINTS_MAX}")
+endif()
+configure_file(${PROJECT_SOURCE_DIR}/cmake/build_config.h.in
+               ${PROJECT_BINARY_DIR}/generated/auvmpc/build_config.h @ONLY)
 
 include(cmake/auvmpc_variants.cmake)
 include(cmake/auvmpc_robustness.cmake)

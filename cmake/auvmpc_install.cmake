@@ -4,16 +4,17 @@
 #   add_subdirectory(path/to/auvmpc)              # the aliases below
 #   find_package(auvmpc 0.1 CONFIG REQUIRED)      # after `cmake --install <build> --prefix <p>`
 # and then links auvmpc::auvmpc (plus auvmpc::data for the shipped vehicle's parameter header,
-# auvmpc::sim for the host-side simulator). The library's include directory and its
-# AUVMPC_USE_FLOAT definition travel with the target either way, so a consumer always compiles
-# against the real type the library was built with.
+# auvmpc::sim for the host-side simulator). The library's include directory, its
+# AUVMPC_USE_FLOAT definition and AUVMPC_HAVE_BUILD_CONFIG=1 (config.h then reads the sizes from
+# the generated auvmpc/build_config.h) travel with the target either way, so a consumer always
+# compiles against the real type and the sizes the library was built with.
 #
 # Installed: the firmware library of AUVMPC_REAL (auvmpc_<real>, lib/libauvmpc_<real>.a, as
 # auvmpc::auvmpc_<real>) and the INTERFACE target auvmpc::auvmpc that links it; the simulator
-# (auvmpc_sim_<real> as auvmpc::sim_<real>, and auvmpc::sim) if it is built; the public headers
-# and the generated parameter headers into <prefix>/include/auvmpc/; the package files into
-# <prefix>/<libdir>/cmake/auvmpc/. The other real type's library and the Python harness's
-# shared libraries are build-tree artefacts and are not installed.
+# (auvmpc_sim_<real> as auvmpc::sim_<real>, and auvmpc::sim) if it is built; the public headers,
+# the generated parameter headers and build_config.h into <prefix>/include/auvmpc/; the package
+# files into <prefix>/<libdir>/cmake/auvmpc/. The other real type's library and the Python
+# harness's shared libraries are build-tree artefacts and are not installed.
 
 include(GNUInstallDirs)
 include(CMakePackageConfigHelpers)
@@ -64,7 +65,10 @@ endif()
 # Each test is one `cmake -P cmake/run_consumer_test.cmake` that configures, builds and runs
 # tests/consumer in its own directory under <build>/consumer/. Between them the two ways cover
 # both real types: find_package() uses the installed package (real type AUVMPC_REAL), and
-# add_subdirectory() builds auvmpc afresh with the other real type.
+# add_subdirectory() builds auvmpc afresh with the other real type and AUVMPC_N_MAX 25 (the
+# option reaches the consumer's structs). consumer.size_mismatch compiles the consumer of the
+# installed package with a conflicting -DAUVMPC_N_MAX, which must fail with build_config.h's
+# #error.
 if(AUVMPC_BUILD_TESTS AND AUVMPC_TOP_LEVEL)
   set(AUVMPC_CONSUMER_ROOT ${PROJECT_BINARY_DIR}/consumer)
   if(AUVMPC_REAL STREQUAL "double")
@@ -85,7 +89,7 @@ if(AUVMPC_BUILD_TESTS AND AUVMPC_TOP_LEVEL)
 
   add_test(NAME consumer.add_subdirectory
     COMMAND ${AUVMPC_CONSUMER_DRIVER} -DMODE=add_subdirectory
-            -DREAL=${AUVMPC_CONSUMER_SUBDIR_REAL}
+            -DREAL=${AUVMPC_CONSUMER_SUBDIR_REAL} -DN_MAX=25
             -DWORK_DIR=${AUVMPC_CONSUMER_ROOT}/add_subdirectory
             -P ${PROJECT_SOURCE_DIR}/cmake/run_consumer_test.cmake)
   set_tests_properties(consumer.add_subdirectory PROPERTIES
@@ -94,16 +98,26 @@ if(AUVMPC_BUILD_TESTS AND AUVMPC_TOP_LEVEL)
   if(AUVMPC_INSTALL)
     add_test(NAME consumer.install
       COMMAND ${AUVMPC_CONSUMER_DRIVER} -DMODE=install -DBINARY_DIR=${PROJECT_BINARY_DIR}
-              -DPREFIX=${AUVMPC_CONSUMER_ROOT}/prefix
+              -DPREFIX=${AUVMPC_CONSUMER_ROOT}/prefix -DN_MAX=${AUVMPC_N_MAX}
               -P ${PROJECT_SOURCE_DIR}/cmake/run_consumer_test.cmake)
     set_tests_properties(consumer.install PROPERTIES
       LABELS "consumer" TIMEOUT 60 FIXTURES_SETUP auvmpc_installed)
     add_test(NAME consumer.find_package
       COMMAND ${AUVMPC_CONSUMER_DRIVER} -DMODE=find_package -DREAL=${AUVMPC_REAL}
+              -DN_MAX=${AUVMPC_N_MAX}
               -DPREFIX=${AUVMPC_CONSUMER_ROOT}/prefix -DVERSION=${PROJECT_VERSION}
               -DWORK_DIR=${AUVMPC_CONSUMER_ROOT}/find_package
               -P ${PROJECT_SOURCE_DIR}/cmake/run_consumer_test.cmake)
     set_tests_properties(consumer.find_package PROPERTIES
       LABELS "consumer;${AUVMPC_REAL}" TIMEOUT 120 FIXTURES_REQUIRED auvmpc_installed)
+    math(EXPR conflicting "${AUVMPC_N_MAX} + 1")
+    add_test(NAME consumer.size_mismatch
+      COMMAND ${AUVMPC_CONSUMER_DRIVER} -DMODE=mismatch -DREAL=${AUVMPC_REAL}
+              -DN_MAX=${AUVMPC_N_MAX} -DCONFLICTING_N_MAX=${conflicting}
+              -DPREFIX=${AUVMPC_CONSUMER_ROOT}/prefix -DVERSION=${PROJECT_VERSION}
+              -DWORK_DIR=${AUVMPC_CONSUMER_ROOT}/size_mismatch
+              -P ${PROJECT_SOURCE_DIR}/cmake/run_consumer_test.cmake)
+    set_tests_properties(consumer.size_mismatch PROPERTIES
+      LABELS "consumer" TIMEOUT 120 FIXTURES_REQUIRED auvmpc_installed)
   endif()
 endif()

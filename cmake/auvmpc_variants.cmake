@@ -18,15 +18,18 @@ endfunction()
 
 # The usage requirements of the library headers for one real type, with @p scope (PUBLIC for a
 # library, PRIVATE for a program compiled against the headers only): the include directories
-# and AUVMPC_USE_FLOAT.
+# (sources and generated headers), AUVMPC_USE_FLOAT, and AUVMPC_HAVE_BUILD_CONFIG=1 so that
+# config.h takes the compile-time sizes from the generated auvmpc/build_config.h.
 function(auvmpc_use_headers target scope real)
   target_include_directories(${target} ${scope}
-    $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/include> $<INSTALL_INTERFACE:include>)
+    $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/include>
+    $<BUILD_INTERFACE:${PROJECT_BINARY_DIR}/generated> $<INSTALL_INTERFACE:include>)
   if(real STREQUAL "float")
     target_compile_definitions(${target} ${scope} AUVMPC_USE_FLOAT=1)
   else()
     target_compile_definitions(${target} ${scope} AUVMPC_USE_FLOAT=0)
   endif()
+  target_compile_definitions(${target} ${scope} AUVMPC_HAVE_BUILD_CONFIG=1)
 endfunction()
 
 function(auvmpc_add_library target real kind sources)
@@ -50,7 +53,8 @@ function(auvmpc_add_library target real kind sources)
 endfunction()
 
 # The harness's shared library plus the cffi declarations, produced by the C preprocessor from
-# the public headers (so nothing is retyped by hand), both in <build>/pyharness/.
+# the public headers (so nothing is retyped by hand), both in <build>/pyharness/. The
+# declarations see the same sizes as the library (auvmpc/build_config.h).
 function(auvmpc_add_python_library real sources)
   set(target auvmpc_py_${real})
   auvmpc_add_library(${target} ${real} SHARED "${sources}")
@@ -63,13 +67,16 @@ function(auvmpc_add_python_library real sources)
     set(flag 0)
   endif()
   file(GLOB headers CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/include/auvmpc/*.h)
+  set(build_config ${PROJECT_BINARY_DIR}/generated/auvmpc/build_config.h)
   set(cdef ${outdir}/auvmpc_cdef_${real}.h)
   add_custom_command(OUTPUT ${cdef}
     COMMAND ${CMAKE_C_COMPILER} -E -P -std=c99 -DAUVMPC_USE_FLOAT=${flag}
-            -I${PROJECT_SOURCE_DIR}/include ${PROJECT_SOURCE_DIR}/include/auvmpc/auvmpc.h
+            -DAUVMPC_HAVE_BUILD_CONFIG=1 -I${PROJECT_SOURCE_DIR}/include
+            -I${PROJECT_BINARY_DIR}/generated ${PROJECT_SOURCE_DIR}/include/auvmpc/auvmpc.h
             -o ${cdef}
-    DEPENDS ${headers}
+    DEPENDS ${headers} ${build_config}
     COMMENT "cffi declarations for ${real}")
+
   add_custom_target(${target}_cdef ALL DEPENDS ${cdef})
   add_dependencies(${target} ${target}_cdef)
 endfunction()

@@ -6,6 +6,11 @@
 #                        auvmpc built with AUVMPC_REAL=REAL.
 # MODE=find_package      the same with find_package(auvmpc VERSION CONFIG) from PREFIX; checks
 #                        that the package was found there and not elsewhere.
+# MODE=mismatch          find_package from PREFIX, the consumer compiled with
+#                        -DAUVMPC_N_MAX=CONFLICTING_N_MAX: the build must fail, on the #error of
+#                        auvmpc/build_config.h (any other failure fails the test).
+# N_MAX: the AUVMPC_N_MAX the consumer must see (install: the one build_config.h records;
+# add_subdirectory: also passed to the auvmpc configure as -DAUVMPC_N_MAX).
 # Common: CONSUMER_SOURCE_DIR, WORK_DIR (emptied first), GENERATOR, C_COMPILER, CONFIG (may be
 # empty), WITH_SIM (ON: the consumer also requires and links auvmpc::sim).
 cmake_minimum_required(VERSION 3.19)
@@ -24,7 +29,7 @@ if(MODE STREQUAL "install")
   file(REMOVE_RECURSE ${PREFIX})
   run_step("install" ${CMAKE_COMMAND} --install ${BINARY_DIR} --prefix ${PREFIX} ${config_args})
   foreach(pattern include/auvmpc/auvmpc.h include/auvmpc/config.h
-                  include/auvmpc/c_auv4_surrogate.h
+                  include/auvmpc/c_auv4_surrogate.h include/auvmpc/build_config.h
                   lib*/cmake/auvmpc/auvmpcConfig.cmake
                   lib*/cmake/auvmpc/auvmpcConfigVersion.cmake
                   lib*/cmake/auvmpc/auvmpcTargets.cmake)
@@ -33,11 +38,17 @@ if(MODE STREQUAL "install")
       message(FATAL_ERROR "the install into ${PREFIX} has no ${pattern}")
     endif()
   endforeach()
-  message(STATUS "installed into ${PREFIX}")
+  # The package carries the sizes the library was built with.
+  file(STRINGS ${PREFIX}/include/auvmpc/build_config.h recorded
+       REGEX "^#define AUVMPC_BUILD_N_MAX ")
+  if(NOT recorded STREQUAL "#define AUVMPC_BUILD_N_MAX ${N_MAX}")
+    message(FATAL_ERROR "installed build_config.h records '${recorded}', expected N_MAX ${N_MAX}")
+  endif()
+  message(STATUS "installed into ${PREFIX} (${recorded})")
   return()
 endif()
 
-if(NOT MODE MATCHES "^(add_subdirectory|find_package)$")
+if(NOT MODE MATCHES "^(add_subdirectory|find_package|mismatch)$")
   message(FATAL_ERROR "run_consumer_test.cmake: unknown MODE '${MODE}'")
 endif()
 
@@ -45,20 +56,40 @@ set(configure_args
   -S ${CONSUMER_SOURCE_DIR} -B ${WORK_DIR} -G ${GENERATOR}
   -DCMAKE_C_COMPILER=${C_COMPILER}
   -DCONSUMER_EXPECTED_REAL=${REAL}
+  -DCONSUMER_EXPECTED_N_MAX=${N_MAX}
   -DCONSUMER_WITH_SIM=${WITH_SIM})
 if(CONFIG)
   list(APPEND configure_args -DCMAKE_BUILD_TYPE=${CONFIG})
 endif()
-if(MODE STREQUAL "find_package")
+if(MODE STREQUAL "add_subdirectory")
+  list(APPEND configure_args -DCONSUMER_USE_FIND_PACKAGE=OFF -DAUVMPC_SOURCE_DIR=${SOURCE_DIR}
+       -DAUVMPC_REAL=${REAL} -DAUVMPC_N_MAX=${N_MAX})
+else()
   list(APPEND configure_args -DCONSUMER_USE_FIND_PACKAGE=ON -DCMAKE_PREFIX_PATH=${PREFIX}
        -DCONSUMER_AUVMPC_VERSION=${VERSION})
-else()
-  list(APPEND configure_args -DCONSUMER_USE_FIND_PACKAGE=OFF -DAUVMPC_SOURCE_DIR=${SOURCE_DIR}
-       -DAUVMPC_REAL=${REAL})
+endif()
+if(MODE STREQUAL "mismatch")
+  list(APPEND configure_args -DCONSUMER_CONFLICTING_N_MAX=${CONFLICTING_N_MAX})
 endif()
 
 file(REMOVE_RECURSE ${WORK_DIR})
 run_step("configure" ${CMAKE_COMMAND} ${configure_args})
+
+if(MODE STREQUAL "mismatch")
+  # The build must fail, and for the right reason: the #error of build_config.h.
+  message(STATUS "build with -DAUVMPC_N_MAX=${CONFLICTING_N_MAX} (must be refused)")
+  execute_process(COMMAND ${CMAKE_COMMAND} --build ${WORK_DIR} ${config_args}
+                  RESULT_VARIABLE rc OUTPUT_VARIABLE out ERROR_VARIABLE err)
+  message("${out}${err}")
+  if(rc EQUAL 0)
+    message(FATAL_ERROR "the consumer built with a conflicting -DAUVMPC_N_MAX=${CONFLICTING_N_MAX}")
+  endif()
+  if(NOT "${out}${err}" MATCHES "AUVMPC_N_MAX differs from the ${N_MAX} the library was built with")
+    message(FATAL_ERROR "the build failed, but not on the #error of auvmpc/build_config.h")
+  endif()
+  message(STATUS "consumer with -DAUVMPC_N_MAX=${CONFLICTING_N_MAX}: refused at compile time")
+  return()
+endif()
 run_step("build" ${CMAKE_COMMAND} --build ${WORK_DIR} --parallel 2 ${config_args})
 
 if(MODE STREQUAL "find_package")
@@ -91,5 +122,8 @@ if(NOT rc EQUAL 0)
 endif()
 if(NOT out MATCHES "real type: ${REAL}\n")
   message(FATAL_ERROR "${exe} did not report the real type ${REAL}")
+endif()
+if(NOT out MATCHES "sizes: N_MAX ${N_MAX} ")
+  message(FATAL_ERROR "${exe} did not report AUVMPC_N_MAX ${N_MAX}")
 endif()
 message(STATUS "consumer via ${MODE} (${REAL}): ok")

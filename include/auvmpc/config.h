@@ -105,6 +105,13 @@ typedef double auvmpc_real;
 #define AUVMPC_DEG2RAD(d) ((d) * (AUVMPC_PI / AUVMPC_R(180.0)))
 
 /* ---- compile-time sizes (override with -D) ------------------------------------------------ */
+/* A CMake build records its sizes (cache options AUVMPC_N_MAX, ...) in the generated
+ * auvmpc/build_config.h and exports AUVMPC_HAVE_BUILD_CONFIG=1 with its targets: the sizes come
+ * from there, and a conflicting -D is an #error. Sources compiled without CMake (vendored) use
+ * the defaults below, or the -D values given. */
+#if defined(AUVMPC_HAVE_BUILD_CONFIG) && AUVMPC_HAVE_BUILD_CONFIG
+#include "auvmpc/build_config.h"
+#endif
 /** Largest number of horizon steps N a solver workspace holds. */
 #ifndef AUVMPC_N_MAX
 #define AUVMPC_N_MAX 32

@@ -4,6 +4,10 @@
 #
 #   cmake -S tests/consumer -B /tmp/c -DAUVMPC_REAL=float                    # add_subdirectory
 #   cmake -S tests/consumer -B /tmp/c -DCONSUMER_USE_FIND_PACKAGE=ON -DCMAKE_PREFIX_PATH=<prefix>
+#
+# CONSUMER_EXPECTED_N_MAX checks the size the program sees (and, with find_package, the
+# package's auvmpc_N_MAX); CONSUMER_CONFLICTING_N_MAX compiles the program with that
+# -DAUVMPC_N_MAX, which auvmpc/build_config.h must refuse with #error (the build fails).
 cmake_minimum_required(VERSION 3.19)
 project(auvmpc_consumer LANGUAGES C)
 
@@ -12,6 +16,9 @@ set(AUVMPC_SOURCE_DIR ${CMAKE_CURRENT_LIST_DIR}/../.. CACHE PATH "auvmpc source 
 set(CONSUMER_AUVMPC_VERSION "" CACHE STRING "Version find_package asks for (empty: any)")
 set(CONSUMER_EXPECTED_REAL "" CACHE STRING "Real type the program must see: double, float, or empty for no check")
 option(CONSUMER_WITH_SIM "Also require and link auvmpc::sim" OFF)
+set(CONSUMER_EXPECTED_N_MAX "" CACHE STRING "AUVMPC_N_MAX the program must see (empty: no check)")
+set(CONSUMER_CONFLICTING_N_MAX "" CACHE STRING
+    "Compile the program with this -DAUVMPC_N_MAX (a mismatch the build must refuse)")
 
 if(CONSUMER_USE_FIND_PACKAGE)
   set(components "")
@@ -19,7 +26,11 @@ if(CONSUMER_USE_FIND_PACKAGE)
     set(components COMPONENTS sim)
   endif()
   find_package(auvmpc ${CONSUMER_AUVMPC_VERSION} CONFIG REQUIRED ${components})
-  message(STATUS "auvmpc ${auvmpc_VERSION} (${auvmpc_REAL}) from ${auvmpc_DIR}")
+  message(STATUS "auvmpc ${auvmpc_VERSION} (${auvmpc_REAL}, N_MAX ${auvmpc_N_MAX}) from ${auvmpc_DIR}")
+  if(CONSUMER_EXPECTED_N_MAX AND NOT auvmpc_N_MAX STREQUAL CONSUMER_EXPECTED_N_MAX)
+    message(FATAL_ERROR "the package says auvmpc_N_MAX '${auvmpc_N_MAX}', expected "
+                        "${CONSUMER_EXPECTED_N_MAX}")
+  endif()
 else()
   add_subdirectory(${AUVMPC_SOURCE_DIR} auvmpc)
 endif()
@@ -42,4 +53,11 @@ endif()
 if(CONSUMER_EXPECTED_REAL)
   target_compile_definitions(auvmpc_consumer PRIVATE
     CONSUMER_EXPECTED_REAL="${CONSUMER_EXPECTED_REAL}")
+endif()
+if(CONSUMER_EXPECTED_N_MAX)
+  target_compile_definitions(auvmpc_consumer PRIVATE
+    CONSUMER_EXPECTED_N_MAX=${CONSUMER_EXPECTED_N_MAX})
+endif()
+if(CONSUMER_CONFLICTING_N_MAX)
+  target_compile_definitions(auvmpc_consumer PRIVATE AUVMPC_N_MAX=${CONSUMER_CONFLICTING_N_MAX})
 endif()

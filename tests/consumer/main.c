@@ -2,9 +2,13 @@
  * header, evaluates the controller's model once and prints the real type it was compiled with.
  * Exit status 0 on success, 1 on any failure. */
 
-/* The definition must come from the auvmpc::auvmpc target (config.h would default it to 0). */
+/* The definitions must come from the auvmpc::auvmpc target (config.h would default the real
+ * type to double and the sizes to its own defaults). */
 #ifndef AUVMPC_USE_FLOAT
 #error "auvmpc::auvmpc did not carry its AUVMPC_USE_FLOAT definition"
+#endif
+#ifndef AUVMPC_HAVE_BUILD_CONFIG
+#error "auvmpc::auvmpc did not carry AUVMPC_HAVE_BUILD_CONFIG (the sizes of auvmpc/build_config.h)"
 #endif
 
 #include <stdio.h>
@@ -51,6 +55,14 @@ int main(void)
     }
     printf("status: %s, u' = %g m/s^2\n", auvmpc_status_name(status), (double)xdot[AUVMPC_U]);
     printf("real type: %s\n", AUVMPC_REAL_NAME);
+    printf("sizes: N_MAX %d KMAX_MAX %d WAYPOINTS_MAX %d (build_config.h: N_MAX %d)\n",
+           AUVMPC_N_MAX, AUVMPC_KMAX_MAX, AUVMPC_WAYPOINTS_MAX, AUVMPC_BUILD_N_MAX);
+#ifdef CONSUMER_EXPECTED_N_MAX
+    if (AUVMPC_N_MAX != CONSUMER_EXPECTED_N_MAX) {
+        fprintf(stderr, "expected AUVMPC_N_MAX %d\n", CONSUMER_EXPECTED_N_MAX);
+        return 1;
+    }
+#endif
 #ifdef CONSUMER_EXPECTED_REAL
     if (strcmp(AUVMPC_REAL_NAME, CONSUMER_EXPECTED_REAL) != 0) {
         fprintf(stderr, "expected the real type %s\n", CONSUMER_EXPECTED_REAL);
