@@ -7,7 +7,8 @@
 #   auvmpc_sim_double, _float     host-side plant + closed-loop mission runner (not for firmware)
 #   auvmpc_sim (auvmpc::sim)      INTERFACE library linking auvmpc_sim_<AUVMPC_REAL>
 #   auvmpc_data (auvmpc::data)    generated headers of the shipped vehicle and the Table 2 mission
-#   auvmpc_py_double/_float       shared libraries loaded by the Python harness (pyharness)
+#   auvmpc_py_double/_float       shared libraries loaded by the Python harness (pyharness), with
+#                                 their cffi declarations and auvmpc_constants_<real>.json
 #
 # Compile-time sizes (AUVMPC_N_MAX, ...) are cache options recorded in the generated header
 # <build>/generated/auvmpc/build_config.h, installed with the headers.

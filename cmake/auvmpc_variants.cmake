@@ -53,8 +53,9 @@ function(auvmpc_add_library target real kind sources)
 endfunction()
 
 # The harness's shared library plus the cffi declarations, produced by the C preprocessor from
-# the public headers (so nothing is retyped by hand), both in <build>/pyharness/. The
-# declarations see the same sizes as the library (auvmpc/build_config.h).
+# the public headers (so nothing is retyped by hand), and the values of the public macros as
+# JSON (auvmpc_constants_<real>, tools/constants_json.c), all in <build>/pyharness/. The
+# declarations and the constants see the same sizes as the library (auvmpc/build_config.h).
 function(auvmpc_add_python_library real sources)
   set(target auvmpc_py_${real})
   auvmpc_add_library(${target} ${real} SHARED "${sources}")
@@ -77,7 +78,19 @@ function(auvmpc_add_python_library real sources)
     DEPENDS ${headers} ${build_config}
     COMMENT "cffi declarations for ${real}")
 
-  add_custom_target(${target}_cdef ALL DEPENDS ${cdef})
+  # A host program compiled against the headers exactly as the library is (it links nothing:
+  # every value it prints is a macro), run at build time to write the JSON.
+  set(constants auvmpc_constants_${real})
+  add_executable(${constants} ${PROJECT_SOURCE_DIR}/tools/constants_json.c)
+  auvmpc_apply_c_settings(${constants})
+  auvmpc_use_headers(${constants} PRIVATE ${real})
+  set(json ${outdir}/auvmpc_constants_${real}.json)
+  add_custom_command(OUTPUT ${json}
+    COMMAND ${constants} ${json}
+    DEPENDS ${constants}
+    COMMENT "public constants of auvmpc (${real}) as JSON")
+
+  add_custom_target(${target}_cdef ALL DEPENDS ${cdef} ${json})
   add_dependencies(${target} ${target}_cdef)
 endfunction()
 

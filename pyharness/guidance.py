@@ -19,25 +19,37 @@ from typing import Any, Union
 
 import numpy as np
 
+from pyharness import constants
 from pyharness.model import NX, Model
 from pyharness.native import AuvmpcError, Native
 
-LAWS = {"los": "AUVMPC_GUIDANCE_LOS", "pp": "AUVMPC_GUIDANCE_PURE_PURSUIT"}
+LAWS = constants.GUIDANCE_LAW_CONSTANTS
 """Guidance law names (as in the mission files) and their auvmpc_guidance_law constants."""
-PRESETS = {"default": "AUVMPC_PRESET_DEFAULT", "paper": "AUVMPC_PRESET_PAPER"}
+PRESETS = constants.PRESET_CONSTANTS
 REASONS = {"AUVMPC_SCHEDULE_ON_TIME": "on_time", "AUVMPC_SCHEDULE_TOO_LATE": "too_late",
            "AUVMPC_SCHEDULE_PAST_DUE": "past_due", "AUVMPC_SCHEDULE_TOO_EARLY": "too_early"}
 """auvmpc_schedule_reason constants and the names the plan dicts use."""
-LOOKAHEAD_DEFAULT = 5.0
-"""AUVMPC_GUIDANCE_LOOKAHEAD_DEFAULT, m (a macro: the cdef does not carry it)."""
-MIN_SPEED_DEFAULT = 0.05
-"""AUVMPC_GUIDANCE_MIN_SPEED_DEFAULT, m/s."""
-ACCEPTANCE_RADIUS_DEFAULT = 25.0
-"""AUVMPC_GUIDANCE_ACCEPTANCE_RADIUS_DEFAULT, m."""
-SPAN_MAX = 1.0e7
-"""AUVMPC_SCHEDULE_SPAN_MAX: largest |distance| and time left a plan accepts (m, s)."""
-SPEED_MAX = 100.0
-"""AUVMPC_SCHEDULE_SPEED_MAX: largest |speed| the scheduler accepts, m/s."""
+
+# Macro values of the headers, read from the build's constants file (pyharness.constants) when
+# first used; the module attributes are those of the double build (real-agnostic callers), the
+# functions below use the constants of their own library's real type.
+_MACROS = {
+    "LOOKAHEAD_DEFAULT": "AUVMPC_GUIDANCE_LOOKAHEAD_DEFAULT",          # m
+    "MIN_SPEED_DEFAULT": "AUVMPC_GUIDANCE_MIN_SPEED_DEFAULT",          # m/s
+    "ACCEPTANCE_RADIUS_DEFAULT": "AUVMPC_GUIDANCE_ACCEPTANCE_RADIUS_DEFAULT",  # m
+    # largest |distance| and time left a plan accepts (m, s)
+    "SPAN_MAX": "AUVMPC_SCHEDULE_SPAN_MAX",
+    "SPEED_MAX": "AUVMPC_SCHEDULE_SPEED_MAX",                          # largest |speed|, m/s
+}
+
+
+def __getattr__(name: str) -> float:
+    """LOOKAHEAD_DEFAULT, MIN_SPEED_DEFAULT, ACCEPTANCE_RADIUS_DEFAULT, SPAN_MAX, SPEED_MAX:
+    the C macros of :data:`_MACROS` (double build)."""
+    if name in _MACROS:
+        return constants.load("double").real(_MACROS[name])
+    raise AttributeError(f"module {__name__!r} has no attribute {name!r}")
+
 
 Waypoint = Union[Sequence[float], np.ndarray, Any]
 """(x, y) or (x, y, t), or an ``auvmpc_guidance_waypoint *`` / ``auvmpc_guidance_waypoint`` cdata."""
@@ -188,7 +200,11 @@ class WaypointManager:
     (x, y, t) and an acceptance radius (m)."""
 
     def __init__(self, native: Native, waypoints: Any,
-                 acceptance_radius: float = ACCEPTANCE_RADIUS_DEFAULT) -> None:
+                 acceptance_radius: float | None = None) -> None:
+        """@p acceptance_radius None: AUVMPC_GUIDANCE_ACCEPTANCE_RADIUS_DEFAULT."""
+        if acceptance_radius is None:
+            acceptance_radius = constants.load(native.real).real(
+                "AUVMPC_GUIDANCE_ACCEPTANCE_RADIUS_DEFAULT")
         self.native = native
         self.ptr = native.ffi.new("auvmpc_guidance_manager *")
         rows = waypoints_array(native, waypoints)

@@ -18,7 +18,7 @@ Rules checked here (pure Python, no library call):
 * non-finite number (Python's json parser accepts ``NaN``, ``Infinity`` and overflows such as
   ``1e999``: all rejected);
 * at least 2 and at most ``waypoints_max`` waypoints (the C constant AUVMPC_WAYPOINTS_MAX, 64 by
-  default: :func:`library_limits` reads it from the loaded library's struct layout);
+  default: :func:`library_limits` gives the loaded library's, from pyharness.constants);
 * waypoint times strictly increasing; consecutive waypoints farther apart than the acceptance
   radius (the C waypoint manager's rule);
 * ``acceptance_radius`` > 0, ``current.speed`` >= 0, ``duration`` > 0;
@@ -72,21 +72,36 @@ from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any, Optional, Union
 
-from pyharness import paths
+from pyharness import constants, paths
 
 DURATION_MARGIN = 120.0
 """s simulated after the last scheduled time when the mission gives no duration."""
-DEFAULT_ACCEPTANCE_RADIUS = 25.0
-"""m, the format's default (equal to AUVMPC_GUIDANCE_ACCEPTANCE_RADIUS_DEFAULT)."""
 DEFAULT_MODEL = "c_auv4_surrogate"
 
-GUIDANCE_LAWS = ("los", "pp")
-PRESETS = ("default", "paper")
-SCHEDULE_DISTANCES = ("path", "straight")
-SCHEDULE_SPEED_MAX = 100.0
-"""m/s, AUVMPC_SCHEDULE_SPEED_MAX: the largest floor speed the scheduler accepts."""
-SCHEDULE_SPAN_MAX = 1.0e7
-"""s, AUVMPC_SCHEDULE_SPAN_MAX: the longest schedule period the scheduler accepts."""
+GUIDANCE_LAWS = tuple(constants.GUIDANCE_LAW_CONSTANTS)
+PRESETS = tuple(constants.PRESET_CONSTANTS)
+SCHEDULE_DISTANCES = tuple(constants.SCHEDULE_DISTANCE_CONSTANTS)
+
+# C macros the rules use, read from the build's constants file (pyharness.constants, double
+# build: the file format's rules do not depend on the real type) when first used:
+#   DEFAULT_ACCEPTANCE_RADIUS  m, the format's default (AUVMPC_GUIDANCE_ACCEPTANCE_RADIUS_DEFAULT)
+#   SCHEDULE_SPEED_MAX         m/s, the largest floor speed the scheduler accepts
+#   SCHEDULE_SPAN_MAX          s, the longest schedule period the scheduler accepts
+_MACROS = {"DEFAULT_ACCEPTANCE_RADIUS": "AUVMPC_GUIDANCE_ACCEPTANCE_RADIUS_DEFAULT",
+           "SCHEDULE_SPEED_MAX": "AUVMPC_SCHEDULE_SPEED_MAX",
+           "SCHEDULE_SPAN_MAX": "AUVMPC_SCHEDULE_SPAN_MAX"}
+
+
+def _macro(name: str) -> float:
+    return constants.load("double").real(_MACROS[name])
+
+
+def __getattr__(name: str) -> float:
+    """DEFAULT_ACCEPTANCE_RADIUS, SCHEDULE_SPEED_MAX, SCHEDULE_SPAN_MAX (see _MACROS)."""
+    if name in _MACROS:
+        return _macro(name)
+    raise AttributeError(f"module {__name__!r} has no attribute {name!r}")
+
 
 TOP_LEVEL_FIELDS = ("name", "description", "acceptance_radius", "current", "initial_state",
                     "waypoints", "duration", "model", "controller")
@@ -112,24 +127,27 @@ class MissionError(ValueError):
         self.rule = rule
 
 
+def _size(macro: str, real: str = "double") -> int:
+    return constants.load(real).integer(macro)
+
+
 @dataclass(frozen=True)
 class Limits:
-    """Compile-time sizes of the library a mission must fit (config.h)."""
+    """Compile-time sizes of the library a mission must fit (config.h, as built: the defaults
+    are the double build's AUVMPC_WAYPOINTS_MAX, AUVMPC_N_MAX and AUVMPC_KMAX_MAX)."""
 
-    waypoints_max: int = 64   # AUVMPC_WAYPOINTS_MAX
-    horizon_steps_max: int = 32  # AUVMPC_N_MAX
-    kmax_max: int = 10        # AUVMPC_KMAX_MAX
+    waypoints_max: int = field(default_factory=lambda: _size("AUVMPC_WAYPOINTS_MAX"))
+    horizon_steps_max: int = field(default_factory=lambda: _size("AUVMPC_N_MAX"))
+    kmax_max: int = field(default_factory=lambda: _size("AUVMPC_KMAX_MAX"))
 
 
 def library_limits(native: Any) -> Limits:
-    """The sizes compiled into a loaded library, read from its struct layout (the macros are
-    not visible to cffi, the arrays they size are)."""
-    def length(struct: str, member: str) -> int:
-        return int(dict(native.ffi.typeof(struct).fields)[member].type.length)
-
-    return Limits(waypoints_max=length("auvmpc_guidance_manager", "waypoints"),
-                  horizon_steps_max=length("auvmpc_cgmres", "points"),
-                  kmax_max=length("auvmpc_gmres_workspace", "givens_cos"))
+    """The sizes compiled into a loaded library (its real type's constants file, written by
+    the same build; tests/python/test_constants.py checks them against the struct layout)."""
+    real = str(native.real)
+    return Limits(waypoints_max=_size("AUVMPC_WAYPOINTS_MAX", real),
+                  horizon_steps_max=_size("AUVMPC_N_MAX", real),
+                  kmax_max=_size("AUVMPC_KMAX_MAX", real))
 
 
 @dataclass(frozen=True)
@@ -370,8 +388,9 @@ class _Checker:
                 out[key] = self.positive(where, item)
             elif key == "schedule_period":
                 period = self.positive(where, item)
-                if period > SCHEDULE_SPAN_MAX:
-                    raise self.fail(where, f"must be at most {_fmt(SCHEDULE_SPAN_MAX)} s "
+                span_max = _macro("SCHEDULE_SPAN_MAX")
+                if period > span_max:
+                    raise self.fail(where, f"must be at most {_fmt(span_max)} s "
                                     f"(AUVMPC_SCHEDULE_SPAN_MAX), got {_fmt(period)}")
                 out[key] = period
             elif key == "horizon_steps":
@@ -380,8 +399,9 @@ class _Checker:
                 out[key] = self.integer(where, item, 1, lim.kmax_max, "AUVMPC_KMAX_MAX")
             elif key == "min_surge_speed":
                 speed = self.non_negative(where, item)
-                if speed > SCHEDULE_SPEED_MAX:
-                    raise self.fail(where, f"must be at most {_fmt(SCHEDULE_SPEED_MAX)} m/s "
+                speed_max = _macro("SCHEDULE_SPEED_MAX")
+                if speed > speed_max:
+                    raise self.fail(where, f"must be at most {_fmt(speed_max)} m/s "
                                     f"(AUVMPC_SCHEDULE_SPEED_MAX), got {_fmt(speed)}")
                 out[key] = speed
             elif key in ("replan_at_switch", "use_current"):
@@ -401,7 +421,7 @@ class _Checker:
         description = self.string("description", doc.get("description", ""))
         radius = (self.positive("acceptance_radius", doc["acceptance_radius"],
                                 "acceptance radius must be")
-                  if "acceptance_radius" in doc else DEFAULT_ACCEPTANCE_RADIUS)
+                  if "acceptance_radius" in doc else _macro("DEFAULT_ACCEPTANCE_RADIUS"))
         has_current = "current" in doc
         speed, direction = self.current(doc["current"]) if has_current else (0.0, 0.0)
         waypoints = self.waypoints(doc["waypoints"], radius)
@@ -462,7 +482,8 @@ def parse_mission(text: str, file: str = "<mission>", limits: Optional[Limits] =
 
 def load_mission(path: Union[str, Path], limits: Optional[Limits] = None) -> Mission:
     """Reads and validates the mission file @p path; raises MissionError on any breach.
-    @p limits: the library's sizes (``library_limits(native)``); default: config.h's defaults."""
+    @p limits: the library's sizes (``library_limits(native)``); default: ``Limits()``, the
+    double build's sizes."""
     file = str(path)
     try:
         text = Path(path).read_text(encoding="utf-8")

@@ -35,14 +35,14 @@ from typing import Any, Optional
 
 import numpy as np
 
+from pyharness import constants
 from pyharness import params as params_module
 from pyharness.mission import Mission, MissionError, library_limits
 from pyharness.native import AuvmpcError, Native, load
 
-LAW_CODES = {"los": "AUVMPC_GUIDANCE_LOS", "pp": "AUVMPC_GUIDANCE_PURE_PURSUIT"}
-PRESET_CODES = {"default": "AUVMPC_PRESET_DEFAULT", "paper": "AUVMPC_PRESET_PAPER"}
-DISTANCE_CODES = {"path": "AUVMPC_SCHEDULE_DISTANCE_PATH",
-                  "straight": "AUVMPC_SCHEDULE_DISTANCE_STRAIGHT"}
+LAW_CODES = constants.GUIDANCE_LAW_CONSTANTS
+PRESET_CODES = constants.PRESET_CONSTANTS
+DISTANCE_CODES = constants.SCHEDULE_DISTANCE_CONSTANTS
 LAW_NAMES = {"los": "LOS", "pp": "PP"}
 
 # controller key -> (member path in auvmpc_autopilot_settings)

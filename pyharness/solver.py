@@ -19,13 +19,24 @@ from typing import Any, Union
 
 import numpy as np
 
+from pyharness import constants
 from pyharness.model import NU, NX, Model
 from pyharness.native import AuvmpcError, Native
 
-PRESETS = {"default": "AUVMPC_PRESET_DEFAULT", "paper": "AUVMPC_PRESET_PAPER"}
-SATURATED_BITS = (1, 2, 4)
-"""AUVMPC_CGMRES_SATURATED_FT, _D2, _D4 of cgmres.h (macros, which the cffi declarations do not carry;
-tests/python/test_cgmres_pieces.py checks them against the header)."""
+PRESETS = constants.PRESET_CONSTANTS
+_SATURATED_MACROS = ("AUVMPC_CGMRES_SATURATED_FT", "AUVMPC_CGMRES_SATURATED_D2",
+                     "AUVMPC_CGMRES_SATURATED_D4")
+
+
+def __getattr__(name: str) -> tuple[int, ...]:
+    """SATURATED_BITS: AUVMPC_CGMRES_SATURATED_FT, _D2, _D4 of cgmres.h (macros, which the cffi
+    declarations do not carry), from the build's constants file (pyharness.constants)."""
+    if name == "SATURATED_BITS":
+        values = constants.load("double")
+        return tuple(values.integer(macro) for macro in _SATURATED_MACROS)
+    raise AttributeError(f"module {__name__!r} has no attribute {name!r}")
+
+
 Reference = Union[Sequence[float], np.ndarray]
 SettingsSource = Union[Mapping[str, Any], Any, None]
 """Overrides of the preset as a (nested) mapping, a ``auvmpc_cgmres_settings *``, or None."""
