@@ -185,7 +185,7 @@ class Mission:
 
 
 # ---- JSON with duplicate-key detection ---------------------------------------------------------
-class _Object(dict):
+class _Object(dict[str, Any]):
     """A JSON object that remembers keys given twice (json keeps the last silently)."""
 
     duplicates: tuple[str, ...] = ()

@@ -21,7 +21,8 @@ X, Y, PSI, U, V, R = range(len(STATE_NAMES))
 FT, D2, D4 = range(len(INPUT_NAMES))
 NX, NU = len(STATE_NAMES), len(INPUT_NAMES)
 Current = Union[Sequence[float], None]
-InputSchedule = Union[np.ndarray, Sequence[Sequence[float]], Callable[[float, np.ndarray], Any]]
+InputSchedule = Union[np.ndarray, Sequence[float], Sequence[Sequence[float]],
+                      Callable[[float, np.ndarray], Any]]
 """Inputs of a simulation: one row of 3 for all steps, a (steps x 3) array, or a function
 ``(t, x) -> inputs`` called at the start of each step."""
 

@@ -30,7 +30,7 @@ import numpy as np
 from pyharness import paths
 
 REAL_TYPES: tuple[str, ...] = ("double", "float")
-_NP_DTYPES = {"double": np.float64, "float": np.float32}
+_NP_DTYPES: dict[str, type[np.floating[Any]]] = {"double": np.float64, "float": np.float32}
 _LIBRARY_NAMES = ("lib{stem}.so", "lib{stem}.dylib", "{stem}.dll")
 
 

@@ -15,7 +15,7 @@ import json
 import math
 from collections.abc import Mapping
 from pathlib import Path
-from typing import Any, Union
+from typing import AbstractSet, Any, Union
 
 from pyharness import paths
 from pyharness.native import Native
@@ -63,7 +63,8 @@ def _number(where: str, value: Any) -> float:
     return float(value)
 
 
-def _check_keys(where: str, present: set[str], required: set[str], optional: set[str]) -> None:
+def _check_keys(where: str, present: AbstractSet[str], required: AbstractSet[str],
+                optional: AbstractSet[str]) -> None:
     missing, unknown = required - present, present - required - optional
     if missing or unknown:
         parts = [f"missing {sorted(missing)}" if missing else "",

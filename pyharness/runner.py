@@ -295,7 +295,7 @@ def execute(prepared: Prepared) -> Run:
 
     count = int(result.samples)
     raw = np.frombuffer(ffi.buffer(samples), dtype=_sample_dtype(native), count=count)
-    data = {name: np.array(raw[name]) for name in raw.dtype.names}
+    data = {name: np.array(raw[name]) for name in raw.dtype.names or ()}
     rev = ffi.new("auvmpc_real *")
     rpm = np.empty(count, dtype=native.np_dtype)
     for k, thrust in enumerate(data["inputs"][:, 0].tolist()):

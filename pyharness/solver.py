@@ -255,7 +255,10 @@ class Solver:
         from the inputs by the library."""
         n = self.native
         count = NU * self.steps
-        arg = (lambda a: n.ffi.NULL if a is None else n.reals(a, count))
+
+        def arg(a: Any) -> Any:
+            return n.ffi.NULL if a is None else n.reals(a, count)
+
         n.call("auvmpc_cgmres_set_solution", self.ptr, n.reals(inputs, count), arg(dummies),
                arg(multipliers))
 

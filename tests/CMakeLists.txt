@@ -49,6 +49,21 @@ if(AUVMPC_BUILD_PYTHON)
           ENVIRONMENT "AUVMPC_BUILD_DIR=${PROJECT_BINARY_DIR};AUVMPC_TEST_REALS=${real};PYTHONPATH=${PROJECT_SOURCE_DIR}")
       endforeach()
     endforeach()
+
+    # Static types of the harness: mypy with the configuration of pyproject.toml [tool.mypy].
+    execute_process(COMMAND ${Python3_EXECUTABLE} -m mypy --version
+                    RESULT_VARIABLE mypy_rc OUTPUT_QUIET ERROR_QUIET)
+    if(mypy_rc EQUAL 0)
+      add_test(NAME py.mypy COMMAND ${Python3_EXECUTABLE} -m mypy pyharness
+               WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
+      set_tests_properties(py.mypy PROPERTIES LABELS "python;static" TIMEOUT 300)
+    else()
+      set(why "mypy not installed for ${Python3_EXECUTABLE} (python -m pip install -e '.[test]')")
+      add_test(NAME py.mypy COMMAND ${CMAKE_COMMAND} -E echo "SKIPPED: ${why}")
+      set_tests_properties(py.mypy PROPERTIES SKIP_REGULAR_EXPRESSION "SKIPPED: "
+                           LABELS "python;static")
+      message(STATUS "auvmpc: py.mypy skipped: ${why}")
+    endif()
   endif()
 endif()
 
