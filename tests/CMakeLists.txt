@@ -54,7 +54,9 @@ if(AUVMPC_BUILD_PYTHON)
     execute_process(COMMAND ${Python3_EXECUTABLE} -m mypy --version
                     RESULT_VARIABLE mypy_rc OUTPUT_QUIET ERROR_QUIET)
     if(mypy_rc EQUAL 0)
-      add_test(NAME py.mypy COMMAND ${Python3_EXECUTABLE} -m mypy pyharness
+      # The cache goes into the build tree: the test writes nothing into the checkout.
+      add_test(NAME py.mypy COMMAND ${Python3_EXECUTABLE} -m mypy
+               --cache-dir ${PROJECT_BINARY_DIR}/mypy_cache pyharness
                WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
       set_tests_properties(py.mypy PROPERTIES LABELS "python;static" TIMEOUT 300)
     else()
