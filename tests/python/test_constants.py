@@ -104,3 +104,13 @@ def test_module_attributes_are_the_double_build_s(lib: Native) -> None:
                                           for name in ("FT", "D2", "D4"))
     assert _as_real(lib, guidance.MIN_SPEED_DEFAULT) == constants.load(lib.real).real(
         "AUVMPC_GUIDANCE_MIN_SPEED_DEFAULT")
+
+
+def test_mission_weight_shapes_equal_the_c_struct(lib: Native) -> None:
+    """mission.WEIGHT_SIZES is the file format's shape of controller.weights (not a macro): it
+    must stay the shape of auvmpc_cgmres_weights."""
+    fields = dict(lib.ffi.typeof("auvmpc_cgmres_weights").fields)
+    assert set(fields) == set(mission.WEIGHT_SIZES)
+    for name, size in mission.WEIGHT_SIZES.items():
+        ctype = fields[name].type
+        assert (ctype.length if ctype.kind == "array" else None) == size
