@@ -7,7 +7,7 @@
 #
 # A cross build turns the host-only parts of the project off by default (Python libraries,
 # tests, benchmarks, simulator) and picks AUVMPC_REAL=float; ctest build.arm_toolchain (host
-# build) runs exactly these two commands.
+# build) runs these two commands (plus CMAKE_EXPORT_COMPILE_COMMANDS, to check for -fPIC).
 #
 # Optional cache variables:
 #   AUVMPC_ARM_TOOLCHAIN_PREFIX  prefix of the tools, default "arm-none-eabi-" (may hold a path)

@@ -74,11 +74,12 @@ endif()
 # The test does exactly that in <build>/arm-toolchain (emptied first).
 find_program(AUVMPC_ARM_GCC arm-none-eabi-gcc)
 if(AUVMPC_ARM_GCC)
-  get_filename_component(arm_dir ${AUVMPC_ARM_GCC} DIRECTORY)
+  # No tool prefix is passed: the toolchain file's default (arm-none-eabi- from PATH) is
+  # what a user's plain configure gets.
   add_test(NAME build.arm_toolchain
     COMMAND ${CMAKE_COMMAND} -DSOURCE_DIR=${PROJECT_SOURCE_DIR}
             -DWORK_DIR=${PROJECT_BINARY_DIR}/arm-toolchain -DGENERATOR=${CMAKE_GENERATOR}
-            -DMAKE_PROGRAM=${CMAKE_MAKE_PROGRAM} -DARM_PREFIX=${arm_dir}/arm-none-eabi-
+            -DMAKE_PROGRAM=${CMAKE_MAKE_PROGRAM}
             -P ${PROJECT_SOURCE_DIR}/cmake/run_cross_build_test.cmake)
   set_tests_properties(build.arm_toolchain PROPERTIES LABELS "build;embedded" TIMEOUT 600)
 else()
