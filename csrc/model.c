@@ -181,6 +181,14 @@ auvmpc_status auvmpc_model_init(auvmpc_model *model, const auvmpc_model_params *
     return AUVMPC_STATUS_OK;
 }
 
+auvmpc_status auvmpc_model_check(const auvmpc_model *model)
+{
+    if (model == NULL) {
+        return AUVMPC_STATUS_INVALID_ARGUMENT;
+    }
+    return model_is_ready(model) ? AUVMPC_STATUS_OK : AUVMPC_STATUS_NOT_INITIALIZED;
+}
+
 /* ---- kinetics ----------------------------------------------------------------------------- */
 
 /* tanh(10 u). Away from zero it is evaluated through one exp, which is several times cheaper

@@ -100,6 +100,10 @@ auvmpc_status auvmpc_model_params_validate(const auvmpc_model_params *params);
 /** Validates @p params and fills @p model. On error @p model is untouched. */
 auvmpc_status auvmpc_model_init(auvmpc_model *model, const auvmpc_model_params *params);
 
+/** INVALID_ARGUMENT for NULL, NOT_INITIALIZED if @p model did not come from auvmpc_model_init(),
+ *  OK otherwise. For modules that take a model (auvmpc_cgmres_init). */
+auvmpc_status auvmpc_model_check(const auvmpc_model *model);
+
 /** Plant state derivative with current (Eqs. 2-6).
  * @param[in]  model   initialised model
  * @param[in]  x       state, AUVMPC_NX values (body velocities over ground)
