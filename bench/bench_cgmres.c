@@ -29,11 +29,11 @@ static int compare_doubles(const void *a, const void *b)
     return (x > y) - (x < y);
 }
 
-/* Floating-point operations of one update, counted from the source of cgmres.c, gmres.c and
- * model.c (additions, multiplications, divisions and square roots each count 1; tanh and atan
- * count 1 each, though libm spends tens of instructions on them). Per horizon step: forward
- * sweep 85 (kinetics 68, raw inputs 6, Euler 8, tanh/atan/sqrt 3), backward sweep 150 (force
- * Jacobian 70, three 3x3 transposed products 45, the rest 35). */
+/* Floating-point operations of one update, counted from the source of cgmres_ocp.c,
+ * cgmres_update.c, gmres.c and model.c (additions, multiplications, divisions and square roots
+ * each count 1; tanh and atan count 1 each, though libm spends tens of instructions on them).
+ * Per horizon step: forward sweep 85 (kinetics 68, raw inputs 6, Euler 8, tanh/atan/sqrt 3),
+ * backward sweep 150 (force Jacobian 70, three 3x3 transposed products 45, the rest 35). */
 static double flops_per_update(int n_steps, int kmax, int evaluations)
 {
     const double n = 3.0 * n_steps;

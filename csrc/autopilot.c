@@ -74,7 +74,7 @@ auvmpc_status auvmpc_autopilot_init(auvmpc_autopilot *autopilot, const auvmpc_mo
         status = auvmpc_schedule_settings_validate(&settings->schedule);
     }
     if (status == AUVMPC_STATUS_OK) {
-        status = auvmpc_cgmres_settings_validate(&settings->solver);
+        status = auvmpc_cgmres_settings_validate(&settings->solver, NULL);
     }
     if (status == AUVMPC_STATUS_OK) {
         status = auvmpc_model_params_validate(&model->p);

@@ -6,10 +6,12 @@
  * (ceil(log2(max + 1)) + 1 sign bit) and the fraction bits left in a 32-bit word.
  *
  * The costates are not stored by the library (the backward sweep keeps them in a local
- * array): they are recomputed after each step by sweep_costates(), a copy of backward_sweep()
- * in csrc/cgmres.c with a max-tracker added, run on a copy of the solver (so the mission is
- * not disturbed) after auvmpc_cgmres_optimality() has refreshed its forward sweep at the
- * step's (t, x, reference). Keep it in step with cgmres.c.
+ * array): they are recomputed after each step by sweep_costates(), the backward sweep of
+ * csrc/cgmres_ocp.c with a max-tracker added. It calls the same terminal and stage functions
+ * (Eq. 8, through the private csrc/cgmres_internal.h) on the forward sweep that
+ * auvmpc_cgmres_optimality() leaves in a separate work at the step's (t, x, reference), so
+ * the mission is not disturbed. Only the costate recursion itself is repeated here: keep it in
+ * step with backward_sweep().
  *
  *   ranges [--markdown]     (built for double by cmake/auvmpc_embedded.cmake: auvmpc_ranges) */
 #include <math.h>
@@ -19,6 +21,7 @@
 #include "auvmpc/autopilot.h"
 #include "auvmpc/c_auv4_surrogate.h"
 #include "auvmpc/c_auv4_table2.h"
+#include "../csrc/cgmres_internal.h"
 
 #define MAX_ROWS 128
 
@@ -65,44 +68,38 @@ static void track1(const char *name, const char *what, auvmpc_real v)
 }
 
 static auvmpc_autopilot autopilot;
-static auvmpc_cgmres probe;
+static auvmpc_cgmres_work probe;
 static auvmpc_real values[9 * AUVMPC_N_MAX];
 
-/* Copy of backward_sweep() (csrc/cgmres.c) that records the costates lambda = [lambda_e,
- * lambda_u, lambda_v, lambda_r] of every stage, on a solver whose z and points hold the
- * forward sweep of its solution. */
-static void sweep_costates(const auvmpc_cgmres *s, auvmpc_real t)
+/* backward_sweep() of csrc/cgmres_ocp.c recording the costates lambda = [lambda_e, lambda_u,
+ * lambda_v, lambda_r] of every stage, on a work whose z and points hold the forward sweep of
+ * the solver's solution. */
+static void sweep_costates(const auvmpc_cgmres *s, const auvmpc_cgmres_work *wk,
+                           const auvmpc_cgmres_reference *ref, auvmpc_real t)
 {
-    static const char *names[AUVMPC_CGMRES_NZ] = {
+    static const char *names[NZ] = {
         "costate lambda_e (heading error)", "costate lambda_u", "costate lambda_v",
         "costate lambda_r"};
-    const auvmpc_cgmres_weights *wt = &s->settings.weights;
     const int n = s->settings.horizon_steps;
-    const auvmpc_real *zn = &s->z[n * AUVMPC_CGMRES_NZ];
-    auvmpc_real horizon = s->settings.horizon, lambda[AUVMPC_CGMRES_NZ], dt;
+    const auvmpc_real dt = auvmpc_cgmres_ocp_horizon(s, t) / (auvmpc_real)n;
+    auvmpc_real lambda[NZ];
     int i, j;
-    if (s->settings.horizon_growth > AUVMPC_R(0.0)) {
-        const auvmpc_real age = t > s->t0 ? t - s->t0 : AUVMPC_R(0.0);
-        horizon *= AUVMPC_R(1.0) - AUVMPC_EXP(-s->settings.horizon_growth * age);
-    }
-    dt = horizon / (auvmpc_real)n;
-    lambda[0] = wt->terminal[2] * zn[0];
-    lambda[1] = wt->terminal[0] * (zn[1] - s->ref.surge_speed);
-    lambda[2] = wt->terminal[1] * zn[2];
-    lambda[3] = AUVMPC_R(0.0);
-    for (j = 0; j < AUVMPC_CGMRES_NZ; ++j) {
+    auvmpc_cgmres_ocp_terminal(s, ref, &wk->z[n * NZ], NULL, lambda);
+    for (j = 0; j < NZ; ++j) {
         track1(names[j], "backward sweep (transient)", lambda[j]);
     }
     for (i = n - 1; i >= 0; --i) {
-        const auvmpc_real *zi = &s->z[i * AUVMPC_CGMRES_NZ];
-        auvmpc_real vjp_nu[3], vjp_in[3], dh_dz[AUVMPC_CGMRES_NZ];
-        auvmpc_model_kinetics_vjp(&s->model, &s->points[i], &lambda[1], vjp_nu, vjp_in);
+        const auvmpc_real *zi = &wk->z[i * NZ];
+        auvmpc_real in[AUVMPC_NU], dl_dz[NZ], dl_du[AUVMPC_NU], vjp_nu[3], vjp_in[3], dh_dz[NZ];
+        auvmpc_cgmres_ocp_raw_inputs(s, &s->solution.u[AUVMPC_NU * i], in);
+        auvmpc_model_kinetics_vjp(&s->model, &wk->points[i], &lambda[Z_U], vjp_nu, vjp_in);
         track("vjp (d nu_dot/d inputs)^T lambda", "backward sweep (transient)", vjp_in, 3, 1);
-        dh_dz[0] = wt->stage[2] * zi[0];
-        dh_dz[1] = wt->stage[0] * (zi[1] - s->ref.surge_speed) + vjp_nu[0];
-        dh_dz[2] = wt->stage[1] * zi[2] + vjp_nu[1];
-        dh_dz[3] = lambda[0] + vjp_nu[2];
-        for (j = 0; j < AUVMPC_CGMRES_NZ; ++j) {
+        auvmpc_cgmres_ocp_stage(s, ref, zi, in, NULL, NULL, dl_dz, dl_du);
+        dh_dz[Z_E] = dl_dz[Z_E];
+        dh_dz[Z_U] = dl_dz[Z_U] + vjp_nu[0];
+        dh_dz[Z_V] = dl_dz[Z_V] + vjp_nu[1];
+        dh_dz[Z_R] = lambda[Z_E] + vjp_nu[2];
+        for (j = 0; j < NZ; ++j) {
             lambda[j] += dt * dh_dz[j];
             track1(names[j], "backward sweep (transient)", lambda[j]);
         }
@@ -124,8 +121,11 @@ static void scan(const auvmpc_autopilot *ap, const auvmpc_real x[AUVMPC_NX],
         {"multipliers mu_F (raw)", "multipliers mu_d2 (raw)", "multipliers mu_d4 (raw)"}};
     static auvmpc_real raw[3][3 * AUVMPC_N_MAX];
     const auvmpc_cgmres *s = &ap->solver;
+    const auvmpc_cgmres_solution *sol = &s->solution;
+    const auvmpc_cgmres_work *wk = &s->work;
     const int n = 3 * s->settings.horizon_steps, kmax = s->settings.kmax;
-    const auvmpc_gmres_workspace *g = &s->gmres;
+    const auvmpc_gmres_workspace *g = &wk->gmres;
+    auvmpc_cgmres_reference ref;
     const auvmpc_schedule *sc = &ap->scheduler;
     int i, j;
     for (i = 0; i < AUVMPC_NX; ++i) {
@@ -142,24 +142,24 @@ static void scan(const auvmpc_autopilot *ap, const auvmpc_real x[AUVMPC_NX],
             }
         }
     }
-    track("solver.u (normalised inputs)", "cgmres", s->u, n, 1);
-    track("solver.w (normalised dummies)", "cgmres", s->w, n, 1);
-    track("solver.mu (normalised multipliers)", "cgmres", s->mu, n, 1);
-    track("solver.u_rate", "cgmres", s->u_rate, n, 1);
-    track("solver.g_base", "cgmres scratch", s->g_base, n, 1);
-    track("solver.g_shift", "cgmres scratch", s->g_shift, n, 1);
-    track("solver.g_probe", "cgmres scratch", s->g_probe, n, 1);
-    track("solver.u_probe", "cgmres scratch", s->u_probe, n, 1);
-    track("solver.rhs", "cgmres scratch", s->rhs, n, 1);
-    track("solver.diag", "cgmres scratch", s->diag, n, 1);
+    track("solver.solution.u (normalised inputs)", "cgmres", sol->u, n, 1);
+    track("solver.solution.w (normalised dummies)", "cgmres", sol->w, n, 1);
+    track("solver.solution.mu (normalised multipliers)", "cgmres", sol->mu, n, 1);
+    track("solver.solution.u_rate", "cgmres", sol->u_rate, n, 1);
+    track("solver.work.g_base", "cgmres scratch", wk->g_base, n, 1);
+    track("solver.work.g_shift", "cgmres scratch", wk->g_shift, n, 1);
+    track("solver.work.g_probe", "cgmres scratch", wk->g_probe, n, 1);
+    track("solver.work.u_probe", "cgmres scratch", wk->u_probe, n, 1);
+    track("solver.work.rhs", "cgmres scratch", wk->rhs, n, 1);
+    track("solver.work.diag", "cgmres scratch", wk->diag, n, 1);
     for (j = 0; j < AUVMPC_CGMRES_NZ; ++j) {
-        track(z_names[j], "cgmres prediction", &s->z[j], s->settings.horizon_steps + 1,
+        track(z_names[j], "cgmres prediction", &wk->z[j], s->settings.horizon_steps + 1,
               AUVMPC_CGMRES_NZ);
     }
-    track("solver.op_z0", "cgmres", s->op_z0, AUVMPC_CGMRES_NZ, 1);
-    track1("solver.op_time", "cgmres", s->op_time);
+    track("solver.work.op_z0", "cgmres", wk->op_z0, AUVMPC_CGMRES_NZ, 1);
+    track1("solver.work.op_time", "cgmres", wk->op_time);
     for (i = 0; i < s->settings.horizon_steps; ++i) {
-        const auvmpc_model_kinetics_point *p = &s->points[i];
+        const auvmpc_model_kinetics_point *p = &wk->points[i];
         track("points.nu", "kinetics point", p->nu, 3, 1);
         track1("points.tanh10u", "kinetics point", p->tanh10u);
         track1("points.uf2", "kinetics point", p->uf2);
@@ -218,15 +218,17 @@ static void scan(const auvmpc_autopilot *ap, const auvmpc_real x[AUVMPC_NX],
     track1("model.c_* (coriolis/munk)", "model constant", ap->model.c_ur);
     track1("model.c_* (coriolis/munk)", "model constant", ap->model.c_nur);
     track1("model.c_* (coriolis/munk)", "model constant", ap->model.c_munk);
-    /* the costates and the optimality function at the updated solution */
-    memcpy(&probe, s, sizeof probe);
+    /* the costates and the optimality function at the updated solution, for the step's
+     * reference (the one the update tracked) */
+    ref.surge_speed = out->surge_speed_d;
+    ref.heading = out->psi_d;
+    ref.thrust = out->thrust_nominal;
     {
         auvmpc_real norm;
-        if (auvmpc_cgmres_optimality(&probe, t, x, &s->ref, values, &norm) ==
-            AUVMPC_STATUS_OK) {
+        if (auvmpc_cgmres_optimality(s, &probe, t, x, &ref, values, &norm) == AUVMPC_STATUS_OK) {
             track("optimality F (9N rows)", "auvmpc_cgmres_optimality", values,
                   9 * s->settings.horizon_steps, 1);
-            sweep_costates(&probe, t);
+            sweep_costates(s, &probe, &ref, t);
         }
     }
 }

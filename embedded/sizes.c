@@ -8,6 +8,8 @@
 #define AUVMPC_SIZES(X)                                                                        \
     X(auvmpc_model)                                                                            \
     X(auvmpc_cgmres)                                                                           \
+    X(auvmpc_cgmres_solution)                                                                  \
+    X(auvmpc_cgmres_work)                                                                      \
     X(auvmpc_gmres_workspace)                                                                  \
     X(auvmpc_guidance_manager)                                                                 \
     X(auvmpc_schedule)                                                                        \

@@ -248,6 +248,7 @@ typedef struct world {
 /* Large objects are static: the autopilot alone is tens of kilobytes. */
 static world W;
 static auvmpc_cgmres solver_copy, solver_trial;
+static auvmpc_cgmres_work inspect_work; /* the inspection calls' scratch (cgmres.h) */
 static auvmpc_autopilot autopilot_copy, autopilot_trial;
 static const auvmpc_model zero_model;
 static const auvmpc_cgmres zero_solver;
@@ -647,7 +648,7 @@ static void check_solver_output(const auvmpc_cgmres_output *o, const auvmpc_mode
     CHECK(o->step_fraction > AUVMPC_R(0.0) && o->step_fraction <= AUVMPC_R(1.0));
     CHECK(o->saturated >= 0 && o->saturated <= 7);
     CHECK(o->f_evaluations >= 0 && o->gmres_iterations >= 0);
-    CHECK(o->status == s);
+    CHECK(o->status == (int)s);
     CHECK(s != AUVMPC_STATUS_SATURATED || o->saturated != 0);
 }
 
@@ -666,20 +667,6 @@ static void rd_reference(reader *r, auvmpc_cgmres_reference *ref)
     ref->surge_speed = rd_real(r, AUVMPC_R(1.6));
     ref->heading = rd_real(r, AUVMPC_R(0.4));
     ref->thrust = rd_real(r, AUVMPC_R(60.0));
-}
-
-/* The solver's persistent state: what an update carries to the next. The rest of the struct
- * (sweep and GMRES scratch, the operator context, the reference of the latest call) is
- * overwritten by every call before it is read. */
-static int solver_state_same(const auvmpc_cgmres *a, const auvmpc_cgmres *b)
-{
-    return SAME(a->model, b->model) && SAME(a->settings, b->settings) &&
-           SAME(a->centre, b->centre) && SAME(a->half_range, b->half_range) &&
-           SAME(a->row_scale, b->row_scale) && SAME(a->barrier, b->barrier) &&
-           SAME(a->u, b->u) && SAME(a->w, b->w) && SAME(a->mu, b->mu) &&
-           SAME(a->u_rate, b->u_rate) && SAME(a->t0, b->t0) &&
-           SAME(a->last_inputs, b->last_inputs) && a->bad_updates == b->bad_updates &&
-           SAME(a->last_step_fraction, b->last_step_fraction) && a->magic == b->magic;
 }
 
 /* Initialize (or, once initialised, update) with arguments from the input. */
@@ -744,6 +731,7 @@ static void op_solver_settings(reader *r)
 {
     auvmpc_cgmres_settings s = W.solver_settings, s_copy;
     const auvmpc_model *m = pick_model(r);
+    auvmpc_status_detail detail;
     auvmpc_status v, status;
     int i;
     const int changes = 1 + (int)(rd_byte(r) % 3u);
@@ -751,8 +739,17 @@ static void op_solver_settings(reader *r)
     for (i = 0; i < changes; ++i) {
         mutate_solver_settings(r, &s);
     }
-    v = auvmpc_cgmres_settings_validate(&s);
+    memset(&detail, 0x5a, sizeof detail);
+    v = auvmpc_cgmres_settings_validate(&s, &detail);
     EXPECT(v, ST(OK) | ST(NON_FINITE) | ST(OUT_OF_DOMAIN));
+    /* the detail names a cgmres field and a rule exactly when the settings are refused */
+    if (v == AUVMPC_STATUS_OK) {
+        CHECK(detail.field == AUVMPC_FIELD_NONE && detail.rule == AUVMPC_RULE_NONE);
+    } else {
+        CHECK(detail.field >= AUVMPC_FIELD_CGMRES_TERMINAL_WEIGHT &&
+              detail.field <= AUVMPC_FIELD_CGMRES_DIVERGENCE_UPDATES);
+        CHECK((v == AUVMPC_STATUS_NON_FINITE) == (detail.rule == AUVMPC_RULE_FINITE));
+    }
     memset(&solver_trial, 0x5a, sizeof solver_trial);
     solver_copy = solver_trial;
     status = auvmpc_cgmres_init(&solver_trial, m, &s);
@@ -772,11 +769,11 @@ static void op_solver_settings(reader *r)
     status = auvmpc_cgmres_settings_default((auvmpc_preset)preset, &s);
     if (preset == 0 || preset == 1) {
         CHECK(status == AUVMPC_STATUS_OK);
-        CHECK(auvmpc_cgmres_settings_validate(&s) == AUVMPC_STATUS_OK);
+        CHECK(auvmpc_cgmres_settings_validate(&s, NULL) == AUVMPC_STATUS_OK);
     } else {
         CHECK(status == AUVMPC_STATUS_INVALID_ARGUMENT && SAME(s, s_copy));
     }
-    CHECK(auvmpc_cgmres_settings_validate(NULL) == AUVMPC_STATUS_INVALID_ARGUMENT);
+    CHECK(auvmpc_cgmres_settings_validate(NULL, &detail) == AUVMPC_STATUS_INVALID_ARGUMENT);
     CHECK(auvmpc_cgmres_init(NULL, &W.model, &W.solver_settings) ==
           AUVMPC_STATUS_INVALID_ARGUMENT);
 }
@@ -859,7 +856,7 @@ static void op_solver_inspect(reader *r)
         memcpy(values_copy, values, sizeof values);
         memset(&norm, 0x5a, sizeof norm);
         norm_copy = norm;
-        s = auvmpc_cgmres_optimality(sv, t, x, &ref, with_values ? values : NULL, &norm);
+        s = auvmpc_cgmres_optimality(sv, &inspect_work, t, x, &ref, with_values ? values : NULL, &norm);
         EXPECT(s, ST(OK) | REJECTS);
         if (s == AUVMPC_STATUS_OK) {
             CHECK(finite(norm) && norm >= AUVMPC_R(0.0));
@@ -873,19 +870,19 @@ static void op_solver_inspect(reader *r)
     case 3: /* cost */
         memset(&value, 0x5a, sizeof value);
         value_copy = value;
-        s = auvmpc_cgmres_cost(sv, rd_real(r, W.t), x, &ref, &value);
+        s = auvmpc_cgmres_cost(sv, &inspect_work, rd_real(r, W.t), x, &ref, &value);
         EXPECT(s, ST(OK) | REJECTS);
         CHECK(s == AUVMPC_STATUS_OK ? finite(value) : SAME(value, value_copy));
-        CHECK(auvmpc_cgmres_cost(sv, W.t, W.x, &ref, NULL) != AUVMPC_STATUS_OK);
+        CHECK(auvmpc_cgmres_cost(sv, &inspect_work, W.t, W.x, &ref, NULL) != AUVMPC_STATUS_OK);
         break;
     default: /* product */
         for (k = 0; k < AUVMPC_GMRES_DIM_MAX; ++k) {
             b[k] = k < 6 ? rd_real(r, AUVMPC_R(0.1)) : AUVMPC_R(0.01) * (auvmpc_real)(k % 5);
         }
-        s = auvmpc_cgmres_product(sv, rd_real(r, W.t), x, &ref, b, a);
+        s = auvmpc_cgmres_product(sv, &inspect_work, rd_real(r, W.t), x, &ref, b, a);
         EXPECT(s, ST(OK) | REJECTS);
-        CHECK(auvmpc_cgmres_product(sv, W.t, W.x, &ref, b, NULL) != AUVMPC_STATUS_OK);
-        CHECK(auvmpc_cgmres_product(sv, W.t, W.x, &ref, NULL, a) != AUVMPC_STATUS_OK);
+        CHECK(auvmpc_cgmres_product(sv, &inspect_work, W.t, W.x, &ref, b, NULL) != AUVMPC_STATUS_OK);
+        CHECK(auvmpc_cgmres_product(sv, &inspect_work, W.t, W.x, &ref, NULL, a) != AUVMPC_STATUS_OK);
         if (s == AUVMPC_STATUS_OK) {
             CHECK(memcmp(&a[n], &a_copy[n], sizeof a[0]) == 0);
         } else {
@@ -893,9 +890,10 @@ static void op_solver_inspect(reader *r)
         }
         break;
     }
-    /* optimality, cost and product may fail after computing (NON_FINITE): scratch used */
-    if (is_rejection(s) && sv != NULL) {
-        CHECK(solver_state_same(sv, &solver_copy));
+    /* get, optimality, cost and product read the solver only, whatever they return: their
+     * scratch is inspect_work */
+    if (sv != NULL) {
+        CHECK(memcmp(sv, &solver_copy, sizeof *sv) == 0);
     }
 }
 
@@ -911,7 +909,8 @@ static void op_corrupt_solver(reader *r)
     ensure_started();
     for (k = 0; k < count && k < 8; ++k) {
         const int at = rd_int(r, 0, 3 * W.solver.settings.horizon_steps - 1);
-        auvmpc_real *array = which == 0 ? W.solver.u : (which == 1 ? W.solver.w : W.solver.mu);
+        auvmpc_cgmres_solution *sol = &W.solver.solution;
+        auvmpc_real *array = which == 0 ? sol->u : (which == 1 ? sol->w : sol->mu);
         auvmpc_real v;
         if (at < 0 || at >= 3 * W.solver.settings.horizon_steps) {
             continue;

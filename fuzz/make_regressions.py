@@ -43,17 +43,17 @@ REGRESSIONS = {
         7,          # matrix generator seed
         0, TYPICAL, 1, TYPICAL, 2, TYPICAL, 3, TYPICAL,  # four matrix edits, unchanged
     ] + [TYPICAL] * 9,  # b = 1 (5 values) and x = 0 (4 values), interleaved
-    # cgmres.c: auvmpc_cgmres_cost wrote *cost, then returned NON_FINITE.
+    # cgmres_inspect.c (then cgmres.c): auvmpc_cgmres_cost wrote *cost, then returned NON_FINITE.
     "cgmres-cost-written-on-non-finite": [
         BASELINE, SOLVER_INSPECT, 3,  # which: cost
         0,                            # the world's solver
     ] + HUGE_SURGE_STATE + TYPICAL_REFERENCE + [TYPICAL],  # t
-    # cgmres.c: auvmpc_cgmres_optimality returned OK with a NaN norm.
+    # cgmres_inspect.c (then cgmres.c): auvmpc_cgmres_optimality returned OK with a NaN norm.
     "cgmres-optimality-ok-with-non-finite-norm": [
         BASELINE, SOLVER_INSPECT, 2,  # which: optimality
         0,
     ] + HUGE_SURGE_STATE + TYPICAL_REFERENCE + [TYPICAL, 1],  # t, with values
-    # cgmres.c: auvmpc_cgmres_start reported a NaN residual (AUVMPC_BIG documented).
+    # cgmres_start.c (then cgmres.c): auvmpc_cgmres_start reported a NaN residual (AUVMPC_BIG documented).
     "cgmres-initialize-reports-non-finite-residual": [
         BASELINE, SOLVER_INIT,
         0,        # the world's solver
@@ -85,7 +85,7 @@ REGRESSIONS = {
         NAN,  # ... NaN
         3,    # no measurement fault
     ],
-    # cgmres.c: auvmpc_cgmres_set_solution took a subnormal dummy (> 0) whose multiplier
+    # cgmres_inspect.c (then cgmres.c): auvmpc_cgmres_set_solution took a subnormal dummy (> 0) whose multiplier
     # 1 / (2 w) is inf, with OK; a get then returned the inf.
     "cgmres-set-solution-subnormal-dummy": [
         BASELINE, SOLVER_INSPECT, 1,  # which: set

@@ -128,7 +128,7 @@ def library_limits(native: Any) -> Limits:
         return int(dict(native.ffi.typeof(struct).fields)[member].type.length)
 
     return Limits(waypoints_max=length("auvmpc_guidance_manager", "waypoints"),
-                  horizon_steps_max=length("auvmpc_cgmres", "points"),
+                  horizon_steps_max=length("auvmpc_cgmres_work", "points"),
                   kmax_max=length("auvmpc_gmres_workspace", "givens_cos"))
 
 

@@ -38,6 +38,7 @@ import numpy as np
 from pyharness import params as params_module
 from pyharness.mission import Mission, MissionError, library_limits
 from pyharness.native import AuvmpcError, Native, load
+from pyharness.solver import settings_refusal
 
 LAW_CODES = {"los": "AUVMPC_GUIDANCE_LOS", "pp": "AUVMPC_GUIDANCE_PURE_PURSUIT"}
 PRESET_CODES = {"default": "AUVMPC_PRESET_DEFAULT", "paper": "AUVMPC_PRESET_PAPER"}
@@ -224,11 +225,17 @@ def _check_settings(native: Native, mission: Mission, settings: Any) -> None:
               ("auvmpc_schedule_settings_validate", "schedule"),
               ("auvmpc_cgmres_settings_validate", "solver"))
     for function, group in checks:
-        status = native.status(function, native.ffi.addressof(settings, group))
+        where = ""
+        if group == "solver":  # this validator names the refused field and rule
+            refusal = settings_refusal(native, native.ffi.addressof(settings, group))
+            status = native.lib.AUVMPC_STATUS_OK if refusal is None else refusal.code
+            where = "" if refusal is None else f"; {refusal}"
+        else:
+            status = native.status(function, native.ffi.addressof(settings, group))
         if status != native.lib.AUVMPC_STATUS_OK:
             raise MissionError(mission.file, "controller", f"{group} settings rejected by the "
                                f"{native.real} library ({function}: "
-                               f"{native.status_name(status)})")
+                               f"{native.status_name(status)}{where})")
 
 
 def _sim_settings(native: Native, mission: Mission) -> Any:

@@ -93,12 +93,69 @@ def settings_dict(native: Native, settings: SettingsSource = None,
     return _to_dict(native.ffi, settings_struct(native, settings, preset))
 
 
+@dataclass(frozen=True)
+class Refusal:
+    """What ``auvmpc_cgmres_settings_validate`` refused (``auvmpc_status_detail``): the status
+    name, the field ("cgmres.horizon_steps"), the rule's text with its bounds filled in
+    ("must be in [1, 32]"), the weight component (or -1), the bounds and the status code."""
+
+    status: str
+    field: str
+    rule: str
+    index: int
+    low: float
+    high: float
+    code: int
+
+    def __str__(self) -> str:
+        where = f"{self.field}[{self.index}]" if self.index >= 0 else self.field
+        return f"{where} {self.rule} ({self.status})"
+
+
+class SettingsError(AuvmpcError):
+    """The C validator refused a setting; ``refusal`` names the field and the rule."""
+
+    def __init__(self, status_code: int, function: str, refusal: Refusal) -> None:
+        super().__init__(status_code, refusal.status, function)
+        self.refusal = refusal
+        self.args = (f"{function} refused {refusal}",)
+
+
+def _refusal(native: Native, status: int, detail: Any) -> Refusal:
+    lib, ffi = native.lib, native.ffi
+    low, high = float(detail.low), float(detail.high)
+    rule = ffi.string(lib.auvmpc_status_rule_text(detail.rule)).decode()
+    rule = rule.replace("low", f"{low:g}").replace("high", f"{high:g}")
+    return Refusal(status=native.status_name(status),
+                   field=ffi.string(lib.auvmpc_status_field_name(detail.field)).decode(),
+                   rule=rule, index=int(detail.index), low=low, high=high, code=int(status))
+
+
+def settings_refusal(native: Native, settings: SettingsSource = None,
+                     preset: str = "default") -> Refusal | None:
+    """None if ``auvmpc_cgmres_settings_validate`` accepts the preset with @p settings, else
+    the first field it refused (declaration order) and why."""
+    detail = native.ffi.new("auvmpc_status_detail *")
+    status = native.status("auvmpc_cgmres_settings_validate",
+                           settings_struct(native, settings, preset), detail)
+    return None if status == native.lib.AUVMPC_STATUS_OK else _refusal(native, status, detail)
+
+
+def check_settings(native: Native, settings: SettingsSource = None,
+                   preset: str = "default") -> None:
+    """Raises SettingsError, naming the field and the rule, unless the settings are valid."""
+    detail = native.ffi.new("auvmpc_status_detail *")
+    function = "auvmpc_cgmres_settings_validate"
+    status = native.status(function, settings_struct(native, settings, preset), detail)
+    if status != native.lib.AUVMPC_STATUS_OK:
+        raise SettingsError(status, function, _refusal(native, status, detail))
+
+
 def validate_settings(native: Native, settings: SettingsSource = None,
                       preset: str = "default") -> str:
     """Status name of ``auvmpc_cgmres_settings_validate`` for the preset with @p settings."""
-    status = native.status("auvmpc_cgmres_settings_validate",
-                           settings_struct(native, settings, preset))
-    return native.status_name(status)
+    refusal = settings_refusal(native, settings, preset)
+    return "ok" if refusal is None else refusal.status
 
 
 # ---- results ------------------------------------------------------------------------------
@@ -147,8 +204,8 @@ def array_length(native: Native, struct: str, field: str) -> int:
 def limits(native: Native) -> dict[str, int]:
     """Compile-time sizes of the library: N_MAX, GMRES_DIM_MAX and KMAX_MAX."""
     kmax = array_length(native, "auvmpc_gmres_workspace", "givens_cos")
-    dim = array_length(native, "auvmpc_cgmres", "u")
-    return {"N_MAX": array_length(native, "auvmpc_cgmres", "points"), "GMRES_DIM_MAX": dim,
+    dim = array_length(native, "auvmpc_cgmres_solution", "u")
+    return {"N_MAX": array_length(native, "auvmpc_cgmres_work", "points"), "GMRES_DIM_MAX": dim,
             "KMAX_MAX": kmax}
 
 
@@ -158,7 +215,11 @@ class Solver:
     """An ``auvmpc_cgmres`` of one real type with array-in, array-out methods.
 
     Statuses that report an outcome rather than a failure ("not_converged", "saturated",
-    "recovered", "diverged") are returned in the Output; other statuses raise AuvmpcError."""
+    "recovered", "diverged") are returned in the Output; other statuses raise AuvmpcError
+    (SettingsError, naming the field and the rule, for settings the library refuses).
+
+    The inspection calls (optimality, cost, product) run their sweeps in ``self.work``, an
+    ``auvmpc_cgmres_work`` of their own: they leave the solver's bytes as they were."""
 
     INFORMATIVE = ("AUVMPC_STATUS_NOT_CONVERGED", "AUVMPC_STATUS_SATURATED",
                    "AUVMPC_STATUS_RECOVERED", "AUVMPC_STATUS_DIVERGED")
@@ -169,6 +230,7 @@ class Solver:
         self.model = model
         self.settings = settings_struct(native, settings, preset)
         self.ptr = native.ffi.new("auvmpc_cgmres *")  # tens of KB: heap, not the stack
+        self.work = native.ffi.new("auvmpc_cgmres_work *")  # scratch of the inspection calls
         self._accept = [getattr(native.lib, name) for name in self.INFORMATIVE]
         self.init()
 
@@ -180,6 +242,7 @@ class Solver:
                 _apply(self.native.ffi, self.settings, settings, "settings")
             else:
                 self.settings = settings_struct(self.native, settings)
+        check_settings(self.native, self.settings)
         self.native.call("auvmpc_cgmres_init", self.ptr, self.model.ptr, self.settings)
 
     # ---- sizes and scalings -------------------------------------------------------------
@@ -195,11 +258,11 @@ class Solver:
 
     @property
     def centre(self) -> np.ndarray:
-        return self.native.to_numpy(self.ptr.centre).astype(np.float64)
+        return self.native.to_numpy(self.ptr.scaling.centre).astype(np.float64)
 
     @property
     def half_range(self) -> np.ndarray:
-        return self.native.to_numpy(self.ptr.half_range).astype(np.float64)
+        return self.native.to_numpy(self.ptr.scaling.half_range).astype(np.float64)
 
     def weights(self) -> dict[str, Any]:
         """The weights the solver was set up with (a dict of floats and lists)."""
@@ -252,14 +315,15 @@ class Solver:
         """(F as N x 9: stationarity, dummy and constraint rows of each step; ||F||)."""
         n = self.native
         values, norm = n.empty(3 * NU * self.steps), n.ffi.new("auvmpc_real *")
-        n.call("auvmpc_cgmres_optimality", self.ptr, t, self._state(x), self._ref(ref), values,
-               norm)
+        n.call("auvmpc_cgmres_optimality", self.ptr, self.work, t, self._state(x), self._ref(ref),
+               values, norm)
         return n.to_numpy(values, (self.steps, 3 * NU)), float(norm[0])
 
     def cost(self, t: float, x: Any, ref: Reference) -> float:
         """The discretised objective at the current solution (raw units)."""
         value = self.native.ffi.new("auvmpc_real *")
-        self.native.call("auvmpc_cgmres_cost", self.ptr, t, self._state(x), self._ref(ref), value)
+        self.native.call("auvmpc_cgmres_cost", self.ptr, self.work, t, self._state(x),
+                         self._ref(ref), value)
         return float(value[0])
 
     def product(self, t: float, x: Any, ref: Reference, v: Any) -> np.ndarray:
@@ -267,7 +331,7 @@ class Solver:
         n = self.native
         count = NU * self.steps
         out = n.empty(count)
-        n.call("auvmpc_cgmres_product", self.ptr, t, self._state(x), self._ref(ref),
+        n.call("auvmpc_cgmres_product", self.ptr, self.work, t, self._state(x), self._ref(ref),
                n.reals(v, count), out)
         return n.to_numpy(out)
 
@@ -291,7 +355,7 @@ class Solver:
         return (u - self.centre) / h, w / h, mu * h / r
 
     def newton_rhs(self, t: float, x: Any, ref: Reference) -> np.ndarray:
-        """The condensed Newton right-hand side of csrc/cgmres.c at the current solution,
+        """The condensed Newton right-hand side of csrc/cgmres_ocp.c at the current solution,
         -F_u + a uh (F_w / wh - mu~ F_c / wh^2), N x 3: the distance to the solution of F = 0 is
         about ||A^-1|| times its norm."""
         uh, wh, mt = self.normalised()
@@ -315,8 +379,10 @@ class Solver:
         if function in ("start", "update"):
             args.append(n.ffi.new("auvmpc_cgmres_output *"))
         elif function == "optimality":
+            args.insert(1, self.work)
             args += [n.empty(3 * NU * self.steps), n.ffi.new("auvmpc_real *")]
         elif function == "cost":
+            args.insert(1, self.work)
             args.append(n.ffi.new("auvmpc_real *"))
         else:
             raise ValueError(f"unknown function {function!r}")
@@ -348,5 +414,6 @@ def gmres_dense(native: Native, A: Any, b: Any, x0: Any, kmax: int,
 
 
 __all__ = ["Output", "GmresReport", "Solver", "gmres_dense", "settings_struct", "settings_dict",
-           "validate_settings", "limits", "array_length", "PRESETS", "SATURATED_BITS",
+           "validate_settings", "settings_refusal", "check_settings", "Refusal",
+           "SettingsError", "limits", "array_length", "PRESETS", "SATURATED_BITS",
            "AuvmpcError"]

@@ -88,42 +88,70 @@ typedef struct auvmpc_cgmres_output {
     int saturated;                  /**< AUVMPC_SATURATED_* bits: a command was clamped */
     int f_evaluations;              /**< optimality-function evaluations in this update */
     int gmres_iterations;           /**< Krylov iterations in this update */
-    auvmpc_status status;           /**< the status the update returned */
+    int status;                     /**< an auvmpc_status: the one the call returned (an int:
+                                         the size of an enum depends on -fshort-enums) */
 } auvmpc_cgmres_output;
+
+/** Scaling of the unknowns and rows (see the file comment), fixed by auvmpc_cgmres_init from
+ *  the model's bounds and the weights. */
+typedef struct auvmpc_cgmres_scaling {
+    auvmpc_real centre[AUVMPC_NU];       /**< c_j */
+    auvmpc_real half_range[AUVMPC_NU];   /**< h_j */
+    auvmpc_real row_scale[AUVMPC_NU];    /**< 1 / s_j */
+    auvmpc_real barrier[AUVMPC_NU];      /**< a_j = r_j h_j / s_j */
+} auvmpc_cgmres_scaling;
+
+/** The solution the solver carries from one update to the next, normalised (3 values per
+ *  horizon step, step-major). */
+typedef struct auvmpc_cgmres_solution {
+    auvmpc_real u[AUVMPC_GMRES_DIM_MAX];      /**< inputs uh */
+    auvmpc_real w[AUVMPC_GMRES_DIM_MAX];      /**< dummies wh */
+    auvmpc_real mu[AUVMPC_GMRES_DIM_MAX];     /**< multipliers mu~ */
+    auvmpc_real u_rate[AUVMPC_GMRES_DIM_MAX]; /**< input rates dU/dt of the last update */
+    auvmpc_real last_inputs[AUVMPC_NU];       /**< last command returned (held on failure) */
+    int has_solution;                         /**< 1 after auvmpc_cgmres_start or set_solution */
+} auvmpc_cgmres_solution;
+
+/** Scratch of the sweeps and of one linear solve; nothing in it survives a call. The update
+ *  path uses the solver's own; the inspection calls take one from the caller, so that they
+ *  leave the solver as it was.
+ *
+ *  Two phases reuse buffers whose first content is dead by then (no extra RAM for them):
+ *  - advance (cgmres_update.c): the dummy step dt wdot is held in g_probe and the
+ *    multiplier step dt mudot in rhs, once the rates are solved;
+ *  - a Newton iteration (cgmres_start.c): the iterate to backtrack to is saved in rhs (inputs),
+ *    diag (dummies) and g_shift (multipliers), once the direction is solved. */
+typedef struct auvmpc_cgmres_work {
+    auvmpc_real g_base[AUVMPC_GMRES_DIM_MAX];  /**< G at (U, x, t) */
+    auvmpc_real g_shift[AUVMPC_GMRES_DIM_MAX]; /**< G at (U, x + h xdot, t + h): the operator's
+                                                    base point */
+    auvmpc_real g_probe[AUVMPC_GMRES_DIM_MAX]; /**< G at a probe point U + h v */
+    auvmpc_real u_probe[AUVMPC_GMRES_DIM_MAX]; /**< the probe point U + h v */
+    auvmpc_real rhs[AUVMPC_GMRES_DIM_MAX];     /**< right-hand side of the condensed system */
+    auvmpc_real diag[AUVMPC_GMRES_DIM_MAX];    /**< condensed constraint curvature */
+    auvmpc_real z[(AUVMPC_N_MAX + 1) * AUVMPC_CGMRES_NZ]; /**< predicted reduced states */
+    auvmpc_model_kinetics_point points[AUVMPC_N_MAX];     /**< kinetics of the forward sweep */
+    auvmpc_gmres_workspace gmres;
+    auvmpc_real op_z0[AUVMPC_CGMRES_NZ]; /**< initial reduced state of the operator */
+    auvmpc_real op_time;                 /**< time of the operator */
+} auvmpc_cgmres_work;
+
+/** Counters and clocks of the solver. */
+typedef struct auvmpc_cgmres_info {
+    auvmpc_real t0;                 /**< time of start-up (horizon growth) */
+    auvmpc_real last_step_fraction; /**< fraction of the Euler step the last update took */
+    int bad_updates;                /**< consecutive updates above divergence_residual */
+    int f_evaluations;              /**< optimality-function evaluations since init */
+} auvmpc_cgmres_info;
 
 /** Solver state and workspace: caller-owned, sized by AUVMPC_N_MAX and AUVMPC_KMAX_MAX. */
 typedef struct auvmpc_cgmres {
     auvmpc_model model;
     auvmpc_cgmres_settings settings;
-    auvmpc_real centre[AUVMPC_NU];       /**< c_j */
-    auvmpc_real half_range[AUVMPC_NU];   /**< h_j */
-    auvmpc_real row_scale[AUVMPC_NU];    /**< 1 / s_j */
-    auvmpc_real barrier[AUVMPC_NU];      /**< a_j = r_j h_j / s_j */
-    /* the solution, normalised: inputs, dummies, multipliers, and the input rates */
-    auvmpc_real u[AUVMPC_GMRES_DIM_MAX];
-    auvmpc_real w[AUVMPC_GMRES_DIM_MAX];
-    auvmpc_real mu[AUVMPC_GMRES_DIM_MAX];
-    auvmpc_real u_rate[AUVMPC_GMRES_DIM_MAX];
-    /* scratch of one update */
-    auvmpc_real g_base[AUVMPC_GMRES_DIM_MAX];    /**< G at (U, x, t) */
-    auvmpc_real g_shift[AUVMPC_GMRES_DIM_MAX];   /**< G at (U, x + h xdot, t + h) */
-    auvmpc_real g_probe[AUVMPC_GMRES_DIM_MAX];   /**< G at a probe point */
-    auvmpc_real u_probe[AUVMPC_GMRES_DIM_MAX];
-    auvmpc_real rhs[AUVMPC_GMRES_DIM_MAX];
-    auvmpc_real diag[AUVMPC_GMRES_DIM_MAX];      /**< condensed constraint curvature */
-    auvmpc_real z[(AUVMPC_N_MAX + 1) * AUVMPC_CGMRES_NZ];
-    auvmpc_model_kinetics_point points[AUVMPC_N_MAX];
-    auvmpc_gmres_workspace gmres;
-    /* context of the operator of the current linear solve */
-    auvmpc_real op_z0[AUVMPC_CGMRES_NZ];
-    auvmpc_real op_time;
-    auvmpc_cgmres_reference ref;
-    auvmpc_real t0;                      /**< time of initialisation (horizon growth) */
-    auvmpc_real last_inputs[AUVMPC_NU];  /**< last command returned (held on failure) */
-    int bad_updates;                     /**< consecutive updates above divergence_residual */
-    auvmpc_real last_step_fraction;      /**< fraction of the Euler step the last update took */
-    int f_evaluations;
-    int has_solution;                    /**< 1 after initialize or set_solution */
+    auvmpc_cgmres_scaling scaling;
+    auvmpc_cgmres_solution solution;
+    auvmpc_cgmres_work work;
+    auvmpc_cgmres_info info;
     unsigned int magic;
 } auvmpc_cgmres;
 
@@ -133,11 +161,17 @@ typedef struct auvmpc_cgmres {
 auvmpc_status auvmpc_cgmres_settings_default(auvmpc_preset preset,
                                             auvmpc_cgmres_settings *settings);
 
-/** Checks settings against the model's compile-time limits (see the field comments). */
-auvmpc_status auvmpc_cgmres_settings_validate(const auvmpc_cgmres_settings *settings);
+/** Checks settings against the model's compile-time limits (see the field comments), field
+ *  by field in declaration order. NON_FINITE for a non-finite value, OUT_OF_DOMAIN for a value
+ *  outside its domain, INVALID_ARGUMENT for NULL settings. @p detail (may be NULL) receives
+ *  the first refused field (AUVMPC_FIELD_CGMRES_*), its rule, the weight component as index
+ *  and the bounds of a range rule; FIELD_NONE on success. */
+auvmpc_status auvmpc_cgmres_settings_validate(const auvmpc_cgmres_settings *settings,
+                                              auvmpc_status_detail *detail);
 
 /** Validates, copies model and settings into @p solver and marks it uninitialised; the first
- *  auvmpc_cgmres_start() must follow. On error @p solver is untouched. */
+ *  auvmpc_cgmres_start() must follow. NOT_INITIALIZED if @p model did not come from
+ *  auvmpc_model_init(). On error @p solver is untouched. */
 auvmpc_status auvmpc_cgmres_init(auvmpc_cgmres *solver, const auvmpc_model *model,
                                   const auvmpc_cgmres_settings *settings);
 
@@ -172,23 +206,30 @@ auvmpc_status auvmpc_cgmres_set_solution(auvmpc_cgmres *solver, const auvmpc_rea
                                          const auvmpc_real *dummies,
                                          const auvmpc_real *multipliers);
 
+/* The three calls below evaluate the problem at (t, x, reference) with the current solution.
+ * They read the solver and change nothing in it: the sweeps run in @p work, scratch the caller
+ * provides (any auvmpc_cgmres_work: its content on entry is ignored, on return unspecified).
+ * It is large (about the solver's size less the model), so give it static storage on a
+ * microcontroller, or heap memory on a host. */
+
 /** The normalised optimality function F (9N values: per step the 3 stationarity rows, then the
  *  3 dummy rows, then the 3 constraint rows) at the current solution, and its norm. */
-auvmpc_status auvmpc_cgmres_optimality(auvmpc_cgmres *solver, auvmpc_real t,
-                                       const auvmpc_real x[AUVMPC_NX],
+auvmpc_status auvmpc_cgmres_optimality(const auvmpc_cgmres *solver, auvmpc_cgmres_work *work,
+                                       auvmpc_real t, const auvmpc_real x[AUVMPC_NX],
                                        const auvmpc_cgmres_reference *reference,
                                        auvmpc_real *values, auvmpc_real *norm);
 
-/** The discretised objective at the current solution (raw units, dummy terms included). */
-auvmpc_status auvmpc_cgmres_cost(auvmpc_cgmres *solver, auvmpc_real t,
-                                 const auvmpc_real x[AUVMPC_NX],
+/** The discretised objective (Eq. 8) at the current solution (raw units, dummy terms
+ *  included). */
+auvmpc_status auvmpc_cgmres_cost(const auvmpc_cgmres *solver, auvmpc_cgmres_work *work,
+                                 auvmpc_real t, const auvmpc_real x[AUVMPC_NX],
                                  const auvmpc_cgmres_reference *reference, auvmpc_real *cost);
 
 /** The condensed matrix-free product A v of the continuation's linear system at (x, t): the
  *  forward-difference directional derivative of the normalised stationarity rows plus the
  *  condensed constraint curvature. @p v and @p out hold 3N values. */
-auvmpc_status auvmpc_cgmres_product(auvmpc_cgmres *solver, auvmpc_real t,
-                                    const auvmpc_real x[AUVMPC_NX],
+auvmpc_status auvmpc_cgmres_product(const auvmpc_cgmres *solver, auvmpc_cgmres_work *work,
+                                    auvmpc_real t, const auvmpc_real x[AUVMPC_NX],
                                     const auvmpc_cgmres_reference *reference,
                                     const auvmpc_real *v, auvmpc_real *out);
 

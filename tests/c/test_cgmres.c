@@ -1,4 +1,5 @@
-/* C/GMRES solver: start-up, closed-loop heading step, bounds, bad input. */
+/* C/GMRES solver: start-up, closed-loop heading step, bounds, bad input, the settings rules,
+ * unchecked models, and inspection that leaves the solver as it was. */
 #include <string.h>
 
 #include "auvmpc/c_auv4_surrogate.h"
@@ -95,13 +96,13 @@ static void test_rejects_bad_input(const auvmpc_model *model)
     volatile auvmpc_real zero = 0;
     CHECK_STATUS(auvmpc_cgmres_settings_default(AUVMPC_PRESET_PAPER, &set), AUVMPC_STATUS_OK);
     set.zeta = AUVMPC_R(2.0) / set.sampling_time;
-    CHECK_STATUS(auvmpc_cgmres_settings_validate(&set), AUVMPC_STATUS_OUT_OF_DOMAIN);
+    CHECK_STATUS(auvmpc_cgmres_settings_validate(&set, NULL), AUVMPC_STATUS_OUT_OF_DOMAIN);
     set.zeta = AUVMPC_R(10.0);
     set.horizon_steps = AUVMPC_N_MAX + 1;
-    CHECK_STATUS(auvmpc_cgmres_settings_validate(&set), AUVMPC_STATUS_OUT_OF_DOMAIN);
+    CHECK_STATUS(auvmpc_cgmres_settings_validate(&set, NULL), AUVMPC_STATUS_OUT_OF_DOMAIN);
     set.horizon_steps = 25;
     set.weights.dummy[1] = AUVMPC_R(0.0);
-    CHECK_STATUS(auvmpc_cgmres_settings_validate(&set), AUVMPC_STATUS_OUT_OF_DOMAIN);
+    CHECK_STATUS(auvmpc_cgmres_settings_validate(&set, NULL), AUVMPC_STATUS_OUT_OF_DOMAIN);
     set.weights.dummy[1] = AUVMPC_R(10.0);
     CHECK_STATUS(auvmpc_cgmres_init(s, model, &set), AUVMPC_STATUS_OK);
     /* Set up but without a solution yet: an update has nothing to continue from. */
@@ -121,6 +122,169 @@ static void test_rejects_bad_input(const auvmpc_model *model)
     CHECK_STATUS(auvmpc_cgmres_update(NULL, 0, x, &ref, &out), AUVMPC_STATUS_INVALID_ARGUMENT);
 }
 
+/* One broken setting per case (plus one with two): the status and the detail validate reports. */
+typedef struct rule_case {
+    int field, rule, index;
+    auvmpc_status status;
+    double low, high;
+} rule_case;
+
+static void break_setting(auvmpc_cgmres_settings *s, int which, auvmpc_real nan)
+{
+    switch (which) {
+    case 0: s->weights.terminal[1] = AUVMPC_R(-1.0); break;
+    case 1: s->weights.terminal[2] = nan; break;
+    case 2: s->weights.stage[0] = AUVMPC_R(-1.0); break;
+    case 3: s->weights.thrust = AUVMPC_R(-1.0); break;
+    case 4: s->weights.rudder[1] = AUVMPC_R(-1.0); break;
+    case 5: s->weights.dummy[2] = AUVMPC_R(0.0); break;
+    case 6: s->horizon = AUVMPC_R(0.0); break;
+    case 7: s->horizon = nan; break;
+    case 8: s->horizon_steps = 0; break;
+    case 9: s->horizon_steps = AUVMPC_N_MAX + 1; break;
+    case 10: s->sampling_time = AUVMPC_R(-0.1); break;
+    case 11: s->zeta = AUVMPC_R(20.0); break; /* zeta dt = 2 */
+    case 12: s->zeta = AUVMPC_R(0.0); break;
+    case 13: s->zeta = nan; break;
+    case 14: s->horizon_growth = AUVMPC_R(-1.0); break;
+    case 15: s->kmax = 0; break;
+    case 16: s->kmax = AUVMPC_KMAX_MAX + 1; break;
+    case 17: s->gmres_tolerance = AUVMPC_R(-1.0); break;
+    case 18: s->newton_iterations = 101; break;
+    case 19: s->newton_restarts = 0; break;
+    case 20: s->newton_tolerance = AUVMPC_R(0.0); break;
+    case 21: s->divergence_residual = AUVMPC_R(-1.0); break;
+    case 22: s->divergence_updates = 0; break;
+    default: s->kmax = 0; s->horizon_steps = 0; break; /* the first in declaration order */
+    }
+}
+
+static void test_settings_rules(void)
+{
+#define OOD AUVMPC_STATUS_OUT_OF_DOMAIN
+#define NF AUVMPC_STATUS_NON_FINITE
+#define F(name) AUVMPC_FIELD_CGMRES_##name
+#define R(name) AUVMPC_RULE_##name
+    static const rule_case cases[] = {
+        {F(TERMINAL_WEIGHT), R(NON_NEGATIVE), 1, OOD, 0, 0},
+        {F(TERMINAL_WEIGHT), R(FINITE), 2, NF, 0, 0},
+        {F(STAGE_WEIGHT), R(NON_NEGATIVE), 0, OOD, 0, 0},
+        {F(THRUST_WEIGHT), R(NON_NEGATIVE), -1, OOD, 0, 0},
+        {F(RUDDER_WEIGHT), R(NON_NEGATIVE), 1, OOD, 0, 0},
+        {F(DUMMY_WEIGHT), R(POSITIVE), 2, OOD, 0, 0},
+        {F(HORIZON), R(POSITIVE), -1, OOD, 0, 0},
+        {F(HORIZON), R(FINITE), -1, NF, 0, 0},
+        {F(HORIZON_STEPS), R(CLOSED_RANGE), -1, OOD, 1, AUVMPC_N_MAX},
+        {F(HORIZON_STEPS), R(CLOSED_RANGE), -1, OOD, 1, AUVMPC_N_MAX},
+        {F(SAMPLING_TIME), R(POSITIVE), -1, OOD, 0, 0},
+        {F(ZETA), R(OPEN_RANGE), -1, OOD, 0, 20},
+        {F(ZETA), R(OPEN_RANGE), -1, OOD, 0, 20},
+        {F(ZETA), R(FINITE), -1, NF, 0, 0},
+        {F(HORIZON_GROWTH), R(NON_NEGATIVE), -1, OOD, 0, 0},
+        {F(KMAX), R(CLOSED_RANGE), -1, OOD, 1, AUVMPC_KMAX_MAX},
+        {F(KMAX), R(CLOSED_RANGE), -1, OOD, 1, AUVMPC_KMAX_MAX},
+        {F(GMRES_TOLERANCE), R(NON_NEGATIVE), -1, OOD, 0, 0},
+        {F(NEWTON_ITERATIONS), R(CLOSED_RANGE), -1, OOD, 1, 100},
+        {F(NEWTON_RESTARTS), R(CLOSED_RANGE), -1, OOD, 1, 100},
+        {F(NEWTON_TOLERANCE), R(POSITIVE), -1, OOD, 0, 0},
+        {F(DIVERGENCE_RESIDUAL), R(POSITIVE), -1, OOD, 0, 0},
+        {F(DIVERGENCE_UPDATES), R(POSITIVE), -1, OOD, 0, 0},
+        {F(HORIZON_STEPS), R(CLOSED_RANGE), -1, OOD, 1, AUVMPC_N_MAX},
+    };
+#undef OOD
+#undef NF
+#undef F
+#undef R
+    volatile auvmpc_real zero = 0;
+    const auvmpc_real nan = zero / zero;
+    auvmpc_cgmres_settings good, bad;
+    auvmpc_status_detail d;
+    int i;
+    CHECK_STATUS(auvmpc_cgmres_settings_default(AUVMPC_PRESET_PAPER, &good), AUVMPC_STATUS_OK);
+    memset(&d, 0x5a, sizeof d);
+    CHECK_STATUS(auvmpc_cgmres_settings_validate(&good, &d), AUVMPC_STATUS_OK);
+    CHECK(d.field == AUVMPC_FIELD_NONE && d.rule == AUVMPC_RULE_NONE && d.index == -1);
+    CHECK_STATUS(auvmpc_cgmres_settings_validate(NULL, &d), AUVMPC_STATUS_INVALID_ARGUMENT);
+    for (i = 0; i < (int)(sizeof cases / sizeof cases[0]); ++i) {
+        const rule_case *c = &cases[i];
+        bad = good;
+        break_setting(&bad, i, nan);
+        memset(&d, 0x5a, sizeof d);
+        CHECK_STATUS(auvmpc_cgmres_settings_validate(&bad, &d), c->status);
+        CHECK_STATUS(auvmpc_cgmres_settings_validate(&bad, NULL), c->status);
+        if (d.field != c->field || d.rule != c->rule || d.index != c->index) {
+            printf("case %d: field %s rule \"%s\" index %d\n", i,
+                   auvmpc_status_field_name(d.field), auvmpc_status_rule_text(d.rule), d.index);
+        }
+        CHECK(d.field == c->field);
+        CHECK(d.rule == c->rule);
+        CHECK(d.index == c->index);
+        CHECK_CLOSE(d.low, c->low, 1.0e-4);
+        CHECK_CLOSE(d.high, c->high, 1.0e-4);
+    }
+}
+
+/* auvmpc_cgmres_init refuses a model that never went through auvmpc_model_init, even with
+ * valid parameters copied in, and leaves the solver as it was. */
+static void test_unchecked_model(const auvmpc_model *model)
+{
+    auvmpc_cgmres *s = &solver_storage;
+    static auvmpc_cgmres before;
+    auvmpc_cgmres_settings set;
+    auvmpc_model fake;
+    CHECK_STATUS(auvmpc_cgmres_settings_default(AUVMPC_PRESET_PAPER, &set), AUVMPC_STATUS_OK);
+    memset(s, 0x5a, sizeof *s);
+    memcpy(&before, s, sizeof before);
+    memset(&fake, 0, sizeof fake);
+    CHECK_STATUS(auvmpc_model_check(&fake), AUVMPC_STATUS_NOT_INITIALIZED);
+    CHECK_STATUS(auvmpc_cgmres_init(s, &fake, &set), AUVMPC_STATUS_NOT_INITIALIZED);
+    CHECK(memcmp(s, &before, sizeof before) == 0);
+    fake.p = model->p; /* valid parameters, but no derived gains and no magic */
+    CHECK_STATUS(auvmpc_cgmres_init(s, &fake, &set), AUVMPC_STATUS_NOT_INITIALIZED);
+    CHECK(memcmp(s, &before, sizeof before) == 0);
+    CHECK_STATUS(auvmpc_model_check(NULL), AUVMPC_STATUS_INVALID_ARGUMENT);
+    CHECK_STATUS(auvmpc_model_check(model), AUVMPC_STATUS_OK);
+    CHECK_STATUS(auvmpc_cgmres_init(s, model, &set), AUVMPC_STATUS_OK);
+}
+
+/* optimality, cost and product read the solver and write only the caller's work. */
+static void test_inspection_is_const(const auvmpc_model *model)
+{
+    auvmpc_cgmres *s = &solver_storage;
+    static auvmpc_cgmres before;
+    static auvmpc_cgmres_work work;
+    static auvmpc_real values[9 * AUVMPC_N_MAX], v[3 * AUVMPC_N_MAX], av[3 * AUVMPC_N_MAX];
+    auvmpc_cgmres_settings set;
+    auvmpc_cgmres_output out;
+    auvmpc_cgmres_reference ref = {AUVMPC_R(1.8), AUVMPC_R(0.5), AUVMPC_R(127.0)};
+    auvmpc_real x[AUVMPC_NX] = {0, 0, 0, AUVMPC_R(1.8), 0, 0};
+    auvmpc_real norm = 0, cost = 0;
+    int k;
+    CHECK_STATUS(auvmpc_cgmres_settings_default(AUVMPC_PRESET_PAPER, &set), AUVMPC_STATUS_OK);
+    CHECK_STATUS(auvmpc_cgmres_init(s, model, &set), AUVMPC_STATUS_OK);
+    CHECK_STATUS(auvmpc_cgmres_start(s, 0, x, &ref, &out), AUVMPC_STATUS_OK);
+    CHECK(out.status == (int)AUVMPC_STATUS_OK);
+    CHECK_STATUS(auvmpc_cgmres_update(s, AUVMPC_R(0.1), x, &ref, &out), AUVMPC_STATUS_OK);
+    for (k = 0; k < 3 * set.horizon_steps; ++k) {
+        v[k] = AUVMPC_R(0.01) * (auvmpc_real)(k % 7);
+    }
+    memcpy(&before, s, sizeof before);
+    ref.heading = AUVMPC_R(0.7);
+    CHECK_STATUS(auvmpc_cgmres_optimality(s, &work, AUVMPC_R(0.2), x, &ref, values, &norm),
+                 AUVMPC_STATUS_OK);
+    CHECK_STATUS(auvmpc_cgmres_cost(s, &work, AUVMPC_R(0.2), x, &ref, &cost), AUVMPC_STATUS_OK);
+    CHECK_STATUS(auvmpc_cgmres_product(s, &work, AUVMPC_R(0.2), x, &ref, v, av),
+                 AUVMPC_STATUS_OK);
+    CHECK(memcmp(s, &before, sizeof before) == 0);
+    CHECK(norm > AUVMPC_R(0.0) && AUVMPC_ISFINITE(cost)); /* the dummy terms may make J < 0 */
+    CHECK_STATUS(auvmpc_cgmres_optimality(s, NULL, AUVMPC_R(0.2), x, &ref, values, &norm),
+                 AUVMPC_STATUS_INVALID_ARGUMENT);
+    CHECK_STATUS(auvmpc_cgmres_cost(s, NULL, AUVMPC_R(0.2), x, &ref, &cost),
+                 AUVMPC_STATUS_INVALID_ARGUMENT);
+    CHECK_STATUS(auvmpc_cgmres_product(s, NULL, AUVMPC_R(0.2), x, &ref, v, av),
+                 AUVMPC_STATUS_INVALID_ARGUMENT);
+}
+
 int main(void)
 {
     auvmpc_model model = make_model();
@@ -128,5 +292,8 @@ int main(void)
     test_heading_step(&model, -90.0);
     test_heading_step(&model, 179.0);
     test_rejects_bad_input(&model);
+    test_settings_rules();
+    test_unchecked_model(&model);
+    test_inspection_is_const(&model);
     return check_report("test_cgmres");
 }

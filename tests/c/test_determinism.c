@@ -204,7 +204,7 @@ static void copy_continues(const auvmpc_model *m)
     ap_c = ap_a; /* the copy ... */
     c = a;
     c.ap = &ap_c;
-    memset(&ap_a.solver.gmres, 0xff, sizeof ap_a.solver.gmres); /* ... owes nothing to scratch */
+    memset(&ap_a.solver.work, 0xff, sizeof ap_a.solver.work); /* ... owes nothing to scratch */
     for (i = 0; i < 3000; ++i) {
         vehicle_step(&a, &trace[0][i]);
         vehicle_step(&c, &trace[1][i]);

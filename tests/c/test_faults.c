@@ -370,8 +370,8 @@ static void hook_diverge(flight *f, int k, auvmpc_real t, auvmpc_autopilot_measu
     if (k == DIVERGE_STEP || k == DIVERGE_STEP + 7000) {
         int i;
         for (i = 0; i < 3 * f->ap.solver.settings.horizon_steps; ++i) {
-            f->ap.solver.u[i] = AUVMPC_R(1.0e6) * (auvmpc_real)((i % 3) - 1);
-            f->ap.solver.mu[i] = AUVMPC_R(1.0e6);
+            f->ap.solver.solution.u[i] = AUVMPC_R(1.0e6) * (auvmpc_real)((i % 3) - 1);
+            f->ap.solver.solution.mu[i] = AUVMPC_R(1.0e6);
         }
         f->marker = k;
     }

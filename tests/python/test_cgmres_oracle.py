@@ -10,8 +10,8 @@ which converges in this whole domain: it must return "ok", nothing is repeated).
 
 Agreement is judged in the normalised metric of cgmres.h, where the condensed Jacobian A of
 the C solver is well conditioned: both solutions are within kappa ||rhs|| of the exact optimum
-(first order, kappa = ||A^-1||, rhs the condensed Newton right-hand side of csrc/cgmres.c), so
-their difference is bounded by kappa (||rhs(C)|| + ||rhs(IPOPT)||) plus the rounding of the
+(first order, kappa = ||A^-1||, rhs the condensed Newton right-hand side of
+csrc/cgmres_ocp.c), so their difference is bounded by kappa (||rhs(C)|| + ||rhs(IPOPT)||) plus the rounding of the
 library's real type. The bound is computed from the residuals each solver actually left, and
 the IPOPT point is separately required to satisfy the C library's optimality conditions.
 """

@@ -7,7 +7,7 @@ against independent numerical derivatives and numpy, and its refusal of bad inpu
   (the rows are the normalised derivatives of the Hamiltonian per unit time, and the Euler
   discretisation multiplies every stage by dt).
 * The matrix-free product is the Jacobian of the stationarity rows G times v, plus the
-  condensed constraint curvature diag = 2 a mu~ (1 + uh^2 / wh^2) of csrc/cgmres.c.
+  condensed constraint curvature diag = 2 a mu~ (1 + uh^2 / wh^2) of csrc/cgmres_ocp.c.
 * The dense GMRES agrees with numpy.linalg.solve, its residual history never increases and
   its reported residual is the true one.
 
@@ -28,8 +28,8 @@ from hypothesis import strategies as st
 
 from pyharness import Model, Native, paths
 from pyharness.model import NU, NX
-from pyharness.solver import (SATURATED_BITS, Solver, gmres_dense, limits, settings_struct,
-                              validate_settings)
+from pyharness.solver import (SATURATED_BITS, SettingsError, Solver, gmres_dense, limits,
+                              settings_refusal, settings_struct, validate_settings)
 
 EXAMPLES = 40
 
@@ -397,6 +397,10 @@ def test_non_finite_arguments_change_nothing(lib: Native, model: Model, case: tu
         t = bad
     before = solver_bytes(solver)
     args: list[Any] = [solver.ptr, t, None, solver._ref(ref)]
+    state_at = 2
+    if function in ("optimality", "cost", "product"):
+        args.insert(1, solver.work)  # the inspection calls' scratch
+        state_at = 3
     out = None
     if function in ("start", "update"):
         out = ffi.new("auvmpc_cgmres_output *")
@@ -414,7 +418,7 @@ def test_non_finite_arguments_change_nothing(lib: Native, model: Model, case: tu
     sentinel = bytes(ffi.buffer(out))
     with np.errstate(over="ignore"):  # 1e300 rounds to inf in float: still non-finite
         state = lib.reals(x, NX)
-    args[2] = state
+    args[state_at] = state
     status = lib.status_name(lib.status(f"auvmpc_cgmres_{function}", *args))
     assert status == "non_finite"
     assert solver_bytes(solver) == before
@@ -429,7 +433,7 @@ def test_product_rejects_non_finite_direction(lib: Native, model: Model) -> None
     v = np.ones(NU * solver.steps)
     v[7] = math.nan
     out = lib.reals(np.full(v.size, -7777.25))
-    status = lib.status("auvmpc_cgmres_product", solver.ptr, 0.0, lib.reals(x, NX),
+    status = lib.status("auvmpc_cgmres_product", solver.ptr, solver.work, 0.0, lib.reals(x, NX),
                         solver._ref(ref), lib.reals(v), out)
     assert lib.status_name(status) == "non_finite"
     assert solver_bytes(solver) == before
@@ -498,6 +502,98 @@ def test_settings_out_of_domain_are_refused(lib: Native, model: Model, sizes: di
 @pytest.mark.parametrize("field", ["horizon", "zeta", "newton_tolerance"])
 def test_non_finite_settings_are_refused(lib: Native, field: str) -> None:
     assert validate_settings(lib, {field: math.nan}, "paper") == "non_finite"
+
+
+def _rule_cases(n_max: int, kmax_max: int) -> list[tuple[dict[str, Any], str, str, int,
+                                                          tuple[float, float]]]:
+    """(overrides, field name, rule text, index, (low, high)): one per rule of every field."""
+    nan = math.nan
+    return [
+        ({"weights": {"terminal": [20.0, -1.0, 10.0]}}, "cgmres.weights.terminal",
+         "must be >= 0", 1, (0.0, 0.0)),
+        ({"weights": {"stage": [20.0, 10.0, nan]}}, "cgmres.weights.stage", "must be finite", 2,
+         (0.0, 0.0)),
+        ({"weights": {"thrust": -1.0}}, "cgmres.weights.thrust", "must be >= 0", -1, (0.0, 0.0)),
+        ({"weights": {"rudder": [-1.0, 50.0]}}, "cgmres.weights.rudder", "must be >= 0", 0,
+         (0.0, 0.0)),
+        ({"weights": {"dummy": [10.0, 0.0, 10.0]}}, "cgmres.weights.dummy", "must be > 0", 1,
+         (0.0, 0.0)),
+        ({"horizon": -2.5}, "cgmres.horizon", "must be > 0", -1, (0.0, 0.0)),
+        ({"horizon_steps": n_max + 1}, "cgmres.horizon_steps", f"must be in [1, {n_max}]", -1,
+         (1.0, float(n_max))),
+        ({"sampling_time": 0.0}, "cgmres.sampling_time", "must be > 0", -1, (0.0, 0.0)),
+        ({"zeta": 25.0}, "cgmres.zeta", "must be in (0, 20)", -1, (0.0, 20.0)),
+        ({"horizon_growth": -0.5}, "cgmres.horizon_growth", "must be >= 0", -1, (0.0, 0.0)),
+        ({"kmax": 0}, "cgmres.kmax", f"must be in [1, {kmax_max}]", -1, (1.0, float(kmax_max))),
+        ({"gmres_tolerance": -1.0}, "cgmres.gmres_tolerance", "must be >= 0", -1, (0.0, 0.0)),
+        ({"newton_iterations": 0}, "cgmres.newton_iterations", "must be in [1, 100]", -1,
+         (1.0, 100.0)),
+        ({"newton_restarts": 101}, "cgmres.newton_restarts", "must be in [1, 100]", -1,
+         (1.0, 100.0)),
+        ({"newton_tolerance": 0.0}, "cgmres.newton_tolerance", "must be > 0", -1, (0.0, 0.0)),
+        ({"divergence_residual": -1.0}, "cgmres.divergence_residual", "must be > 0", -1,
+         (0.0, 0.0)),
+        ({"divergence_updates": 0}, "cgmres.divergence_updates", "must be > 0", -1, (0.0, 0.0)),
+        # two faults: the first in declaration order is reported
+        ({"kmax": 0, "horizon_steps": 0}, "cgmres.horizon_steps", f"must be in [1, {n_max}]", -1,
+         (1.0, float(n_max))),
+    ]
+
+
+def test_each_settings_rule_names_its_field(lib: Native, model: Model,
+                                            sizes: dict[str, int]) -> None:
+    """validate reports the field, rule, component and bounds of the first refused setting;
+    Solver raises SettingsError naming them; the C text tables supply the words."""
+    assert settings_refusal(lib, None, "paper") is None
+    for overrides, field, rule, index, bounds in _rule_cases(sizes["N_MAX"], sizes["KMAX_MAX"]):
+        refusal = settings_refusal(lib, overrides, "paper")
+        assert refusal is not None, overrides
+        finite = rule != "must be finite"
+        assert refusal.status == ("out_of_domain" if finite else "non_finite"), overrides
+        assert (refusal.field, refusal.rule, refusal.index) == (field, rule, index), overrides
+        assert (refusal.low, refusal.high) == pytest.approx(bounds, rel=1e-6), overrides
+        with pytest.raises(SettingsError) as info:
+            Solver(lib, model, overrides, preset="paper")
+        assert field in str(info.value) and rule in str(info.value)
+        assert info.value.refusal == refusal
+
+
+def test_inspection_leaves_the_solver_bytes_unchanged(lib: Native, model: Model) -> None:
+    """optimality, cost and product take a const solver: their sweeps run in the caller's work,
+    and the solver's bytes are the same before and after (also at another reference)."""
+    solver = Solver(lib, model, preset="paper")
+    x, ref = point(model, (0.3, 20.0, 1.8, 0.0, 0.0), 1.8, 0.0)
+    solver.start(0.0, x, ref)
+    solver.update(0.1, x, ref)
+    before = solver_bytes(solver)
+    other = (1.5, ref[1] + 0.4, ref[2] - 20.0)
+    for r in (ref, other):
+        solver.optimality(0.2, x, r)
+        solver.cost(0.2, x, r)
+        solver.product(0.2, x, r, np.linspace(-1.0, 1.0, NU * solver.steps))
+        assert solver_bytes(solver) == before
+    # the work is scratch: a fresh one gives the same numbers
+    values, norm = solver.optimality(0.2, x, other)
+    solver.work = lib.ffi.new("auvmpc_cgmres_work *")
+    again, norm_again = solver.optimality(0.2, x, other)
+    assert norm_again == norm and np.array_equal(again, values)
+
+
+def test_unchecked_models_are_refused(lib: Native, model: Model) -> None:
+    """A zeroed model, and one with valid parameters copied in but never initialised, are
+    refused by auvmpc_cgmres_init with NOT_INITIALIZED; the solver is untouched."""
+    ffi = lib.ffi
+    solver = Solver(lib, model, preset="paper")
+    before = solver_bytes(solver)
+    zeroed = ffi.new("auvmpc_model *")
+    copied = ffi.new("auvmpc_model *")
+    copied.p = model.ptr.p
+    for fake in (zeroed, copied):
+        status = lib.status("auvmpc_cgmres_init", solver.ptr, fake, solver.settings)
+        assert lib.status_name(status) == "not_initialized"
+        assert solver_bytes(solver) == before
+    assert lib.status_name(lib.status("auvmpc_model_check", copied)) == "not_initialized"
+    assert lib.status_name(lib.status("auvmpc_model_check", model.ptr)) == "ok"
 
 
 @settings(max_examples=EXAMPLES)

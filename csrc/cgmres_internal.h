@@ -1,0 +1,135 @@
+/* Private to the cgmres module (not installed, not part of the API): what its four files share.
+ *   cgmres_ocp.c      the optimal control problem (Eqs. 8, 9): sweeps, costs, rows of F, the
+ *                     condensed system and its product
+ *   cgmres_update.c   the real-time path: auvmpc_cgmres_update
+ *   cgmres_start.c    settings, init, start-up and the Newton-GMRES recovery solver
+ *   cgmres_inspect.c  inspection for tests and tuning (firmware need not link it)
+ * embedded/ranges.c includes this header too, to record the costates of the backward sweep. */
+#ifndef AUVMPC_CGMRES_INTERNAL_H
+#define AUVMPC_CGMRES_INTERNAL_H
+
+#include "auvmpc/cgmres.h"
+#include "internal.h"
+
+/* Marks a solver that went through auvmpc_cgmres_init. */
+#define CGMRES_MAGIC 0x43474d52u
+#define NZ AUVMPC_CGMRES_NZ
+/* Layout of the reduced state z = [psi - psi_d, u, v, r]. */
+#define Z_E 0
+#define Z_U 1
+#define Z_V 2
+#define Z_R 3
+
+/* One evaluation context of the problem: what the sweeps read (the solver: model, settings,
+ * scaling, solution), where they write (work), the reference they track, and how many sweep
+ * pairs they ran. It is also the context of the condensed product handed to GMRES. The
+ * solver is read only through it; the update and start-up paths change the solution between
+ * evaluations through their own, non-const, pointer. */
+typedef struct cgmres_eval {
+    const auvmpc_cgmres *solver;
+    auvmpc_cgmres_work *work;
+    const auvmpc_cgmres_reference *reference;
+    int evaluations; /* sweep pairs (evaluations of G) run in this context */
+} cgmres_eval;
+
+static inline cgmres_eval cgmres_eval_make(const auvmpc_cgmres *solver, auvmpc_cgmres_work *work,
+                                           const auvmpc_cgmres_reference *reference)
+{
+    cgmres_eval ev;
+    ev.solver = solver;
+    ev.work = work;
+    ev.reference = reference;
+    ev.evaluations = 0;
+    return ev;
+}
+
+/* Number of unknowns of the condensed system, 3N. */
+static inline int cgmres_dimension(const auvmpc_cgmres *s)
+{
+    return AUVMPC_NU * s->settings.horizon_steps;
+}
+
+static inline int cgmres_ready(const auvmpc_cgmres *s)
+{
+    return s != NULL && s->magic == CGMRES_MAGIC;
+}
+
+/* ---- cgmres_ocp.c -------------------------------------------------------------------------- */
+
+/* The checks every call at (t, x, reference) makes: OK, or the status to return. */
+auvmpc_status auvmpc_cgmres_ocp_check_call(const auvmpc_cgmres *s, auvmpc_real t,
+                                           const auvmpc_real *x,
+                                           const auvmpc_cgmres_reference *reference);
+
+/* Horizon length T(t) (fixed, or growing from start-up). */
+auvmpc_real auvmpc_cgmres_ocp_horizon(const auvmpc_cgmres *s, auvmpc_real t);
+
+/* Raw inputs u_j = c_j + h_j uh_j of one stage. */
+void auvmpc_cgmres_ocp_raw_inputs(const auvmpc_cgmres *s, const auvmpc_real *uh,
+                                  auvmpc_real in[AUVMPC_NU]);
+
+/* The reduced initial state z0 of the measured x (heading error wrapped once). */
+void auvmpc_cgmres_ocp_reduced_state(const auvmpc_real x[AUVMPC_NX],
+                                     const auvmpc_cgmres_reference *reference,
+                                     auvmpc_real z0[NZ]);
+
+/* Eq. 8, one stage: L_i = 1/2 [e' Q e + R_FT (F_T - F_Tn)^2 + R2 d2^2 + R4 d4^2] - sum r_j w_j
+ * (without the factor dt) into *cost, and its gradient (dL/dz, dL/du in raw units) into dl_dz
+ * and dl_du; any output may be NULL. @p wh (normalised dummies) is read only for the cost. */
+void auvmpc_cgmres_ocp_stage(const auvmpc_cgmres *s, const auvmpc_cgmres_reference *reference,
+                             const auvmpc_real z[NZ], const auvmpc_real in[AUVMPC_NU],
+                             const auvmpc_real *wh, auvmpc_real *cost, auvmpc_real dl_dz[NZ],
+                             auvmpc_real dl_du[AUVMPC_NU]);
+
+/* Eq. 8, terminal term: phi = 1/2 e_N' S_f e_N into *cost and the terminal costate
+ * lambda_N = dphi/dz into lambda; either may be NULL. */
+void auvmpc_cgmres_ocp_terminal(const auvmpc_cgmres *s, const auvmpc_cgmres_reference *reference,
+                                const auvmpc_real zn[NZ], auvmpc_real *cost,
+                                auvmpc_real lambda[NZ]);
+
+/* Explicit-Euler prediction of z over the horizon into work->z and work->points. */
+void auvmpc_cgmres_ocp_forward_sweep(cgmres_eval *ev, const auvmpc_real *uh,
+                                     const auvmpc_real z0[NZ], auvmpc_real dt);
+
+/* G(U, z0, t) into g: one forward and one backward sweep (counted in ev->evaluations). */
+void auvmpc_cgmres_ocp_evaluate(cgmres_eval *ev, const auvmpc_real *uh, const auvmpc_real z0[NZ],
+                                auvmpc_real t, auvmpc_real *g);
+
+/* The stationarity, dummy and constraint rows of entry k of F for the gradient entry g. */
+void auvmpc_cgmres_ocp_local_rows(const auvmpc_cgmres *s, int k, auvmpc_real g, auvmpc_real *fu,
+                                  auvmpc_real *fw, auvmpc_real *fc);
+
+/* ||F|| over all 9N rows for the gradient g. */
+auvmpc_real auvmpc_cgmres_ocp_optimality_norm(const auvmpc_cgmres *s, const auvmpc_real *g);
+
+/* The condensed system's right-hand side (work->rhs) and curvature (work->diag); g_shift NULL
+ * for Newton's system. */
+void auvmpc_cgmres_ocp_condensed_system(cgmres_eval *ev, auvmpc_real zeta,
+                                        const auvmpc_real *g_base, const auvmpc_real *g_shift,
+                                        auvmpc_real fd_step);
+
+/* The condensed product (an auvmpc_gmres_operator; context: a cgmres_eval). */
+void auvmpc_cgmres_ocp_condensed_product(void *context, const auvmpc_real *v, auvmpc_real *out);
+
+/* Dummy and multiplier rates of entry k for an input rate. */
+void auvmpc_cgmres_ocp_dual_rates(const auvmpc_cgmres *s, int k, auvmpc_real zeta, auvmpc_real g,
+                                  auvmpc_real udot, auvmpc_real *wdot, auvmpc_real *mudot);
+
+/* ---- cgmres_start.c ---------------------------------------------------------------------- */
+
+/* The command from the first step of the solution, clamped into the bounds; returns the
+ * AUVMPC_CGMRES_SATURATED_* bits. */
+int auvmpc_cgmres_first_command(const auvmpc_cgmres *s, auvmpc_real out[AUVMPC_NU]);
+
+/* Every field of an output at its neutral value. */
+void auvmpc_cgmres_clear_output(auvmpc_cgmres_output *out);
+
+/* Dummy off the singular point w = 0 and multiplier from the dummy condition, for entry k. */
+void auvmpc_cgmres_place_duals(auvmpc_cgmres *s, int k);
+
+/* Recovery: a new start-up guess and Newton-GMRES at (z0, t); returns the final norm. The
+ * evaluations are counted in ev (whose solver must be s and work &s->work). */
+auvmpc_real auvmpc_cgmres_restart(auvmpc_cgmres *s, cgmres_eval *ev, const auvmpc_real z0[NZ],
+                                  auvmpc_real t);
+
+#endif /* AUVMPC_CGMRES_INTERNAL_H */

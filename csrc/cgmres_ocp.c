@@ -1,0 +1,278 @@
+/* The optimal control problem of cgmres.h (Eqs. 8, 9) and its evaluation: the reduced state,
+ * the stage and terminal terms of the objective, the forward and backward sweeps, the local
+ * rows of the optimality function F, its norm, and the condensed linear system and product
+ * that the update and the Newton solver hand to GMRES. Everything here reads the solver and
+ * writes only the work of its evaluation context. */
+#include <math.h>
+#include <stddef.h>
+
+#include "cgmres_internal.h"
+
+static auvmpc_real wrap_angle(auvmpc_real a)
+{
+    return AUVMPC_ATAN2(AUVMPC_SIN(a), AUVMPC_COS(a));
+}
+
+static int reference_ok(const auvmpc_cgmres_reference *r)
+{
+    return r != NULL && AUVMPC_ISFINITE(r->surge_speed) && AUVMPC_ISFINITE(r->heading) &&
+           AUVMPC_ISFINITE(r->thrust);
+}
+
+auvmpc_status auvmpc_cgmres_ocp_check_call(const auvmpc_cgmres *s, auvmpc_real t,
+                                           const auvmpc_real *x,
+                                           const auvmpc_cgmres_reference *reference)
+{
+    if (!cgmres_ready(s) || x == NULL || reference == NULL) {
+        return s != NULL && !cgmres_ready(s) ? AUVMPC_STATUS_NOT_INITIALIZED
+                                             : AUVMPC_STATUS_INVALID_ARGUMENT;
+    }
+    if (!AUVMPC_ISFINITE(t) || !auvmpc_all_finite(x, AUVMPC_NX) || !reference_ok(reference)) {
+        return AUVMPC_STATUS_NON_FINITE;
+    }
+    return AUVMPC_STATUS_OK;
+}
+
+auvmpc_real auvmpc_cgmres_ocp_horizon(const auvmpc_cgmres *s, auvmpc_real t)
+{
+    const auvmpc_real alpha = s->settings.horizon_growth;
+    if (alpha > AUVMPC_R(0.0)) {
+        const auvmpc_real age = t > s->info.t0 ? t - s->info.t0 : AUVMPC_R(0.0);
+        return s->settings.horizon * (AUVMPC_R(1.0) - AUVMPC_EXP(-alpha * age));
+    }
+    return s->settings.horizon;
+}
+
+void auvmpc_cgmres_ocp_raw_inputs(const auvmpc_cgmres *s, const auvmpc_real *uh,
+                                  auvmpc_real in[AUVMPC_NU])
+{
+    int j;
+    for (j = 0; j < AUVMPC_NU; ++j) {
+        in[j] = s->scaling.centre[j] + s->scaling.half_range[j] * uh[j];
+    }
+}
+
+/* The heading error is wrapped once here, so the prediction is smooth and a reference across
+ * +-180 deg is reached the short way. */
+void auvmpc_cgmres_ocp_reduced_state(const auvmpc_real x[AUVMPC_NX],
+                                     const auvmpc_cgmres_reference *reference,
+                                     auvmpc_real z0[NZ])
+{
+    z0[Z_E] = wrap_angle(x[AUVMPC_PSI] - reference->heading);
+    z0[Z_U] = x[AUVMPC_U];
+    z0[Z_V] = x[AUVMPC_V];
+    z0[Z_R] = x[AUVMPC_R];
+}
+
+/* ---- the objective (Eq. 8) ----------------------------------------------------------------- */
+
+/* Eq. 8, stage term L_i with e = [u - u_d, v, psi - psi_d]. The dummy penalties -r_j w_j stand
+ * outside the factor 1/2 (Ohtsuka's form; see cgmres.h). Their derivative -r_j is not returned:
+ * in normalised units it is the constant of the dummy row 2 mt wh - 1 (local_rows). The stage
+ * cost does not depend on r, so dl_dz[Z_R] = 0. */
+void auvmpc_cgmres_ocp_stage(const auvmpc_cgmres *s, const auvmpc_cgmres_reference *reference,
+                             const auvmpc_real z[NZ], const auvmpc_real in[AUVMPC_NU],
+                             const auvmpc_real *wh, auvmpc_real *cost, auvmpc_real dl_dz[NZ],
+                             auvmpc_real dl_du[AUVMPC_NU])
+{
+    const auvmpc_cgmres_weights *wt = &s->settings.weights;
+    const auvmpc_real *q = wt->stage;
+    const auvmpc_real du = z[Z_U] - reference->surge_speed;
+    const auvmpc_real dft = in[AUVMPC_FT] - reference->thrust;
+    int j;
+    if (cost != NULL) {
+        auvmpc_real l = AUVMPC_R(0.5) * (q[0] * du * du + q[1] * z[Z_V] * z[Z_V] +
+                                         q[2] * z[Z_E] * z[Z_E]);
+        l += AUVMPC_R(0.5) * (wt->thrust * dft * dft + wt->rudder[0] * in[AUVMPC_D2] * in[AUVMPC_D2] +
+                              wt->rudder[1] * in[AUVMPC_D4] * in[AUVMPC_D4]);
+        for (j = 0; j < AUVMPC_NU; ++j) {
+            l -= wt->dummy[j] * s->scaling.half_range[j] * wh[j];
+        }
+        *cost = l;
+    }
+    if (dl_dz != NULL) {
+        dl_dz[Z_E] = q[2] * z[Z_E];
+        dl_dz[Z_U] = q[0] * du;
+        dl_dz[Z_V] = q[1] * z[Z_V];
+        dl_dz[Z_R] = AUVMPC_R(0.0);
+    }
+    if (dl_du != NULL) {
+        dl_du[0] = wt->thrust * dft;
+        dl_du[1] = wt->rudder[0] * in[AUVMPC_D2];
+        dl_du[2] = wt->rudder[1] * in[AUVMPC_D4];
+    }
+}
+
+/* Eq. 8, terminal term phi(z_N) = 1/2 e_N' S_f e_N, and the terminal condition of the costate
+ * equation, lambda_N = dphi/dz (the backward sweep starts from it). */
+void auvmpc_cgmres_ocp_terminal(const auvmpc_cgmres *s, const auvmpc_cgmres_reference *reference,
+                                const auvmpc_real zn[NZ], auvmpc_real *cost,
+                                auvmpc_real lambda[NZ])
+{
+    const auvmpc_real *sf = s->settings.weights.terminal;
+    const auvmpc_real du = zn[Z_U] - reference->surge_speed;
+    if (cost != NULL) {
+        *cost = AUVMPC_R(0.5) * (sf[0] * du * du + sf[1] * zn[Z_V] * zn[Z_V] +
+                                 sf[2] * zn[Z_E] * zn[Z_E]);
+    }
+    if (lambda != NULL) {
+        lambda[Z_E] = sf[2] * zn[Z_E];
+        lambda[Z_U] = sf[0] * du;
+        lambda[Z_V] = sf[1] * zn[Z_V];
+        lambda[Z_R] = AUVMPC_R(0.0);
+    }
+}
+
+/* ---- the sweeps: G = normalised gradient of H without the constraint term ------------------ */
+
+void auvmpc_cgmres_ocp_forward_sweep(cgmres_eval *ev, const auvmpc_real *uh,
+                                     const auvmpc_real z0[NZ], auvmpc_real dt)
+{
+    const auvmpc_cgmres *s = ev->solver;
+    auvmpc_cgmres_work *wk = ev->work;
+    const int n = s->settings.horizon_steps;
+    int i, k;
+    for (k = 0; k < NZ; ++k) {
+        wk->z[k] = z0[k];
+    }
+    for (i = 0; i < n; ++i) {
+        const auvmpc_real *zi = &wk->z[i * NZ];
+        auvmpc_real *znext = &wk->z[(i + 1) * NZ];
+        auvmpc_real in[AUVMPC_NU], nu_dot[3];
+        auvmpc_cgmres_ocp_raw_inputs(s, &uh[AUVMPC_NU * i], in);
+        auvmpc_model_kinetics(&s->model, &zi[Z_U], in, &wk->points[i], nu_dot);
+        znext[Z_E] = zi[Z_E] + dt * zi[Z_R];
+        znext[Z_U] = zi[Z_U] + dt * nu_dot[0];
+        znext[Z_V] = zi[Z_V] + dt * nu_dot[1];
+        znext[Z_R] = zi[Z_R] + dt * nu_dot[2];
+    }
+}
+
+/* Costates backward from lambda_N (Eq. 8's terminal term): lambda_i = lambda_{i+1} +
+ * dt dH/dz, H = L_i + lambda' f; the input gradient dH/du of each stage, scaled, into g. */
+static void backward_sweep(cgmres_eval *ev, const auvmpc_real *uh, auvmpc_real dt,
+                           auvmpc_real *g)
+{
+    const auvmpc_cgmres *s = ev->solver;
+    const auvmpc_cgmres_work *wk = ev->work;
+    const int n = s->settings.horizon_steps;
+    auvmpc_real lambda[NZ];
+    int i, j;
+    auvmpc_cgmres_ocp_terminal(s, ev->reference, &wk->z[n * NZ], NULL, lambda);
+    for (i = n - 1; i >= 0; --i) {
+        const auvmpc_real *zi = &wk->z[i * NZ];
+        auvmpc_real in[AUVMPC_NU], dl_dz[NZ], dl_du[AUVMPC_NU], vjp_nu[3], vjp_in[3];
+        auvmpc_real dh_dz[NZ];
+        auvmpc_cgmres_ocp_raw_inputs(s, &uh[AUVMPC_NU * i], in);
+        auvmpc_model_kinetics_vjp(&s->model, &wk->points[i], &lambda[Z_U], vjp_nu, vjp_in);
+        auvmpc_cgmres_ocp_stage(s, ev->reference, zi, in, NULL, NULL, dl_dz, dl_du);
+        for (j = 0; j < AUVMPC_NU; ++j) {
+            g[AUVMPC_NU * i + j] = s->scaling.row_scale[j] * s->scaling.half_range[j] *
+                                   (dl_du[j] + vjp_in[j]);
+        }
+        dh_dz[Z_E] = dl_dz[Z_E];
+        dh_dz[Z_U] = dl_dz[Z_U] + vjp_nu[0];
+        dh_dz[Z_V] = dl_dz[Z_V] + vjp_nu[1];
+        dh_dz[Z_R] = lambda[Z_E] + vjp_nu[2]; /* dl_dz[Z_R] = 0: not added */
+        for (j = 0; j < NZ; ++j) {
+            lambda[j] += dt * dh_dz[j];
+        }
+    }
+}
+
+void auvmpc_cgmres_ocp_evaluate(cgmres_eval *ev, const auvmpc_real *uh, const auvmpc_real z0[NZ],
+                                auvmpc_real t, auvmpc_real *g)
+{
+    const auvmpc_real dt =
+        auvmpc_cgmres_ocp_horizon(ev->solver, t) / (auvmpc_real)ev->solver->settings.horizon_steps;
+    auvmpc_cgmres_ocp_forward_sweep(ev, uh, z0, dt);
+    backward_sweep(ev, uh, dt, g);
+    ++ev->evaluations;
+}
+
+/* ---- the rows of F (Eq. 9 and the dummy condition) ----------------------------------------- */
+
+/* Stationarity fu = G + 2 a mu~ uh, dummy row fw = 2 mu~ wh - 1, constraint (Eq. 9,
+ * normalised) fc = uh^2 + wh^2 - 1. */
+void auvmpc_cgmres_ocp_local_rows(const auvmpc_cgmres *s, int k, auvmpc_real g, auvmpc_real *fu,
+                                  auvmpc_real *fw, auvmpc_real *fc)
+{
+    const int j = k % AUVMPC_NU;
+    const auvmpc_real u = s->solution.u[k], w = s->solution.w[k], mu = s->solution.mu[k];
+    *fu = g + AUVMPC_R(2.0) * s->scaling.barrier[j] * mu * u;
+    *fw = AUVMPC_R(2.0) * mu * w - AUVMPC_R(1.0);
+    *fc = u * u + w * w - AUVMPC_R(1.0);
+}
+
+auvmpc_real auvmpc_cgmres_ocp_optimality_norm(const auvmpc_cgmres *s, const auvmpc_real *g)
+{
+    auvmpc_real sum = AUVMPC_R(0.0);
+    int k;
+    for (k = 0; k < cgmres_dimension(s); ++k) {
+        auvmpc_real fu, fw, fc;
+        auvmpc_cgmres_ocp_local_rows(s, k, g[k], &fu, &fw, &fc);
+        sum += fu * fu + fw * fw + fc * fc;
+    }
+    return AUVMPC_SQRT(sum);
+}
+
+/* ---- the condensed linear system -------------------------------------------------------------
+ * With dF/dt = -zeta F imposed on every row, the dummy and constraint rows give the dummy and
+ * multiplier rates in closed form from the input rate:
+ *   wdot  = -(zeta Fc + 2 u udot) / (2 w),   mudot = -(zeta Fw + 2 mu wdot) / (2 w),
+ * and substituting them into the stationarity rows leaves, for the input rates alone,
+ *   dG/dU udot + diag udot = -zeta Fu + a zeta u (Fw / w - mu Fc / w^2) - dG/dt,
+ *   diag = 2 a mu (1 + u^2 / w^2).
+ * Newton's method is the same system with zeta = 1 and no time derivative. */
+
+void auvmpc_cgmres_ocp_condensed_system(cgmres_eval *ev, auvmpc_real zeta,
+                                        const auvmpc_real *g_base, const auvmpc_real *g_shift,
+                                        auvmpc_real fd_step)
+{
+    const auvmpc_cgmres *s = ev->solver;
+    auvmpc_cgmres_work *wk = ev->work;
+    int k;
+    for (k = 0; k < cgmres_dimension(s); ++k) {
+        const int j = k % AUVMPC_NU;
+        const auvmpc_real u = s->solution.u[k], w = s->solution.w[k], mu = s->solution.mu[k];
+        const auvmpc_real a = s->scaling.barrier[j];
+        auvmpc_real fu, fw, fc, rhs;
+        auvmpc_cgmres_ocp_local_rows(s, k, g_base[k], &fu, &fw, &fc);
+        rhs = -zeta * fu + a * zeta * u * (fw / w - mu * fc / (w * w));
+        if (g_shift != NULL) {
+            rhs -= (g_shift[k] - g_base[k]) / fd_step;
+        }
+        wk->rhs[k] = rhs;
+        wk->diag[k] = AUVMPC_R(2.0) * a * mu * (AUVMPC_R(1.0) + u * u / (w * w));
+    }
+}
+
+/* A v = (G(U + h v, z', t') - G(U, z', t')) / h + diag v, with (z', t') and G(U, z', t') in the
+ * work's operator fields (op_z0, op_time, g_shift). */
+void auvmpc_cgmres_ocp_condensed_product(void *context, const auvmpc_real *v, auvmpc_real *out)
+{
+    cgmres_eval *ev = (cgmres_eval *)context;
+    auvmpc_cgmres_work *wk = ev->work;
+    const auvmpc_real *u = ev->solver->solution.u;
+    const auvmpc_real h = AUVMPC_FD_STEP;
+    const int n = cgmres_dimension(ev->solver);
+    int k;
+    for (k = 0; k < n; ++k) {
+        wk->u_probe[k] = u[k] + h * v[k];
+    }
+    auvmpc_cgmres_ocp_evaluate(ev, wk->u_probe, wk->op_z0, wk->op_time, wk->g_probe);
+    for (k = 0; k < n; ++k) {
+        out[k] = (wk->g_probe[k] - wk->g_shift[k]) / h + wk->diag[k] * v[k];
+    }
+}
+
+/* Dummy and multiplier rates for an input rate (see the condensed system above). */
+void auvmpc_cgmres_ocp_dual_rates(const auvmpc_cgmres *s, int k, auvmpc_real zeta, auvmpc_real g,
+                                  auvmpc_real udot, auvmpc_real *wdot, auvmpc_real *mudot)
+{
+    auvmpc_real fu, fw, fc;
+    const auvmpc_real w = s->solution.w[k];
+    auvmpc_cgmres_ocp_local_rows(s, k, g, &fu, &fw, &fc);
+    *wdot = -(zeta * fc + AUVMPC_R(2.0) * s->solution.u[k] * udot) / (AUVMPC_R(2.0) * w);
+    *mudot = -(zeta * fw + AUVMPC_R(2.0) * s->solution.mu[k] * *wdot) / (AUVMPC_R(2.0) * w);
+}

@@ -1,0 +1,196 @@
+/* The real-time path: one continuation update per control period (auvmpc_cgmres_update). It
+ * solves the condensed continuation system for the input rates, advances the solution by a
+ * step shortened by the fraction-to-the-boundary rule, and re-initialises by Newton
+ * (cgmres_start.c) when the residual says the iteration has diverged. */
+#include <math.h>
+#include <stddef.h>
+
+#include "cgmres_internal.h"
+
+/* Floor of the normalised dummy after a step: the dummy's optimum 2 mt w = 1 keeps it away from
+ * zero, and this only catches a step that would cross it (the constraint is singular at 0). */
+#define DUMMY_FLOOR AUVMPC_R(1.0e-3)
+/* A residual this many times divergence_residual triggers re-initialisation at once. */
+#define AUVMPC_DIVERGENCE_FACTOR AUVMPC_R(100.0)
+
+/* Rate of the reduced state under the command being applied (the controller's model). */
+static void reduced_rate(const auvmpc_cgmres *s, const auvmpc_real z0[NZ], auvmpc_real zdot[NZ])
+{
+    auvmpc_model_kinetics_point pt;
+    auvmpc_real in[AUVMPC_NU];
+    auvmpc_cgmres_ocp_raw_inputs(s, s->solution.u, in);
+    auvmpc_model_kinetics(&s->model, &z0[Z_U], in, &pt, &zdot[Z_U]);
+    zdot[Z_E] = z0[Z_R];
+}
+
+/* Solves the continuation system for the input rates; returns the GMRES status. */
+static auvmpc_status continuation_direction(auvmpc_cgmres *s, cgmres_eval *ev,
+                                            const auvmpc_real z0[NZ], auvmpc_real t,
+                                            auvmpc_gmres_report *rep)
+{
+    auvmpc_cgmres_work *wk = &s->work;
+    const auvmpc_real h = AUVMPC_FD_STEP;
+    auvmpc_real zdot[NZ];
+    int k;
+    reduced_rate(s, z0, zdot);
+    for (k = 0; k < NZ; ++k) {
+        wk->op_z0[k] = z0[k] + h * zdot[k];
+    }
+    wk->op_time = t + h;
+    auvmpc_cgmres_ocp_evaluate(ev, s->solution.u, wk->op_z0, wk->op_time, wk->g_shift);
+    auvmpc_cgmres_ocp_condensed_system(ev, s->settings.zeta, wk->g_base, wk->g_shift, h);
+    return auvmpc_gmres_solve(&wk->gmres, cgmres_dimension(s),
+                              auvmpc_cgmres_ocp_condensed_product, ev, wk->rhs,
+                              s->solution.u_rate, s->settings.kmax, s->settings.gmres_tolerance,
+                              rep, NULL);
+}
+
+/* Largest step fraction in (0, 1] that keeps every dummy and multiplier above half its
+ * value: the interior-point "fraction to the boundary" rule. A full Euler step with
+ * zeta dt = 1 is a Newton step of the linearised system; after a large reference jump (a
+ * nominal thrust moving off its bound, where the dummy is small) it can cross w = 0, where the
+ * constraint is singular, and the iteration blows up. */
+static auvmpc_real step_fraction(const auvmpc_real *value, const auvmpc_real *change, int n)
+{
+    auvmpc_real alpha = AUVMPC_R(1.0);
+    int k;
+    for (k = 0; k < n; ++k) {
+        if (change[k] < AUVMPC_R(0.0) && value[k] + change[k] < AUVMPC_R(0.5) * value[k]) {
+            const auvmpc_real a = AUVMPC_R(0.5) * value[k] / -change[k];
+            alpha = a < alpha ? a : alpha;
+        }
+    }
+    return alpha;
+}
+
+/* Advances the solution by one sampling period along the rates, shortened by step_fraction();
+ * refuses (returns 0 and changes nothing) if any new value would not be finite. */
+static int advance_solution(auvmpc_cgmres *s)
+{
+    auvmpc_cgmres_solution *x = &s->solution;
+    const auvmpc_real dt = s->settings.sampling_time;
+    const auvmpc_real zeta = s->settings.zeta;
+    const int n = cgmres_dimension(s);
+    /* dt wdot and dt mudot, in g_probe and rhs: free once the rates are solved (see
+     * auvmpc_cgmres_work) */
+    auvmpc_real *w_step = s->work.g_probe, *mu_step = s->work.rhs;
+    auvmpc_real alpha;
+    int k;
+    for (k = 0; k < n; ++k) {
+        auvmpc_real wdot, mudot;
+        auvmpc_cgmres_ocp_dual_rates(s, k, zeta, s->work.g_base[k], x->u_rate[k], &wdot, &mudot);
+        w_step[k] = dt * wdot;
+        mu_step[k] = dt * mudot;
+    }
+    if (!auvmpc_all_finite(w_step, n) || !auvmpc_all_finite(mu_step, n) ||
+        !auvmpc_all_finite(x->u_rate, n)) {
+        return 0;
+    }
+    alpha = step_fraction(x->w, w_step, n);
+    {
+        const auvmpc_real beta = step_fraction(x->mu, mu_step, n);
+        alpha = beta < alpha ? beta : alpha;
+    }
+    for (k = 0; k < n; ++k) {
+        const auvmpc_real w = x->w[k] + alpha * w_step[k];
+        const auvmpc_real mu = x->mu[k] + alpha * mu_step[k];
+        x->u[k] += alpha * dt * x->u_rate[k];
+        x->w[k] = w > DUMMY_FLOOR ? w : DUMMY_FLOOR;
+        x->mu[k] = mu > AUVMPC_R(0.0) ? mu : AUVMPC_R(0.0);
+    }
+    s->info.last_step_fraction = alpha;
+    return 1;
+}
+
+/* The residual the update leaves, to first order: dF/dt = -zeta F + r with r the GMRES
+ * residual, so one Euler period leaves at most |1 - zeta dt| ||F|| + dt ||r|| (triangle
+ * inequality). Evaluating F again would cost one more sweep pair per update (a seventh of the
+ * update at kmax = 3); the exact value at the measured state is the next update's
+ * residual_before. */
+static auvmpc_real predicted_residual(const auvmpc_cgmres *s, auvmpc_real before,
+                                      auvmpc_real gmres_residual)
+{
+    const auvmpc_real dt = s->settings.sampling_time;
+    return AUVMPC_FABS(AUVMPC_R(1.0) - s->settings.zeta * dt) * before + dt * gmres_residual;
+}
+
+/* Diverged: re-initialise by Newton at the measured state. */
+static auvmpc_status recover(auvmpc_cgmres *s, cgmres_eval *ev, const auvmpc_real z0[NZ],
+                             auvmpc_real t, auvmpc_cgmres_output *out)
+{
+    const auvmpc_real norm = auvmpc_cgmres_restart(s, ev, z0, t);
+    int j;
+    s->info.bad_updates = 0;
+    if (AUVMPC_ISFINITE(norm) && norm < s->settings.divergence_residual) {
+        out->saturated = auvmpc_cgmres_first_command(s, out->inputs);
+        out->residual_after = norm;
+        return AUVMPC_STATUS_RECOVERED;
+    }
+    for (j = 0; j < AUVMPC_NU; ++j) {
+        out->inputs[j] = s->solution.last_inputs[j];
+    }
+    out->residual_after = AUVMPC_ISFINITE(norm) ? norm : AUVMPC_BIG;
+    return AUVMPC_STATUS_DIVERGED;
+}
+
+auvmpc_status auvmpc_cgmres_update(auvmpc_cgmres *solver, auvmpc_real t,
+                                   const auvmpc_real x[AUVMPC_NX],
+                                   const auvmpc_cgmres_reference *reference,
+                                   auvmpc_cgmres_output *output)
+{
+    /* Past the argument checks every path writes the output, so it is filled in place. */
+    auvmpc_cgmres_output *out = output;
+    auvmpc_status status = auvmpc_cgmres_ocp_check_call(solver, t, x, reference);
+    auvmpc_gmres_report rep;
+    auvmpc_real z0[NZ];
+    cgmres_eval ev;
+    int j, healthy;
+    if (status != AUVMPC_STATUS_OK) {
+        return status;
+    }
+    if (!solver->solution.has_solution) {
+        return AUVMPC_STATUS_NOT_INITIALIZED; /* set up, but neither started nor set */
+    }
+    if (output == NULL) {
+        return AUVMPC_STATUS_INVALID_ARGUMENT;
+    }
+    ev = cgmres_eval_make(solver, &solver->work, reference);
+    auvmpc_cgmres_clear_output(out);
+    auvmpc_cgmres_ocp_reduced_state(x, reference, z0);
+    auvmpc_cgmres_ocp_evaluate(&ev, solver->solution.u, z0, t, solver->work.g_base);
+    out->residual_before = auvmpc_cgmres_ocp_optimality_norm(solver, solver->work.g_base);
+    out->saturated = auvmpc_cgmres_first_command(solver, out->inputs);
+    /* A residual far above the threshold is a divergence now, not after divergence_updates. */
+    healthy = AUVMPC_ISFINITE(out->residual_before) &&
+              out->residual_before <
+                  solver->settings.divergence_residual * AUVMPC_DIVERGENCE_FACTOR;
+    if (!AUVMPC_ISFINITE(out->residual_before)) {
+        out->residual_before = AUVMPC_BIG; /* reported, never returned as NaN or inf */
+    }
+    if (healthy) {
+        healthy = continuation_direction(solver, &ev, z0, t, &rep) == AUVMPC_STATUS_OK &&
+                  advance_solution(solver);
+    }
+    if (healthy) {
+        out->gmres_residual = rep.residual;
+        out->gmres_iterations = rep.iterations;
+        out->step_fraction = solver->info.last_step_fraction;
+        out->residual_after = predicted_residual(solver, out->residual_before, rep.residual);
+        solver->info.bad_updates = out->residual_before > solver->settings.divergence_residual
+                                       ? solver->info.bad_updates + 1
+                                       : 0;
+        healthy = AUVMPC_ISFINITE(out->residual_after) &&
+                  solver->info.bad_updates < solver->settings.divergence_updates;
+        status = out->saturated != 0 ? AUVMPC_STATUS_SATURATED : AUVMPC_STATUS_OK;
+    }
+    if (!healthy) {
+        status = recover(solver, &ev, z0, t, out);
+    }
+    for (j = 0; j < AUVMPC_NU; ++j) {
+        solver->solution.last_inputs[j] = out->inputs[j];
+    }
+    solver->info.f_evaluations += ev.evaluations;
+    out->f_evaluations = ev.evaluations;
+    out->status = (int)status;
+    return status;
+}
