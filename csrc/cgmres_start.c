@@ -376,12 +376,15 @@ static auvmpc_real newton_iteration(auvmpc_cgmres *s, cgmres_eval *ev, const auv
     return norm;
 }
 
-/* Newton-GMRES on F(U, x, t) = 0 from the current solution; returns the final norm. */
-static auvmpc_real newton_solve(auvmpc_cgmres *s, cgmres_eval *ev, const auvmpc_real z0[NZ],
-                                auvmpc_real t)
+/* Newton-GMRES on F(U, x, t) = 0 from the start-up guess; returns the final norm. One
+ * function (no wrapper around a static solver) so that the recovery path, the deepest call
+ * chain of an update, carries one frame less. */
+auvmpc_real auvmpc_cgmres_restart(auvmpc_cgmres *s, cgmres_eval *ev, const auvmpc_real z0[NZ],
+                                  auvmpc_real t)
 {
     auvmpc_real norm;
     int it;
+    initial_guess(s, ev->reference);
     auvmpc_cgmres_ocp_evaluate(ev, s->solution.u, z0, t, s->work.g_base);
     norm = auvmpc_cgmres_ocp_optimality_norm(s, s->work.g_base);
     for (it = 0; it < s->settings.newton_iterations && norm > s->settings.newton_tolerance;
@@ -396,13 +399,6 @@ static auvmpc_real newton_solve(auvmpc_cgmres *s, cgmres_eval *ev, const auvmpc_
         s->solution.u_rate[it] = AUVMPC_R(0.0);
     }
     return norm;
-}
-
-auvmpc_real auvmpc_cgmres_restart(auvmpc_cgmres *s, cgmres_eval *ev, const auvmpc_real z0[NZ],
-                                  auvmpc_real t)
-{
-    initial_guess(s, ev->reference);
-    return newton_solve(s, ev, z0, t);
 }
 
 int auvmpc_cgmres_first_command(const auvmpc_cgmres *s, auvmpc_real out[AUVMPC_NU])

@@ -13,13 +13,15 @@
 /* A residual this many times divergence_residual triggers re-initialisation at once. */
 #define AUVMPC_DIVERGENCE_FACTOR AUVMPC_R(100.0)
 
-/* Rate of the reduced state under the command being applied (the controller's model). */
-static void reduced_rate(const auvmpc_cgmres *s, const auvmpc_real z0[NZ], auvmpc_real zdot[NZ])
+/* Rate of the reduced state under the command being applied (the controller's model). The
+ * kinetics point it needs is scratch: work.points[0] is free here (the base point's backward
+ * sweep is done, and the next forward sweep rewrites it), which keeps 32 bytes off the stack
+ * of the update, the root of the deepest call chain. */
+static void reduced_rate(auvmpc_cgmres *s, const auvmpc_real z0[NZ], auvmpc_real zdot[NZ])
 {
-    auvmpc_model_kinetics_point pt;
     auvmpc_real in[AUVMPC_NU];
     auvmpc_cgmres_ocp_raw_inputs(s, s->solution.u, in);
-    auvmpc_model_kinetics(&s->model, &z0[Z_U], in, &pt, &zdot[Z_U]);
+    auvmpc_model_kinetics(&s->model, &z0[Z_U], in, &s->work.points[0], &zdot[Z_U]);
     zdot[Z_E] = z0[Z_R];
 }
 
