@@ -120,7 +120,9 @@ typedef struct auvmpc_cgmres_solution {
  *  - advance (cgmres_update.c): the dummy step dt wdot is held in g_probe and the
  *    multiplier step dt mudot in rhs, once the rates are solved;
  *  - a Newton iteration (cgmres_start.c): the iterate to backtrack to is saved in rhs (inputs),
- *    diag (dummies) and g_shift (multipliers), once the direction is solved. */
+ *    diag (dummies) and g_shift (multipliers), once the direction is solved;
+ *  - the rate of the measured state (cgmres_update.c) uses points[0] as its kinetics scratch,
+ *    between the base point's backward sweep and the next forward sweep. */
 typedef struct auvmpc_cgmres_work {
     auvmpc_real g_base[AUVMPC_GMRES_DIM_MAX];  /**< G at (U, x, t) */
     auvmpc_real g_shift[AUVMPC_GMRES_DIM_MAX]; /**< G at (U, x + h xdot, t + h): the operator's
@@ -209,8 +211,8 @@ auvmpc_status auvmpc_cgmres_set_solution(auvmpc_cgmres *solver, const auvmpc_rea
 /* The three calls below evaluate the problem at (t, x, reference) with the current solution.
  * They read the solver and change nothing in it: the sweeps run in @p work, scratch the caller
  * provides (any auvmpc_cgmres_work: its content on entry is ignored, on return unspecified).
- * It is large (about the solver's size less the model), so give it static storage on a
- * microcontroller, or heap memory on a host. */
+ * It is most of the solver's size (7,720 of 9,660 bytes in float with the default sizes), so
+ * give it static storage on a microcontroller, or heap memory on a host. */
 
 /** The normalised optimality function F (9N values: per step the 3 stationarity rows, then the
  *  3 dummy rows, then the 3 constraint rows) at the current solution, and its norm. */
