@@ -99,8 +99,9 @@ auvmpc_status auvmpc_cgmres_set_solution(auvmpc_cgmres *solver, const auvmpc_rea
 }
 
 /* The checks of the three evaluations below: the call's and the work's. */
-static auvmpc_status check_inspection(const auvmpc_cgmres *solver, auvmpc_cgmres_work *work,
-                                      auvmpc_real t, const auvmpc_real *x,
+static auvmpc_status check_inspection(const auvmpc_cgmres *solver,
+                                      const auvmpc_cgmres_work *work, auvmpc_real t,
+                                      const auvmpc_real *x,
                                       const auvmpc_cgmres_reference *reference)
 {
     const auvmpc_status status = auvmpc_cgmres_ocp_check_call(solver, t, x, reference);

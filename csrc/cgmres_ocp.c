@@ -79,11 +79,12 @@ void auvmpc_cgmres_ocp_stage(const auvmpc_cgmres *s, const auvmpc_cgmres_referen
     const auvmpc_real *q = wt->stage;
     const auvmpc_real du = z[Z_U] - reference->surge_speed;
     const auvmpc_real dft = in[AUVMPC_FT] - reference->thrust;
-    int j;
     if (cost != NULL) {
         auvmpc_real l = AUVMPC_R(0.5) * (q[0] * du * du + q[1] * z[Z_V] * z[Z_V] +
                                          q[2] * z[Z_E] * z[Z_E]);
-        l += AUVMPC_R(0.5) * (wt->thrust * dft * dft + wt->rudder[0] * in[AUVMPC_D2] * in[AUVMPC_D2] +
+        int j;
+        l += AUVMPC_R(0.5) * (wt->thrust * dft * dft +
+                              wt->rudder[0] * in[AUVMPC_D2] * in[AUVMPC_D2] +
                               wt->rudder[1] * in[AUVMPC_D4] * in[AUVMPC_D4]);
         for (j = 0; j < AUVMPC_NU; ++j) {
             l -= wt->dummy[j] * s->scaling.half_range[j] * wh[j];

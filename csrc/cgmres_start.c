@@ -119,7 +119,8 @@ static auvmpc_status check_zeta(const auvmpc_cgmres_settings *s, auvmpc_status_d
 static auvmpc_status check_weight_fields(const auvmpc_cgmres_weights *w,
                                          auvmpc_status_detail *detail)
 {
-    auvmpc_status st = check_weights(w->terminal, 3, AUVMPC_FIELD_CGMRES_TERMINAL_WEIGHT, 0, detail);
+    auvmpc_status st =
+        check_weights(w->terminal, 3, AUVMPC_FIELD_CGMRES_TERMINAL_WEIGHT, 0, detail);
     if (st == AUVMPC_STATUS_OK) {
         st = check_weights(w->stage, 3, AUVMPC_FIELD_CGMRES_STAGE_WEIGHT, 0, detail);
     }

@@ -856,7 +856,8 @@ static void op_solver_inspect(reader *r)
         memcpy(values_copy, values, sizeof values);
         memset(&norm, 0x5a, sizeof norm);
         norm_copy = norm;
-        s = auvmpc_cgmres_optimality(sv, &inspect_work, t, x, &ref, with_values ? values : NULL, &norm);
+        s = auvmpc_cgmres_optimality(sv, &inspect_work, t, x, &ref, with_values ? values : NULL,
+                                     &norm);
         EXPECT(s, ST(OK) | REJECTS);
         if (s == AUVMPC_STATUS_OK) {
             CHECK(finite(norm) && norm >= AUVMPC_R(0.0));
@@ -881,8 +882,10 @@ static void op_solver_inspect(reader *r)
         }
         s = auvmpc_cgmres_product(sv, &inspect_work, rd_real(r, W.t), x, &ref, b, a);
         EXPECT(s, ST(OK) | REJECTS);
-        CHECK(auvmpc_cgmres_product(sv, &inspect_work, W.t, W.x, &ref, b, NULL) != AUVMPC_STATUS_OK);
-        CHECK(auvmpc_cgmres_product(sv, &inspect_work, W.t, W.x, &ref, NULL, a) != AUVMPC_STATUS_OK);
+        CHECK(auvmpc_cgmres_product(sv, &inspect_work, W.t, W.x, &ref, b, NULL) !=
+              AUVMPC_STATUS_OK);
+        CHECK(auvmpc_cgmres_product(sv, &inspect_work, W.t, W.x, &ref, NULL, a) !=
+              AUVMPC_STATUS_OK);
         if (s == AUVMPC_STATUS_OK) {
             CHECK(memcmp(&a[n], &a_copy[n], sizeof a[0]) == 0);
         } else {
