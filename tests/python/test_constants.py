@@ -28,8 +28,8 @@ def test_the_file_is_of_the_library_s_real_type(lib: Native) -> None:
 
 def test_sizes_equal_the_struct_layout(lib: Native) -> None:
     c = constants.load(lib.real)
-    assert c.integer("AUVMPC_N_MAX") == _length(lib, "auvmpc_cgmres", "points")
-    assert c.integer("AUVMPC_GMRES_DIM_MAX") == _length(lib, "auvmpc_cgmres", "u")
+    assert c.integer("AUVMPC_N_MAX") == _length(lib, "auvmpc_cgmres_work", "points")
+    assert c.integer("AUVMPC_GMRES_DIM_MAX") == _length(lib, "auvmpc_cgmres_solution", "u")
     assert c.integer("AUVMPC_KMAX_MAX") == _length(lib, "auvmpc_gmres_workspace", "givens_cos")
     assert c.integer("AUVMPC_WAYPOINTS_MAX") == _length(lib, "auvmpc_guidance_manager",
                                                         "waypoints")
