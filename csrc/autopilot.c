@@ -3,17 +3,9 @@
 #include <stddef.h>
 #include <string.h>
 
+#include "validate_internal.h"
+
 #define AUTOPILOT_MAGIC 0x4155544fu
-
-static int autopilot_ready(const auvmpc_autopilot *ap)
-{
-    return ap != NULL && ap->magic == AUTOPILOT_MAGIC;
-}
-
-static auvmpc_real clamp(auvmpc_real v, auvmpc_real lo, auvmpc_real hi)
-{
-    return v < lo ? lo : (v > hi ? hi : v);
-}
 
 auvmpc_status auvmpc_autopilot_settings_default(auvmpc_preset preset, auvmpc_guidance_law law,
                                                auvmpc_autopilot_settings *settings)
@@ -26,7 +18,8 @@ auvmpc_status auvmpc_autopilot_settings_default(auvmpc_preset preset, auvmpc_gui
     memset(&s, 0, sizeof s); /* defined padding (see auvmpc_model_init) */
     if (auvmpc_cgmres_settings_default(preset, &s.solver) != AUVMPC_STATUS_OK ||
         auvmpc_schedule_settings_default(preset, &s.schedule) != AUVMPC_STATUS_OK ||
-        auvmpc_guidance_settings_default(&s.guidance) != AUVMPC_STATUS_OK) {
+        auvmpc_guidance_settings_default(&s.guidance) != AUVMPC_STATUS_OK ||
+        auvmpc_estimator_settings_default(&s.estimator) != AUVMPC_STATUS_OK) {
         return AUVMPC_STATUS_INVALID_ARGUMENT;
     }
     s.guidance.law = law;
@@ -47,9 +40,42 @@ auvmpc_status auvmpc_autopilot_settings_default(auvmpc_preset preset, auvmpc_gui
         s.solver.weights.terminal[2] = AUVMPC_R(80.0);
     }
     s.acceptance_radius = AUVMPC_GUIDANCE_ACCEPTANCE_RADIUS_DEFAULT;
-    s.current_time_constant = AUVMPC_ESTIMATOR_TIME_CONSTANT_DEFAULT;
     *settings = s;
     return AUVMPC_STATUS_OK;
+}
+
+auvmpc_status auvmpc_autopilot_settings_validate(const auvmpc_autopilot_settings *settings,
+                                                auvmpc_status_detail *detail)
+{
+    auvmpc_status status;
+    if (settings == NULL) {
+        return auvmpc_refuse(detail, AUVMPC_STATUS_INVALID_ARGUMENT, AUVMPC_FIELD_NONE,
+                             AUVMPC_RULE_NONE, -1, AUVMPC_R(0.0), AUVMPC_R(0.0));
+    }
+    (void)auvmpc_accept(detail); /* a part that refuses without a detail leaves field NONE */
+    status = auvmpc_cgmres_settings_validate(&settings->solver, detail);
+    if (status != AUVMPC_STATUS_OK) {
+        return status;
+    }
+    status = auvmpc_guidance_settings_validate(&settings->guidance, detail);
+    if (status != AUVMPC_STATUS_OK) {
+        return status;
+    }
+    status = auvmpc_schedule_settings_validate(&settings->schedule, detail);
+    if (status != AUVMPC_STATUS_OK) {
+        return status;
+    }
+    status = auvmpc_check_real(detail, AUVMPC_FIELD_GUIDANCE_ACCEPTANCE_RADIUS, -1,
+                               settings->acceptance_radius, AUVMPC_RULE_POSITIVE, AUVMPC_R(0.0),
+                               AUVMPC_R(0.0));
+    if (status != AUVMPC_STATUS_OK) {
+        return status;
+    }
+    status = auvmpc_estimator_settings_validate(&settings->estimator, detail);
+    if (status != AUVMPC_STATUS_OK) {
+        return status;
+    }
+    return auvmpc_accept(detail);
 }
 
 auvmpc_status auvmpc_autopilot_init(auvmpc_autopilot *autopilot, const auvmpc_model *model,
@@ -62,30 +88,29 @@ auvmpc_status auvmpc_autopilot_init(auvmpc_autopilot *autopilot, const auvmpc_mo
     auvmpc_schedule scheduler;
     auvmpc_estimator estimator;
     auvmpc_status status;
-    if (autopilot == NULL || model == NULL || settings == NULL) {
+    if (autopilot == NULL || settings == NULL) {
         return AUVMPC_STATUS_INVALID_ARGUMENT;
+    }
+    /* A model that auvmpc_model_init never made (e.g. parameters copied into a zeroed struct)
+     * is refused before anything else. */
+    status = auvmpc_model_check(model);
+    if (status != AUVMPC_STATUS_OK) {
+        return status;
     }
     /* defined padding (see auvmpc_model_init) */
     memset(&manager, 0, sizeof manager);
     memset(&scheduler, 0, sizeof scheduler);
     memset(&estimator, 0, sizeof estimator);
-    status = auvmpc_guidance_settings_validate(&settings->guidance);
+    status = auvmpc_autopilot_settings_validate(settings, NULL);
     if (status == AUVMPC_STATUS_OK) {
-        status = auvmpc_schedule_settings_validate(&settings->schedule);
+        status = auvmpc_model_params_validate(&model->p, NULL);
     }
-    if (status == AUVMPC_STATUS_OK) {
-        status = auvmpc_cgmres_settings_validate(&settings->solver);
-    }
-    if (status == AUVMPC_STATUS_OK) {
-        status = auvmpc_model_params_validate(&model->p);
-    }
-
     if (status == AUVMPC_STATUS_OK) {
         status = auvmpc_guidance_manager_init(&manager, waypoints, count,
                                               settings->acceptance_radius);
     }
     if (status == AUVMPC_STATUS_OK) {
-        status = auvmpc_estimator_init(&estimator, settings->current_time_constant);
+        status = auvmpc_estimator_init(&estimator, &settings->estimator);
     }
     if (status == AUVMPC_STATUS_OK) {
         status = auvmpc_schedule_init(&scheduler);
@@ -111,15 +136,18 @@ auvmpc_status auvmpc_autopilot_init(auvmpc_autopilot *autopilot, const auvmpc_mo
     return AUVMPC_STATUS_OK;
 }
 
+auvmpc_status auvmpc_autopilot_check(const auvmpc_autopilot *autopilot)
+{
+    if (autopilot == NULL) {
+        return AUVMPC_STATUS_INVALID_ARGUMENT;
+    }
+    return autopilot->magic == AUTOPILOT_MAGIC ? AUVMPC_STATUS_OK
+                                               : AUVMPC_STATUS_NOT_INITIALIZED;
+}
+
 static int measurement_finite(const auvmpc_autopilot_measurement *m)
 {
-    int i;
-    for (i = 0; i < AUVMPC_NX; ++i) {
-        if (!AUVMPC_ISFINITE(m->state[i])) {
-            return 0;
-        }
-    }
-    return 1;
+    return auvmpc_all_finite(m->state, AUVMPC_NX);
 }
 
 /* Latest nominal thrust (zero before the first plan) with the rudders centred. */
@@ -128,16 +156,16 @@ static void safe_command(const auvmpc_autopilot *ap, int thrust_on, auvmpc_real 
     const auvmpc_model_params *p = &ap->model.p;
     const auvmpc_real thrust =
         thrust_on && ap->scheduler.has_plan ? ap->scheduler.plan.thrust : AUVMPC_R(0.0);
-    inputs[AUVMPC_FT] = clamp(thrust, p->F_T_min, p->F_T_max);
-    inputs[AUVMPC_D2] = clamp(AUVMPC_R(0.0), p->delta2_min, p->delta2_max);
-    inputs[AUVMPC_D4] = clamp(AUVMPC_R(0.0), p->delta4_min, p->delta4_max);
+    inputs[AUVMPC_FT] = auvmpc_clamp(thrust, p->F_T_min, p->F_T_max);
+    inputs[AUVMPC_D2] = auvmpc_clamp(AUVMPC_R(0.0), p->delta2_min, p->delta2_max);
+    inputs[AUVMPC_D4] = auvmpc_clamp(AUVMPC_R(0.0), p->delta4_min, p->delta4_max);
 }
 
 static void clear_output(auvmpc_autopilot_output *out)
 {
     memset(out, 0, sizeof *out);
-    out->solver_status = AUVMPC_STATUS_OK;
-    out->schedule_status = AUVMPC_STATUS_OK;
+    out->solver_status = (int)AUVMPC_STATUS_OK;
+    out->schedule_status = (int)AUVMPC_STATUS_OK;
 }
 
 /* The DVL sample, if any; a non-finite one is skipped (the estimator rejects it). */
@@ -185,30 +213,32 @@ static auvmpc_status run_solver(auvmpc_autopilot *ap, auvmpc_real t, const auvmp
     out->gmres_residual = so.gmres_residual;
     out->saturated = so.saturated;
     out->f_evaluations = so.f_evaluations;
-    out->solver_status = status;
+    out->solver_status = (int)status;
     return status;
 }
 
 static auvmpc_status combined_status(const auvmpc_autopilot_output *out)
 {
-    if (out->solver_status == AUVMPC_STATUS_RECOVERED ||
-        out->solver_status == AUVMPC_STATUS_DIVERGED) {
-        return out->solver_status;
+    const auvmpc_status solver = (auvmpc_status)out->solver_status;
+    if (solver == AUVMPC_STATUS_RECOVERED || solver == AUVMPC_STATUS_DIVERGED) {
+        return solver;
     }
-    if (out->schedule_status == AUVMPC_STATUS_SCHEDULE_INFEASIBLE) {
+    if (out->schedule_status == (int)AUVMPC_STATUS_SCHEDULE_INFEASIBLE) {
         return AUVMPC_STATUS_SCHEDULE_INFEASIBLE;
     }
-    return out->solver_status;
+    return solver;
 }
 
 static auvmpc_status step_arguments(const auvmpc_autopilot *ap, auvmpc_real t,
                                     const auvmpc_autopilot_measurement *m)
 {
-    if (ap == NULL || m == NULL) {
+    auvmpc_status status;
+    if (m == NULL) {
         return AUVMPC_STATUS_INVALID_ARGUMENT;
     }
-    if (!autopilot_ready(ap)) {
-        return AUVMPC_STATUS_NOT_INITIALIZED;
+    status = auvmpc_autopilot_check(ap);
+    if (status != AUVMPC_STATUS_OK) {
+        return status;
     }
     if (m->has_water_velocity != 0 && m->has_water_velocity != 1) {
         return AUVMPC_STATUS_INVALID_ARGUMENT;
@@ -307,9 +337,10 @@ auvmpc_status auvmpc_autopilot_step(auvmpc_autopilot *autopilot, auvmpc_real t,
         out->surge_speed_d = ap->scheduler.plan.surge_speed;
         return AUVMPC_STATUS_MISSION_COMPLETE;
     }
-    out->schedule_status =
-        auvmpc_schedule_step(&ap->scheduler, &ap->model, &ap->settings.schedule, &ap->manager,
-                              t, measurement->state, &ap->estimator, &updated);
+    out->schedule_status = (int)auvmpc_schedule_step(&ap->scheduler, &ap->model,
+                                                     &ap->settings.schedule, &ap->manager, t,
+                                                     measurement->state, &ap->estimator,
+                                                     &updated);
     out->schedule_updated = updated;
     out->schedule_feasible = ap->scheduler.plan.feasible;
     ref.surge_speed = ap->scheduler.plan.surge_speed;

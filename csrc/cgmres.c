@@ -290,9 +290,11 @@ static int weights_ok(const auvmpc_cgmres_weights *w)
     return 1;
 }
 
-auvmpc_status auvmpc_cgmres_settings_validate(const auvmpc_cgmres_settings *s)
+auvmpc_status auvmpc_cgmres_settings_validate(const auvmpc_cgmres_settings *s,
+                                              auvmpc_status_detail *detail)
 {
     auvmpc_real zdt;
+    (void)detail; /* field codes: see the cgmres branch */
     if (s == NULL) {
         return AUVMPC_STATUS_INVALID_ARGUMENT;
     }
@@ -325,11 +327,11 @@ auvmpc_status auvmpc_cgmres_init(auvmpc_cgmres *solver, const auvmpc_model *mode
     if (solver == NULL || model == NULL) {
         return AUVMPC_STATUS_INVALID_ARGUMENT;
     }
-    status = auvmpc_model_params_validate(&model->p);
+    status = auvmpc_model_params_validate(&model->p, NULL);
     if (status != AUVMPC_STATUS_OK) {
         return AUVMPC_STATUS_NOT_INITIALIZED;
     }
-    status = auvmpc_cgmres_settings_validate(settings);
+    status = auvmpc_cgmres_settings_validate(settings, NULL);
     if (status != AUVMPC_STATUS_OK) {
         return status;
     }

@@ -3,19 +3,10 @@
 #include <math.h>
 #include <stddef.h>
 
+#include "validate_internal.h"
+
 /* Marks an initialised waypoint manager; a zeroed or garbage struct is refused. */
 #define MANAGER_MAGIC 0x57504d47u
-
-static int all_finite(const auvmpc_real *values, int count)
-{
-    int i;
-    for (i = 0; i < count; ++i) {
-        if (!AUVMPC_ISFINITE(values[i])) {
-            return 0;
-        }
-    }
-    return 1;
-}
 
 /* Unchecked wrap to (-pi, pi]. fmod is exact, so w is a - k 2pi without rounding and lies in
  * (-2pi, 2pi); one shift then lands in (-pi, pi]. Both shifts subtract numbers within a
@@ -31,11 +22,6 @@ static auvmpc_real wrap(auvmpc_real a)
         w += two_pi;
     }
     return w;
-}
-
-static auvmpc_real clamp(auvmpc_real value, auvmpc_real lo, auvmpc_real hi)
-{
-    return value < lo ? lo : (value > hi ? hi : value);
 }
 
 auvmpc_status auvmpc_guidance_wrap_angle(auvmpc_real angle, auvmpc_real *wrapped)
@@ -61,21 +47,30 @@ auvmpc_status auvmpc_guidance_settings_default(auvmpc_guidance_settings *setting
     return AUVMPC_STATUS_OK;
 }
 
-auvmpc_status auvmpc_guidance_settings_validate(const auvmpc_guidance_settings *settings)
+auvmpc_status auvmpc_guidance_settings_validate(const auvmpc_guidance_settings *settings,
+                                                auvmpc_status_detail *detail)
 {
+    auvmpc_status status;
     if (settings == NULL) {
-        return AUVMPC_STATUS_INVALID_ARGUMENT;
+        return auvmpc_refuse(detail, AUVMPC_STATUS_INVALID_ARGUMENT, AUVMPC_FIELD_NONE,
+                             AUVMPC_RULE_NONE, -1, AUVMPC_R(0.0), AUVMPC_R(0.0));
     }
-    if (settings->law != AUVMPC_GUIDANCE_LOS && settings->law != AUVMPC_GUIDANCE_PURE_PURSUIT) {
-        return AUVMPC_STATUS_INVALID_ARGUMENT;
+    status = auvmpc_check_known(detail, AUVMPC_FIELD_GUIDANCE_LAW, settings->law,
+                                AUVMPC_GUIDANCE_LAW_COUNT);
+    if (status != AUVMPC_STATUS_OK) {
+        return status;
     }
-    if (!AUVMPC_ISFINITE(settings->lookahead) || !AUVMPC_ISFINITE(settings->min_speed)) {
-        return AUVMPC_STATUS_NON_FINITE;
+    status = auvmpc_check_real(detail, AUVMPC_FIELD_GUIDANCE_LOOKAHEAD, -1, settings->lookahead,
+                               AUVMPC_RULE_POSITIVE, AUVMPC_R(0.0), AUVMPC_R(0.0));
+    if (status != AUVMPC_STATUS_OK) {
+        return status;
     }
-    if (settings->lookahead <= AUVMPC_R(0.0) || settings->min_speed <= AUVMPC_R(0.0)) {
-        return AUVMPC_STATUS_OUT_OF_DOMAIN;
+    status = auvmpc_check_real(detail, AUVMPC_FIELD_GUIDANCE_MIN_SPEED, -1, settings->min_speed,
+                               AUVMPC_RULE_POSITIVE, AUVMPC_R(0.0), AUVMPC_R(0.0));
+    if (status != AUVMPC_STATUS_OK) {
+        return status;
     }
-    return AUVMPC_STATUS_OK;
+    return auvmpc_accept(detail);
 }
 
 /* ---- leg geometry ------------------------------------------------------------------------ */
@@ -105,10 +100,11 @@ static void leg_geometry(const auvmpc_guidance_waypoint *from, const auvmpc_guid
 
 /* Leg lengths must be far from zero and squares must not overflow: positions up to 1e15 m
  * (double) or 1e14 m (float's AUVMPC_BIG = 1e30 bounds the squares) are accepted. */
+#define POSITION_LIMIT (AUVMPC_USE_FLOAT ? AUVMPC_R(1.0e14) : AUVMPC_R(1.0e15))
+
 static int positions_in_range(auvmpc_real a, auvmpc_real b)
 {
-    const auvmpc_real limit = AUVMPC_USE_FLOAT ? AUVMPC_R(1.0e14) : AUVMPC_R(1.0e15);
-    return AUVMPC_FABS(a) <= limit && AUVMPC_FABS(b) <= limit;
+    return AUVMPC_FABS(a) <= POSITION_LIMIT && AUVMPC_FABS(b) <= POSITION_LIMIT;
 }
 
 static auvmpc_status leg_arguments(const auvmpc_guidance_waypoint *from, const auvmpc_guidance_waypoint *to,
@@ -160,7 +156,7 @@ static auvmpc_real sideslip(auvmpc_real u, auvmpc_real v, auvmpc_real min_speed)
     if (speed < min_speed) {
         speed = min_speed;
     }
-    return AUVMPC_ASIN(clamp(v / speed, AUVMPC_R(-1.0), AUVMPC_R(1.0)));
+    return AUVMPC_ASIN(auvmpc_clamp(v / speed, AUVMPC_R(-1.0), AUVMPC_R(1.0)));
 }
 
 static auvmpc_real los_course(const auvmpc_guidance_leg *leg, auvmpc_real lookahead)
@@ -179,7 +175,7 @@ static auvmpc_real pursuit_course(const auvmpc_guidance_leg *leg, const auvmpc_g
 }
 
 /* Unchecked: arguments validated, the leg already computed. */
-static void reference_on_leg(const auvmpc_guidance_settings *settings, auvmpc_guidance_law law,
+static void reference_on_leg(const auvmpc_guidance_settings *settings, int law,
                              const auvmpc_guidance_waypoint *to, const auvmpc_real x[],
                              const auvmpc_guidance_leg *leg, auvmpc_guidance_ref *ref)
 {
@@ -199,14 +195,14 @@ static void reference_on_leg(const auvmpc_guidance_settings *settings, auvmpc_gu
 static auvmpc_status state_arguments(const auvmpc_guidance_settings *settings,
                                      const auvmpc_real x[], const void *out)
 {
-    auvmpc_status status = auvmpc_guidance_settings_validate(settings);
+    auvmpc_status status = auvmpc_guidance_settings_validate(settings, NULL);
     if (status != AUVMPC_STATUS_OK) {
         return status;
     }
     if (x == NULL || out == NULL) {
         return AUVMPC_STATUS_INVALID_ARGUMENT;
     }
-    if (!all_finite(x, AUVMPC_NX)) {
+    if (!auvmpc_all_finite(x, AUVMPC_NX)) {
         return AUVMPC_STATUS_NON_FINITE;
     }
     /* Speeds beyond this are no vehicle's; it also keeps u^2 + v^2 finite in float. */
@@ -218,7 +214,7 @@ static auvmpc_status state_arguments(const auvmpc_guidance_settings *settings,
 
 auvmpc_status auvmpc_guidance_compute(const auvmpc_guidance_settings *settings,
                                       const auvmpc_guidance_waypoint *from, const auvmpc_guidance_waypoint *to,
-                                      const auvmpc_real x[], auvmpc_guidance_ref *ref)
+                                      const auvmpc_real x[AUVMPC_NX], auvmpc_guidance_ref *ref)
 {
     auvmpc_guidance_leg leg;
     auvmpc_guidance_ref result;
@@ -244,37 +240,78 @@ static int manager_is_ready(const auvmpc_guidance_manager *m)
            m->count <= AUVMPC_WAYPOINTS_MAX && m->active >= 1 && m->active < m->count;
 }
 
-static auvmpc_status check_mission(const auvmpc_guidance_waypoint waypoints[], int count,
-                                   auvmpc_real radius)
+/* One waypoint on its own: finite values, a position in range. */
+static auvmpc_status check_waypoint(auvmpc_status_detail *detail, int i,
+                                    const auvmpc_guidance_waypoint *w)
 {
-    int i;
-    if (waypoints == NULL || count < 2 || count > AUVMPC_WAYPOINTS_MAX) {
-        return AUVMPC_STATUS_INVALID_ARGUMENT;
+    const int position = AUVMPC_FIELD_GUIDANCE_WAYPOINT_POSITION;
+    auvmpc_status status = auvmpc_check_real(detail, position, i, w->x, AUVMPC_RULE_FINITE,
+                                             AUVMPC_R(0.0), AUVMPC_R(0.0));
+    if (status == AUVMPC_STATUS_OK) {
+        status = auvmpc_check_real(detail, position, i, w->y, AUVMPC_RULE_FINITE, AUVMPC_R(0.0),
+                                   AUVMPC_R(0.0));
     }
-    if (!AUVMPC_ISFINITE(radius)) {
-        return AUVMPC_STATUS_NON_FINITE;
+    if (status == AUVMPC_STATUS_OK) {
+        status = auvmpc_check_real(detail, AUVMPC_FIELD_GUIDANCE_WAYPOINT_TIME, i, w->t,
+                                   AUVMPC_RULE_FINITE, AUVMPC_R(0.0), AUVMPC_R(0.0));
     }
-    for (i = 0; i < count; ++i) {
-        if (!waypoint_finite(&waypoints[i])) {
-            return AUVMPC_STATUS_NON_FINITE;
-        }
-        if (!positions_in_range(waypoints[i].x, waypoints[i].y)) {
-            return AUVMPC_STATUS_OUT_OF_DOMAIN;
-        }
+    if (status == AUVMPC_STATUS_OK) {
+        status = auvmpc_check_real(detail, position, i, w->x, AUVMPC_RULE_CLOSED_RANGE,
+                                   -POSITION_LIMIT, POSITION_LIMIT);
     }
-    if (radius <= AUVMPC_R(0.0)) {
-        return AUVMPC_STATUS_OUT_OF_DOMAIN;
+    if (status == AUVMPC_STATUS_OK) {
+        status = auvmpc_check_real(detail, position, i, w->y, AUVMPC_RULE_CLOSED_RANGE,
+                                   -POSITION_LIMIT, POSITION_LIMIT);
     }
-    for (i = 1; i < count; ++i) {
-        const auvmpc_real dx = waypoints[i].x - waypoints[i - 1].x;
-        const auvmpc_real dy = waypoints[i].y - waypoints[i - 1].y;
-        /* Spacing within the radius would switch at once; a time that does not grow would
-         * make the schedule meaningless. */
-        if (!(waypoints[i].t > waypoints[i - 1].t) || !(dx * dx + dy * dy > radius * radius)) {
-            return AUVMPC_STATUS_OUT_OF_DOMAIN;
-        }
+    return status;
+}
+
+/* Waypoint @p i (>= 1) against its predecessor. Spacing within the radius would switch at
+ * once; a time that does not grow would make the schedule meaningless. */
+static auvmpc_status check_leg(auvmpc_status_detail *detail, int i,
+                               const auvmpc_guidance_waypoint *from,
+                               const auvmpc_guidance_waypoint *to, auvmpc_real radius)
+{
+    const auvmpc_real dx = to->x - from->x;
+    const auvmpc_real dy = to->y - from->y;
+    if (!(to->t > from->t)) {
+        return auvmpc_refuse(detail, AUVMPC_STATUS_OUT_OF_DOMAIN,
+                             AUVMPC_FIELD_GUIDANCE_WAYPOINT_TIME, AUVMPC_RULE_INCREASING, i,
+                             AUVMPC_R(0.0), AUVMPC_R(0.0));
+    }
+    if (!(dx * dx + dy * dy > radius * radius)) {
+        return auvmpc_refuse(detail, AUVMPC_STATUS_OUT_OF_DOMAIN,
+                             AUVMPC_FIELD_GUIDANCE_WAYPOINT_POSITION, AUVMPC_RULE_SEPARATED, i,
+                             AUVMPC_R(0.0), radius);
     }
     return AUVMPC_STATUS_OK;
+}
+
+auvmpc_status auvmpc_guidance_mission_validate(const auvmpc_guidance_waypoint waypoints[],
+                                               int count, auvmpc_real acceptance_radius,
+                                               auvmpc_status_detail *detail)
+{
+    int i;
+    auvmpc_status status;
+    if (waypoints == NULL) {
+        return auvmpc_refuse(detail, AUVMPC_STATUS_INVALID_ARGUMENT, AUVMPC_FIELD_NONE,
+                             AUVMPC_RULE_NONE, -1, AUVMPC_R(0.0), AUVMPC_R(0.0));
+    }
+    status = auvmpc_check_count(detail, AUVMPC_STATUS_INVALID_ARGUMENT,
+                                AUVMPC_FIELD_GUIDANCE_WAYPOINT_COUNT, count, 2,
+                                AUVMPC_WAYPOINTS_MAX);
+    for (i = 0; i < count && status == AUVMPC_STATUS_OK; ++i) {
+        status = check_waypoint(detail, i, &waypoints[i]);
+    }
+    if (status == AUVMPC_STATUS_OK) {
+        status = auvmpc_check_real(detail, AUVMPC_FIELD_GUIDANCE_ACCEPTANCE_RADIUS, -1,
+                                   acceptance_radius, AUVMPC_RULE_POSITIVE, AUVMPC_R(0.0),
+                                   AUVMPC_R(0.0));
+    }
+    for (i = 1; i < count && status == AUVMPC_STATUS_OK; ++i) {
+        status = check_leg(detail, i, &waypoints[i - 1], &waypoints[i], acceptance_radius);
+    }
+    return status == AUVMPC_STATUS_OK ? auvmpc_accept(detail) : status;
 }
 
 auvmpc_status auvmpc_guidance_manager_init(auvmpc_guidance_manager *manager,
@@ -286,7 +323,7 @@ auvmpc_status auvmpc_guidance_manager_init(auvmpc_guidance_manager *manager,
     if (manager == NULL) {
         return AUVMPC_STATUS_INVALID_ARGUMENT;
     }
-    status = check_mission(waypoints, count, acceptance_radius);
+    status = auvmpc_guidance_mission_validate(waypoints, count, acceptance_radius, NULL);
     if (status != AUVMPC_STATUS_OK) {
         return status;
     }
@@ -386,7 +423,7 @@ static void advance(auvmpc_guidance_manager *m, int kind, auvmpc_real t)
 
 auvmpc_status auvmpc_guidance_manager_step(auvmpc_guidance_manager *manager,
                                      const auvmpc_guidance_settings *settings, auvmpc_real t,
-                                     const auvmpc_real x[], auvmpc_guidance_output *out)
+                                     const auvmpc_real x[AUVMPC_NX], auvmpc_guidance_output *out)
 {
     auvmpc_guidance_leg leg;
     auvmpc_guidance_output result;

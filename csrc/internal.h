@@ -3,6 +3,7 @@
 #ifndef AUVMPC_INTERNAL_H
 #define AUVMPC_INTERNAL_H
 
+#include <limits.h>
 #include <stddef.h>
 
 #include "auvmpc/config.h"
@@ -46,6 +47,12 @@ static inline auvmpc_status auvmpc_accept(auvmpc_status_detail *detail)
 {
     return auvmpc_refuse(detail, AUVMPC_STATUS_OK, AUVMPC_FIELD_NONE, AUVMPC_RULE_NONE, -1,
                          AUVMPC_R(0.0), AUVMPC_R(0.0));
+}
+
+/* count + 1, held at UINT_MAX: a counter of a long mission never wraps to zero. */
+static inline unsigned int auvmpc_saturating_increment(unsigned int count)
+{
+    return count < UINT_MAX ? count + 1u : count;
 }
 
 #endif /* AUVMPC_INTERNAL_H */

@@ -4,6 +4,9 @@
 #include <stddef.h>
 #include <string.h>
 
+#include "model_internal.h"
+#include "validate_internal.h"
+
 /* Marks an initialised model; a zeroed or garbage struct is refused by the checked calls. */
 #define MODEL_MAGIC 0x4d4f444cu
 
@@ -14,17 +17,8 @@
 /* Iterations of the steady-speed search: enough to halve a bracket of 1e6 m/s below the
  * double epsilon; float converges earlier and stops on its tolerance. */
 #define SURGE_BISECTION_ITERATIONS 96
-
-static int all_finite(const auvmpc_real *values, int count)
-{
-    int i;
-    for (i = 0; i < count; ++i) {
-        if (!AUVMPC_ISFINITE(values[i])) {
-            return 0;
-        }
-    }
-    return 1;
-}
+/* Doublings of 1 m/s that search the top of its bracket (up to 1.8e19 m/s). */
+#define SURGE_DOUBLINGS 64
 
 /* OK for no current or a finite current with speed >= 0. */
 static auvmpc_status current_status(const auvmpc_model_current *current)
@@ -36,11 +30,6 @@ static auvmpc_status current_status(const auvmpc_model_current *current)
         return AUVMPC_STATUS_NON_FINITE;
     }
     return current->speed >= AUVMPC_R(0.0) ? AUVMPC_STATUS_OK : AUVMPC_STATUS_OUT_OF_DOMAIN;
-}
-
-static int model_is_ready(const auvmpc_model *model)
-{
-    return model != NULL && model->magic == MODEL_MAGIC;
 }
 
 static void inertia_matrix(const auvmpc_model_params *p, auvmpc_real M[9])
@@ -93,58 +82,127 @@ static void invert3(const auvmpc_real a[9], auvmpc_real inv[9])
     inv[8] = k * (a[0] * a[4] - a[1] * a[3]);
 }
 
-static int rudder_bounds_ok(auvmpc_real lo, auvmpc_real hi)
+/* One coefficient and the rule it obeys (AUVMPC_RULE_FINITE: any finite value). */
+typedef struct coefficient_rule {
+    int field;
+    auvmpc_real value;
+    int rule;
+} coefficient_rule;
+
+/* An input's bounds: both finite, both inside (-limit, limit) when @p limit > 0, min < max. */
+static auvmpc_status check_bounds(auvmpc_status_detail *detail, int min_field, auvmpc_real lo,
+                                  int max_field, auvmpc_real hi, auvmpc_real limit)
 {
-    const auvmpc_real limit = AUVMPC_PI * AUVMPC_R(0.5);
-    return lo < hi && lo > -limit && hi < limit;
+    const int rule = limit > AUVMPC_R(0.0) ? AUVMPC_RULE_OPEN_RANGE : AUVMPC_RULE_FINITE;
+    auvmpc_status status = auvmpc_check_real(detail, min_field, -1, lo, rule, -limit, limit);
+    if (status != AUVMPC_STATUS_OK) {
+        return status;
+    }
+    status = auvmpc_check_real(detail, max_field, -1, hi, rule, -limit, limit);
+    if (status != AUVMPC_STATUS_OK) {
+        return status;
+    }
+    if (!(lo < hi)) {
+        return auvmpc_refuse(detail, AUVMPC_STATUS_OUT_OF_DOMAIN, min_field,
+                             AUVMPC_RULE_BELOW_MAXIMUM, -1, AUVMPC_R(0.0), AUVMPC_R(0.0));
+    }
+    return AUVMPC_STATUS_OK;
 }
 
-auvmpc_status auvmpc_model_params_validate(const auvmpc_model_params *p)
+/* The coefficients before the input bounds, in declaration order. */
+static auvmpc_status check_coefficients(const auvmpc_model_params *p,
+                                        auvmpc_status_detail *detail)
 {
-    auvmpc_real M[9];
-    if (p == NULL) {
-        return AUVMPC_STATUS_INVALID_ARGUMENT;
-    }
-    {
-        const auvmpc_real values[] = {
-            p->rho, p->m, p->Iz, p->xg, p->X_udot, p->Y_vdot, p->Y_rdot, p->N_vdot, p->N_rdot,
-            p->X_u, p->Y_v, p->Y_r, p->N_v, p->N_r, p->D_quad, p->C_L, p->l_delta, p->K_T,
-            p->D_p, p->F_T_min, p->F_T_max, p->delta2_min, p->delta2_max, p->delta4_min,
-            p->delta4_max};
-        if (!all_finite(values, (int)(sizeof values / sizeof values[0]))) {
-            return AUVMPC_STATUS_NON_FINITE;
-        }
-    }
-    if (p->rho <= AUVMPC_R(0.0) || p->m <= AUVMPC_R(0.0) || p->Iz <= AUVMPC_R(0.0) ||
-        p->K_T <= AUVMPC_R(0.0) || p->D_p <= AUVMPC_R(0.0) || p->D_quad < AUVMPC_R(0.0) ||
-        p->C_L < AUVMPC_R(0.0) || p->X_u > AUVMPC_R(0.0)) {
-        return AUVMPC_STATUS_OUT_OF_DOMAIN;
-    }
-    if (!(p->F_T_min < p->F_T_max) || !rudder_bounds_ok(p->delta2_min, p->delta2_max) ||
-        !rudder_bounds_ok(p->delta4_min, p->delta4_max)) {
-        return AUVMPC_STATUS_OUT_OF_DOMAIN;
-    }
-    inertia_matrix(p, M);
-    if (!is_positive_definite(M)) {
-        return AUVMPC_STATUS_NOT_POSITIVE_DEFINITE;
-    }
-    /* Finite parameters can still make the quantities auvmpc_model_init derives overflow (or
-     * the thrust gain underflow to zero): refuse them here, so an initialised model is finite. */
-    {
-        auvmpc_real Minv[9];
-        const auvmpc_real d2 = p->D_p * p->D_p;
-        const auvmpc_real prop_gain = p->rho * p->K_T * d2 * d2;
-        const auvmpc_real derived[] = {AUVMPC_R(0.5) * p->rho * p->C_L, prop_gain,
-                                       p->m * p->xg - p->Y_rdot, p->Y_vdot - p->X_udot,
-                                       p->m - p->Y_vdot, p->m - p->X_udot};
-        invert3(M, Minv);
-        if (!all_finite(M, 9) || !all_finite(Minv, 9) ||
-            !all_finite(derived, (int)(sizeof derived / sizeof derived[0])) ||
-            !(prop_gain > AUVMPC_R(0.0))) {
-            return AUVMPC_STATUS_OUT_OF_DOMAIN;
+    const coefficient_rule rules[] = {
+        {AUVMPC_FIELD_MODEL_RHO, p->rho, AUVMPC_RULE_POSITIVE},
+        {AUVMPC_FIELD_MODEL_M, p->m, AUVMPC_RULE_POSITIVE},
+        {AUVMPC_FIELD_MODEL_IZ, p->Iz, AUVMPC_RULE_POSITIVE},
+        {AUVMPC_FIELD_MODEL_XG, p->xg, AUVMPC_RULE_FINITE},
+        {AUVMPC_FIELD_MODEL_X_UDOT, p->X_udot, AUVMPC_RULE_FINITE},
+        {AUVMPC_FIELD_MODEL_Y_VDOT, p->Y_vdot, AUVMPC_RULE_FINITE},
+        {AUVMPC_FIELD_MODEL_Y_RDOT, p->Y_rdot, AUVMPC_RULE_FINITE},
+        {AUVMPC_FIELD_MODEL_N_VDOT, p->N_vdot, AUVMPC_RULE_FINITE},
+        {AUVMPC_FIELD_MODEL_N_RDOT, p->N_rdot, AUVMPC_RULE_FINITE},
+        /* surge damping dissipates */
+        {AUVMPC_FIELD_MODEL_X_U, p->X_u, AUVMPC_RULE_NON_POSITIVE},
+        {AUVMPC_FIELD_MODEL_Y_V, p->Y_v, AUVMPC_RULE_FINITE},
+        {AUVMPC_FIELD_MODEL_Y_R, p->Y_r, AUVMPC_RULE_FINITE},
+        {AUVMPC_FIELD_MODEL_N_V, p->N_v, AUVMPC_RULE_FINITE},
+        {AUVMPC_FIELD_MODEL_N_R, p->N_r, AUVMPC_RULE_FINITE},
+        {AUVMPC_FIELD_MODEL_D_QUAD, p->D_quad, AUVMPC_RULE_NON_NEGATIVE},
+        {AUVMPC_FIELD_MODEL_C_L, p->C_L, AUVMPC_RULE_NON_NEGATIVE},
+        {AUVMPC_FIELD_MODEL_L_DELTA, p->l_delta, AUVMPC_RULE_FINITE},
+        {AUVMPC_FIELD_MODEL_K_T, p->K_T, AUVMPC_RULE_POSITIVE},
+        {AUVMPC_FIELD_MODEL_D_P, p->D_p, AUVMPC_RULE_POSITIVE}};
+    int i;
+    for (i = 0; i < (int)(sizeof rules / sizeof rules[0]); ++i) {
+        const auvmpc_status status = auvmpc_check_real(detail, rules[i].field, -1, rules[i].value,
+                                                       rules[i].rule, AUVMPC_R(0.0),
+                                                       AUVMPC_R(0.0));
+        if (status != AUVMPC_STATUS_OK) {
+            return status;
         }
     }
     return AUVMPC_STATUS_OK;
+}
+
+/* Finite parameters can still make the quantities auvmpc_model_init derives overflow (or the
+ * thrust gain underflow to zero): refuse them, so an initialised model is finite. */
+static int derived_representable(const auvmpc_model_params *p, const auvmpc_real M[9])
+{
+    auvmpc_real Minv[9];
+    const auvmpc_real d2 = p->D_p * p->D_p;
+    const auvmpc_real prop_gain = p->rho * p->K_T * d2 * d2;
+    const auvmpc_real derived[] = {AUVMPC_R(0.5) * p->rho * p->C_L, prop_gain,
+                                   p->m * p->xg - p->Y_rdot, p->Y_vdot - p->X_udot,
+                                   p->m - p->Y_vdot, p->m - p->X_udot};
+    invert3(M, Minv);
+    return auvmpc_all_finite(M, 9) && auvmpc_all_finite(Minv, 9) &&
+           auvmpc_all_finite(derived, (int)(sizeof derived / sizeof derived[0])) &&
+           prop_gain > AUVMPC_R(0.0);
+}
+
+auvmpc_status auvmpc_model_params_validate(const auvmpc_model_params *p,
+                                           auvmpc_status_detail *detail)
+{
+    const auvmpc_real rudder_limit = AUVMPC_PI * AUVMPC_R(0.5);
+    auvmpc_real M[9];
+    auvmpc_status status;
+    if (p == NULL) {
+        return auvmpc_refuse(detail, AUVMPC_STATUS_INVALID_ARGUMENT, AUVMPC_FIELD_NONE,
+                             AUVMPC_RULE_NONE, -1, AUVMPC_R(0.0), AUVMPC_R(0.0));
+    }
+    status = check_coefficients(p, detail);
+    if (status != AUVMPC_STATUS_OK) {
+        return status;
+    }
+    status = check_bounds(detail, AUVMPC_FIELD_MODEL_F_T_MIN, p->F_T_min,
+                          AUVMPC_FIELD_MODEL_F_T_MAX, p->F_T_max, AUVMPC_R(0.0));
+    if (status != AUVMPC_STATUS_OK) {
+        return status;
+    }
+    status = check_bounds(detail, AUVMPC_FIELD_MODEL_DELTA2_MIN, p->delta2_min,
+                          AUVMPC_FIELD_MODEL_DELTA2_MAX, p->delta2_max, rudder_limit);
+    if (status != AUVMPC_STATUS_OK) {
+        return status;
+    }
+    status = check_bounds(detail, AUVMPC_FIELD_MODEL_DELTA4_MIN, p->delta4_min,
+                          AUVMPC_FIELD_MODEL_DELTA4_MAX, p->delta4_max, rudder_limit);
+    if (status != AUVMPC_STATUS_OK) {
+        return status;
+    }
+    inertia_matrix(p, M);
+    if (!is_positive_definite(M)) {
+        return auvmpc_refuse(detail, AUVMPC_STATUS_NOT_POSITIVE_DEFINITE,
+                             AUVMPC_FIELD_MODEL_MASS_MATRIX, AUVMPC_RULE_POSITIVE_DEFINITE, -1,
+                             AUVMPC_R(0.0), AUVMPC_R(0.0));
+    }
+    if (!derived_representable(p, M)) {
+        return auvmpc_refuse(detail, AUVMPC_STATUS_OUT_OF_DOMAIN,
+                             AUVMPC_FIELD_MODEL_DERIVED_GAINS, AUVMPC_RULE_REPRESENTABLE, -1,
+                             AUVMPC_R(0.0), AUVMPC_R(0.0));
+    }
+    return auvmpc_accept(detail);
 }
 
 auvmpc_status auvmpc_model_init(auvmpc_model *model, const auvmpc_model_params *params)
@@ -155,7 +213,7 @@ auvmpc_status auvmpc_model_init(auvmpc_model *model, const auvmpc_model_params *
     if (model == NULL) {
         return AUVMPC_STATUS_INVALID_ARGUMENT;
     }
-    status = auvmpc_model_params_validate(params);
+    status = auvmpc_model_params_validate(params, NULL);
     if (status != AUVMPC_STATUS_OK) {
         return status;
     }
@@ -179,6 +237,14 @@ auvmpc_status auvmpc_model_init(auvmpc_model *model, const auvmpc_model_params *
     built.magic = MODEL_MAGIC;
     *model = built;
     return AUVMPC_STATUS_OK;
+}
+
+auvmpc_status auvmpc_model_check(const auvmpc_model *model)
+{
+    if (model == NULL) {
+        return AUVMPC_STATUS_INVALID_ARGUMENT;
+    }
+    return model->magic == MODEL_MAGIC ? AUVMPC_STATUS_OK : AUVMPC_STATUS_NOT_INITIALIZED;
 }
 
 /* ---- kinetics ----------------------------------------------------------------------------- */
@@ -217,24 +283,63 @@ static void fill_point(const auvmpc_real nu[3], const auvmpc_real inputs[3],
     pt->rudder_diff = inputs[AUVMPC_D2] - inputs[AUVMPC_D4];
 }
 
-/* g = tau - C(nu) nu - D nu - D_q, written out with the coefficients collected in
- * auvmpc_model_init (see model.h for the matrices):
+/* ---- the force terms of the kinetics (Eqs. 2-6) ----------------------------------------
+ * M nu_dot = g = tau - C(nu) nu - D nu - D_q (Eq. 2), with the coefficients collected in
+ * auvmpc_model_init (see model.h for the matrices). Each term below is one equation's part of
+ * g; force_vector adds them in the order the kernels always have, so results stay
+ * bit-identical. */
+
+/* Thrust (Eq. 6): F_T along the body x axis, its only component. */
+static auvmpc_real thrust_force(const auvmpc_real inputs[AUVMPC_NU])
+{
+    return inputs[AUVMPC_FT];
+}
+
+/* Rudder lift (Eq. 5): sway force Y = q ((d4 - d2) - 2 beta_f), q = 0.5 rho C_L U_f^2; its yaw
+ * moment is -l_delta Y. */
+static auvmpc_real rudder_sway_force(const auvmpc_model *model,
+                                     const auvmpc_model_kinetics_point *pt)
+{
+    return model->lift_gain * pt->uf2 * (-pt->rudder_diff - AUVMPC_R(2.0) * pt->beta_f);
+}
+
+/* Coriolis and centripetal terms (Eq. 3, rigid body and added mass), -C(nu) nu:
+ *   [(m - Y_vdot) r v + (m x_g - Y_rdot) r^2, -(m - X_udot) u r,
+ *    (Y_rdot - m x_g) u r + (Y_vdot - X_udot) u v]. */
+static void coriolis_force(const auvmpc_model *model, const auvmpc_model_kinetics_point *pt,
+                           auvmpc_real c[3])
+{
+    const auvmpc_real u = pt->nu[0], v = pt->nu[1], r = pt->nu[2];
+    c[0] = (model->c_vr * v + model->c_rr * r) * r;
+    c[1] = -model->c_ur * u * r;
+    c[2] = (model->c_nur * r + model->c_munk * v) * u;
+}
+
+/* Surge damping (Eq. 4), linear and quadratic: -(-X_u u) - D_quad tanh(10 u) u^2. The sway
+ * and yaw rows of -D nu (Y_v v + Y_r r, N_v v + N_r r) are added term by term in
+ * force_vector: summed apart first they would round differently. */
+static auvmpc_real surge_damping_force(const auvmpc_model *model,
+                                       const auvmpc_model_kinetics_point *pt)
+{
+    const auvmpc_real u = pt->nu[0];
+    return (model->p.X_u - model->p.D_quad * pt->tanh10u * u) * u;
+}
+
+/* g = thrust + Coriolis + damping + rudder:
  *   g0 = F_T + (m - Y_vdot) r v + (m x_g - Y_rdot) r^2 + X_u u - D_quad tanh(10u) u^2
  *   g1 = Y_rudder - (m - X_udot) u r + Y_v v + Y_r r
  *   g2 = -l_delta Y_rudder + (Y_rdot - m x_g) u r + (Y_vdot - X_udot) u v + N_v v + N_r r */
 static void force_vector(const auvmpc_model *model, const auvmpc_model_kinetics_point *pt,
-                         auvmpc_real thrust, auvmpc_real g[3])
+                         const auvmpc_real inputs[AUVMPC_NU], auvmpc_real g[3])
 {
     const auvmpc_model_params *p = &model->p;
-    const auvmpc_real u = pt->nu[0], v = pt->nu[1], r = pt->nu[2];
-    /* Rudder sway force Y = q((d4 - d2) - 2 beta_f); its yaw moment is -l_delta Y. */
-    const auvmpc_real y_rudder =
-        model->lift_gain * pt->uf2 * (-pt->rudder_diff - AUVMPC_R(2.0) * pt->beta_f);
-    g[0] = thrust + (model->c_vr * v + model->c_rr * r) * r +
-           (p->X_u - p->D_quad * pt->tanh10u * u) * u;
-    g[1] = y_rudder - model->c_ur * u * r + p->Y_v * v + p->Y_r * r;
-    g[2] = -p->l_delta * y_rudder + (model->c_nur * r + model->c_munk * v) * u + p->N_v * v +
-           p->N_r * r;
+    const auvmpc_real v = pt->nu[1], r = pt->nu[2];
+    const auvmpc_real y_rudder = rudder_sway_force(model, pt);
+    auvmpc_real c[3];
+    coriolis_force(model, pt, c);
+    g[0] = thrust_force(inputs) + c[0] + surge_damping_force(model, pt);
+    g[1] = y_rudder + c[1] + p->Y_v * v + p->Y_r * r;
+    g[2] = -p->l_delta * y_rudder + c[2] + p->N_v * v + p->N_r * r;
 }
 
 /* Partial derivatives of the rudder sway force Y with respect to u and v. */
@@ -254,10 +359,9 @@ static void rudder_force_gradient(const auvmpc_model *model, const auvmpc_model_
     *y_v = AUVMPC_R(-2.0) * model->lift_gain * (v * pt->rudder_diff + g_v);
 }
 
-/* d/du of the surge resistance X_u u - D_quad tanh(10u) u^2. */
-static auvmpc_real surge_force_slope(const auvmpc_model *model, const auvmpc_model_kinetics_point *pt)
+auvmpc_real auvmpc_model_surge_force_slope(const auvmpc_model *model, auvmpc_real u,
+                                           auvmpc_real th)
 {
-    const auvmpc_real u = pt->nu[0], th = pt->tanh10u;
     return model->p.X_u -
            model->p.D_quad * (AUVMPC_R(10.0) * (AUVMPC_R(1.0) - th * th) * u + AUVMPC_R(2.0) * th) * u;
 }
@@ -271,7 +375,7 @@ static void force_jacobian(const auvmpc_model *model, const auvmpc_model_kinetic
     const auvmpc_real lift = model->lift_gain * pt->uf2;
     auvmpc_real y_u, y_v;
     rudder_force_gradient(model, pt, &y_u, &y_v);
-    dg_dnu[0] = surge_force_slope(model, pt);
+    dg_dnu[0] = auvmpc_model_surge_force_slope(model, pt->nu[0], pt->tanh10u);
     dg_dnu[1] = model->c_vr * r;
     dg_dnu[2] = model->c_vr * v + AUVMPC_R(2.0) * model->c_rr * r;
     dg_dnu[3] = y_u - model->c_ur * r;
@@ -312,12 +416,12 @@ static void apply_inverse_inertia_transposed(const auvmpc_model *model, const au
 }
 
 void auvmpc_model_kinetics(const auvmpc_model *model, const auvmpc_real nu[3],
-                           const auvmpc_real inputs[3], auvmpc_model_kinetics_point *point,
+                           const auvmpc_real inputs[AUVMPC_NU], auvmpc_model_kinetics_point *point,
                            auvmpc_real nu_dot[3])
 {
     auvmpc_real g[3];
     fill_point(nu, inputs, point);
-    force_vector(model, point, inputs[AUVMPC_FT], g);
+    force_vector(model, point, inputs, g);
     apply_inverse_inertia(model, g, nu_dot);
 }
 
@@ -325,7 +429,7 @@ void auvmpc_model_kinetics(const auvmpc_model *model, const auvmpc_real nu[3],
  * rudder terms enter through w1 - l_delta w2 only. */
 void auvmpc_model_kinetics_vjp(const auvmpc_model *model, const auvmpc_model_kinetics_point *point,
                                const auvmpc_real lambda[3], auvmpc_real out_nu[3],
-                               auvmpc_real out_inputs[3])
+                               auvmpc_real out_inputs[AUVMPC_NU])
 {
     const auvmpc_model_params *p = &model->p;
     const auvmpc_real u = point->nu[0], v = point->nu[1], r = point->nu[2];
@@ -333,7 +437,7 @@ void auvmpc_model_kinetics_vjp(const auvmpc_model *model, const auvmpc_model_kin
     apply_inverse_inertia_transposed(model, lambda, w);
     rudder_force_gradient(model, point, &y_u, &y_v);
     lever = w[1] - p->l_delta * w[2];
-    out_nu[0] = surge_force_slope(model, point) * w[0] + y_u * lever - model->c_ur * r * w[1] +
+    out_nu[0] = auvmpc_model_surge_force_slope(model, point->nu[0], point->tanh10u) * w[0] + y_u * lever - model->c_ur * r * w[1] +
                 (model->c_nur * r + model->c_munk * v) * w[2];
     out_nu[1] = model->c_vr * r * w[0] + y_v * lever + p->Y_v * w[1] +
                 (model->c_munk * u + p->N_v) * w[2];
@@ -348,7 +452,7 @@ void auvmpc_model_kinetics_vjp(const auvmpc_model *model, const auvmpc_model_kin
 
 static int arguments_ok(const auvmpc_real x[], const auvmpc_real inputs[])
 {
-    return all_finite(x, AUVMPC_NX) && all_finite(inputs, AUVMPC_NU);
+    return auvmpc_all_finite(x, AUVMPC_NX) && auvmpc_all_finite(inputs, AUVMPC_NU);
 }
 
 /* Derivative with the body current nu_c (zero for the controller's model). */
@@ -384,7 +488,7 @@ static void derivative_with_current(const auvmpc_model *model, const auvmpc_real
 static auvmpc_status publish(const auvmpc_real *value, int count, auvmpc_real *out)
 {
     int i;
-    if (!all_finite(value, count)) {
+    if (!auvmpc_all_finite(value, count)) {
         return AUVMPC_STATUS_NON_FINITE;
     }
     for (i = 0; i < count; ++i) {
@@ -393,14 +497,19 @@ static auvmpc_status publish(const auvmpc_real *value, int count, auvmpc_real *o
     return AUVMPC_STATUS_OK;
 }
 
-auvmpc_status auvmpc_model_plant_derivative(const auvmpc_model *model, const auvmpc_real x[],
-                                            const auvmpc_real inputs[],
-                                            const auvmpc_model_current *current, auvmpc_real xdot[])
+auvmpc_status auvmpc_model_plant_derivative(const auvmpc_model *model,
+                                            const auvmpc_real x[AUVMPC_NX],
+                                            const auvmpc_real inputs[AUVMPC_NU],
+                                            const auvmpc_model_current *current,
+                                            auvmpc_real xdot[AUVMPC_NX])
 {
     auvmpc_real out[AUVMPC_NX];
-    if (!model_is_ready(model) || x == NULL || inputs == NULL || xdot == NULL) {
-        return model != NULL && !model_is_ready(model) ? AUVMPC_STATUS_NOT_INITIALIZED
-                                                       : AUVMPC_STATUS_INVALID_ARGUMENT;
+    auvmpc_status status = auvmpc_model_check(model);
+    if (status != AUVMPC_STATUS_OK) {
+        return status;
+    }
+    if (x == NULL || inputs == NULL || xdot == NULL) {
+        return AUVMPC_STATUS_INVALID_ARGUMENT;
     }
     if (!arguments_ok(x, inputs)) {
         return AUVMPC_STATUS_NON_FINITE;
@@ -413,16 +522,18 @@ auvmpc_status auvmpc_model_plant_derivative(const auvmpc_model *model, const auv
 }
 
 auvmpc_status auvmpc_model_controller_derivative(const auvmpc_model *model,
-                                                 const auvmpc_real x[],
-                                                 const auvmpc_real inputs[], auvmpc_real xdot[])
+                                                 const auvmpc_real x[AUVMPC_NX],
+                                                 const auvmpc_real inputs[AUVMPC_NU],
+                                                 auvmpc_real xdot[AUVMPC_NX])
 {
     return auvmpc_model_plant_derivative(model, x, inputs, NULL, xdot);
 }
 
-auvmpc_status auvmpc_model_plant_rk4_step(const auvmpc_model *model, const auvmpc_real x[],
-                                          const auvmpc_real inputs[],
+auvmpc_status auvmpc_model_plant_rk4_step(const auvmpc_model *model,
+                                          const auvmpc_real x[AUVMPC_NX],
+                                          const auvmpc_real inputs[AUVMPC_NU],
                                           const auvmpc_model_current *current, auvmpc_real dt,
-                                          auvmpc_real x_next[])
+                                          auvmpc_real x_next[AUVMPC_NX])
 {
     auvmpc_real k[4][AUVMPC_NX], probe[AUVMPC_NX], out[AUVMPC_NX];
     static const auvmpc_real stage_step[3] = {AUVMPC_R(0.5), AUVMPC_R(0.5), AUVMPC_R(1.0)};
@@ -452,18 +563,22 @@ auvmpc_status auvmpc_model_plant_rk4_step(const auvmpc_model *model, const auvmp
 }
 
 auvmpc_status auvmpc_model_controller_jacobians(const auvmpc_model *model,
-                                                const auvmpc_real x[],
-                                                const auvmpc_real inputs[], auvmpc_real dfdx[],
-                                                auvmpc_real dfdu[])
+                                                const auvmpc_real x[AUVMPC_NX],
+                                                const auvmpc_real inputs[AUVMPC_NU],
+                                                auvmpc_real dfdx[AUVMPC_NX * AUVMPC_NX],
+                                                auvmpc_real dfdu[AUVMPC_NX * AUVMPC_NU])
 {
     auvmpc_model_kinetics_point pt;
     auvmpc_real dg_dnu[9], dg_din[9], nu[3];
     auvmpc_real jx[AUVMPC_NX * AUVMPC_NX] = {0}, ju[AUVMPC_NX * AUVMPC_NU] = {0};
     auvmpc_real c, s;
     int i, j, l;
-    if (!model_is_ready(model) || x == NULL || inputs == NULL || dfdx == NULL || dfdu == NULL) {
-        return model != NULL && !model_is_ready(model) ? AUVMPC_STATUS_NOT_INITIALIZED
-                                                       : AUVMPC_STATUS_INVALID_ARGUMENT;
+    auvmpc_status status = auvmpc_model_check(model);
+    if (status != AUVMPC_STATUS_OK) {
+        return status;
+    }
+    if (x == NULL || inputs == NULL || dfdx == NULL || dfdu == NULL) {
+        return AUVMPC_STATUS_INVALID_ARGUMENT;
     }
     if (!arguments_ok(x, inputs)) {
         return AUVMPC_STATUS_NON_FINITE;
@@ -493,7 +608,7 @@ auvmpc_status auvmpc_model_controller_jacobians(const auvmpc_model *model,
             ju[(AUVMPC_U + i) * AUVMPC_NU + j] = b;
         }
     }
-    if (!all_finite(jx, AUVMPC_NX * AUVMPC_NX) || !all_finite(ju, AUVMPC_NX * AUVMPC_NU)) {
+    if (!auvmpc_all_finite(jx, AUVMPC_NX * AUVMPC_NX) || !auvmpc_all_finite(ju, AUVMPC_NX * AUVMPC_NU)) {
         return AUVMPC_STATUS_NON_FINITE;
     }
     (void)publish(jx, AUVMPC_NX * AUVMPC_NX, dfdx);
@@ -506,9 +621,12 @@ auvmpc_status auvmpc_model_propeller_speed(const auvmpc_model *model, auvmpc_rea
                                            auvmpc_real *rev_per_s)
 {
     auvmpc_real n;
-    if (!model_is_ready(model) || rev_per_s == NULL) {
-        return model != NULL && !model_is_ready(model) ? AUVMPC_STATUS_NOT_INITIALIZED
-                                                       : AUVMPC_STATUS_INVALID_ARGUMENT;
+    auvmpc_status status = auvmpc_model_check(model);
+    if (status != AUVMPC_STATUS_OK) {
+        return status;
+    }
+    if (rev_per_s == NULL) {
+        return AUVMPC_STATUS_INVALID_ARGUMENT;
     }
     if (!AUVMPC_ISFINITE(thrust)) {
         return AUVMPC_STATUS_NON_FINITE;
@@ -526,13 +644,47 @@ auvmpc_real auvmpc_model_surge_resistance(const auvmpc_model *model, auvmpc_real
     return (-model->p.X_u + model->p.D_quad * tanh10(u) * u) * u;
 }
 
+auvmpc_real auvmpc_model_surge_speed_bracket(const auvmpc_model *model, auvmpc_real force,
+                                             int doublings)
+{
+    auvmpc_real top = AUVMPC_R(1.0);
+    int i;
+    for (i = 0; i < doublings && auvmpc_model_surge_resistance(model, top) < force; ++i) {
+        top *= AUVMPC_R(2.0);
+    }
+    return auvmpc_model_surge_resistance(model, top) < force ? AUVMPC_R(0.0) : top;
+}
+
+auvmpc_real auvmpc_model_surge_speed_bisect(const auvmpc_model *model, auvmpc_real force,
+                                            auvmpc_real top, int iterations,
+                                            int stop_at_tolerance)
+{
+    auvmpc_real lo = AUVMPC_R(0.0), hi = top;
+    int i;
+    for (i = 0; i < iterations; ++i) {
+        const auvmpc_real mid = AUVMPC_R(0.5) * (lo + hi);
+        if (auvmpc_model_surge_resistance(model, mid) < force) {
+            lo = mid;
+        } else {
+            hi = mid;
+        }
+        if (stop_at_tolerance && hi - lo <= AUVMPC_TOL * hi) {
+            break;
+        }
+    }
+    return AUVMPC_R(0.5) * (lo + hi);
+}
+
 auvmpc_status auvmpc_model_thrust_for_surge_speed(const auvmpc_model *model,
                                                   auvmpc_real surge_speed, auvmpc_real *thrust)
 {
     auvmpc_real f;
-    if (!model_is_ready(model) || thrust == NULL) {
-        return model != NULL && !model_is_ready(model) ? AUVMPC_STATUS_NOT_INITIALIZED
-                                                       : AUVMPC_STATUS_INVALID_ARGUMENT;
+    auvmpc_status status = auvmpc_model_check(model);
+    if (status != AUVMPC_STATUS_OK) {
+        return status;
+    }
+    if (thrust == NULL) {
+        return AUVMPC_STATUS_INVALID_ARGUMENT;
     }
     if (!AUVMPC_ISFINITE(surge_speed)) {
         return AUVMPC_STATUS_NON_FINITE;
@@ -548,11 +700,13 @@ auvmpc_status auvmpc_model_thrust_for_surge_speed(const auvmpc_model *model,
 auvmpc_status auvmpc_model_steady_surge_speed(const auvmpc_model *model, auvmpc_real thrust,
                                               auvmpc_real *surge_speed)
 {
-    auvmpc_real lo, hi, mid = AUVMPC_R(0.0);
-    int i;
-    if (!model_is_ready(model) || surge_speed == NULL) {
-        return model != NULL && !model_is_ready(model) ? AUVMPC_STATUS_NOT_INITIALIZED
-                                                       : AUVMPC_STATUS_INVALID_ARGUMENT;
+    auvmpc_real hi, mid;
+    auvmpc_status status = auvmpc_model_check(model);
+    if (status != AUVMPC_STATUS_OK) {
+        return status;
+    }
+    if (surge_speed == NULL) {
+        return AUVMPC_STATUS_INVALID_ARGUMENT;
     }
     if (!AUVMPC_ISFINITE(thrust)) {
         return AUVMPC_STATUS_NON_FINITE;
@@ -563,26 +717,12 @@ auvmpc_status auvmpc_model_steady_surge_speed(const auvmpc_model *model, auvmpc_
     }
     /* The resistance is odd in u and monotone (X_u <= 0 and D_quad >= 0 are validated).
      * Bracket by doubling, then bisect: both loops have fixed bounds. */
-    hi = AUVMPC_R(1.0);
-    for (i = 0; i < 64 && auvmpc_model_surge_resistance(model, hi) < AUVMPC_FABS(thrust); ++i) {
-        hi *= AUVMPC_R(2.0);
-    }
-    if (auvmpc_model_surge_resistance(model, hi) < AUVMPC_FABS(thrust)) {
+    hi = auvmpc_model_surge_speed_bracket(model, AUVMPC_FABS(thrust), SURGE_DOUBLINGS);
+    if (!(hi > AUVMPC_R(0.0))) {
         return AUVMPC_STATUS_NO_SOLUTION;
     }
-    lo = AUVMPC_R(0.0);
-    for (i = 0; i < SURGE_BISECTION_ITERATIONS; ++i) {
-        mid = AUVMPC_R(0.5) * (lo + hi);
-        if (auvmpc_model_surge_resistance(model, mid) < AUVMPC_FABS(thrust)) {
-            lo = mid;
-        } else {
-            hi = mid;
-        }
-        if (hi - lo <= AUVMPC_TOL * hi) {
-            break;
-        }
-    }
-    mid = AUVMPC_R(0.5) * (lo + hi);
+    mid = auvmpc_model_surge_speed_bisect(model, AUVMPC_FABS(thrust), hi,
+                                          SURGE_BISECTION_ITERATIONS, 1);
     *surge_speed = thrust < AUVMPC_R(0.0) ? -mid : mid;
     return AUVMPC_STATUS_OK;
 }

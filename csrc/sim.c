@@ -8,6 +8,8 @@
 #include <string.h>
 #include <time.h>
 
+#include "validate_internal.h"
+
 /* Longest run, in control steps: bounds the loop and keeps int counters safe. */
 #define SIM_STEPS_MAX 100000000
 
@@ -34,30 +36,65 @@ auvmpc_status auvmpc_sim_settings_default(auvmpc_sim_settings *settings)
     return AUVMPC_STATUS_OK;
 }
 
-static int settings_ok(const auvmpc_sim_settings *c)
+auvmpc_status auvmpc_sim_settings_validate(const auvmpc_sim_settings *settings,
+                                           auvmpc_status_detail *detail)
 {
+    const auvmpc_sim_settings *c = settings;
+    auvmpc_status status;
     int i;
-    for (i = 0; i < AUVMPC_NX; ++i) {
-        if (!AUVMPC_ISFINITE(c->initial_state[i])) {
-            return 0;
-        }
+    if (c == NULL) {
+        return auvmpc_refuse(detail, AUVMPC_STATUS_INVALID_ARGUMENT, AUVMPC_FIELD_NONE,
+                             AUVMPC_RULE_NONE, -1, AUVMPC_R(0.0), AUVMPC_R(0.0));
     }
-    return AUVMPC_ISFINITE(c->start_time) && AUVMPC_ISFINITE(c->duration) &&
-           c->duration > AUVMPC_R(0.0) && AUVMPC_ISFINITE(c->current.speed) &&
-           AUVMPC_ISFINITE(c->current.direction) && c->current.speed >= AUVMPC_R(0.0) &&
-           c->plant_substeps >= 1 && c->plant_substeps <= AUVMPC_SIM_SUBSTEPS_MAX &&
-           (c->water_velocity == 0 || c->water_velocity == 1) &&
-           (c->stop_at_completion == 0 || c->stop_at_completion == 1);
+    status = auvmpc_check_real(detail, AUVMPC_FIELD_SIM_CURRENT_SPEED, -1, c->current.speed,
+                               AUVMPC_RULE_NON_NEGATIVE, AUVMPC_R(0.0), AUVMPC_R(0.0));
+    if (status == AUVMPC_STATUS_OK) {
+        status = auvmpc_check_real(detail, AUVMPC_FIELD_SIM_CURRENT_DIRECTION, -1,
+                                   c->current.direction, AUVMPC_RULE_FINITE, AUVMPC_R(0.0),
+                                   AUVMPC_R(0.0));
+    }
+    for (i = 0; i < AUVMPC_NX && status == AUVMPC_STATUS_OK; ++i) {
+        status = auvmpc_check_real(detail, AUVMPC_FIELD_SIM_INITIAL_STATE, i,
+                                   c->initial_state[i], AUVMPC_RULE_FINITE, AUVMPC_R(0.0),
+                                   AUVMPC_R(0.0));
+    }
+    if (status == AUVMPC_STATUS_OK) {
+        status = auvmpc_check_real(detail, AUVMPC_FIELD_SIM_START_TIME, -1, c->start_time,
+                                   AUVMPC_RULE_FINITE, AUVMPC_R(0.0), AUVMPC_R(0.0));
+    }
+    if (status == AUVMPC_STATUS_OK) {
+        status = auvmpc_check_real(detail, AUVMPC_FIELD_SIM_DURATION, -1, c->duration,
+                                   AUVMPC_RULE_POSITIVE, AUVMPC_R(0.0), AUVMPC_R(0.0));
+    }
+    if (status == AUVMPC_STATUS_OK) {
+        status = auvmpc_check_count(detail, AUVMPC_STATUS_OUT_OF_DOMAIN,
+                                    AUVMPC_FIELD_SIM_PLANT_SUBSTEPS, c->plant_substeps, 1,
+                                    AUVMPC_SIM_SUBSTEPS_MAX);
+    }
+    if (status == AUVMPC_STATUS_OK) {
+        status = auvmpc_check_flag(detail, AUVMPC_FIELD_SIM_WATER_VELOCITY, c->water_velocity);
+    }
+    if (status == AUVMPC_STATUS_OK) {
+        status = auvmpc_check_flag(detail, AUVMPC_FIELD_SIM_STOP_AT_COMPLETION,
+                                   c->stop_at_completion);
+    }
+    return status == AUVMPC_STATUS_OK ? auvmpc_accept(detail) : status;
 }
 
 auvmpc_status auvmpc_sim_steps(const auvmpc_autopilot *autopilot, const auvmpc_sim_settings *settings,
                                int *steps)
 {
     auvmpc_real dt, count;
+    auvmpc_status status;
     if (autopilot == NULL || settings == NULL || steps == NULL) {
         return AUVMPC_STATUS_INVALID_ARGUMENT;
     }
-    if (!settings_ok(settings)) {
+    status = auvmpc_autopilot_check(autopilot);
+    if (status != AUVMPC_STATUS_OK) {
+        return status;
+    }
+    /* Every refused setting is OUT_OF_DOMAIN here (the detail says which). */
+    if (auvmpc_sim_settings_validate(settings, NULL) != AUVMPC_STATUS_OK) {
         return AUVMPC_STATUS_OUT_OF_DOMAIN;
     }
     dt = autopilot->settings.solver.sampling_time;
@@ -115,7 +152,7 @@ static void record(const auvmpc_real x[AUVMPC_NX], auvmpc_real t,
     s->saturated = o->saturated;
     s->f_evaluations = o->f_evaluations;
     s->status = (int)status;
-    s->solver_status = (int)o->solver_status;
+    s->solver_status = o->solver_status;
 }
 
 static int command_in_bounds(const auvmpc_model *m, const auvmpc_real in[AUVMPC_NU])
@@ -152,6 +189,10 @@ auvmpc_status auvmpc_sim_run(auvmpc_autopilot *autopilot, const auvmpc_model *mo
     if (model == NULL || result == NULL || (samples == NULL && capacity != 0) || capacity < 0) {
         return AUVMPC_STATUS_INVALID_ARGUMENT;
     }
+    status = auvmpc_model_check(model);
+    if (status != AUVMPC_STATUS_OK) {
+        return status;
+    }
     status = auvmpc_sim_steps(autopilot, settings, &steps);
     if (status != AUVMPC_STATUS_OK) {
         return status;
@@ -164,7 +205,7 @@ auvmpc_status auvmpc_sim_run(auvmpc_autopilot *autopilot, const auvmpc_model *mo
     for (i = 0; i < AUVMPC_NX; ++i) {
         x[i] = settings->initial_state[i];
     }
-    res.plant_status = AUVMPC_STATUS_OK;
+    res.plant_status = (int)AUVMPC_STATUS_OK;
     for (k = 0; k < steps; ++k) {
         const auvmpc_real t = settings->start_time + (auvmpc_real)k * dt;
         auvmpc_autopilot_measurement m;
@@ -190,9 +231,9 @@ auvmpc_status auvmpc_sim_run(auvmpc_autopilot *autopilot, const auvmpc_model *mo
             record(x, t, &out, status, t1 - t0, &samples[k]);
             res.samples = k + 1;
         }
-        res.plant_status = advance_plant(model, settings, out.inputs, dt, x);
+        res.plant_status = (int)advance_plant(model, settings, out.inputs, dt, x);
         res.end_time = t + dt;
-        if (res.plant_status != AUVMPC_STATUS_OK) {
+        if (res.plant_status != (int)AUVMPC_STATUS_OK) {
             ++res.non_finite;
             break;
         }

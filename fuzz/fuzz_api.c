@@ -256,6 +256,19 @@ static const auvmpc_guidance_manager zero_manager;
 static const auvmpc_schedule zero_scheduler;
 static const auvmpc_estimator zero_estimator;
 static auvmpc_schedule_job zero_job; /* never written: the calls refuse it */
+/* Half-filled objects: the world's own, copied, with the mark of their init cleared (as if
+ * the fields had been filled by hand and init never called). Every call must refuse them
+ * like zeroed ones. Rebuilt by reset_world. */
+static auvmpc_model half_model;
+static auvmpc_cgmres half_solver;
+static auvmpc_autopilot half_autopilot;
+static auvmpc_guidance_manager half_manager;
+static auvmpc_schedule half_scheduler;
+static auvmpc_estimator half_estimator;
+static auvmpc_schedule_job half_job;
+/* The detail validate calls fill (or NULL), checked against their status by check_detail. */
+static auvmpc_status_detail fuzz_detail;
+static auvmpc_status_detail *fuzz_detail_used;
 static auvmpc_gmres_workspace gmres_ws;
 static auvmpc_real gmres_matrix[AUVMPC_GMRES_DIM_MAX * AUVMPC_GMRES_DIM_MAX];
 static auvmpc_sim_sample sim_samples[SIM_CAPACITY];
@@ -264,6 +277,30 @@ static void must(auvmpc_status s)
 {
     if (s != AUVMPC_STATUS_OK) {
         fuzz_fail(__LINE__, auvmpc_status_name(s));
+    }
+}
+
+/* A detail for a validate call, or NULL; poisoned so that check_detail sees what it wrote. */
+static auvmpc_status_detail *detail_or_null(reader *r)
+{
+    memset(&fuzz_detail, 0x5a, sizeof fuzz_detail);
+    fuzz_detail_used = rd_byte(r) % 4u == 0u ? NULL : &fuzz_detail;
+    return fuzz_detail_used;
+}
+
+/* After a validate call: OK names no field; a refusal names a known field and rule. */
+static void check_detail(auvmpc_status s)
+{
+    const auvmpc_status_detail *d = fuzz_detail_used;
+    if (d == NULL) {
+        return;
+    }
+    if (s == AUVMPC_STATUS_OK) {
+        CHECK(d->field == AUVMPC_FIELD_NONE && d->rule == AUVMPC_RULE_NONE && d->index == -1);
+    } else {
+        CHECK(d->field >= 0 && d->field < (int)AUVMPC_FIELD_COUNT);
+        CHECK(d->rule >= 0 && d->rule < (int)AUVMPC_RULE_COUNT);
+        CHECK(d->index >= -1 && d->index < AUVMPC_WAYPOINTS_MAX);
     }
 }
 
@@ -304,8 +341,30 @@ static void reset_world(unsigned flags)
     must(auvmpc_guidance_manager_init(&W.manager, W.waypoints, W.count,
                                       W.settings.acceptance_radius));
     must(auvmpc_schedule_init(&W.scheduler));
-    must(auvmpc_estimator_init(&W.estimator, W.settings.current_time_constant));
+    must(auvmpc_estimator_init(&W.estimator, &W.settings.estimator));
     must(auvmpc_autopilot_init(&W.autopilot, &W.model, &W.settings, W.waypoints, W.count));
+    half_model = W.model;
+    half_model.magic = 0u;
+    half_solver = W.solver;
+    half_solver.magic = 0u;
+    half_autopilot = W.autopilot;
+    half_autopilot.magic = 0u;
+    half_manager = W.manager;
+    half_manager.magic = 0u;
+    half_scheduler = W.scheduler;
+    half_scheduler.magic = 0u;
+    half_estimator = W.estimator;
+    half_estimator.magic = 0u;
+    {
+        auvmpc_schedule_request q;
+        memset(&q, 0, sizeof q);
+        q.distance = AUVMPC_R(100.0);
+        q.time_left = AUVMPC_R(60.0);
+        q.surge_speed = AUVMPC_R(1.5);
+        q.target = 1;
+        must(auvmpc_schedule_job_start(&half_job, &W.model, &W.settings.schedule, &q));
+        half_job.magic = 0u;
+    }
     initial_state(W.x);
     W.t = AUVMPC_R(0.0);
     W.dt = W.settings.solver.sampling_time;
@@ -318,6 +377,9 @@ static void reset_world(unsigned flags)
 static const auvmpc_model *pick_model(reader *r)
 {
     const unsigned b = rd_byte(r) % 16u;
+    if (b == 13u) {
+        return &half_model;
+    }
     return b == 14u ? &zero_model : (b == 15u ? NULL : &W.model);
 }
 
@@ -365,7 +427,8 @@ static void op_params(reader *r)
         auvmpc_real *f = param_field(&p, rd_int(r, 0, 24));
         *f = rd_real(r, *f);
     }
-    s = auvmpc_model_params_validate(&p);
+    s = auvmpc_model_params_validate(&p, detail_or_null(r));
+    check_detail(s);
     EXPECT(s, ST(OK) | ST(NON_FINITE) | ST(OUT_OF_DOMAIN) | ST(NOT_POSITIVE_DEFINITE));
     memset(&trial, 0x5a, sizeof trial);
     copy = trial;
@@ -382,7 +445,7 @@ static void op_params(reader *r)
             must(auvmpc_schedule_init(&W.scheduler));
         }
     }
-    CHECK(auvmpc_model_params_validate(NULL) == AUVMPC_STATUS_INVALID_ARGUMENT);
+    CHECK(auvmpc_model_params_validate(NULL, NULL) == AUVMPC_STATUS_INVALID_ARGUMENT);
     CHECK(auvmpc_model_init(NULL, &p) == AUVMPC_STATUS_INVALID_ARGUMENT);
     memset(&trial, 0x5a, sizeof trial);
     copy = trial;
@@ -654,8 +717,8 @@ static void check_solver_output(const auvmpc_cgmres_output *o, const auvmpc_mode
 static auvmpc_cgmres *pick_solver(reader *r)
 {
     const unsigned b = rd_byte(r) % 16u;
-    if (b == 14u) {
-        solver_trial = zero_solver;
+    if (b == 13u || b == 14u) {
+        solver_trial = b == 13u ? half_solver : zero_solver;
         return &solver_trial;
     }
     return b == 15u ? NULL : &W.solver;
@@ -751,7 +814,7 @@ static void op_solver_settings(reader *r)
     for (i = 0; i < changes; ++i) {
         mutate_solver_settings(r, &s);
     }
-    v = auvmpc_cgmres_settings_validate(&s);
+    v = auvmpc_cgmres_settings_validate(&s, NULL);
     EXPECT(v, ST(OK) | ST(NON_FINITE) | ST(OUT_OF_DOMAIN));
     memset(&solver_trial, 0x5a, sizeof solver_trial);
     solver_copy = solver_trial;
@@ -772,11 +835,11 @@ static void op_solver_settings(reader *r)
     status = auvmpc_cgmres_settings_default((auvmpc_preset)preset, &s);
     if (preset == 0 || preset == 1) {
         CHECK(status == AUVMPC_STATUS_OK);
-        CHECK(auvmpc_cgmres_settings_validate(&s) == AUVMPC_STATUS_OK);
+        CHECK(auvmpc_cgmres_settings_validate(&s, NULL) == AUVMPC_STATUS_OK);
     } else {
         CHECK(status == AUVMPC_STATUS_INVALID_ARGUMENT && SAME(s, s_copy));
     }
-    CHECK(auvmpc_cgmres_settings_validate(NULL) == AUVMPC_STATUS_INVALID_ARGUMENT);
+    CHECK(auvmpc_cgmres_settings_validate(NULL, NULL) == AUVMPC_STATUS_INVALID_ARGUMENT);
     CHECK(auvmpc_cgmres_init(NULL, &W.model, &W.solver_settings) ==
           AUVMPC_STATUS_INVALID_ARGUMENT);
 }
@@ -979,7 +1042,8 @@ static void op_guidance(reader *r)
     CHECK(s == AUVMPC_STATUS_OK ? wrapped(w) : SAME(w, w_copy));
     CHECK(auvmpc_guidance_wrap_angle(angle, NULL) == AUVMPC_STATUS_INVALID_ARGUMENT);
 
-    v = auvmpc_guidance_settings_validate(&g);
+    v = auvmpc_guidance_settings_validate(&g, detail_or_null(r));
+    check_detail(v);
     EXPECT(v, ST(OK) | REJECTS);
 
     memset(&leg, 0x5a, sizeof leg);
@@ -1004,7 +1068,7 @@ static void op_guidance(reader *r)
     }
     CHECK(auvmpc_guidance_settings_default(NULL) == AUVMPC_STATUS_INVALID_ARGUMENT);
     CHECK(auvmpc_guidance_settings_default(&g) == AUVMPC_STATUS_OK);
-    CHECK(auvmpc_guidance_settings_validate(&g) == AUVMPC_STATUS_OK);
+    CHECK(auvmpc_guidance_settings_validate(&g, NULL) == AUVMPC_STATUS_OK);
 }
 
 /* A mission read from the input: consistent legs of about 100 m at 1.7 m/s, then edits. */
@@ -1032,8 +1096,8 @@ static int rd_mission(reader *r, auvmpc_guidance_waypoint *w)
 static auvmpc_guidance_manager *pick_manager(reader *r, auvmpc_guidance_manager *scratch)
 {
     const unsigned b = rd_byte(r) % 16u;
-    if (b == 14u) {
-        *scratch = zero_manager;
+    if (b == 13u || b == 14u) {
+        *scratch = b == 13u ? half_manager : zero_manager;
         return scratch;
     }
     return b == 15u ? NULL : &W.manager;
@@ -1061,6 +1125,7 @@ static void op_manager_init(reader *r)
     }
     CHECK(auvmpc_guidance_manager_check(NULL) == AUVMPC_STATUS_INVALID_ARGUMENT);
     CHECK(auvmpc_guidance_manager_check(&zero_manager) == AUVMPC_STATUS_NOT_INITIALIZED);
+    CHECK(auvmpc_guidance_manager_check(&half_manager) == AUVMPC_STATUS_NOT_INITIALIZED);
     CHECK(auvmpc_guidance_manager_init(NULL, w, count, radius) ==
           AUVMPC_STATUS_INVALID_ARGUMENT);
 }
@@ -1196,7 +1261,9 @@ static void op_schedule(reader *r)
         mutate_schedule_settings(r, &settings);
     }
     rd_request(r, &q);
-    EXPECT(auvmpc_schedule_settings_validate(&settings), ST(OK) | REJECTS);
+    s = auvmpc_schedule_settings_validate(&settings, detail_or_null(r));
+    EXPECT(s, ST(OK) | REJECTS);
+    check_detail(s);
     memset(&plan, 0x5a, sizeof plan);
     plan_copy = plan;
     s = auvmpc_schedule_compute(m, &settings, &q, &plan);
@@ -1235,6 +1302,13 @@ static void op_schedule(reader *r)
     }
     CHECK(auvmpc_schedule_job_step(&zero_job, &W.model, 1, &done) ==
           AUVMPC_STATUS_NOT_INITIALIZED);
+    {
+        static auvmpc_schedule_job half_copy;
+        half_copy = half_job;
+        CHECK(auvmpc_schedule_job_step(&half_job, &W.model, 1, &done) ==
+              AUVMPC_STATUS_NOT_INITIALIZED);
+        CHECK(SAME(half_job, half_copy));
+    }
 }
 
 static void op_scheduler(reader *r)
@@ -1250,8 +1324,8 @@ static void op_scheduler(reader *r)
     const unsigned pick = rd_byte(r) % 16u;
     int due = 0x5a5a, updated = 0x5a5a;
     auvmpc_status s;
-    if (pick == 14u) {
-        scratch = zero_scheduler;
+    if (pick == 13u || pick == 14u) {
+        scratch = pick == 13u ? half_scheduler : zero_scheduler;
         sc = &scratch;
     } else if (pick == 15u) {
         sc = NULL;
@@ -1315,7 +1389,7 @@ static void op_estimator(reader *r)
 {
     static auvmpc_estimator trial, copy;
     auvmpc_estimator *e = &W.estimator;
-    const auvmpc_real tau = rd_real(r, AUVMPC_R(30.0));
+    auvmpc_estimator_settings es;
     auvmpc_real g[2], w[2];
     auvmpc_status s;
     const unsigned pick = rd_byte(r) % 16u;
@@ -1323,15 +1397,20 @@ static void op_estimator(reader *r)
     const int samples = 1 + (int)(rd_byte(r) % 8u);
     memset(&trial, 0x5a, sizeof trial);
     copy = trial;
-    s = auvmpc_estimator_init(&trial, tau);
+    es.time_constant = rd_real(r, AUVMPC_R(30.0));
+    s = auvmpc_estimator_settings_validate(&es, detail_or_null(r));
+    check_detail(s);
+    CHECK(s == auvmpc_estimator_init(&trial, &es));
+    CHECK(s == AUVMPC_STATUS_OK || SAME(trial, copy));
+    s = auvmpc_estimator_init(&trial, &es);
     EXPECT(s, ST(OK) | REJECTS);
     if (s != AUVMPC_STATUS_OK) {
         CHECK(SAME(trial, copy));
     } else if (pick == 13u) {
         W.estimator = trial;
     }
-    if (pick == 14u) {
-        trial = zero_estimator;
+    if (pick == 12u || pick == 14u) {
+        trial = pick == 12u ? half_estimator : zero_estimator;
         e = &trial;
     } else if (pick == 15u) {
         e = NULL;
@@ -1373,7 +1452,7 @@ static void mutate_autopilot_settings(reader *r, auvmpc_autopilot_settings *s)
         s->guidance.min_speed = rd_real(r, s->guidance.min_speed);
         break;
     case 4: s->acceptance_radius = rd_real(r, s->acceptance_radius); break;
-    default: s->current_time_constant = rd_real(r, s->current_time_constant); break;
+    default: s->estimator.time_constant = rd_real(r, s->estimator.time_constant); break;
     }
 }
 
@@ -1407,7 +1486,15 @@ static void op_autopilot_init(reader *r)
     }
     memset(&autopilot_trial, 0x5a, sizeof autopilot_trial);
     autopilot_copy = autopilot_trial;
-    st = auvmpc_autopilot_init(&autopilot_trial, m, &s, w, count);
+    {
+        /* Settings the validator refuses are refused by init (for a real model). */
+        const auvmpc_status v = auvmpc_autopilot_settings_validate(&s, detail_or_null(r));
+        check_detail(v);
+        EXPECT(v, ST(OK) | REJECTS);
+        st = auvmpc_autopilot_init(&autopilot_trial, m, &s, w, count);
+        CHECK(v == AUVMPC_STATUS_OK || m != &W.model || st != AUVMPC_STATUS_OK);
+        CHECK(m == &W.model || st != AUVMPC_STATUS_OK);
+    }
     EXPECT(st, ST(OK) | ST(NOT_POSITIVE_DEFINITE) | REJECTS);
     if (st != AUVMPC_STATUS_OK) {
         CHECK(memcmp(&autopilot_trial, &autopilot_copy, sizeof autopilot_trial) == 0);
@@ -1489,8 +1576,8 @@ static void rd_measurement(reader *r, auvmpc_autopilot_measurement *m)
 static auvmpc_autopilot *pick_autopilot(reader *r)
 {
     const unsigned b = rd_byte(r) % 16u;
-    if (b == 14u) {
-        autopilot_trial = zero_autopilot;
+    if (b == 13u || b == 14u) {
+        autopilot_trial = b == 13u ? half_autopilot : zero_autopilot;
         return &autopilot_trial;
     }
     return b == 15u ? NULL : &W.autopilot;
@@ -1589,13 +1676,15 @@ static void op_sim(reader *r)
     c.water_velocity = rd_int(r, 0, 1);
     c.stop_at_completion = rd_int(r, 0, 1);
     autopilot_trial = W.autopilot;
-    if (rd_byte(r) % 16u == 15u) {
-        autopilot_trial = zero_autopilot;
+    switch (rd_byte(r) % 16u) {
+    case 14u: autopilot_trial = half_autopilot; break;
+    case 15u: autopilot_trial = zero_autopilot; break;
+    default: break;
     }
     CHECK(auvmpc_sim_steps(NULL, &c, &steps) == AUVMPC_STATUS_INVALID_ARGUMENT);
     CHECK(auvmpc_sim_steps(ap, &c, NULL) == AUVMPC_STATUS_INVALID_ARGUMENT && steps == 0x5a5a);
     s_steps = auvmpc_sim_steps(ap, &c, &steps);
-    EXPECT(s_steps, ST(OK) | ST(INVALID_ARGUMENT) | ST(OUT_OF_DOMAIN));
+    EXPECT(s_steps, ST(OK) | ST(INVALID_ARGUMENT) | ST(OUT_OF_DOMAIN) | ST(NOT_INITIALIZED));
     if (s_steps != AUVMPC_STATUS_OK) {
         CHECK(steps == 0x5a5a);
     } else {

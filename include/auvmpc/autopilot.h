@@ -16,6 +16,7 @@
 
 #include "auvmpc/cgmres.h"
 #include "auvmpc/config.h"
+#include "auvmpc/estimator.h"
 #include "auvmpc/guidance.h"
 #include "auvmpc/model.h"
 #include "auvmpc/schedule.h"
@@ -31,7 +32,7 @@ typedef struct auvmpc_autopilot_settings {
     auvmpc_guidance_settings guidance;
     auvmpc_schedule_settings schedule;
     auvmpc_real acceptance_radius;      /**< m (> 0) */
-    auvmpc_real current_time_constant;  /**< s, low-pass of the current estimate (> 0) */
+    auvmpc_estimator_settings estimator; /**< the current estimate's low-pass */
 } auvmpc_autopilot_settings;
 
 /** One measurement: the navigation state and, when the DVL has water track, the velocity
@@ -63,8 +64,9 @@ typedef struct auvmpc_autopilot_output {
     int schedule_feasible;      /**< 1 if the latest plan meets its scheduled time */
     int saturated;              /**< AUVMPC_SATURATED_* bits of the NMPC command */
     int f_evaluations;          /**< NMPC optimality evaluations in this step */
-    auvmpc_status solver_status;   /**< status of the NMPC update */
-    auvmpc_status schedule_status; /**< status of the scheduler step */
+    /* Statuses as ints: the size of an enum varies with -fshort-enums. */
+    int solver_status;          /**< auvmpc_status of the NMPC update */
+    int schedule_status;        /**< auvmpc_status of the scheduler step */
 } auvmpc_autopilot_output;
 
 /** An autopilot: caller-owned, fixed size. Create it with auvmpc_autopilot_init(). */
@@ -86,11 +88,29 @@ typedef struct auvmpc_autopilot {
 auvmpc_status auvmpc_autopilot_settings_default(auvmpc_preset preset, auvmpc_guidance_law law,
                                                auvmpc_autopilot_settings *settings);
 
+/** Checks every part of the settings, in declaration order: solver
+ *  (auvmpc_cgmres_settings_validate), guidance, schedule, acceptance radius (finite, > 0),
+ *  estimator.
+ * @param[in]  settings settings to check
+ * @param[out] detail   the first refused field and its rule, or NULL
+ * @return OK or the refusing part's status */
+auvmpc_status auvmpc_autopilot_settings_validate(const auvmpc_autopilot_settings *settings,
+                                                auvmpc_status_detail *detail);
+
 /** Validates everything and starts a mission; the NMPC is initialised at the first step.
- *  On error @p autopilot is untouched. */
+ *  On error @p autopilot is untouched.
+ * @param[out] autopilot filled on success
+ * @param[in]  model     initialised model (NOT_INITIALIZED otherwise)
+ * @param[in]  settings  validated like auvmpc_autopilot_settings_validate()
+ * @param[in]  waypoints @p count waypoints, validated like auvmpc_guidance_mission_validate()
+ * @param[in]  count     number of waypoints */
 auvmpc_status auvmpc_autopilot_init(auvmpc_autopilot *autopilot, const auvmpc_model *model,
                                     const auvmpc_autopilot_settings *settings,
                                     const auvmpc_guidance_waypoint waypoints[], int count);
+
+/** Checks that @p autopilot was made by auvmpc_autopilot_init.
+ * @return OK, INVALID_ARGUMENT (NULL) or NOT_INITIALIZED */
+auvmpc_status auvmpc_autopilot_check(const auvmpc_autopilot *autopilot);
 
 /** Optional: the start-up work of the first step (the first arrival-time plan and the NMPC's
  *  Newton initialisation, several times an ordinary step's cost) done ahead of the control

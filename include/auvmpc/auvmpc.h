@@ -13,6 +13,7 @@
 #include "auvmpc/autopilot.h"
 #include "auvmpc/sim.h"
 #include "auvmpc/guidance.h"
+#include "auvmpc/estimator.h"
 #include "auvmpc/schedule.h"
 
 #endif /* AUVMPC_AUVMPC_H */

@@ -134,7 +134,8 @@ auvmpc_status auvmpc_cgmres_settings_default(auvmpc_preset preset,
                                             auvmpc_cgmres_settings *settings);
 
 /** Checks settings against the model's compile-time limits (see the field comments). */
-auvmpc_status auvmpc_cgmres_settings_validate(const auvmpc_cgmres_settings *settings);
+auvmpc_status auvmpc_cgmres_settings_validate(const auvmpc_cgmres_settings *settings,
+                                              auvmpc_status_detail *detail);
 
 /** Validates, copies model and settings into @p solver and marks it uninitialised; the first
  *  auvmpc_cgmres_start() must follow. On error @p solver is untouched. */

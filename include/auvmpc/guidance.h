@@ -39,7 +39,8 @@ extern "C" {
 /** Guidance law that turns the leg geometry into a desired course. */
 typedef enum auvmpc_guidance_law {
     AUVMPC_GUIDANCE_LOS = 0,          /**< line of sight with constant lookahead */
-    AUVMPC_GUIDANCE_PURE_PURSUIT = 1  /**< straight at the active waypoint */
+    AUVMPC_GUIDANCE_PURE_PURSUIT = 1, /**< straight at the active waypoint */
+    AUVMPC_GUIDANCE_LAW_COUNT = 2     /**< number of laws (not a law) */
 } auvmpc_guidance_law;
 
 /** A waypoint: NED position (m) and scheduled arrival time (s). */
@@ -51,7 +52,8 @@ typedef struct auvmpc_guidance_waypoint {
 
 /** Settings of the guidance law. Fill with auvmpc_guidance_settings_default() and adjust. */
 typedef struct auvmpc_guidance_settings {
-    auvmpc_guidance_law law;  /**< LOS (default) or pure pursuit */
+    int law;                  /**< auvmpc_guidance_law: LOS (default) or pure pursuit (an int:
+                                   enum sizes vary with -fshort-enums) */
     auvmpc_real lookahead;    /**< Delta, m (> 0); default 5 */
     auvmpc_real min_speed;    /**< U_min of the sideslip, m/s (> 0); default 0.05 */
 } auvmpc_guidance_settings;
@@ -105,9 +107,13 @@ auvmpc_status auvmpc_guidance_wrap_angle(auvmpc_real angle, auvmpc_real *wrapped
  * @param[out] settings filled on success */
 auvmpc_status auvmpc_guidance_settings_default(auvmpc_guidance_settings *settings);
 
-/** Checks guidance settings: a known law, finite positive lookahead and min_speed.
- * @param[in] settings settings to check */
-auvmpc_status auvmpc_guidance_settings_validate(const auvmpc_guidance_settings *settings);
+/** Checks guidance settings field by field in declaration order: a known law, finite positive
+ *  lookahead and min_speed.
+ * @param[in]  settings settings to check
+ * @param[out] detail   the first refused field and its rule, or NULL
+ * @return OK, INVALID_ARGUMENT (NULL, unknown law), NON_FINITE or OUT_OF_DOMAIN */
+auvmpc_status auvmpc_guidance_settings_validate(const auvmpc_guidance_settings *settings,
+                                                auvmpc_status_detail *detail);
 
 /** Geometry of the position (x, y) relative to the leg @p from -> @p to.
  * @param[in]  from  start waypoint of the leg
@@ -126,12 +132,24 @@ auvmpc_status auvmpc_guidance_leg_geometry(const auvmpc_guidance_waypoint *from,
  * @param[out] ref      reference; written only on success */
 auvmpc_status auvmpc_guidance_compute(const auvmpc_guidance_settings *settings,
                                       const auvmpc_guidance_waypoint *from, const auvmpc_guidance_waypoint *to,
-                                      const auvmpc_real x[], auvmpc_guidance_ref *ref);
+                                      const auvmpc_real x[AUVMPC_NX], auvmpc_guidance_ref *ref);
 
-/** Validates a mission and starts it: target wp1 on the leg wp0 -> wp1, no arrivals yet
- *  except wp0, whose arrival is its own scheduled time (it is the start).
- *  Rules: 2..AUVMPC_WAYPOINTS_MAX waypoints, all values finite, strictly increasing times,
- *  consecutive waypoints farther apart than the acceptance radius, radius finite and > 0.
+/** Checks a mission: 2..AUVMPC_WAYPOINTS_MAX waypoints (INVALID_ARGUMENT otherwise); then
+ *  each waypoint's values finite (NON_FINITE) and its position within the representable
+ *  range (OUT_OF_DOMAIN); the radius finite and > 0; then strictly increasing times and
+ *  consecutive waypoints farther apart than the radius (OUT_OF_DOMAIN). The detail's index
+ *  is the refused waypoint.
+ * @param[in]  waypoints         @p count waypoints
+ * @param[in]  count             number of waypoints
+ * @param[in]  acceptance_radius m
+ * @param[out] detail            the first refused field and its rule, or NULL */
+auvmpc_status auvmpc_guidance_mission_validate(const auvmpc_guidance_waypoint waypoints[],
+                                               int count, auvmpc_real acceptance_radius,
+                                               auvmpc_status_detail *detail);
+
+/** Validates a mission (auvmpc_guidance_mission_validate) and starts it: target wp1 on the
+ *  leg wp0 -> wp1, no arrivals yet except wp0, whose arrival is its own scheduled time (it
+ *  is the start).
  * @param[out] manager           filled on success, untouched on error
  * @param[in]  waypoints         @p count waypoints, copied
  * @param[in]  count             number of waypoints
@@ -179,7 +197,7 @@ auvmpc_status auvmpc_guidance_manager_arrival(const auvmpc_guidance_manager *man
  * @return OK, MISSION_COMPLETE, or an argument error (then nothing is written) */
 auvmpc_status auvmpc_guidance_manager_step(auvmpc_guidance_manager *manager,
                                      const auvmpc_guidance_settings *settings, auvmpc_real t,
-                                     const auvmpc_real x[], auvmpc_guidance_output *out);
+                                     const auvmpc_real x[AUVMPC_NX], auvmpc_guidance_output *out);
 
 #ifdef __cplusplus
 }

@@ -93,12 +93,22 @@ typedef struct auvmpc_model_current {
     auvmpc_real direction;
 } auvmpc_model_current;
 
-/** Checks a parameter set: every value finite; rho, m, Iz, K_T, D_p positive; D_quad and C_L
- *  non-negative; X_u <= 0 (surge damping dissipates); M positive definite; bounds ordered, rudder bounds inside (-pi/2, pi/2). */
-auvmpc_status auvmpc_model_params_validate(const auvmpc_model_params *params);
+/** Checks a parameter set field by field in declaration order: every value finite; rho, m,
+ *  Iz, K_T, D_p positive; D_quad and C_L non-negative; X_u <= 0 (surge damping dissipates);
+ *  each min below its max, rudder bounds inside (-pi/2, pi/2); then M positive definite and
+ *  the derived gains representable.
+ * @param[in]  params parameters to check
+ * @param[out] detail the first refused field and its rule, or NULL
+ * @return OK, INVALID_ARGUMENT (NULL), NON_FINITE, OUT_OF_DOMAIN or NOT_POSITIVE_DEFINITE */
+auvmpc_status auvmpc_model_params_validate(const auvmpc_model_params *params,
+                                           auvmpc_status_detail *detail);
 
 /** Validates @p params and fills @p model. On error @p model is untouched. */
 auvmpc_status auvmpc_model_init(auvmpc_model *model, const auvmpc_model_params *params);
+
+/** Checks that @p model was made by auvmpc_model_init (every function that takes a model
+ *  does). @return OK, INVALID_ARGUMENT (NULL) or NOT_INITIALIZED */
+auvmpc_status auvmpc_model_check(const auvmpc_model *model);
 
 /** Plant state derivative with current (Eqs. 2-6).
  * @param[in]  model   initialised model
@@ -106,29 +116,33 @@ auvmpc_status auvmpc_model_init(auvmpc_model *model, const auvmpc_model_params *
  * @param[in]  inputs  [F_T, delta2, delta4]
  * @param[in]  current current, or NULL for still water
  * @param[out] xdot    AUVMPC_NX values; written only on success */
-auvmpc_status auvmpc_model_plant_derivative(const auvmpc_model *model, const auvmpc_real x[],
-                                            const auvmpc_real inputs[],
-                                            const auvmpc_model_current *current, auvmpc_real xdot[]);
+auvmpc_status auvmpc_model_plant_derivative(const auvmpc_model *model,
+                                            const auvmpc_real x[AUVMPC_NX],
+                                            const auvmpc_real inputs[AUVMPC_NU],
+                                            const auvmpc_model_current *current,
+                                            auvmpc_real xdot[AUVMPC_NX]);
 
 /** One classical Runge-Kutta step of the plant with the inputs held over @p dt (> 0).
  *  @p x_next may alias @p x. */
-auvmpc_status auvmpc_model_plant_rk4_step(const auvmpc_model *model, const auvmpc_real x[],
-                                          const auvmpc_real inputs[],
+auvmpc_status auvmpc_model_plant_rk4_step(const auvmpc_model *model,
+                                          const auvmpc_real x[AUVMPC_NX],
+                                          const auvmpc_real inputs[AUVMPC_NU],
                                           const auvmpc_model_current *current, auvmpc_real dt,
-                                          auvmpc_real x_next[]);
+                                          auvmpc_real x_next[AUVMPC_NX]);
 
 /** The controller's model (Eq. 7, no current): derivative of the state. */
 auvmpc_status auvmpc_model_controller_derivative(const auvmpc_model *model,
-                                                 const auvmpc_real x[],
-                                                 const auvmpc_real inputs[],
-                                                 auvmpc_real xdot[]);
+                                                 const auvmpc_real x[AUVMPC_NX],
+                                                 const auvmpc_real inputs[AUVMPC_NU],
+                                                 auvmpc_real xdot[AUVMPC_NX]);
 
 /** Analytic Jacobians of the controller's model: @p dfdx is AUVMPC_NX x AUVMPC_NX and
  *  @p dfdu is AUVMPC_NX x AUVMPC_NU, both row-major (row = derivative component). */
 auvmpc_status auvmpc_model_controller_jacobians(const auvmpc_model *model,
-                                                const auvmpc_real x[],
-                                                const auvmpc_real inputs[], auvmpc_real dfdx[],
-                                                auvmpc_real dfdu[]);
+                                                const auvmpc_real x[AUVMPC_NX],
+                                                const auvmpc_real inputs[AUVMPC_NU],
+                                                auvmpc_real dfdx[AUVMPC_NX * AUVMPC_NX],
+                                                auvmpc_real dfdu[AUVMPC_NX * AUVMPC_NU]);
 
 /** Propeller speed for a thrust (Eq. 11), rev/s: sqrt(F_T / (rho K_T D_p^4)), and the negative
  *  of sqrt(-F_T / ...) for reverse thrust. */
@@ -160,7 +174,7 @@ typedef struct auvmpc_model_kinetics_point {
 /** Body acceleration of the controller's model, nu_dot = M^-1 g(nu, inputs) with
  *  g = tau - C nu - D nu - D_q. Unchecked hot-path kernel: arguments must be valid. */
 void auvmpc_model_kinetics(const auvmpc_model *model, const auvmpc_real nu[3],
-                           const auvmpc_real inputs[3], auvmpc_model_kinetics_point *point,
+                           const auvmpc_real inputs[AUVMPC_NU], auvmpc_model_kinetics_point *point,
                            auvmpc_real nu_dot[3]);
 
 /** Straight-ahead surge resistance -X_u u + D_quad tanh(10 u) u^2 at the water-relative surge
@@ -173,7 +187,7 @@ auvmpc_real auvmpc_model_surge_resistance(const auvmpc_model *model, auvmpc_real
  *  Unchecked hot-path kernel. */
 void auvmpc_model_kinetics_vjp(const auvmpc_model *model, const auvmpc_model_kinetics_point *point,
                                const auvmpc_real lambda[3], auvmpc_real out_nu[3],
-                               auvmpc_real out_inputs[3]);
+                               auvmpc_real out_inputs[AUVMPC_NU]);
 
 #ifdef __cplusplus
 }

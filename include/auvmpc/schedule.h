@@ -1,6 +1,6 @@
 /**
  * @file schedule.h
- * @brief Arrival-time scheduler (seed paper Sec. 2.2) and the current estimator it uses.
+ * @brief Arrival-time scheduler (seed paper Sec. 2.2).
  *
  * The paper updates the desired surge speed u_d and the nominal thrust F_Tn "every 20 s by
  * using straight-ahead simulation results". Here a plan is: the constant thrust F_Tn that,
@@ -40,6 +40,7 @@
 #define AUVMPC_SCHEDULE_H
 
 #include "auvmpc/config.h"
+#include "auvmpc/estimator.h"
 #include "auvmpc/guidance.h"
 #include "auvmpc/model.h"
 #include "auvmpc/status.h"
@@ -53,17 +54,16 @@ extern "C" {
 /** Default floor on u_d, m/s: the rudder force scales with U^2, and below about 1.2 m/s the
  *  optimal rudder for a large heading error becomes too small to turn in time. */
 #define AUVMPC_SCHEDULE_MIN_SPEED_DEFAULT AUVMPC_R(1.2)
-/** Default time constant of the current estimator, s. */
-#define AUVMPC_ESTIMATOR_TIME_CONSTANT_DEFAULT AUVMPC_R(30.0)
 /** Largest distance and time left a plan accepts (m, s): keeps every product finite in float. */
 #define AUVMPC_SCHEDULE_SPAN_MAX AUVMPC_R(1.0e7)
-/** Largest speed (surge, current, velocity sample) the scheduler and estimator accept, m/s. */
+/** Largest speed (surge, current) the scheduler accepts, m/s. */
 #define AUVMPC_SCHEDULE_SPEED_MAX AUVMPC_R(100.0)
 
 /** Which distance the scheduler plans to cover (see the file comment). */
 typedef enum auvmpc_schedule_distance {
     AUVMPC_SCHEDULE_DISTANCE_STRAIGHT = 0, /**< straight line to the acceptance circle */
-    AUVMPC_SCHEDULE_DISTANCE_PATH = 1      /**< along the leg to the circle plus |cross-track| */
+    AUVMPC_SCHEDULE_DISTANCE_PATH = 1,     /**< along the leg to the circle plus |cross-track| */
+    AUVMPC_SCHEDULE_DISTANCE_COUNT = 2     /**< number of modes (not a mode) */
 } auvmpc_schedule_distance;
 
 /** Why a plan does not meet its schedule. */
@@ -77,7 +77,8 @@ typedef enum auvmpc_schedule_reason {
 /** Scheduler settings. Fill with auvmpc_schedule_settings_default() and adjust. */
 typedef struct auvmpc_schedule_settings {
     auvmpc_real period;               /**< s between periodic plans (> 0) */
-    auvmpc_schedule_distance distance; /**< distance left to plan for */
+    int distance;                     /**< auvmpc_schedule_distance: distance left to plan for
+                                           (an int: enum sizes vary with -fshort-enums) */
     int use_current;                  /**< 1: add the estimated along-track current */
     int replan_at_switch;             /**< 1: plan again at each waypoint switch (and restart
                                            the period there); 0: fixed grid t0 + k period */
@@ -110,7 +111,8 @@ typedef struct auvmpc_schedule_plan {
     auvmpc_real covered;      /**< ground distance the simulation covers in time_left, m */
     auvmpc_real distance;     /**< the request's distance, m */
     auvmpc_real time_left;    /**< the request's time left, s */
-    auvmpc_schedule_reason reason; /**< ON_TIME when feasible */
+    int reason;               /**< auvmpc_schedule_reason: ON_TIME when feasible (an int:
+                                   enum sizes vary with -fshort-enums) */
     int feasible;             /**< 1 when reason is ON_TIME */
     int simulations;          /**< straight-ahead simulations this plan ran (cost) */
     int target;               /**< the request's target waypoint */
@@ -154,15 +156,6 @@ typedef struct auvmpc_schedule {
     unsigned int magic;        /**< set by auvmpc_schedule_init */
 } auvmpc_schedule;
 
-/** First-order low-pass estimate of the ocean current from DVL velocities. */
-typedef struct auvmpc_estimator {
-    auvmpc_real north;         /**< estimated current, NED north component, m/s */
-    auvmpc_real east;          /**< estimated current, NED east component, m/s */
-    auvmpc_real time_constant; /**< filter time constant, s (> 0) */
-    unsigned int samples;      /**< accepted samples (saturates) */
-    unsigned int magic;        /**< set by auvmpc_estimator_init */
-} auvmpc_estimator;
-
 /** Settings of a preset.
  *  AUVMPC_PRESET_PAPER: 20 s fixed grid, no replanning at switches, straight-line distance to
  *  the circle, no current. AUVMPC_PRESET_DEFAULT: 20 s period restarted at each switch with a
@@ -173,23 +166,29 @@ typedef struct auvmpc_estimator {
 auvmpc_status auvmpc_schedule_settings_default(auvmpc_preset preset,
                                               auvmpc_schedule_settings *settings);
 
-/** Checks settings: finite positive period, known distance mode, flags 0 or 1, finite
- *  non-negative floor (at most AUVMPC_SCHEDULE_SPEED_MAX), step and iteration counts in range.
- * @param[in] settings settings to check */
-auvmpc_status auvmpc_schedule_settings_validate(const auvmpc_schedule_settings *settings);
+/** Checks settings field by field in declaration order: period finite in
+ *  (0, AUVMPC_SCHEDULE_SPAN_MAX], known distance mode, flags 0 or 1, floor finite in
+ *  [0, AUVMPC_SCHEDULE_SPEED_MAX], step and iteration counts in range, step_period finite in
+ *  [0, period].
+ * @param[in]  settings settings to check
+ * @param[out] detail   the first refused field and its rule, or NULL
+ * @return OK; INVALID_ARGUMENT (NULL, unknown mode, a flag or count out of range);
+ *         NON_FINITE; OUT_OF_DOMAIN */
+auvmpc_status auvmpc_schedule_settings_validate(const auvmpc_schedule_settings *settings,
+                                               auvmpc_status_detail *detail);
 
 /** Builds the request for the manager's active waypoint from the vehicle state.
  * @param[in]  settings  scheduler settings (distance mode, use of the current)
  * @param[in]  manager   initialised waypoint manager, mission not complete
  * @param[in]  t         time, s
  * @param[in]  x         vehicle state, AUVMPC_NX values (u over ground)
- * @param[in]  estimator current estimate, or NULL (no current known); ignored unless
- *                       settings->use_current
+ * @param[in]  estimator initialised current estimator, or NULL (no current known); its
+ *                       estimate is used only with settings->use_current
  * @param[out] request   written only on success
  * @return MISSION_COMPLETE (nothing written) once the mission is complete */
 auvmpc_status auvmpc_schedule_request_build(const auvmpc_schedule_settings *settings,
                                             const auvmpc_guidance_manager *manager,
-                                            auvmpc_real t, const auvmpc_real x[],
+                                            auvmpc_real t, const auvmpc_real x[AUVMPC_NX],
                                             const auvmpc_estimator *estimator,
                                             auvmpc_schedule_request *request);
 
@@ -222,6 +221,10 @@ auvmpc_status auvmpc_schedule_job_step(auvmpc_schedule_job *job, const auvmpc_mo
 /** Starts a scheduler: no plan yet, so the first step plans.
  * @param[out] scheduler filled on success */
 auvmpc_status auvmpc_schedule_init(auvmpc_schedule *scheduler);
+
+/** Checks that @p scheduler was made by auvmpc_schedule_init.
+ * @return OK, INVALID_ARGUMENT (NULL) or NOT_INITIALIZED */
+auvmpc_status auvmpc_schedule_check(const auvmpc_schedule *scheduler);
 
 /** Whether a plan is due at @p t: no plan yet, the period has elapsed (a slack of 1e-4
  *  period absorbs the rounding of accumulated time), or (replan_at_switch) the active waypoint
@@ -267,28 +270,8 @@ auvmpc_status auvmpc_schedule_accept(auvmpc_schedule *scheduler,
 auvmpc_status auvmpc_schedule_step(auvmpc_schedule *scheduler, const auvmpc_model *model,
                                     const auvmpc_schedule_settings *settings,
                                     const auvmpc_guidance_manager *manager, auvmpc_real t,
-                                    const auvmpc_real x[],
+                                    const auvmpc_real x[AUVMPC_NX],
                                     const auvmpc_estimator *estimator, int *updated);
-
-/** Starts a current estimator with a zero estimate.
- * @param[out] estimator     filled on success
- * @param[in]  time_constant low-pass time constant, s (finite, > 0) */
-auvmpc_status auvmpc_estimator_init(auvmpc_estimator *estimator,
-                                            auvmpc_real time_constant);
-
-/** Feeds one DVL sample: current in NED = R(psi) (nu_ground - nu_water), low-pass filtered
- *  with gain 1 - exp(-dt / tau) (exact for a sample held over dt); the first sample is taken
- *  as it is. A rejected sample (non-finite, or a speed above AUVMPC_SCHEDULE_SPEED_MAX) leaves
- *  the estimator untouched.
- * @param[in,out] estimator initialised estimator
- * @param[in]     dt        time since the previous sample, s (> 0)
- * @param[in]     psi       heading, rad
- * @param[in]     nu_ground body velocity over ground [u, v], m/s
- * @param[in]     nu_water  body velocity through the water [u_r, v_r], m/s */
-auvmpc_status auvmpc_estimator_update(auvmpc_estimator *estimator,
-                                              auvmpc_real dt, auvmpc_real psi,
-                                              const auvmpc_real nu_ground[2],
-                                              const auvmpc_real nu_water[2]);
 
 #ifdef __cplusplus
 }

@@ -66,17 +66,27 @@ typedef struct auvmpc_sim_result {
     int out_of_bounds;      /**< commands outside the input bounds (must be 0) */
     int non_finite;         /**< steps with a non-finite command or state (must be 0) */
     int status_counts[AUVMPC_STATUS_COUNT]; /**< autopilot steps per status */
-    auvmpc_status plant_status; /**< OK, or the plant integration's failure (run stopped) */
+    int plant_status;       /**< auvmpc_status: OK, or the plant integration's failure (run
+                                 stopped); an int: enum sizes vary with -fshort-enums */
 } auvmpc_sim_result;
 
 /** Fills @p settings with the defaults: no current, at rest at the origin, 1 sub-step,
  *  water velocity measured, stop at completion; duration must still be set. */
 auvmpc_status auvmpc_sim_settings_default(auvmpc_sim_settings *settings);
 
+/** Checks run settings field by field in declaration order: current speed finite, >= 0;
+ *  direction, initial state, start time finite; duration finite, > 0; plant_substeps in
+ *  1..AUVMPC_SIM_SUBSTEPS_MAX; flags 0 or 1.
+ * @param[in]  settings settings to check
+ * @param[out] detail   the first refused field and its rule, or NULL
+ * @return OK, INVALID_ARGUMENT (NULL, a flag), NON_FINITE or OUT_OF_DOMAIN */
+auvmpc_status auvmpc_sim_settings_validate(const auvmpc_sim_settings *settings,
+                                           auvmpc_status_detail *detail);
+
 /** Runs the closed loop. The autopilot must be freshly initialised (or continued on purpose);
  *  its control period is settings.solver.sampling_time.
- * @param[in,out] autopilot initialised autopilot
- * @param[in]     model     the plant's model (may differ from the controller's)
+ * @param[in,out] autopilot initialised autopilot (NOT_INITIALIZED otherwise)
+ * @param[in]     model     the plant's initialised model (may differ from the controller's)
  * @param[in]     settings    run settings
  * @param[out]    samples   buffer of @p capacity samples, or NULL with capacity 0
  * @param[in]     capacity  samples the buffer holds; fewer than the run needs:
@@ -87,7 +97,9 @@ auvmpc_status auvmpc_sim_run(auvmpc_autopilot *autopilot, const auvmpc_model *mo
                              const auvmpc_sim_settings *settings, auvmpc_sim_sample *samples,
                              int capacity, auvmpc_sim_result *result);
 
-/** Number of control steps a run of @p settings takes at most (for sizing the sample buffer). */
+/** Number of control steps a run of @p settings takes at most (for sizing the sample buffer).
+ * @return OK, INVALID_ARGUMENT (NULL), NOT_INITIALIZED (autopilot), OUT_OF_DOMAIN (any refused
+ *         setting: auvmpc_sim_settings_validate says which) */
 auvmpc_status auvmpc_sim_steps(const auvmpc_autopilot *autopilot, const auvmpc_sim_settings *settings,
                                int *steps);
 

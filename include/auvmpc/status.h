@@ -139,7 +139,8 @@ const char *auvmpc_status_name(auvmpc_status status);
     X(POSITIVE_DEFINITE, "must be positive definite")                                         \
     X(REPRESENTABLE, "must give derived values representable in auvmpc_real")                 \
     X(INCREASING, "must increase strictly from one waypoint to the next")                     \
-    X(SEPARATED, "must be farther from the previous waypoint than the acceptance radius")
+    X(SEPARATED, "must be farther from the previous waypoint than the acceptance radius")     \
+    X(LEFT_OPEN_RANGE, "must be in (low, high]")
 
 #define AUVMPC_FIELD_ENUM_(code, name) AUVMPC_FIELD_##code,
 #define AUVMPC_RULE_ENUM_(code, text) AUVMPC_RULE_##code,

@@ -95,13 +95,13 @@ static void test_rejects_bad_input(const auvmpc_model *model)
     volatile auvmpc_real zero = 0;
     CHECK_STATUS(auvmpc_cgmres_settings_default(AUVMPC_PRESET_PAPER, &set), AUVMPC_STATUS_OK);
     set.zeta = AUVMPC_R(2.0) / set.sampling_time;
-    CHECK_STATUS(auvmpc_cgmres_settings_validate(&set), AUVMPC_STATUS_OUT_OF_DOMAIN);
+    CHECK_STATUS(auvmpc_cgmres_settings_validate(&set, NULL), AUVMPC_STATUS_OUT_OF_DOMAIN);
     set.zeta = AUVMPC_R(10.0);
     set.horizon_steps = AUVMPC_N_MAX + 1;
-    CHECK_STATUS(auvmpc_cgmres_settings_validate(&set), AUVMPC_STATUS_OUT_OF_DOMAIN);
+    CHECK_STATUS(auvmpc_cgmres_settings_validate(&set, NULL), AUVMPC_STATUS_OUT_OF_DOMAIN);
     set.horizon_steps = 25;
     set.weights.dummy[1] = AUVMPC_R(0.0);
-    CHECK_STATUS(auvmpc_cgmres_settings_validate(&set), AUVMPC_STATUS_OUT_OF_DOMAIN);
+    CHECK_STATUS(auvmpc_cgmres_settings_validate(&set, NULL), AUVMPC_STATUS_OUT_OF_DOMAIN);
     set.weights.dummy[1] = AUVMPC_R(10.0);
     CHECK_STATUS(auvmpc_cgmres_init(s, model, &set), AUVMPC_STATUS_OK);
     /* Set up but without a solution yet: an update has nothing to continue from. */

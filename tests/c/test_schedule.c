@@ -11,6 +11,9 @@
 #include "auvmpc/schedule.h"
 #include "check.h"
 
+/* What the last validate call refused. */
+static auvmpc_status_detail detail;
+
 /* Covered distance of the plan against its target: 24 bisections bracket the thrust to
  * 190 N / 2^24 = 1.1e-5 N and the distance moves by at most ~5 m per N (700 s horizon), so
  * double agrees to ~6e-5 m; float adds the rounding of summing 32 steps of a distance of up to
@@ -43,7 +46,7 @@ static auvmpc_schedule_settings preset(auvmpc_preset which)
 {
     auvmpc_schedule_settings s;
     CHECK_STATUS(auvmpc_schedule_settings_default(which, &s), AUVMPC_STATUS_OK);
-    CHECK_STATUS(auvmpc_schedule_settings_validate(&s), AUVMPC_STATUS_OK);
+    CHECK_STATUS(auvmpc_schedule_settings_validate(&s, &detail), AUVMPC_STATUS_OK);
     return s;
 }
 
@@ -341,7 +344,7 @@ static void test_request_build(void)
     const auvmpc_real water[2] = {AUVMPC_R(2.0), AUVMPC_R(0.1)};
     CHECK_STATUS(auvmpc_guidance_manager_init(&m, leg_mission, 3, AUVMPC_R(25.0)),
                  AUVMPC_STATUS_OK);
-    CHECK_STATUS(auvmpc_estimator_init(&est, AUVMPC_R(30.0)), AUVMPC_STATUS_OK);
+    CHECK_STATUS(auvmpc_estimator_init(&est, &(auvmpc_estimator_settings){AUVMPC_R(30.0)}), AUVMPC_STATUS_OK);
     /* Heading north: ground - water = -0.2 m/s surge, a 0.2 m/s current toward the south. */
     CHECK_STATUS(auvmpc_estimator_update(&est, AUVMPC_R(0.1), 0, ground, water),
                  AUVMPC_STATUS_OK);
@@ -388,7 +391,7 @@ static void test_presets_plan_differently(const auvmpc_model *model)
     const auvmpc_real water[2] = {AUVMPC_R(1.8), 0};
     CHECK_STATUS(auvmpc_guidance_manager_init(&m, leg_mission, 3, AUVMPC_R(25.0)),
                  AUVMPC_STATUS_OK);
-    CHECK_STATUS(auvmpc_estimator_init(&est, AUVMPC_R(30.0)), AUVMPC_STATUS_OK);
+    CHECK_STATUS(auvmpc_estimator_init(&est, &(auvmpc_estimator_settings){AUVMPC_R(30.0)}), AUVMPC_STATUS_OK);
     CHECK_STATUS(auvmpc_estimator_update(&est, AUVMPC_R(0.1), 0, ground, water),
                  AUVMPC_STATUS_OK);
     set_state(x, 0.0, 0.0, 0.0, 1.6, 0.0);
@@ -471,7 +474,7 @@ static void test_estimator(void)
     auvmpc_real g[2], w[2];
     double psi = 0.0, e10 = 0.0;
     int k;
-    CHECK_STATUS(auvmpc_estimator_init(&est, AUVMPC_R(30.0)), AUVMPC_STATUS_OK);
+    CHECK_STATUS(auvmpc_estimator_init(&est, &(auvmpc_estimator_settings){AUVMPC_R(30.0)}), AUVMPC_STATUS_OK);
     CHECK(est.samples == 0u);
     /* A biased first sample (+0.1 m/s north), then true samples while the vehicle turns: the
      * estimate decays to the truth with the time constant. */
@@ -519,9 +522,9 @@ static void test_estimator(void)
     CHECK_CLOSE(e10, 0.1 * exp(-1.0), 1e-4);
     CHECK_CLOSE(est.north, cn, 1e-5);
     CHECK_CLOSE(est.east, ce, 1e-5);
-    CHECK_STATUS(auvmpc_estimator_init(&est, 0), AUVMPC_STATUS_OUT_OF_DOMAIN);
-    CHECK_STATUS(auvmpc_estimator_init(&est, zero / zero), AUVMPC_STATUS_NON_FINITE);
-    CHECK_STATUS(auvmpc_estimator_init(NULL, 30), AUVMPC_STATUS_INVALID_ARGUMENT);
+    CHECK_STATUS(auvmpc_estimator_init(&est, &(auvmpc_estimator_settings){0}), AUVMPC_STATUS_OUT_OF_DOMAIN);
+    CHECK_STATUS(auvmpc_estimator_init(&est, &(auvmpc_estimator_settings){zero / zero}), AUVMPC_STATUS_NON_FINITE);
+    CHECK_STATUS(auvmpc_estimator_init(NULL, &(auvmpc_estimator_settings){30}), AUVMPC_STATUS_INVALID_ARGUMENT);
     memset(&before, 0, sizeof before);
     CHECK_STATUS(auvmpc_estimator_update(&before, AUVMPC_R(0.1), 0, g, w),
                  AUVMPC_STATUS_NOT_INITIALIZED);
@@ -568,25 +571,41 @@ static void test_bad_arguments(const auvmpc_model *model)
     bad.rk4_steps = 0;
     CHECK_STATUS(auvmpc_schedule_compute(model, &bad, &r, &plan), AUVMPC_STATUS_INVALID_ARGUMENT);
     bad.rk4_steps = AUVMPC_SCHEDULE_RK4_STEPS_MAX + 1;
-    CHECK_STATUS(auvmpc_schedule_settings_validate(&bad), AUVMPC_STATUS_INVALID_ARGUMENT);
+    CHECK_STATUS(auvmpc_schedule_settings_validate(&bad, &detail), AUVMPC_STATUS_INVALID_ARGUMENT);
+    CHECK(detail.field == AUVMPC_FIELD_SCHEDULE_RK4_STEPS &&
+          detail.rule == AUVMPC_RULE_CLOSED_RANGE);
+    CHECK_CLOSE(detail.low, 1.0, 0.0);
+    CHECK_CLOSE(detail.high, (double)AUVMPC_SCHEDULE_RK4_STEPS_MAX, 0.0);
     bad = s;
     bad.bisection_iterations = AUVMPC_SCHEDULE_BISECTIONS_MAX + 1;
-    CHECK_STATUS(auvmpc_schedule_settings_validate(&bad), AUVMPC_STATUS_INVALID_ARGUMENT);
+    CHECK_STATUS(auvmpc_schedule_settings_validate(&bad, &detail), AUVMPC_STATUS_INVALID_ARGUMENT);
     bad = s;
     bad.period = 0;
     CHECK_STATUS(auvmpc_schedule_compute(model, &bad, &r, &plan), AUVMPC_STATUS_OUT_OF_DOMAIN);
     bad = s;
     bad.min_surge_speed = AUVMPC_R(-0.1);
-    CHECK_STATUS(auvmpc_schedule_settings_validate(&bad), AUVMPC_STATUS_OUT_OF_DOMAIN);
+    CHECK_STATUS(auvmpc_schedule_settings_validate(&bad, &detail), AUVMPC_STATUS_OUT_OF_DOMAIN);
     bad = s;
     bad.min_surge_speed = zero / zero;
-    CHECK_STATUS(auvmpc_schedule_settings_validate(&bad), AUVMPC_STATUS_NON_FINITE);
+    CHECK_STATUS(auvmpc_schedule_settings_validate(&bad, &detail), AUVMPC_STATUS_NON_FINITE);
+    CHECK(detail.field == AUVMPC_FIELD_SCHEDULE_MIN_SURGE_SPEED &&
+          detail.rule == AUVMPC_RULE_FINITE && detail.index == -1);
     bad = s;
     bad.use_current = 2;
-    CHECK_STATUS(auvmpc_schedule_settings_validate(&bad), AUVMPC_STATUS_INVALID_ARGUMENT);
+    CHECK_STATUS(auvmpc_schedule_settings_validate(&bad, &detail), AUVMPC_STATUS_INVALID_ARGUMENT);
     bad = s;
-    bad.distance = (auvmpc_schedule_distance)9;
-    CHECK_STATUS(auvmpc_schedule_settings_validate(&bad), AUVMPC_STATUS_INVALID_ARGUMENT);
+    bad.distance = 9;
+    CHECK_STATUS(auvmpc_schedule_settings_validate(&bad, &detail), AUVMPC_STATUS_INVALID_ARGUMENT);
+    CHECK(detail.field == AUVMPC_FIELD_SCHEDULE_DISTANCE &&
+          detail.rule == AUVMPC_RULE_KNOWN_VALUE);
+    bad = s;
+    bad.step_period = bad.period * AUVMPC_R(2.0);
+    CHECK_STATUS(auvmpc_schedule_settings_validate(&bad, &detail), AUVMPC_STATUS_OUT_OF_DOMAIN);
+    CHECK(detail.field == AUVMPC_FIELD_SCHEDULE_STEP_PERIOD &&
+          detail.rule == AUVMPC_RULE_CLOSED_RANGE);
+    CHECK_CLOSE(detail.high, bad.period, 0.0);
+    CHECK_STATUS(auvmpc_schedule_settings_validate(&s, &detail), AUVMPC_STATUS_OK);
+    CHECK(detail.field == AUVMPC_FIELD_NONE && detail.rule == AUVMPC_RULE_NONE);
     CHECK(memcmp(&plan, &before, sizeof plan) == 0);
 
     /* The scheduler: a rejected step changes nothing. */
@@ -717,7 +736,7 @@ static void test_mission_on_time(const auvmpc_model *model)
         CHECK_STATUS(auvmpc_guidance_settings_default(&gs), AUVMPC_STATUS_OK);
         CHECK_STATUS(auvmpc_guidance_manager_init(&m, w, 3, AUVMPC_R(25.0)), AUVMPC_STATUS_OK);
         CHECK_STATUS(auvmpc_schedule_init(&sch), AUVMPC_STATUS_OK);
-        CHECK_STATUS(auvmpc_estimator_init(&est, AUVMPC_R(30.0)), AUVMPC_STATUS_OK);
+        CHECK_STATUS(auvmpc_estimator_init(&est, &(auvmpc_estimator_settings){AUVMPC_R(30.0)}), AUVMPC_STATUS_OK);
         for (k = 0; k < 6000 && st != AUVMPC_STATUS_MISSION_COMPLETE; ++k) {
             const auvmpc_real t = (auvmpc_real)(0.1 * k);
             auvmpc_real water[2];

@@ -1,0 +1,107 @@
+/* Scheduler settings: the presets and their validation. */
+#include "auvmpc/schedule.h"
+
+#include <stddef.h>
+#include <string.h>
+
+#include "schedule_internal.h"
+#include "validate_internal.h"
+
+auvmpc_status auvmpc_schedule_settings_default(auvmpc_preset preset,
+                                              auvmpc_schedule_settings *settings)
+{
+    auvmpc_schedule_settings s;
+    if (settings == NULL || (preset != AUVMPC_PRESET_DEFAULT && preset != AUVMPC_PRESET_PAPER)) {
+        return AUVMPC_STATUS_INVALID_ARGUMENT;
+    }
+    memset(&s, 0, sizeof s); /* defined padding (see auvmpc_model_init) */
+    s.period = AUVMPC_SCHEDULE_PERIOD_DEFAULT;
+    s.min_surge_speed = AUVMPC_SCHEDULE_MIN_SPEED_DEFAULT;
+    /* 32 steps: within 14 mm of the plant from rest to full thrust, the worst case (16 steps
+     * left 5.5 cm, see STEP_PER_TAU). 24 halvings of the ~190 N thrust bracket: 1e-5 N, a few
+     * hundredths of a millimetre of distance. */
+    s.rk4_steps = AUVMPC_SCHEDULE_RK4_STEPS_MAX < 32 ? AUVMPC_SCHEDULE_RK4_STEPS_MAX : 32;
+    s.bisection_iterations =
+        AUVMPC_SCHEDULE_BISECTIONS_MAX < 24 ? AUVMPC_SCHEDULE_BISECTIONS_MAX : 24;
+    /* A plan of 27 simulations over 9 control steps (0.9 s, led by that much) instead of one,
+     * so that no step costs much more than another (README, embedded budget). */
+    s.simulations_per_step = 3;
+    s.step_period = AUVMPC_R(0.0);
+    if (preset == AUVMPC_PRESET_PAPER) {
+        /* Sec. 2.2 as written: "updated every 20 s by using straight-ahead simulation". */
+        s.distance = AUVMPC_SCHEDULE_DISTANCE_STRAIGHT;
+        s.use_current = 0;
+        s.replan_at_switch = 0;
+    } else {
+        /* A plan made up to 20 s before a switch aims at the old waypoint for the first part
+         * of the new leg; replanning at the switch removes that lag, the path distance is
+         * what LOS actually flies, and the along-track current changes the ground speed. */
+        s.distance = AUVMPC_SCHEDULE_DISTANCE_PATH;
+        s.use_current = 1;
+        s.replan_at_switch = 1;
+    }
+    *settings = s;
+    return AUVMPC_STATUS_OK;
+}
+
+/* Field by field in declaration order; the first refused field goes into the detail. */
+auvmpc_status auvmpc_schedule_settings_validate(const auvmpc_schedule_settings *s,
+                                               auvmpc_status_detail *detail)
+{
+    auvmpc_status status;
+    if (s == NULL) {
+        return auvmpc_refuse(detail, AUVMPC_STATUS_INVALID_ARGUMENT, AUVMPC_FIELD_NONE,
+                             AUVMPC_RULE_NONE, -1, AUVMPC_R(0.0), AUVMPC_R(0.0));
+    }
+    status = auvmpc_check_real(detail, AUVMPC_FIELD_SCHEDULE_PERIOD, -1, s->period,
+                               AUVMPC_RULE_LEFT_OPEN_RANGE, AUVMPC_R(0.0),
+                               AUVMPC_SCHEDULE_SPAN_MAX);
+    if (status != AUVMPC_STATUS_OK) {
+        return status;
+    }
+    status = auvmpc_check_known(detail, AUVMPC_FIELD_SCHEDULE_DISTANCE, s->distance,
+                                AUVMPC_SCHEDULE_DISTANCE_COUNT);
+    if (status != AUVMPC_STATUS_OK) {
+        return status;
+    }
+    status = auvmpc_check_flag(detail, AUVMPC_FIELD_SCHEDULE_USE_CURRENT, s->use_current);
+    if (status != AUVMPC_STATUS_OK) {
+        return status;
+    }
+    status = auvmpc_check_flag(detail, AUVMPC_FIELD_SCHEDULE_REPLAN_AT_SWITCH,
+                               s->replan_at_switch);
+    if (status != AUVMPC_STATUS_OK) {
+        return status;
+    }
+    status = auvmpc_check_real(detail, AUVMPC_FIELD_SCHEDULE_MIN_SURGE_SPEED, -1,
+                               s->min_surge_speed, AUVMPC_RULE_CLOSED_RANGE, AUVMPC_R(0.0),
+                               AUVMPC_SCHEDULE_SPEED_MAX);
+    if (status != AUVMPC_STATUS_OK) {
+        return status;
+    }
+    status = auvmpc_check_count(detail, AUVMPC_STATUS_INVALID_ARGUMENT,
+                                AUVMPC_FIELD_SCHEDULE_RK4_STEPS, s->rk4_steps, 1,
+                                AUVMPC_SCHEDULE_RK4_STEPS_MAX);
+    if (status != AUVMPC_STATUS_OK) {
+        return status;
+    }
+    status = auvmpc_check_count(detail, AUVMPC_STATUS_INVALID_ARGUMENT,
+                                AUVMPC_FIELD_SCHEDULE_BISECTION_ITERATIONS,
+                                s->bisection_iterations, 1, AUVMPC_SCHEDULE_BISECTIONS_MAX);
+    if (status != AUVMPC_STATUS_OK) {
+        return status;
+    }
+    status = auvmpc_check_count(detail, AUVMPC_STATUS_INVALID_ARGUMENT,
+                                AUVMPC_FIELD_SCHEDULE_SIMULATIONS_PER_STEP,
+                                s->simulations_per_step, 0, PLAN_SIMULATIONS_MAX);
+    if (status != AUVMPC_STATUS_OK) {
+        return status;
+    }
+    /* At most one plan per call: the step period cannot exceed the plan period. */
+    status = auvmpc_check_real(detail, AUVMPC_FIELD_SCHEDULE_STEP_PERIOD, -1, s->step_period,
+                               AUVMPC_RULE_CLOSED_RANGE, AUVMPC_R(0.0), s->period);
+    if (status != AUVMPC_STATUS_OK) {
+        return status;
+    }
+    return auvmpc_accept(detail);
+}

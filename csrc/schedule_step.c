@@ -1,0 +1,305 @@
+/* The periodic scheduler: the request from the mission state, and the scheduler object
+ * (init, is_due, accept, step) that decides when to plan and spreads a plan over steps. */
+#include "auvmpc/schedule.h"
+
+#include <math.h>
+#include <stddef.h>
+#include <string.h>
+
+#include "schedule_internal.h"
+
+/* ---- request from the mission state ------------------------------------------------------- */
+
+static auvmpc_real path_distance(const auvmpc_guidance_leg *leg, auvmpc_real radius)
+{
+    const auvmpc_real along_left = leg->length - radius - leg->along;
+    return (along_left > AUVMPC_R(0.0) ? along_left : AUVMPC_R(0.0)) + AUVMPC_FABS(leg->cross);
+}
+
+/* The along-track current and the present water-relative surge speed. */
+static void current_terms(const auvmpc_schedule_settings *settings,
+                          const auvmpc_estimator *estimator, const auvmpc_guidance_leg *leg,
+                          const auvmpc_real x[], auvmpc_schedule_request *req)
+{
+    req->current_along = AUVMPC_R(0.0);
+    req->surge_speed = x[AUVMPC_U];
+    if (settings->use_current && estimator != NULL && estimator->samples > 0u) {
+        const auvmpc_real psi = x[AUVMPC_PSI];
+        req->current_along = estimator->north * AUVMPC_COS(leg->course) +
+                             estimator->east * AUVMPC_SIN(leg->course);
+        req->surge_speed = x[AUVMPC_U] - (estimator->north * AUVMPC_COS(psi) +
+                                          estimator->east * AUVMPC_SIN(psi));
+    }
+}
+
+static auvmpc_status check_build_args(const auvmpc_schedule_settings *settings,
+                                      const auvmpc_guidance_manager *manager, auvmpc_real t,
+                                      const auvmpc_real x[],
+                                      const auvmpc_estimator *estimator,
+                                      const auvmpc_schedule_request *request)
+{
+    auvmpc_status status = auvmpc_schedule_settings_validate(settings, NULL);
+    if (status != AUVMPC_STATUS_OK) {
+        return status;
+    }
+    if (manager == NULL || x == NULL || request == NULL) {
+        return AUVMPC_STATUS_INVALID_ARGUMENT;
+    }
+    if (estimator != NULL && auvmpc_estimator_check(estimator) != AUVMPC_STATUS_OK) {
+        return AUVMPC_STATUS_NOT_INITIALIZED;
+    }
+    if (!AUVMPC_ISFINITE(t)) {
+        return AUVMPC_STATUS_NON_FINITE;
+    }
+    return auvmpc_all_finite(x, AUVMPC_NX) ? AUVMPC_STATUS_OK : AUVMPC_STATUS_NON_FINITE;
+}
+
+auvmpc_status auvmpc_schedule_request_build(const auvmpc_schedule_settings *settings,
+                                            const auvmpc_guidance_manager *manager,
+                                            auvmpc_real t, const auvmpc_real x[AUVMPC_NX],
+                                            const auvmpc_estimator *estimator,
+                                            auvmpc_schedule_request *request)
+{
+    auvmpc_schedule_request req;
+    auvmpc_guidance_leg leg;
+    auvmpc_status status = check_build_args(settings, manager, t, x, estimator, request);
+    if (status != AUVMPC_STATUS_OK) {
+        return status;
+    }
+    /* Validates the manager and the position. */
+    status = auvmpc_guidance_manager_active_leg(manager, x[AUVMPC_X], x[AUVMPC_Y], &leg);
+    if (status != AUVMPC_STATUS_OK) {
+        return status;
+    }
+    if (manager->complete) {
+        return AUVMPC_STATUS_MISSION_COMPLETE;
+    }
+    memset(&req, 0, sizeof req); /* defined padding (see auvmpc_model_init) */
+    req.target = manager->active;
+    req.time_left = manager->waypoints[manager->active].t - t;
+    if (!AUVMPC_ISFINITE(req.time_left)) {
+        return AUVMPC_STATUS_OUT_OF_DOMAIN;
+    }
+    if (settings->distance == AUVMPC_SCHEDULE_DISTANCE_PATH) {
+        req.distance = path_distance(&leg, manager->acceptance_radius);
+    } else {
+        req.distance = leg.distance - manager->acceptance_radius;
+    }
+    current_terms(settings, estimator, &leg, x, &req);
+    *request = req;
+    return AUVMPC_STATUS_OK;
+}
+
+/* ---- periodic scheduler ------------------------------------------------------------------- */
+
+auvmpc_status auvmpc_schedule_init(auvmpc_schedule *scheduler)
+{
+    auvmpc_schedule s;
+    if (scheduler == NULL) {
+        return AUVMPC_STATUS_INVALID_ARGUMENT;
+    }
+    memset(&s, 0, sizeof s); /* the job is unused until a plan starts: defined all the same */
+    s.plan.thrust = AUVMPC_R(0.0);
+    s.plan.surge_speed = AUVMPC_R(0.0);
+    s.plan.covered = AUVMPC_R(0.0);
+    s.plan.distance = AUVMPC_R(0.0);
+    s.plan.time_left = AUVMPC_R(0.0);
+    s.plan.reason = AUVMPC_SCHEDULE_ON_TIME;
+    s.plan.feasible = 0;
+    s.plan.simulations = 0;
+    s.plan.target = -1;
+    s.anchor = AUVMPC_R(0.0);
+    s.next_time = AUVMPC_R(0.0);
+    s.has_plan = 0;
+    s.job_active = 0;
+    s.job.magic = 0u;
+    s.updates = 0u;
+    s.infeasible = 0u;
+    s.magic = SCHEDULER_MAGIC;
+    *scheduler = s;
+    return AUVMPC_STATUS_OK;
+}
+
+auvmpc_status auvmpc_schedule_check(const auvmpc_schedule *scheduler)
+{
+    if (scheduler == NULL) {
+        return AUVMPC_STATUS_INVALID_ARGUMENT;
+    }
+    return scheduler->magic == SCHEDULER_MAGIC ? AUVMPC_STATUS_OK
+                                               : AUVMPC_STATUS_NOT_INITIALIZED;
+}
+
+auvmpc_status auvmpc_schedule_is_due(const auvmpc_schedule *scheduler,
+                                      const auvmpc_schedule_settings *settings,
+                                      const auvmpc_guidance_manager *manager, auvmpc_real t,
+                                      int *due)
+{
+    int is_due;
+    auvmpc_status status = auvmpc_schedule_check(scheduler);
+    if (status == AUVMPC_STATUS_OK) {
+        status = auvmpc_schedule_settings_validate(settings, NULL);
+    }
+    if (status == AUVMPC_STATUS_OK && due == NULL) {
+        status = AUVMPC_STATUS_INVALID_ARGUMENT;
+    }
+    if (status == AUVMPC_STATUS_OK && !AUVMPC_ISFINITE(t)) {
+        status = AUVMPC_STATUS_NON_FINITE;
+    }
+    if (status == AUVMPC_STATUS_OK) {
+        status = auvmpc_guidance_manager_check(manager);
+    }
+    if (status != AUVMPC_STATUS_OK) {
+        return status;
+    }
+    is_due = !scheduler->has_plan ||
+             t + PERIOD_SLACK * settings->period >= scheduler->next_time ||
+             (settings->replan_at_switch && manager->active != scheduler->plan.target);
+    *due = manager->complete ? 0 : is_due;
+    return AUVMPC_STATUS_OK;
+}
+
+/* Next time on the grid anchor + k period strictly after t (with the slack). fmod is exact, so
+ * the grid does not drift however long the mission runs. */
+static auvmpc_real next_on_grid(auvmpc_real anchor, auvmpc_real period, auvmpc_real t)
+{
+    const auvmpc_real slack = PERIOD_SLACK * period;
+    auvmpc_real phase = AUVMPC_FMOD(t - anchor + slack, period);
+    if (phase < AUVMPC_R(0.0)) {
+        phase += period;
+    }
+    return t + slack - phase + period;
+}
+
+auvmpc_status auvmpc_schedule_accept(auvmpc_schedule *scheduler,
+                                      const auvmpc_schedule_settings *settings, auvmpc_real t,
+                                      const auvmpc_schedule_plan *plan)
+{
+    int restart;
+    auvmpc_status status = auvmpc_schedule_check(scheduler);
+    if (status == AUVMPC_STATUS_OK) {
+        status = auvmpc_schedule_settings_validate(settings, NULL);
+    }
+    if (status == AUVMPC_STATUS_OK && plan == NULL) {
+        status = AUVMPC_STATUS_INVALID_ARGUMENT;
+    }
+    if (status == AUVMPC_STATUS_OK &&
+        (!AUVMPC_ISFINITE(t) || !AUVMPC_ISFINITE(plan->thrust) ||
+         !AUVMPC_ISFINITE(plan->surge_speed) || !AUVMPC_ISFINITE(plan->covered))) {
+        status = AUVMPC_STATUS_NON_FINITE;
+    }
+    if (status != AUVMPC_STATUS_OK) {
+        return status;
+    }
+    restart = !scheduler->has_plan ||
+              (settings->replan_at_switch && plan->target != scheduler->plan.target);
+    if (restart) {
+        scheduler->anchor = t;
+    }
+    scheduler->next_time = next_on_grid(scheduler->anchor, settings->period, t);
+    scheduler->plan = *plan;
+    scheduler->has_plan = 1;
+    scheduler->updates = auvmpc_saturating_increment(scheduler->updates);
+    if (!plan->feasible) {
+        scheduler->infeasible = auvmpc_saturating_increment(scheduler->infeasible);
+    }
+    return AUVMPC_STATUS_OK;
+}
+
+/* Runs the plan in progress by the step's budget and records it once done. */
+static auvmpc_status continue_job(auvmpc_schedule *scheduler, const auvmpc_model *model,
+                                  const auvmpc_schedule_settings *settings, int *updated)
+{
+    const int whole = PLAN_SIMULATIONS_MAX;
+    const int budget = !scheduler->has_plan || settings->simulations_per_step == 0
+                           ? whole
+                           : settings->simulations_per_step;
+    int done = 0;
+    auvmpc_status status, plan_status;
+    plan_status = auvmpc_schedule_job_step(&scheduler->job, model, budget, &done);
+    if (plan_status != AUVMPC_STATUS_OK && plan_status != AUVMPC_STATUS_SCHEDULE_INFEASIBLE) {
+        scheduler->job_active = 0;
+        return plan_status;
+    }
+    *updated = 0;
+    if (!done) {
+        return AUVMPC_STATUS_OK;
+    }
+    scheduler->job_active = 0;
+    status = auvmpc_schedule_accept(scheduler, settings, scheduler->job.requested_at,
+                                     &scheduler->job.plan);
+    if (status != AUVMPC_STATUS_OK) {
+        return status;
+    }
+    *updated = 1;
+    return plan_status;
+}
+
+/* A plan spread over k steps takes effect k - 1 step periods after its request: plan for
+ * then, assuming the present ground speed meanwhile (the plan in force holds it). */
+static void lead_request(const auvmpc_schedule *scheduler,
+                         const auvmpc_schedule_settings *settings,
+                         auvmpc_schedule_request *request)
+{
+    const int per_step = settings->simulations_per_step;
+    auvmpc_real lead;
+    int steps;
+    if (!scheduler->has_plan || per_step == 0) {
+        return; /* made at once: no lead */
+    }
+    steps = (3 + settings->bisection_iterations + per_step - 1) / per_step;
+    lead = (auvmpc_real)(steps - 1) * settings->step_period;
+    if (!(lead < request->time_left)) {
+        return; /* too close to the deadline to lead it */
+    }
+    request->distance -= (request->surge_speed + request->current_along) * lead;
+    request->time_left -= lead;
+}
+
+auvmpc_status auvmpc_schedule_step(auvmpc_schedule *scheduler, const auvmpc_model *model,
+                                    const auvmpc_schedule_settings *settings,
+                                    const auvmpc_guidance_manager *manager, auvmpc_real t,
+                                    const auvmpc_real x[AUVMPC_NX],
+                                    const auvmpc_estimator *estimator, int *updated)
+{
+    auvmpc_schedule_request request;
+    auvmpc_schedule_job job;
+    int due = 0;
+    auvmpc_status status;
+    if (updated == NULL) {
+        return AUVMPC_STATUS_INVALID_ARGUMENT;
+    }
+    status = auvmpc_model_check(model); /* checked on every call, not only when planning */
+    if (status != AUVMPC_STATUS_OK) {
+        return status;
+    }
+    status = auvmpc_schedule_is_due(scheduler, settings, manager, t, &due);
+    if (status != AUVMPC_STATUS_OK) {
+        return status;
+    }
+    /* Build even when not due, so that bad arguments are reported on every call. */
+    status = auvmpc_schedule_request_build(settings, manager, t, x, estimator, &request);
+    if (status != AUVMPC_STATUS_OK) {
+        return status; /* MISSION_COMPLETE included: nothing changes */
+    }
+    /* A plan in progress for a waypoint that is behind us now is dropped. */
+    if (scheduler->job_active &&
+        !(settings->replan_at_switch && scheduler->job.request.target != request.target)) {
+        return continue_job(scheduler, model, settings, updated);
+    }
+    if (!due) {
+        scheduler->job_active = 0;
+        *updated = 0;
+        return AUVMPC_STATUS_OK;
+    }
+    lead_request(scheduler, settings, &request);
+    memset(&job, 0, sizeof job); /* defined padding (see auvmpc_model_init) */
+    status = auvmpc_schedule_job_start(&job, model, settings, &request);
+    if (status != AUVMPC_STATUS_OK) {
+        return status;
+    }
+    job.requested_at = t;
+    scheduler->job = job;
+    scheduler->job_active = 1;
+    return continue_job(scheduler, model, settings, updated);
+}
+
