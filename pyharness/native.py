@@ -44,6 +44,42 @@ class AuvmpcError(RuntimeError):
         self.function = function
 
 
+class ValidationError(AuvmpcError):
+    """A validate function refused its argument; ``detail`` names the field and the rule, e.g.
+    "cgmres.horizon_steps must be in [1, 32] (got 40)" (the library's own names and texts,
+    ``auvmpc_status_field_name`` and ``auvmpc_status_rule_text``)."""
+
+    def __init__(self, status_code: int, status_name: str, function: str, detail: str) -> None:
+        super().__init__(status_code, status_name, function)
+        self.args = (f"{function} returned {status_name} ({status_code})"
+                     + (f": {detail}" if detail else ""),)
+        self.detail = detail
+
+
+def _number(value: float) -> str:
+    return f"{value:.10g}"
+
+
+def _member(struct: Any, path: str, index: int) -> Any:
+    """The value at the dotted @p path inside @p struct (element @p index of an array), or None
+    when the path names no member (a derived quantity such as "model.M")."""
+    value = struct
+    try:
+        for name in path.split("."):
+            value = getattr(value, name)
+        if index >= 0:
+            value = value[index]
+        return float(value)
+    except (AttributeError, IndexError, TypeError, ValueError):
+        return None
+
+
+# Field-name prefix -> member of the struct validated (auvmpc_autopilot_settings holds one
+# settings struct per module; the other validate functions take the module's own struct).
+_PARTS = {"cgmres": "solver", "guidance": "guidance", "schedule": "schedule",
+          "estimator": "estimator"}
+
+
 @dataclass(frozen=True)
 class Native:
     """One loaded real type: its ``ffi``, its ``lib`` and the numpy view of ``auvmpc_real``.
@@ -94,6 +130,39 @@ class Native:
     def status(self, function: str, *args: Any) -> int:
         """Calls ``lib.<function>(*args)`` and returns its raw status (tests of bad input)."""
         return int(getattr(self.lib, function)(*args))
+
+    def detail_text(self, detail: Any, struct: Any = None) -> str:
+        """ "field rule (got value)" of an ``auvmpc_status_detail``, the value read from
+        @p struct (the validated struct) when the field is one of its members; "" when the
+        detail names no field."""
+        field = int(detail.field)
+        if field == 0:
+            return ""
+        name = self.ffi.string(self.lib.auvmpc_status_field_name(field)).decode("ascii")
+        rule = self.ffi.string(self.lib.auvmpc_status_rule_text(int(detail.rule))).decode("ascii")
+        rule = rule.replace("low", _number(float(detail.low))).replace(
+            "high", _number(float(detail.high)))
+        index = int(detail.index)
+        text = f"{name}{f'[{index}]' if index >= 0 else ''} {rule}"
+        if struct is not None:
+            module, _, member = name.partition(".")
+            value = _member(struct, member, index)
+            if value is None and module in _PARTS:
+                value = _member(struct, f"{_PARTS[module]}.{member}", index)
+            if value is not None:
+                text += f" (got {_number(value)})"
+        return text
+
+    def validate(self, function: str, *args: Any) -> None:
+        """Calls the validate function ``lib.<function>(*args, detail)``; raises
+        ValidationError naming the refused field and rule unless it returns OK. The first
+        argument is the struct validated (its value goes into the message)."""
+        detail = self.ffi.new("auvmpc_status_detail *")
+        status = self.status(function, *args, detail)
+        if status != self.lib.AUVMPC_STATUS_OK:
+            struct = args[0] if args and self.ffi.typeof(args[0]).kind == "pointer" else None
+            raise ValidationError(status, self.status_name(status), function,
+                                  self.detail_text(detail, struct))
 
     def call(self, function: str, *args: Any, accept: Collection[int] = ()) -> int:
         """Calls ``lib.<function>(*args)``; raises AuvmpcError unless it returns OK or a code

@@ -108,8 +108,11 @@ def params_struct(native: Native, source: ParamsSource = None) -> Any:
 
 
 def build_model(native: Native, source: ParamsSource = None) -> Any:
-    """A new ``auvmpc_model *`` initialised by ``auvmpc_model_init``; raises AuvmpcError if the
-    C library rejects the parameters (e.g. "not_positive_definite")."""
+    """A new ``auvmpc_model *`` initialised by ``auvmpc_model_init``; raises ValidationError
+    (an AuvmpcError) naming the field and rule if the C library rejects the parameters (e.g.
+    "model.M must be positive definite")."""
+    params = params_struct(native, source)
+    native.validate("auvmpc_model_params_validate", params)
     model = native.ffi.new("auvmpc_model *")
-    native.call("auvmpc_model_init", model, params_struct(native, source))
+    native.call("auvmpc_model_init", model, params)
     return model

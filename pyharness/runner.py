@@ -37,7 +37,7 @@ import numpy as np
 
 from pyharness import params as params_module
 from pyharness.mission import Mission, MissionError, library_limits
-from pyharness.native import AuvmpcError, Native, load
+from pyharness.native import AuvmpcError, Native, ValidationError, load
 
 LAW_CODES = {"los": "AUVMPC_GUIDANCE_LOS", "pp": "AUVMPC_GUIDANCE_PURE_PURSUIT"}
 PRESET_CODES = {"default": "AUVMPC_PRESET_DEFAULT", "paper": "AUVMPC_PRESET_PAPER"}
@@ -188,6 +188,9 @@ def _model(native: Native, mission: Mission) -> Any:
         return params_module.build_model(native, source)
     except params_module.ParameterError as exc:
         raise MissionError(mission.file, "model", f"bad parameters: {exc}") from None
+    except ValidationError as exc:
+        raise MissionError(mission.file, "model", f"rejected by the library "
+                           f"({exc.status_name}): {exc.detail}") from None
     except AuvmpcError as exc:
         raise MissionError(mission.file, "model",
                            f"rejected by the library ({exc.status_name})") from None
@@ -219,16 +222,26 @@ def _settings(native: Native, mission: Mission, guidance: str, preset: str) -> A
 
 
 def _check_settings(native: Native, mission: Mission, settings: Any) -> None:
-    """The C validators of each settings group, so a rejection names its group."""
+    """The C validators of each settings group, so a rejection names its group, then the field
+    and rule the library refused (auvmpc_status_detail)."""
     checks = (("auvmpc_guidance_settings_validate", "guidance"),
               ("auvmpc_schedule_settings_validate", "schedule"),
-              ("auvmpc_cgmres_settings_validate", "solver"))
+              ("auvmpc_cgmres_settings_validate", "solver"),
+              ("auvmpc_estimator_settings_validate", "estimator"))
     for function, group in checks:
-        status = native.status(function, native.ffi.addressof(settings, group))
-        if status != native.lib.AUVMPC_STATUS_OK:
+        try:
+            native.validate(function, native.ffi.addressof(settings, group))
+        except ValidationError as exc:
             raise MissionError(mission.file, "controller", f"{group} settings rejected by the "
-                               f"{native.real} library ({function}: "
-                               f"{native.status_name(status)})")
+                               f"{native.real} library ({function}: {exc.status_name})"
+                               + (f": {exc.detail}" if exc.detail else "")) from None
+    try:
+        native.validate("auvmpc_autopilot_settings_validate", settings)
+    except ValidationError as exc:
+        raise MissionError(mission.file, "controller", "settings rejected by the "
+                           f"{native.real} library (auvmpc_autopilot_settings_validate: "
+                           f"{exc.status_name})"
+                           + (f": {exc.detail}" if exc.detail else "")) from None
 
 
 def _sim_settings(native: Native, mission: Mission) -> Any:
@@ -262,6 +275,13 @@ def prepare(mission: Mission, guidance: str, preset: str, real: str = "double") 
     waypoints = native.ffi.new("auvmpc_guidance_waypoint[]", [
         {"x": w.x, "y": w.y, "t": w.t} for w in mission.waypoints])
     sim_settings = _sim_settings(native, mission)
+    try:
+        native.validate("auvmpc_guidance_mission_validate", waypoints, len(mission.waypoints),
+                        settings.acceptance_radius)
+        native.validate("auvmpc_sim_settings_validate", sim_settings)
+    except ValidationError as exc:
+        raise MissionError(mission.file, "waypoints", "mission rejected by the library "
+                           f"({exc.function}: {exc.status_name}): {exc.detail}") from None
     probe = native.ffi.new("auvmpc_autopilot *")
     status = native.status("auvmpc_autopilot_init", probe, model, settings, waypoints,
                            len(mission.waypoints))

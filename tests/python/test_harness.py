@@ -17,6 +17,7 @@ import pytest
 from pyharness import AuvmpcError, Model, Native, ParameterError, load, paths
 from pyharness.__main__ import main
 from pyharness.model import NU, NX, PSI, U, V
+from pyharness.native import ValidationError
 from pyharness.params import read_document, struct_fields
 from pyharness.testing import assert_within, f64, term_scale
 
@@ -188,8 +189,29 @@ def test_malformed_parameters_are_refused_clearly(lib: Native, edit: dict, messa
 def test_parameters_the_library_rejects_raise(lib: Native) -> None:
     with pytest.raises(AuvmpcError) as raised:
         Model(lib, _edited({"m": -1.0}))
-    assert (raised.value.status_name, raised.value.function) == ("out_of_domain",
-                                                                 "auvmpc_model_init")
+    assert (raised.value.status_name, raised.value.function) == (
+        "out_of_domain", "auvmpc_model_params_validate")
+    # the error names the field, the rule and the value, in the library's own words
+    assert str(raised.value).endswith("model.m must be > 0 (got -1)")
+
+
+def test_settings_errors_name_field_rule_and_value(lib: Native) -> None:
+    settings = lib.ffi.new("auvmpc_autopilot_settings *")
+    lib.call("auvmpc_autopilot_settings_default", lib.lib.AUVMPC_PRESET_DEFAULT,
+             lib.lib.AUVMPC_GUIDANCE_LOS, settings)
+    lib.validate("auvmpc_autopilot_settings_validate", settings)
+    settings.schedule.rk4_steps = 0
+    with pytest.raises(ValidationError) as raised:
+        lib.validate("auvmpc_autopilot_settings_validate", settings)
+    assert raised.value.status_name == "invalid_argument"
+    assert raised.value.detail.startswith("schedule.rk4_steps must be in [1, ")
+    assert raised.value.detail.endswith("(got 0)")
+    settings.schedule.rk4_steps = 32
+    settings.estimator.time_constant = -2.0
+    with pytest.raises(ValidationError) as raised:
+        lib.validate("auvmpc_estimator_settings_validate",
+                     lib.ffi.addressof(settings, "estimator"))
+    assert raised.value.detail == "estimator.time_constant must be > 0 (got -2)"
 
 
 # ---- array wrappers --------------------------------------------------------------------------

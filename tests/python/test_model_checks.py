@@ -264,7 +264,7 @@ def test_null_pointers_are_invalid_arguments(model: Model) -> None:
         assert lib.status("auvmpc_model_plant_derivative", *args) == expected
     assert lib.status("auvmpc_model_plant_rk4_step", model.ptr, x, u, null, 0.1, null) == (
         expected)
-    assert lib.status("auvmpc_model_params_validate", null) == expected
+    assert lib.status("auvmpc_model_params_validate", null, null) == expected
     assert lib.status("auvmpc_model_init", null, params_struct(lib)) == expected
     assert untouched(lib, out)
 
@@ -310,7 +310,8 @@ def bad_params(lib: Native, change: Any) -> Any:
 def test_bad_parameters_are_refused_and_leave_the_model_alone(lib: Native, case: str) -> None:
     change, expected = BAD_PARAMETERS[case]
     params = bad_params(lib, change)
-    assert lib.status("auvmpc_model_params_validate", params) == status_code(lib, expected)
+    assert lib.status("auvmpc_model_params_validate", params, lib.ffi.NULL) == (
+        status_code(lib, expected))
     for before in [*uninitialised_models(lib), Model(lib).ptr]:
         snapshot = bytes(lib.ffi.buffer(before))
         assert lib.status("auvmpc_model_init", before, params) == status_code(lib, expected)
@@ -321,8 +322,13 @@ def test_any_nan_or_infinite_field_is_non_finite(lib: Native) -> None:
     for field in struct_fields(lib):
         for bad in BAD_NUMBERS:
             params = bad_params(lib, {field: bad})
-            assert lib.status("auvmpc_model_params_validate", params) == (
+            detail = lib.ffi.new("auvmpc_status_detail *")
+            assert lib.status("auvmpc_model_params_validate", params, detail) == (
                 status_code(lib, "non_finite")), (field, bad)
+            # the detail names the very field, and the rule it broke
+            name = lib.ffi.string(lib.lib.auvmpc_status_field_name(detail.field)).decode()
+            assert name == f"model.{field}", (field, bad)
+            assert detail.rule == lib.lib.AUVMPC_RULE_FINITE
 
 
 def test_init_with_null_params_leaves_the_model_alone(model: Model) -> None:
