@@ -192,6 +192,8 @@ class WaypointManager:
         self.native = native
         self.ptr = native.ffi.new("auvmpc_guidance_manager *")
         rows = waypoints_array(native, waypoints)
+        # a refused mission names its waypoint, field and rule (ValidationError)
+        native.validate("auvmpc_guidance_mission_validate", rows, len(rows), acceptance_radius)
         native.call("auvmpc_guidance_manager_init", self.ptr, rows, len(rows),
                     acceptance_radius)
 

@@ -143,12 +143,18 @@ class Native:
         rule = rule.replace("low", _number(float(detail.low))).replace(
             "high", _number(float(detail.high)))
         index = int(detail.index)
-        text = f"{name}{f'[{index}]' if index >= 0 else ''} {rule}"
+        if index >= 0 and ".waypoints." in name:  # guidance.waypoints[3].t
+            label = name.replace(".waypoints.", f".waypoints[{index}].", 1)
+        else:
+            label = f"{name}[{index}]" if index >= 0 else name
+        text = f"{label} {rule}"
         if struct is not None:
             module, _, member = name.partition(".")
             value = _member(struct, member, index)
             if value is None and module in _PARTS:
                 value = _member(struct, f"{_PARTS[module]}.{member}", index)
+            if value is None and member.startswith("waypoints.") and index >= 0:
+                value = _member(struct[index], member.rpartition(".")[2], -1)
             if value is not None:
                 text += f" (got {_number(value)})"
         return text
@@ -160,7 +166,8 @@ class Native:
         detail = self.ffi.new("auvmpc_status_detail *")
         status = self.status(function, *args, detail)
         if status != self.lib.AUVMPC_STATUS_OK:
-            struct = args[0] if args and self.ffi.typeof(args[0]).kind == "pointer" else None
+            struct = (args[0] if args and isinstance(args[0], self.ffi.CData)
+                      and self.ffi.typeof(args[0]).kind in ("pointer", "array") else None)
             raise ValidationError(status, self.status_name(status), function,
                                   self.detail_text(detail, struct))
 

@@ -74,8 +74,8 @@ static void make_genuine_objects(void)
 static void refuse_model(const auvmpc_model *bad)
 {
     auvmpc_real out[AUVMPC_NX], out_copy[AUVMPC_NX];
-    auvmpc_real jx[AUVMPC_NX * AUVMPC_NX], ju[AUVMPC_NX * AUVMPC_NU], jx_copy[AUVMPC_NX * AUVMPC_NX],
-        ju_copy[AUVMPC_NX * AUVMPC_NU];
+    auvmpc_real jx[AUVMPC_NX * AUVMPC_NX], jx_copy[AUVMPC_NX * AUVMPC_NX];
+    auvmpc_real ju[AUVMPC_NX * AUVMPC_NU], ju_copy[AUVMPC_NX * AUVMPC_NU];
     auvmpc_real value, value_copy;
     auvmpc_schedule_plan plan, plan_copy;
     auvmpc_sim_result result, result_copy;

@@ -13,6 +13,8 @@
 
 /* What the last validate call refused. */
 static auvmpc_status_detail detail;
+/* The estimator's default time constant. */
+static const auvmpc_estimator_settings tau30 = {AUVMPC_R(30.0)};
 
 /* Covered distance of the plan against its target: 24 bisections bracket the thrust to
  * 190 N / 2^24 = 1.1e-5 N and the distance moves by at most ~5 m per N (700 s horizon), so
@@ -344,7 +346,7 @@ static void test_request_build(void)
     const auvmpc_real water[2] = {AUVMPC_R(2.0), AUVMPC_R(0.1)};
     CHECK_STATUS(auvmpc_guidance_manager_init(&m, leg_mission, 3, AUVMPC_R(25.0)),
                  AUVMPC_STATUS_OK);
-    CHECK_STATUS(auvmpc_estimator_init(&est, &(auvmpc_estimator_settings){AUVMPC_R(30.0)}), AUVMPC_STATUS_OK);
+    CHECK_STATUS(auvmpc_estimator_init(&est, &tau30), AUVMPC_STATUS_OK);
     /* Heading north: ground - water = -0.2 m/s surge, a 0.2 m/s current toward the south. */
     CHECK_STATUS(auvmpc_estimator_update(&est, AUVMPC_R(0.1), 0, ground, water),
                  AUVMPC_STATUS_OK);
@@ -391,7 +393,7 @@ static void test_presets_plan_differently(const auvmpc_model *model)
     const auvmpc_real water[2] = {AUVMPC_R(1.8), 0};
     CHECK_STATUS(auvmpc_guidance_manager_init(&m, leg_mission, 3, AUVMPC_R(25.0)),
                  AUVMPC_STATUS_OK);
-    CHECK_STATUS(auvmpc_estimator_init(&est, &(auvmpc_estimator_settings){AUVMPC_R(30.0)}), AUVMPC_STATUS_OK);
+    CHECK_STATUS(auvmpc_estimator_init(&est, &tau30), AUVMPC_STATUS_OK);
     CHECK_STATUS(auvmpc_estimator_update(&est, AUVMPC_R(0.1), 0, ground, water),
                  AUVMPC_STATUS_OK);
     set_state(x, 0.0, 0.0, 0.0, 1.6, 0.0);
@@ -474,7 +476,7 @@ static void test_estimator(void)
     auvmpc_real g[2], w[2];
     double psi = 0.0, e10 = 0.0;
     int k;
-    CHECK_STATUS(auvmpc_estimator_init(&est, &(auvmpc_estimator_settings){AUVMPC_R(30.0)}), AUVMPC_STATUS_OK);
+    CHECK_STATUS(auvmpc_estimator_init(&est, &tau30), AUVMPC_STATUS_OK);
     CHECK(est.samples == 0u);
     /* A biased first sample (+0.1 m/s north), then true samples while the vehicle turns: the
      * estimate decays to the truth with the time constant. */
@@ -522,9 +524,21 @@ static void test_estimator(void)
     CHECK_CLOSE(e10, 0.1 * exp(-1.0), 1e-4);
     CHECK_CLOSE(est.north, cn, 1e-5);
     CHECK_CLOSE(est.east, ce, 1e-5);
-    CHECK_STATUS(auvmpc_estimator_init(&est, &(auvmpc_estimator_settings){0}), AUVMPC_STATUS_OUT_OF_DOMAIN);
-    CHECK_STATUS(auvmpc_estimator_init(&est, &(auvmpc_estimator_settings){zero / zero}), AUVMPC_STATUS_NON_FINITE);
-    CHECK_STATUS(auvmpc_estimator_init(NULL, &(auvmpc_estimator_settings){30}), AUVMPC_STATUS_INVALID_ARGUMENT);
+    {
+        auvmpc_estimator_settings tau;
+        CHECK_STATUS(auvmpc_estimator_settings_default(&tau), AUVMPC_STATUS_OK);
+        CHECK_CLOSE(tau.time_constant, 30.0, 0.0);
+        tau.time_constant = 0;
+        CHECK_STATUS(auvmpc_estimator_settings_validate(&tau, &detail),
+                     AUVMPC_STATUS_OUT_OF_DOMAIN);
+        CHECK(detail.field == AUVMPC_FIELD_ESTIMATOR_TIME_CONSTANT &&
+              detail.rule == AUVMPC_RULE_POSITIVE);
+        CHECK_STATUS(auvmpc_estimator_init(&est, &tau), AUVMPC_STATUS_OUT_OF_DOMAIN);
+        tau.time_constant = zero / zero;
+        CHECK_STATUS(auvmpc_estimator_init(&est, &tau), AUVMPC_STATUS_NON_FINITE);
+        CHECK_STATUS(auvmpc_estimator_init(NULL, &tau30), AUVMPC_STATUS_INVALID_ARGUMENT);
+        CHECK_STATUS(auvmpc_estimator_init(&est, NULL), AUVMPC_STATUS_INVALID_ARGUMENT);
+    }
     memset(&before, 0, sizeof before);
     CHECK_STATUS(auvmpc_estimator_update(&before, AUVMPC_R(0.1), 0, g, w),
                  AUVMPC_STATUS_NOT_INITIALIZED);
@@ -736,7 +750,7 @@ static void test_mission_on_time(const auvmpc_model *model)
         CHECK_STATUS(auvmpc_guidance_settings_default(&gs), AUVMPC_STATUS_OK);
         CHECK_STATUS(auvmpc_guidance_manager_init(&m, w, 3, AUVMPC_R(25.0)), AUVMPC_STATUS_OK);
         CHECK_STATUS(auvmpc_schedule_init(&sch), AUVMPC_STATUS_OK);
-        CHECK_STATUS(auvmpc_estimator_init(&est, &(auvmpc_estimator_settings){AUVMPC_R(30.0)}), AUVMPC_STATUS_OK);
+        CHECK_STATUS(auvmpc_estimator_init(&est, &tau30), AUVMPC_STATUS_OK);
         for (k = 0; k < 6000 && st != AUVMPC_STATUS_MISSION_COMPLETE; ++k) {
             const auvmpc_real t = (auvmpc_real)(0.1 * k);
             auvmpc_real water[2];

@@ -483,7 +483,7 @@ def deadlines(draw: Any, longest: float) -> tuple[float, float]:
 def test_later_deadline_never_asks_for_more_speed(model: Model, preset: str,
                                                   request: tuple[float, float], later: float,
                                                   surge: float, current: float) -> None:
-    """u_d and F_Tn at time_left + delta are at most those at time_left, exactly (schedule.c
+    """u_d and F_Tn at time_left + delta are at most those at time_left, exactly (schedule_plan.c
     claims F_Tn monotone in the deadline: the bracket and iteration count are fixed).
 
     The domain keeps the ground speed positive (u starts >= 0.5 m/s and every thrust tried
@@ -569,7 +569,7 @@ def test_plans_are_bounded_finite_and_flagged_over_the_whole_domain(
 
 
 DOCUMENTED_SIMULATION_ERROR = 0.014
-"""m: schedule.c, STEP_PER_TAU: "3 mm with 32 steps from cruise, up to 14 mm from rest to full
+"""m: schedule_plan.c, STEP_PER_TAU: "3 mm with 32 steps from cruise, up to 14 mm from rest to full
 thrust". (It used to claim 3 mm over any horizon; this test found 13-14 mm.)"""
 SIMULATION_ERROR = 0.02
 """m: the largest error measured of the default 32-step simulation against a converged one,
@@ -631,7 +631,7 @@ def test_plan_reasons_match_an_independent_simulation(model: Model, preset: str,
         assert plan["reason"] == "past_due"
         return
     f_lo = resistance(p, floor)
-    # Discretisation: schedule.c (STEP_PER_TAU) documents the 32-step RK4 at 3 mm of the plant
+    # Discretisation: schedule_plan.c (STEP_PER_TAU) documents the 32-step RK4 at 3 mm of the plant
     # over any horizon, but it errs by up to 14 mm when the speed starts far from where the
     # thrust settles it (see test_scheduler_simulation_meets_its_documented_accuracy, xfail):
     # SIMULATION_ERROR bounds the measured error with 40 % to spare. Plus rounding (see
