@@ -433,11 +433,12 @@ void auvmpc_model_kinetics_vjp(const auvmpc_model *model, const auvmpc_model_kin
 {
     const auvmpc_model_params *p = &model->p;
     const auvmpc_real u = point->nu[0], v = point->nu[1], r = point->nu[2];
+    const auvmpc_real slope = auvmpc_model_surge_force_slope(model, u, point->tanh10u);
     auvmpc_real w[3], y_u, y_v, lever;
     apply_inverse_inertia_transposed(model, lambda, w);
     rudder_force_gradient(model, point, &y_u, &y_v);
     lever = w[1] - p->l_delta * w[2];
-    out_nu[0] = auvmpc_model_surge_force_slope(model, point->nu[0], point->tanh10u) * w[0] + y_u * lever - model->c_ur * r * w[1] +
+    out_nu[0] = slope * w[0] + y_u * lever - model->c_ur * r * w[1] +
                 (model->c_nur * r + model->c_munk * v) * w[2];
     out_nu[1] = model->c_vr * r * w[0] + y_v * lever + p->Y_v * w[1] +
                 (model->c_munk * u + p->N_v) * w[2];

@@ -237,6 +237,7 @@ auvmpc_status auvmpc_schedule_job_start(auvmpc_schedule_job *job, const auvmpc_m
 {
     auvmpc_schedule_job j;
     const auvmpc_model_params *p;
+    auvmpc_real floor_speed;
     auvmpc_status status = check_compute_args(model, settings, request, job);
     if (status != AUVMPC_STATUS_OK) {
         return status;
@@ -249,8 +250,9 @@ auvmpc_status auvmpc_schedule_job_start(auvmpc_schedule_job *job, const auvmpc_m
     }
     /* The thrust bracket: from what holds the floor speed (within the bounds) to full thrust. */
     j.f_hi = p->F_T_max;
-    j.f_lo = auvmpc_clamp(auvmpc_model_surge_resistance(model, auvmpc_clamp(settings->min_surge_speed, AUVMPC_R(0.0), j.top)),
-                   p->F_T_min, p->F_T_max);
+    floor_speed = auvmpc_clamp(settings->min_surge_speed, AUVMPC_R(0.0), j.top);
+    j.f_lo = auvmpc_clamp(auvmpc_model_surge_resistance(model, floor_speed), p->F_T_min,
+                          p->F_T_max);
     j.lo = j.f_lo;
     j.hi = j.f_hi;
     j.u_max = steady_speed(model, j.f_hi, j.top);
