@@ -1112,6 +1112,13 @@ static void op_manager_init(reader *r)
     auvmpc_status s;
     memset(&trial, 0x5a, sizeof trial);
     copy = trial;
+    s = auvmpc_guidance_mission_validate(w, count, radius, detail_or_null(r));
+    check_detail(s);
+    CHECK(s == auvmpc_guidance_manager_init(&trial, w, count, radius));
+    if (s != AUVMPC_STATUS_OK) {
+        CHECK(SAME(trial, copy));
+    }
+    memset(&trial, 0x5a, sizeof trial);
     s = auvmpc_guidance_manager_init(&trial, w, count, radius);
     EXPECT(s, ST(OK) | REJECTS);
     if (s != AUVMPC_STATUS_OK) {
@@ -1683,7 +1690,14 @@ static void op_sim(reader *r)
     }
     CHECK(auvmpc_sim_steps(NULL, &c, &steps) == AUVMPC_STATUS_INVALID_ARGUMENT);
     CHECK(auvmpc_sim_steps(ap, &c, NULL) == AUVMPC_STATUS_INVALID_ARGUMENT && steps == 0x5a5a);
-    s_steps = auvmpc_sim_steps(ap, &c, &steps);
+    {
+        /* Settings the validator refuses, sim_steps refuses (as OUT_OF_DOMAIN). */
+        const auvmpc_status v = auvmpc_sim_settings_validate(&c, detail_or_null(r));
+        check_detail(v);
+        EXPECT(v, ST(OK) | REJECTS);
+        s_steps = auvmpc_sim_steps(ap, &c, &steps);
+        CHECK(v == AUVMPC_STATUS_OK || s_steps != AUVMPC_STATUS_OK);
+    }
     EXPECT(s_steps, ST(OK) | ST(INVALID_ARGUMENT) | ST(OUT_OF_DOMAIN) | ST(NOT_INITIALIZED));
     if (s_steps != AUVMPC_STATUS_OK) {
         CHECK(steps == 0x5a5a);
