@@ -22,7 +22,7 @@ auvmpc_status auvmpc_autopilot_settings_default(auvmpc_preset preset, auvmpc_gui
         auvmpc_estimator_settings_default(&s.estimator) != AUVMPC_STATUS_OK) {
         return AUVMPC_STATUS_INVALID_ARGUMENT;
     }
-    s.guidance.law = law;
+    s.guidance.law = (int)law;
     /* Measured on Table 2 (README): LOS flies the leg, so the path distance suits it; pure
      * pursuit flies straight at the waypoint, cutting the corner the path distance assumes,
      * so the straight-line distance suits it (max lags 6.0 s for LOS and 4.4 s for PP with

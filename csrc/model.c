@@ -84,8 +84,8 @@ static void invert3(const auvmpc_real a[9], auvmpc_real inv[9])
 
 /* One coefficient and the rule it obeys (AUVMPC_RULE_FINITE: any finite value). */
 typedef struct coefficient_rule {
-    int field;
     auvmpc_real value;
+    int field;
     int rule;
 } coefficient_rule;
 
@@ -114,26 +114,26 @@ static auvmpc_status check_coefficients(const auvmpc_model_params *p,
                                         auvmpc_status_detail *detail)
 {
     const coefficient_rule rules[] = {
-        {AUVMPC_FIELD_MODEL_RHO, p->rho, AUVMPC_RULE_POSITIVE},
-        {AUVMPC_FIELD_MODEL_M, p->m, AUVMPC_RULE_POSITIVE},
-        {AUVMPC_FIELD_MODEL_IZ, p->Iz, AUVMPC_RULE_POSITIVE},
-        {AUVMPC_FIELD_MODEL_XG, p->xg, AUVMPC_RULE_FINITE},
-        {AUVMPC_FIELD_MODEL_X_UDOT, p->X_udot, AUVMPC_RULE_FINITE},
-        {AUVMPC_FIELD_MODEL_Y_VDOT, p->Y_vdot, AUVMPC_RULE_FINITE},
-        {AUVMPC_FIELD_MODEL_Y_RDOT, p->Y_rdot, AUVMPC_RULE_FINITE},
-        {AUVMPC_FIELD_MODEL_N_VDOT, p->N_vdot, AUVMPC_RULE_FINITE},
-        {AUVMPC_FIELD_MODEL_N_RDOT, p->N_rdot, AUVMPC_RULE_FINITE},
+        {p->rho, AUVMPC_FIELD_MODEL_RHO, AUVMPC_RULE_POSITIVE},
+        {p->m, AUVMPC_FIELD_MODEL_M, AUVMPC_RULE_POSITIVE},
+        {p->Iz, AUVMPC_FIELD_MODEL_IZ, AUVMPC_RULE_POSITIVE},
+        {p->xg, AUVMPC_FIELD_MODEL_XG, AUVMPC_RULE_FINITE},
+        {p->X_udot, AUVMPC_FIELD_MODEL_X_UDOT, AUVMPC_RULE_FINITE},
+        {p->Y_vdot, AUVMPC_FIELD_MODEL_Y_VDOT, AUVMPC_RULE_FINITE},
+        {p->Y_rdot, AUVMPC_FIELD_MODEL_Y_RDOT, AUVMPC_RULE_FINITE},
+        {p->N_vdot, AUVMPC_FIELD_MODEL_N_VDOT, AUVMPC_RULE_FINITE},
+        {p->N_rdot, AUVMPC_FIELD_MODEL_N_RDOT, AUVMPC_RULE_FINITE},
         /* surge damping dissipates */
-        {AUVMPC_FIELD_MODEL_X_U, p->X_u, AUVMPC_RULE_NON_POSITIVE},
-        {AUVMPC_FIELD_MODEL_Y_V, p->Y_v, AUVMPC_RULE_FINITE},
-        {AUVMPC_FIELD_MODEL_Y_R, p->Y_r, AUVMPC_RULE_FINITE},
-        {AUVMPC_FIELD_MODEL_N_V, p->N_v, AUVMPC_RULE_FINITE},
-        {AUVMPC_FIELD_MODEL_N_R, p->N_r, AUVMPC_RULE_FINITE},
-        {AUVMPC_FIELD_MODEL_D_QUAD, p->D_quad, AUVMPC_RULE_NON_NEGATIVE},
-        {AUVMPC_FIELD_MODEL_C_L, p->C_L, AUVMPC_RULE_NON_NEGATIVE},
-        {AUVMPC_FIELD_MODEL_L_DELTA, p->l_delta, AUVMPC_RULE_FINITE},
-        {AUVMPC_FIELD_MODEL_K_T, p->K_T, AUVMPC_RULE_POSITIVE},
-        {AUVMPC_FIELD_MODEL_D_P, p->D_p, AUVMPC_RULE_POSITIVE}};
+        {p->X_u, AUVMPC_FIELD_MODEL_X_U, AUVMPC_RULE_NON_POSITIVE},
+        {p->Y_v, AUVMPC_FIELD_MODEL_Y_V, AUVMPC_RULE_FINITE},
+        {p->Y_r, AUVMPC_FIELD_MODEL_Y_R, AUVMPC_RULE_FINITE},
+        {p->N_v, AUVMPC_FIELD_MODEL_N_V, AUVMPC_RULE_FINITE},
+        {p->N_r, AUVMPC_FIELD_MODEL_N_R, AUVMPC_RULE_FINITE},
+        {p->D_quad, AUVMPC_FIELD_MODEL_D_QUAD, AUVMPC_RULE_NON_NEGATIVE},
+        {p->C_L, AUVMPC_FIELD_MODEL_C_L, AUVMPC_RULE_NON_NEGATIVE},
+        {p->l_delta, AUVMPC_FIELD_MODEL_L_DELTA, AUVMPC_RULE_FINITE},
+        {p->K_T, AUVMPC_FIELD_MODEL_K_T, AUVMPC_RULE_POSITIVE},
+        {p->D_p, AUVMPC_FIELD_MODEL_D_P, AUVMPC_RULE_POSITIVE}};
     int i;
     for (i = 0; i < (int)(sizeof rules / sizeof rules[0]); ++i) {
         const auvmpc_status status = auvmpc_check_real(detail, rules[i].field, -1, rules[i].value,

@@ -97,7 +97,7 @@ def validate_settings(native: Native, settings: SettingsSource = None,
                       preset: str = "default") -> str:
     """Status name of ``auvmpc_cgmres_settings_validate`` for the preset with @p settings."""
     status = native.status("auvmpc_cgmres_settings_validate",
-                           settings_struct(native, settings, preset))
+                           settings_struct(native, settings, preset), native.ffi.NULL)
     return native.status_name(status)
 
 
