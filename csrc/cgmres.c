@@ -294,7 +294,7 @@ auvmpc_status auvmpc_cgmres_settings_validate(const auvmpc_cgmres_settings *s,
                                               auvmpc_status_detail *detail)
 {
     auvmpc_real zdt;
-    (void)detail; /* field codes: see the cgmres branch */
+    (void)detail; /* not filled yet: a refusal leaves the caller's detail as it was */
     if (s == NULL) {
         return AUVMPC_STATUS_INVALID_ARGUMENT;
     }
