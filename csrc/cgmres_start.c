@@ -6,6 +6,7 @@
 #include <string.h>
 
 #include "cgmres_internal.h"
+#include "validate_internal.h"
 
 /* Floor of the start-up dummy: the dummy's optimum 2 mt w = 1 keeps it away from zero, where
  * the constraint is singular. */
@@ -58,45 +59,38 @@ auvmpc_status auvmpc_cgmres_settings_default(auvmpc_preset preset,
     return AUVMPC_STATUS_OK;
 }
 
-/* Each check returns OK or refuses @p field through auvmpc_refuse(), so that validate reads as
- * the list of fields in declaration order. */
+/* Each check returns OK or refuses @p field through the validate_internal.h helpers, so that
+ * validate reads as the list of fields in declaration order. */
 
 /* count weights, each finite and >= 0 (> 0 if @p positive) */
 static auvmpc_status check_weights(const auvmpc_real *w, int count, int field, int positive,
                                    auvmpc_status_detail *detail)
 {
     const int index_of = count > 1; /* a scalar weight has no component index */
+    const int rule = positive ? AUVMPC_RULE_POSITIVE : AUVMPC_RULE_NON_NEGATIVE;
+    auvmpc_status st = AUVMPC_STATUS_OK;
     int i;
-    for (i = 0; i < count; ++i) {
-        if (!AUVMPC_ISFINITE(w[i])) {
-            return auvmpc_refuse(detail, AUVMPC_STATUS_NON_FINITE, field, AUVMPC_RULE_FINITE,
-                                 index_of ? i : -1, AUVMPC_R(0.0), AUVMPC_R(0.0));
-        }
-        if (positive ? !(w[i] > AUVMPC_R(0.0)) : w[i] < AUVMPC_R(0.0)) {
-            return auvmpc_refuse(detail, AUVMPC_STATUS_OUT_OF_DOMAIN, field,
-                                 positive ? AUVMPC_RULE_POSITIVE : AUVMPC_RULE_NON_NEGATIVE,
-                                 index_of ? i : -1, AUVMPC_R(0.0), AUVMPC_R(0.0));
-        }
+    for (i = 0; i < count && st == AUVMPC_STATUS_OK; ++i) {
+        st = auvmpc_check_real(detail, field, index_of ? i : -1, w[i], rule, AUVMPC_R(0.0),
+                               AUVMPC_R(0.0));
     }
-    return AUVMPC_STATUS_OK;
+    return st;
 }
 
-/* a real, finite and > 0 (> = 0 allowed if @p zero_ok) */
+/* a real, finite and > 0 (>= 0 allowed if @p zero_ok) */
 static auvmpc_status check_real(auvmpc_real value, int field, int zero_ok,
                                 auvmpc_status_detail *detail)
 {
-    return check_weights(&value, 1, field, !zero_ok, detail);
+    return auvmpc_check_real(detail, field, -1, value,
+                             zero_ok ? AUVMPC_RULE_NON_NEGATIVE : AUVMPC_RULE_POSITIVE,
+                             AUVMPC_R(0.0), AUVMPC_R(0.0));
 }
 
 /* an int in [low, high] */
 static auvmpc_status check_count(int value, int low, int high, int field,
                                  auvmpc_status_detail *detail)
 {
-    if (value < low || value > high) {
-        return auvmpc_refuse(detail, AUVMPC_STATUS_OUT_OF_DOMAIN, field, AUVMPC_RULE_CLOSED_RANGE,
-                             -1, (auvmpc_real)low, (auvmpc_real)high);
-    }
-    return AUVMPC_STATUS_OK;
+    return auvmpc_check_count(detail, AUVMPC_STATUS_OUT_OF_DOMAIN, field, value, low, high);
 }
 
 /* zeta dt in (0, 2): explicit Euler on dF/dt = -zeta F is stable. Reported as the range of
@@ -104,9 +98,10 @@ static auvmpc_status check_count(int value, int low, int high, int field,
 static auvmpc_status check_zeta(const auvmpc_cgmres_settings *s, auvmpc_status_detail *detail)
 {
     const auvmpc_real zdt = s->zeta * s->sampling_time;
-    if (!AUVMPC_ISFINITE(s->zeta)) {
-        return auvmpc_refuse(detail, AUVMPC_STATUS_NON_FINITE, AUVMPC_FIELD_CGMRES_ZETA,
-                             AUVMPC_RULE_FINITE, -1, AUVMPC_R(0.0), AUVMPC_R(0.0));
+    const auvmpc_status st = auvmpc_check_real(detail, AUVMPC_FIELD_CGMRES_ZETA, -1, s->zeta,
+                                               AUVMPC_RULE_FINITE, AUVMPC_R(0.0), AUVMPC_R(0.0));
+    if (st != AUVMPC_STATUS_OK) {
+        return st;
     }
     if (!(zdt > AUVMPC_R(0.0)) || !(zdt < AUVMPC_R(2.0))) {
         return auvmpc_refuse(detail, AUVMPC_STATUS_OUT_OF_DOMAIN, AUVMPC_FIELD_CGMRES_ZETA,
@@ -218,7 +213,7 @@ auvmpc_status auvmpc_cgmres_init(auvmpc_cgmres *solver, const auvmpc_model *mode
     /* The model must come from auvmpc_model_init (its derived gains are what the sweeps use),
      * and its parameters must still be valid (a copy edited afterwards is refused). */
     if (auvmpc_model_check(model) != AUVMPC_STATUS_OK ||
-        auvmpc_model_params_validate(&model->p) != AUVMPC_STATUS_OK) {
+        auvmpc_model_params_validate(&model->p, NULL) != AUVMPC_STATUS_OK) {
         return AUVMPC_STATUS_NOT_INITIALIZED;
     }
     status = auvmpc_cgmres_settings_validate(settings, NULL);

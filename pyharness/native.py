@@ -45,6 +45,63 @@ class AuvmpcError(RuntimeError):
 
 
 @dataclass(frozen=True)
+class Refusal:
+    """What a validate function refused (``auvmpc_status_detail``): the status name, the field
+    ("cgmres.horizon_steps"), the rule's text with its bounds filled in ("must be in [1, 32]"),
+    the array element (or -1), the bounds and the status code."""
+
+    status: str
+    field: str
+    rule: str
+    index: int
+    low: float
+    high: float
+    code: int
+
+    def __str__(self) -> str:
+        where = f"{self.field}[{self.index}]" if self.index >= 0 else self.field
+        return f"{where} {self.rule} ({self.status})"
+
+
+class ValidationError(AuvmpcError):
+    """A validate function refused its argument; ``detail`` names the field and the rule, e.g.
+    "cgmres.horizon_steps must be in [1, 32] (got 40)" (the library's own names and texts,
+    ``auvmpc_status_field_name`` and ``auvmpc_status_rule_text``), ``refusal`` holds the same
+    as data."""
+
+    def __init__(self, function: str, refusal: Refusal, detail: str) -> None:
+        super().__init__(refusal.code, refusal.status, function)
+        self.args = (f"{function} returned {refusal.status} ({refusal.code})"
+                     + (f": {detail}" if detail else ""),)
+        self.detail = detail
+        self.refusal = refusal
+
+
+def _number(value: float) -> str:
+    return f"{value:.10g}"
+
+
+def _member(struct: Any, path: str, index: int) -> Any:
+    """The value at the dotted @p path inside @p struct (element @p index of an array), or None
+    when the path names no member (a derived quantity such as "model.M")."""
+    value = struct
+    try:
+        for name in path.split("."):
+            value = getattr(value, name)
+        if index >= 0:
+            value = value[index]
+        return float(value)
+    except (AttributeError, IndexError, TypeError, ValueError):
+        return None
+
+
+# Field-name prefix -> member of the struct validated (auvmpc_autopilot_settings holds one
+# settings struct per module; the other validate functions take the module's own struct).
+_PARTS = {"cgmres": "solver", "guidance": "guidance", "schedule": "schedule",
+          "estimator": "estimator"}
+
+
+@dataclass(frozen=True)
 class Native:
     """One loaded real type: its ``ffi``, its ``lib`` and the numpy view of ``auvmpc_real``.
 
@@ -94,6 +151,65 @@ class Native:
     def status(self, function: str, *args: Any) -> int:
         """Calls ``lib.<function>(*args)`` and returns its raw status (tests of bad input)."""
         return int(getattr(self.lib, function)(*args))
+
+    def detail_text(self, detail: Any, struct: Any = None) -> str:
+        """ "field rule (got value)" of an ``auvmpc_status_detail``, the value read from
+        @p struct (the validated struct) when the field is one of its members; "" when the
+        detail names no field."""
+        field = int(detail.field)
+        if field == 0:
+            return ""
+        name = self.ffi.string(self.lib.auvmpc_status_field_name(field)).decode("ascii")
+        rule = self.ffi.string(self.lib.auvmpc_status_rule_text(int(detail.rule))).decode("ascii")
+        rule = rule.replace("low", _number(float(detail.low))).replace(
+            "high", _number(float(detail.high)))
+        index = int(detail.index)
+        if index >= 0 and ".waypoints." in name:  # guidance.waypoints[3].t
+            label = name.replace(".waypoints.", f".waypoints[{index}].", 1)
+        else:
+            label = f"{name}[{index}]" if index >= 0 else name
+        text = f"{label} {rule}"
+        if struct is not None:
+            module, _, member = name.partition(".")
+            value = _member(struct, member, index)
+            if value is None and module in _PARTS:
+                value = _member(struct, f"{_PARTS[module]}.{member}", index)
+            if value is None and member.startswith("waypoints.") and index >= 0:
+                value = _member(struct[index], member.rpartition(".")[2], -1)
+            if value is not None:
+                text += f" (got {_number(value)})"
+        return text
+
+    def refusal(self, function: str, *args: Any) -> Refusal | None:
+        """Calls the validate function ``lib.<function>(*args, detail)``: None if it accepts,
+        else the first field it refused (declaration order) and why."""
+        refusal, _ = self._validate(function, args)
+        return refusal
+
+    def validate(self, function: str, *args: Any) -> None:
+        """Calls the validate function ``lib.<function>(*args, detail)``; raises
+        ValidationError naming the refused field and rule unless it returns OK. The first
+        argument is the struct validated (its value goes into the message)."""
+        refusal, text = self._validate(function, args)
+        if refusal is not None:
+            raise ValidationError(function, refusal, text)
+
+    def _validate(self, function: str, args: tuple[Any, ...]) -> tuple[Refusal | None, str]:
+        ffi, lib = self.ffi, self.lib
+        detail = ffi.new("auvmpc_status_detail *")
+        status = self.status(function, *args, detail)
+        if status == lib.AUVMPC_STATUS_OK:
+            return None, ""
+        low, high = float(detail.low), float(detail.high)
+        rule = ffi.string(lib.auvmpc_status_rule_text(int(detail.rule))).decode("ascii")
+        refusal = Refusal(status=self.status_name(status),
+                          field=ffi.string(lib.auvmpc_status_field_name(int(detail.field)))
+                          .decode("ascii"),
+                          rule=rule.replace("low", _number(low)).replace("high", _number(high)),
+                          index=int(detail.index), low=low, high=high, code=int(status))
+        struct = (args[0] if args and isinstance(args[0], ffi.CData)
+                  and ffi.typeof(args[0]).kind in ("pointer", "array") else None)
+        return refusal, self.detail_text(detail, struct)
 
     def call(self, function: str, *args: Any, accept: Collection[int] = ()) -> int:
         """Calls ``lib.<function>(*args)``; raises AuvmpcError unless it returns OK or a code

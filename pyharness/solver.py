@@ -21,7 +21,7 @@ import numpy as np
 
 from pyharness import constants
 from pyharness.model import NU, NX, Model
-from pyharness.native import AuvmpcError, Native
+from pyharness.native import AuvmpcError, Native, Refusal, ValidationError
 
 PRESETS = constants.PRESET_CONSTANTS
 _SATURATED_MACROS = ("AUVMPC_CGMRES_SATURATED_FT", "AUVMPC_CGMRES_SATURATED_D2",
@@ -104,62 +104,22 @@ def settings_dict(native: Native, settings: SettingsSource = None,
     return _to_dict(native.ffi, settings_struct(native, settings, preset))
 
 
-@dataclass(frozen=True)
-class Refusal:
-    """What ``auvmpc_cgmres_settings_validate`` refused (``auvmpc_status_detail``): the status
-    name, the field ("cgmres.horizon_steps"), the rule's text with its bounds filled in
-    ("must be in [1, 32]"), the weight component (or -1), the bounds and the status code."""
-
-    status: str
-    field: str
-    rule: str
-    index: int
-    low: float
-    high: float
-    code: int
-
-    def __str__(self) -> str:
-        where = f"{self.field}[{self.index}]" if self.index >= 0 else self.field
-        return f"{where} {self.rule} ({self.status})"
-
-
-class SettingsError(AuvmpcError):
-    """The C validator refused a setting; ``refusal`` names the field and the rule."""
-
-    def __init__(self, status_code: int, function: str, refusal: Refusal) -> None:
-        super().__init__(status_code, refusal.status, function)
-        self.refusal = refusal
-        self.args = (f"{function} refused {refusal}",)
-
-
-def _refusal(native: Native, status: int, detail: Any) -> Refusal:
-    lib, ffi = native.lib, native.ffi
-    low, high = float(detail.low), float(detail.high)
-    rule = ffi.string(lib.auvmpc_status_rule_text(detail.rule)).decode()
-    rule = rule.replace("low", f"{low:g}").replace("high", f"{high:g}")
-    return Refusal(status=native.status_name(status),
-                   field=ffi.string(lib.auvmpc_status_field_name(detail.field)).decode(),
-                   rule=rule, index=int(detail.index), low=low, high=high, code=int(status))
+SettingsError = ValidationError
+"""What Solver raises for settings the library refuses (field, rule and bounds in ``refusal``)."""
 
 
 def settings_refusal(native: Native, settings: SettingsSource = None,
                      preset: str = "default") -> Refusal | None:
     """None if ``auvmpc_cgmres_settings_validate`` accepts the preset with @p settings, else
     the first field it refused (declaration order) and why."""
-    detail = native.ffi.new("auvmpc_status_detail *")
-    status = native.status("auvmpc_cgmres_settings_validate",
-                           settings_struct(native, settings, preset), detail)
-    return None if status == native.lib.AUVMPC_STATUS_OK else _refusal(native, status, detail)
+    return native.refusal("auvmpc_cgmres_settings_validate",
+                          settings_struct(native, settings, preset))
 
 
 def check_settings(native: Native, settings: SettingsSource = None,
                    preset: str = "default") -> None:
     """Raises SettingsError, naming the field and the rule, unless the settings are valid."""
-    detail = native.ffi.new("auvmpc_status_detail *")
-    function = "auvmpc_cgmres_settings_validate"
-    status = native.status(function, settings_struct(native, settings, preset), detail)
-    if status != native.lib.AUVMPC_STATUS_OK:
-        raise SettingsError(status, function, _refusal(native, status, detail))
+    native.validate("auvmpc_cgmres_settings_validate", settings_struct(native, settings, preset))
 
 
 def validate_settings(native: Native, settings: SettingsSource = None,

@@ -65,7 +65,7 @@ def test_defaults_equal_the_settings_default_functions(lib: Native) -> None:
                      getattr(lib.lib, constants.GUIDANCE_LAW_CONSTANTS[law]), settings)
             assert float(settings.acceptance_radius) == c.real(
                 "AUVMPC_GUIDANCE_ACCEPTANCE_RADIUS_DEFAULT")
-            assert float(settings.current_time_constant) == c.real(
+            assert float(settings.estimator.time_constant) == c.real(
                 "AUVMPC_ESTIMATOR_TIME_CONSTANT_DEFAULT")
     manager = guidance.WaypointManager(lib, [[0.0, 0.0, 0.0], [100.0, 0.0, 60.0]])
     assert manager.acceptance_radius == c.real("AUVMPC_GUIDANCE_ACCEPTANCE_RADIUS_DEFAULT")
@@ -73,7 +73,7 @@ def test_defaults_equal_the_settings_default_functions(lib: Native) -> None:
 
 def _schedule_status(lib: Native, **fields: float) -> str:
     settings = guidance.schedule_settings(lib, dict(fields))
-    return lib.status_name(lib.status("auvmpc_schedule_settings_validate", settings))
+    return lib.status_name(lib.status("auvmpc_schedule_settings_validate", settings, lib.ffi.NULL))
 
 
 def test_bounds_equal_the_validators(lib: Native) -> None:
