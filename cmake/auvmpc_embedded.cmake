@@ -14,8 +14,11 @@
 #                               double libm rounded to float): every step bit-identical
 #   target auvmpc_m4_insn_bench (qemu, python) instructions per control update (QEMU plugin
 #                               embedded/qemu_insn_plugin.c), median, max, estimated ms
-#   target auvmpc_size_report   (python; qemu for the measured stack) sections, struct
-#                               sizes, stack depth, libm members
+#   target auvmpc_size_report   (python; qemu for the measured stack) for AUVMPC_M4_BUILD_TYPE
+#                               and AUVMPC_M4_SIZE_BUILD_TYPES (-O2, -Os): library code as
+#                               linked (per object and function, and why it is linked), stack
+#                               depth (call graph, measured), struct sizes, libm members, and a
+#                               summary table against the AUVMPC_M4_*_BUDGET values
 # Without the tools the tests are not registered and a status message says why.
 # AUVMPC_M4_BUILD_TYPE picks the optimisation of the image (default: Release, as the host).
 
@@ -28,6 +31,17 @@ endif()
 set(AUVMPC_M4_BUILD_TYPE "Release" CACHE STRING
     "CMake build type of the cross-built M4 image (Release, MinSizeRel, RelWithDebInfo, ...)")
 set(AUVMPC_M4_TIMEOUT 300 CACHE STRING "Seconds one QEMU run of the M4 image may take")
+# The size report covers AUVMPC_M4_BUILD_TYPE and these (each in <build>/embedded/m4-<type>),
+# with these budgets (bytes; 0: none): library code as linked (.text + .rodata, libm and libc
+# excluded) at -O2 and -Os, the stack of one step (call graph and measured), and
+# sizeof(auvmpc_autopilot) with N_MAX 25, KMAX_MAX 3, WAYPOINTS_MAX 17.
+set(AUVMPC_M4_SIZE_BUILD_TYPES "RelWithDebInfo;MinSizeRel" CACHE STRING
+    "Further build types of the size report (RelWithDebInfo: -O2, MinSizeRel: -Os)")
+set(AUVMPC_M4_FLASH_BUDGET_O2 16384 CACHE STRING "Linked library code at -O2, bytes")
+set(AUVMPC_M4_FLASH_BUDGET_OS 14336 CACHE STRING "Linked library code at -Os, bytes")
+set(AUVMPC_M4_STACK_BUDGET 640 CACHE STRING "Stack of one auvmpc_autopilot_step, bytes")
+set(AUVMPC_M4_RAM_BUDGET 6860 CACHE STRING
+    "sizeof(auvmpc_autopilot) with N_MAX 25, KMAX_MAX 3, WAYPOINTS_MAX 17, bytes")
 set(AUVMPC_M4_DRIVER ${PROJECT_SOURCE_DIR}/embedded/run_m4.cmake)
 
 # ---- host programs --------------------------------------------------------------------------
@@ -86,13 +100,17 @@ if(AUVMPC_ARM_GCC)
       set(host_sizes_${real} "")
     endif()
   endforeach()
+  string(REPLACE ";" "," size_types "${AUVMPC_M4_SIZE_BUILD_TYPES}")
   add_custom_target(auvmpc_size_report
     COMMAND ${CMAKE_COMMAND} -DMODE=size ${AUVMPC_M4_COMMON_ARGS}
-            -DWORK_DIR=${AUVMPC_M4_WORK_DIR}
+            -DWORK_DIR=${AUVMPC_M4_WORK_DIR} -DSIZE_BUILD_TYPES_TEXT=${size_types}
+            -DFLASH_BUDGET_RelWithDebInfo=${AUVMPC_M4_FLASH_BUDGET_O2}
+            -DFLASH_BUDGET_MinSizeRel=${AUVMPC_M4_FLASH_BUDGET_OS}
+            -DSTACK_BUDGET=${AUVMPC_M4_STACK_BUDGET} -DRAM_BUDGET=${AUVMPC_M4_RAM_BUDGET}
             -DHOST_SIZES_FLOAT=${host_sizes_float} -DHOST_SIZES_DOUBLE=${host_sizes_double}
             -P ${AUVMPC_M4_DRIVER}
     DEPENDS ${size_depends}
-    COMMENT "auvmpc size and memory report on the Cortex-M4F (${AUVMPC_M4_BUILD_TYPE})"
+    COMMENT "auvmpc size and memory report on the Cortex-M4F (${AUVMPC_M4_BUILD_TYPE}, ${size_types})"
     USES_TERMINAL VERBATIM)
 endif()
 

@@ -10,6 +10,15 @@
     m4_report.py libm --map IMAGE.map
         The libauvmpc, libm and libc archive members the image links, the functions they
         define and their .text bytes, from the linker map.
+    m4_report.py linked --map IMAGE.map --elf IMAGE --objdump TOOL [--ci-dir DIR] [--top 25]
+        The library code the image actually links (input sections of libauvmpc_<real>.a members kept
+        by --gc-sections: .text and .rodata, libm and libc excluded), per object and per
+        function (largest first), each function with why it is linked: which entry points of
+        the library reach it in the image's call graph (disassembly of the IMAGE, plus the
+        indirect calls of the .ci files in DIR): the step (auvmpc_autopilot_step; "step:rare"
+        when only the divergence re-initialisation or the solver's own start reach it), start-up
+        (auvmpc_autopilot_start), init and validation (auvmpc_autopilot_init, *_default,
+        auvmpc_model_init) and the test plant of m4_mission.c (auvmpc_model_plant_rk4_step).
     m4_report.py insn --counts COUNTS --run MISSION_OUTPUT [--mhz 168] [--cpi 1.3]
         Instructions per control update from qemu_insn_plugin.c's counts, joined with the
         image's per-step lines: median and max over all updates and split into the start-up
@@ -159,6 +168,8 @@ def cmd_stack(a) -> int:
                      glob.glob(os.path.join(a.ci_dir, "*.o")))
     taken = address_taken(a.objdump, objects, ci_files, nodes)
     frames, dcalls = parse_disassembly(a.objdump, a.elf) if a.elf else ({}, {})
+    if frames:  # only what the image links can be called
+        taken = {t for t in taken if nodes[t]["name"] in frames}
     root = a.root
     if root not in nodes:
         print(f"{root} is not in the call graph")
@@ -183,10 +194,14 @@ def cmd_stack(a) -> int:
         memo[key] = result
         return result
 
+    cut: set[str] = set()
+
     def depth(title: str, stack: tuple) -> tuple[int, list]:
         if title in memo:
             return memo[title]
         info = nodes.get(title)
+        if info is not None and info["name"] in cut:
+            return (0, [])
         if info is None or info["bytes"] is None:
             name = info["name"] if info else title
             if name.startswith("__builtin_"):
@@ -219,6 +234,12 @@ def cmd_stack(a) -> int:
           (", ".join(sorted(nodes[t]["name"] for t in taken)) or "(none)"))
     for n in sorted(notes):
         print("  note: " + n)
+    if a.without:
+        cut.update(x for x in a.without.split(",") if x)
+        memo.clear()
+        total2, path2 = depth(root, (root,))
+        print(f"worst-case stack of {root} without {', '.join(sorted(cut))}: {total2} bytes")
+        print("  deepest path: " + " > ".join(f"{n} {b}" for n, b, _ in path2))
     return 0
 
 
@@ -266,6 +287,167 @@ def cmd_libm(a) -> int:
         for k in members:
             funcs = ", ".join(symbols.get(k, [])) or "-"
             print(f"  {k[1]:32s} {sizes[k]:6d}  {funcs}")
+    return 0
+
+
+# ---- linked library code ----------------------------------------------------------------------
+LIB_MEMBER_RE = re.compile(r"lib(auvmpc(?:_float|_double)?)\.a\(([^)]+)\)$")
+# Entry points of the library that the image calls, and the tag of what reaches from each.
+ROOT_TAGS = [
+    ("auvmpc_autopilot_step", "step"),
+    ("auvmpc_autopilot_start", "start-up"),
+    ("auvmpc_autopilot_init", "init"),
+    ("auvmpc_autopilot_settings_default", "init"),
+    ("auvmpc_model_init", "init"),
+    ("auvmpc_model_plant_rk4_step", "test plant"),
+]
+# Reached from the step only through these: the re-initialisation after a divergence.
+# (auvmpc_cgmres_start: the step starts the solver itself only if auvmpc_autopilot_start was
+# not called.)
+RECOVERY_CUTS = ("recover", "newton_solve", "auvmpc_cgmres_start")
+
+
+def parse_map_sections(path: str):
+    """Input sections placed in the image: (section, size, archive member or object)."""
+    with open(path, encoding="utf-8", errors="replace") as f:
+        lines = f.read().splitlines()
+    try:
+        start = next(i for i, l in enumerate(lines) if l.startswith("Linker script and memory map"))
+    except StopIteration:
+        start = 0
+    out = []
+    pending = None
+    full_re = re.compile(r"^ (\.\S+)\s+0x([0-9a-f]+)\s+0x([0-9a-f]+)\s+(\S.*)$")
+    cont_re = re.compile(r"^\s+0x([0-9a-f]+)\s+0x([0-9a-f]+)\s+(\S.*)$")
+    for line in lines[start:]:
+        m = full_re.match(line)
+        if m:
+            out.append((m.group(1), int(m.group(2), 16), int(m.group(3), 16), m.group(4)))
+            pending = None
+            continue
+        m = re.match(r"^ (\.\S+)\s*$", line)
+        if m:
+            pending = m.group(1)
+            continue
+        m = cont_re.match(line)
+        if m and pending:
+            out.append((pending, int(m.group(1), 16), int(m.group(2), 16), m.group(3)))
+        pending = None
+    return [(sec, size, where) for sec, addr, size, where in out if size > 0]
+
+
+def image_call_graph(objdump: str, elf: str, ci_dir: str | None):
+    """Call edges of the linked image (bl/b from the disassembly) plus, from the .ci files,
+    every function with an indirect call pointing to every address-taken function that the
+    image contains."""
+    frames, calls = parse_disassembly(objdump, elf)
+    if ci_dir:
+        ci_paths = sorted(glob.glob(os.path.join(ci_dir, "*.ci")))
+        if ci_paths:
+            nodes, edges, ci_files = parse_ci(ci_paths)
+            objects = sorted(glob.glob(os.path.join(ci_dir, "*.obj")) +
+                             glob.glob(os.path.join(ci_dir, "*.o")))
+            taken = {nodes[t]["name"] for t in address_taken(objdump, objects, ci_files, nodes)}
+            taken = {name for name in frames if name.split(".")[0] in taken}
+            for title, targets in edges.items():
+                if "__indirect_call" in targets:
+                    caller = title.rsplit(":", 1)[-1]
+                    for name in frames:
+                        if name == caller:
+                            calls[name] |= taken
+    return frames, calls
+
+
+def reach(calls, root: str, cut=()) -> set[str]:
+    seen = set()
+    todo = [root]
+    while todo:
+        f = todo.pop()
+        if f in seen or f in cut:
+            continue
+        seen.add(f)
+        todo.extend(calls.get(f, ()))
+    return seen
+
+
+def cmd_linked(a) -> int:
+    sections = parse_map_sections(a.map)
+    per_fn: dict[str, list] = {}
+    per_member: dict[str, list] = defaultdict(lambda: [0, 0])
+    for sec, size, where in sections:
+        m = LIB_MEMBER_RE.search(where)
+        if not m:
+            continue
+        member = m.group(2)
+        if sec.startswith(".text"):
+            kind = 0
+        elif sec.startswith(".rodata"):
+            kind = 1
+        else:
+            continue
+        per_member[member][kind] += size
+        name = sec.split(".", 2)[2] if sec.count(".") >= 2 else f"({sec} of {member})"
+        entry = per_fn.setdefault(name, [member, 0, 0])
+        entry[1 + kind] += size
+    text = sum(v[0] for v in per_member.values())
+    ro = sum(v[1] for v in per_member.values())
+    total = text + ro
+    print(f"library code linked into the image (map, libauvmpc_<real>.a members only): .text {text} + "
+          f".rodata {ro} = {total} bytes = {total / 1024:.2f} KiB"
+          + (f"; budget {a.budget} bytes: {'ok' if total <= a.budget else 'EXCEEDED'}"
+             if a.budget else ""))
+    print(f"  {'object':24s} {'.text':>7s} {'.rodata':>8s}")
+    for member in sorted(per_member, key=lambda k: -sum(per_member[k])):
+        t, r = per_member[member]
+        print(f"  {member:24s} {t:7d} {r:8d}")
+    tags: dict[str, list] = defaultdict(list)
+    if a.elf:
+        _, calls = image_call_graph(a.objdump, a.elf, a.ci_dir)
+        step_all = reach(calls, "auvmpc_autopilot_step")
+        step_plain = reach(calls, "auvmpc_autopilot_step", RECOVERY_CUTS)
+        for root, tag in ROOT_TAGS:
+            if tag == "step":
+                for f in step_all:
+                    tags[f].append("step" if f in step_plain else "step:rare")
+            else:
+                for f in reach(calls, root):
+                    if tag not in tags[f]:
+                        tags[f].append(tag)
+    shown = sorted(per_fn.items(), key=lambda kv: -(kv[1][1] + kv[1][2]))
+    if a.top:
+        shown_list = shown[:a.top]
+    else:
+        shown_list = shown
+    print(f"  functions, largest first ({len(per_fn)} sections; "
+          f"{'all' if len(shown_list) == len(shown) else f'top {len(shown_list)}'}), "
+          "bytes, object, reached from:")
+    for name, (member, t, r) in shown_list:
+        why = ", ".join(tags.get(name, [])) or ("data" if t == 0 else "?")
+        print(f"    {t + r:6d}  {name:40s} {member:20s} {why}")
+    if a.elf:
+        groups: dict[str, int] = defaultdict(int)
+        for name, (member, t, r) in per_fn.items():
+            tg = tags.get(name, [])
+            if "step" in tg:
+                g = "step (every control update)"
+            elif "step:rare" in tg:
+                g = ("step, only on divergence recovery or a step without start"
+                     + (" (and start-up)" if "start-up" in tg else ""))
+            elif "start-up" in tg:
+                g = "start-up only"
+            elif "init" in tg:
+                g = "init / settings / validation only"
+            elif "test plant" in tg:
+                g = "test plant of m4_mission.c only (not firmware)"
+            else:
+                g = "other (data, unresolved)"
+            groups[g] += t + r
+        print("  bytes by what first needs them:")
+        for g, n in sorted(groups.items(), key=lambda kv: -kv[1]):
+            print(f"    {n:6d}  {g}")
+        plant = sum(n for g, n in groups.items() if g.startswith("test plant"))
+        print(f"firmware library code (linked, without the test plant): {total - plant} bytes "
+              f"= {(total - plant) / 1024:.2f} KiB")
     return 0
 
 
@@ -330,15 +512,26 @@ def main() -> int:
     s.add_argument("--objdump", required=True)
     s.add_argument("--elf")
     s.add_argument("--root", default="auvmpc_autopilot_step")
+    s.add_argument("--without", default="",
+                   help="comma-separated functions whose calls are not followed, for a "
+                        "second figure (e.g. the divergence recovery: recover,newton_solve)")
     s = sub.add_parser("libm")
     s.add_argument("--map", required=True)
+    s = sub.add_parser("linked")
+    s.add_argument("--map", required=True)
+    s.add_argument("--elf")
+    s.add_argument("--objdump", default="arm-none-eabi-objdump")
+    s.add_argument("--ci-dir")
+    s.add_argument("--top", type=int, default=0)
+    s.add_argument("--budget", type=int, default=0)
     s = sub.add_parser("insn")
     s.add_argument("--counts", required=True)
     s.add_argument("--run", required=True)
     s.add_argument("--mhz", type=float, default=168.0)
     s.add_argument("--cpi", type=float, default=1.3)
     a = ap.parse_args()
-    return {"stack": cmd_stack, "libm": cmd_libm, "insn": cmd_insn}[a.command](a)
+    return {"stack": cmd_stack, "libm": cmd_libm, "linked": cmd_linked,
+            "insn": cmd_insn}[a.command](a)
 
 
 if __name__ == "__main__":

@@ -9,10 +9,13 @@
 #                image with parity_math.h (the twin must be built the same way).
 #   MODE=bench   runs the image under QEMU with the instruction-counting plugin PLUGIN between
 #                marker_begin and marker_end, then m4_report.py insn.
-#   MODE=size    the size and memory report (size_report.sh): library sections, struct sizes
-#                (M4 from the image build, host float/double from HOST_SIZES_FLOAT/_DOUBLE),
-#                stack depth (static analysis and, with QEMU, the painted high-water mark),
-#                libm members.
+#   MODE=size    the size and memory report (size_report.sh) of BUILD_TYPE and of every type
+#                in SIZE_BUILD_TYPES_TEXT (comma-separated; default RelWithDebInfo,MinSizeRel,
+#                built in WORK_DIR's sibling m4-<type>): library code as linked (from the map,
+#                per object and function), struct sizes (M4 from the image build, host
+#                float/double from HOST_SIZES_FLOAT/_DOUBLE), stack depth (static analysis and,
+#                with QEMU, the painted high-water mark), libm members; then a summary table
+#                checked against FLASH_BUDGET_<type>, STACK_BUDGET and RAM_BUDGET.
 # Common: SOURCE_DIR, WORK_DIR, TOOLCHAIN_FILE, ARM_PREFIX (e.g. /usr/bin/arm-none-eabi-),
 # BUILD_TYPE, GENERATOR, MAKE_PROGRAM (may be empty), PYTHON, QEMU, TIMEOUT.
 cmake_minimum_required(VERSION 3.19)
@@ -46,18 +49,22 @@ if(NOT DEFINED PARITY_MATH)
 endif()
 
 # ---- the image ------------------------------------------------------------------------------
-set(configure_args -S ${SOURCE_DIR}/embedded -B ${WORK_DIR} -G ${GENERATOR}
-    -DCMAKE_TOOLCHAIN_FILE=${TOOLCHAIN_FILE} -DAUVMPC_ARM_TOOLCHAIN_PREFIX=${ARM_PREFIX}
-    -DCMAKE_BUILD_TYPE=${BUILD_TYPE} -DAUVMPC_SOURCE_DIR=${SOURCE_DIR}
-    -DAUVMPC_IMAGE_PARITY_MATH=${PARITY_MATH})
-if(MAKE_PROGRAM)
-  list(APPEND configure_args -DCMAKE_MAKE_PROGRAM=${MAKE_PROGRAM})
-endif()
-run_step("configure the image" ${CMAKE_COMMAND} ${configure_args})
-run_step("build the image" ${CMAKE_COMMAND} --build ${WORK_DIR} --parallel 4)
-set(image ${WORK_DIR}/auvmpc_m4_mission.elf)
-# The image build's library target is auvmpc_float (embedded/CMakeLists.txt, AUVMPC_REAL float).
+# Configures and builds the image of build type `type` in `dir`; sets `image`.
+macro(build_image dir type what)
+  set(configure_args -S ${SOURCE_DIR}/embedded -B ${dir} -G ${GENERATOR}
+      -DCMAKE_TOOLCHAIN_FILE=${TOOLCHAIN_FILE} -DAUVMPC_ARM_TOOLCHAIN_PREFIX=${ARM_PREFIX}
+      -DCMAKE_BUILD_TYPE=${type} -DAUVMPC_SOURCE_DIR=${SOURCE_DIR}
+      -DAUVMPC_IMAGE_PARITY_MATH=${PARITY_MATH})
+  if(MAKE_PROGRAM)
+    list(APPEND configure_args -DCMAKE_MAKE_PROGRAM=${MAKE_PROGRAM})
+  endif()
+  run_step("configure the ${what}" ${CMAKE_COMMAND} ${configure_args})
+  run_step("build the ${what}" ${CMAKE_COMMAND} --build ${dir} --parallel 4)
+  set(image ${dir}/auvmpc_m4_mission.elf)
+endmacro()
+build_image(${WORK_DIR} ${BUILD_TYPE} "image")
 set(archive ${WORK_DIR}/auvmpc/libauvmpc_float.a)
+set(objects_dir ${WORK_DIR}/auvmpc/CMakeFiles/auvmpc_float.dir/csrc)
 
 if(MODE STREQUAL "parity")
   foreach(var QEMU HOST_TWIN PYTHON)
@@ -107,14 +114,67 @@ elseif(MODE STREQUAL "bench")
            --counts ${counts} --run ${run_out} --mhz 168 --cpi 1.3)
   message(STATUS "per-update counts: ${counts}; per-step lines: ${run_out}")
 elseif(MODE STREQUAL "size")
-  set(run_out "")
-  if(QEMU)
-    set(run_out ${WORK_DIR}/mission_m4_size.txt)
-    run_qemu(${run_out})
+  # The image of BUILD_TYPE (built above, full report), then every other type of
+  # SIZE_BUILD_TYPES (default: -O2 and -Os) in a sibling directory m4-<type> (linked code and
+  # stack only), then one summary table. FLASH_BUDGET_<type>, STACK_BUDGET and RAM_BUDGET
+  # (bytes, 0 or unset: none) are checked in the table.
+  if(DEFINED SIZE_BUILD_TYPES_TEXT)
+    string(REPLACE "," ";" SIZE_BUILD_TYPES "${SIZE_BUILD_TYPES_TEXT}")
+  elseif(NOT DEFINED SIZE_BUILD_TYPES)
+    set(SIZE_BUILD_TYPES RelWithDebInfo MinSizeRel)
   endif()
-  run_step("size report" sh ${SOURCE_DIR}/embedded/size_report.sh
-           "${ARM_PREFIX}" "${WORK_DIR}" "${HOST_SIZES_FLOAT}" "${HOST_SIZES_DOUBLE}"
-           "${PYTHON}" "${run_out}")
+  get_filename_component(work_parent ${WORK_DIR} DIRECTORY)
+  set(summary ${work_parent}/m4-size-summary.txt)
+  file(WRITE ${summary} "")
+  set(types ${BUILD_TYPE})
+  foreach(type ${SIZE_BUILD_TYPES})
+    if(NOT type IN_LIST types)
+      list(APPEND types ${type})
+    endif()
+  endforeach()
+  foreach(type ${types})
+    if(type STREQUAL BUILD_TYPE)
+      set(dir ${WORK_DIR})
+      set(image ${WORK_DIR}/auvmpc_m4_mission.elf)
+      set(brief 0)
+    else()
+      set(dir ${work_parent}/m4-${type})
+      set(brief 1)
+      build_image(${dir} ${type} "${type} image")
+    endif()
+    set(run_out "")
+    if(QEMU)
+      set(run_out ${dir}/mission_m4_size.txt)
+      run_qemu(${run_out})
+    endif()
+    set(flash_budget 0)
+    if(DEFINED FLASH_BUDGET_${type})
+      set(flash_budget ${FLASH_BUDGET_${type}})
+    endif()
+    if(NOT DEFINED STACK_BUDGET)
+      set(STACK_BUDGET 0)
+    endif()
+    if(NOT DEFINED RAM_BUDGET)
+      set(RAM_BUDGET 0)
+    endif()
+    # cmake -E env drops empty arguments: "-" stands for none
+    foreach(var HOST_SIZES_FLOAT HOST_SIZES_DOUBLE run_out)
+      set(arg_${var} "${${var}}")
+      if(arg_${var} STREQUAL "")
+        set(arg_${var} "-")
+      endif()
+    endforeach()
+    run_step("size report (${type})" ${CMAKE_COMMAND} -E env BRIEF=${brief}
+             FLASH_BUDGET=${flash_budget} STACK_BUDGET=${STACK_BUDGET} RAM_BUDGET=${RAM_BUDGET}
+             SUMMARY_FILE=${summary}
+             sh ${SOURCE_DIR}/embedded/size_report.sh
+             "${ARM_PREFIX}" "${dir}" "${arg_HOST_SIZES_FLOAT}" "${arg_HOST_SIZES_DOUBLE}"
+             "${PYTHON}" "${arg_run_out}")
+  endforeach()
+  file(READ ${summary} table)
+  message("\n== summary (library code as linked into the image: .text + .rodata of libauvmpc.a "
+          "members from the map, libm and libc excluded; stack of one auvmpc_autopilot_step)\n"
+          "${table}")
 else()
   message(FATAL_ERROR "run_m4.cmake: unknown MODE '${MODE}'")
 endif()
