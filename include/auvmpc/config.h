@@ -10,6 +10,8 @@
 #ifndef AUVMPC_CONFIG_H
 #define AUVMPC_CONFIG_H
 
+#include <math.h> /* the default math hooks below, AUVMPC_FABS in AUVMPC_ISFINITE */
+
 /* ---- real type --------------------------------------------------------------------------- */
 /* AUVMPC_USE_FLOAT=1 selects single precision. CMake sets it from the option AUVMPC_REAL and
  * exports it with the target, so that a consumer always sees the library's own type. */
@@ -96,9 +98,11 @@ typedef double auvmpc_real;
 
 /** Finiteness test. The default compares against AUVMPC_BIG instead of calling isfinite(), so
  *  it also works for a fixed-point or fast-math build: NaN fails every comparison, infinities
- *  and absurd magnitudes fail the bound. No control flow relies on IEEE special values. */
+ *  and absurd magnitudes fail the bound. No control flow relies on IEEE special values.
+ *  One comparison of the magnitude: the same truth value as -BIG < x < BIG for every x
+ *  (NaN included), in half the code (a Cortex-M4F: vabs, vcmpe, vmrs, branch). */
 #ifndef AUVMPC_ISFINITE
-#define AUVMPC_ISFINITE(x) (((x) < AUVMPC_BIG) && ((x) > -AUVMPC_BIG))
+#define AUVMPC_ISFINITE(x) (AUVMPC_FABS(x) < AUVMPC_BIG)
 #endif
 
 #define AUVMPC_PI AUVMPC_R(3.14159265358979323846)
