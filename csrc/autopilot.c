@@ -194,8 +194,9 @@ static void fill_guidance(const auvmpc_guidance_output *g, auvmpc_autopilot_outp
     out->complete = g->complete;
 }
 
-/* The NMPC update, with its start-up at the first step. */
-static auvmpc_status run_solver(auvmpc_autopilot *ap, auvmpc_real t, const auvmpc_real x[],
+/* The NMPC update, with its start-up at the first step. Out of line (as guide()), so that
+ * the solver's output record is on the stack only during the solver's own call chain. */
+static AUVMPC_NOINLINE auvmpc_status run_solver(auvmpc_autopilot *ap, auvmpc_real t, const auvmpc_real x[],
                                 const auvmpc_cgmres_reference *ref, auvmpc_autopilot_output *out)
 {
     auvmpc_cgmres_output so;
@@ -214,6 +215,29 @@ static auvmpc_status run_solver(auvmpc_autopilot *ap, auvmpc_real t, const auvmp
     out->saturated = so.saturated;
     out->f_evaluations = so.f_evaluations;
     out->solver_status = (int)status;
+    return status;
+}
+
+/* The waypoint manager and the current estimate of one step; fills the guidance part of the
+ * output. Out of line: the manager's output record stays off the solver's call chain. On a
+ * status other than OK and MISSION_COMPLETE nothing has changed. */
+static AUVMPC_NOINLINE auvmpc_status guide(auvmpc_autopilot *ap, auvmpc_real t,
+                                           const auvmpc_autopilot_measurement *measurement,
+                                           auvmpc_autopilot_output *out)
+{
+    auvmpc_guidance_output g;
+    const auvmpc_status status = auvmpc_guidance_manager_step(
+        &ap->manager, &ap->settings.guidance, t, measurement->state, &g);
+    if (status != AUVMPC_STATUS_OK && status != AUVMPC_STATUS_MISSION_COMPLETE) {
+        return status; /* nothing changed: the manager rejects before it writes */
+    }
+    estimate_current(ap, t, measurement);
+    clear_output(out);
+    fill_guidance(&g, out);
+    out->current[0] = ap->estimator.north;
+    out->current[1] = ap->estimator.east;
+    ap->last_time = t;
+    ++ap->steps;
     return status;
 }
 
@@ -298,7 +322,6 @@ auvmpc_status auvmpc_autopilot_step(auvmpc_autopilot *autopilot, auvmpc_real t,
      * on the stack would cost a microcontroller 100 bytes of its budget. */
     auvmpc_autopilot *ap = autopilot;
     auvmpc_autopilot_output *out = output;
-    auvmpc_guidance_output g;
     auvmpc_cgmres_reference ref;
     auvmpc_status status = step_arguments(ap, t, measurement);
     int updated = 0;
@@ -320,18 +343,10 @@ auvmpc_status auvmpc_autopilot_step(auvmpc_autopilot *autopilot, auvmpc_real t,
     if (status != AUVMPC_STATUS_OK) {
         return status;
     }
-    status = auvmpc_guidance_manager_step(&ap->manager, &ap->settings.guidance, t, measurement->state,
-                                    &g);
+    status = guide(ap, t, measurement, out);
     if (status != AUVMPC_STATUS_OK && status != AUVMPC_STATUS_MISSION_COMPLETE) {
-        return status; /* nothing changed: the manager rejects before it writes */
+        return status;
     }
-    estimate_current(ap, t, measurement);
-    clear_output(out);
-    fill_guidance(&g, out);
-    out->current[0] = ap->estimator.north;
-    out->current[1] = ap->estimator.east;
-    ap->last_time = t;
-    ++ap->steps;
     if (status == AUVMPC_STATUS_MISSION_COMPLETE) {
         safe_command(ap, 0, out->inputs);
         out->surge_speed_d = ap->scheduler.plan.surge_speed;
@@ -345,7 +360,7 @@ auvmpc_status auvmpc_autopilot_step(auvmpc_autopilot *autopilot, auvmpc_real t,
     out->schedule_feasible = ap->scheduler.plan.feasible;
     ref.surge_speed = ap->scheduler.plan.surge_speed;
     ref.thrust = ap->scheduler.plan.thrust;
-    ref.heading = g.ref.psi_d;
+    ref.heading = out->psi_d; /* g.ref.psi_d, copied by fill_guidance */
     out->surge_speed_d = ref.surge_speed;
     out->thrust_nominal = ref.thrust;
     (void)run_solver(ap, t, measurement->state, &ref, out);

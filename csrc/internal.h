@@ -9,6 +9,15 @@
 #include "auvmpc/config.h"
 #include "auvmpc/status.h"
 
+/* Keeps a function out of line where inlining would stack its locals on a deeper call (the
+ * frame of a caller is live during all of its calls): a hint for the stack budget of one
+ * step, with no effect on the results. */
+#if defined(__GNUC__)
+#define AUVMPC_NOINLINE __attribute__((noinline))
+#else
+#define AUVMPC_NOINLINE
+#endif
+
 /* 1 if every one of the @p count values passes AUVMPC_ISFINITE. */
 static inline int auvmpc_all_finite(const auvmpc_real *values, int count)
 {
