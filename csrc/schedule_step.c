@@ -262,7 +262,6 @@ auvmpc_status auvmpc_schedule_step(auvmpc_schedule *scheduler, const auvmpc_mode
                                     const auvmpc_estimator *estimator, int *updated)
 {
     auvmpc_schedule_request request;
-    auvmpc_schedule_job job;
     int due = 0;
     auvmpc_status status;
     if (updated == NULL) {
@@ -292,13 +291,14 @@ auvmpc_status auvmpc_schedule_step(auvmpc_schedule *scheduler, const auvmpc_mode
         return AUVMPC_STATUS_OK;
     }
     lead_request(scheduler, settings, &request);
-    memset(&job, 0, sizeof job); /* defined padding (see auvmpc_model_init) */
-    status = auvmpc_schedule_job_start(&job, model, settings, &request);
+    /* Built in place: auvmpc_schedule_job_start writes the whole job (zeroed padding
+     * included) only on success, so a refused plan leaves the scheduler's job untouched,
+     * and no copy of the job is staged on this frame, which stays live while the plan runs. */
+    status = auvmpc_schedule_job_start(&scheduler->job, model, settings, &request);
     if (status != AUVMPC_STATUS_OK) {
         return status;
     }
-    job.requested_at = t;
-    scheduler->job = job;
+    scheduler->job.requested_at = t;
     scheduler->job_active = 1;
     return continue_job(scheduler, model, settings, updated);
 }
