@@ -123,8 +123,6 @@ auvmpc_status auvmpc_gmres_solve(auvmpc_gmres_workspace *ws, int n, auvmpc_gmres
 {
     auvmpc_real *v0;
     auvmpc_real beta, bnorm, residual;
-    /* The residuals are published only on success: a failed call leaves history untouched. */
-    auvmpc_real residuals[AUVMPC_KMAX_MAX + 1];
     int i, k, m = 0;
     if (!arguments_ok(ws, n, op, b, x, kmax, tolerance)) {
         return AUVMPC_STATUS_INVALID_ARGUMENT;
@@ -159,7 +157,6 @@ auvmpc_status auvmpc_gmres_solve(auvmpc_gmres_workspace *ws, int n, auvmpc_gmres
             givens_step(ws, k);
             m = k + 1;
             residual = AUVMPC_FABS(ws->rhs[k + 1]);
-            residuals[m] = residual;
             /* A new direction that vanishes against the product it came from is the "happy
              * breakdown": the Krylov space is invariant and the solution exact. (Compared with
              * ||A v_k||, not with ||b||, so that scaling b alone changes nothing.) */
@@ -180,10 +177,20 @@ auvmpc_status auvmpc_gmres_solve(auvmpc_gmres_workspace *ws, int n, auvmpc_gmres
             }
         }
     }
+    /* The residuals are published only on success: a failed call leaves history untouched.
+     * They are not kept during the iteration (a stack array of KMAX_MAX + 1 values): residual
+     * j + 1 was |rhs[j + 1]| with rhs[j + 1] = -sin_j rhs[j] (givens_step), a chain from
+     * rhs[0] = beta that the same products in the same order recompute bit for bit. */
     if (history != NULL) {
+        auvmpc_real r = beta;
         history[0] = beta;
         for (k = 1; k <= kmax; ++k) {
-            history[k] = k <= m ? residuals[k] : residual;
+            if (k <= m) {
+                r = -ws->givens_sin[k - 1] * r;
+                history[k] = AUVMPC_FABS(r);
+            } else {
+                history[k] = residual;
+            }
         }
     }
     if (report != NULL) {
