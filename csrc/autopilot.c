@@ -122,7 +122,7 @@ auvmpc_status auvmpc_autopilot_init(auvmpc_autopilot *autopilot, const auvmpc_mo
     if (status != AUVMPC_STATUS_OK) {
         return status;
     }
-    autopilot->model = *model;
+    /* the model: auvmpc_cgmres_init copied it into autopilot->solver.model */
     autopilot->settings = *settings;
     /* The scheduler is called once per control period (schedule.h, step_period). */
     autopilot->settings.schedule.step_period = settings->solver.sampling_time;
@@ -153,7 +153,7 @@ static int measurement_finite(const auvmpc_autopilot_measurement *m)
 /* Latest nominal thrust (zero before the first plan) with the rudders centred. */
 static void safe_command(const auvmpc_autopilot *ap, int thrust_on, auvmpc_real inputs[3])
 {
-    const auvmpc_model_params *p = &ap->model.p;
+    const auvmpc_model_params *p = &ap->solver.model.p;
     const auvmpc_real thrust =
         thrust_on && ap->scheduler.has_plan ? ap->scheduler.plan.thrust : AUVMPC_R(0.0);
     inputs[AUVMPC_FT] = auvmpc_clamp(thrust, p->F_T_min, p->F_T_max);
@@ -300,7 +300,7 @@ auvmpc_status auvmpc_autopilot_start(auvmpc_autopilot *autopilot, auvmpc_real t,
     if (status != AUVMPC_STATUS_OK) {
         return status;
     }
-    status = auvmpc_schedule_step(&ap->scheduler, &ap->model, &ap->settings.schedule,
+    status = auvmpc_schedule_step(&ap->scheduler, &ap->solver.model, &ap->settings.schedule,
                                    &ap->manager, t, measurement->state, &ap->estimator,
                                    &updated);
     if (status != AUVMPC_STATUS_OK && status != AUVMPC_STATUS_SCHEDULE_INFEASIBLE) {
@@ -352,7 +352,7 @@ auvmpc_status auvmpc_autopilot_step(auvmpc_autopilot *autopilot, auvmpc_real t,
         out->surge_speed_d = ap->scheduler.plan.surge_speed;
         return AUVMPC_STATUS_MISSION_COMPLETE;
     }
-    out->schedule_status = (int)auvmpc_schedule_step(&ap->scheduler, &ap->model,
+    out->schedule_status = (int)auvmpc_schedule_step(&ap->scheduler, &ap->solver.model,
                                                      &ap->settings.schedule, &ap->manager, t,
                                                      measurement->state, &ap->estimator,
                                                      &updated);

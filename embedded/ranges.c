@@ -209,15 +209,15 @@ static void scan(const auvmpc_autopilot *ap, const auvmpc_real x[AUVMPC_NX],
     }
     track1("scheduler.anchor", "scheduler", sc->anchor);
     track1("scheduler.next_time", "scheduler", sc->next_time);
-    track("model.M", "model constant", ap->model.M, 9, 1);
-    track("model.Minv", "model constant", ap->model.Minv, 9, 1);
-    track1("model.lift_gain/prop_gain", "model constant", ap->model.lift_gain);
-    track1("model.lift_gain/prop_gain", "model constant", ap->model.prop_gain);
-    track1("model.c_* (coriolis/munk)", "model constant", ap->model.c_vr);
-    track1("model.c_* (coriolis/munk)", "model constant", ap->model.c_rr);
-    track1("model.c_* (coriolis/munk)", "model constant", ap->model.c_ur);
-    track1("model.c_* (coriolis/munk)", "model constant", ap->model.c_nur);
-    track1("model.c_* (coriolis/munk)", "model constant", ap->model.c_munk);
+    track("model.M", "model constant", ap->solver.model.M, 9, 1);
+    track("model.Minv", "model constant", ap->solver.model.Minv, 9, 1);
+    track1("model.lift_gain/prop_gain", "model constant", ap->solver.model.lift_gain);
+    track1("model.lift_gain/prop_gain", "model constant", ap->solver.model.prop_gain);
+    track1("model.c_* (coriolis/munk)", "model constant", ap->solver.model.c_vr);
+    track1("model.c_* (coriolis/munk)", "model constant", ap->solver.model.c_rr);
+    track1("model.c_* (coriolis/munk)", "model constant", ap->solver.model.c_ur);
+    track1("model.c_* (coriolis/munk)", "model constant", ap->solver.model.c_nur);
+    track1("model.c_* (coriolis/munk)", "model constant", ap->solver.model.c_munk);
     /* the costates and the optimality function at the updated solution, for the step's
      * reference (the one the update tracked) */
     ref.surge_speed = out->surge_speed_d;

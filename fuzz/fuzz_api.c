@@ -1527,7 +1527,7 @@ static void check_autopilot_output(const auvmpc_autopilot *ap, const auvmpc_auto
                                    auvmpc_status s)
 {
     const unsigned solver_ok = ST(OK) | ST(SATURATED) | ST(RECOVERED) | ST(DIVERGED);
-    CHECK(in_bounds(&ap->model.p, o->inputs));
+    CHECK(in_bounds(&ap->solver.model.p, o->inputs));
     CHECK(o->active_waypoint >= 1 && o->active_waypoint < ap->manager.count);
     CHECK(is_flag(o->complete) && is_flag(o->switched) && is_flag(o->missed));
     CHECK(finite(o->thrust_nominal)); /* a reference, not a command: 0 before any plan */
@@ -1648,7 +1648,7 @@ static void op_autopilot_step(reader *r)
         if (ap == &W.autopilot) {
             /* fly the plant over the period; a plant driven out of range starts afresh */
             auvmpc_real next[AUVMPC_NX];
-            if (auvmpc_model_plant_rk4_step(&ap->model, W.x, out.inputs, &W.current, W.dt,
+            if (auvmpc_model_plant_rk4_step(&ap->solver.model, W.x, out.inputs, &W.current, W.dt,
                                             next) == AUVMPC_STATUS_OK) {
                 memcpy(W.x, next, sizeof next);
             } else {
@@ -1713,7 +1713,7 @@ static void op_sim(reader *r)
     autopilot_copy = *ap;
     memset(&result, 0x5a, sizeof result);
     result_copy = result;
-    s = auvmpc_sim_run(ap, &ap->model, &c, with_buffer ? sim_samples : NULL,
+    s = auvmpc_sim_run(ap, &ap->solver.model, &c, with_buffer ? sim_samples : NULL,
                        with_buffer ? capacity : 0, &result);
     EXPECT(s, ST(OK) | ST(BUFFER_TOO_SMALL) | ST(INVALID_ARGUMENT) | ST(OUT_OF_DOMAIN) |
                   ST(NOT_INITIALIZED));
@@ -1741,7 +1741,7 @@ static void op_sim(reader *r)
     CHECK(result.samples == (with_buffer ? result.steps : 0));
     for (k = 0; k < result.samples; ++k) {
         const auvmpc_sim_sample *smp = &sim_samples[k];
-        CHECK(in_bounds(&ap->model.p, smp->inputs));
+        CHECK(in_bounds(&ap->solver.model.p, smp->inputs));
         CHECK(finite(smp->t) && finite(smp->step_time_us));
         CHECK(smp->status >= 0 && smp->status < (int)AUVMPC_STATUS_COUNT);
     }

@@ -71,7 +71,7 @@ typedef struct auvmpc_autopilot_output {
 
 /** An autopilot: caller-owned, fixed size. Create it with auvmpc_autopilot_init(). */
 typedef struct auvmpc_autopilot {
-    auvmpc_model model;
+    /* The model is the solver's copy, solver.model (one copy, not two). */
     auvmpc_autopilot_settings settings;
     auvmpc_guidance_manager manager;
     auvmpc_schedule scheduler;

@@ -351,7 +351,7 @@ static void test_autopilots(void)
 {
     memset(&bad_autopilot, 0, sizeof bad_autopilot);
     refuse_autopilot(&bad_autopilot);
-    bad_autopilot.model = model;
+    bad_autopilot.solver.model = model;
     bad_autopilot.settings = settings;
     bad_autopilot.manager = manager;
     bad_autopilot.scheduler = scheduler;
