@@ -129,6 +129,7 @@ auvmpc_status auvmpc_autopilot_init(auvmpc_autopilot *autopilot, const auvmpc_mo
     autopilot->manager = manager;
     autopilot->scheduler = scheduler;
     autopilot->estimator = estimator;
+    memset(&autopilot->solver_output, 0, sizeof autopilot->solver_output);
     autopilot->last_time = AUVMPC_R(0.0);
     autopilot->steps = 0;
     autopilot->started = 0;
@@ -199,21 +200,21 @@ static void fill_guidance(const auvmpc_guidance_output *g, auvmpc_autopilot_outp
 static AUVMPC_NOINLINE auvmpc_status run_solver(auvmpc_autopilot *ap, auvmpc_real t, const auvmpc_real x[],
                                 const auvmpc_cgmres_reference *ref, auvmpc_autopilot_output *out)
 {
-    auvmpc_cgmres_output so;
+    auvmpc_cgmres_output *so = &ap->solver_output;
     auvmpc_status status;
     if (!ap->started) {
-        (void)auvmpc_cgmres_start(&ap->solver, t, x, ref, &so);
+        (void)auvmpc_cgmres_start(&ap->solver, t, x, ref, so);
         ap->started = 1;
     }
-    status = auvmpc_cgmres_update(&ap->solver, t, x, ref, &so);
-    out->inputs[0] = so.inputs[0];
-    out->inputs[1] = so.inputs[1];
-    out->inputs[2] = so.inputs[2];
-    out->residual = so.residual_before;
-    out->residual_after = so.residual_after;
-    out->gmres_residual = so.gmres_residual;
-    out->saturated = so.saturated;
-    out->f_evaluations = so.f_evaluations;
+    status = auvmpc_cgmres_update(&ap->solver, t, x, ref, so);
+    out->inputs[0] = so->inputs[0];
+    out->inputs[1] = so->inputs[1];
+    out->inputs[2] = so->inputs[2];
+    out->residual = so->residual_before;
+    out->residual_after = so->residual_after;
+    out->gmres_residual = so->gmres_residual;
+    out->saturated = so->saturated;
+    out->f_evaluations = so->f_evaluations;
     out->solver_status = (int)status;
     return status;
 }

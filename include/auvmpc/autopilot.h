@@ -77,6 +77,8 @@ typedef struct auvmpc_autopilot {
     auvmpc_schedule scheduler;
     auvmpc_estimator estimator;
     auvmpc_cgmres solver;
+    auvmpc_cgmres_output solver_output; /**< scratch of one step: the solver's report, kept
+                                             here rather than on the step's stack */
     auvmpc_real last_time;    /**< time of the latest accepted step */
     int steps;                /**< accepted steps */
     int started;              /**< 1 once the NMPC has been initialised */
