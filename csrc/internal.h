@@ -36,27 +36,12 @@ static inline auvmpc_real auvmpc_clamp(auvmpc_real value, auvmpc_real lo, auvmpc
 }
 
 /* Records the first refused field of a validation in @p detail (may be NULL) and returns
- * @p status, so that a validate function reads `return auvmpc_refuse(...)`. */
-static inline auvmpc_status auvmpc_refuse(auvmpc_status_detail *detail, auvmpc_status status,
-                                          int field, int rule, int index, auvmpc_real low,
-                                          auvmpc_real high)
-{
-    if (detail != NULL) {
-        detail->field = field;
-        detail->rule = rule;
-        detail->index = index;
-        detail->low = low;
-        detail->high = high;
-    }
-    return status;
-}
+ * @p status, so that a validate function reads `return auvmpc_refuse(...)` (validate.c). */
+auvmpc_status auvmpc_refuse(auvmpc_status_detail *detail, auvmpc_status status, int field,
+                            int rule, int index, auvmpc_real low, auvmpc_real high);
 
-/* Marks a validation as passed. */
-static inline auvmpc_status auvmpc_accept(auvmpc_status_detail *detail)
-{
-    return auvmpc_refuse(detail, AUVMPC_STATUS_OK, AUVMPC_FIELD_NONE, AUVMPC_RULE_NONE, -1,
-                         AUVMPC_R(0.0), AUVMPC_R(0.0));
-}
+/* Marks a validation as passed (validate.c). */
+auvmpc_status auvmpc_accept(auvmpc_status_detail *detail);
 
 /* count + 1, held at UINT_MAX: a counter of a long mission never wraps to zero. */
 static inline unsigned int auvmpc_saturating_increment(unsigned int count)

@@ -1,5 +1,7 @@
-/* Field checks of the validate functions (not installed, not part of the API). Each checks one
- * value against one rule and, when it fails, records the field in the detail (auvmpc_refuse)
+/* Field checks of the validate functions (not installed, not part of the API), defined once in
+ * validate.c: out of line, each check costs a call where it is used instead of a copy of its
+ * comparisons (the validate functions are most of a firmware image's start-up code).
+ * Each checks one value against one rule and, when it fails, records the field in the detail (auvmpc_refuse)
  * and returns the status the caller reports; on success the detail is left alone. A validate
  * function calls them field by field in declaration order and ends with auvmpc_accept(). */
 #ifndef AUVMPC_VALIDATE_INTERNAL_H
@@ -10,66 +12,20 @@
 /* A real field: NON_FINITE unless finite, then OUT_OF_DOMAIN unless it obeys @p rule
  * (AUVMPC_RULE_FINITE: no further rule; POSITIVE, NON_NEGATIVE, NON_POSITIVE; CLOSED_RANGE
  * [low, high]; OPEN_RANGE (low, high); LEFT_OPEN_RANGE (low, high]). */
-static inline auvmpc_status auvmpc_check_real(auvmpc_status_detail *detail, int field, int index,
-                                              auvmpc_real value, int rule, auvmpc_real low,
-                                              auvmpc_real high)
-{
-    int ok;
-    if (!AUVMPC_ISFINITE(value)) {
-        return auvmpc_refuse(detail, AUVMPC_STATUS_NON_FINITE, field, AUVMPC_RULE_FINITE, index,
-                             AUVMPC_R(0.0), AUVMPC_R(0.0));
-    }
-    switch (rule) {
-    case AUVMPC_RULE_POSITIVE: ok = value > AUVMPC_R(0.0); break;
-    case AUVMPC_RULE_NON_NEGATIVE: ok = value >= AUVMPC_R(0.0); break;
-    case AUVMPC_RULE_NON_POSITIVE: ok = value <= AUVMPC_R(0.0); break;
-    case AUVMPC_RULE_CLOSED_RANGE: ok = value >= low && value <= high; break;
-    case AUVMPC_RULE_OPEN_RANGE: ok = value > low && value < high; break;
-    case AUVMPC_RULE_LEFT_OPEN_RANGE: ok = value > low && value <= high; break;
-    default: ok = 1; break;
-    }
-    if (ok) {
-        return AUVMPC_STATUS_OK;
-    }
-    if (rule != AUVMPC_RULE_CLOSED_RANGE && rule != AUVMPC_RULE_OPEN_RANGE &&
-        rule != AUVMPC_RULE_LEFT_OPEN_RANGE) {
-        low = AUVMPC_R(0.0);
-        high = AUVMPC_R(0.0);
-    }
-    return auvmpc_refuse(detail, AUVMPC_STATUS_OUT_OF_DOMAIN, field, rule, index, low, high);
-}
+auvmpc_status auvmpc_check_real(auvmpc_status_detail *detail, int field, int index,
+                                auvmpc_real value, int rule, auvmpc_real low,
+                                auvmpc_real high);
 
 /* An integer field in [low, high]; @p status is what the caller reports when it is not. */
-static inline auvmpc_status auvmpc_check_count(auvmpc_status_detail *detail, auvmpc_status status,
-                                               int field, int value, int low, int high)
-{
-    if (value >= low && value <= high) {
-        return AUVMPC_STATUS_OK;
-    }
-    return auvmpc_refuse(detail, status, field, AUVMPC_RULE_CLOSED_RANGE, -1, (auvmpc_real)low,
-                         (auvmpc_real)high);
-}
+auvmpc_status auvmpc_check_count(auvmpc_status_detail *detail, auvmpc_status status,
+                                 int field, int value, int low, int high);
 
 /* A 0/1 flag: INVALID_ARGUMENT otherwise. */
-static inline auvmpc_status auvmpc_check_flag(auvmpc_status_detail *detail, int field, int value)
-{
-    if (value == 0 || value == 1) {
-        return AUVMPC_STATUS_OK;
-    }
-    return auvmpc_refuse(detail, AUVMPC_STATUS_INVALID_ARGUMENT, field, AUVMPC_RULE_FLAG, -1,
-                         AUVMPC_R(0.0), AUVMPC_R(0.0));
-}
+auvmpc_status auvmpc_check_flag(auvmpc_status_detail *detail, int field, int value);
 
 /* An enumerated field (an int holding one of @p count named constants 0..count-1):
  * INVALID_ARGUMENT otherwise. */
-static inline auvmpc_status auvmpc_check_known(auvmpc_status_detail *detail, int field, int value,
-                                               int count)
-{
-    if (value >= 0 && value < count) {
-        return AUVMPC_STATUS_OK;
-    }
-    return auvmpc_refuse(detail, AUVMPC_STATUS_INVALID_ARGUMENT, field, AUVMPC_RULE_KNOWN_VALUE,
-                         -1, AUVMPC_R(0.0), AUVMPC_R(0.0));
-}
+auvmpc_status auvmpc_check_known(auvmpc_status_detail *detail, int field, int value,
+                                 int count);
 
 #endif /* AUVMPC_VALIDATE_INTERNAL_H */
