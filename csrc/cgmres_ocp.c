@@ -150,8 +150,10 @@ void auvmpc_cgmres_ocp_forward_sweep(cgmres_eval *ev, const auvmpc_real *uh,
 }
 
 /* Costates backward from lambda_N (Eq. 8's terminal term): lambda_i = lambda_{i+1} +
- * dt dH/dz, H = L_i + lambda' f; the input gradient dH/du of each stage, scaled, into g. */
-static void backward_sweep(cgmres_eval *ev, const auvmpc_real *uh, auvmpc_real dt,
+ * dt dH/dz, H = L_i + lambda' f; the input gradient dH/du of each stage, scaled, into g.
+ * Out of line, so that its locals are not in auvmpc_cgmres_ocp_evaluate's frame while the
+ * forward sweep runs (the deepest call chain of a step). */
+static AUVMPC_NOINLINE void backward_sweep(cgmres_eval *ev, const auvmpc_real *uh, auvmpc_real dt,
                            auvmpc_real *g)
 {
     const auvmpc_cgmres *s = ev->solver;
@@ -162,19 +164,18 @@ static void backward_sweep(cgmres_eval *ev, const auvmpc_real *uh, auvmpc_real d
     auvmpc_cgmres_ocp_terminal(s, ev->reference, &wk->z[n * NZ], NULL, lambda);
     for (i = n - 1; i >= 0; --i) {
         const auvmpc_real *zi = &wk->z[i * NZ];
-        auvmpc_real in[AUVMPC_NU], dl_dz[NZ], dl_du[AUVMPC_NU], vjp_nu[3], vjp_in[3];
-        auvmpc_real dh_dz[NZ];
+        auvmpc_real in[AUVMPC_NU], dh_dz[NZ], dl_du[AUVMPC_NU], vjp_nu[3], vjp_in[3];
         auvmpc_cgmres_ocp_raw_inputs(s, &uh[AUVMPC_NU * i], in);
         auvmpc_model_kinetics_vjp(&s->model, &wk->points[i], &lambda[Z_U], vjp_nu, vjp_in);
-        auvmpc_cgmres_ocp_stage(s, ev->reference, zi, in, NULL, NULL, dl_dz, dl_du);
+        /* dH/dz = dL/dz + (df/dz)' lambda, built in place on dL/dz */
+        auvmpc_cgmres_ocp_stage(s, ev->reference, zi, in, NULL, NULL, dh_dz, dl_du);
         for (j = 0; j < AUVMPC_NU; ++j) {
             g[AUVMPC_NU * i + j] = s->scaling.row_scale[j] * s->scaling.half_range[j] *
                                    (dl_du[j] + vjp_in[j]);
         }
-        dh_dz[Z_E] = dl_dz[Z_E];
-        dh_dz[Z_U] = dl_dz[Z_U] + vjp_nu[0];
-        dh_dz[Z_V] = dl_dz[Z_V] + vjp_nu[1];
-        dh_dz[Z_R] = lambda[Z_E] + vjp_nu[2]; /* dl_dz[Z_R] = 0: not added */
+        dh_dz[Z_U] += vjp_nu[0];
+        dh_dz[Z_V] += vjp_nu[1];
+        dh_dz[Z_R] = lambda[Z_E] + vjp_nu[2]; /* dL/dz[Z_R] = 0: not added */
         for (j = 0; j < NZ; ++j) {
             lambda[j] += dt * dh_dz[j];
         }

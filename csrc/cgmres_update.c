@@ -25,13 +25,12 @@ static void reduced_rate(auvmpc_cgmres *s, const auvmpc_real z0[NZ], auvmpc_real
     zdot[Z_E] = z0[Z_R];
 }
 
-/* Solves the continuation system for the input rates; returns the GMRES status. */
-static auvmpc_status continuation_direction(auvmpc_cgmres *s, cgmres_eval *ev,
-                                            const auvmpc_real z0[NZ], auvmpc_real t,
-                                            auvmpc_gmres_report *rep)
+/* The operator's point (z0 + h zdot, t + h) into the work. Out of line: the rates (and the
+ * input vector of reduced_rate) stay off the stack during the linear solve. */
+static AUVMPC_NOINLINE void shifted_point(auvmpc_cgmres *s, const auvmpc_real z0[NZ],
+                                          auvmpc_real t, auvmpc_real h)
 {
     auvmpc_cgmres_work *wk = &s->work;
-    const auvmpc_real h = AUVMPC_FD_STEP;
     auvmpc_real zdot[NZ];
     int k;
     reduced_rate(s, z0, zdot);
@@ -39,6 +38,16 @@ static auvmpc_status continuation_direction(auvmpc_cgmres *s, cgmres_eval *ev,
         wk->op_z0[k] = z0[k] + h * zdot[k];
     }
     wk->op_time = t + h;
+}
+
+/* Solves the continuation system for the input rates; returns the GMRES status. */
+static auvmpc_status continuation_direction(auvmpc_cgmres *s, cgmres_eval *ev,
+                                            const auvmpc_real z0[NZ], auvmpc_real t,
+                                            auvmpc_gmres_report *rep)
+{
+    auvmpc_cgmres_work *wk = &s->work;
+    const auvmpc_real h = AUVMPC_FD_STEP;
+    shifted_point(s, z0, t, h);
     auvmpc_cgmres_ocp_evaluate(ev, s->solution.u, wk->op_z0, wk->op_time, wk->g_shift);
     auvmpc_cgmres_ocp_condensed_system(ev, s->settings.zeta, wk->g_base, wk->g_shift, h);
     return auvmpc_gmres_solve(&wk->gmres, cgmres_dimension(s),
@@ -52,7 +61,7 @@ static auvmpc_status continuation_direction(auvmpc_cgmres *s, cgmres_eval *ev,
  * zeta dt = 1 is a Newton step of the linearised system; after a large reference jump (a
  * nominal thrust moving off its bound, where the dummy is small) it can cross w = 0, where the
  * constraint is singular, and the iteration blows up. */
-static auvmpc_real step_fraction(const auvmpc_real *value, const auvmpc_real *change, int n)
+static AUVMPC_NOINLINE auvmpc_real step_fraction(const auvmpc_real *value, const auvmpc_real *change, int n)
 {
     auvmpc_real alpha = AUVMPC_R(1.0);
     int k;

@@ -1,5 +1,7 @@
 #include "auvmpc/gmres.h"
 
+#include "internal.h"
+
 #include <math.h>
 #include <stddef.h>
 
@@ -21,17 +23,6 @@ static auvmpc_real dot(const auvmpc_real *a, const auvmpc_real *b, int n)
         s0 += a[i] * b[i];
     }
     return (s0 + s1) + (s2 + s3);
-}
-
-static int vector_finite(const auvmpc_real *v, int n)
-{
-    int i;
-    for (i = 0; i < n; ++i) {
-        if (!AUVMPC_ISFINITE(v[i])) {
-            return 0;
-        }
-    }
-    return 1;
 }
 
 /* One Arnoldi step: basis[k+1] = A basis[k], orthogonalised against basis[0..k] by modified
@@ -104,7 +95,7 @@ static int back_substitute(auvmpc_gmres_workspace *ws, int m)
         }
         ws->rhs[i] = s / pivot;
     }
-    return vector_finite(ws->rhs, m);
+    return auvmpc_all_finite(ws->rhs, m);
 }
 
 static int arguments_ok(const auvmpc_gmres_workspace *ws, int n, auvmpc_gmres_operator op,
@@ -127,7 +118,7 @@ auvmpc_status auvmpc_gmres_solve(auvmpc_gmres_workspace *ws, int n, auvmpc_gmres
     if (!arguments_ok(ws, n, op, b, x, kmax, tolerance)) {
         return AUVMPC_STATUS_INVALID_ARGUMENT;
     }
-    if (!vector_finite(b, n) || !vector_finite(x, n)) {
+    if (!auvmpc_all_finite(b, n) || !auvmpc_all_finite(x, n)) {
         return AUVMPC_STATUS_NON_FINITE;
     }
     v0 = ws->basis;
@@ -225,7 +216,7 @@ auvmpc_status auvmpc_gmres_solve_dense(auvmpc_gmres_workspace *ws, int n,
     if (matrix == NULL || n < 1 || n > AUVMPC_GMRES_DIM_MAX) {
         return AUVMPC_STATUS_INVALID_ARGUMENT;
     }
-    if (!vector_finite(matrix, n * n)) {
+    if (!auvmpc_all_finite(matrix, n * n)) {
         return AUVMPC_STATUS_NON_FINITE;
     }
     d.matrix = matrix;

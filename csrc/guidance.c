@@ -12,7 +12,7 @@
  * (-2pi, 2pi); one shift then lands in (-pi, pi]. Both shifts subtract numbers within a
  * factor two of each other, which is exact too (Sterbenz), so the bounds hold in floating
  * point. */
-static auvmpc_real wrap(auvmpc_real a)
+static AUVMPC_NOINLINE auvmpc_real wrap(auvmpc_real a)
 {
     const auvmpc_real two_pi = AUVMPC_R(2.0) * AUVMPC_PI;
     auvmpc_real w = AUVMPC_FMOD(a, two_pi);
@@ -75,7 +75,7 @@ auvmpc_status auvmpc_guidance_settings_validate(const auvmpc_guidance_settings *
 
 /* ---- leg geometry ------------------------------------------------------------------------ */
 
-static int waypoint_finite(const auvmpc_guidance_waypoint *w)
+static AUVMPC_NOINLINE int waypoint_finite(const auvmpc_guidance_waypoint *w)
 {
     return AUVMPC_ISFINITE(w->x) && AUVMPC_ISFINITE(w->y) && AUVMPC_ISFINITE(w->t);
 }
@@ -102,12 +102,12 @@ static void leg_geometry(const auvmpc_guidance_waypoint *from, const auvmpc_guid
  * (double) or 1e14 m (float's AUVMPC_BIG = 1e30 bounds the squares) are accepted. */
 #define POSITION_LIMIT (AUVMPC_USE_FLOAT ? AUVMPC_R(1.0e14) : AUVMPC_R(1.0e15))
 
-static int positions_in_range(auvmpc_real a, auvmpc_real b)
+static AUVMPC_NOINLINE int positions_in_range(auvmpc_real a, auvmpc_real b)
 {
     return AUVMPC_FABS(a) <= POSITION_LIMIT && AUVMPC_FABS(b) <= POSITION_LIMIT;
 }
 
-static auvmpc_status leg_arguments(const auvmpc_guidance_waypoint *from, const auvmpc_guidance_waypoint *to,
+static AUVMPC_NOINLINE auvmpc_status leg_arguments(const auvmpc_guidance_waypoint *from, const auvmpc_guidance_waypoint *to,
                                    auvmpc_real x, auvmpc_real y)
 {
     if (from == NULL || to == NULL) {

@@ -4,6 +4,7 @@
 #define AUVMPC_INTERNAL_H
 
 #include <limits.h>
+#include <math.h> /* the default math hooks of config.h, AUVMPC_FABS in AUVMPC_ISFINITE */
 #include <stddef.h>
 
 #include "auvmpc/config.h"
@@ -18,17 +19,9 @@
 #define AUVMPC_NOINLINE
 #endif
 
-/* 1 if every one of the @p count values passes AUVMPC_ISFINITE. */
-static inline int auvmpc_all_finite(const auvmpc_real *values, int count)
-{
-    int i;
-    for (i = 0; i < count; ++i) {
-        if (!AUVMPC_ISFINITE(values[i])) {
-            return 0;
-        }
-    }
-    return 1;
-}
+/* 1 if every one of the @p count values passes AUVMPC_ISFINITE (validate.c: one copy for the
+ * whole library, as every module checks its input vectors). */
+int auvmpc_all_finite(const auvmpc_real *values, int count);
 
 static inline auvmpc_real auvmpc_clamp(auvmpc_real value, auvmpc_real lo, auvmpc_real hi)
 {

@@ -45,7 +45,7 @@ static auvmpc_real speed_bracket_top(const auvmpc_model *model)
 }
 
 /* Steady straight-ahead speed for a thrust: fixed-count bisection on [0, top]. */
-static auvmpc_real steady_speed(const auvmpc_model *model, auvmpc_real thrust,
+static AUVMPC_NOINLINE auvmpc_real steady_speed(const auvmpc_model *model, auvmpc_real thrust,
                                 auvmpc_real top)
 {
     const auvmpc_real speed =

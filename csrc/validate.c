@@ -1,6 +1,19 @@
-/* The field checks every validate function is made of (validate_internal.h), and the record
- * of a refusal in the caller's auvmpc_status_detail. */
+/* The checks every module makes of its arguments: the finiteness of a vector (internal.h), the
+ * field checks every validate function is made of (validate_internal.h), and the record of a
+ * refusal in the caller's auvmpc_status_detail. */
 #include "validate_internal.h"
+
+/* 1 if every one of the @p count values passes AUVMPC_ISFINITE. */
+int auvmpc_all_finite(const auvmpc_real *values, int count)
+{
+    int i;
+    for (i = 0; i < count; ++i) {
+        if (!AUVMPC_ISFINITE(values[i])) {
+            return 0;
+        }
+    }
+    return 1;
+}
 
 /* Records the first refused field of a validation in @p detail (may be NULL) and returns
  * @p status, so that a validate function reads `return auvmpc_refuse(...)`. */

@@ -10,8 +10,6 @@
 #ifndef AUVMPC_CONFIG_H
 #define AUVMPC_CONFIG_H
 
-#include <math.h> /* the default math hooks below, AUVMPC_FABS in AUVMPC_ISFINITE */
-
 /* ---- real type --------------------------------------------------------------------------- */
 /* AUVMPC_USE_FLOAT=1 selects single precision. CMake sets it from the option AUVMPC_REAL and
  * exports it with the target, so that a consumer always sees the library's own type. */
@@ -100,7 +98,9 @@ typedef double auvmpc_real;
  *  it also works for a fixed-point or fast-math build: NaN fails every comparison, infinities
  *  and absurd magnitudes fail the bound. No control flow relies on IEEE special values.
  *  One comparison of the magnitude: the same truth value as -BIG < x < BIG for every x
- *  (NaN included), in half the code (a Cortex-M4F: vabs, vcmpe, vmrs, branch). */
+ *  (NaN included), in half the code (a Cortex-M4F: vabs, vcmpe, vmrs, branch). Code that uses
+ *  it includes <math.h> for the default AUVMPC_FABS (this header stays free of libc headers,
+ *  so the cffi declarations made from it are the library's alone). */
 #ifndef AUVMPC_ISFINITE
 #define AUVMPC_ISFINITE(x) (AUVMPC_FABS(x) < AUVMPC_BIG)
 #endif
