@@ -30,7 +30,7 @@ include(cmake/auvmpc_robustness.cmake OPTIONAL)
 
 # The firmware library: everything but the simulator.
 file(GLOB AUVMPC_ALL_SOURCES CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/csrc/*.c)
-set(AUVMPC_SIM_SOURCES ${PROJECT_SOURCE_DIR}/csrc/sim.c)
+set(AUVMPC_SIM_SOURCES ${PROJECT_SOURCE_DIR}/csrc/sim.c ${PROJECT_SOURCE_DIR}/csrc/sim_world.c)
 set(AUVMPC_CORE_SOURCES ${AUVMPC_ALL_SOURCES})
 list(REMOVE_ITEM AUVMPC_CORE_SOURCES ${AUVMPC_SIM_SOURCES})
 
@@ -59,7 +59,7 @@ target_include_directories(auvmpc_data INTERFACE
   $<BUILD_INTERFACE:${PROJECT_BINARY_DIR}/generated> $<INSTALL_INTERFACE:include>)
 
 # The simulator is host-side (POSIX clock): not built for a bare-metal cross target.
-if(EXISTS ${AUVMPC_SIM_SOURCES} AND NOT CMAKE_SYSTEM_NAME STREQUAL "Generic")
+if(EXISTS ${PROJECT_SOURCE_DIR}/csrc/sim.c AND NOT CMAKE_SYSTEM_NAME STREQUAL "Generic")
   foreach(real ${AUVMPC_REALS})
     auvmpc_library_for(${real} core)
     auvmpc_sim_library_for(${real} sim)

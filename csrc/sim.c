@@ -124,15 +124,28 @@ static int command_in_bounds(const auvmpc_model *m, const auvmpc_real in[AUVMPC_
            in[1] <= m->p.delta2_max && in[2] >= m->p.delta4_min && in[2] <= m->p.delta4_max;
 }
 
-/* Advances the plant over one control period with the command held. */
+/* Advances the plant over one control period with the command held, or, in a world, with
+ * what the actuators deliver in each sub-step (sim_world.c). */
 static auvmpc_status advance_plant(const auvmpc_model *model, const auvmpc_sim_settings *c,
+                                   const auvmpc_sim_world_settings *world,
+                                   auvmpc_sim_world_state *world_state,
                                    const auvmpc_real in[AUVMPC_NU], auvmpc_real dt,
                                    auvmpc_real x[AUVMPC_NX])
 {
     const auvmpc_real h = dt / (auvmpc_real)c->plant_substeps;
     int k;
     for (k = 0; k < c->plant_substeps; ++k) {
-        const auvmpc_status s = auvmpc_model_plant_rk4_step(model, x, in, &c->current, h, x);
+        auvmpc_real delivered[AUVMPC_NU];
+        const auvmpc_real *applied = in;
+        auvmpc_status s;
+        if (world != NULL) {
+            s = auvmpc_sim_world_actuate(world, world_state, in, h, delivered);
+            if (s != AUVMPC_STATUS_OK) {
+                return s;
+            }
+            applied = delivered;
+        }
+        s = auvmpc_model_plant_rk4_step(model, x, applied, &c->current, h, x);
         if (s != AUVMPC_STATUS_OK) {
             return s;
         }
@@ -140,11 +153,14 @@ static auvmpc_status advance_plant(const auvmpc_model *model, const auvmpc_sim_s
     return AUVMPC_STATUS_OK;
 }
 
-auvmpc_status auvmpc_sim_run(auvmpc_autopilot *autopilot, const auvmpc_model *model,
-                             const auvmpc_sim_settings *settings, auvmpc_sim_sample *samples,
-                             int capacity, auvmpc_sim_result *result)
+/* The closed loop; @p world NULL: the ideal world. */
+static auvmpc_status run(auvmpc_autopilot *autopilot, const auvmpc_model *model,
+                         const auvmpc_sim_settings *settings,
+                         const auvmpc_sim_world_settings *world, auvmpc_sim_sample *samples,
+                         int capacity, auvmpc_sim_result *result)
 {
     auvmpc_sim_result res;
+    auvmpc_sim_world_state world_state;
     auvmpc_real x[AUVMPC_NX];
     auvmpc_real dt;
     auvmpc_status status;
@@ -155,6 +171,16 @@ auvmpc_status auvmpc_sim_run(auvmpc_autopilot *autopilot, const auvmpc_model *mo
     status = auvmpc_sim_steps(autopilot, settings, &steps);
     if (status != AUVMPC_STATUS_OK) {
         return status;
+    }
+    memset(&world_state, 0, sizeof world_state);
+    if (world != NULL) {
+        status = auvmpc_sim_world_start(world, &world_state);
+        if (status != AUVMPC_STATUS_OK) {
+            return status;
+        }
+        if (world->raw_sensors) {
+            return AUVMPC_STATUS_OUT_OF_DOMAIN; /* no navigation filter to feed them to yet */
+        }
     }
     if (samples != NULL && capacity < steps) {
         return AUVMPC_STATUS_BUFFER_TOO_SMALL;
@@ -172,6 +198,9 @@ auvmpc_status auvmpc_sim_run(auvmpc_autopilot *autopilot, const auvmpc_model *mo
         double t0, t1;
         int code;
         measure(settings, x, &m);
+        if (world != NULL) {
+            (void)auvmpc_sim_world_measure(world, &world_state, &m);
+        }
         t0 = wall_time_us();
         status = auvmpc_autopilot_step(autopilot, t, &m, &out);
         t1 = wall_time_us();
@@ -190,7 +219,8 @@ auvmpc_status auvmpc_sim_run(auvmpc_autopilot *autopilot, const auvmpc_model *mo
             record(x, t, &out, status, t1 - t0, &samples[k]);
             res.samples = k + 1;
         }
-        res.plant_status = advance_plant(model, settings, out.inputs, dt, x);
+        res.plant_status = advance_plant(model, settings, world, &world_state, out.inputs, dt,
+                                         x);
         res.end_time = t + dt;
         if (res.plant_status != AUVMPC_STATUS_OK) {
             ++res.non_finite;
@@ -205,4 +235,20 @@ auvmpc_status auvmpc_sim_run(auvmpc_autopilot *autopilot, const auvmpc_model *mo
     }
     *result = res;
     return AUVMPC_STATUS_OK;
+}
+
+auvmpc_status auvmpc_sim_run(auvmpc_autopilot *autopilot, const auvmpc_model *model,
+                             const auvmpc_sim_settings *settings, auvmpc_sim_sample *samples,
+                             int capacity, auvmpc_sim_result *result)
+{
+    return run(autopilot, model, settings, NULL, samples, capacity, result);
+}
+
+auvmpc_status auvmpc_sim_run_world(auvmpc_autopilot *autopilot, const auvmpc_model *plant,
+                                   const auvmpc_sim_settings *settings,
+                                   const auvmpc_sim_world_settings *world,
+                                   auvmpc_sim_sample *samples, int capacity,
+                                   auvmpc_sim_result *result)
+{
+    return run(autopilot, plant, settings, world, samples, capacity, result);
 }

@@ -91,6 +91,131 @@ auvmpc_status auvmpc_sim_run(auvmpc_autopilot *autopilot, const auvmpc_model *mo
 auvmpc_status auvmpc_sim_steps(const auvmpc_autopilot *autopilot, const auvmpc_sim_settings *settings,
                                int *steps);
 
+/* ---- The world around the controller: plant mismatch, actuators, measurement error ------------
+ *
+ * auvmpc_sim_run flies an ideal world: the plant receives the command itself and the autopilot
+ * the plant's exact state. auvmpc_sim_run_world puts a world between them (docs/WORLD_AND_CAMPAIGN.md):
+ *
+ *   command -> first-order lag (tau, integrated exactly per plant sub-step h:
+ *              y += (1 - exp(-h/tau)) (u - y)) -> rudder rate limit (|dy| <= rate h per sub-step)
+ *           -> thrust gain -> plant, held over the RK4 sub-step;
+ *   plant state -> white Gaussian noise on x, y, psi, u, v, r (and on the DVL water track, with the
+ *              velocity sigma, drawn independently), redrawn every control period -> autopilot.
+ *
+ * The plant mismatch itself is the plant model passed to the run (the caller builds it from scaled
+ * parameters); the thrust gain lives here. The actuators start at the first command (the vehicle
+ * is assumed to be running steadily at the start). Random numbers come from auvmpc_sim_rng, seeded
+ * from the settings: no global state, no rand(); the integer stream is the same in float and
+ * double builds and a Gaussian sample is computed from it in double and then rounded to
+ * auvmpc_real, so the same seed gives the same run, bit for bit, in each real type.
+ * A world with every field at its default (auvmpc_sim_world_settings_default) flies exactly as
+ * auvmpc_sim_run. The raw sensors (auvmpc_sim_world_sense) are generated for the navigation
+ * filter to come; the run loop does not feed them to the autopilot yet and refuses
+ * raw_sensors = 1 (OUT_OF_DOMAIN). */
+
+/** A small seeded generator: splitmix64 (Steele, Lea and Flood 2014) on a 64-bit state. */
+typedef struct auvmpc_sim_rng {
+    unsigned long long state;
+} auvmpc_sim_rng;
+
+/** What the world does; fill with auvmpc_sim_world_settings_default(). Sigmas and lags >= 0. */
+typedef struct auvmpc_sim_world_settings {
+    auvmpc_real thrust_gain;     /**< plant thrust per newton commanded (> 0; 1: exact) */
+    auvmpc_real rudder_rate;     /**< rate limit of each rudder, rad/s (> 0), or 0: none */
+    auvmpc_real rudder_tau;      /**< first-order lag of each rudder, s; 0: none */
+    auvmpc_real thrust_tau;      /**< first-order lag of the thrust, s; 0: none */
+    auvmpc_real noise_position;  /**< sigma on x and y the autopilot receives, m */
+    auvmpc_real noise_heading;   /**< sigma on psi, rad */
+    auvmpc_real noise_velocity;  /**< sigma on u, v (over ground) and on the water track, m/s */
+    auvmpc_real noise_yaw_rate;  /**< sigma on r, rad/s */
+    auvmpc_real fix_sigma;       /**< raw position fix: sigma per axis, m */
+    auvmpc_real fix_period;      /**< s between fixes (> 0 when raw_sensors) */
+    auvmpc_real fix_dropout;     /**< probability that a fix is lost, [0, 1] */
+    auvmpc_real heading_sigma;   /**< compass sigma, rad */
+    auvmpc_real heading_bias;    /**< compass constant bias, rad */
+    auvmpc_real gyro_sigma;      /**< gyro sigma, rad/s */
+    auvmpc_real dvl_sigma;       /**< DVL bottom and water track sigma per axis, m/s */
+    int raw_sensors;             /**< 1: raw sensors instead of state noise (not both) */
+    unsigned long long seed;     /**< seed of every random draw of the run */
+} auvmpc_sim_world_settings;
+
+/** The world's state during a run: caller-owned (auvmpc_sim_run_world keeps its own). */
+typedef struct auvmpc_sim_world_state {
+    auvmpc_real actuators[AUVMPC_NU]; /**< delivered thrust (before the gain) and rudders */
+    auvmpc_real fix_timer;            /**< s until the next raw position fix */
+    auvmpc_sim_rng rng;
+    int started;                      /**< 0 until the first command set the actuators */
+    int fixes;                        /**< raw position fixes due so far */
+    int dropouts;                     /**< of which lost */
+} auvmpc_sim_world_state;
+
+/** One set of raw sensor readings (auvmpc_sim_world_sense). */
+typedef struct auvmpc_sim_raw {
+    auvmpc_real position[2];        /**< x, y fix, m (valid when position_valid) */
+    auvmpc_real heading;            /**< compass, rad */
+    auvmpc_real yaw_rate;           /**< gyro, rad/s */
+    auvmpc_real bottom_velocity[2]; /**< DVL bottom track u, v over ground, m/s */
+    auvmpc_real water_velocity[2];  /**< DVL water track u_r, v_r, m/s */
+    int position_valid;             /**< 1: a fix arrived in this period */
+    int position_due;               /**< 1: a fix was due (arrived or lost) */
+} auvmpc_sim_raw;
+
+/** Seeds @p rng (any seed, 0 included). */
+auvmpc_status auvmpc_sim_rng_seed(auvmpc_sim_rng *rng, unsigned long long seed);
+
+/** Next 64-bit integer of the stream. */
+auvmpc_status auvmpc_sim_rng_next(auvmpc_sim_rng *rng, unsigned long long *value);
+
+/** Uniform in (0, 1): ((next >> 11) + 0.5) 2^-53 in double, rounded to auvmpc_real (clamped
+ *  inside (0, 1) in float). One integer draw. */
+auvmpc_status auvmpc_sim_rng_uniform(auvmpc_sim_rng *rng, auvmpc_real *value);
+
+/** Standard normal by Box-Muller, sqrt(-2 ln u1) cos(2 pi u2) in double from two integer draws
+ *  (u1, u2 as in auvmpc_sim_rng_uniform), rounded to auvmpc_real. */
+auvmpc_status auvmpc_sim_rng_normal(auvmpc_sim_rng *rng, auvmpc_real *value);
+
+/** The ideal world: thrust gain 1, no lags, no rate limit, no noise, no raw sensors, seed 0. */
+auvmpc_status auvmpc_sim_world_settings_default(auvmpc_sim_world_settings *settings);
+
+/** Checks @p settings: finite; thrust_gain > 0; rates, lags and sigmas >= 0; dropout in [0, 1];
+ *  fix_period > 0 when raw_sensors; raw_sensors 0 or 1 and no state noise with it. */
+auvmpc_status auvmpc_sim_world_validate(const auvmpc_sim_world_settings *settings);
+
+/** Starts a world: seeds the generator from settings->seed, actuators unset, fix due now. */
+auvmpc_status auvmpc_sim_world_start(const auvmpc_sim_world_settings *settings,
+                                     auvmpc_sim_world_state *state);
+
+/** Advances the actuators by @p h (> 0) toward @p command and writes what the plant receives
+ *  over that sub-step: [thrust_gain * thrust, delta2, delta4]. The first call sets the
+ *  actuators to the command. */
+auvmpc_status auvmpc_sim_world_actuate(const auvmpc_sim_world_settings *settings,
+                                       auvmpc_sim_world_state *state,
+                                       const auvmpc_real command[AUVMPC_NU], auvmpc_real h,
+                                       auvmpc_real plant_inputs[AUVMPC_NU]);
+
+/** Adds the state noise to @p measurement in place (draws x, y, psi, u, v, r, then the two
+ *  water-track components when the measurement has them). No draw when every sigma is 0. */
+auvmpc_status auvmpc_sim_world_measure(const auvmpc_sim_world_settings *settings,
+                                       auvmpc_sim_world_state *state,
+                                       auvmpc_autopilot_measurement *measurement);
+
+/** The raw sensors over one control period @p dt (> 0) for the plant state @p x and its true
+ *  water track @p water_velocity: a position fix when its timer runs out (lost with probability
+ *  fix_dropout), compass with bias, gyro, DVL bottom and water track. */
+auvmpc_status auvmpc_sim_world_sense(const auvmpc_sim_world_settings *settings,
+                                     auvmpc_sim_world_state *state, const auvmpc_real x[AUVMPC_NX],
+                                     const auvmpc_real water_velocity[2], auvmpc_real dt,
+                                     auvmpc_sim_raw *raw);
+
+/** auvmpc_sim_run in the world @p world (NULL: the ideal world, the same as auvmpc_sim_run).
+ *  @p plant is the plant's model (for a model mismatch, built from other parameters than the
+ *  autopilot's). */
+auvmpc_status auvmpc_sim_run_world(auvmpc_autopilot *autopilot, const auvmpc_model *plant,
+                                   const auvmpc_sim_settings *settings,
+                                   const auvmpc_sim_world_settings *world,
+                                   auvmpc_sim_sample *samples, int capacity,
+                                   auvmpc_sim_result *result);
+
 #ifdef __cplusplus
 }
 #endif
