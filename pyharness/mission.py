@@ -89,7 +89,9 @@ SCHEDULE_SPAN_MAX = 1.0e7
 """s, AUVMPC_SCHEDULE_SPAN_MAX: the longest schedule period the scheduler accepts."""
 
 TOP_LEVEL_FIELDS = ("name", "description", "acceptance_radius", "current", "initial_state",
-                    "waypoints", "duration", "model", "controller")
+                    "waypoints", "duration", "model", "controller",
+                    # the world (docs/WORLD_AND_CAMPAIGN.md, pyharness.world)
+                    "plant", "actuators", "sensors", "navigation")
 TOP_LEVEL_REQUIRED = ("name", "waypoints")
 CURRENT_FIELDS = ("speed", "direction_deg")
 INITIAL_STATE_FIELDS = ("x", "y", "psi_deg", "u", "v", "r")
@@ -156,6 +158,7 @@ class Mission:
     duration: float                # s simulated from waypoints[0].t
     model: Union[str, dict[str, Any]]  # a data-file name or an inline parameter object
     controller: dict[str, Any] = field(default_factory=dict)  # validated overrides
+    world: Any = None  # pyharness.world.World: plant, actuators, sensors, navigation
 
     @property
     def start_time(self) -> float:
@@ -325,14 +328,14 @@ class _Checker:
                 state[key] = self.number(f"initial_state.{key}", obj[key])
         return state
 
-    def model(self, value: Any) -> Union[str, dict[str, Any]]:
+    def model(self, value: Any, where: str = "model") -> Union[str, dict[str, Any]]:
         if isinstance(value, Mapping):
             return dict(value)
-        name = self.string("model", value)
+        name = self.string(where, value)
         stem = name[:-5] if name.endswith(".json") else name
         if model_file(name) is None or stem not in known_models():
             known = ", ".join(known_models()) or "none"
-            raise self.fail("model", f"unknown model {name!r}: no parameter file "
+            raise self.fail(where, f"unknown model {name!r}: no parameter file "
                             f"{name}.json in {paths.data_dir()} (known: {known})")
         return name
 
@@ -417,11 +420,13 @@ class _Checker:
                     else waypoints[-1].t - waypoints[0].t + DURATION_MARGIN)
         model = self.model(doc["model"]) if "model" in doc else DEFAULT_MODEL
         controller = self.controller(doc["controller"]) if "controller" in doc else {}
+        from pyharness import world as world_module
+        world = world_module.check(self, doc, model)
         return Mission(file=self.file, name=name, description=description,
                        acceptance_radius=radius, current_speed=speed,
                        current_direction_deg=direction, has_current=has_current,
                        initial_state=state, waypoints=waypoints, duration=duration,
-                       model=model, controller=controller)
+                       model=model, controller=controller, world=world)
 
 
 # ---- models ------------------------------------------------------------------------------------

@@ -159,7 +159,17 @@ def result(run: Run) -> dict[str, Any]:
         "non_finite": run.non_finite,
         "non_finite_samples": {name: len(ts) for name, ts in bad.items()},
         "settings": run.settings,
+        # docs/WORLD_AND_CAMPAIGN.md: rudder, weave, heading_overshoot_deg, world
+        **_world_fields(run),
     })
+
+
+def _world_fields(run: Run) -> dict[str, Any]:
+    from pyharness import world
+    fields = world.metrics(run)
+    flown = run.mission.world if run.mission.world is not None else world.World()
+    fields["world"] = flown.describe()
+    return fields
 
 
 # ---- text report -------------------------------------------------------------------------------

@@ -105,6 +105,8 @@ class Prepared:
     waypoints: Any    # auvmpc_guidance_waypoint[]
     sim_settings: Any       # auvmpc_sim_settings *
     steps: int        # samples the run needs at most
+    plant: Any = None           # auvmpc_model * of the plant when the world has its own
+    world_settings: Any = None  # auvmpc_sim_world_settings * when the mission gives a world
 
     @property
     def real(self) -> str:
@@ -262,6 +264,8 @@ def prepare(mission: Mission, guidance: str, preset: str, real: str = "double") 
     waypoints = native.ffi.new("auvmpc_guidance_waypoint[]", [
         {"x": w.x, "y": w.y, "t": w.t} for w in mission.waypoints])
     sim_settings = _sim_settings(native, mission)
+    _check_against_the_model(native, mission, model, settings)
+    plant, world_settings = _world(native, mission)
     probe = native.ffi.new("auvmpc_autopilot *")
     status = native.status("auvmpc_autopilot_init", probe, model, settings, waypoints,
                            len(mission.waypoints))
@@ -275,7 +279,49 @@ def prepare(mission: Mission, guidance: str, preset: str, real: str = "double") 
                            f"(auvmpc_sim_steps: {native.status_name(status)})")
     return Prepared(mission=mission, guidance=guidance, preset=preset, native=native,
                     model=model, settings=settings, waypoints=waypoints, sim_settings=sim_settings,
-                    steps=int(steps[0]))
+                    steps=int(steps[0]), plant=plant, world_settings=world_settings)
+
+
+INITIAL_SPEED_MARGIN = 1.5
+"""An initial |u| or |v| may exceed the model's steady speed at full thrust by this factor."""
+
+
+def _check_against_the_model(native: Native, mission: Mission, model: Any,
+                             settings: Any) -> None:
+    """Fields that are numbers of the right kind but meaningless for the vehicle: an initial
+    speed the vehicle cannot reach, a horizon shorter than the period its command is held."""
+    speed = native.ffi.new("auvmpc_real *")
+    native.call("auvmpc_model_steady_surge_speed", model, model.p.F_T_max, speed)
+    limit = INITIAL_SPEED_MARGIN * float(speed[0])
+    for key in ("u", "v"):
+        value = mission.initial_state[key]
+        if not abs(value) <= limit:
+            raise MissionError(mission.file, f"initial_state.{key}", f"|{key}| must be at most "
+                               f"{limit:.3g} m/s ({INITIAL_SPEED_MARGIN:g} x the model's steady "
+                               f"speed at full thrust, {float(speed[0]):.3g} m/s), got {value:g}")
+    period = float(settings.solver.sampling_time)
+    horizon = float(settings.solver.horizon)
+    if horizon < period * (1.0 - 1e-6):
+        raise MissionError(mission.file, "controller.horizon", f"must be at least the control "
+                           f"period, {period:g} s (the time each command is held: a shorter "
+                           f"horizon predicts nothing of the vehicle's response; 0.01 s flew "
+                           f"Table 2 118 s late, 1e-6 s never completed it), got {horizon:g}")
+
+
+def _world(native: Native, mission: Mission) -> tuple[Any, Any]:
+    """(plant, world settings) of the mission's world; (None, None) without world fields, so that
+    such a mission flies through auvmpc_sim_run exactly as before."""
+    from pyharness import world as world_module
+    world = mission.world
+    if world is None or not world.given:
+        return None, None
+    plant = world_module.plant_model(native, mission)
+    settings = world_module.world_settings(native, world)
+    status = native.status("auvmpc_sim_world_validate", settings)
+    if status != native.lib.AUVMPC_STATUS_OK:
+        raise MissionError(mission.file, "sensors", "world rejected by the library "
+                           f"(auvmpc_sim_world_validate: {native.status_name(status)})")
+    return plant, settings
 
 
 # ---- running -----------------------------------------------------------------------------------
@@ -289,8 +335,12 @@ def execute(prepared: Prepared) -> Run:
     samples = ffi.new("auvmpc_sim_sample[]", prepared.steps)
     result = ffi.new("auvmpc_sim_result *")
     start = time.perf_counter()
-    native.call("auvmpc_sim_run", autopilot, prepared.model, prepared.sim_settings, samples,
-                prepared.steps, result)
+    if prepared.world_settings is None:
+        native.call("auvmpc_sim_run", autopilot, prepared.model, prepared.sim_settings, samples,
+                    prepared.steps, result)
+    else:
+        native.call("auvmpc_sim_run_world", autopilot, prepared.plant, prepared.sim_settings,
+                    prepared.world_settings, samples, prepared.steps, result)
     wall_s = time.perf_counter() - start
 
     count = int(result.samples)
