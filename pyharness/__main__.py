@@ -17,6 +17,7 @@ from pyharness.params import ParameterError
 COMMANDS: dict[str, str] = {
     "model-demo": "pyharness.cli_model_demo",
     "mission": "pyharness.cli_mission",
+    "campaign": "pyharness.cli_campaign",
 }
 """Command name -> module implementing it (imported when the parser is built)."""
 

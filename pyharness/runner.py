@@ -325,8 +325,10 @@ def _world(native: Native, mission: Mission) -> tuple[Any, Any]:
 
 
 # ---- running -----------------------------------------------------------------------------------
-def execute(prepared: Prepared) -> Run:
-    """Initialises a fresh autopilot and flies the whole mission in one ``auvmpc_sim_run``."""
+def execute(prepared: Prepared, rpm: bool = True) -> Run:
+    """Initialises a fresh autopilot and flies the whole mission in one ``auvmpc_sim_run``.
+    @p rpm False leaves out ``data["rpm"]`` (one library call per sample: campaigns, whose
+    results do not use it, skip it)."""
     native, mission = prepared.native, prepared.mission
     ffi, lib = native.ffi, native.lib
     autopilot = ffi.new("auvmpc_autopilot *")  # ~24 kB: on the heap, never on a stack
@@ -346,12 +348,13 @@ def execute(prepared: Prepared) -> Run:
     count = int(result.samples)
     raw = np.frombuffer(ffi.buffer(samples), dtype=_sample_dtype(native), count=count)
     data = {name: np.array(raw[name]) for name in raw.dtype.names}
-    rev = ffi.new("auvmpc_real *")
-    rpm = np.empty(count, dtype=native.np_dtype)
-    for k, thrust in enumerate(data["inputs"][:, 0].tolist()):
-        native.call("auvmpc_model_propeller_speed", prepared.model, thrust, rev)
-        rpm[k] = rev[0] * 60.0
-    data["rpm"] = rpm
+    if rpm:
+        rev = ffi.new("auvmpc_real *")
+        speeds = np.empty(count, dtype=native.np_dtype)
+        for k, thrust in enumerate(data["inputs"][:, 0].tolist()):
+            native.call("auvmpc_model_propeller_speed", prepared.model, thrust, rev)
+            speeds[k] = rev[0] * 60.0
+        data["rpm"] = speeds
 
     arrivals = []
     reached, when, missed = ffi.new("int *"), ffi.new("auvmpc_real *"), ffi.new("int *")

@@ -1,0 +1,631 @@
+"""Monte-Carlo campaigns (docs/WORLD_AND_CAMPAIGN.md, "Campaign file"): every draw of the world
+for every mission x guidance x preset x real type, run locally on every core or on a Dask
+cluster, with the same results either way.
+
+Pieces, each usable on its own:
+
+``load_campaign(path)``
+    parses and checks the campaign file; a breach raises :class:`CampaignError`
+    ("FILE: FIELD: RULE"), and every run's mission (the mission file with ``base`` and the
+    draw's ``vary`` values written into it) is checked by the mission checker before anything
+    runs (a bad world field names the campaign, the field and the rule).
+``draw_world(campaign, mission, draw)``
+    the values of draw ``draw``: each vary field from its own generator seeded by
+    ``SeedSequence([seed, draw, crc32(field)])``, the sensors' seed from
+    ``SeedSequence([seed, draw])`` unless ``base`` sets it. A draw depends on (seed, draw) and the
+    field only: not on the order of the runs, the other draws, the other fields, the machine or
+    the process.
+``run_specs(campaign)``
+    one plain dict per run (mission document, guidance, preset, real, draw, the world drawn);
+``run_one(spec)``
+    a pure function of the spec: validates, flies the run in C and returns its record
+    (``runs.jsonl`` line: key, mission, guidance, preset, real, draw, world, result, timing);
+``execute(specs, ...)``
+    runs the specs in a local process pool (every core by default) or through
+    ``distributed.Client(scheduler)``, calling back as runs finish;
+``summarise(campaign, records)``
+    summary.json's object, from the records sorted by key (so it is the same whatever the
+    order the runs finished in).
+
+Writing the outputs (runs.jsonl, summary.json, report.txt, plots) is :func:`run_campaign`.
+"""
+
+from __future__ import annotations
+
+import copy
+import json
+import math
+import os
+import sys
+import time
+import zlib
+from collections.abc import Callable, Iterable, Mapping, Sequence
+from dataclasses import dataclass
+from pathlib import Path
+from typing import Any, Optional
+
+import numpy as np
+
+from pyharness import paths
+from pyharness.mission import GUIDANCE_LAWS, PRESETS, MissionError, parse_mission
+
+CAMPAIGN_FIELDS = ("name", "description", "missions", "guidance", "preset", "real", "draws",
+                   "seed", "base", "vary")
+CAMPAIGN_REQUIRED = ("name", "missions", "draws", "seed")
+REAL_TYPES = ("double", "float")
+DISTRIBUTIONS = ("uniform", "normal", "choice")
+VARY_ROOTS = ("plant", "actuators", "sensors", "navigation", "current", "initial_state")
+"""First component of a vary path: the world fields and the mission's current and initial
+state."""
+DRAWS_MAX = 1_000_000
+SCALE_ALL = "plant.scale.*"
+METRICS = ("lag.max_abs", "lag.rms", "cross_track.rms", "rudder.rate_rms_deg_s",
+           "rudder.straight_rms_deg", "heading_overshoot_deg.max")
+TIMING_KEYS = ("wall_s",)
+
+
+class CampaignError(ValueError):
+    """A campaign file breaks a rule; ``str()`` is ``"<file>: <field>: <rule>"``."""
+
+    def __init__(self, file: str, field_path: str, rule: str) -> None:
+        super().__init__(f"{file}: {field_path}: {rule}")
+        self.file = file
+        self.field = field_path
+        self.rule = rule
+
+
+@dataclass(frozen=True)
+class MissionEntry:
+    name: str                 # the mission's name (its "name" field)
+    file: str                 # the file it was read from
+    document: dict[str, Any]  # the parsed mission file
+
+
+@dataclass(frozen=True)
+class Campaign:
+    file: str
+    name: str
+    description: str
+    missions: tuple[MissionEntry, ...]
+    guidance: tuple[str, ...]
+    preset: tuple[str, ...]
+    real: tuple[str, ...]
+    draws: int
+    seed: int
+    base: dict[str, Any]
+    vary: dict[str, tuple[str, tuple[Any, ...]]]  # path -> (distribution, parameters)
+
+
+# ---- reading -----------------------------------------------------------------------------------
+def resolve_mission(entry: str, campaign_dir: Path) -> Optional[Path]:
+    """A mission file relative to the campaign file, else a mission shipped with the project
+    (``<data dir>/<name>.json``)."""
+    candidate = (campaign_dir / entry)
+    if candidate.is_file():
+        return candidate
+    stem = entry[:-5] if entry.endswith(".json") else entry
+    if stem and "/" not in stem and "\\" not in stem and not stem.startswith("."):
+        shipped = paths.data_dir() / f"{stem}.json"
+        if shipped.is_file():
+            return shipped
+    return None
+
+
+def _strings(fail: Callable[[str, str], CampaignError], where: str, value: Any,
+             choices: Optional[Sequence[str]] = None) -> tuple[str, ...]:
+    if not isinstance(value, list) or not value:
+        raise fail(where, "must be a non-empty array of strings")
+    for i, item in enumerate(value):
+        if not isinstance(item, str):
+            raise fail(f"{where}[{i}]", f"must be a string, not {item!r}")
+        if choices is not None and item not in choices:
+            raise fail(f"{where}[{i}]", f"must be one of {', '.join(map(repr, choices))}, "
+                       f"not {item!r}")
+    if len(set(value)) != len(value):
+        raise fail(where, "an entry is given twice")
+    return tuple(value)
+
+
+def _number(fail: Callable[[str, str], CampaignError], where: str, value: Any) -> float:
+    if isinstance(value, bool) or not isinstance(value, (int, float)) or \
+            not math.isfinite(float(value)):
+        raise fail(where, f"must be a finite number, not {value!r}")
+    return float(value)
+
+
+def _distribution(fail: Callable[[str, str], CampaignError], where: str,
+                  value: Any) -> tuple[str, tuple[Any, ...]]:
+    if not isinstance(value, Mapping) or len(value) != 1:
+        raise fail(where, "must be an object with exactly one of "
+                   f"{', '.join(DISTRIBUTIONS)}, e.g. {{\"uniform\": [0.8, 1.2]}}")
+    (kind, params), = value.items()
+    at = f"{where}.{kind}"
+    if kind not in DISTRIBUTIONS:
+        raise fail(at, f"unknown distribution (known: {', '.join(DISTRIBUTIONS)})")
+    if not isinstance(params, list):
+        raise fail(at, "must be an array")
+    if kind == "choice":
+        if not params:
+            raise fail(at, "must list at least one value")
+        return kind, tuple(params)
+    if len(params) != 2:
+        raise fail(at, "must be [lo, hi]" if kind == "uniform" else "must be [mean, sigma]")
+    a, b = (_number(fail, f"{at}[{i}]", v) for i, v in enumerate(params))
+    if kind == "uniform" and not a <= b:
+        raise fail(at, f"lo must be <= hi (got [{a:g}, {b:g}])")
+    if kind == "normal" and b < 0.0:
+        raise fail(f"{at}[1]", f"sigma must be >= 0 (got {b:g})")
+    return kind, (a, b)
+
+
+def parse_campaign(document: Any, file: str, campaign_dir: Path) -> Campaign:
+    """Checks a parsed campaign document (see the module doc)."""
+    def fail(where: str, rule: str) -> CampaignError:
+        return CampaignError(file, where, rule)
+
+    if not isinstance(document, Mapping):
+        raise fail("(top level)", "must be an object")
+    for key in document:
+        if key not in CAMPAIGN_FIELDS:
+            raise fail(key, f"unknown field (known: {', '.join(CAMPAIGN_FIELDS)})")
+    for key in CAMPAIGN_REQUIRED:
+        if key not in document:
+            raise fail(key, "missing required field")
+    name = document["name"]
+    if not isinstance(name, str) or not name.strip():
+        raise fail("name", "must be a non-empty string")
+    description = document.get("description", "")
+    if not isinstance(description, str):
+        raise fail("description", "must be a string")
+    entries = _strings(fail, "missions", document["missions"])
+    missions = []
+    for i, entry in enumerate(entries):
+        path = resolve_mission(entry, campaign_dir)
+        if path is None:
+            raise fail(f"missions[{i}]", f"no mission file {entry!r} relative to {campaign_dir} "
+                       f"and no shipped mission of that name in {paths.data_dir()}")
+        try:
+            doc = json.loads(path.read_text())
+        except (OSError, ValueError) as exc:
+            raise fail(f"missions[{i}]", f"cannot read {path}: {exc}") from None
+        if not isinstance(doc, dict) or "waypoints" not in doc:
+            raise fail(f"missions[{i}]", f"{path} is not a mission file (no waypoints)")
+        missions.append(MissionEntry(name=str(doc.get("name", path.stem)), file=str(path),
+                                     document=doc))
+    if len({m.name for m in missions}) != len(missions):
+        raise fail("missions", "two missions have the same name")
+    guidance = _strings(fail, "guidance", document.get("guidance", ["los"]), GUIDANCE_LAWS)
+    preset = _strings(fail, "preset", document.get("preset", ["default"]), PRESETS)
+    real = _strings(fail, "real", document.get("real", ["double"]), REAL_TYPES)
+    draws = document["draws"]
+    if isinstance(draws, bool) or not isinstance(draws, int) or not 1 <= draws <= DRAWS_MAX:
+        raise fail("draws", f"must be an integer in 1..{DRAWS_MAX}, not {draws!r}")
+    seed = document["seed"]
+    if isinstance(seed, bool) or not isinstance(seed, int) or not 0 <= seed < 2 ** 63:
+        raise fail("seed", f"must be an integer in 0..2^63-1, not {seed!r}")
+    base = document.get("base", {})
+    if not isinstance(base, Mapping):
+        raise fail("base", "must be an object of mission-file world fields")
+    for key in base:
+        if key not in VARY_ROOTS:
+            raise fail(f"base.{key}", f"not a world field (known: {', '.join(VARY_ROOTS)})")
+    vary_doc = document.get("vary", {})
+    if not isinstance(vary_doc, Mapping):
+        raise fail("vary", "must be an object of dotted field paths")
+    vary = {}
+    for key, value in vary_doc.items():
+        parts = key.split(".")
+        if parts[0] not in VARY_ROOTS or len(parts) < 2 or not all(parts):
+            raise fail(f"vary.{key}", f"must be a dotted path into one of "
+                       f"{', '.join(VARY_ROOTS)} (e.g. plant.scale.D_quad)")
+        if "*" in key and key != SCALE_ALL:
+            raise fail(f"vary.{key}", f"only {SCALE_ALL} may use '*'")
+        vary[key] = _distribution(fail, f"vary.{key}", value)
+    return Campaign(file=file, name=name, description=description, missions=tuple(missions),
+                    guidance=guidance, preset=preset, real=real, draws=draws, seed=seed,
+                    base=copy.deepcopy(dict(base)), vary=vary)
+
+
+def load_campaign(path: str | Path, check_runs: bool = True) -> Campaign:
+    """Reads and checks a campaign file; with @p check_runs every run's mission is checked too
+    (so a bad world field is refused before anything runs)."""
+    file = str(path)
+    try:
+        document = json.loads(Path(path).read_text())
+    except FileNotFoundError:
+        raise CampaignError(file, "(file)", "file not found") from None
+    except (OSError, ValueError) as exc:
+        raise CampaignError(file, "(file)", f"cannot be read as JSON: {exc}") from None
+    campaign = parse_campaign(document, file, Path(path).resolve().parent)
+    if check_runs:
+        for entry in campaign.missions:
+            for draw in range(campaign.draws):
+                check_mission(campaign, entry, draw)
+    return campaign
+
+
+# ---- drawing -----------------------------------------------------------------------------------
+def field_stream(seed: int, draw: int, field_path: str) -> np.random.Generator:
+    """The generator of one vary field of one draw: (seed, draw, field) and nothing else."""
+    return np.random.default_rng(np.random.SeedSequence(
+        [seed, draw, zlib.crc32(field_path.encode("utf-8"))]))
+
+
+def sensor_seed(seed: int, draw: int) -> int:
+    """The 64-bit sensors.seed of draw @p draw."""
+    words = np.random.SeedSequence([seed, draw]).generate_state(2, np.uint32)
+    return int(words[0]) | (int(words[1]) << 32)
+
+
+def _sample(rng: np.random.Generator, kind: str, params: tuple[Any, ...]) -> Any:
+    if kind == "uniform":
+        return float(rng.uniform(params[0], params[1]))
+    if kind == "normal":
+        return float(rng.normal(params[0], params[1]))
+    return copy.deepcopy(params[int(rng.integers(len(params)))])
+
+
+def scale_names(entry: MissionEntry, base: Mapping[str, Any]) -> list[str]:
+    """The coefficients plant.scale.* draws: those of the plant's parameter file."""
+    from pyharness import world
+    plant = base.get("plant", {}) if isinstance(base.get("plant"), Mapping) else {}
+    source = plant.get("model", entry.document.get("model", "c_auv4_surrogate"))
+    return world.coefficient_names(source)
+
+
+def draw_world(campaign: Campaign, entry: MissionEntry, draw: int) -> dict[str, Any]:
+    """{dotted path: value} of draw @p draw (sorted by path), sensors.seed included."""
+    values: dict[str, Any] = {}
+    for path, (kind, params) in campaign.vary.items():
+        if path == SCALE_ALL:
+            for name in scale_names(entry, campaign.base):
+                full = f"plant.scale.{name}"
+                if full not in campaign.vary:  # an explicit entry wins
+                    values[full] = _sample(field_stream(campaign.seed, draw, full), kind, params)
+        else:
+            values[path] = _sample(field_stream(campaign.seed, draw, path), kind, params)
+    sensors = campaign.base.get("sensors")
+    if "sensors.seed" not in values and not (isinstance(sensors, Mapping) and "seed" in sensors):
+        values["sensors.seed"] = sensor_seed(campaign.seed, draw)
+    return dict(sorted(values.items()))
+
+
+def _merge(target: dict[str, Any], source: Mapping[str, Any]) -> None:
+    for key, value in source.items():
+        if isinstance(value, Mapping) and isinstance(target.get(key), dict):
+            _merge(target[key], value)
+        else:
+            target[key] = copy.deepcopy(value)
+
+
+def mission_document(campaign: Campaign, entry: MissionEntry,
+                     drawn: Mapping[str, Any]) -> dict[str, Any]:
+    """The mission file of one run: the mission, then base, then the drawn values."""
+    doc = copy.deepcopy(entry.document)
+    _merge(doc, campaign.base)
+    for path, value in drawn.items():
+        node = doc
+        parts = path.split(".")
+        for part in parts[:-1]:
+            child = node.get(part)
+            if not isinstance(child, dict):
+                child = {}
+                node[part] = child
+            node = child
+        node[parts[-1]] = value
+    return doc
+
+
+def check_mission(campaign: Campaign, entry: MissionEntry, draw: int) -> None:
+    """The mission checker on draw @p draw's mission; a breach is a CampaignError naming the
+    campaign file and the mission."""
+    drawn = draw_world(campaign, entry, draw)
+    doc = mission_document(campaign, entry, drawn)
+    try:
+        parse_mission(json.dumps(doc), f"{entry.file} (draw {draw})")
+    except MissionError as exc:
+        top = exc.field.split(".")[0].split("[")[0]
+        if any(exc.field == p or exc.field.startswith(p + ".") for p in drawn):
+            origin = "vary." + exc.field
+        elif top in campaign.base:
+            origin = "base." + exc.field
+        else:
+            origin = f"missions ({entry.file}): {exc.field}"
+        raise CampaignError(campaign.file, origin, f"mission {entry.name}, draw {draw}: "
+                            f"{exc.field}: {exc.rule}") from None
+
+
+# ---- runs --------------------------------------------------------------------------------------
+def run_key(mission: str, guidance: str, preset: str, real: str, draw: int) -> str:
+    return f"{mission}/{guidance}/{preset}/{real}/{draw:06d}"
+
+
+def run_specs(campaign: Campaign) -> list[dict[str, Any]]:
+    """Every run of the campaign, as plain (picklable, JSON-able) dicts, sorted by key."""
+    specs = []
+    for entry in campaign.missions:
+        for draw in range(campaign.draws):
+            drawn = draw_world(campaign, entry, draw)
+            doc = mission_document(campaign, entry, drawn)
+            for real in campaign.real:
+                for preset in campaign.preset:
+                    for law in campaign.guidance:
+                        specs.append({"key": run_key(entry.name, law, preset, real, draw),
+                                      "mission": entry.name, "file": entry.file,
+                                      "document": doc, "guidance": law, "preset": preset,
+                                      "real": real, "draw": draw, "world": drawn})
+    specs.sort(key=lambda s: s["key"])
+    return specs
+
+
+def fly_spec(spec: Mapping[str, Any]) -> Any:
+    """The :class:`pyharness.runner.Run` of a spec (for plots that need the samples)."""
+    from pyharness import runner
+    mission = parse_mission(json.dumps(spec["document"]), f"{spec['file']} (draw "
+                            f"{spec['draw']})")
+    return runner.execute(runner.prepare(mission, spec["guidance"], spec["preset"],
+                                         spec["real"]), rpm=False)
+
+
+def run_one(spec: Mapping[str, Any]) -> dict[str, Any]:
+    """One run: a pure function of @p spec (the same record on any machine or process, but for
+    the timing fields)."""
+    from pyharness import report
+    start = time.perf_counter()
+    run = fly_spec(spec)
+    result = report.result(run)
+    total = time.perf_counter() - start
+    return {"key": spec["key"], "mission": spec["mission"], "guidance": spec["guidance"],
+            "preset": spec["preset"], "real": spec["real"], "draw": spec["draw"],
+            "world": spec["world"], "result": result,
+            "timing": {"total_s": total, "c_s": run.wall_s, "pid": os.getpid()}}
+
+
+def comparable(record: Mapping[str, Any]) -> dict[str, Any]:
+    """@p record without what depends on the machine (timing, wall and step times)."""
+    out = copy.deepcopy(dict(record))
+    out.pop("timing", None)
+    result = out.get("result", {})
+    result.pop("wall_s", None)
+    solver = result.get("solver", {})
+    solver.pop("time_us", None)
+    return out
+
+
+def execute(specs: Sequence[Mapping[str, Any]], on_record: Callable[[dict[str, Any]], None],
+            scheduler: Optional[str] = None, workers: Optional[int] = None) -> None:
+    """Runs @p specs and calls @p on_record with each record as it finishes (in the caller's
+    process): on the Dask cluster at @p scheduler, else in a local pool of @p workers processes
+    (default: every core; 1: in this process)."""
+    if not specs:
+        return
+    if scheduler is not None:
+        from distributed import Client, as_completed
+        with Client(scheduler, timeout="30s") as client:
+            futures = client.map(run_one, list(specs), key=[f"auvmpc-run-{s['key']}"
+                                                          for s in specs], pure=False)
+            for future in as_completed(futures):
+                on_record(future.result())
+                future.release()
+        return
+    count = workers or os.cpu_count() or 1
+    if count == 1:
+        for spec in specs:
+            on_record(run_one(spec))
+        return
+    import concurrent.futures
+    import multiprocessing
+    context = multiprocessing.get_context("spawn")
+    with concurrent.futures.ProcessPoolExecutor(max_workers=count, mp_context=context) as pool:
+        futures = [pool.submit(run_one, spec) for spec in specs]
+        for future in concurrent.futures.as_completed(futures):
+            on_record(future.result())
+
+
+# ---- summary -----------------------------------------------------------------------------------
+def metric(result: Mapping[str, Any], name: str) -> Optional[float]:
+    """A dotted metric of a result ("lag.max_abs"), None if absent or null."""
+    value: Any = result
+    for part in name.split("."):
+        if not isinstance(value, Mapping) or part not in value:
+            return None
+        value = value[part]
+    return None if value is None or isinstance(value, bool) else float(value)
+
+
+def _stats(values: list[float]) -> dict[str, Optional[float]]:
+    if not values:
+        return {"median": None, "p90": None, "max": None}
+    array = np.asarray(values, dtype=np.float64)
+    return {"median": float(np.percentile(array, 50)), "p90": float(np.percentile(array, 90)),
+            "max": float(np.max(array))}
+
+
+def _troubled(result: Mapping[str, Any]) -> bool:
+    counts = dict(result.get("solver", {}).get("status", {}))
+    counts.update(result.get("step_status", {}))
+    return any(counts.get(name, 0) > 0 for name in ("recovered", "diverged"))
+
+
+def summarise(campaign: Campaign, records: Iterable[Mapping[str, Any]]) -> dict[str, Any]:
+    """summary.json's object (groups sorted by mission, guidance, preset, real)."""
+    ordered = sorted(records, key=lambda r: r["key"])
+    groups: dict[tuple[str, str, str, str], list[Mapping[str, Any]]] = {}
+    for record in ordered:
+        group = (record["mission"], record["guidance"], record["preset"], record["real"])
+        groups.setdefault(group, []).append(record)
+    out = []
+    for (mission, law, preset, real), members in sorted(groups.items()):
+        results = [m["result"] for m in members]
+        out.append({
+            "mission": mission, "guidance": law, "preset": preset, "real": real,
+            "runs": len(members),
+            "completed": sum(1 for r in results if r.get("completed")),
+            "weaves": sum(1 for r in results if r.get("weave")),
+            "recovered_or_diverged": sum(1 for r in results if _troubled(r)),
+            "metrics": {name: _stats([v for v in (metric(r, name) for r in results)
+                                      if v is not None]) for name in METRICS},
+            "worst": [{"draw": m["draw"], "lag.max_abs": metric(m["result"], "lag.max_abs")}
+                      for m in sorted(members, key=lambda m: (
+                          -(metric(m["result"], "lag.max_abs") or math.inf), m["draw"]))[:3]],
+        })
+    return {"campaign": campaign.name, "draws": campaign.draws, "seed": campaign.seed,
+            "file": campaign.file, "description": campaign.description,
+            "vary": {k: {kind: list(p)} for k, (kind, p) in campaign.vary.items()},
+            "base": campaign.base, "groups": out}
+
+
+def summary_table(summary: Mapping[str, Any]) -> list[str]:
+    """The per-group table of report.txt and the README."""
+    head = (f"{'group':<28} {'runs':>4} {'done':>4} {'weave':>5} {'rec/div':>7} "
+            f"{'max|lag| s med/p90/max':>23} {'lag rms p90':>11} {'xtrack rms p90':>14} "
+            f"{'rate rms p90':>12} {'straight p90':>12} {'overshoot max':>13}")
+    lines = [head, f"{'':<28} {'':>4} {'':>4} {'':>5} {'':>7} {'':>23} {'s':>11} {'m':>14} "
+                   f"{'deg/s':>12} {'deg':>12} {'deg':>13}", "-" * len(head)]
+
+    def f(value: Optional[float], fmt: str = ".2f") -> str:
+        return "-" if value is None else format(value, fmt)
+
+    for g in summary["groups"]:
+        m = g["metrics"]
+        lag = m["lag.max_abs"]
+        label = f"{g['mission']} {g['guidance'].upper()} {g['preset']} {g['real']}"
+        lines.append(
+            f"{label:<28} {g['runs']:>4} {g['completed']:>4} {g['weaves']:>5} "
+            f"{g['recovered_or_diverged']:>7} "
+            f"{f(lag['median']) + ' / ' + f(lag['p90']) + ' / ' + f(lag['max']):>23} "
+            f"{f(m['lag.rms']['p90']):>11} {f(m['cross_track.rms']['p90']):>14} "
+            f"{f(m['rudder.rate_rms_deg_s']['p90']):>12} "
+            f"{f(m['rudder.straight_rms_deg']['p90']):>12} "
+            f"{f(m['heading_overshoot_deg.max']['max'], '.1f'):>13}")
+    return lines
+
+
+def markdown_table(summary: Mapping[str, Any]) -> list[str]:
+    """The summary as a Markdown table (median / p90 / max of each metric)."""
+    def f(value: Optional[float]) -> str:
+        return "-" if value is None else f"{value:.2f}"
+
+    def trio(stats: Mapping[str, Optional[float]]) -> str:
+        return f"{f(stats['median'])} / {f(stats['p90'])} / {f(stats['max'])}"
+
+    lines = ["| guidance | runs | completed | weaves | rec./div. | max abs lag (s) | lag rms (s) "
+             "| cross-track rms (m) | rudder rate rms (deg/s) | straight rms (deg) "
+             "| overshoot max (deg) |",
+             "|---|---|---|---|---|---|---|---|---|---|---|"]
+    for g in summary["groups"]:
+        m = g["metrics"]
+        lines.append(f"| {g['guidance'].upper()} | {g['runs']} | {g['completed']} | "
+                     f"{g['weaves']} | {g['recovered_or_diverged']} | {trio(m['lag.max_abs'])} | "
+                     f"{trio(m['lag.rms'])} | {trio(m['cross_track.rms'])} | "
+                     f"{trio(m['rudder.rate_rms_deg_s'])} | "
+                     f"{trio(m['rudder.straight_rms_deg'])} | "
+                     f"{trio(m['heading_overshoot_deg.max'])} |")
+    return lines
+
+
+# ---- outputs -----------------------------------------------------------------------------------
+def read_records(path: Path) -> list[dict[str, Any]]:
+    """The records of a runs.jsonl (a line cut short by an interrupted run is ignored)."""
+    records = []
+    if not path.is_file():
+        return records
+    for line in path.read_text().splitlines():
+        try:
+            record = json.loads(line)
+        except ValueError:
+            continue
+        if isinstance(record, dict) and "key" in record and "result" in record:
+            records.append(record)
+    return records
+
+
+def _progress(total: int, initial: int) -> Any:
+    try:
+        from tqdm import tqdm
+    except ImportError:
+        return None
+    return tqdm(total=total, initial=initial, unit="run", desc="campaign",
+                disable=not sys.stderr.isatty(), dynamic_ncols=True)
+
+
+def timing(records: Sequence[Mapping[str, Any]]) -> dict[str, float]:
+    """Time inside the C loop (auvmpc_sim_run) against the whole run function, summed."""
+    total = sum(r.get("timing", {}).get("total_s", 0.0) for r in records)
+    c = sum(r.get("timing", {}).get("c_s", 0.0) for r in records)
+    return {"runs": len(records), "run_function_s": total, "c_loop_s": c,
+            "c_fraction": c / total if total > 0 else math.nan}
+
+
+def text_report(summary: Mapping[str, Any], records: Sequence[Mapping[str, Any]],
+                wall_s: float, workers: str) -> str:
+    t = timing(records)
+    lines = [f"campaign {summary['campaign']} ({summary['file']}): {summary['draws']} draws, "
+             f"seed {summary['seed']}", summary.get("description") or "",
+             f"vary: {', '.join(summary['vary']) or '(nothing: draws differ in sensor noise)'}",
+             f"base: {json.dumps(summary['base'])}", "",
+             "Per group: completed runs, weaving runs (straight-leg rudder rms > 1 deg), runs "
+             "where the solver recovered or diverged, and over the runs: max |lag| median / p90 "
+             "/ max, p90 of lag rms, cross-track rms, rudder rate rms and straight-leg rudder "
+             "rms, max heading overshoot.", *summary_table(summary), ""]
+    for g in summary["groups"]:
+        worst = ", ".join(f"draw {w['draw']} ({w['lag.max_abs']:.1f} s)"
+                          if w["lag.max_abs"] is not None else f"draw {w['draw']} (no arrival)"
+                          for w in g["worst"])
+        lines.append(f"worst {g['guidance'].upper()} {g['preset']} {g['real']}: {worst}")
+    lines += ["", f"{t['runs']} runs in this summary; this invocation {wall_s:.1f} s wall on "
+              f"{workers}; inside the C loop (auvmpc_sim_run, timed by the run function around "
+              f"the call) {t['c_loop_s']:.1f} s of {t['run_function_s']:.1f} s in the run "
+              f"function ({100.0 * t['c_fraction']:.1f} %)"]
+    return "\n".join(lines) + "\n"
+
+
+def run_campaign(campaign: Campaign, out: Path, scheduler: Optional[str] = None,
+                 workers: Optional[int] = None, resume: bool = False, plots: bool = True,
+                 log: Callable[[str], None] = lambda s: print(s, file=sys.stderr)
+                 ) -> dict[str, Any]:
+    """Runs (the rest of) @p campaign into @p out and writes every output; returns the
+    summary."""
+    out.mkdir(parents=True, exist_ok=True)
+    runs_path = out / "runs.jsonl"
+    specs = run_specs(campaign)
+    keys = {s["key"] for s in specs}
+    done = [r for r in read_records(runs_path) if r["key"] in keys] if resume else []
+    done_keys = {r["key"] for r in done}
+    todo = [s for s in specs if s["key"] not in done_keys]
+    if resume:  # rewrite without partial lines or runs of another campaign
+        runs_path.write_text("".join(json.dumps(r, allow_nan=False) + "\n" for r in done))
+    else:
+        runs_path.write_text("")
+    where = (f"the Dask cluster at {scheduler}" if scheduler is not None
+             else f"{workers or os.cpu_count() or 1} local process(es)")
+    log(f"campaign {campaign.name}: {len(specs)} runs, {len(done)} already in {runs_path}, "
+        f"{len(todo)} to run on {where}")
+    records = list(done)
+    bar = _progress(len(specs), len(done))
+    start = time.perf_counter()
+    with runs_path.open("a") as stream:
+        def on_record(record: dict[str, Any]) -> None:
+            stream.write(json.dumps(record, allow_nan=False) + "\n")
+            stream.flush()
+            records.append(record)
+            if bar is not None:
+                bar.update(1)
+        try:
+            execute(todo, on_record, scheduler=scheduler, workers=workers)
+        finally:
+            if bar is not None:
+                bar.close()
+    wall = time.perf_counter() - start
+    summary = summarise(campaign, records)
+    (out / "summary.json").write_text(json.dumps(summary, indent=1, allow_nan=False) + "\n")
+    (out / "report.txt").write_text(text_report(summary, [r for r in records
+                                                          if r["key"] not in done_keys],
+                                                wall, where))
+    if plots:
+        try:
+            from pyharness import campaign_plots
+            campaign_plots.write(campaign, summary, records, {s["key"]: s for s in specs}, out)
+        except ImportError as exc:
+            log(f"no plots: {exc}")
+    return summary
