@@ -81,11 +81,13 @@ class World:
     raw: dict[str, dict[str, float]] = field(default_factory=dict)
     navigation_filter: str = "none"
     given: bool = False                      # the mission named any world field
+    controller_model: ModelSource = None     # the mission's (controller's) model
 
     @property
     def ideal(self) -> bool:
         """Plant = model, exact actuators and measurements."""
-        return (self.plant_model is None and not self.scale and self.thrust_gain == 1.0
+        same_plant = self.plant_model is None or self.plant_model == self.controller_model
+        return (same_plant and all(f == 1.0 for f in self.scale.values()) and self.thrust_gain == 1.0
                 and self.rudder_rate_deg_s is None and self.rudder_tau_s == 0.0
                 and self.thrust_tau_s == 0.0 and not any(self.state_noise.values())
                 and not self.raw)
@@ -231,7 +233,7 @@ def check(checker: Any, doc: Mapping[str, Any], mission_model: ModelSource) -> W
     return World(plant_model=plant_model, scale=scale, thrust_gain=gain,
                  rudder_rate_deg_s=rate, rudder_tau_s=taus["rudder_tau_s"],
                  thrust_tau_s=taus["thrust_tau_s"], seed=seed, state_noise=noise, raw=raw,
-                 navigation_filter=nav_filter, given=given)
+                 navigation_filter=nav_filter, given=given, controller_model=mission_model)
 
 
 # ---- building the C inputs ---------------------------------------------------------------------
