@@ -342,7 +342,7 @@ def run_key(mission: str, guidance: str, preset: str, real: str, draw: int) -> s
 
 def run_specs(campaign: Campaign) -> list[dict[str, Any]]:
     """Every run of the campaign, as plain (picklable, JSON-able) dicts, sorted by key."""
-    specs = []
+    specs: list[dict[str, Any]] = []
     for entry in campaign.missions:
         for draw in range(campaign.draws):
             drawn = draw_world(campaign, entry, draw)
@@ -354,7 +354,7 @@ def run_specs(campaign: Campaign) -> list[dict[str, Any]]:
                                       "mission": entry.name, "file": entry.file,
                                       "document": doc, "guidance": law, "preset": preset,
                                       "real": real, "draw": draw, "world": drawn})
-    specs.sort(key=lambda s: s["key"])
+    specs.sort(key=lambda s: str(s["key"]))
     return specs
 
 
@@ -527,7 +527,7 @@ def markdown_table(summary: Mapping[str, Any]) -> list[str]:
 # ---- outputs -----------------------------------------------------------------------------------
 def read_records(path: Path) -> list[dict[str, Any]]:
     """The records of a runs.jsonl (a line cut short by an interrupted run is ignored)."""
-    records = []
+    records: list[dict[str, Any]] = []
     if not path.is_file():
         return records
     for line in path.read_text().splitlines():
