@@ -56,6 +56,9 @@ replan_at_switch     plan at each switch (schedule.replan_...)    boolean
 use_current          add the estimated current (schedule.use_...) boolean
 ==================== ============================================ =========================
 
+World fields (``plant``, ``actuators``, ``sensors``, ``navigation``; docs/WORLD_AND_CAMPAIGN.md)
+are checked by ``pyharness.world.check`` with this checker, so their errors read the same.
+
 ``acceptance_radius`` is a top-level field, not a controller key. Command-line options (e.g.
 ``--guidance both``) override ``preset`` and ``guidance`` of the file. Checks that need the
 library run in ``pyharness.runner.prepare`` and raise the same MissionError, still before any
