@@ -164,6 +164,11 @@ def result(run: Run) -> dict[str, Any]:
     })
 
 
+def _world_lines(runs: Sequence[Run], results: Sequence[dict[str, Any]]) -> list[str]:
+    from pyharness import world
+    return world.report_lines([run_title(r) for r in runs], results)
+
+
 def _world_fields(run: Run) -> dict[str, Any]:
     from pyharness import world
     fields = world.metrics(run)
@@ -240,7 +245,7 @@ def text_report(runs: Sequence[Run], results: Optional[Sequence[dict[str, Any]]]
              "Arrival times (wp 1 is the start; lag = actual - scheduled):",
              *arrival_table(runs), "",
              "Summary (step time: the whole autopilot step, measured in this process):",
-             *summary_table(runs, results)]
+             *summary_table(runs, results), *_world_lines(runs, results)]
     for run, res in zip(runs, results):
         others = {k: v for k, v in res["solver"]["status"].items() if k != "ok"}
         if others or not res["completed"] or res["non_finite"]:

@@ -213,6 +213,10 @@ def test_a_noisy_world_is_the_same_run_for_the_same_seed(lib: Native, tmp_path: 
     for key, value in _comparable(a).items():
         np.testing.assert_array_equal(value, b.data[key], err_msg=key)
     assert not np.array_equal(a["inputs"], c["inputs"])
+    # the mission report names the world and the new metrics
+    text = report.text_report([a])
+    assert "World: scale C_L x0.85; thrust gain 0.9; rudder rate 10 deg/s" in text
+    assert "seed 5" in text and "straight rms" in text and "overshoot max" in text
 
 
 # ---- mission checks ----------------------------------------------------------------------------
