@@ -56,6 +56,9 @@ replan_at_switch     plan at each switch (schedule.replan_...)    boolean
 use_current          add the estimated current (schedule.use_...) boolean
 ==================== ============================================ =========================
 
+World fields (``plant``, ``actuators``, ``sensors``, ``navigation``; docs/WORLD_AND_CAMPAIGN.md)
+are checked by ``pyharness.world.check`` with this checker, so their errors read the same.
+
 ``acceptance_radius`` is a top-level field, not a controller key. Command-line options (e.g.
 ``--guidance both``) override ``preset`` and ``guidance`` of the file. Checks that need the
 library run in ``pyharness.runner.prepare`` and raise the same MissionError, still before any
@@ -104,7 +107,9 @@ def __getattr__(name: str) -> float:
 
 
 TOP_LEVEL_FIELDS = ("name", "description", "acceptance_radius", "current", "initial_state",
-                    "waypoints", "duration", "model", "controller")
+                    "waypoints", "duration", "model", "controller",
+                    # the world (docs/WORLD_AND_CAMPAIGN.md, pyharness.world)
+                    "plant", "actuators", "sensors", "navigation")
 TOP_LEVEL_REQUIRED = ("name", "waypoints")
 CURRENT_FIELDS = ("speed", "direction_deg")
 INITIAL_STATE_FIELDS = ("x", "y", "psi_deg", "u", "v", "r")
@@ -174,6 +179,7 @@ class Mission:
     duration: float                # s simulated from waypoints[0].t
     model: Union[str, dict[str, Any]]  # a data-file name or an inline parameter object
     controller: dict[str, Any] = field(default_factory=dict)  # validated overrides
+    world: Any = None  # pyharness.world.World: plant, actuators, sensors, navigation
 
     @property
     def start_time(self) -> float:
@@ -343,14 +349,14 @@ class _Checker:
                 state[key] = self.number(f"initial_state.{key}", obj[key])
         return state
 
-    def model(self, value: Any) -> Union[str, dict[str, Any]]:
+    def model(self, value: Any, where: str = "model") -> Union[str, dict[str, Any]]:
         if isinstance(value, Mapping):
             return dict(value)
-        name = self.string("model", value)
+        name = self.string(where, value)
         stem = name[:-5] if name.endswith(".json") else name
         if model_file(name) is None or stem not in known_models():
             known = ", ".join(known_models()) or "none"
-            raise self.fail("model", f"unknown model {name!r}: no parameter file "
+            raise self.fail(where, f"unknown model {name!r}: no parameter file "
                             f"{name}.json in {paths.data_dir()} (known: {known})")
         return name
 
@@ -437,11 +443,13 @@ class _Checker:
                     else waypoints[-1].t - waypoints[0].t + DURATION_MARGIN)
         model = self.model(doc["model"]) if "model" in doc else DEFAULT_MODEL
         controller = self.controller(doc["controller"]) if "controller" in doc else {}
+        from pyharness import world as world_module
+        world = world_module.check(self, doc, model)
         return Mission(file=self.file, name=name, description=description,
                        acceptance_radius=radius, current_speed=speed,
                        current_direction_deg=direction, has_current=has_current,
                        initial_state=state, waypoints=waypoints, duration=duration,
-                       model=model, controller=controller)
+                       model=model, controller=controller, world=world)
 
 
 # ---- models ------------------------------------------------------------------------------------

@@ -159,7 +159,22 @@ def result(run: Run) -> dict[str, Any]:
         "non_finite": run.non_finite,
         "non_finite_samples": {name: len(ts) for name, ts in bad.items()},
         "settings": run.settings,
+        # docs/WORLD_AND_CAMPAIGN.md: rudder, weave, heading_overshoot_deg, world
+        **_world_fields(run),
     })
+
+
+def _world_lines(runs: Sequence[Run], results: Sequence[dict[str, Any]]) -> list[str]:
+    from pyharness import world
+    return world.report_lines([run_title(r) for r in runs], results)
+
+
+def _world_fields(run: Run) -> dict[str, Any]:
+    from pyharness import world
+    fields = world.metrics(run)
+    flown = run.mission.world if run.mission.world is not None else world.World()
+    fields["world"] = flown.describe()
+    return fields
 
 
 # ---- text report -------------------------------------------------------------------------------
@@ -230,7 +245,7 @@ def text_report(runs: Sequence[Run], results: Optional[Sequence[dict[str, Any]]]
              "Arrival times (wp 1 is the start; lag = actual - scheduled):",
              *arrival_table(runs), "",
              "Summary (step time: the whole autopilot step, measured in this process):",
-             *summary_table(runs, results)]
+             *summary_table(runs, results), *_world_lines(runs, results)]
     for run, res in zip(runs, results):
         others = {k: v for k, v in res["solver"]["status"].items() if k != "ok"}
         if others or not res["completed"] or res["non_finite"]:

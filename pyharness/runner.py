@@ -105,6 +105,8 @@ class Prepared:
     waypoints: Any    # auvmpc_guidance_waypoint[]
     sim_settings: Any       # auvmpc_sim_settings *
     steps: int        # samples the run needs at most
+    plant: Any = None           # auvmpc_model * of the plant when the world has its own
+    world_settings: Any = None  # auvmpc_sim_world_settings * when the mission gives a world
 
     @property
     def real(self) -> str:
@@ -282,6 +284,8 @@ def prepare(mission: Mission, guidance: str, preset: str, real: str = "double") 
     except ValidationError as exc:
         raise MissionError(mission.file, "waypoints", "mission rejected by the library "
                            f"({exc.function}: {exc.status_name}): {exc.detail}") from None
+    _check_against_the_model(native, mission, model, settings)
+    plant, world_settings = _world(native, mission)
     probe = native.ffi.new("auvmpc_autopilot *")
     status = native.status("auvmpc_autopilot_init", probe, model, settings, waypoints,
                            len(mission.waypoints))
@@ -295,12 +299,56 @@ def prepare(mission: Mission, guidance: str, preset: str, real: str = "double") 
                            f"(auvmpc_sim_steps: {native.status_name(status)})")
     return Prepared(mission=mission, guidance=guidance, preset=preset, native=native,
                     model=model, settings=settings, waypoints=waypoints, sim_settings=sim_settings,
-                    steps=int(steps[0]))
+                    steps=int(steps[0]), plant=plant, world_settings=world_settings)
+
+
+INITIAL_SPEED_MARGIN = 1.5
+"""An initial |u| or |v| may exceed the model's steady speed at full thrust by this factor."""
+
+
+def _check_against_the_model(native: Native, mission: Mission, model: Any,
+                             settings: Any) -> None:
+    """Fields that are numbers of the right kind but meaningless for the vehicle: an initial
+    speed the vehicle cannot reach, a horizon shorter than the period its command is held."""
+    speed = native.ffi.new("auvmpc_real *")
+    native.call("auvmpc_model_steady_surge_speed", model, model.p.F_T_max, speed)
+    limit = INITIAL_SPEED_MARGIN * float(speed[0])
+    for key in ("u", "v"):
+        value = mission.initial_state[key]
+        if not abs(value) <= limit:
+            raise MissionError(mission.file, f"initial_state.{key}", f"|{key}| must be at most "
+                               f"{limit:.3g} m/s ({INITIAL_SPEED_MARGIN:g} x the model's steady "
+                               f"speed at full thrust, {float(speed[0]):.3g} m/s), got {value:g}")
+    period = float(settings.solver.sampling_time)
+    horizon = float(settings.solver.horizon)
+    if horizon < period * (1.0 - 1e-6):
+        raise MissionError(mission.file, "controller.horizon", f"must be at least the control "
+                           f"period, {period:g} s (the time each command is held: a shorter "
+                           f"horizon predicts nothing of the vehicle's response; 0.01 s flew "
+                           f"Table 2 118 s late, 1e-6 s never completed it), got {horizon:g}")
+
+
+def _world(native: Native, mission: Mission) -> tuple[Any, Any]:
+    """(plant, world settings) of the mission's world; (None, None) without world fields, so that
+    such a mission flies through auvmpc_sim_run exactly as before."""
+    from pyharness import world as world_module
+    world = mission.world
+    if world is None or not world.given:
+        return None, None
+    plant = world_module.plant_model(native, mission)
+    settings = world_module.world_settings(native, world)
+    status = native.status("auvmpc_sim_world_validate", settings)
+    if status != native.lib.AUVMPC_STATUS_OK:
+        raise MissionError(mission.file, "sensors", "world rejected by the library "
+                           f"(auvmpc_sim_world_validate: {native.status_name(status)})")
+    return plant, settings
 
 
 # ---- running -----------------------------------------------------------------------------------
-def execute(prepared: Prepared) -> Run:
-    """Initialises a fresh autopilot and flies the whole mission in one ``auvmpc_sim_run``."""
+def execute(prepared: Prepared, rpm: bool = True) -> Run:
+    """Initialises a fresh autopilot and flies the whole mission in one ``auvmpc_sim_run``.
+    @p rpm False leaves out ``data["rpm"]`` (one library call per sample: campaigns, whose
+    results do not use it, skip it)."""
     native, mission = prepared.native, prepared.mission
     ffi, lib = native.ffi, native.lib
     autopilot = ffi.new("auvmpc_autopilot *")  # ~24 kB: on the heap, never on a stack
@@ -309,19 +357,24 @@ def execute(prepared: Prepared) -> Run:
     samples = ffi.new("auvmpc_sim_sample[]", prepared.steps)
     result = ffi.new("auvmpc_sim_result *")
     start = time.perf_counter()
-    native.call("auvmpc_sim_run", autopilot, prepared.model, prepared.sim_settings, samples,
-                prepared.steps, result)
+    if prepared.world_settings is None:
+        native.call("auvmpc_sim_run", autopilot, prepared.model, prepared.sim_settings, samples,
+                    prepared.steps, result)
+    else:
+        native.call("auvmpc_sim_run_world", autopilot, prepared.plant, prepared.sim_settings,
+                    prepared.world_settings, samples, prepared.steps, result)
     wall_s = time.perf_counter() - start
 
     count = int(result.samples)
     raw = np.frombuffer(ffi.buffer(samples), dtype=_sample_dtype(native), count=count)
     data = {name: np.array(raw[name]) for name in raw.dtype.names or ()}
-    rev = ffi.new("auvmpc_real *")
-    rpm = np.empty(count, dtype=native.np_dtype)
-    for k, thrust in enumerate(data["inputs"][:, 0].tolist()):
-        native.call("auvmpc_model_propeller_speed", prepared.model, thrust, rev)
-        rpm[k] = rev[0] * 60.0
-    data["rpm"] = rpm
+    if rpm:
+        rev = ffi.new("auvmpc_real *")
+        speeds = np.empty(count, dtype=native.np_dtype)
+        for k, thrust in enumerate(data["inputs"][:, 0].tolist()):
+            native.call("auvmpc_model_propeller_speed", prepared.model, thrust, rev)
+            speeds[k] = rev[0] * 60.0
+        data["rpm"] = speeds
 
     arrivals = []
     reached, when, missed = ffi.new("int *"), ffi.new("auvmpc_real *"), ffi.new("int *")

@@ -1,0 +1,179 @@
+"""The outputs of a campaign (docs/WORLD_AND_CAMPAIGN.md): summary.json's object from the
+records, the tables of the report and the README, runs.jsonl read back, the timing split
+between the C loop and the rest, and report.txt. Used by :func:`pyharness.campaign.run_campaign`
+and the campaign plots."""
+
+from __future__ import annotations
+
+import json
+import sys
+import math
+from collections.abc import Iterable, Mapping, Sequence
+from pathlib import Path
+from typing import TYPE_CHECKING, Any, Optional
+
+import numpy as np
+
+if TYPE_CHECKING:  # campaign.py imports this module: the type only, no import cycle
+    from pyharness.campaign import Campaign
+
+METRICS = ("lag.max_abs", "lag.rms", "cross_track.rms", "rudder.rate_rms_deg_s",
+           "rudder.straight_rms_deg", "heading_overshoot_deg.max")
+
+
+# ---- summary -----------------------------------------------------------------------------------
+def metric(result: Mapping[str, Any], name: str) -> Optional[float]:
+    """A dotted metric of a result ("lag.max_abs"), None if absent or null."""
+    value: Any = result
+    for part in name.split("."):
+        if not isinstance(value, Mapping) or part not in value:
+            return None
+        value = value[part]
+    return None if value is None or isinstance(value, bool) else float(value)
+
+
+def _stats(values: list[float]) -> dict[str, Optional[float]]:
+    if not values:
+        return {"median": None, "p90": None, "max": None}
+    array = np.asarray(values, dtype=np.float64)
+    return {"median": float(np.percentile(array, 50)), "p90": float(np.percentile(array, 90)),
+            "max": float(np.max(array))}
+
+
+def _troubled(result: Mapping[str, Any]) -> bool:
+    counts = dict(result.get("solver", {}).get("status", {}))
+    counts.update(result.get("step_status", {}))
+    return any(counts.get(name, 0) > 0 for name in ("recovered", "diverged"))
+
+
+def summarise(campaign: Campaign, records: Iterable[Mapping[str, Any]]) -> dict[str, Any]:
+    """summary.json's object (groups sorted by mission, guidance, preset, real)."""
+    ordered = sorted(records, key=lambda r: r["key"])
+    groups: dict[tuple[str, str, str, str], list[Mapping[str, Any]]] = {}
+    for record in ordered:
+        group = (record["mission"], record["guidance"], record["preset"], record["real"])
+        groups.setdefault(group, []).append(record)
+    out = []
+    for (mission, law, preset, real), members in sorted(groups.items()):
+        results = [m["result"] for m in members]
+        out.append({
+            "mission": mission, "guidance": law, "preset": preset, "real": real,
+            "runs": len(members),
+            "completed": sum(1 for r in results if r.get("completed")),
+            "weaves": sum(1 for r in results if r.get("weave")),
+            "recovered_or_diverged": sum(1 for r in results if _troubled(r)),
+            "metrics": {name: _stats([v for v in (metric(r, name) for r in results)
+                                      if v is not None]) for name in METRICS},
+            "worst": [{"draw": m["draw"], "lag.max_abs": metric(m["result"], "lag.max_abs")}
+                      for m in sorted(members, key=lambda m: (
+                          -(metric(m["result"], "lag.max_abs") or math.inf), m["draw"]))[:3]],
+        })
+    return {"campaign": campaign.name, "draws": campaign.draws, "seed": campaign.seed,
+            "file": campaign.file, "description": campaign.description,
+            "vary": {k: {kind: list(p)} for k, (kind, p) in campaign.vary.items()},
+            "base": campaign.base, "groups": out}
+
+
+def summary_table(summary: Mapping[str, Any]) -> list[str]:
+    """The per-group table of report.txt and the README."""
+    head = (f"{'group':<28} {'runs':>4} {'done':>4} {'weave':>5} {'rec/div':>7} "
+            f"{'max|lag| s med/p90/max':>23} {'lag rms p90':>11} {'xtrack rms p90':>14} "
+            f"{'rate rms p90':>12} {'straight p90':>12} {'overshoot max':>13}")
+    lines = [head, f"{'':<28} {'':>4} {'':>4} {'':>5} {'':>7} {'':>23} {'s':>11} {'m':>14} "
+                   f"{'deg/s':>12} {'deg':>12} {'deg':>13}", "-" * len(head)]
+
+    def f(value: Optional[float], fmt: str = ".2f") -> str:
+        return "-" if value is None else format(value, fmt)
+
+    for g in summary["groups"]:
+        m = g["metrics"]
+        lag = m["lag.max_abs"]
+        label = f"{g['mission']} {g['guidance'].upper()} {g['preset']} {g['real']}"
+        lines.append(
+            f"{label:<28} {g['runs']:>4} {g['completed']:>4} {g['weaves']:>5} "
+            f"{g['recovered_or_diverged']:>7} "
+            f"{f(lag['median']) + ' / ' + f(lag['p90']) + ' / ' + f(lag['max']):>23} "
+            f"{f(m['lag.rms']['p90']):>11} {f(m['cross_track.rms']['p90']):>14} "
+            f"{f(m['rudder.rate_rms_deg_s']['p90']):>12} "
+            f"{f(m['rudder.straight_rms_deg']['p90']):>12} "
+            f"{f(m['heading_overshoot_deg.max']['max'], '.1f'):>13}")
+    return lines
+
+
+def markdown_table(summary: Mapping[str, Any]) -> list[str]:
+    """The summary as a Markdown table (median / p90 / max of each metric)."""
+    def f(value: Optional[float]) -> str:
+        return "-" if value is None else f"{value:.2f}"
+
+    def trio(stats: Mapping[str, Optional[float]]) -> str:
+        return f"{f(stats['median'])} / {f(stats['p90'])} / {f(stats['max'])}"
+
+    lines = ["| guidance | runs | completed | weaves | rec./div. | max abs lag (s) | lag rms (s) "
+             "| cross-track rms (m) | rudder rate rms (deg/s) | straight rms (deg) "
+             "| overshoot max (deg) |",
+             "|---|---|---|---|---|---|---|---|---|---|---|"]
+    for g in summary["groups"]:
+        m = g["metrics"]
+        lines.append(f"| {g['guidance'].upper()} | {g['runs']} | {g['completed']} | "
+                     f"{g['weaves']} | {g['recovered_or_diverged']} | {trio(m['lag.max_abs'])} | "
+                     f"{trio(m['lag.rms'])} | {trio(m['cross_track.rms'])} | "
+                     f"{trio(m['rudder.rate_rms_deg_s'])} | "
+                     f"{trio(m['rudder.straight_rms_deg'])} | "
+                     f"{trio(m['heading_overshoot_deg.max'])} |")
+    return lines
+
+
+# ---- outputs -----------------------------------------------------------------------------------
+def read_records(path: Path) -> list[dict[str, Any]]:
+    """The records of a runs.jsonl (a line cut short by an interrupted run is ignored)."""
+    records: list[dict[str, Any]] = []
+    if not path.is_file():
+        return records
+    for line in path.read_text().splitlines():
+        try:
+            record = json.loads(line)
+        except ValueError:
+            continue
+        if isinstance(record, dict) and "key" in record and "result" in record:
+            records.append(record)
+    return records
+
+
+def progress_bar(total: int, initial: int) -> Any:
+    try:
+        from tqdm import tqdm
+    except ImportError:
+        return None
+    return tqdm(total=total, initial=initial, unit="run", desc="campaign",
+                disable=not sys.stderr.isatty(), dynamic_ncols=True)
+
+
+def timing(records: Sequence[Mapping[str, Any]]) -> dict[str, float]:
+    """Time inside the C loop (auvmpc_sim_run) against the whole run function, summed."""
+    total = sum(r.get("timing", {}).get("total_s", 0.0) for r in records)
+    c = sum(r.get("timing", {}).get("c_s", 0.0) for r in records)
+    return {"runs": len(records), "run_function_s": total, "c_loop_s": c,
+            "c_fraction": c / total if total > 0 else math.nan}
+
+
+def text_report(summary: Mapping[str, Any], records: Sequence[Mapping[str, Any]],
+                wall_s: float, workers: str) -> str:
+    t = timing(records)
+    lines = [f"campaign {summary['campaign']} ({summary['file']}): {summary['draws']} draws, "
+             f"seed {summary['seed']}", summary.get("description") or "",
+             f"vary: {', '.join(summary['vary']) or '(nothing: draws differ in sensor noise)'}",
+             f"base: {json.dumps(summary['base'])}", "",
+             "Per group: completed runs, weaving runs (straight-leg rudder rms > 1 deg), runs "
+             "where the solver recovered or diverged, and over the runs: max |lag| median / p90 "
+             "/ max, p90 of lag rms, cross-track rms, rudder rate rms and straight-leg rudder "
+             "rms, max heading overshoot.", *summary_table(summary), ""]
+    for g in summary["groups"]:
+        worst = ", ".join(f"draw {w['draw']} ({w['lag.max_abs']:.1f} s)"
+                          if w["lag.max_abs"] is not None else f"draw {w['draw']} (no arrival)"
+                          for w in g["worst"])
+        lines.append(f"worst {g['guidance'].upper()} {g['preset']} {g['real']}: {worst}")
+    lines += ["", f"{t['runs']} runs in this summary; this invocation {wall_s:.1f} s wall on "
+              f"{workers}; inside the C loop (auvmpc_sim_run, timed by the run function around "
+              f"the call) {t['c_loop_s']:.1f} s of {t['run_function_s']:.1f} s in the run "
+              f"function ({100.0 * t['c_fraction']:.1f} %)"]
+    return "\n".join(lines) + "\n"
