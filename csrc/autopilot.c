@@ -3,6 +3,8 @@
 #include <stddef.h>
 #include <string.h>
 
+#include "guidance_internal.h"
+#include "schedule_internal.h"
 #include "validate_internal.h"
 
 #define AUTOPILOT_MAGIC 0x4155544fu
@@ -227,7 +229,9 @@ static AUVMPC_NOINLINE auvmpc_status guide(auvmpc_autopilot *ap, auvmpc_real t,
                                            auvmpc_autopilot_output *out)
 {
     auvmpc_guidance_output g;
-    const auvmpc_status status = auvmpc_guidance_manager_step(
+    /* The core: the manager and the settings were validated at init, t and the state are
+     * finite (auvmpc_autopilot_step checked them), g is ours. */
+    const auvmpc_status status = auvmpc_guidance_manager_step_core(
         &ap->manager, &ap->settings.guidance, t, measurement->state, &g);
     if (status != AUVMPC_STATUS_OK && status != AUVMPC_STATUS_MISSION_COMPLETE) {
         return status; /* nothing changed: the manager rejects before it writes */
@@ -240,6 +244,23 @@ static AUVMPC_NOINLINE auvmpc_status guide(auvmpc_autopilot *ap, auvmpc_real t,
     ap->last_time = t;
     ++ap->steps;
     return status;
+}
+
+/* The scheduler's step by its core (schedule_internal.h): the model, the scheduler, the
+ * manager and the estimator are the autopilot's own, initialised at init; t and the state are
+ * finite and the position in range (checked by the caller and the guidance). The settings were
+ * validated at init before step_period was set to the control period: the one rule that can
+ * fail since, step_period <= period, is checked here with auvmpc_schedule_settings_validate's
+ * status (OUT_OF_DOMAIN), as auvmpc_schedule_step would refuse. */
+static auvmpc_status schedule(auvmpc_autopilot *ap, auvmpc_real t, const auvmpc_real x[],
+                              int *updated)
+{
+    const auvmpc_schedule_settings *s = &ap->settings.schedule;
+    if (!(s->step_period <= s->period)) {
+        return AUVMPC_STATUS_OUT_OF_DOMAIN;
+    }
+    return auvmpc_schedule_step_core(&ap->scheduler, &ap->solver.model, s, &ap->manager, t, x,
+                                     &ap->estimator, updated);
 }
 
 static auvmpc_status combined_status(const auvmpc_autopilot_output *out)
@@ -294,16 +315,15 @@ auvmpc_status auvmpc_autopilot_start(auvmpc_autopilot *autopilot, auvmpc_real t,
     if (!measurement_finite(measurement)) {
         return AUVMPC_STATUS_NON_FINITE;
     }
-    status = auvmpc_guidance_compute(&ap->settings.guidance,
-                                     &ap->manager.waypoints[ap->manager.active - 1],
-                                     &ap->manager.waypoints[ap->manager.active],
-                                     measurement->state, &g);
+    /* The core: settings and mission validated at init, the state finite (checked above). */
+    status = auvmpc_guidance_compute_core(&ap->settings.guidance,
+                                          &ap->manager.waypoints[ap->manager.active - 1],
+                                          &ap->manager.waypoints[ap->manager.active],
+                                          measurement->state, &g);
     if (status != AUVMPC_STATUS_OK) {
         return status;
     }
-    status = auvmpc_schedule_step(&ap->scheduler, &ap->solver.model, &ap->settings.schedule,
-                                   &ap->manager, t, measurement->state, &ap->estimator,
-                                   &updated);
+    status = schedule(ap, t, measurement->state, &updated);
     if (status != AUVMPC_STATUS_OK && status != AUVMPC_STATUS_SCHEDULE_INFEASIBLE) {
         return status;
     }
@@ -353,10 +373,7 @@ auvmpc_status auvmpc_autopilot_step(auvmpc_autopilot *autopilot, auvmpc_real t,
         out->surge_speed_d = ap->scheduler.plan.surge_speed;
         return AUVMPC_STATUS_MISSION_COMPLETE;
     }
-    out->schedule_status = (int)auvmpc_schedule_step(&ap->scheduler, &ap->solver.model,
-                                                     &ap->settings.schedule, &ap->manager, t,
-                                                     measurement->state, &ap->estimator,
-                                                     &updated);
+    out->schedule_status = (int)schedule(ap, t, measurement->state, &updated);
     out->schedule_updated = updated;
     out->schedule_feasible = ap->scheduler.plan.feasible;
     ref.surge_speed = ap->scheduler.plan.surge_speed;

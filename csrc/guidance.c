@@ -3,6 +3,7 @@
 #include <math.h>
 #include <stddef.h>
 
+#include "guidance_internal.h"
 #include "validate_internal.h"
 
 /* Marks an initialised waypoint manager; a zeroed or garbage struct is refused. */
@@ -81,7 +82,7 @@ static AUVMPC_NOINLINE int waypoint_finite(const auvmpc_guidance_waypoint *w)
 }
 
 /* Unchecked: the leg has a non-zero length and every value is finite. */
-static void leg_geometry(const auvmpc_guidance_waypoint *from, const auvmpc_guidance_waypoint *to, auvmpc_real x,
+void auvmpc_guidance_leg_core(const auvmpc_guidance_waypoint *from, const auvmpc_guidance_waypoint *to, auvmpc_real x,
                          auvmpc_real y, auvmpc_guidance_leg *leg)
 {
     const auvmpc_real lx = to->x - from->x, ly = to->y - from->y;
@@ -142,7 +143,7 @@ auvmpc_status auvmpc_guidance_leg_geometry(const auvmpc_guidance_waypoint *from,
     if (leg == NULL) {
         return AUVMPC_STATUS_INVALID_ARGUMENT;
     }
-    leg_geometry(from, to, x, y, leg);
+    auvmpc_guidance_leg_core(from, to, x, y, leg);
     return AUVMPC_STATUS_OK;
 }
 
@@ -191,6 +192,12 @@ static void reference_on_leg(const auvmpc_guidance_settings *settings, int law,
     ref->psi_d = wrap(ref->chi_d - ref->beta);
 }
 
+/* Speeds beyond this are no vehicle's; it also keeps u^2 + v^2 finite in float. */
+static int speeds_in_range(const auvmpc_real x[])
+{
+    return AUVMPC_FABS(x[AUVMPC_U]) <= AUVMPC_R(1.0e6) && AUVMPC_FABS(x[AUVMPC_V]) <= AUVMPC_R(1.0e6);
+}
+
 /* Validates everything auvmpc_guidance_compute and the update need besides the leg. */
 static auvmpc_status state_arguments(const auvmpc_guidance_settings *settings,
                                      const auvmpc_real x[], const void *out)
@@ -205,19 +212,13 @@ static auvmpc_status state_arguments(const auvmpc_guidance_settings *settings,
     if (!auvmpc_all_finite(x, AUVMPC_NX)) {
         return AUVMPC_STATUS_NON_FINITE;
     }
-    /* Speeds beyond this are no vehicle's; it also keeps u^2 + v^2 finite in float. */
-    if (AUVMPC_FABS(x[AUVMPC_U]) > AUVMPC_R(1.0e6) || AUVMPC_FABS(x[AUVMPC_V]) > AUVMPC_R(1.0e6)) {
-        return AUVMPC_STATUS_OUT_OF_DOMAIN;
-    }
-    return AUVMPC_STATUS_OK;
+    return speeds_in_range(x) ? AUVMPC_STATUS_OK : AUVMPC_STATUS_OUT_OF_DOMAIN;
 }
 
 auvmpc_status auvmpc_guidance_compute(const auvmpc_guidance_settings *settings,
                                       const auvmpc_guidance_waypoint *from, const auvmpc_guidance_waypoint *to,
                                       const auvmpc_real x[AUVMPC_NX], auvmpc_guidance_ref *ref)
 {
-    auvmpc_guidance_leg leg;
-    auvmpc_guidance_ref result;
     auvmpc_status status = state_arguments(settings, x, ref);
     if (status != AUVMPC_STATUS_OK) {
         return status;
@@ -226,7 +227,23 @@ auvmpc_status auvmpc_guidance_compute(const auvmpc_guidance_settings *settings,
     if (status != AUVMPC_STATUS_OK) {
         return status;
     }
-    leg_geometry(from, to, x[AUVMPC_X], x[AUVMPC_Y], &leg);
+    return auvmpc_guidance_compute_core(settings, from, to, x, ref);
+}
+
+/* Preconditions: guidance_internal.h. The two domain checks repeat the public function's
+ * (state_arguments, leg_arguments) for a caller that checked finiteness only. */
+auvmpc_status auvmpc_guidance_compute_core(const auvmpc_guidance_settings *settings,
+                                           const auvmpc_guidance_waypoint *from,
+                                           const auvmpc_guidance_waypoint *to,
+                                           const auvmpc_real x[AUVMPC_NX],
+                                           auvmpc_guidance_ref *ref)
+{
+    auvmpc_guidance_leg leg;
+    auvmpc_guidance_ref result;
+    if (!speeds_in_range(x) || !positions_in_range(x[AUVMPC_X], x[AUVMPC_Y])) {
+        return AUVMPC_STATUS_OUT_OF_DOMAIN;
+    }
+    auvmpc_guidance_leg_core(from, to, x[AUVMPC_X], x[AUVMPC_Y], &leg);
     reference_on_leg(settings, settings->law, to, x, &leg, &result);
     *ref = result;
     return AUVMPC_STATUS_OK;
@@ -425,10 +442,6 @@ auvmpc_status auvmpc_guidance_manager_step(auvmpc_guidance_manager *manager,
                                      const auvmpc_guidance_settings *settings, auvmpc_real t,
                                      const auvmpc_real x[AUVMPC_NX], auvmpc_guidance_output *out)
 {
-    auvmpc_guidance_leg leg;
-    auvmpc_guidance_output result;
-    auvmpc_guidance_manager *m = manager;
-    int kind = 0;
     auvmpc_status status = manager_status(manager);
     if (status == AUVMPC_STATUS_OK) {
         status = state_arguments(settings, x, out);
@@ -436,20 +449,34 @@ auvmpc_status auvmpc_guidance_manager_step(auvmpc_guidance_manager *manager,
     if (status == AUVMPC_STATUS_OK && !AUVMPC_ISFINITE(t)) {
         status = AUVMPC_STATUS_NON_FINITE;
     }
-    if (status == AUVMPC_STATUS_OK && !positions_in_range(x[AUVMPC_X], x[AUVMPC_Y])) {
-        status = AUVMPC_STATUS_OUT_OF_DOMAIN;
-    }
     if (status != AUVMPC_STATUS_OK) {
         return status;
     }
+    return auvmpc_guidance_manager_step_core(manager, settings, t, x, out);
+}
+
+/* Preconditions: guidance_internal.h. The speed check repeats state_arguments' (it comes
+ * before the time's in the public function); the position check is the public one's last. */
+auvmpc_status auvmpc_guidance_manager_step_core(auvmpc_guidance_manager *manager,
+                                                const auvmpc_guidance_settings *settings,
+                                                auvmpc_real t, const auvmpc_real x[AUVMPC_NX],
+                                                auvmpc_guidance_output *out)
+{
+    auvmpc_guidance_leg leg;
+    auvmpc_guidance_output result;
+    auvmpc_guidance_manager *m = manager;
+    int kind = 0;
+    if (!speeds_in_range(x) || !positions_in_range(x[AUVMPC_X], x[AUVMPC_Y])) {
+        return AUVMPC_STATUS_OUT_OF_DOMAIN;
+    }
     /* Everything is validated: from here on the call cannot fail, so it may change state. */
-    leg_geometry(&m->waypoints[m->active - 1], &m->waypoints[m->active], x[AUVMPC_X],
+    auvmpc_guidance_leg_core(&m->waypoints[m->active - 1], &m->waypoints[m->active], x[AUVMPC_X],
                  x[AUVMPC_Y], &leg);
     if (!m->complete) {
         kind = switch_kind(m, &leg);
         if (kind != 0) {
             advance(m, kind, t);
-            leg_geometry(&m->waypoints[m->active - 1], &m->waypoints[m->active], x[AUVMPC_X],
+            auvmpc_guidance_leg_core(&m->waypoints[m->active - 1], &m->waypoints[m->active], x[AUVMPC_X],
                          x[AUVMPC_Y], &leg);
         }
     }

@@ -19,4 +19,33 @@
  * check. */
 #define PLAN_SIMULATIONS_MAX (AUVMPC_SCHEDULE_BISECTIONS_MAX + 3)
 
+/* ---- unchecked cores -----------------------------------------------------------------------
+ * The public functions of the scheduler are their argument checks followed by these cores; the
+ * autopilot calls auvmpc_schedule_step_core directly (its checks at init and on every step
+ * guarantee the preconditions). Each core still checks what depends on the values it is given
+ * (the request's domain, the plan's finiteness), with the public function's status. */
+
+/* auvmpc_schedule_job_start past check_compute_args' argument checks. The caller guarantees:
+ * @p job, @p request non-NULL, @p model initialised (auvmpc_model_check), @p settings valid
+ * (auvmpc_schedule_settings_validate). The request itself is checked here (check_request). */
+auvmpc_status auvmpc_schedule_job_start_core(auvmpc_schedule_job *job, const auvmpc_model *model,
+                                             const auvmpc_schedule_settings *settings,
+                                             const auvmpc_schedule_request *request);
+
+/* auvmpc_schedule_job_step past its argument checks. The caller guarantees: @p job and @p done
+ * non-NULL, @p max_simulations >= 1, @p model initialised. The job's magic is checked here. */
+auvmpc_status auvmpc_schedule_job_step_core(auvmpc_schedule_job *job, const auvmpc_model *model,
+                                            int max_simulations, int *done);
+
+/* auvmpc_schedule_step past its argument checks. The caller guarantees: @p updated non-NULL,
+ * @p model initialised, @p scheduler initialised (auvmpc_schedule_init), @p settings valid,
+ * @p manager initialised (auvmpc_guidance_manager_init), @p t and @p x finite, @p x's
+ * position in range (the guidance step refuses it otherwise), @p estimator NULL or
+ * initialised. */
+auvmpc_status auvmpc_schedule_step_core(auvmpc_schedule *scheduler, const auvmpc_model *model,
+                                        const auvmpc_schedule_settings *settings,
+                                        const auvmpc_guidance_manager *manager, auvmpc_real t,
+                                        const auvmpc_real x[AUVMPC_NX],
+                                        const auvmpc_estimator *estimator, int *updated);
+
 #endif /* AUVMPC_SCHEDULE_INTERNAL_H */

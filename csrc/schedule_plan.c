@@ -143,11 +143,7 @@ static auvmpc_status check_compute_args(const auvmpc_model *model,
     if (status != AUVMPC_STATUS_OK) {
         return status;
     }
-    status = auvmpc_schedule_settings_validate(settings, NULL);
-    if (status != AUVMPC_STATUS_OK) {
-        return status;
-    }
-    return check_request(request);
+    return auvmpc_schedule_settings_validate(settings, NULL); /* then the core's check_request */
 }
 
 /* ---- plan, in bounded pieces ------------------------------------------------------------
@@ -235,10 +231,22 @@ auvmpc_status auvmpc_schedule_job_start(auvmpc_schedule_job *job, const auvmpc_m
                                         const auvmpc_schedule_settings *settings,
                                         const auvmpc_schedule_request *request)
 {
+    const auvmpc_status status = check_compute_args(model, settings, request, job);
+    if (status != AUVMPC_STATUS_OK) {
+        return status;
+    }
+    return auvmpc_schedule_job_start_core(job, model, settings, request);
+}
+
+/* Preconditions: schedule_internal.h. The request is the public function's last check. */
+auvmpc_status auvmpc_schedule_job_start_core(auvmpc_schedule_job *job, const auvmpc_model *model,
+                                             const auvmpc_schedule_settings *settings,
+                                             const auvmpc_schedule_request *request)
+{
     auvmpc_schedule_job j;
     const auvmpc_model_params *p;
     auvmpc_real floor_speed;
-    auvmpc_status status = check_compute_args(model, settings, request, job);
+    auvmpc_status status = check_request(request);
     if (status != AUVMPC_STATUS_OK) {
         return status;
     }
@@ -289,7 +297,6 @@ auvmpc_status auvmpc_schedule_job_start(auvmpc_schedule_job *job, const auvmpc_m
 auvmpc_status auvmpc_schedule_job_step(auvmpc_schedule_job *job, const auvmpc_model *model,
                                       int max_simulations, int *done)
 {
-    int k;
     auvmpc_status status;
     if (job == NULL || done == NULL || max_simulations < 1) {
         return AUVMPC_STATUS_INVALID_ARGUMENT;
@@ -298,6 +305,14 @@ auvmpc_status auvmpc_schedule_job_step(auvmpc_schedule_job *job, const auvmpc_mo
     if (status != AUVMPC_STATUS_OK) {
         return status;
     }
+    return auvmpc_schedule_job_step_core(job, model, max_simulations, done);
+}
+
+/* Preconditions: schedule_internal.h. */
+auvmpc_status auvmpc_schedule_job_step_core(auvmpc_schedule_job *job, const auvmpc_model *model,
+                                            int max_simulations, int *done)
+{
+    int k;
     if (job->magic != JOB_MAGIC) {
         return AUVMPC_STATUS_NOT_INITIALIZED;
     }

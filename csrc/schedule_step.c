@@ -6,6 +6,7 @@
 #include <stddef.h>
 #include <string.h>
 
+#include "guidance_internal.h"
 #include "schedule_internal.h"
 
 /* ---- request from the mission state ------------------------------------------------------- */
@@ -54,26 +55,21 @@ static auvmpc_status check_build_args(const auvmpc_schedule_settings *settings,
     return auvmpc_all_finite(x, AUVMPC_NX) ? AUVMPC_STATUS_OK : AUVMPC_STATUS_NON_FINITE;
 }
 
-auvmpc_status auvmpc_schedule_request_build(const auvmpc_schedule_settings *settings,
-                                            const auvmpc_guidance_manager *manager,
-                                            auvmpc_real t, const auvmpc_real x[AUVMPC_NX],
-                                            const auvmpc_estimator *estimator,
-                                            auvmpc_schedule_request *request)
+/* auvmpc_schedule_request_build past its argument checks: the settings valid, the manager
+ * initialised, t and x finite, x's position in range, the estimator NULL or initialised. */
+static auvmpc_status request_core(const auvmpc_schedule_settings *settings,
+                                  const auvmpc_guidance_manager *manager, auvmpc_real t,
+                                  const auvmpc_real x[], const auvmpc_estimator *estimator,
+                                  auvmpc_schedule_request *request)
 {
     auvmpc_schedule_request req;
     auvmpc_guidance_leg leg;
-    auvmpc_status status = check_build_args(settings, manager, t, x, estimator, request);
-    if (status != AUVMPC_STATUS_OK) {
-        return status;
-    }
-    /* Validates the manager and the position. */
-    status = auvmpc_guidance_manager_active_leg(manager, x[AUVMPC_X], x[AUVMPC_Y], &leg);
-    if (status != AUVMPC_STATUS_OK) {
-        return status;
-    }
     if (manager->complete) {
         return AUVMPC_STATUS_MISSION_COMPLETE;
     }
+    auvmpc_guidance_leg_core(&manager->waypoints[manager->active - 1],
+                             &manager->waypoints[manager->active], x[AUVMPC_X], x[AUVMPC_Y],
+                             &leg);
     memset(&req, 0, sizeof req); /* defined padding (see auvmpc_model_init) */
     req.target = manager->active;
     req.time_left = manager->waypoints[manager->active].t - t;
@@ -88,6 +84,25 @@ auvmpc_status auvmpc_schedule_request_build(const auvmpc_schedule_settings *sett
     current_terms(settings, estimator, &leg, x, &req);
     *request = req;
     return AUVMPC_STATUS_OK;
+}
+
+auvmpc_status auvmpc_schedule_request_build(const auvmpc_schedule_settings *settings,
+                                            const auvmpc_guidance_manager *manager,
+                                            auvmpc_real t, const auvmpc_real x[AUVMPC_NX],
+                                            const auvmpc_estimator *estimator,
+                                            auvmpc_schedule_request *request)
+{
+    auvmpc_guidance_leg leg;
+    auvmpc_status status = check_build_args(settings, manager, t, x, estimator, request);
+    if (status != AUVMPC_STATUS_OK) {
+        return status;
+    }
+    /* Validates the manager and the position (the core computes the same leg again). */
+    status = auvmpc_guidance_manager_active_leg(manager, x[AUVMPC_X], x[AUVMPC_Y], &leg);
+    if (status != AUVMPC_STATUS_OK) {
+        return status;
+    }
+    return request_core(settings, manager, t, x, estimator, request);
 }
 
 /* ---- periodic scheduler ------------------------------------------------------------------- */
@@ -129,12 +144,22 @@ auvmpc_status auvmpc_schedule_check(const auvmpc_schedule *scheduler)
                                                : AUVMPC_STATUS_NOT_INITIALIZED;
 }
 
+/* auvmpc_schedule_is_due past its argument checks (scheduler, settings, manager valid, t
+ * finite). */
+static int due_core(const auvmpc_schedule *scheduler, const auvmpc_schedule_settings *settings,
+                    const auvmpc_guidance_manager *manager, auvmpc_real t)
+{
+    const int is_due = !scheduler->has_plan ||
+                       t + PERIOD_SLACK * settings->period >= scheduler->next_time ||
+                       (settings->replan_at_switch && manager->active != scheduler->plan.target);
+    return manager->complete ? 0 : is_due;
+}
+
 auvmpc_status auvmpc_schedule_is_due(const auvmpc_schedule *scheduler,
                                       const auvmpc_schedule_settings *settings,
                                       const auvmpc_guidance_manager *manager, auvmpc_real t,
                                       int *due)
 {
-    int is_due;
     auvmpc_status status = auvmpc_schedule_check(scheduler);
     if (status == AUVMPC_STATUS_OK) {
         status = auvmpc_schedule_settings_validate(settings, NULL);
@@ -151,10 +176,7 @@ auvmpc_status auvmpc_schedule_is_due(const auvmpc_schedule *scheduler,
     if (status != AUVMPC_STATUS_OK) {
         return status;
     }
-    is_due = !scheduler->has_plan ||
-             t + PERIOD_SLACK * settings->period >= scheduler->next_time ||
-             (settings->replan_at_switch && manager->active != scheduler->plan.target);
-    *due = manager->complete ? 0 : is_due;
+    *due = due_core(scheduler, settings, manager, t);
     return AUVMPC_STATUS_OK;
 }
 
@@ -170,11 +192,14 @@ static auvmpc_real next_on_grid(auvmpc_real anchor, auvmpc_real period, auvmpc_r
     return t + slack - phase + period;
 }
 
+static auvmpc_status accept_core(auvmpc_schedule *scheduler,
+                                 const auvmpc_schedule_settings *settings, auvmpc_real t,
+                                 const auvmpc_schedule_plan *plan);
+
 auvmpc_status auvmpc_schedule_accept(auvmpc_schedule *scheduler,
                                       const auvmpc_schedule_settings *settings, auvmpc_real t,
                                       const auvmpc_schedule_plan *plan)
 {
-    int restart;
     auvmpc_status status = auvmpc_schedule_check(scheduler);
     if (status == AUVMPC_STATUS_OK) {
         status = auvmpc_schedule_settings_validate(settings, NULL);
@@ -182,13 +207,22 @@ auvmpc_status auvmpc_schedule_accept(auvmpc_schedule *scheduler,
     if (status == AUVMPC_STATUS_OK && plan == NULL) {
         status = AUVMPC_STATUS_INVALID_ARGUMENT;
     }
-    if (status == AUVMPC_STATUS_OK &&
-        (!AUVMPC_ISFINITE(t) || !AUVMPC_ISFINITE(plan->thrust) ||
-         !AUVMPC_ISFINITE(plan->surge_speed) || !AUVMPC_ISFINITE(plan->covered))) {
-        status = AUVMPC_STATUS_NON_FINITE;
-    }
     if (status != AUVMPC_STATUS_OK) {
         return status;
+    }
+    return accept_core(scheduler, settings, t, plan);
+}
+
+/* auvmpc_schedule_accept past its argument checks (scheduler initialised, settings valid, plan
+ * non-NULL); the values are checked here, the public function's last check. */
+static auvmpc_status accept_core(auvmpc_schedule *scheduler,
+                                 const auvmpc_schedule_settings *settings, auvmpc_real t,
+                                 const auvmpc_schedule_plan *plan)
+{
+    int restart;
+    if (!AUVMPC_ISFINITE(t) || !AUVMPC_ISFINITE(plan->thrust) ||
+        !AUVMPC_ISFINITE(plan->surge_speed) || !AUVMPC_ISFINITE(plan->covered)) {
+        return AUVMPC_STATUS_NON_FINITE;
     }
     restart = !scheduler->has_plan ||
               (settings->replan_at_switch && plan->target != scheduler->plan.target);
@@ -215,7 +249,7 @@ static auvmpc_status continue_job(auvmpc_schedule *scheduler, const auvmpc_model
                            : settings->simulations_per_step;
     int done = 0;
     auvmpc_status status, plan_status;
-    plan_status = auvmpc_schedule_job_step(&scheduler->job, model, budget, &done);
+    plan_status = auvmpc_schedule_job_step_core(&scheduler->job, model, budget, &done);
     if (plan_status != AUVMPC_STATUS_OK && plan_status != AUVMPC_STATUS_SCHEDULE_INFEASIBLE) {
         scheduler->job_active = 0;
         return plan_status;
@@ -225,8 +259,7 @@ static auvmpc_status continue_job(auvmpc_schedule *scheduler, const auvmpc_model
         return AUVMPC_STATUS_OK;
     }
     scheduler->job_active = 0;
-    status = auvmpc_schedule_accept(scheduler, settings, scheduler->job.requested_at,
-                                     &scheduler->job.plan);
+    status = accept_core(scheduler, settings, scheduler->job.requested_at, &scheduler->job.plan);
     if (status != AUVMPC_STATUS_OK) {
         return status;
     }
@@ -255,6 +288,10 @@ static void lead_request(const auvmpc_schedule *scheduler,
     request->time_left -= lead;
 }
 
+static auvmpc_status step_with_request(auvmpc_schedule *scheduler, const auvmpc_model *model,
+                                       const auvmpc_schedule_settings *settings, auvmpc_real t,
+                                       int due, auvmpc_schedule_request *request, int *updated);
+
 auvmpc_status auvmpc_schedule_step(auvmpc_schedule *scheduler, const auvmpc_model *model,
                                     const auvmpc_schedule_settings *settings,
                                     const auvmpc_guidance_manager *manager, auvmpc_real t,
@@ -280,9 +317,34 @@ auvmpc_status auvmpc_schedule_step(auvmpc_schedule *scheduler, const auvmpc_mode
     if (status != AUVMPC_STATUS_OK) {
         return status; /* MISSION_COMPLETE included: nothing changes */
     }
+    return step_with_request(scheduler, model, settings, t, due, &request, updated);
+}
+
+/* Preconditions: schedule_internal.h (what the public function checks above). */
+auvmpc_status auvmpc_schedule_step_core(auvmpc_schedule *scheduler, const auvmpc_model *model,
+                                        const auvmpc_schedule_settings *settings,
+                                        const auvmpc_guidance_manager *manager, auvmpc_real t,
+                                        const auvmpc_real x[AUVMPC_NX],
+                                        const auvmpc_estimator *estimator, int *updated)
+{
+    auvmpc_schedule_request request;
+    const int due = due_core(scheduler, settings, manager, t);
+    const auvmpc_status status = request_core(settings, manager, t, x, estimator, &request);
+    if (status != AUVMPC_STATUS_OK) {
+        return status; /* MISSION_COMPLETE included: nothing changes */
+    }
+    return step_with_request(scheduler, model, settings, t, due, &request, updated);
+}
+
+/* The step once the request is built (both the public function and the core). */
+static auvmpc_status step_with_request(auvmpc_schedule *scheduler, const auvmpc_model *model,
+                                       const auvmpc_schedule_settings *settings, auvmpc_real t,
+                                       int due, auvmpc_schedule_request *request, int *updated)
+{
+    auvmpc_status status;
     /* A plan in progress for a waypoint that is behind us now is dropped. */
     if (scheduler->job_active &&
-        !(settings->replan_at_switch && scheduler->job.request.target != request.target)) {
+        !(settings->replan_at_switch && scheduler->job.request.target != request->target)) {
         return continue_job(scheduler, model, settings, updated);
     }
     if (!due) {
@@ -290,11 +352,11 @@ auvmpc_status auvmpc_schedule_step(auvmpc_schedule *scheduler, const auvmpc_mode
         *updated = 0;
         return AUVMPC_STATUS_OK;
     }
-    lead_request(scheduler, settings, &request);
+    lead_request(scheduler, settings, request);
     /* Built in place: auvmpc_schedule_job_start writes the whole job (zeroed padding
      * included) only on success, so a refused plan leaves the scheduler's job untouched,
      * and no copy of the job is staged on this frame, which stays live while the plan runs. */
-    status = auvmpc_schedule_job_start(&scheduler->job, model, settings, &request);
+    status = auvmpc_schedule_job_start_core(&scheduler->job, model, settings, request);
     if (status != AUVMPC_STATUS_OK) {
         return status;
     }

@@ -1,0 +1,39 @@
+/* Unchecked cores of the guidance functions the autopilot calls on every step (guidance.c).
+ * Not installed, not part of the API. The public functions are their argument checks followed
+ * by these cores; the autopilot calls the cores directly, its own checks (at init on the
+ * settings and the mission, once per step on the measurement) guaranteeing what the public
+ * checks would verify again. Each core still checks what depends on the measurement's values
+ * beyond finiteness (the domain of speeds and positions), with the public function's status. */
+#ifndef AUVMPC_GUIDANCE_INTERNAL_H
+#define AUVMPC_GUIDANCE_INTERNAL_H
+
+#include "auvmpc/guidance.h"
+
+#include "internal.h"
+
+/* auvmpc_guidance_compute past its argument checks. The caller guarantees: @p settings valid
+ * (auvmpc_guidance_settings_validate), @p from and @p to a leg of a validated mission (finite,
+ * in range, apart), @p x finite, @p ref non-NULL. Returns OUT_OF_DOMAIN (nothing written) for
+ * a speed or position beyond the limits, as the public function. */
+auvmpc_status auvmpc_guidance_compute_core(const auvmpc_guidance_settings *settings,
+                                           const auvmpc_guidance_waypoint *from,
+                                           const auvmpc_guidance_waypoint *to,
+                                           const auvmpc_real x[AUVMPC_NX],
+                                           auvmpc_guidance_ref *ref);
+
+/* auvmpc_guidance_manager_step past its argument checks. The caller guarantees: @p manager
+ * initialised (auvmpc_guidance_manager_init), @p settings valid, @p t and @p x finite, @p out
+ * non-NULL. Returns OUT_OF_DOMAIN (nothing changed) for a speed or position beyond the limits,
+ * as the public function. */
+auvmpc_status auvmpc_guidance_manager_step_core(auvmpc_guidance_manager *manager,
+                                                const auvmpc_guidance_settings *settings,
+                                                auvmpc_real t, const auvmpc_real x[AUVMPC_NX],
+                                                auvmpc_guidance_output *out);
+
+/* The geometry of the leg @p from -> @p to at (x, y), unchecked: the leg of a validated
+ * mission and a position in range (auvmpc_guidance_leg_geometry validates them). */
+void auvmpc_guidance_leg_core(const auvmpc_guidance_waypoint *from,
+                              const auvmpc_guidance_waypoint *to, auvmpc_real x, auvmpc_real y,
+                              auvmpc_guidance_leg *leg);
+
+#endif /* AUVMPC_GUIDANCE_INTERNAL_H */
