@@ -77,22 +77,6 @@ static auvmpc_status check_weights(const auvmpc_real *w, int count, int field, i
     return st;
 }
 
-/* a real, finite and > 0 (>= 0 allowed if @p zero_ok) */
-static auvmpc_status check_real(auvmpc_real value, int field, int zero_ok,
-                                auvmpc_status_detail *detail)
-{
-    return auvmpc_check_real(detail, field, -1, value,
-                             zero_ok ? AUVMPC_RULE_NON_NEGATIVE : AUVMPC_RULE_POSITIVE,
-                             AUVMPC_R(0.0), AUVMPC_R(0.0));
-}
-
-/* an int in [low, high] */
-static auvmpc_status check_count(int value, int low, int high, int field,
-                                 auvmpc_status_detail *detail)
-{
-    return auvmpc_check_count(detail, AUVMPC_STATUS_OUT_OF_DOMAIN, field, value, low, high);
-}
-
 /* zeta dt in (0, 2): explicit Euler on dF/dt = -zeta F is stable. Reported as the range of
  * zeta, (0, 2 / sampling_time); tested as the product, as the rule is stated. */
 static auvmpc_status check_zeta(const auvmpc_cgmres_settings *s, auvmpc_status_detail *detail)
@@ -131,56 +115,32 @@ static auvmpc_status check_weight_fields(const auvmpc_cgmres_weights *w,
     return st;
 }
 
-/* The horizon and timing fields, in declaration order. */
-static auvmpc_status check_timing(const auvmpc_cgmres_settings *s, auvmpc_status_detail *detail)
-{
-    auvmpc_status st = check_real(s->horizon, AUVMPC_FIELD_CGMRES_HORIZON, 0, detail);
-    if (st == AUVMPC_STATUS_OK) {
-        st = check_count(s->horizon_steps, 1, AUVMPC_N_MAX, AUVMPC_FIELD_CGMRES_HORIZON_STEPS,
-                         detail);
-    }
-    if (st == AUVMPC_STATUS_OK) {
-        st = check_real(s->sampling_time, AUVMPC_FIELD_CGMRES_SAMPLING_TIME, 0, detail);
-    }
-    if (st == AUVMPC_STATUS_OK) {
-        st = check_zeta(s, detail);
-    }
-    if (st == AUVMPC_STATUS_OK) {
-        st = check_real(s->horizon_growth, AUVMPC_FIELD_CGMRES_HORIZON_GROWTH, 1, detail);
-    }
-    return st;
-}
+#define CGMRES_AT(name) (unsigned short)offsetof(auvmpc_cgmres_settings, name)
 
-/* The solver fields after the timing ones, in declaration order. */
-static auvmpc_status check_iterations(const auvmpc_cgmres_settings *s,
-                                      auvmpc_status_detail *detail)
-{
-    auvmpc_status st = check_count(s->kmax, 1, AUVMPC_KMAX_MAX, AUVMPC_FIELD_CGMRES_KMAX, detail);
-    if (st == AUVMPC_STATUS_OK) {
-        st = check_real(s->gmres_tolerance, AUVMPC_FIELD_CGMRES_GMRES_TOLERANCE, 1, detail);
-    }
-    if (st == AUVMPC_STATUS_OK) {
-        st = check_count(s->newton_iterations, 1, NEWTON_COUNT_MAX,
-                         AUVMPC_FIELD_CGMRES_NEWTON_ITERATIONS, detail);
-    }
-    if (st == AUVMPC_STATUS_OK) {
-        st = check_count(s->newton_restarts, 1, NEWTON_COUNT_MAX,
-                         AUVMPC_FIELD_CGMRES_NEWTON_RESTARTS, detail);
-    }
-    if (st == AUVMPC_STATUS_OK) {
-        st = check_real(s->newton_tolerance, AUVMPC_FIELD_CGMRES_NEWTON_TOLERANCE, 0, detail);
-    }
-    if (st == AUVMPC_STATUS_OK) {
-        st = check_real(s->divergence_residual, AUVMPC_FIELD_CGMRES_DIVERGENCE_RESIDUAL, 0,
-                        detail);
-    }
-    if (st == AUVMPC_STATUS_OK && s->divergence_updates < 1) {
-        st = auvmpc_refuse(detail, AUVMPC_STATUS_OUT_OF_DOMAIN,
-                           AUVMPC_FIELD_CGMRES_DIVERGENCE_UPDATES, AUVMPC_RULE_POSITIVE, -1,
-                           AUVMPC_R(0.0), AUVMPC_R(0.0));
-    }
-    return st;
-}
+/* The horizon and timing fields before zeta, in declaration order. */
+static const auvmpc_field_check timing_checks[] = {
+    {CGMRES_AT(horizon), AUVMPC_FIELD_CGMRES_HORIZON, AUVMPC_RULE_POSITIVE, 0, 0},
+    {CGMRES_AT(horizon_steps), AUVMPC_FIELD_CGMRES_HORIZON_STEPS,
+     AUVMPC_CHECK_COUNT_OUT_OF_DOMAIN, 1, AUVMPC_N_MAX},
+    {CGMRES_AT(sampling_time), AUVMPC_FIELD_CGMRES_SAMPLING_TIME, AUVMPC_RULE_POSITIVE, 0, 0}};
+
+/* The fields after zeta, in declaration order, but divergence_updates. */
+static const auvmpc_field_check iteration_checks[] = {
+    {CGMRES_AT(horizon_growth), AUVMPC_FIELD_CGMRES_HORIZON_GROWTH, AUVMPC_RULE_NON_NEGATIVE, 0,
+     0},
+    {CGMRES_AT(kmax), AUVMPC_FIELD_CGMRES_KMAX, AUVMPC_CHECK_COUNT_OUT_OF_DOMAIN, 1,
+     AUVMPC_KMAX_MAX},
+    {CGMRES_AT(gmres_tolerance), AUVMPC_FIELD_CGMRES_GMRES_TOLERANCE, AUVMPC_RULE_NON_NEGATIVE,
+     0, 0},
+    {CGMRES_AT(newton_iterations), AUVMPC_FIELD_CGMRES_NEWTON_ITERATIONS,
+     AUVMPC_CHECK_COUNT_OUT_OF_DOMAIN, 1, NEWTON_COUNT_MAX},
+    {CGMRES_AT(newton_restarts), AUVMPC_FIELD_CGMRES_NEWTON_RESTARTS,
+     AUVMPC_CHECK_COUNT_OUT_OF_DOMAIN, 1, NEWTON_COUNT_MAX},
+    {CGMRES_AT(newton_tolerance), AUVMPC_FIELD_CGMRES_NEWTON_TOLERANCE, AUVMPC_RULE_POSITIVE, 0,
+     0},
+    {CGMRES_AT(divergence_residual), AUVMPC_FIELD_CGMRES_DIVERGENCE_RESIDUAL,
+     AUVMPC_RULE_POSITIVE, 0, 0}};
+
 
 auvmpc_status auvmpc_cgmres_settings_validate(const auvmpc_cgmres_settings *settings,
                                               auvmpc_status_detail *detail)
@@ -191,10 +151,20 @@ auvmpc_status auvmpc_cgmres_settings_validate(const auvmpc_cgmres_settings *sett
     }
     st = check_weight_fields(&settings->weights, detail);
     if (st == AUVMPC_STATUS_OK) {
-        st = check_timing(settings, detail);
+        st = auvmpc_check_fields(detail, settings, timing_checks,
+                                 AUVMPC_CHECKS(timing_checks));
     }
     if (st == AUVMPC_STATUS_OK) {
-        st = check_iterations(settings, detail);
+        st = check_zeta(settings, detail);
+    }
+    if (st == AUVMPC_STATUS_OK) {
+        st = auvmpc_check_fields(detail, settings, iteration_checks,
+                                 AUVMPC_CHECKS(iteration_checks));
+    }
+    if (st == AUVMPC_STATUS_OK && settings->divergence_updates < 1) {
+        st = auvmpc_refuse(detail, AUVMPC_STATUS_OUT_OF_DOMAIN,
+                           AUVMPC_FIELD_CGMRES_DIVERGENCE_UPDATES, AUVMPC_RULE_POSITIVE, -1,
+                           AUVMPC_R(0.0), AUVMPC_R(0.0));
     }
     return st == AUVMPC_STATUS_OK ? auvmpc_accept(detail) : st;
 }

@@ -4,7 +4,7 @@
 #include <stddef.h>
 #include <string.h>
 
-#include "internal.h"
+#include "validate_internal.h"
 
 /* Marks an initialised estimator; a zeroed or garbage struct is refused. */
 #define ESTIMATOR_MAGIC 0x43555245u
@@ -22,19 +22,15 @@ auvmpc_status auvmpc_estimator_settings_default(auvmpc_estimator_settings *setti
 auvmpc_status auvmpc_estimator_settings_validate(const auvmpc_estimator_settings *settings,
                                                  auvmpc_status_detail *detail)
 {
+    auvmpc_status status;
     if (settings == NULL) {
         return AUVMPC_STATUS_INVALID_ARGUMENT;
     }
-    if (!AUVMPC_ISFINITE(settings->time_constant)) {
-        return auvmpc_refuse(detail, AUVMPC_STATUS_NON_FINITE, AUVMPC_FIELD_ESTIMATOR_TIME_CONSTANT,
-                             AUVMPC_RULE_FINITE, -1, AUVMPC_R(0.0), AUVMPC_R(0.0));
-    }
-    if (settings->time_constant <= AUVMPC_R(0.0)) {
-        return auvmpc_refuse(detail, AUVMPC_STATUS_OUT_OF_DOMAIN,
-                             AUVMPC_FIELD_ESTIMATOR_TIME_CONSTANT, AUVMPC_RULE_POSITIVE, -1,
-                             AUVMPC_R(0.0), AUVMPC_R(0.0));
-    }
-    return auvmpc_accept(detail);
+    /* NON_FINITE (rule FINITE) or OUT_OF_DOMAIN (rule POSITIVE), index -1, bounds 0 */
+    status = auvmpc_check_real(detail, AUVMPC_FIELD_ESTIMATOR_TIME_CONSTANT, -1,
+                               settings->time_constant, AUVMPC_RULE_POSITIVE, AUVMPC_R(0.0),
+                               AUVMPC_R(0.0));
+    return status != AUVMPC_STATUS_OK ? status : auvmpc_accept(detail);
 }
 
 auvmpc_status auvmpc_estimator_init(auvmpc_estimator *estimator,

@@ -48,6 +48,15 @@ auvmpc_status auvmpc_guidance_settings_default(auvmpc_guidance_settings *setting
     return AUVMPC_STATUS_OK;
 }
 
+/* The settings in declaration order. */
+static const auvmpc_field_check settings_checks[] = {
+    {(unsigned short)offsetof(auvmpc_guidance_settings, law), AUVMPC_FIELD_GUIDANCE_LAW,
+     AUVMPC_CHECK_KNOWN, 0, AUVMPC_GUIDANCE_LAW_COUNT},
+    {(unsigned short)offsetof(auvmpc_guidance_settings, lookahead),
+     AUVMPC_FIELD_GUIDANCE_LOOKAHEAD, AUVMPC_RULE_POSITIVE, 0, 0},
+    {(unsigned short)offsetof(auvmpc_guidance_settings, min_speed),
+     AUVMPC_FIELD_GUIDANCE_MIN_SPEED, AUVMPC_RULE_POSITIVE, 0, 0}};
+
 auvmpc_status auvmpc_guidance_settings_validate(const auvmpc_guidance_settings *settings,
                                                 auvmpc_status_detail *detail)
 {
@@ -56,18 +65,8 @@ auvmpc_status auvmpc_guidance_settings_validate(const auvmpc_guidance_settings *
         return auvmpc_refuse(detail, AUVMPC_STATUS_INVALID_ARGUMENT, AUVMPC_FIELD_NONE,
                              AUVMPC_RULE_NONE, -1, AUVMPC_R(0.0), AUVMPC_R(0.0));
     }
-    status = auvmpc_check_known(detail, AUVMPC_FIELD_GUIDANCE_LAW, settings->law,
-                                AUVMPC_GUIDANCE_LAW_COUNT);
-    if (status != AUVMPC_STATUS_OK) {
-        return status;
-    }
-    status = auvmpc_check_real(detail, AUVMPC_FIELD_GUIDANCE_LOOKAHEAD, -1, settings->lookahead,
-                               AUVMPC_RULE_POSITIVE, AUVMPC_R(0.0), AUVMPC_R(0.0));
-    if (status != AUVMPC_STATUS_OK) {
-        return status;
-    }
-    status = auvmpc_check_real(detail, AUVMPC_FIELD_GUIDANCE_MIN_SPEED, -1, settings->min_speed,
-                               AUVMPC_RULE_POSITIVE, AUVMPC_R(0.0), AUVMPC_R(0.0));
+    status = auvmpc_check_fields(detail, settings, settings_checks,
+                                 AUVMPC_CHECKS(settings_checks));
     if (status != AUVMPC_STATUS_OK) {
         return status;
     }

@@ -82,13 +82,6 @@ static void invert3(const auvmpc_real a[9], auvmpc_real inv[9])
     inv[8] = k * (a[0] * a[4] - a[1] * a[3]);
 }
 
-/* One coefficient and the rule it obeys (AUVMPC_RULE_FINITE: any finite value). */
-typedef struct coefficient_rule {
-    auvmpc_real value;
-    int field;
-    int rule;
-} coefficient_rule;
-
 /* An input's bounds: both finite, both inside (-limit, limit) when @p limit > 0, min < max. */
 static auvmpc_status check_bounds(auvmpc_status_detail *detail, int min_field, auvmpc_real lo,
                                   int max_field, auvmpc_real hi, auvmpc_real limit)
@@ -109,42 +102,29 @@ static auvmpc_status check_bounds(auvmpc_status_detail *detail, int min_field, a
     return AUVMPC_STATUS_OK;
 }
 
-/* The coefficients before the input bounds, in declaration order. */
-static auvmpc_status check_coefficients(const auvmpc_model_params *p,
-                                        auvmpc_status_detail *detail)
-{
-    const coefficient_rule rules[] = {
-        {p->rho, AUVMPC_FIELD_MODEL_RHO, AUVMPC_RULE_POSITIVE},
-        {p->m, AUVMPC_FIELD_MODEL_M, AUVMPC_RULE_POSITIVE},
-        {p->Iz, AUVMPC_FIELD_MODEL_IZ, AUVMPC_RULE_POSITIVE},
-        {p->xg, AUVMPC_FIELD_MODEL_XG, AUVMPC_RULE_FINITE},
-        {p->X_udot, AUVMPC_FIELD_MODEL_X_UDOT, AUVMPC_RULE_FINITE},
-        {p->Y_vdot, AUVMPC_FIELD_MODEL_Y_VDOT, AUVMPC_RULE_FINITE},
-        {p->Y_rdot, AUVMPC_FIELD_MODEL_Y_RDOT, AUVMPC_RULE_FINITE},
-        {p->N_vdot, AUVMPC_FIELD_MODEL_N_VDOT, AUVMPC_RULE_FINITE},
-        {p->N_rdot, AUVMPC_FIELD_MODEL_N_RDOT, AUVMPC_RULE_FINITE},
-        /* surge damping dissipates */
-        {p->X_u, AUVMPC_FIELD_MODEL_X_U, AUVMPC_RULE_NON_POSITIVE},
-        {p->Y_v, AUVMPC_FIELD_MODEL_Y_V, AUVMPC_RULE_FINITE},
-        {p->Y_r, AUVMPC_FIELD_MODEL_Y_R, AUVMPC_RULE_FINITE},
-        {p->N_v, AUVMPC_FIELD_MODEL_N_V, AUVMPC_RULE_FINITE},
-        {p->N_r, AUVMPC_FIELD_MODEL_N_R, AUVMPC_RULE_FINITE},
-        {p->D_quad, AUVMPC_FIELD_MODEL_D_QUAD, AUVMPC_RULE_NON_NEGATIVE},
-        {p->C_L, AUVMPC_FIELD_MODEL_C_L, AUVMPC_RULE_NON_NEGATIVE},
-        {p->l_delta, AUVMPC_FIELD_MODEL_L_DELTA, AUVMPC_RULE_FINITE},
-        {p->K_T, AUVMPC_FIELD_MODEL_K_T, AUVMPC_RULE_POSITIVE},
-        {p->D_p, AUVMPC_FIELD_MODEL_D_P, AUVMPC_RULE_POSITIVE}};
-    int i;
-    for (i = 0; i < (int)(sizeof rules / sizeof rules[0]); ++i) {
-        const auvmpc_status status = auvmpc_check_real(detail, rules[i].field, -1, rules[i].value,
-                                                       rules[i].rule, AUVMPC_R(0.0),
-                                                       AUVMPC_R(0.0));
-        if (status != AUVMPC_STATUS_OK) {
-            return status;
-        }
-    }
-    return AUVMPC_STATUS_OK;
-}
+/* The coefficients before the input bounds, in declaration order, and the rule each obeys
+ * (AUVMPC_RULE_FINITE: any finite value). */
+static const auvmpc_field_check coefficient_checks[] = {
+    {offsetof(auvmpc_model_params, rho), AUVMPC_FIELD_MODEL_RHO, AUVMPC_RULE_POSITIVE, 0, 0},
+    {offsetof(auvmpc_model_params, m), AUVMPC_FIELD_MODEL_M, AUVMPC_RULE_POSITIVE, 0, 0},
+    {offsetof(auvmpc_model_params, Iz), AUVMPC_FIELD_MODEL_IZ, AUVMPC_RULE_POSITIVE, 0, 0},
+    {offsetof(auvmpc_model_params, xg), AUVMPC_FIELD_MODEL_XG, AUVMPC_RULE_FINITE, 0, 0},
+    {offsetof(auvmpc_model_params, X_udot), AUVMPC_FIELD_MODEL_X_UDOT, AUVMPC_RULE_FINITE, 0, 0},
+    {offsetof(auvmpc_model_params, Y_vdot), AUVMPC_FIELD_MODEL_Y_VDOT, AUVMPC_RULE_FINITE, 0, 0},
+    {offsetof(auvmpc_model_params, Y_rdot), AUVMPC_FIELD_MODEL_Y_RDOT, AUVMPC_RULE_FINITE, 0, 0},
+    {offsetof(auvmpc_model_params, N_vdot), AUVMPC_FIELD_MODEL_N_VDOT, AUVMPC_RULE_FINITE, 0, 0},
+    {offsetof(auvmpc_model_params, N_rdot), AUVMPC_FIELD_MODEL_N_RDOT, AUVMPC_RULE_FINITE, 0, 0},
+    /* surge damping dissipates */
+    {offsetof(auvmpc_model_params, X_u), AUVMPC_FIELD_MODEL_X_U, AUVMPC_RULE_NON_POSITIVE, 0, 0},
+    {offsetof(auvmpc_model_params, Y_v), AUVMPC_FIELD_MODEL_Y_V, AUVMPC_RULE_FINITE, 0, 0},
+    {offsetof(auvmpc_model_params, Y_r), AUVMPC_FIELD_MODEL_Y_R, AUVMPC_RULE_FINITE, 0, 0},
+    {offsetof(auvmpc_model_params, N_v), AUVMPC_FIELD_MODEL_N_V, AUVMPC_RULE_FINITE, 0, 0},
+    {offsetof(auvmpc_model_params, N_r), AUVMPC_FIELD_MODEL_N_R, AUVMPC_RULE_FINITE, 0, 0},
+    {offsetof(auvmpc_model_params, D_quad), AUVMPC_FIELD_MODEL_D_QUAD, AUVMPC_RULE_NON_NEGATIVE, 0, 0},
+    {offsetof(auvmpc_model_params, C_L), AUVMPC_FIELD_MODEL_C_L, AUVMPC_RULE_NON_NEGATIVE, 0, 0},
+    {offsetof(auvmpc_model_params, l_delta), AUVMPC_FIELD_MODEL_L_DELTA, AUVMPC_RULE_FINITE, 0, 0},
+    {offsetof(auvmpc_model_params, K_T), AUVMPC_FIELD_MODEL_K_T, AUVMPC_RULE_POSITIVE, 0, 0},
+    {offsetof(auvmpc_model_params, D_p), AUVMPC_FIELD_MODEL_D_P, AUVMPC_RULE_POSITIVE, 0, 0}};
 
 /* Finite parameters can still make the quantities auvmpc_model_init derives overflow (or the
  * thrust gain underflow to zero): refuse them, so an initialised model is finite. */
@@ -172,7 +152,8 @@ auvmpc_status auvmpc_model_params_validate(const auvmpc_model_params *p,
         return auvmpc_refuse(detail, AUVMPC_STATUS_INVALID_ARGUMENT, AUVMPC_FIELD_NONE,
                              AUVMPC_RULE_NONE, -1, AUVMPC_R(0.0), AUVMPC_R(0.0));
     }
-    status = check_coefficients(p, detail);
+    status = auvmpc_check_fields(detail, p, coefficient_checks,
+                                 AUVMPC_CHECKS(coefficient_checks));
     if (status != AUVMPC_STATUS_OK) {
         return status;
     }

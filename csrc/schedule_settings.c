@@ -44,6 +44,25 @@ auvmpc_status auvmpc_schedule_settings_default(auvmpc_preset preset,
     return AUVMPC_STATUS_OK;
 }
 
+#define SCHEDULE_AT(name) (unsigned short)offsetof(auvmpc_schedule_settings, name)
+
+/* The fields after the period. */
+static const auvmpc_field_check mode_checks[] = {
+    {SCHEDULE_AT(distance), AUVMPC_FIELD_SCHEDULE_DISTANCE, AUVMPC_CHECK_KNOWN, 0,
+     AUVMPC_SCHEDULE_DISTANCE_COUNT},
+    {SCHEDULE_AT(use_current), AUVMPC_FIELD_SCHEDULE_USE_CURRENT, AUVMPC_CHECK_FLAG, 0, 0},
+    {SCHEDULE_AT(replan_at_switch), AUVMPC_FIELD_SCHEDULE_REPLAN_AT_SWITCH, AUVMPC_CHECK_FLAG, 0,
+     0}};
+
+/* The counts after the floor speed. */
+static const auvmpc_field_check count_checks[] = {
+    {SCHEDULE_AT(rk4_steps), AUVMPC_FIELD_SCHEDULE_RK4_STEPS, AUVMPC_CHECK_COUNT_INVALID, 1,
+     AUVMPC_SCHEDULE_RK4_STEPS_MAX},
+    {SCHEDULE_AT(bisection_iterations), AUVMPC_FIELD_SCHEDULE_BISECTION_ITERATIONS,
+     AUVMPC_CHECK_COUNT_INVALID, 1, AUVMPC_SCHEDULE_BISECTIONS_MAX},
+    {SCHEDULE_AT(simulations_per_step), AUVMPC_FIELD_SCHEDULE_SIMULATIONS_PER_STEP,
+     AUVMPC_CHECK_COUNT_INVALID, 0, PLAN_SIMULATIONS_MAX}};
+
 /* Field by field in declaration order; the first refused field goes into the detail. */
 auvmpc_status auvmpc_schedule_settings_validate(const auvmpc_schedule_settings *s,
                                                auvmpc_status_detail *detail)
@@ -59,17 +78,7 @@ auvmpc_status auvmpc_schedule_settings_validate(const auvmpc_schedule_settings *
     if (status != AUVMPC_STATUS_OK) {
         return status;
     }
-    status = auvmpc_check_known(detail, AUVMPC_FIELD_SCHEDULE_DISTANCE, s->distance,
-                                AUVMPC_SCHEDULE_DISTANCE_COUNT);
-    if (status != AUVMPC_STATUS_OK) {
-        return status;
-    }
-    status = auvmpc_check_flag(detail, AUVMPC_FIELD_SCHEDULE_USE_CURRENT, s->use_current);
-    if (status != AUVMPC_STATUS_OK) {
-        return status;
-    }
-    status = auvmpc_check_flag(detail, AUVMPC_FIELD_SCHEDULE_REPLAN_AT_SWITCH,
-                               s->replan_at_switch);
+    status = auvmpc_check_fields(detail, s, mode_checks, AUVMPC_CHECKS(mode_checks));
     if (status != AUVMPC_STATUS_OK) {
         return status;
     }
@@ -79,21 +88,7 @@ auvmpc_status auvmpc_schedule_settings_validate(const auvmpc_schedule_settings *
     if (status != AUVMPC_STATUS_OK) {
         return status;
     }
-    status = auvmpc_check_count(detail, AUVMPC_STATUS_INVALID_ARGUMENT,
-                                AUVMPC_FIELD_SCHEDULE_RK4_STEPS, s->rk4_steps, 1,
-                                AUVMPC_SCHEDULE_RK4_STEPS_MAX);
-    if (status != AUVMPC_STATUS_OK) {
-        return status;
-    }
-    status = auvmpc_check_count(detail, AUVMPC_STATUS_INVALID_ARGUMENT,
-                                AUVMPC_FIELD_SCHEDULE_BISECTION_ITERATIONS,
-                                s->bisection_iterations, 1, AUVMPC_SCHEDULE_BISECTIONS_MAX);
-    if (status != AUVMPC_STATUS_OK) {
-        return status;
-    }
-    status = auvmpc_check_count(detail, AUVMPC_STATUS_INVALID_ARGUMENT,
-                                AUVMPC_FIELD_SCHEDULE_SIMULATIONS_PER_STEP,
-                                s->simulations_per_step, 0, PLAN_SIMULATIONS_MAX);
+    status = auvmpc_check_fields(detail, s, count_checks, AUVMPC_CHECKS(count_checks));
     if (status != AUVMPC_STATUS_OK) {
         return status;
     }

@@ -102,3 +102,40 @@ auvmpc_status auvmpc_check_known(auvmpc_status_detail *detail, int field, int va
     return auvmpc_refuse(detail, AUVMPC_STATUS_INVALID_ARGUMENT, field, AUVMPC_RULE_KNOWN_VALUE,
                          -1, AUVMPC_R(0.0), AUVMPC_R(0.0));
 }
+
+auvmpc_status auvmpc_check_fields(auvmpc_status_detail *detail, const void *object,
+                                  const auvmpc_field_check *checks, int count)
+{
+    int i;
+    for (i = 0; i < count; ++i) {
+        const auvmpc_field_check *c = &checks[i];
+        const char *at = (const char *)object + c->offset;
+        auvmpc_status status;
+        switch (c->kind) {
+        case AUVMPC_CHECK_COUNT_OUT_OF_DOMAIN:
+        case AUVMPC_CHECK_COUNT_INVALID:
+            status = auvmpc_check_count(detail,
+                                        c->kind == AUVMPC_CHECK_COUNT_INVALID
+                                            ? AUVMPC_STATUS_INVALID_ARGUMENT
+                                            : AUVMPC_STATUS_OUT_OF_DOMAIN,
+                                        c->field, *(const int *)(const void *)at, c->low,
+                                        c->high);
+            break;
+        case AUVMPC_CHECK_FLAG:
+            status = auvmpc_check_flag(detail, c->field, *(const int *)(const void *)at);
+            break;
+        case AUVMPC_CHECK_KNOWN:
+            status = auvmpc_check_known(detail, c->field, *(const int *)(const void *)at, c->high);
+            break;
+        default:
+            status = auvmpc_check_real(detail, c->field, -1,
+                                       *(const auvmpc_real *)(const void *)at, c->kind,
+                                       AUVMPC_R(0.0), AUVMPC_R(0.0));
+            break;
+        }
+        if (status != AUVMPC_STATUS_OK) {
+            return status;
+        }
+    }
+    return AUVMPC_STATUS_OK;
+}

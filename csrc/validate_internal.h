@@ -28,4 +28,31 @@ auvmpc_status auvmpc_check_flag(auvmpc_status_detail *detail, int field, int val
 auvmpc_status auvmpc_check_known(auvmpc_status_detail *detail, int field, int value,
                                  int count);
 
+/* ---- table-driven checks ------------------------------------------------------------------
+ * A run of fields of one struct, each checked by one of the helpers above, as a const table
+ * walked by auvmpc_check_fields: one loop and a few bytes per field instead of a call with its
+ * arguments per field. Same statuses and detail as the helper calls it replaces. */
+
+/* kind of an entry: a real rule without a range (AUVMPC_RULE_FINITE, POSITIVE, NON_NEGATIVE,
+ * NON_POSITIVE: auvmpc_check_real, index -1), or one of these for an int field. */
+#define AUVMPC_CHECK_COUNT_OUT_OF_DOMAIN 0xf0u /* auvmpc_check_count [low, high], OUT_OF_DOMAIN */
+#define AUVMPC_CHECK_COUNT_INVALID 0xf1u       /* auvmpc_check_count [low, high], INVALID_ARGUMENT */
+#define AUVMPC_CHECK_FLAG 0xf2u                /* auvmpc_check_flag */
+#define AUVMPC_CHECK_KNOWN 0xf3u               /* auvmpc_check_known, high = the count */
+
+typedef struct auvmpc_field_check {
+    unsigned short offset; /* offsetof the field in the struct */
+    unsigned char field;   /* AUVMPC_FIELD_* */
+    unsigned char kind;    /* see above */
+    short low, high;       /* an int field's range */
+} auvmpc_field_check;
+
+/* The entry count of a table. */
+#define AUVMPC_CHECKS(table) ((int)(sizeof(table) / sizeof((table)[0])))
+
+/* The checks of @p count entries on @p object in table order; the first refusal is returned
+ * (and recorded in @p detail), OK if none. */
+auvmpc_status auvmpc_check_fields(auvmpc_status_detail *detail, const void *object,
+                                  const auvmpc_field_check *checks, int count);
+
 #endif /* AUVMPC_VALIDATE_INTERNAL_H */
