@@ -251,9 +251,10 @@ static AUVMPC_NOINLINE auvmpc_status guide(auvmpc_autopilot *ap, auvmpc_real t,
  * finite and the position in range (checked by the caller and the guidance). The settings were
  * validated at init before step_period was set to the control period: the one rule that can
  * fail since, step_period <= period, is checked here with auvmpc_schedule_settings_validate's
- * status (OUT_OF_DOMAIN), as auvmpc_schedule_step would refuse. */
-static auvmpc_status schedule(auvmpc_autopilot *ap, auvmpc_real t, const auvmpc_real x[],
-                              int *updated)
+ * status (OUT_OF_DOMAIN), as auvmpc_schedule_step would refuse. Out of line: one copy for
+ * start and step, and its frame is off the solver's chain. */
+static AUVMPC_NOINLINE auvmpc_status schedule(auvmpc_autopilot *ap, auvmpc_real t,
+                                              const auvmpc_real x[], int *updated)
 {
     const auvmpc_schedule_settings *s = &ap->settings.schedule;
     if (!(s->step_period <= s->period)) {
@@ -275,8 +276,9 @@ static auvmpc_status combined_status(const auvmpc_autopilot_output *out)
     return solver;
 }
 
-static auvmpc_status step_arguments(const auvmpc_autopilot *ap, auvmpc_real t,
-                                    const auvmpc_autopilot_measurement *m)
+/* Out of line: one copy for auvmpc_autopilot_start and _step. */
+static AUVMPC_NOINLINE auvmpc_status step_arguments(const auvmpc_autopilot *ap, auvmpc_real t,
+                                                    const auvmpc_autopilot_measurement *m)
 {
     auvmpc_status status;
     if (m == NULL) {
