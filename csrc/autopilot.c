@@ -153,7 +153,8 @@ static int measurement_finite(const auvmpc_autopilot_measurement *m)
     return auvmpc_all_finite(m->state, AUVMPC_NX);
 }
 
-/* Latest nominal thrust (zero before the first plan) with the rudders centred. */
+/* Latest nominal thrust (zero before the first plan) with the rudders centred. Out of line:
+ * one copy for the step's two uses. */
 static void safe_command(const auvmpc_autopilot *ap, int thrust_on, auvmpc_real inputs[3])
 {
     const auvmpc_model_params *p = &ap->solver.model.p;

@@ -256,28 +256,35 @@ static int manager_is_ready(const auvmpc_guidance_manager *m)
            m->count <= AUVMPC_WAYPOINTS_MAX && m->active >= 1 && m->active < m->count;
 }
 
-/* One waypoint on its own: finite values, a position in range. */
+/* One waypoint on its own: finite values, then a position in range, as a table of
+ * auvmpc_check_real calls (the bounds are ignored by the rules without a range). */
+typedef struct waypoint_check {
+    unsigned char offset, field, rule;
+} waypoint_check;
+
+static const waypoint_check waypoint_checks[] = {
+    {(unsigned char)offsetof(auvmpc_guidance_waypoint, x), AUVMPC_FIELD_GUIDANCE_WAYPOINT_POSITION,
+     AUVMPC_RULE_FINITE},
+    {(unsigned char)offsetof(auvmpc_guidance_waypoint, y), AUVMPC_FIELD_GUIDANCE_WAYPOINT_POSITION,
+     AUVMPC_RULE_FINITE},
+    {(unsigned char)offsetof(auvmpc_guidance_waypoint, t), AUVMPC_FIELD_GUIDANCE_WAYPOINT_TIME,
+     AUVMPC_RULE_FINITE},
+    {(unsigned char)offsetof(auvmpc_guidance_waypoint, x), AUVMPC_FIELD_GUIDANCE_WAYPOINT_POSITION,
+     AUVMPC_RULE_CLOSED_RANGE},
+    {(unsigned char)offsetof(auvmpc_guidance_waypoint, y), AUVMPC_FIELD_GUIDANCE_WAYPOINT_POSITION,
+     AUVMPC_RULE_CLOSED_RANGE}};
+
 static auvmpc_status check_waypoint(auvmpc_status_detail *detail, int i,
                                     const auvmpc_guidance_waypoint *w)
 {
-    const int position = AUVMPC_FIELD_GUIDANCE_WAYPOINT_POSITION;
-    auvmpc_status status = auvmpc_check_real(detail, position, i, w->x, AUVMPC_RULE_FINITE,
-                                             AUVMPC_R(0.0), AUVMPC_R(0.0));
-    if (status == AUVMPC_STATUS_OK) {
-        status = auvmpc_check_real(detail, position, i, w->y, AUVMPC_RULE_FINITE, AUVMPC_R(0.0),
-                                   AUVMPC_R(0.0));
-    }
-    if (status == AUVMPC_STATUS_OK) {
-        status = auvmpc_check_real(detail, AUVMPC_FIELD_GUIDANCE_WAYPOINT_TIME, i, w->t,
-                                   AUVMPC_RULE_FINITE, AUVMPC_R(0.0), AUVMPC_R(0.0));
-    }
-    if (status == AUVMPC_STATUS_OK) {
-        status = auvmpc_check_real(detail, position, i, w->x, AUVMPC_RULE_CLOSED_RANGE,
-                                   -POSITION_LIMIT, POSITION_LIMIT);
-    }
-    if (status == AUVMPC_STATUS_OK) {
-        status = auvmpc_check_real(detail, position, i, w->y, AUVMPC_RULE_CLOSED_RANGE,
-                                   -POSITION_LIMIT, POSITION_LIMIT);
+    auvmpc_status status = AUVMPC_STATUS_OK;
+    int k;
+    for (k = 0; k < AUVMPC_CHECKS(waypoint_checks) && status == AUVMPC_STATUS_OK; ++k) {
+        const waypoint_check *c = &waypoint_checks[k];
+        const auvmpc_real value =
+            *(const auvmpc_real *)(const void *)((const char *)w + c->offset);
+        status = auvmpc_check_real(detail, c->field, i, value, c->rule, -POSITION_LIMIT,
+                                   POSITION_LIMIT);
     }
     return status;
 }
