@@ -155,7 +155,7 @@ static int measurement_finite(const auvmpc_autopilot_measurement *m)
 
 /* Latest nominal thrust (zero before the first plan) with the rudders centred. Out of line:
  * one copy for the step's two uses. */
-static void safe_command(const auvmpc_autopilot *ap, int thrust_on, auvmpc_real inputs[3])
+static AUVMPC_NOINLINE void safe_command(const auvmpc_autopilot *ap, int thrust_on, auvmpc_real inputs[3])
 {
     const auvmpc_model_params *p = &ap->solver.model.p;
     const auvmpc_real thrust =
