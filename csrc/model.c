@@ -64,22 +64,31 @@ static int is_positive_definite(const auvmpc_real M[9])
     return s[0] > AUVMPC_R(0.0) && minor2 > AUVMPC_R(0.0) && minor3 > AUVMPC_R(0.0);
 }
 
-/* Inverse by the adjugate; the caller has checked positive definiteness (det > 0). */
+/* Inverse of the inertia matrix of inertia_matrix() by the adjugate, with its structure: the
+ * entries a[1], a[2], a[3], a[6] are +0 (surge apart from sway-yaw), and the caller has checked
+ * positive definiteness, so a[0], a[4], a[8] > 0. Every product with one of those zeros is
+ * left out where IEEE arithmetic makes it vanish exactly (x - (+0) = x, and +0 * a[8] = +0),
+ * and kept where it sets the sign of a zero entry (+0 * a[5] and +0 * a[7] carry the sign of
+ * a[5] and a[7]; +0 - p gives +0, not -0, for p = +0), so that every entry is bit-identical to
+ * the general 3x3 adjugate formula. The determinant is a[0] (a[4] a[8] - a[5] a[7]); the
+ * general formula adds signed zeros to it, which changes nothing unless it is zero, and then
+ * both inverses are non-finite (refused by derived_representable). */
 static void invert3(const auvmpc_real a[9], auvmpc_real inv[9])
 {
-    auvmpc_real det = a[0] * (a[4] * a[8] - a[5] * a[7]) -
-                      a[1] * (a[3] * a[8] - a[5] * a[6]) +
-                      a[2] * (a[3] * a[7] - a[4] * a[6]);
-    auvmpc_real k = AUVMPC_R(1.0) / det;
-    inv[0] = k * (a[4] * a[8] - a[5] * a[7]);
-    inv[1] = k * (a[2] * a[7] - a[1] * a[8]);
-    inv[2] = k * (a[1] * a[5] - a[2] * a[4]);
-    inv[3] = k * (a[5] * a[6] - a[3] * a[8]);
-    inv[4] = k * (a[0] * a[8] - a[2] * a[6]);
-    inv[5] = k * (a[2] * a[3] - a[0] * a[5]);
-    inv[6] = k * (a[3] * a[7] - a[4] * a[6]);
-    inv[7] = k * (a[1] * a[6] - a[0] * a[7]);
-    inv[8] = k * (a[0] * a[4] - a[1] * a[3]);
+    const auvmpc_real zero = AUVMPC_R(0.0);
+    const auvmpc_real d = a[4] * a[8] - a[5] * a[7];
+    const auvmpc_real k = AUVMPC_R(1.0) / (a[0] * d);
+    const auvmpc_real zero5 = k * (zero * a[5]); /* k (a1 a5 - a2 a4), k (a5 a6 - a3 a8) */
+    const auvmpc_real zero7 = k * (zero * a[7]); /* k (a2 a7 - a1 a8), k (a3 a7 - a4 a6) */
+    inv[0] = k * d;
+    inv[1] = zero7;
+    inv[2] = zero5;
+    inv[3] = zero5;
+    inv[4] = k * (a[0] * a[8]);
+    inv[5] = k * (zero - a[0] * a[5]);
+    inv[6] = zero7;
+    inv[7] = k * (zero - a[0] * a[7]);
+    inv[8] = k * (a[0] * a[4]);
 }
 
 /* An input's bounds: both finite, both inside (-limit, limit) when @p limit > 0, min < max. */
