@@ -62,21 +62,6 @@ auvmpc_status auvmpc_cgmres_settings_default(auvmpc_preset preset,
 /* Each check returns OK or refuses @p field through the validate_internal.h helpers, so that
  * validate reads as the list of fields in declaration order. */
 
-/* count weights, each finite and >= 0 (> 0 if @p positive) */
-static auvmpc_status check_weights(const auvmpc_real *w, int count, int field, int positive,
-                                   auvmpc_status_detail *detail)
-{
-    const int index_of = count > 1; /* a scalar weight has no component index */
-    const int rule = positive ? AUVMPC_RULE_POSITIVE : AUVMPC_RULE_NON_NEGATIVE;
-    auvmpc_status st = AUVMPC_STATUS_OK;
-    int i;
-    for (i = 0; i < count && st == AUVMPC_STATUS_OK; ++i) {
-        st = auvmpc_check_real(detail, field, index_of ? i : -1, w[i], rule, AUVMPC_R(0.0),
-                               AUVMPC_R(0.0));
-    }
-    return st;
-}
-
 /* zeta dt in (0, 2): explicit Euler on dF/dt = -zeta F is stable. Reported as the range of
  * zeta, (0, 2 / sampling_time); tested as the product, as the rule is stated. */
 static auvmpc_status check_zeta(const auvmpc_cgmres_settings *s, auvmpc_status_detail *detail)
@@ -95,30 +80,19 @@ static auvmpc_status check_zeta(const auvmpc_cgmres_settings *s, auvmpc_status_d
     return AUVMPC_STATUS_OK;
 }
 
-static auvmpc_status check_weight_fields(const auvmpc_cgmres_weights *w,
-                                         auvmpc_status_detail *detail)
-{
-    auvmpc_status st =
-        check_weights(w->terminal, 3, AUVMPC_FIELD_CGMRES_TERMINAL_WEIGHT, 0, detail);
-    if (st == AUVMPC_STATUS_OK) {
-        st = check_weights(w->stage, 3, AUVMPC_FIELD_CGMRES_STAGE_WEIGHT, 0, detail);
-    }
-    if (st == AUVMPC_STATUS_OK) {
-        st = check_weights(&w->thrust, 1, AUVMPC_FIELD_CGMRES_THRUST_WEIGHT, 0, detail);
-    }
-    if (st == AUVMPC_STATUS_OK) {
-        st = check_weights(w->rudder, 2, AUVMPC_FIELD_CGMRES_RUDDER_WEIGHT, 0, detail);
-    }
-    if (st == AUVMPC_STATUS_OK) {
-        st = check_weights(w->dummy, 3, AUVMPC_FIELD_CGMRES_DUMMY_WEIGHT, 1, detail);
-    }
-    return st;
-}
-
 #define CGMRES_AT(name) (unsigned short)offsetof(auvmpc_cgmres_settings, name)
 
-/* The horizon and timing fields before zeta, in declaration order. */
+/* The weights (each finite and >= 0, the dummies' > 0; an array's entries with their index)
+ * and the horizon and timing fields before zeta, in declaration order. */
 static const auvmpc_field_check timing_checks[] = {
+    {CGMRES_AT(weights.terminal), AUVMPC_FIELD_CGMRES_TERMINAL_WEIGHT, AUVMPC_RULE_NON_NEGATIVE,
+     3, 0},
+    {CGMRES_AT(weights.stage), AUVMPC_FIELD_CGMRES_STAGE_WEIGHT, AUVMPC_RULE_NON_NEGATIVE, 3, 0},
+    {CGMRES_AT(weights.thrust), AUVMPC_FIELD_CGMRES_THRUST_WEIGHT, AUVMPC_RULE_NON_NEGATIVE, 1,
+     0},
+    {CGMRES_AT(weights.rudder), AUVMPC_FIELD_CGMRES_RUDDER_WEIGHT, AUVMPC_RULE_NON_NEGATIVE, 2,
+     0},
+    {CGMRES_AT(weights.dummy), AUVMPC_FIELD_CGMRES_DUMMY_WEIGHT, AUVMPC_RULE_POSITIVE, 3, 0},
     {CGMRES_AT(horizon), AUVMPC_FIELD_CGMRES_HORIZON, AUVMPC_RULE_POSITIVE, 0, 0},
     {CGMRES_AT(horizon_steps), AUVMPC_FIELD_CGMRES_HORIZON_STEPS,
      AUVMPC_CHECK_COUNT_OUT_OF_DOMAIN, 1, AUVMPC_N_MAX},
@@ -149,11 +123,7 @@ auvmpc_status auvmpc_cgmres_settings_validate(const auvmpc_cgmres_settings *sett
     if (settings == NULL) {
         return AUVMPC_STATUS_INVALID_ARGUMENT;
     }
-    st = check_weight_fields(&settings->weights, detail);
-    if (st == AUVMPC_STATUS_OK) {
-        st = auvmpc_check_fields(detail, settings, timing_checks,
-                                 AUVMPC_CHECKS(timing_checks));
-    }
+    st = auvmpc_check_fields(detail, settings, timing_checks, AUVMPC_CHECKS(timing_checks));
     if (st == AUVMPC_STATUS_OK) {
         st = check_zeta(settings, detail);
     }

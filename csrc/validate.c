@@ -127,11 +127,18 @@ auvmpc_status auvmpc_check_fields(auvmpc_status_detail *detail, const void *obje
         case AUVMPC_CHECK_KNOWN:
             status = auvmpc_check_known(detail, c->field, *(const int *)(const void *)at, c->high);
             break;
-        default:
-            status = auvmpc_check_real(detail, c->field, -1,
-                                       *(const auvmpc_real *)(const void *)at, c->kind,
-                                       AUVMPC_R(0.0), AUVMPC_R(0.0));
+        default: {
+            /* low > 1: an array of that many reals, each with its component index */
+            const auvmpc_real *values = (const auvmpc_real *)(const void *)at;
+            const int n = c->low > 1 ? c->low : 1;
+            int j;
+            status = AUVMPC_STATUS_OK;
+            for (j = 0; j < n && status == AUVMPC_STATUS_OK; ++j) {
+                status = auvmpc_check_real(detail, c->field, n > 1 ? j : -1, values[j], c->kind,
+                                           AUVMPC_R(0.0), AUVMPC_R(0.0));
+            }
             break;
+        }
         }
         if (status != AUVMPC_STATUS_OK) {
             return status;

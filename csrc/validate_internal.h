@@ -34,7 +34,8 @@ auvmpc_status auvmpc_check_known(auvmpc_status_detail *detail, int field, int va
  * arguments per field. Same statuses and detail as the helper calls it replaces. */
 
 /* kind of an entry: a real rule without a range (AUVMPC_RULE_FINITE, POSITIVE, NON_NEGATIVE,
- * NON_POSITIVE: auvmpc_check_real, index -1), or one of these for an int field. */
+ * NON_POSITIVE: auvmpc_check_real, index -1; with low > 1, an array of low reals checked in
+ * order, each with its index), or one of these for an int field. */
 #define AUVMPC_CHECK_COUNT_OUT_OF_DOMAIN 0xf0u /* auvmpc_check_count [low, high], OUT_OF_DOMAIN */
 #define AUVMPC_CHECK_COUNT_INVALID 0xf1u       /* auvmpc_check_count [low, high], INVALID_ARGUMENT */
 #define AUVMPC_CHECK_FLAG 0xf2u                /* auvmpc_check_flag */
