@@ -197,6 +197,13 @@ static int speeds_in_range(const auvmpc_real x[])
     return AUVMPC_FABS(x[AUVMPC_U]) <= AUVMPC_R(1.0e6) && AUVMPC_FABS(x[AUVMPC_V]) <= AUVMPC_R(1.0e6);
 }
 
+/* The domain checks of the cores: speeds and position in range. Out of line: one copy for
+ * the two cores. */
+static AUVMPC_NOINLINE int state_in_domain(const auvmpc_real x[])
+{
+    return speeds_in_range(x) && positions_in_range(x[AUVMPC_X], x[AUVMPC_Y]);
+}
+
 /* Validates everything auvmpc_guidance_compute and the update need besides the leg. */
 static auvmpc_status state_arguments(const auvmpc_guidance_settings *settings,
                                      const auvmpc_real x[], const void *out)
@@ -239,7 +246,7 @@ auvmpc_status auvmpc_guidance_compute_core(const auvmpc_guidance_settings *setti
 {
     auvmpc_guidance_leg leg;
     auvmpc_guidance_ref result;
-    if (!speeds_in_range(x) || !positions_in_range(x[AUVMPC_X], x[AUVMPC_Y])) {
+    if (!state_in_domain(x)) {
         return AUVMPC_STATUS_OUT_OF_DOMAIN;
     }
     auvmpc_guidance_leg_core(from, to, x[AUVMPC_X], x[AUVMPC_Y], &leg);
@@ -472,7 +479,7 @@ auvmpc_status auvmpc_guidance_manager_step_core(auvmpc_guidance_manager *manager
     auvmpc_guidance_output result;
     auvmpc_guidance_manager *m = manager;
     int kind = 0;
-    if (!speeds_in_range(x) || !positions_in_range(x[AUVMPC_X], x[AUVMPC_Y])) {
+    if (!state_in_domain(x)) {
         return AUVMPC_STATUS_OUT_OF_DOMAIN;
     }
     /* Everything is validated: from here on the call cannot fail, so it may change state. */
