@@ -3,6 +3,7 @@
 #include <stddef.h>
 #include <string.h>
 
+#include "estimator_internal.h"
 #include "guidance_internal.h"
 #include "schedule_internal.h"
 #include "validate_internal.h"
@@ -182,8 +183,9 @@ static void estimate_current(auvmpc_autopilot *ap, auvmpc_real t, const auvmpc_a
     }
     ground[0] = m->state[AUVMPC_U];
     ground[1] = m->state[AUVMPC_V];
-    (void)auvmpc_estimator_update(&ap->estimator, dt, m->state[AUVMPC_PSI], ground,
-                                          m->water_velocity);
+    /* The core: the estimator is the autopilot's own, initialised at init. */
+    (void)auvmpc_estimator_update_core(&ap->estimator, dt, m->state[AUVMPC_PSI], ground,
+                                       m->water_velocity);
 }
 
 static void fill_guidance(const auvmpc_guidance_output *g, auvmpc_autopilot_output *out)

@@ -4,6 +4,7 @@
 #include <stddef.h>
 #include <string.h>
 
+#include "estimator_internal.h"
 #include "validate_internal.h"
 
 /* Marks an initialised estimator; a zeroed or garbage struct is refused. */
@@ -95,7 +96,6 @@ auvmpc_status auvmpc_estimator_update(auvmpc_estimator *estimator, auvmpc_real d
                                       auvmpc_real psi, const auvmpc_real nu_ground[2],
                                       const auvmpc_real nu_water[2])
 {
-    auvmpc_real du, dv, c, s, north, east, gain;
     auvmpc_status status;
     if (nu_ground == NULL || nu_water == NULL) {
         return AUVMPC_STATUS_INVALID_ARGUMENT;
@@ -104,7 +104,17 @@ auvmpc_status auvmpc_estimator_update(auvmpc_estimator *estimator, auvmpc_real d
     if (status != AUVMPC_STATUS_OK) {
         return status;
     }
-    status = check_sample(dt, psi, nu_ground, nu_water);
+    return auvmpc_estimator_update_core(estimator, dt, psi, nu_ground, nu_water);
+}
+
+/* Preconditions: estimator_internal.h. The sample is checked here, the public function's last
+ * check. */
+auvmpc_status auvmpc_estimator_update_core(auvmpc_estimator *estimator, auvmpc_real dt,
+                                           auvmpc_real psi, const auvmpc_real nu_ground[2],
+                                           const auvmpc_real nu_water[2])
+{
+    auvmpc_real du, dv, c, s, north, east, gain;
+    const auvmpc_status status = check_sample(dt, psi, nu_ground, nu_water);
     if (status != AUVMPC_STATUS_OK) {
         return status;
     }
