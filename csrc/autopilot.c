@@ -3,6 +3,7 @@
 #include <stddef.h>
 #include <string.h>
 
+#include "cgmres_internal.h"
 #include "estimator_internal.h"
 #include "guidance_internal.h"
 #include "schedule_internal.h"
@@ -211,7 +212,11 @@ static AUVMPC_NOINLINE auvmpc_status run_solver(auvmpc_autopilot *ap, auvmpc_rea
         (void)auvmpc_cgmres_start(&ap->solver, t, x, ref, so);
         ap->started = 1;
     }
-    status = auvmpc_cgmres_update(&ap->solver, t, x, ref, so);
+    /* The core: the solver is initialised (init) and started (above: auvmpc_cgmres_start
+     * refuses only what auvmpc_cgmres_ocp_check_call refuses, and that holds here), t and x
+     * are finite (checked by the step), the reference's values are finite (a plan is accepted
+     * only finite, the heading comes from the guidance's wrap), the output is ours. */
+    status = auvmpc_cgmres_update_core(&ap->solver, t, x, ref, so);
     out->inputs[0] = so->inputs[0];
     out->inputs[1] = so->inputs[1];
     out->inputs[2] = so->inputs[2];

@@ -132,4 +132,15 @@ void auvmpc_cgmres_place_duals(auvmpc_cgmres *s, int k);
 auvmpc_real auvmpc_cgmres_restart(auvmpc_cgmres *s, cgmres_eval *ev, const auvmpc_real z0[NZ],
                                   auvmpc_real t);
 
+/* ---- cgmres_update.c ----------------------------------------------------------------------- */
+
+/* auvmpc_cgmres_update past its argument checks, for the autopilot's every step. The caller
+ * guarantees what auvmpc_cgmres_ocp_check_call and the update check: @p solver initialised
+ * and started (has_solution), @p t and @p x finite, @p reference non-NULL with finite values
+ * (AUVMPC_ISFINITE), @p output non-NULL. */
+auvmpc_status auvmpc_cgmres_update_core(auvmpc_cgmres *solver, auvmpc_real t,
+                                        const auvmpc_real x[AUVMPC_NX],
+                                        const auvmpc_cgmres_reference *reference,
+                                        auvmpc_cgmres_output *output);
+
 #endif /* AUVMPC_CGMRES_INTERNAL_H */

@@ -149,13 +149,7 @@ auvmpc_status auvmpc_cgmres_update(auvmpc_cgmres *solver, auvmpc_real t,
                                    const auvmpc_cgmres_reference *reference,
                                    auvmpc_cgmres_output *output)
 {
-    /* Past the argument checks every path writes the output, so it is filled in place. */
-    auvmpc_cgmres_output *out = output;
-    auvmpc_status status = auvmpc_cgmres_ocp_check_call(solver, t, x, reference);
-    auvmpc_gmres_report rep;
-    auvmpc_real z0[NZ];
-    cgmres_eval ev;
-    int j, healthy;
+    const auvmpc_status status = auvmpc_cgmres_ocp_check_call(solver, t, x, reference);
     if (status != AUVMPC_STATUS_OK) {
         return status;
     }
@@ -165,6 +159,22 @@ auvmpc_status auvmpc_cgmres_update(auvmpc_cgmres *solver, auvmpc_real t,
     if (output == NULL) {
         return AUVMPC_STATUS_INVALID_ARGUMENT;
     }
+    return auvmpc_cgmres_update_core(solver, t, x, reference, output);
+}
+
+/* Preconditions: cgmres_internal.h. */
+auvmpc_status auvmpc_cgmres_update_core(auvmpc_cgmres *solver, auvmpc_real t,
+                                        const auvmpc_real x[AUVMPC_NX],
+                                        const auvmpc_cgmres_reference *reference,
+                                        auvmpc_cgmres_output *output)
+{
+    /* Past the argument checks every path writes the output, so it is filled in place. */
+    auvmpc_cgmres_output *out = output;
+    auvmpc_status status;
+    auvmpc_gmres_report rep;
+    auvmpc_real z0[NZ];
+    cgmres_eval ev;
+    int j, healthy;
     ev = cgmres_eval_make(solver, &solver->work, reference);
     auvmpc_cgmres_clear_output(out);
     auvmpc_cgmres_ocp_reduced_state(x, reference, z0);
