@@ -3,6 +3,10 @@
 #include <stddef.h>
 #include <string.h>
 
+#include "cgmres_internal.h"
+#include "estimator_internal.h"
+#include "guidance_internal.h"
+#include "schedule_internal.h"
 #include "validate_internal.h"
 
 #define AUTOPILOT_MAGIC 0x4155544fu
@@ -151,8 +155,9 @@ static int measurement_finite(const auvmpc_autopilot_measurement *m)
     return auvmpc_all_finite(m->state, AUVMPC_NX);
 }
 
-/* Latest nominal thrust (zero before the first plan) with the rudders centred. */
-static void safe_command(const auvmpc_autopilot *ap, int thrust_on, auvmpc_real inputs[3])
+/* Latest nominal thrust (zero before the first plan) with the rudders centred. Out of line:
+ * one copy for the step's two uses. */
+static AUVMPC_NOINLINE void safe_command(const auvmpc_autopilot *ap, int thrust_on, auvmpc_real inputs[3])
 {
     const auvmpc_model_params *p = &ap->solver.model.p;
     const auvmpc_real thrust =
@@ -179,8 +184,9 @@ static void estimate_current(auvmpc_autopilot *ap, auvmpc_real t, const auvmpc_a
     }
     ground[0] = m->state[AUVMPC_U];
     ground[1] = m->state[AUVMPC_V];
-    (void)auvmpc_estimator_update(&ap->estimator, dt, m->state[AUVMPC_PSI], ground,
-                                          m->water_velocity);
+    /* The core: the estimator is the autopilot's own, initialised at init. */
+    (void)auvmpc_estimator_update_core(&ap->estimator, dt, m->state[AUVMPC_PSI], ground,
+                                       m->water_velocity);
 }
 
 static void fill_guidance(const auvmpc_guidance_output *g, auvmpc_autopilot_output *out)
@@ -206,7 +212,11 @@ static AUVMPC_NOINLINE auvmpc_status run_solver(auvmpc_autopilot *ap, auvmpc_rea
         (void)auvmpc_cgmres_start(&ap->solver, t, x, ref, so);
         ap->started = 1;
     }
-    status = auvmpc_cgmres_update(&ap->solver, t, x, ref, so);
+    /* The core: the solver is initialised (init) and started (above: auvmpc_cgmres_start
+     * refuses only what auvmpc_cgmres_ocp_check_call refuses, and that holds here), t and x
+     * are finite (checked by the step), the reference's values are finite (a plan is accepted
+     * only finite, the heading comes from the guidance's wrap), the output is ours. */
+    status = auvmpc_cgmres_update_core(&ap->solver, t, x, ref, so);
     out->inputs[0] = so->inputs[0];
     out->inputs[1] = so->inputs[1];
     out->inputs[2] = so->inputs[2];
@@ -227,7 +237,9 @@ static AUVMPC_NOINLINE auvmpc_status guide(auvmpc_autopilot *ap, auvmpc_real t,
                                            auvmpc_autopilot_output *out)
 {
     auvmpc_guidance_output g;
-    const auvmpc_status status = auvmpc_guidance_manager_step(
+    /* The core: the manager and the settings were validated at init, t and the state are
+     * finite (auvmpc_autopilot_step checked them), g is ours. */
+    const auvmpc_status status = auvmpc_guidance_manager_step_core(
         &ap->manager, &ap->settings.guidance, t, measurement->state, &g);
     if (status != AUVMPC_STATUS_OK && status != AUVMPC_STATUS_MISSION_COMPLETE) {
         return status; /* nothing changed: the manager rejects before it writes */
@@ -242,6 +254,24 @@ static AUVMPC_NOINLINE auvmpc_status guide(auvmpc_autopilot *ap, auvmpc_real t,
     return status;
 }
 
+/* The scheduler's step by its core (schedule_internal.h): the model, the scheduler, the
+ * manager and the estimator are the autopilot's own, initialised at init; t and the state are
+ * finite and the position in range (checked by the caller and the guidance). The settings were
+ * validated at init before step_period was set to the control period: the one rule that can
+ * fail since, step_period <= period, is checked here with auvmpc_schedule_settings_validate's
+ * status (OUT_OF_DOMAIN), as auvmpc_schedule_step would refuse. Out of line: one copy for
+ * start and step, and its frame is off the solver's chain. */
+static AUVMPC_NOINLINE auvmpc_status schedule(auvmpc_autopilot *ap, auvmpc_real t,
+                                              const auvmpc_real x[], int *updated)
+{
+    const auvmpc_schedule_settings *s = &ap->settings.schedule;
+    if (!(s->step_period <= s->period)) {
+        return AUVMPC_STATUS_OUT_OF_DOMAIN;
+    }
+    return auvmpc_schedule_step_core(&ap->scheduler, &ap->solver.model, s, &ap->manager, t, x,
+                                     &ap->estimator, updated);
+}
+
 static auvmpc_status combined_status(const auvmpc_autopilot_output *out)
 {
     const auvmpc_status solver = (auvmpc_status)out->solver_status;
@@ -254,8 +284,9 @@ static auvmpc_status combined_status(const auvmpc_autopilot_output *out)
     return solver;
 }
 
-static auvmpc_status step_arguments(const auvmpc_autopilot *ap, auvmpc_real t,
-                                    const auvmpc_autopilot_measurement *m)
+/* Out of line: one copy for auvmpc_autopilot_start and _step. */
+static AUVMPC_NOINLINE auvmpc_status step_arguments(const auvmpc_autopilot *ap, auvmpc_real t,
+                                                    const auvmpc_autopilot_measurement *m)
 {
     auvmpc_status status;
     if (m == NULL) {
@@ -294,16 +325,15 @@ auvmpc_status auvmpc_autopilot_start(auvmpc_autopilot *autopilot, auvmpc_real t,
     if (!measurement_finite(measurement)) {
         return AUVMPC_STATUS_NON_FINITE;
     }
-    status = auvmpc_guidance_compute(&ap->settings.guidance,
-                                     &ap->manager.waypoints[ap->manager.active - 1],
-                                     &ap->manager.waypoints[ap->manager.active],
-                                     measurement->state, &g);
+    /* The core: settings and mission validated at init, the state finite (checked above). */
+    status = auvmpc_guidance_compute_core(&ap->settings.guidance,
+                                          &ap->manager.waypoints[ap->manager.active - 1],
+                                          &ap->manager.waypoints[ap->manager.active],
+                                          measurement->state, &g);
     if (status != AUVMPC_STATUS_OK) {
         return status;
     }
-    status = auvmpc_schedule_step(&ap->scheduler, &ap->solver.model, &ap->settings.schedule,
-                                   &ap->manager, t, measurement->state, &ap->estimator,
-                                   &updated);
+    status = schedule(ap, t, measurement->state, &updated);
     if (status != AUVMPC_STATUS_OK && status != AUVMPC_STATUS_SCHEDULE_INFEASIBLE) {
         return status;
     }
@@ -353,10 +383,7 @@ auvmpc_status auvmpc_autopilot_step(auvmpc_autopilot *autopilot, auvmpc_real t,
         out->surge_speed_d = ap->scheduler.plan.surge_speed;
         return AUVMPC_STATUS_MISSION_COMPLETE;
     }
-    out->schedule_status = (int)auvmpc_schedule_step(&ap->scheduler, &ap->solver.model,
-                                                     &ap->settings.schedule, &ap->manager, t,
-                                                     measurement->state, &ap->estimator,
-                                                     &updated);
+    out->schedule_status = (int)schedule(ap, t, measurement->state, &updated);
     out->schedule_updated = updated;
     out->schedule_feasible = ap->scheduler.plan.feasible;
     ref.surge_speed = ap->scheduler.plan.surge_speed;

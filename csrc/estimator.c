@@ -4,7 +4,8 @@
 #include <stddef.h>
 #include <string.h>
 
-#include "internal.h"
+#include "estimator_internal.h"
+#include "validate_internal.h"
 
 /* Marks an initialised estimator; a zeroed or garbage struct is refused. */
 #define ESTIMATOR_MAGIC 0x43555245u
@@ -22,19 +23,15 @@ auvmpc_status auvmpc_estimator_settings_default(auvmpc_estimator_settings *setti
 auvmpc_status auvmpc_estimator_settings_validate(const auvmpc_estimator_settings *settings,
                                                  auvmpc_status_detail *detail)
 {
+    auvmpc_status status;
     if (settings == NULL) {
         return AUVMPC_STATUS_INVALID_ARGUMENT;
     }
-    if (!AUVMPC_ISFINITE(settings->time_constant)) {
-        return auvmpc_refuse(detail, AUVMPC_STATUS_NON_FINITE, AUVMPC_FIELD_ESTIMATOR_TIME_CONSTANT,
-                             AUVMPC_RULE_FINITE, -1, AUVMPC_R(0.0), AUVMPC_R(0.0));
-    }
-    if (settings->time_constant <= AUVMPC_R(0.0)) {
-        return auvmpc_refuse(detail, AUVMPC_STATUS_OUT_OF_DOMAIN,
-                             AUVMPC_FIELD_ESTIMATOR_TIME_CONSTANT, AUVMPC_RULE_POSITIVE, -1,
-                             AUVMPC_R(0.0), AUVMPC_R(0.0));
-    }
-    return auvmpc_accept(detail);
+    /* NON_FINITE (rule FINITE) or OUT_OF_DOMAIN (rule POSITIVE), index -1, bounds 0 */
+    status = auvmpc_check_real(detail, AUVMPC_FIELD_ESTIMATOR_TIME_CONSTANT, -1,
+                               settings->time_constant, AUVMPC_RULE_POSITIVE, AUVMPC_R(0.0),
+                               AUVMPC_R(0.0));
+    return status != AUVMPC_STATUS_OK ? status : auvmpc_accept(detail);
 }
 
 auvmpc_status auvmpc_estimator_init(auvmpc_estimator *estimator,
@@ -99,7 +96,6 @@ auvmpc_status auvmpc_estimator_update(auvmpc_estimator *estimator, auvmpc_real d
                                       auvmpc_real psi, const auvmpc_real nu_ground[2],
                                       const auvmpc_real nu_water[2])
 {
-    auvmpc_real du, dv, c, s, north, east, gain;
     auvmpc_status status;
     if (nu_ground == NULL || nu_water == NULL) {
         return AUVMPC_STATUS_INVALID_ARGUMENT;
@@ -108,7 +104,17 @@ auvmpc_status auvmpc_estimator_update(auvmpc_estimator *estimator, auvmpc_real d
     if (status != AUVMPC_STATUS_OK) {
         return status;
     }
-    status = check_sample(dt, psi, nu_ground, nu_water);
+    return auvmpc_estimator_update_core(estimator, dt, psi, nu_ground, nu_water);
+}
+
+/* Preconditions: estimator_internal.h. The sample is checked here, the public function's last
+ * check. */
+auvmpc_status auvmpc_estimator_update_core(auvmpc_estimator *estimator, auvmpc_real dt,
+                                           auvmpc_real psi, const auvmpc_real nu_ground[2],
+                                           const auvmpc_real nu_water[2])
+{
+    auvmpc_real du, dv, c, s, north, east, gain;
+    const auvmpc_status status = check_sample(dt, psi, nu_ground, nu_water);
     if (status != AUVMPC_STATUS_OK) {
         return status;
     }

@@ -64,30 +64,32 @@ static int is_positive_definite(const auvmpc_real M[9])
     return s[0] > AUVMPC_R(0.0) && minor2 > AUVMPC_R(0.0) && minor3 > AUVMPC_R(0.0);
 }
 
-/* Inverse by the adjugate; the caller has checked positive definiteness (det > 0). */
+/* Inverse of the inertia matrix of inertia_matrix() by the adjugate, with its structure: the
+ * entries a[1], a[2], a[3], a[6] are +0 (surge apart from sway-yaw), and the caller has checked
+ * positive definiteness, so a[0], a[4], a[8] > 0. Every product with one of those zeros is
+ * left out where IEEE arithmetic makes it vanish exactly (x - (+0) = x, and +0 * a[8] = +0),
+ * and kept where it sets the sign of a zero entry (+0 * a[5] and +0 * a[7] carry the sign of
+ * a[5] and a[7]; +0 - p gives +0, not -0, for p = +0), so that every entry is bit-identical to
+ * the general 3x3 adjugate formula. The determinant is a[0] (a[4] a[8] - a[5] a[7]); the
+ * general formula adds signed zeros to it, which changes nothing unless it is zero, and then
+ * both inverses are non-finite (refused by derived_representable). */
 static void invert3(const auvmpc_real a[9], auvmpc_real inv[9])
 {
-    auvmpc_real det = a[0] * (a[4] * a[8] - a[5] * a[7]) -
-                      a[1] * (a[3] * a[8] - a[5] * a[6]) +
-                      a[2] * (a[3] * a[7] - a[4] * a[6]);
-    auvmpc_real k = AUVMPC_R(1.0) / det;
-    inv[0] = k * (a[4] * a[8] - a[5] * a[7]);
-    inv[1] = k * (a[2] * a[7] - a[1] * a[8]);
-    inv[2] = k * (a[1] * a[5] - a[2] * a[4]);
-    inv[3] = k * (a[5] * a[6] - a[3] * a[8]);
-    inv[4] = k * (a[0] * a[8] - a[2] * a[6]);
-    inv[5] = k * (a[2] * a[3] - a[0] * a[5]);
-    inv[6] = k * (a[3] * a[7] - a[4] * a[6]);
-    inv[7] = k * (a[1] * a[6] - a[0] * a[7]);
-    inv[8] = k * (a[0] * a[4] - a[1] * a[3]);
+    const auvmpc_real zero = AUVMPC_R(0.0);
+    const auvmpc_real d = a[4] * a[8] - a[5] * a[7];
+    const auvmpc_real k = AUVMPC_R(1.0) / (a[0] * d);
+    const auvmpc_real zero5 = k * (zero * a[5]); /* k (a1 a5 - a2 a4), k (a5 a6 - a3 a8) */
+    const auvmpc_real zero7 = k * (zero * a[7]); /* k (a2 a7 - a1 a8), k (a3 a7 - a4 a6) */
+    inv[0] = k * d;
+    inv[1] = zero7;
+    inv[2] = zero5;
+    inv[3] = zero5;
+    inv[4] = k * (a[0] * a[8]);
+    inv[5] = k * (zero - a[0] * a[5]);
+    inv[6] = zero7;
+    inv[7] = k * (zero - a[0] * a[7]);
+    inv[8] = k * (a[0] * a[4]);
 }
-
-/* One coefficient and the rule it obeys (AUVMPC_RULE_FINITE: any finite value). */
-typedef struct coefficient_rule {
-    auvmpc_real value;
-    int field;
-    int rule;
-} coefficient_rule;
 
 /* An input's bounds: both finite, both inside (-limit, limit) when @p limit > 0, min < max. */
 static auvmpc_status check_bounds(auvmpc_status_detail *detail, int min_field, auvmpc_real lo,
@@ -109,42 +111,29 @@ static auvmpc_status check_bounds(auvmpc_status_detail *detail, int min_field, a
     return AUVMPC_STATUS_OK;
 }
 
-/* The coefficients before the input bounds, in declaration order. */
-static auvmpc_status check_coefficients(const auvmpc_model_params *p,
-                                        auvmpc_status_detail *detail)
-{
-    const coefficient_rule rules[] = {
-        {p->rho, AUVMPC_FIELD_MODEL_RHO, AUVMPC_RULE_POSITIVE},
-        {p->m, AUVMPC_FIELD_MODEL_M, AUVMPC_RULE_POSITIVE},
-        {p->Iz, AUVMPC_FIELD_MODEL_IZ, AUVMPC_RULE_POSITIVE},
-        {p->xg, AUVMPC_FIELD_MODEL_XG, AUVMPC_RULE_FINITE},
-        {p->X_udot, AUVMPC_FIELD_MODEL_X_UDOT, AUVMPC_RULE_FINITE},
-        {p->Y_vdot, AUVMPC_FIELD_MODEL_Y_VDOT, AUVMPC_RULE_FINITE},
-        {p->Y_rdot, AUVMPC_FIELD_MODEL_Y_RDOT, AUVMPC_RULE_FINITE},
-        {p->N_vdot, AUVMPC_FIELD_MODEL_N_VDOT, AUVMPC_RULE_FINITE},
-        {p->N_rdot, AUVMPC_FIELD_MODEL_N_RDOT, AUVMPC_RULE_FINITE},
-        /* surge damping dissipates */
-        {p->X_u, AUVMPC_FIELD_MODEL_X_U, AUVMPC_RULE_NON_POSITIVE},
-        {p->Y_v, AUVMPC_FIELD_MODEL_Y_V, AUVMPC_RULE_FINITE},
-        {p->Y_r, AUVMPC_FIELD_MODEL_Y_R, AUVMPC_RULE_FINITE},
-        {p->N_v, AUVMPC_FIELD_MODEL_N_V, AUVMPC_RULE_FINITE},
-        {p->N_r, AUVMPC_FIELD_MODEL_N_R, AUVMPC_RULE_FINITE},
-        {p->D_quad, AUVMPC_FIELD_MODEL_D_QUAD, AUVMPC_RULE_NON_NEGATIVE},
-        {p->C_L, AUVMPC_FIELD_MODEL_C_L, AUVMPC_RULE_NON_NEGATIVE},
-        {p->l_delta, AUVMPC_FIELD_MODEL_L_DELTA, AUVMPC_RULE_FINITE},
-        {p->K_T, AUVMPC_FIELD_MODEL_K_T, AUVMPC_RULE_POSITIVE},
-        {p->D_p, AUVMPC_FIELD_MODEL_D_P, AUVMPC_RULE_POSITIVE}};
-    int i;
-    for (i = 0; i < (int)(sizeof rules / sizeof rules[0]); ++i) {
-        const auvmpc_status status = auvmpc_check_real(detail, rules[i].field, -1, rules[i].value,
-                                                       rules[i].rule, AUVMPC_R(0.0),
-                                                       AUVMPC_R(0.0));
-        if (status != AUVMPC_STATUS_OK) {
-            return status;
-        }
-    }
-    return AUVMPC_STATUS_OK;
-}
+/* The coefficients before the input bounds, in declaration order, and the rule each obeys
+ * (AUVMPC_RULE_FINITE: any finite value). */
+static const auvmpc_field_check coefficient_checks[] = {
+    {offsetof(auvmpc_model_params, rho), AUVMPC_FIELD_MODEL_RHO, AUVMPC_RULE_POSITIVE, 0, 0},
+    {offsetof(auvmpc_model_params, m), AUVMPC_FIELD_MODEL_M, AUVMPC_RULE_POSITIVE, 0, 0},
+    {offsetof(auvmpc_model_params, Iz), AUVMPC_FIELD_MODEL_IZ, AUVMPC_RULE_POSITIVE, 0, 0},
+    {offsetof(auvmpc_model_params, xg), AUVMPC_FIELD_MODEL_XG, AUVMPC_RULE_FINITE, 0, 0},
+    {offsetof(auvmpc_model_params, X_udot), AUVMPC_FIELD_MODEL_X_UDOT, AUVMPC_RULE_FINITE, 0, 0},
+    {offsetof(auvmpc_model_params, Y_vdot), AUVMPC_FIELD_MODEL_Y_VDOT, AUVMPC_RULE_FINITE, 0, 0},
+    {offsetof(auvmpc_model_params, Y_rdot), AUVMPC_FIELD_MODEL_Y_RDOT, AUVMPC_RULE_FINITE, 0, 0},
+    {offsetof(auvmpc_model_params, N_vdot), AUVMPC_FIELD_MODEL_N_VDOT, AUVMPC_RULE_FINITE, 0, 0},
+    {offsetof(auvmpc_model_params, N_rdot), AUVMPC_FIELD_MODEL_N_RDOT, AUVMPC_RULE_FINITE, 0, 0},
+    /* surge damping dissipates */
+    {offsetof(auvmpc_model_params, X_u), AUVMPC_FIELD_MODEL_X_U, AUVMPC_RULE_NON_POSITIVE, 0, 0},
+    {offsetof(auvmpc_model_params, Y_v), AUVMPC_FIELD_MODEL_Y_V, AUVMPC_RULE_FINITE, 0, 0},
+    {offsetof(auvmpc_model_params, Y_r), AUVMPC_FIELD_MODEL_Y_R, AUVMPC_RULE_FINITE, 0, 0},
+    {offsetof(auvmpc_model_params, N_v), AUVMPC_FIELD_MODEL_N_V, AUVMPC_RULE_FINITE, 0, 0},
+    {offsetof(auvmpc_model_params, N_r), AUVMPC_FIELD_MODEL_N_R, AUVMPC_RULE_FINITE, 0, 0},
+    {offsetof(auvmpc_model_params, D_quad), AUVMPC_FIELD_MODEL_D_QUAD, AUVMPC_RULE_NON_NEGATIVE, 0, 0},
+    {offsetof(auvmpc_model_params, C_L), AUVMPC_FIELD_MODEL_C_L, AUVMPC_RULE_NON_NEGATIVE, 0, 0},
+    {offsetof(auvmpc_model_params, l_delta), AUVMPC_FIELD_MODEL_L_DELTA, AUVMPC_RULE_FINITE, 0, 0},
+    {offsetof(auvmpc_model_params, K_T), AUVMPC_FIELD_MODEL_K_T, AUVMPC_RULE_POSITIVE, 0, 0},
+    {offsetof(auvmpc_model_params, D_p), AUVMPC_FIELD_MODEL_D_P, AUVMPC_RULE_POSITIVE, 0, 0}};
 
 /* Finite parameters can still make the quantities auvmpc_model_init derives overflow (or the
  * thrust gain underflow to zero): refuse them, so an initialised model is finite. */
@@ -172,7 +161,8 @@ auvmpc_status auvmpc_model_params_validate(const auvmpc_model_params *p,
         return auvmpc_refuse(detail, AUVMPC_STATUS_INVALID_ARGUMENT, AUVMPC_FIELD_NONE,
                              AUVMPC_RULE_NONE, -1, AUVMPC_R(0.0), AUVMPC_R(0.0));
     }
-    status = check_coefficients(p, detail);
+    status = auvmpc_check_fields(detail, p, coefficient_checks,
+                                 AUVMPC_CHECKS(coefficient_checks));
     if (status != AUVMPC_STATUS_OK) {
         return status;
     }
