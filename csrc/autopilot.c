@@ -7,7 +7,7 @@
 #include "estimator_internal.h"
 #include "guidance_internal.h"
 #include "schedule_internal.h"
-#include "validate_internal.h"
+#include "status_internal.h"
 
 #define AUTOPILOT_MAGIC 0x4155544fu
 
@@ -157,7 +157,8 @@ static int measurement_finite(const auvmpc_autopilot_measurement *m)
 
 /* Latest nominal thrust (zero before the first plan) with the rudders centred. Out of line:
  * one copy for the step's two uses. */
-static AUVMPC_NOINLINE void safe_command(const auvmpc_autopilot *ap, int thrust_on, auvmpc_real inputs[3])
+static AUVMPC_NOINLINE void safe_command(const auvmpc_autopilot *ap, int thrust_on,
+                                         auvmpc_real inputs[3])
 {
     const auvmpc_model_params *p = &ap->solver.model.p;
     const auvmpc_real thrust =
@@ -175,7 +176,8 @@ static void clear_output(auvmpc_autopilot_output *out)
 }
 
 /* The DVL sample, if any; a non-finite one is skipped (the estimator rejects it). */
-static void estimate_current(auvmpc_autopilot *ap, auvmpc_real t, const auvmpc_autopilot_measurement *m)
+static void estimate_current(auvmpc_autopilot *ap, auvmpc_real t,
+                             const auvmpc_autopilot_measurement *m)
 {
     const auvmpc_real dt = t - ap->last_time;
     auvmpc_real ground[2];
@@ -203,7 +205,8 @@ static void fill_guidance(const auvmpc_guidance_output *g, auvmpc_autopilot_outp
 
 /* The NMPC update, with its start-up at the first step. Out of line (as guide()), so that
  * the solver's output record is on the stack only during the solver's own call chain. */
-static AUVMPC_NOINLINE auvmpc_status run_solver(auvmpc_autopilot *ap, auvmpc_real t, const auvmpc_real x[],
+static AUVMPC_NOINLINE auvmpc_status run_solver(auvmpc_autopilot *ap, auvmpc_real t,
+                                                const auvmpc_real x[],
                                 const auvmpc_cgmres_reference *ref, auvmpc_autopilot_output *out)
 {
     auvmpc_cgmres_output *so = &ap->solver_output;

@@ -6,7 +6,7 @@
 #include <string.h>
 
 #include "cgmres_internal.h"
-#include "validate_internal.h"
+#include "status_internal.h"
 
 /* Floor of the start-up dummy: the dummy's optimum 2 mt w = 1 keeps it away from zero, where
  * the constraint is singular. */
@@ -59,7 +59,7 @@ auvmpc_status auvmpc_cgmres_settings_default(auvmpc_preset preset,
     return AUVMPC_STATUS_OK;
 }
 
-/* Each check returns OK or refuses @p field through the validate_internal.h helpers, so that
+/* Each check returns OK or refuses @p field through the status_internal.h helpers, so that
  * validate reads as the list of fields in declaration order. */
 
 /* zeta dt in (0, 2): explicit Euler on dF/dt = -zeta F is stable. Reported as the range of

@@ -61,7 +61,8 @@ static auvmpc_status continuation_direction(auvmpc_cgmres *s, cgmres_eval *ev,
  * zeta dt = 1 is a Newton step of the linearised system; after a large reference jump (a
  * nominal thrust moving off its bound, where the dummy is small) it can cross w = 0, where the
  * constraint is singular, and the iteration blows up. */
-static AUVMPC_NOINLINE auvmpc_real step_fraction(const auvmpc_real *value, const auvmpc_real *change, int n)
+static AUVMPC_NOINLINE auvmpc_real step_fraction(const auvmpc_real *value,
+                                                 const auvmpc_real *change, int n)
 {
     auvmpc_real alpha = AUVMPC_R(1.0);
     int k;

@@ -5,7 +5,7 @@
 #include <string.h>
 
 #include "estimator_internal.h"
-#include "validate_internal.h"
+#include "status_internal.h"
 
 /* Marks an initialised estimator; a zeroed or garbage struct is refused. */
 #define ESTIMATOR_MAGIC 0x43555245u

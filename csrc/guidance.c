@@ -4,7 +4,7 @@
 #include <stddef.h>
 
 #include "guidance_internal.h"
-#include "validate_internal.h"
+#include "status_internal.h"
 
 /* Marks an initialised waypoint manager; a zeroed or garbage struct is refused. */
 #define MANAGER_MAGIC 0x57504d47u
@@ -81,7 +81,8 @@ static AUVMPC_NOINLINE int waypoint_finite(const auvmpc_guidance_waypoint *w)
 }
 
 /* Unchecked: the leg has a non-zero length and every value is finite. */
-void auvmpc_guidance_leg_core(const auvmpc_guidance_waypoint *from, const auvmpc_guidance_waypoint *to, auvmpc_real x,
+void auvmpc_guidance_leg_core(const auvmpc_guidance_waypoint *from,
+                              const auvmpc_guidance_waypoint *to, auvmpc_real x,
                          auvmpc_real y, auvmpc_guidance_leg *leg)
 {
     const auvmpc_real lx = to->x - from->x, ly = to->y - from->y;
@@ -107,7 +108,8 @@ static AUVMPC_NOINLINE int positions_in_range(auvmpc_real a, auvmpc_real b)
     return AUVMPC_FABS(a) <= POSITION_LIMIT && AUVMPC_FABS(b) <= POSITION_LIMIT;
 }
 
-static AUVMPC_NOINLINE auvmpc_status leg_arguments(const auvmpc_guidance_waypoint *from, const auvmpc_guidance_waypoint *to,
+static AUVMPC_NOINLINE auvmpc_status leg_arguments(const auvmpc_guidance_waypoint *from,
+                                                   const auvmpc_guidance_waypoint *to,
                                    auvmpc_real x, auvmpc_real y)
 {
     if (from == NULL || to == NULL) {
@@ -132,7 +134,8 @@ static AUVMPC_NOINLINE auvmpc_status leg_arguments(const auvmpc_guidance_waypoin
     return AUVMPC_STATUS_OK;
 }
 
-auvmpc_status auvmpc_guidance_leg_geometry(const auvmpc_guidance_waypoint *from, const auvmpc_guidance_waypoint *to,
+auvmpc_status auvmpc_guidance_leg_geometry(const auvmpc_guidance_waypoint *from,
+                                           const auvmpc_guidance_waypoint *to,
                                            auvmpc_real x, auvmpc_real y, auvmpc_guidance_leg *leg)
 {
     auvmpc_status status = leg_arguments(from, to, x, y);
@@ -165,7 +168,8 @@ static auvmpc_real los_course(const auvmpc_guidance_leg *leg, auvmpc_real lookah
 }
 
 /* Pure pursuit; on top of the waypoint the bearing is undefined, so keep the leg course. */
-static auvmpc_real pursuit_course(const auvmpc_guidance_leg *leg, const auvmpc_guidance_waypoint *to,
+static auvmpc_real pursuit_course(const auvmpc_guidance_leg *leg,
+                                  const auvmpc_guidance_waypoint *to,
                                   auvmpc_real x, auvmpc_real y)
 {
     if (leg->distance <= AUVMPC_EPS * leg->length) {
@@ -194,7 +198,8 @@ static void reference_on_leg(const auvmpc_guidance_settings *settings, int law,
 /* Speeds beyond this are no vehicle's; it also keeps u^2 + v^2 finite in float. */
 static int speeds_in_range(const auvmpc_real x[])
 {
-    return AUVMPC_FABS(x[AUVMPC_U]) <= AUVMPC_R(1.0e6) && AUVMPC_FABS(x[AUVMPC_V]) <= AUVMPC_R(1.0e6);
+    return AUVMPC_FABS(x[AUVMPC_U]) <= AUVMPC_R(1.0e6) &&
+           AUVMPC_FABS(x[AUVMPC_V]) <= AUVMPC_R(1.0e6);
 }
 
 /* The domain checks of the cores: speeds and position in range. Out of line: one copy for
@@ -222,7 +227,8 @@ static auvmpc_status state_arguments(const auvmpc_guidance_settings *settings,
 }
 
 auvmpc_status auvmpc_guidance_compute(const auvmpc_guidance_settings *settings,
-                                      const auvmpc_guidance_waypoint *from, const auvmpc_guidance_waypoint *to,
+                                      const auvmpc_guidance_waypoint *from,
+                                      const auvmpc_guidance_waypoint *to,
                                       const auvmpc_real x[AUVMPC_NX], auvmpc_guidance_ref *ref)
 {
     auvmpc_status status = state_arguments(settings, x, ref);
@@ -390,7 +396,8 @@ auvmpc_status auvmpc_guidance_manager_check(const auvmpc_guidance_manager *manag
 }
 
 auvmpc_status auvmpc_guidance_manager_active_leg(const auvmpc_guidance_manager *manager,
-                                                 auvmpc_real x, auvmpc_real y, auvmpc_guidance_leg *leg)
+                                                 auvmpc_real x, auvmpc_real y,
+                                                 auvmpc_guidance_leg *leg)
 {
     auvmpc_status status = manager_status(manager);
     if (status != AUVMPC_STATUS_OK) {
@@ -489,7 +496,8 @@ auvmpc_status auvmpc_guidance_manager_step_core(auvmpc_guidance_manager *manager
         kind = switch_kind(m, &leg);
         if (kind != 0) {
             advance(m, kind, t);
-            auvmpc_guidance_leg_core(&m->waypoints[m->active - 1], &m->waypoints[m->active], x[AUVMPC_X],
+            auvmpc_guidance_leg_core(&m->waypoints[m->active - 1], &m->waypoints[m->active],
+                                     x[AUVMPC_X],
                          x[AUVMPC_Y], &leg);
         }
     }

@@ -19,7 +19,7 @@
 #define AUVMPC_NOINLINE
 #endif
 
-/* 1 if every one of the @p count values passes AUVMPC_ISFINITE (validate.c: one copy for the
+/* 1 if every one of the @p count values passes AUVMPC_ISFINITE (status_check.c: one copy for the
  * whole library, as every module checks its input vectors). */
 int auvmpc_all_finite(const auvmpc_real *values, int count);
 
@@ -29,11 +29,11 @@ static inline auvmpc_real auvmpc_clamp(auvmpc_real value, auvmpc_real lo, auvmpc
 }
 
 /* Records the first refused field of a validation in @p detail (may be NULL) and returns
- * @p status, so that a validate function reads `return auvmpc_refuse(...)` (validate.c). */
+ * @p status, so that a validate function reads `return auvmpc_refuse(...)` (status_check.c). */
 auvmpc_status auvmpc_refuse(auvmpc_status_detail *detail, auvmpc_status status, int field,
                             int rule, int index, auvmpc_real low, auvmpc_real high);
 
-/* Marks a validation as passed (validate.c). */
+/* Marks a validation as passed (status_check.c). */
 auvmpc_status auvmpc_accept(auvmpc_status_detail *detail);
 
 /* count + 1, held at UINT_MAX: a counter of a long mission never wraps to zero. */

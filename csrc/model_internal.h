@@ -1,10 +1,41 @@
-/* Pieces of the model shared with the scheduler's straight-ahead simulation (schedule_plan.c):
- * one steady-speed search and one surge-force slope for the library. Not installed, not part of
- * the API; unchecked (the caller has checked the model). */
+/* Private to the model's sources (not installed, not part of the API):
+ *   model.c           start-up: parameter validation, init (the derived gains), check
+ *   model_kinetics.c  the real-time kernels: the force terms (Eqs. 2-6), the kinetics, its
+ *                     vector-Jacobian product and Jacobians, the surge resistance
+ *   model_plant.c     the state derivatives with and without current (Eqs. 1, 7), RK4
+ *   model_surge.c     propeller speed (Eq. 11), steady straight-ahead speed and its thrust
+ * and the pieces shared with the scheduler's straight-ahead simulation (schedule_plan.c): one
+ * steady-speed search and one surge-force slope for the library. Unchecked: the caller has
+ * checked the model. */
 #ifndef AUVMPC_MODEL_INTERNAL_H
 #define AUVMPC_MODEL_INTERNAL_H
 
 #include "auvmpc/model.h"
+#include "internal.h"
+
+/* Below this U_f^2 the sideslip angle of the rudders is taken as zero: U_f^2 atan(v/U_f) and
+ * its derivatives vanish continuously there, and atan(v/U_f) itself is undefined at rest. */
+#define AUVMPC_MODEL_REST_SPEED_SQ (AUVMPC_EPS * AUVMPC_R(16.0))
+
+/* 1 if a state and an input vector are finite. */
+static inline int auvmpc_model_arguments_ok(const auvmpc_real x[], const auvmpc_real inputs[])
+{
+    return auvmpc_all_finite(x, AUVMPC_NX) && auvmpc_all_finite(inputs, AUVMPC_NU);
+}
+
+/* Copies a computed vector to the caller only if it is finite, so overflow never escapes. */
+static inline auvmpc_status auvmpc_model_publish(const auvmpc_real *value, int count,
+                                                 auvmpc_real *out)
+{
+    int i;
+    if (!auvmpc_all_finite(value, count)) {
+        return AUVMPC_STATUS_NON_FINITE;
+    }
+    for (i = 0; i < count; ++i) {
+        out[i] = value[i];
+    }
+    return AUVMPC_STATUS_OK;
+}
 
 /* Smallest speed 2^k m/s (k <= doublings) whose surge resistance reaches @p force (>= 0), or 0
  * if none does: the top of the steady-speed bracket. */

@@ -5,7 +5,7 @@
 #include <string.h>
 
 #include "schedule_internal.h"
-#include "validate_internal.h"
+#include "status_internal.h"
 
 auvmpc_status auvmpc_schedule_settings_default(auvmpc_preset preset,
                                               auvmpc_schedule_settings *settings)

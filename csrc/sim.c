@@ -8,7 +8,7 @@
 #include <string.h>
 #include <time.h>
 
-#include "validate_internal.h"
+#include "status_internal.h"
 
 /* Longest run, in control steps: bounds the loop and keeps int counters safe. */
 #define SIM_STEPS_MAX 100000000
@@ -81,7 +81,8 @@ auvmpc_status auvmpc_sim_settings_validate(const auvmpc_sim_settings *settings,
     return status == AUVMPC_STATUS_OK ? auvmpc_accept(detail) : status;
 }
 
-auvmpc_status auvmpc_sim_steps(const auvmpc_autopilot *autopilot, const auvmpc_sim_settings *settings,
+auvmpc_status auvmpc_sim_steps(const auvmpc_autopilot *autopilot,
+                               const auvmpc_sim_settings *settings,
                                int *steps)
 {
     auvmpc_real dt, count;

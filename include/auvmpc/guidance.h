@@ -121,7 +121,8 @@ auvmpc_status auvmpc_guidance_settings_validate(const auvmpc_guidance_settings *
  * @param[in]  x     north position of the vehicle, m
  * @param[in]  y     east position of the vehicle, m
  * @param[out] leg   geometry; written only on success */
-auvmpc_status auvmpc_guidance_leg_geometry(const auvmpc_guidance_waypoint *from, const auvmpc_guidance_waypoint *to,
+auvmpc_status auvmpc_guidance_leg_geometry(const auvmpc_guidance_waypoint *from,
+                                           const auvmpc_guidance_waypoint *to,
                                            auvmpc_real x, auvmpc_real y, auvmpc_guidance_leg *leg);
 
 /** Guidance law on one leg, without any waypoint switching (pure function).
@@ -131,7 +132,8 @@ auvmpc_status auvmpc_guidance_leg_geometry(const auvmpc_guidance_waypoint *from,
  * @param[in]  x        vehicle state, AUVMPC_NX values (u, v over ground)
  * @param[out] ref      reference; written only on success */
 auvmpc_status auvmpc_guidance_compute(const auvmpc_guidance_settings *settings,
-                                      const auvmpc_guidance_waypoint *from, const auvmpc_guidance_waypoint *to,
+                                      const auvmpc_guidance_waypoint *from,
+                                      const auvmpc_guidance_waypoint *to,
                                       const auvmpc_real x[AUVMPC_NX], auvmpc_guidance_ref *ref);
 
 /** Checks a mission: 2..AUVMPC_WAYPOINTS_MAX waypoints (INVALID_ARGUMENT otherwise); then
@@ -169,7 +171,8 @@ auvmpc_status auvmpc_guidance_manager_check(const auvmpc_guidance_manager *manag
  * @param[in]  y       east position, m
  * @param[out] leg     geometry; written only on success */
 auvmpc_status auvmpc_guidance_manager_active_leg(const auvmpc_guidance_manager *manager,
-                                                 auvmpc_real x, auvmpc_real y, auvmpc_guidance_leg *leg);
+                                                 auvmpc_real x, auvmpc_real y,
+                                                 auvmpc_guidance_leg *leg);
 
 /** Arrival record of one waypoint (arrival = switching time; for the last waypoint, the time
  *  of entering its circle; for wp0, its scheduled time).

@@ -48,7 +48,7 @@ typedef struct auvmpc_model_params {
     auvmpc_real Y_rdot;
     auvmpc_real N_vdot;
     auvmpc_real N_rdot;
-    auvmpc_real X_u;     /**< linear damping derivatives, D = -[[X_u,0,0],[0,Y_v,Y_r],[0,N_v,N_r]] */
+    auvmpc_real X_u;     /**< linear damping, D = -[[X_u,0,0],[0,Y_v,Y_r],[0,N_v,N_r]] */
     auvmpc_real Y_v;
     auvmpc_real Y_r;
     auvmpc_real N_v;

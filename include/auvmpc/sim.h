@@ -23,11 +23,11 @@ extern "C" {
 
 /** How a mission is simulated. */
 typedef struct auvmpc_sim_settings {
-    auvmpc_model_current current;               /**< the plant's current (the controller's model has none) */
+    auvmpc_model_current current;         /**< the plant's current (not the controller model's) */
     auvmpc_real initial_state[AUVMPC_NX]; /**< plant state at start_time */
     auvmpc_real start_time;               /**< s */
     auvmpc_real duration;                 /**< simulated time, s (> 0) */
-    int plant_substeps;                   /**< RK4 steps per control period, 1..AUVMPC_SIM_SUBSTEPS_MAX */
+    int plant_substeps;                   /**< RK4 steps per period, 1..AUVMPC_SIM_SUBSTEPS_MAX */
     int water_velocity;                   /**< 1: measurements carry the DVL water track */
     int stop_at_completion;               /**< 1: stop at the step that completes the mission */
 } auvmpc_sim_settings;
@@ -100,13 +100,15 @@ auvmpc_status auvmpc_sim_run(auvmpc_autopilot *autopilot, const auvmpc_model *mo
 /** Number of control steps a run of @p settings takes at most (for sizing the sample buffer).
  * @return OK, INVALID_ARGUMENT (NULL), NOT_INITIALIZED (autopilot), OUT_OF_DOMAIN (any refused
  *         setting: auvmpc_sim_settings_validate says which) */
-auvmpc_status auvmpc_sim_steps(const auvmpc_autopilot *autopilot, const auvmpc_sim_settings *settings,
+auvmpc_status auvmpc_sim_steps(const auvmpc_autopilot *autopilot,
+                               const auvmpc_sim_settings *settings,
                                int *steps);
 
 /* ---- The world around the controller: plant mismatch, actuators, measurement error ------------
  *
  * auvmpc_sim_run flies an ideal world: the plant receives the command itself and the autopilot
- * the plant's exact state. auvmpc_sim_run_world puts a world between them (docs/WORLD_AND_CAMPAIGN.md):
+ * the plant's exact state. auvmpc_sim_run_world puts a world between them
+ * (docs/WORLD_AND_CAMPAIGN.md):
  *
  *   command -> first-order lag (tau, integrated exactly per plant sub-step h:
  *              y += (1 - exp(-h/tau)) (u - y)) -> rudder rate limit (|dy| <= rate h per sub-step)

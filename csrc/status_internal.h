@@ -1,11 +1,12 @@
 /* Field checks of the validate functions (not installed, not part of the API), defined once in
- * validate.c: out of line, each check costs a call where it is used instead of a copy of its
+ * status_check.c: out of line, each check costs a call where it is used instead of a copy of its
  * comparisons (the validate functions are most of a firmware image's start-up code).
- * Each checks one value against one rule and, when it fails, records the field in the detail (auvmpc_refuse)
- * and returns the status the caller reports; on success the detail is left alone. A validate
+ * Each checks one value against one rule and, when it fails, records the field in the detail
+ * (auvmpc_refuse) and returns the status the caller reports; on success the detail is left
+ * alone. A validate
  * function calls them field by field in declaration order and ends with auvmpc_accept(). */
-#ifndef AUVMPC_VALIDATE_INTERNAL_H
-#define AUVMPC_VALIDATE_INTERNAL_H
+#ifndef AUVMPC_STATUS_INTERNAL_H
+#define AUVMPC_STATUS_INTERNAL_H
 
 #include "internal.h"
 
@@ -37,7 +38,7 @@ auvmpc_status auvmpc_check_known(auvmpc_status_detail *detail, int field, int va
  * NON_POSITIVE: auvmpc_check_real, index -1; with low > 1, an array of low reals checked in
  * order, each with its index), or one of these for an int field. */
 #define AUVMPC_CHECK_COUNT_OUT_OF_DOMAIN 0xf0u /* auvmpc_check_count [low, high], OUT_OF_DOMAIN */
-#define AUVMPC_CHECK_COUNT_INVALID 0xf1u       /* auvmpc_check_count [low, high], INVALID_ARGUMENT */
+#define AUVMPC_CHECK_COUNT_INVALID 0xf1u       /* auvmpc_check_count [low, high], INVALID_ARG. */
 #define AUVMPC_CHECK_FLAG 0xf2u                /* auvmpc_check_flag */
 #define AUVMPC_CHECK_KNOWN 0xf3u               /* auvmpc_check_known, high = the count */
 
@@ -56,4 +57,4 @@ typedef struct auvmpc_field_check {
 auvmpc_status auvmpc_check_fields(auvmpc_status_detail *detail, const void *object,
                                   const auvmpc_field_check *checks, int count);
 
-#endif /* AUVMPC_VALIDATE_INTERNAL_H */
+#endif /* AUVMPC_STATUS_INTERNAL_H */

@@ -1,7 +1,7 @@
 /* The checks every module makes of its arguments: the finiteness of a vector (internal.h), the
- * field checks every validate function is made of (validate_internal.h), and the record of a
+ * field checks every validate function is made of (status_internal.h), and the record of a
  * refusal in the caller's auvmpc_status_detail. */
-#include "validate_internal.h"
+#include "status_internal.h"
 
 /* 1 if every one of the @p count values passes AUVMPC_ISFINITE. */
 int auvmpc_all_finite(const auvmpc_real *values, int count)
