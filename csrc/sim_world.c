@@ -8,6 +8,8 @@
 #include <stddef.h>
 #include <string.h>
 
+#include "status_internal.h"
+
 #define RNG_MASK 0xFFFFFFFFFFFFFFFFULL
 #define TWO_PI_D 6.283185307179586476925286766559
 
@@ -94,58 +96,79 @@ auvmpc_status auvmpc_sim_world_settings_default(auvmpc_sim_world_settings *setti
     return AUVMPC_STATUS_OK;
 }
 
-static int non_negative(auvmpc_real v)
-{
-    return AUVMPC_ISFINITE(v) && v >= AUVMPC_R(0.0);
-}
-
 static int has_state_noise(const auvmpc_sim_world_settings *w)
 {
     return w->noise_position > AUVMPC_R(0.0) || w->noise_heading > AUVMPC_R(0.0) ||
            w->noise_velocity > AUVMPC_R(0.0) || w->noise_yaw_rate > AUVMPC_R(0.0);
 }
 
-auvmpc_status auvmpc_sim_world_validate(const auvmpc_sim_world_settings *settings)
+#define WORLD_AT(member) ((unsigned short)offsetof(auvmpc_sim_world_settings, member))
+
+/* The fields from thrust_gain to fix_period, in declaration order. */
+static const auvmpc_field_check actuator_and_noise_checks[] = {
+    {WORLD_AT(thrust_gain), AUVMPC_FIELD_SIM_WORLD_THRUST_GAIN, AUVMPC_RULE_POSITIVE, 0, 0},
+    {WORLD_AT(rudder_rate), AUVMPC_FIELD_SIM_WORLD_RUDDER_RATE, AUVMPC_RULE_NON_NEGATIVE, 0, 0},
+    {WORLD_AT(rudder_tau), AUVMPC_FIELD_SIM_WORLD_RUDDER_TAU, AUVMPC_RULE_NON_NEGATIVE, 0, 0},
+    {WORLD_AT(thrust_tau), AUVMPC_FIELD_SIM_WORLD_THRUST_TAU, AUVMPC_RULE_NON_NEGATIVE, 0, 0},
+    {WORLD_AT(noise_position), AUVMPC_FIELD_SIM_WORLD_NOISE_POSITION, AUVMPC_RULE_NON_NEGATIVE, 0,
+     0},
+    {WORLD_AT(noise_heading), AUVMPC_FIELD_SIM_WORLD_NOISE_HEADING, AUVMPC_RULE_NON_NEGATIVE, 0,
+     0},
+    {WORLD_AT(noise_velocity), AUVMPC_FIELD_SIM_WORLD_NOISE_VELOCITY, AUVMPC_RULE_NON_NEGATIVE, 0,
+     0},
+    {WORLD_AT(noise_yaw_rate), AUVMPC_FIELD_SIM_WORLD_NOISE_YAW_RATE, AUVMPC_RULE_NON_NEGATIVE, 0,
+     0},
+    {WORLD_AT(fix_sigma), AUVMPC_FIELD_SIM_WORLD_FIX_SIGMA, AUVMPC_RULE_NON_NEGATIVE, 0, 0},
+    {WORLD_AT(fix_period), AUVMPC_FIELD_SIM_WORLD_FIX_PERIOD, AUVMPC_RULE_NON_NEGATIVE, 0, 0}};
+
+/* The fields after fix_dropout. */
+static const auvmpc_field_check sensor_checks[] = {
+    {WORLD_AT(heading_sigma), AUVMPC_FIELD_SIM_WORLD_HEADING_SIGMA, AUVMPC_RULE_NON_NEGATIVE, 0,
+     0},
+    {WORLD_AT(heading_bias), AUVMPC_FIELD_SIM_WORLD_HEADING_BIAS, AUVMPC_RULE_FINITE, 0, 0},
+    {WORLD_AT(gyro_sigma), AUVMPC_FIELD_SIM_WORLD_GYRO_SIGMA, AUVMPC_RULE_NON_NEGATIVE, 0, 0},
+    {WORLD_AT(dvl_sigma), AUVMPC_FIELD_SIM_WORLD_DVL_SIGMA, AUVMPC_RULE_NON_NEGATIVE, 0, 0},
+    {WORLD_AT(raw_sensors), AUVMPC_FIELD_SIM_WORLD_RAW_SENSORS, AUVMPC_CHECK_FLAG, 0, 0}};
+
+/* Raw sensors are the other way to model measurement error: never both, and they need a
+ * fix period. */
+static auvmpc_status check_raw_sensors(const auvmpc_sim_world_settings *w,
+                                       auvmpc_status_detail *detail)
 {
-    const auvmpc_sim_world_settings *w = settings;
-    const auvmpc_real values[] = {w == NULL ? AUVMPC_R(0.0) : w->rudder_rate,
-                                  w == NULL ? AUVMPC_R(0.0) : w->rudder_tau,
-                                  w == NULL ? AUVMPC_R(0.0) : w->thrust_tau,
-                                  w == NULL ? AUVMPC_R(0.0) : w->noise_position,
-                                  w == NULL ? AUVMPC_R(0.0) : w->noise_heading,
-                                  w == NULL ? AUVMPC_R(0.0) : w->noise_velocity,
-                                  w == NULL ? AUVMPC_R(0.0) : w->noise_yaw_rate,
-                                  w == NULL ? AUVMPC_R(0.0) : w->fix_sigma,
-                                  w == NULL ? AUVMPC_R(0.0) : w->fix_period,
-                                  w == NULL ? AUVMPC_R(0.0) : w->fix_dropout,
-                                  w == NULL ? AUVMPC_R(0.0) : w->heading_sigma,
-                                  w == NULL ? AUVMPC_R(0.0) : w->gyro_sigma,
-                                  w == NULL ? AUVMPC_R(0.0) : w->dvl_sigma};
-    size_t i;
-    if (w == NULL) {
-        return AUVMPC_STATUS_INVALID_ARGUMENT;
+    if (w->raw_sensors != 1) {
+        return AUVMPC_STATUS_OK;
     }
-    if (!AUVMPC_ISFINITE(w->thrust_gain) || !AUVMPC_ISFINITE(w->heading_bias)) {
-        return AUVMPC_STATUS_NON_FINITE;
+    if (has_state_noise(w)) {
+        return auvmpc_refuse(detail, AUVMPC_STATUS_OUT_OF_DOMAIN,
+                             AUVMPC_FIELD_SIM_WORLD_RAW_SENSORS, AUVMPC_RULE_NOT_WITH_STATE_NOISE,
+                             -1, AUVMPC_R(0.0), AUVMPC_R(0.0));
     }
-    for (i = 0; i < sizeof values / sizeof values[0]; ++i) {
-        if (!AUVMPC_ISFINITE(values[i])) {
-            return AUVMPC_STATUS_NON_FINITE;
-        }
-        if (!non_negative(values[i])) {
-            return AUVMPC_STATUS_OUT_OF_DOMAIN;
-        }
+    return auvmpc_check_real(detail, AUVMPC_FIELD_SIM_WORLD_FIX_PERIOD, -1, w->fix_period,
+                             AUVMPC_RULE_POSITIVE, AUVMPC_R(0.0), AUVMPC_R(0.0));
+}
+
+auvmpc_status auvmpc_sim_world_settings_validate(const auvmpc_sim_world_settings *settings,
+                                                 auvmpc_status_detail *detail)
+{
+    auvmpc_status status;
+    if (settings == NULL) {
+        return auvmpc_refuse(detail, AUVMPC_STATUS_INVALID_ARGUMENT, AUVMPC_FIELD_NONE,
+                             AUVMPC_RULE_NONE, -1, AUVMPC_R(0.0), AUVMPC_R(0.0));
     }
-    if (!(w->thrust_gain > AUVMPC_R(0.0)) || w->fix_dropout > AUVMPC_R(1.0)) {
-        return AUVMPC_STATUS_OUT_OF_DOMAIN;
+    status = auvmpc_check_fields(detail, settings, actuator_and_noise_checks,
+                                 AUVMPC_CHECKS(actuator_and_noise_checks));
+    if (status == AUVMPC_STATUS_OK) {
+        status = auvmpc_check_real(detail, AUVMPC_FIELD_SIM_WORLD_FIX_DROPOUT, -1,
+                                   settings->fix_dropout, AUVMPC_RULE_CLOSED_RANGE, AUVMPC_R(0.0),
+                                   AUVMPC_R(1.0));
     }
-    if (w->raw_sensors != 0 && w->raw_sensors != 1) {
-        return AUVMPC_STATUS_INVALID_ARGUMENT;
+    if (status == AUVMPC_STATUS_OK) {
+        status = auvmpc_check_fields(detail, settings, sensor_checks, AUVMPC_CHECKS(sensor_checks));
     }
-    if (w->raw_sensors == 1 && (has_state_noise(w) || !(w->fix_period > AUVMPC_R(0.0)))) {
-        return AUVMPC_STATUS_OUT_OF_DOMAIN;
+    if (status == AUVMPC_STATUS_OK) {
+        status = check_raw_sensors(settings, detail);
     }
-    return AUVMPC_STATUS_OK;
+    return status == AUVMPC_STATUS_OK ? auvmpc_accept(detail) : status;
 }
 
 auvmpc_status auvmpc_sim_world_start(const auvmpc_sim_world_settings *settings,
@@ -156,7 +179,7 @@ auvmpc_status auvmpc_sim_world_start(const auvmpc_sim_world_settings *settings,
     if (settings == NULL || state == NULL) {
         return AUVMPC_STATUS_INVALID_ARGUMENT;
     }
-    status = auvmpc_sim_world_validate(settings);
+    status = auvmpc_sim_world_settings_validate(settings, NULL);
     if (status != AUVMPC_STATUS_OK) {
         return status;
     }

@@ -337,10 +337,12 @@ def _world(native: Native, mission: Mission) -> tuple[Any, Any]:
         return None, None
     plant = world_module.plant_model(native, mission)
     settings = world_module.world_settings(native, world)
-    status = native.status("auvmpc_sim_world_validate", settings)
-    if status != native.lib.AUVMPC_STATUS_OK:
+    try:
+        native.validate("auvmpc_sim_world_settings_validate", settings)
+    except ValidationError as exc:
         raise MissionError(mission.file, "sensors", "world rejected by the library "
-                           f"(auvmpc_sim_world_validate: {native.status_name(status)})")
+                           f"(auvmpc_sim_world_settings_validate: {exc.status_name}): "
+                           f"{exc.detail}") from None
     return plant, settings
 
 

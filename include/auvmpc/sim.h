@@ -191,9 +191,12 @@ auvmpc_status auvmpc_sim_rng_normal(auvmpc_sim_rng *rng, auvmpc_real *value);
 /** The ideal world: thrust gain 1, no lags, no rate limit, no noise, no raw sensors, seed 0. */
 auvmpc_status auvmpc_sim_world_settings_default(auvmpc_sim_world_settings *settings);
 
-/** Checks @p settings: finite; thrust_gain > 0; rates, lags and sigmas >= 0; dropout in [0, 1];
- *  fix_period > 0 when raw_sensors; raw_sensors 0 or 1 and no state noise with it. */
-auvmpc_status auvmpc_sim_world_validate(const auvmpc_sim_world_settings *settings);
+/** Checks @p settings field by field in declaration order: finite; thrust_gain > 0; rates, lags
+ *  and sigmas >= 0; dropout in [0, 1]; raw_sensors 0 or 1, with no state noise and a
+ *  fix_period > 0. @p detail (may be NULL) receives the first refused field
+ *  (AUVMPC_FIELD_SIM_WORLD_*) and its rule. */
+auvmpc_status auvmpc_sim_world_settings_validate(const auvmpc_sim_world_settings *settings,
+                                                 auvmpc_status_detail *detail);
 
 /** Starts a world: seeds the generator from settings->seed, actuators unset, fix due now. */
 auvmpc_status auvmpc_sim_world_start(const auvmpc_sim_world_settings *settings,

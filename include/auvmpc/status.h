@@ -93,7 +93,7 @@ const char *auvmpc_status_name(auvmpc_status status);
     X(CGMRES_NEWTON_TOLERANCE, "cgmres.newton_tolerance")                                     \
     X(CGMRES_DIVERGENCE_RESIDUAL, "cgmres.divergence_residual")                               \
     X(CGMRES_DIVERGENCE_UPDATES, "cgmres.divergence_updates")                                 \
-    /* guidance.h: auvmpc_guidance_settings and the mission of auvmpc_guidance_manager_init */ \
+    /* guidance.h: auvmpc_guidance_settings and the mission of auvmpc_guidance_manager_init */\
     X(GUIDANCE_LAW, "guidance.law")                                                           \
     X(GUIDANCE_LOOKAHEAD, "guidance.lookahead")                                               \
     X(GUIDANCE_MIN_SPEED, "guidance.min_speed")                                               \
@@ -121,7 +121,24 @@ const char *auvmpc_status_name(auvmpc_status status);
     X(SIM_DURATION, "sim.duration")                                                           \
     X(SIM_PLANT_SUBSTEPS, "sim.plant_substeps")                                               \
     X(SIM_WATER_VELOCITY, "sim.water_velocity")                                               \
-    X(SIM_STOP_AT_COMPLETION, "sim.stop_at_completion")
+    X(SIM_STOP_AT_COMPLETION, "sim.stop_at_completion")                                       \
+    /* sim.h: auvmpc_sim_world_settings */                                                    \
+    X(SIM_WORLD_THRUST_GAIN, "sim.world.thrust_gain")                                         \
+    X(SIM_WORLD_RUDDER_RATE, "sim.world.rudder_rate")                                         \
+    X(SIM_WORLD_RUDDER_TAU, "sim.world.rudder_tau")                                           \
+    X(SIM_WORLD_THRUST_TAU, "sim.world.thrust_tau")                                           \
+    X(SIM_WORLD_NOISE_POSITION, "sim.world.noise_position")                                   \
+    X(SIM_WORLD_NOISE_HEADING, "sim.world.noise_heading")                                     \
+    X(SIM_WORLD_NOISE_VELOCITY, "sim.world.noise_velocity")                                   \
+    X(SIM_WORLD_NOISE_YAW_RATE, "sim.world.noise_yaw_rate")                                   \
+    X(SIM_WORLD_FIX_SIGMA, "sim.world.fix_sigma")                                             \
+    X(SIM_WORLD_FIX_PERIOD, "sim.world.fix_period")                                           \
+    X(SIM_WORLD_FIX_DROPOUT, "sim.world.fix_dropout")                                         \
+    X(SIM_WORLD_HEADING_SIGMA, "sim.world.heading_sigma")                                     \
+    X(SIM_WORLD_HEADING_BIAS, "sim.world.heading_bias")                                       \
+    X(SIM_WORLD_GYRO_SIGMA, "sim.world.gyro_sigma")                                           \
+    X(SIM_WORLD_DVL_SIGMA, "sim.world.dvl_sigma")                                             \
+    X(SIM_WORLD_RAW_SENSORS, "sim.world.raw_sensors")
 
 /** Every rule a validate function can report: X(CODE, "text"). low and high are the detail's
  *  bounds where the text names them. */
@@ -140,7 +157,8 @@ const char *auvmpc_status_name(auvmpc_status status);
     X(REPRESENTABLE, "must give derived values representable in auvmpc_real")                 \
     X(INCREASING, "must increase strictly from one waypoint to the next")                     \
     X(SEPARATED, "must be farther from the previous waypoint than the acceptance radius")     \
-    X(LEFT_OPEN_RANGE, "must be in (low, high]")
+    X(LEFT_OPEN_RANGE, "must be in (low, high]")                                              \
+    X(NOT_WITH_STATE_NOISE, "must be 0 while a state-noise sigma is set")
 
 #define AUVMPC_FIELD_ENUM_(code, name) AUVMPC_FIELD_##code,
 #define AUVMPC_RULE_ENUM_(code, text) AUVMPC_RULE_##code,

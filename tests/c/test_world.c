@@ -85,39 +85,90 @@ static void test_rng(void)
     }
 }
 
+/* The refusal names the field and the rule (auvmpc_status_detail). */
+static void check_refusal(const auvmpc_sim_world_settings *w, auvmpc_status status, int field,
+                          int rule)
+{
+    auvmpc_status_detail detail;
+    memset(&detail, 0x5a, sizeof detail);
+    CHECK_STATUS(auvmpc_sim_world_settings_validate(w, &detail), status);
+    CHECK(detail.field == field && detail.rule == rule && detail.index == -1);
+}
+
+static void test_validate_detail(void)
+{
+    auvmpc_sim_world_settings w;
+    auvmpc_status_detail detail;
+    (void)auvmpc_sim_world_settings_default(&w);
+    memset(&detail, 0x5a, sizeof detail);
+    CHECK_STATUS(auvmpc_sim_world_settings_validate(&w, &detail), AUVMPC_STATUS_OK);
+    CHECK(detail.field == AUVMPC_FIELD_NONE && detail.rule == AUVMPC_RULE_NONE);
+    w.rudder_tau = AUVMPC_R(-1.0);
+    check_refusal(&w, AUVMPC_STATUS_OUT_OF_DOMAIN, AUVMPC_FIELD_SIM_WORLD_RUDDER_TAU,
+                  AUVMPC_RULE_NON_NEGATIVE);
+    w.thrust_gain = AUVMPC_R(0.0); /* an earlier field: reported first */
+    check_refusal(&w, AUVMPC_STATUS_OUT_OF_DOMAIN, AUVMPC_FIELD_SIM_WORLD_THRUST_GAIN,
+                  AUVMPC_RULE_POSITIVE);
+    (void)auvmpc_sim_world_settings_default(&w);
+    w.heading_bias = AUVMPC_BIG * AUVMPC_R(2.0);
+    check_refusal(&w, AUVMPC_STATUS_NON_FINITE, AUVMPC_FIELD_SIM_WORLD_HEADING_BIAS,
+                  AUVMPC_RULE_FINITE);
+    (void)auvmpc_sim_world_settings_default(&w);
+    w.fix_dropout = AUVMPC_R(1.5);
+    memset(&detail, 0x5a, sizeof detail);
+    CHECK_STATUS(auvmpc_sim_world_settings_validate(&w, &detail), AUVMPC_STATUS_OUT_OF_DOMAIN);
+    CHECK(detail.field == AUVMPC_FIELD_SIM_WORLD_FIX_DROPOUT &&
+          detail.rule == AUVMPC_RULE_CLOSED_RANGE);
+    CHECK_CLOSE(detail.low, 0.0, 0.0);
+    CHECK_CLOSE(detail.high, 1.0, 0.0);
+    (void)auvmpc_sim_world_settings_default(&w);
+    w.raw_sensors = 2;
+    check_refusal(&w, AUVMPC_STATUS_INVALID_ARGUMENT, AUVMPC_FIELD_SIM_WORLD_RAW_SENSORS,
+                  AUVMPC_RULE_FLAG);
+    w.raw_sensors = 1;
+    w.noise_position = AUVMPC_R(0.5);
+    w.fix_period = AUVMPC_R(1.0);
+    check_refusal(&w, AUVMPC_STATUS_OUT_OF_DOMAIN, AUVMPC_FIELD_SIM_WORLD_RAW_SENSORS,
+                  AUVMPC_RULE_NOT_WITH_STATE_NOISE);
+    w.noise_position = AUVMPC_R(0.0);
+    w.fix_period = AUVMPC_R(0.0);
+    check_refusal(&w, AUVMPC_STATUS_OUT_OF_DOMAIN, AUVMPC_FIELD_SIM_WORLD_FIX_PERIOD,
+                  AUVMPC_RULE_POSITIVE);
+}
+
 static void test_validate(void)
 {
     auvmpc_sim_world_settings w;
     auvmpc_sim_world_state s;
     CHECK_STATUS(auvmpc_sim_world_settings_default(NULL), AUVMPC_STATUS_INVALID_ARGUMENT);
     CHECK_STATUS(auvmpc_sim_world_settings_default(&w), AUVMPC_STATUS_OK);
-    CHECK_STATUS(auvmpc_sim_world_validate(&w), AUVMPC_STATUS_OK);
-    CHECK_STATUS(auvmpc_sim_world_validate(NULL), AUVMPC_STATUS_INVALID_ARGUMENT);
+    CHECK_STATUS(auvmpc_sim_world_settings_validate(&w, NULL), AUVMPC_STATUS_OK);
+    CHECK_STATUS(auvmpc_sim_world_settings_validate(NULL, NULL), AUVMPC_STATUS_INVALID_ARGUMENT);
     w.noise_position = AUVMPC_R(-0.1);
-    CHECK_STATUS(auvmpc_sim_world_validate(&w), AUVMPC_STATUS_OUT_OF_DOMAIN);
+    CHECK_STATUS(auvmpc_sim_world_settings_validate(&w, NULL), AUVMPC_STATUS_OUT_OF_DOMAIN);
     (void)auvmpc_sim_world_settings_default(&w);
     w.rudder_tau = AUVMPC_R(-1.0);
-    CHECK_STATUS(auvmpc_sim_world_validate(&w), AUVMPC_STATUS_OUT_OF_DOMAIN);
+    CHECK_STATUS(auvmpc_sim_world_settings_validate(&w, NULL), AUVMPC_STATUS_OUT_OF_DOMAIN);
     (void)auvmpc_sim_world_settings_default(&w);
     w.thrust_gain = AUVMPC_R(0.0);
-    CHECK_STATUS(auvmpc_sim_world_validate(&w), AUVMPC_STATUS_OUT_OF_DOMAIN);
+    CHECK_STATUS(auvmpc_sim_world_settings_validate(&w, NULL), AUVMPC_STATUS_OUT_OF_DOMAIN);
     (void)auvmpc_sim_world_settings_default(&w);
     w.thrust_tau = AUVMPC_BIG * AUVMPC_R(2.0);
-    CHECK_STATUS(auvmpc_sim_world_validate(&w), AUVMPC_STATUS_NON_FINITE);
+    CHECK_STATUS(auvmpc_sim_world_settings_validate(&w, NULL), AUVMPC_STATUS_NON_FINITE);
     (void)auvmpc_sim_world_settings_default(&w);
     w.raw_sensors = 1;
     w.fix_period = AUVMPC_R(1.0);
     w.fix_dropout = AUVMPC_R(1.5);
-    CHECK_STATUS(auvmpc_sim_world_validate(&w), AUVMPC_STATUS_OUT_OF_DOMAIN);
+    CHECK_STATUS(auvmpc_sim_world_settings_validate(&w, NULL), AUVMPC_STATUS_OUT_OF_DOMAIN);
     w.fix_dropout = AUVMPC_R(0.1);
-    CHECK_STATUS(auvmpc_sim_world_validate(&w), AUVMPC_STATUS_OK);
+    CHECK_STATUS(auvmpc_sim_world_settings_validate(&w, NULL), AUVMPC_STATUS_OK);
     w.noise_heading = AUVMPC_R(0.01); /* state noise and raw sensors both */
-    CHECK_STATUS(auvmpc_sim_world_validate(&w), AUVMPC_STATUS_OUT_OF_DOMAIN);
+    CHECK_STATUS(auvmpc_sim_world_settings_validate(&w, NULL), AUVMPC_STATUS_OUT_OF_DOMAIN);
     w.noise_heading = AUVMPC_R(0.0);
     w.fix_period = AUVMPC_R(0.0);
-    CHECK_STATUS(auvmpc_sim_world_validate(&w), AUVMPC_STATUS_OUT_OF_DOMAIN);
+    CHECK_STATUS(auvmpc_sim_world_settings_validate(&w, NULL), AUVMPC_STATUS_OUT_OF_DOMAIN);
     w.raw_sensors = 2;
-    CHECK_STATUS(auvmpc_sim_world_validate(&w), AUVMPC_STATUS_INVALID_ARGUMENT);
+    CHECK_STATUS(auvmpc_sim_world_settings_validate(&w, NULL), AUVMPC_STATUS_INVALID_ARGUMENT);
     CHECK_STATUS(auvmpc_sim_world_start(&w, &s), AUVMPC_STATUS_INVALID_ARGUMENT);
     CHECK_STATUS(auvmpc_sim_world_start(NULL, &s), AUVMPC_STATUS_INVALID_ARGUMENT);
 }
@@ -451,6 +502,7 @@ int main(void)
 {
     test_rng();
     test_validate();
+    test_validate_detail();
     test_actuators();
     test_noise();
     test_raw_sensors();
