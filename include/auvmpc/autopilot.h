@@ -62,7 +62,7 @@ typedef struct auvmpc_autopilot_output {
     int complete;               /**< 1 once the mission is complete */
     int schedule_updated;       /**< 1 if the scheduler planned in this step */
     int schedule_feasible;      /**< 1 if the latest plan meets its scheduled time */
-    int saturated;              /**< AUVMPC_SATURATED_* bits of the NMPC command */
+    int saturated;              /**< AUVMPC_CGMRES_SATURATED_* bits of the NMPC command */
     int f_evaluations;          /**< NMPC optimality evaluations in this step */
     /* Statuses as ints: the size of an enum varies with -fshort-enums. */
     int solver_status;          /**< auvmpc_status of the NMPC update */

@@ -85,7 +85,7 @@ typedef struct auvmpc_cgmres_output {
     auvmpc_real residual_after;     /**< first-order bound on ||F|| after the update:
                                          |1 - zeta dt| residual_before + dt gmres_residual */
     auvmpc_real gmres_residual;     /**< ||b - A dU/dt|| of the linear solve */
-    int saturated;                  /**< AUVMPC_SATURATED_* bits: a command was clamped */
+    int saturated;                  /**< AUVMPC_CGMRES_SATURATED_* bits: a command was clamped */
     int f_evaluations;              /**< optimality-function evaluations in this update */
     int gmres_iterations;           /**< Krylov iterations in this update */
     int status;                     /**< an auvmpc_status: the one the call returned (an int:
@@ -116,7 +116,7 @@ typedef struct auvmpc_cgmres_solution {
  *  path uses the solver's own; the inspection calls take one from the caller, so that they
  *  leave the solver as it was.
  *
- *  Two phases reuse buffers whose first content is dead by then (no extra RAM for them):
+ *  Three phases reuse buffers whose first content is dead by then (no extra RAM for them):
  *  - advance (cgmres_update.c): the dummy step dt wdot is held in g_probe and the
  *    multiplier step dt mudot in rhs, once the rates are solved;
  *  - a Newton iteration (cgmres_start.c): the iterate to backtrack to is saved in rhs (inputs),
