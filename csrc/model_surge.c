@@ -16,19 +16,28 @@
 
 /* ---- propulsion ----------------------------------------------------------------------------- */
 
+/* The checks of a function of one real argument with one real result, in the order every
+ * checked call makes them: the model, the output pointer, the argument's finiteness. */
+static auvmpc_status scalar_arguments(const auvmpc_model *model, const auvmpc_real *out,
+                                      auvmpc_real value)
+{
+    const auvmpc_status status = auvmpc_model_check(model);
+    if (status != AUVMPC_STATUS_OK) {
+        return status;
+    }
+    if (out == NULL) {
+        return AUVMPC_STATUS_INVALID_ARGUMENT;
+    }
+    return AUVMPC_ISFINITE(value) ? AUVMPC_STATUS_OK : AUVMPC_STATUS_NON_FINITE;
+}
+
 auvmpc_status auvmpc_model_propeller_speed(const auvmpc_model *model, auvmpc_real thrust,
                                            auvmpc_real *rev_per_s)
 {
     auvmpc_real n;
-    auvmpc_status status = auvmpc_model_check(model);
+    const auvmpc_status status = scalar_arguments(model, rev_per_s, thrust);
     if (status != AUVMPC_STATUS_OK) {
         return status;
-    }
-    if (rev_per_s == NULL) {
-        return AUVMPC_STATUS_INVALID_ARGUMENT;
-    }
-    if (!AUVMPC_ISFINITE(thrust)) {
-        return AUVMPC_STATUS_NON_FINITE;
     }
     n = AUVMPC_SQRT(AUVMPC_FABS(thrust) / model->prop_gain);
     if (!AUVMPC_ISFINITE(n)) {
@@ -73,15 +82,9 @@ auvmpc_status auvmpc_model_thrust_for_surge_speed(const auvmpc_model *model,
                                                   auvmpc_real surge_speed, auvmpc_real *thrust)
 {
     auvmpc_real f;
-    auvmpc_status status = auvmpc_model_check(model);
+    const auvmpc_status status = scalar_arguments(model, thrust, surge_speed);
     if (status != AUVMPC_STATUS_OK) {
         return status;
-    }
-    if (thrust == NULL) {
-        return AUVMPC_STATUS_INVALID_ARGUMENT;
-    }
-    if (!AUVMPC_ISFINITE(surge_speed)) {
-        return AUVMPC_STATUS_NON_FINITE;
     }
     f = auvmpc_model_surge_resistance(model, surge_speed);
     if (!AUVMPC_ISFINITE(f)) {
@@ -95,15 +98,9 @@ auvmpc_status auvmpc_model_steady_surge_speed(const auvmpc_model *model, auvmpc_
                                               auvmpc_real *surge_speed)
 {
     auvmpc_real hi, mid;
-    auvmpc_status status = auvmpc_model_check(model);
+    const auvmpc_status status = scalar_arguments(model, surge_speed, thrust);
     if (status != AUVMPC_STATUS_OK) {
         return status;
-    }
-    if (surge_speed == NULL) {
-        return AUVMPC_STATUS_INVALID_ARGUMENT;
-    }
-    if (!AUVMPC_ISFINITE(thrust)) {
-        return AUVMPC_STATUS_NON_FINITE;
     }
     if (!(AUVMPC_FABS(thrust) > AUVMPC_R(0.0))) {
         *surge_speed = AUVMPC_R(0.0);
