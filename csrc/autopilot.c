@@ -1,5 +1,6 @@
 #include "auvmpc/autopilot.h"
 
+#include <math.h>
 #include <stddef.h>
 #include <string.h>
 
@@ -37,13 +38,17 @@ auvmpc_status auvmpc_autopilot_settings_default(auvmpc_preset preset, auvmpc_gui
     /* LOS with the paper's 5 m lookahead (1.3 vehicle lengths) is a fast outer loop: with the
      * heading weight 10 the vehicle weaved about every leg after a switch (rudder still
      * +-1 deg 120 s later). A heading weight of 80 damps it (0.0 deg after 120 s) and brings
-     * the Table 2 lags to 0.9 s max, 0.23 s rms; 70 to 100 behave alike. Pure pursuit has no
-     * cross-track loop to damp, and a stiffer heading made its WP 17 arrival 4.9 s late. */
-    if (preset == AUVMPC_PRESET_DEFAULT && law == AUVMPC_GUIDANCE_LOS) {
+     * the Table 2 lags to 0.9 s max, 0.23 s rms; 70 to 100 behave alike. Pure pursuit needs
+     * it too once the scheduler may slow below 1.2 m/s (turning_radius_max): the rudder moment
+     * falls with U^2, and with the weight 10 the NMPC turned a 68 deg heading error with
+     * 1.4 deg of rudder at 0.9 m/s (Table 2, WP 17: 3.7 s late; 0.8 s with 80). */
+    if (preset == AUVMPC_PRESET_DEFAULT) {
         s.solver.weights.stage[2] = AUVMPC_R(80.0);
         s.solver.weights.terminal[2] = AUVMPC_R(80.0);
     }
     s.acceptance_radius = AUVMPC_GUIDANCE_ACCEPTANCE_RADIUS_DEFAULT;
+    s.water_relative = preset == AUVMPC_PRESET_DEFAULT;
+    s.turning_radius_max = preset == AUVMPC_PRESET_DEFAULT ? s.acceptance_radius : AUVMPC_R(0.0);
     *settings = s;
     return AUVMPC_STATUS_OK;
 }
@@ -79,7 +84,33 @@ auvmpc_status auvmpc_autopilot_settings_validate(const auvmpc_autopilot_settings
     if (status != AUVMPC_STATUS_OK) {
         return status;
     }
+    status = auvmpc_check_flag(detail, AUVMPC_FIELD_AUTOPILOT_WATER_RELATIVE,
+                               settings->water_relative);
+    if (status != AUVMPC_STATUS_OK) {
+        return status;
+    }
+    status = auvmpc_check_real(detail, AUVMPC_FIELD_AUTOPILOT_TURNING_RADIUS_MAX, -1,
+                               settings->turning_radius_max, AUVMPC_RULE_NON_NEGATIVE,
+                               AUVMPC_R(0.0), AUVMPC_R(0.0));
+    if (status != AUVMPC_STATUS_OK) {
+        return status;
+    }
     return auvmpc_accept(detail);
+}
+
+/* The scheduler's floor on u_d: the slowest speed that still turns on turning_radius_max, or
+ * the schedule's own floor (when 0, or when the vehicle cannot turn that tightly). Validated
+ * settings: the derived speed is finite and positive, within the schedule's speed limit. */
+static auvmpc_real surge_floor(const auvmpc_model *model, const auvmpc_autopilot_settings *s)
+{
+    auvmpc_real speed = AUVMPC_R(0.0);
+    if (s->turning_radius_max > AUVMPC_R(0.0) &&
+        auvmpc_model_min_steering_speed(model, s->turning_radius_max, &speed) ==
+            AUVMPC_STATUS_OK &&
+        speed <= AUVMPC_SCHEDULE_SPEED_MAX) {
+        return speed;
+    }
+    return s->schedule.min_surge_speed;
 }
 
 auvmpc_status auvmpc_autopilot_init(auvmpc_autopilot *autopilot, const auvmpc_model *model,
@@ -130,6 +161,7 @@ auvmpc_status auvmpc_autopilot_init(auvmpc_autopilot *autopilot, const auvmpc_mo
     autopilot->settings = *settings;
     /* The scheduler is called once per control period (schedule.h, step_period). */
     autopilot->settings.schedule.step_period = settings->solver.sampling_time;
+    autopilot->settings.schedule.min_surge_speed = surge_floor(model, settings);
     autopilot->manager = manager;
     autopilot->scheduler = scheduler;
     autopilot->estimator = estimator;
@@ -203,6 +235,32 @@ static void fill_guidance(const auvmpc_guidance_output *g, auvmpc_autopilot_outp
     out->complete = g->complete;
 }
 
+/* The estimated current, NED north and east, m/s. */
+static void current_estimate(const auvmpc_autopilot *ap, auvmpc_real c[2])
+{
+    c[0] = ap->estimator.north;
+    c[1] = ap->estimator.east;
+}
+
+/* The state the NMPC predicts from: the measured one, with the body velocities through the
+ * water when the settings ask for them: nu_r = nu - R(psi)^T c (Fossen 2011, Sec. 10.3), the
+ * current rotated into the body frame. */
+static void solver_state(auvmpc_autopilot *ap, const auvmpc_real x[AUVMPC_NX],
+                         auvmpc_real z[AUVMPC_NX])
+{
+    int i;
+    for (i = 0; i < AUVMPC_NX; ++i) {
+        z[i] = x[i];
+    }
+    if (ap->settings.water_relative) {
+        auvmpc_real c[2];
+        const auvmpc_real cp = AUVMPC_COS(x[AUVMPC_PSI]), sp = AUVMPC_SIN(x[AUVMPC_PSI]);
+        current_estimate(ap, c);
+        z[AUVMPC_U] -= c[0] * cp + c[1] * sp;
+        z[AUVMPC_V] -= -c[0] * sp + c[1] * cp;
+    }
+}
+
 /* The NMPC update, with its start-up at the first step. Out of line (as guide()), so that
  * the solver's output record is on the stack only during the solver's own call chain. */
 static AUVMPC_NOINLINE auvmpc_status run_solver(auvmpc_autopilot *ap, auvmpc_real t,
@@ -210,16 +268,18 @@ static AUVMPC_NOINLINE auvmpc_status run_solver(auvmpc_autopilot *ap, auvmpc_rea
                                 const auvmpc_cgmres_reference *ref, auvmpc_autopilot_output *out)
 {
     auvmpc_cgmres_output *so = &ap->solver_output;
+    auvmpc_real *z = ap->solver_state;
     auvmpc_status status;
+    solver_state(ap, x, z);
     if (!ap->started) {
-        (void)auvmpc_cgmres_start(&ap->solver, t, x, ref, so);
+        (void)auvmpc_cgmres_start(&ap->solver, t, z, ref, so);
         ap->started = 1;
     }
     /* The core: the solver is initialised (init) and started (above: auvmpc_cgmres_start
      * refuses only what auvmpc_cgmres_ocp_check_call refuses, and that holds here), t and x
      * are finite (checked by the step), the reference's values are finite (a plan is accepted
      * only finite, the heading comes from the guidance's wrap), the output is ours. */
-    status = auvmpc_cgmres_update_core(&ap->solver, t, x, ref, so);
+    status = auvmpc_cgmres_update_core(&ap->solver, t, z, ref, so);
     out->inputs[0] = so->inputs[0];
     out->inputs[1] = so->inputs[1];
     out->inputs[2] = so->inputs[2];
@@ -250,8 +310,7 @@ static AUVMPC_NOINLINE auvmpc_status guide(auvmpc_autopilot *ap, auvmpc_real t,
     estimate_current(ap, t, measurement);
     clear_output(out);
     fill_guidance(&g, out);
-    out->current[0] = ap->estimator.north;
-    out->current[1] = ap->estimator.east;
+    current_estimate(ap, out->current);
     ap->last_time = t;
     ++ap->steps;
     return status;
@@ -273,6 +332,19 @@ static AUVMPC_NOINLINE auvmpc_status schedule(auvmpc_autopilot *ap, auvmpc_real 
     }
     return auvmpc_schedule_step_core(&ap->scheduler, &ap->solver.model, s, &ap->manager, t, x,
                                      &ap->estimator, updated);
+}
+
+/* The scheduler's feedback on the surge model: this step's command and the speed it was
+ * issued at (through the water when the NMPC sees it so, over ground otherwise). */
+static void observe_surge(auvmpc_autopilot *ap, auvmpc_real t, const auvmpc_autopilot_output *out)
+{
+    const auvmpc_real *z = ap->solver_state;
+    const auvmpc_real u = auvmpc_clamp(z[AUVMPC_U], -AUVMPC_SCHEDULE_SPEED_MAX,
+                                       AUVMPC_SCHEDULE_SPEED_MAX);
+    /* The core: scheduler, model and settings the autopilot's own, validated at init; the
+     * state finite (checked by the step), the command inside the bounds (the solver's). */
+    auvmpc_schedule_observe_core(&ap->scheduler, &ap->solver.model, &ap->settings.schedule, t, u,
+                                 z[AUVMPC_R], out->inputs[AUVMPC_FT]);
 }
 
 static auvmpc_status combined_status(const auvmpc_autopilot_output *out)
@@ -343,7 +415,8 @@ auvmpc_status auvmpc_autopilot_start(auvmpc_autopilot *autopilot, auvmpc_real t,
     ref.surge_speed = ap->scheduler.plan.surge_speed;
     ref.thrust = ap->scheduler.plan.thrust;
     ref.heading = g.psi_d;
-    (void)auvmpc_cgmres_start(&ap->solver, t, measurement->state, &ref, NULL);
+    solver_state(ap, measurement->state, ap->solver_state);
+    (void)auvmpc_cgmres_start(&ap->solver, t, ap->solver_state, &ref, NULL);
     ap->started = 1;
     return status;
 }
@@ -395,5 +468,6 @@ auvmpc_status auvmpc_autopilot_step(auvmpc_autopilot *autopilot, auvmpc_real t,
     out->surge_speed_d = ref.surge_speed;
     out->thrust_nominal = ref.thrust;
     (void)run_solver(ap, t, measurement->state, &ref, out);
+    observe_surge(ap, t, out);
     return combined_status(out);
 }

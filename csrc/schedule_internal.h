@@ -32,6 +32,23 @@ auvmpc_status auvmpc_schedule_job_start_core(auvmpc_schedule_job *job, const auv
                                              const auvmpc_schedule_settings *settings,
                                              const auvmpc_schedule_request *request);
 
+/* auvmpc_schedule_job_start_core with the plan's thrust factor @p factor (in the range of
+ * AUVMPC_SCHEDULE_THRUST_FACTOR_MIN.._MAX): the water takes factor times the commanded thrust.
+ * The scheduler's own plans use its feedback factor; the public functions plan with 1. */
+auvmpc_status auvmpc_schedule_job_start_factor(auvmpc_schedule_job *job,
+                                               const auvmpc_model *model,
+                                               const auvmpc_schedule_settings *settings,
+                                               const auvmpc_schedule_request *request,
+                                               auvmpc_real factor);
+
+/* auvmpc_schedule_observe past its argument checks. The caller guarantees: @p scheduler
+ * initialised, @p model initialised, @p settings valid, every value finite and |surge_speed|
+ * at most AUVMPC_SCHEDULE_SPEED_MAX, |thrust| within the model's bounds. */
+void auvmpc_schedule_observe_core(auvmpc_schedule *scheduler, const auvmpc_model *model,
+                                  const auvmpc_schedule_settings *settings, auvmpc_real t,
+                                  auvmpc_real surge_speed, auvmpc_real yaw_rate,
+                                  auvmpc_real thrust);
+
 /* auvmpc_schedule_job_step past its argument checks. The caller guarantees: @p job and @p done
  * non-NULL, @p max_simulations >= 1, @p model initialised. The job's magic is checked here. */
 auvmpc_status auvmpc_schedule_job_step_core(auvmpc_schedule_job *job, const auvmpc_model *model,

@@ -60,9 +60,11 @@ typedef struct surge_sim {
     const auvmpc_schedule_sim *s;
 } surge_sim;
 
+/* The thrust the water takes is thrust_factor times the commanded one (1: the model). */
 static auvmpc_real surge_accel(const surge_sim *sim, auvmpc_real thrust, auvmpc_real u)
 {
-    return (thrust - auvmpc_model_surge_resistance(sim->model, u)) * sim->s->inv_mass;
+    return (sim->s->thrust_factor * thrust - auvmpc_model_surge_resistance(sim->model, u)) *
+           sim->s->inv_mass;
 }
 
 /* Ground distance covered at constant thrust: RK4 on (u, s) with s' = u + c, then the rest of
@@ -165,8 +167,9 @@ enum job_stage {
 static auvmpc_status finish_job(const auvmpc_model *model, auvmpc_schedule_job *job)
 {
     auvmpc_schedule_plan *plan = &job->plan;
-    plan->surge_speed =
-        auvmpc_clamp(steady_speed(model, plan->thrust, job->top), job->u_floor, job->u_max);
+    plan->surge_speed = auvmpc_clamp(
+        steady_speed(model, job->sim.thrust_factor * plan->thrust, job->top), job->u_floor,
+        job->u_max);
     plan->feasible = plan->reason == AUVMPC_SCHEDULE_ON_TIME;
     job->stage = JOB_DONE;
     if (!AUVMPC_ISFINITE(plan->covered) || !AUVMPC_ISFINITE(plan->thrust) ||
@@ -243,6 +246,16 @@ auvmpc_status auvmpc_schedule_job_start_core(auvmpc_schedule_job *job, const auv
                                              const auvmpc_schedule_settings *settings,
                                              const auvmpc_schedule_request *request)
 {
+    return auvmpc_schedule_job_start_factor(job, model, settings, request, AUVMPC_R(1.0));
+}
+
+/* Preconditions: schedule_internal.h. */
+auvmpc_status auvmpc_schedule_job_start_factor(auvmpc_schedule_job *job,
+                                               const auvmpc_model *model,
+                                               const auvmpc_schedule_settings *settings,
+                                               const auvmpc_schedule_request *request,
+                                               auvmpc_real factor)
+{
     auvmpc_schedule_job j;
     const auvmpc_model_params *p;
     auvmpc_real floor_speed;
@@ -256,14 +269,15 @@ auvmpc_status auvmpc_schedule_job_start_core(auvmpc_schedule_job *job, const auv
     if (!(j.top > AUVMPC_R(0.0))) {
         return AUVMPC_STATUS_OUT_OF_DOMAIN;
     }
-    /* The thrust bracket: from what holds the floor speed (within the bounds) to full thrust. */
+    /* The thrust bracket: from what holds the floor speed (within the bounds) to full thrust,
+     * in commanded newtons (the water takes factor times them). */
     j.f_hi = p->F_T_max;
     floor_speed = auvmpc_clamp(settings->min_surge_speed, AUVMPC_R(0.0), j.top);
-    j.f_lo = auvmpc_clamp(auvmpc_model_surge_resistance(model, floor_speed), p->F_T_min,
-                          p->F_T_max);
+    j.f_lo = auvmpc_clamp(auvmpc_model_surge_resistance(model, floor_speed) / factor,
+                          p->F_T_min, p->F_T_max);
     j.lo = j.f_lo;
     j.hi = j.f_hi;
-    j.u_max = steady_speed(model, j.f_hi, j.top);
+    j.u_max = steady_speed(model, factor * j.f_hi, j.top);
     j.u_floor = settings->min_surge_speed < j.u_max ? settings->min_surge_speed : j.u_max;
     j.request = *request;
     j.iterations = settings->bisection_iterations;
@@ -280,12 +294,14 @@ auvmpc_status auvmpc_schedule_job_start_core(auvmpc_schedule_job *job, const auv
     j.stage = JOB_CHECK_TOP;
     if (request->time_left > AUVMPC_R(0.0)) {
         setup_sim(model, settings, request, j.u_max, &j.sim);
+        j.sim.thrust_factor = factor;
     } else {
         j.sim.inv_mass = AUVMPC_R(0.0);
         j.sim.u0 = AUVMPC_R(0.0);
         j.sim.current = AUVMPC_R(0.0);
         j.sim.h = AUVMPC_R(0.0);
         j.sim.remainder = AUVMPC_R(0.0);
+        j.sim.thrust_factor = factor;
         j.sim.steps = 0;
         j.stage = JOB_FINAL; /* late already: full thrust, nothing to simulate */
     }

@@ -32,6 +32,8 @@ auvmpc_status auvmpc_schedule_settings_default(auvmpc_preset preset,
         s.distance = AUVMPC_SCHEDULE_DISTANCE_STRAIGHT;
         s.use_current = 0;
         s.replan_at_switch = 0;
+        s.feedback_period = AUVMPC_R(0.0);
+        s.feedback_gain = AUVMPC_R(0.0);
     } else {
         /* A plan made up to 20 s before a switch aims at the old waypoint for the first part
          * of the new leg; replanning at the switch removes that lag, the path distance is
@@ -39,6 +41,11 @@ auvmpc_status auvmpc_schedule_settings_default(auvmpc_preset preset,
         s.distance = AUVMPC_SCHEDULE_DISTANCE_PATH;
         s.use_current = 1;
         s.replan_at_switch = 1;
+        /* The plan trusts the surge model; 20 % more drag or 15 % less thrust made every
+         * arrival 2-5 s late. Blocks of one plan period, each weighted by half: a thrust
+         * factor learnt within a minute of straight running. */
+        s.feedback_period = AUVMPC_SCHEDULE_PERIOD_DEFAULT;
+        s.feedback_gain = AUVMPC_R(0.5);
     }
     *settings = s;
     return AUVMPC_STATUS_OK;
@@ -95,6 +102,17 @@ auvmpc_status auvmpc_schedule_settings_validate(const auvmpc_schedule_settings *
     /* At most one plan per call: the step period cannot exceed the plan period. */
     status = auvmpc_check_real(detail, AUVMPC_FIELD_SCHEDULE_STEP_PERIOD, -1, s->step_period,
                                AUVMPC_RULE_CLOSED_RANGE, AUVMPC_R(0.0), s->period);
+    if (status != AUVMPC_STATUS_OK) {
+        return status;
+    }
+    status = auvmpc_check_real(detail, AUVMPC_FIELD_SCHEDULE_FEEDBACK_PERIOD, -1,
+                               s->feedback_period, AUVMPC_RULE_CLOSED_RANGE, AUVMPC_R(0.0),
+                               AUVMPC_SCHEDULE_SPAN_MAX);
+    if (status != AUVMPC_STATUS_OK) {
+        return status;
+    }
+    status = auvmpc_check_real(detail, AUVMPC_FIELD_SCHEDULE_FEEDBACK_GAIN, -1, s->feedback_gain,
+                               AUVMPC_RULE_CLOSED_RANGE, AUVMPC_R(0.0), AUVMPC_R(1.0));
     if (status != AUVMPC_STATUS_OK) {
         return status;
     }

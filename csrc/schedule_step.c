@@ -130,6 +130,9 @@ auvmpc_status auvmpc_schedule_init(auvmpc_schedule *scheduler)
     s.job.magic = 0u;
     s.updates = 0u;
     s.infeasible = 0u;
+    s.thrust_factor = AUVMPC_R(1.0);
+    s.block_active = 0;
+    s.blocks = 0u;
     s.magic = SCHEDULER_MAGIC;
     *scheduler = s;
     return AUVMPC_STATUS_OK;
@@ -356,7 +359,8 @@ static auvmpc_status step_with_request(auvmpc_schedule *scheduler, const auvmpc_
     /* Built in place: auvmpc_schedule_job_start writes the whole job (zeroed padding
      * included) only on success, so a refused plan leaves the scheduler's job untouched,
      * and no copy of the job is staged on this frame, which stays live while the plan runs. */
-    status = auvmpc_schedule_job_start_core(&scheduler->job, model, settings, request);
+    status = auvmpc_schedule_job_start_factor(&scheduler->job, model, settings, request,
+                                              scheduler->thrust_factor);
     if (status != AUVMPC_STATUS_OK) {
         return status;
     }

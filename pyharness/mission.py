@@ -51,9 +51,14 @@ weights              object, any of: terminal [3], stage [3]      finite; dummy 
                      rudder [2], dummy [3] (solver.weights)
 schedule_period      s between scheduler plans (schedule.period)  > 0, at most 1e7
 min_surge_speed      floor on u_d, m/s (schedule.min_surge_speed) 0..100
+                     (given alone, it is the floor: turning_radius_max 0)
+turning_radius_max   m; > 0 derives the floor on u_d from the     >= 0
+                     full-rudder turning radius (autopilot.turning_radius_max)
 schedule_distance    "path" or "straight" (schedule.distance)     one of the two
 replan_at_switch     plan at each switch (schedule.replan_...)    boolean
 use_current          add the estimated current (schedule.use_...) boolean
+water_relative       NMPC fed velocities through the water        boolean
+                     (autopilot.water_relative)
 ==================== ============================================ =========================
 
 World fields (``plant``, ``actuators``, ``sensors``, ``navigation``; docs/WORLD_AND_CAMPAIGN.md)
@@ -116,7 +121,8 @@ INITIAL_STATE_FIELDS = ("x", "y", "psi_deg", "u", "v", "r")
 WAYPOINT_FIELDS = ("x", "y", "t")
 CONTROLLER_FIELDS = ("preset", "guidance", "lookahead", "horizon", "horizon_steps", "kmax",
                      "weights", "schedule_period", "min_surge_speed", "schedule_distance",
-                     "replan_at_switch", "use_current")
+                     "replan_at_switch", "use_current", "water_relative",
+                     "turning_radius_max")
 WEIGHT_SIZES = {"terminal": 3, "stage": 3, "thrust": None, "rudder": 2, "dummy": 3}
 """Keys of controller.weights and their lengths (None: a single number)."""
 
@@ -392,6 +398,8 @@ class _Checker:
                 out[key] = self.choice(where, item, SCHEDULE_DISTANCES)
             elif key in ("lookahead", "horizon"):
                 out[key] = self.positive(where, item)
+            elif key == "turning_radius_max":
+                out[key] = self.non_negative(where, item)
             elif key == "schedule_period":
                 period = self.positive(where, item)
                 span_max = _macro("SCHEDULE_SPAN_MAX")
@@ -410,7 +418,8 @@ class _Checker:
                     raise self.fail(where, f"must be at most {_fmt(speed_max)} m/s "
                                     f"(AUVMPC_SCHEDULE_SPEED_MAX), got {_fmt(speed)}")
                 out[key] = speed
-            elif key in ("replan_at_switch", "use_current"):
+            elif key in ("replan_at_switch", "use_current", "water_relative",
+                     "turning_radius_max"):
                 out[key] = self.boolean(where, item)
             elif key == "weights":
                 out[key] = self.weights(item)

@@ -53,9 +53,11 @@ _SCALAR_OVERRIDES = {
     "kmax": ("solver", "kmax"),
     "schedule_period": ("schedule", "period"),
     "min_surge_speed": ("schedule", "min_surge_speed"),
+    "turning_radius_max": ("", "turning_radius_max"),
 }
 _FLAG_OVERRIDES = {"replan_at_switch": ("schedule", "replan_at_switch"),
-                   "use_current": ("schedule", "use_current")}
+                   "use_current": ("schedule", "use_current"),
+                   "water_relative": ("", "water_relative")}
 
 
 def cdata_to_python(ffi: Any, value: Any) -> Any:
@@ -206,10 +208,13 @@ def _settings(native: Native, mission: Mission, guidance: str, preset: str) -> A
     overrides = mission.controller
     for key, (group, member) in _SCALAR_OVERRIDES.items():
         if key in overrides:
-            setattr(getattr(settings, group), member, overrides[key])
+            setattr(getattr(settings, group) if group else settings, member, overrides[key])
+    if "min_surge_speed" in overrides and "turning_radius_max" not in overrides:
+        settings.turning_radius_max = 0.0  # a floor given by the mission is the floor flown
     for key, (group, member) in _FLAG_OVERRIDES.items():
         if key in overrides:
-            setattr(getattr(settings, group), member, int(bool(overrides[key])))
+            owner = getattr(settings, group) if group else settings
+            setattr(owner, member, int(bool(overrides[key])))
     if "schedule_distance" in overrides:
         settings.schedule.distance = getattr(lib, DISTANCE_CODES[overrides["schedule_distance"]])
     weights = settings.solver.weights

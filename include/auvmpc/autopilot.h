@@ -33,6 +33,20 @@ typedef struct auvmpc_autopilot_settings {
     auvmpc_schedule_settings schedule;
     auvmpc_real acceptance_radius;      /**< m (> 0) */
     auvmpc_estimator_settings estimator; /**< the current estimate's low-pass */
+    /** 1: the NMPC predicts from the velocities through the water, nu_r = nu - R(psi)^T c
+     *  with c the estimated current, for which its model (Eq. 7, the plant's Eqs. 2-6 in
+     *  nu_r for an irrotational constant current) is exact, so a steady current leaves no
+     *  steady heading error; its references u_d (the scheduler's steady water-relative speed)
+     *  and v = 0 are then water-relative too. 0: the velocities over ground, as the paper
+     *  (a model without current fed ground velocities). Default preset 1, paper 0. */
+    int water_relative;
+    /** Largest full-rudder turning radius the scheduler may slow down to, m (>= 0). > 0: at
+     *  init the scheduler's floor on u_d (schedule.min_surge_speed) is replaced by the slowest
+     *  speed whose turning radius is this (auvmpc_model_min_steering_speed); where the vehicle
+     *  cannot turn that tightly at all, the floor stays. 0: keep schedule.min_surge_speed.
+     *  Default preset: the acceptance radius (a slower vehicle could not turn onto the next leg
+     *  within the circle it switches at; C-AUV#4: 0.67 m/s instead of 1.2); paper: 0. */
+    auvmpc_real turning_radius_max;
 } auvmpc_autopilot_settings;
 
 /** One measurement: the navigation state and, when the DVL has water track, the velocity
@@ -79,6 +93,8 @@ typedef struct auvmpc_autopilot {
     auvmpc_cgmres solver;
     auvmpc_cgmres_output solver_output; /**< scratch of one step: the solver's report, kept
                                              here rather than on the step's stack */
+    auvmpc_real solver_state[AUVMPC_NX]; /**< scratch of one step: the state the NMPC
+                                              predicts from (see water_relative) */
     auvmpc_real last_time;    /**< time of the latest accepted step */
     int steps;                /**< accepted steps */
     int started;              /**< 1 once the NMPC has been initialised */

@@ -158,6 +158,34 @@ auvmpc_status auvmpc_model_thrust_for_surge_speed(const auvmpc_model *model,
 auvmpc_status auvmpc_model_steady_surge_speed(const auvmpc_model *model, auvmpc_real thrust,
                                               auvmpc_real *surge_speed);
 
+/** Largest straight-ahead speed auvmpc_model_turning_radius() accepts, m/s. */
+#define AUVMPC_MODEL_TURN_SPEED_MAX AUVMPC_R(100.0)
+
+/** Radius of the steady turn at full rudder (both rudders at their bounds, the wider of the two
+ *  turning directions) entered at the straight-ahead water-relative speed @p surge_speed, with
+ *  the thrust that holds that speed straight ahead: nu_dot = 0 of the controller's model solved
+ *  by Newton's method (at most 40 iterations), radius = U / |r| with the speed U of the turn.
+ *  The rudder force grows with U^2 but the linear damping only with v and r, so the radius
+ *  grows like 1 / U at low speed.
+ * @param[in]  model       initialised model
+ * @param[in]  surge_speed m/s, in (0, AUVMPC_MODEL_TURN_SPEED_MAX]
+ * @param[out] radius      m; written only on success
+ * @return OK, NO_SOLUTION (the turn does not settle, or the rudders do not turn the vehicle),
+ *         or an argument error */
+auvmpc_status auvmpc_model_turning_radius(const auvmpc_model *model, auvmpc_real surge_speed,
+                                          auvmpc_real *radius);
+
+/** The slowest straight-ahead speed whose full-rudder turning radius
+ *  (auvmpc_model_turning_radius) is at most @p radius: below it the vehicle can no longer turn
+ *  on that radius. Bounded bisection over speeds the propeller can hold.
+ * @param[in]  model  initialised model
+ * @param[in]  radius m (> 0)
+ * @param[out] speed  m/s; written only on success
+ * @return OK, NO_SOLUTION (even at the steady speed of full thrust the turn is wider), or an
+ *         argument error */
+auvmpc_status auvmpc_model_min_steering_speed(const auvmpc_model *model, auvmpc_real radius,
+                                              auvmpc_real *speed);
+
 /* ---- building blocks of the solver's sweeps ---------------------------------------------- */
 
 /** Values of the kinetics at one point that its vector-Jacobian product reuses, so that the

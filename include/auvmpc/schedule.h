@@ -56,6 +56,12 @@ extern "C" {
 #define AUVMPC_SCHEDULE_MIN_SPEED_DEFAULT AUVMPC_R(1.2)
 /** Largest distance and time left a plan accepts (m, s): keeps every product finite in float. */
 #define AUVMPC_SCHEDULE_SPAN_MAX AUVMPC_R(1.0e7)
+/** Yaw rate above which a feedback block is abandoned, rad/s (2 deg/s): in a turn the sway
+ *  and yaw couple into the surge drag, which the straight-ahead model does not hold. */
+#define AUVMPC_SCHEDULE_FEEDBACK_YAW_RATE AUVMPC_R(0.035)
+/** Range of the thrust factor the feedback accepts (a block outside it is discarded). */
+#define AUVMPC_SCHEDULE_THRUST_FACTOR_MIN AUVMPC_R(0.5)
+#define AUVMPC_SCHEDULE_THRUST_FACTOR_MAX AUVMPC_R(2.0)
 /** Largest speed (surge, current) the scheduler accepts, m/s. */
 #define AUVMPC_SCHEDULE_SPEED_MAX AUVMPC_R(100.0)
 
@@ -93,6 +99,14 @@ typedef struct auvmpc_schedule_settings {
      *  steps is made for k - 1 periods after its request. 0: no lead. The autopilot sets it
      *  to its control period. */
     auvmpc_real step_period;
+    /** Feedback on the surge model (s, >= 0; 0: off): every block of this length flown
+     *  straight (|r| below AUVMPC_SCHEDULE_FEEDBACK_YAW_RATE) measures the thrust factor
+     *  kappa = (M_11 (u_end - u_start) + int R(u_r) dt) / int F_T dt, what the water takes per
+     *  newton commanded relative to the model (a thrust-coefficient or drag error), and plans
+     *  with the filtered kappa (auvmpc_schedule_observe). Default preset 20, paper 0. */
+    auvmpc_real feedback_period;
+    /** Weight of each new block in the filtered factor, (0, 1] (0: off); default 0.5. */
+    auvmpc_real feedback_gain;
 } auvmpc_schedule_settings;
 
 /** What one plan is asked to do: plain numbers, so it can be computed anywhere. */
@@ -125,6 +139,7 @@ typedef struct auvmpc_schedule_sim {
     auvmpc_real current;   /**< along-track current, m/s */
     auvmpc_real h;         /**< RK4 step, s */
     auvmpc_real remainder; /**< time left after the RK4 steps, covered at the final speed, s */
+    auvmpc_real thrust_factor; /**< thrust the water takes per newton commanded (1: model) */
     int steps;             /**< RK4 steps */
 } auvmpc_schedule_sim;
 
@@ -153,6 +168,18 @@ typedef struct auvmpc_schedule {
     int has_plan;              /**< 1 after the first plan */
     unsigned int updates;      /**< plans made */
     unsigned int infeasible;   /**< plans that could not meet their schedule */
+    /* Feedback on the surge model (settings.feedback_period): the factor plans use, and the
+     * block being measured. */
+    auvmpc_real thrust_factor;    /**< filtered kappa, 1 until a block is measured */
+    auvmpc_real block_start;      /**< time the block began, s */
+    auvmpc_real block_speed;      /**< u_r at its start, m/s */
+    auvmpc_real block_impulse;    /**< int F_T dt so far, N s */
+    auvmpc_real block_resistance; /**< int R(u_r) dt so far, N s */
+    auvmpc_real last_time;        /**< time of the latest observation, s */
+    auvmpc_real last_thrust;      /**< thrust commanded at it, N */
+    auvmpc_real last_resistance;  /**< R(u_r) at it, N */
+    int block_active;             /**< 1 while a block is being measured */
+    unsigned int blocks;          /**< blocks measured into the factor */
     unsigned int magic;        /**< set by auvmpc_schedule_init */
 } auvmpc_schedule;
 
@@ -272,6 +299,26 @@ auvmpc_status auvmpc_schedule_step(auvmpc_schedule *scheduler, const auvmpc_mode
                                     const auvmpc_guidance_manager *manager, auvmpc_real t,
                                     const auvmpc_real x[AUVMPC_NX],
                                     const auvmpc_estimator *estimator, int *updated);
+
+/** Feedback on the surge model: one observation per control step of what the vehicle did.
+ *  The thrust @p thrust commanded at @p t is taken to act until the next observation. Does
+ *  nothing while settings->feedback_period is 0. A block is abandoned (and a new one started)
+ *  when |yaw_rate| exceeds AUVMPC_SCHEDULE_FEEDBACK_YAW_RATE or time goes back; a block of
+ *  feedback_period seconds updates scheduler->thrust_factor by feedback_gain toward its
+ *  measured factor, if that lies in [AUVMPC_SCHEDULE_THRUST_FACTOR_MIN, _MAX]. Plans started
+ *  after that use it.
+ * @param[in,out] scheduler   initialised scheduler
+ * @param[in]     model       initialised model (surge mass and resistance)
+ * @param[in]     settings    scheduler settings
+ * @param[in]     t           time, s
+ * @param[in]     surge_speed water-relative surge speed u_r, m/s (|u_r| <= SPEED_MAX)
+ * @param[in]     yaw_rate    r, rad/s
+ * @param[in]     thrust      commanded thrust from @p t on, N
+ * @return OK or an argument error (nothing changed) */
+auvmpc_status auvmpc_schedule_observe(auvmpc_schedule *scheduler, const auvmpc_model *model,
+                                      const auvmpc_schedule_settings *settings, auvmpc_real t,
+                                      auvmpc_real surge_speed, auvmpc_real yaw_rate,
+                                      auvmpc_real thrust);
 
 #ifdef __cplusplus
 }

@@ -111,8 +111,13 @@ const char *auvmpc_status_name(auvmpc_status status);
     X(SCHEDULE_BISECTION_ITERATIONS, "schedule.bisection_iterations")                         \
     X(SCHEDULE_SIMULATIONS_PER_STEP, "schedule.simulations_per_step")                         \
     X(SCHEDULE_STEP_PERIOD, "schedule.step_period")                                           \
+    X(SCHEDULE_FEEDBACK_PERIOD, "schedule.feedback_period")                                   \
+    X(SCHEDULE_FEEDBACK_GAIN, "schedule.feedback_gain")                                       \
     /* estimator.h: auvmpc_estimator_settings */                                              \
     X(ESTIMATOR_TIME_CONSTANT, "estimator.time_constant")                                     \
+    /* autopilot.h: auvmpc_autopilot_settings */                                              \
+    X(AUTOPILOT_WATER_RELATIVE, "autopilot.water_relative")                                   \
+    X(AUTOPILOT_TURNING_RADIUS_MAX, "autopilot.turning_radius_max")                           \
     /* sim.h: auvmpc_sim_settings */                                                          \
     X(SIM_CURRENT_SPEED, "sim.current.speed")                                                 \
     X(SIM_CURRENT_DIRECTION, "sim.current.direction")                                         \
