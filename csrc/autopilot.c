@@ -46,6 +46,15 @@ auvmpc_status auvmpc_autopilot_settings_default(auvmpc_preset preset, auvmpc_gui
         s.solver.weights.stage[2] = AUVMPC_R(80.0);
         s.solver.weights.terminal[2] = AUVMPC_R(80.0);
     }
+    /* LOS demands a course rate of about U / Delta near the path; with the paper's 5 m that
+     * is 20 deg/s at 1.8 m/s, twice what the C-AUV#4 turns at full rudder (10.5 deg/s: a
+     * turning radius of 8 m), and it overshot the heading by 13-21 deg after each turn of 60
+     * deg or more. 12 m (1.5 turning radii) brings the overshoot to 0-6 deg; the scheduler
+     * counts the gentler approach to the path it flies (path_lookahead). */
+    if (preset == AUVMPC_PRESET_DEFAULT && law == AUVMPC_GUIDANCE_LOS) {
+        s.guidance.lookahead = AUVMPC_R(12.0);
+        s.schedule.path_lookahead = s.guidance.lookahead;
+    }
     s.acceptance_radius = AUVMPC_GUIDANCE_ACCEPTANCE_RADIUS_DEFAULT;
     s.water_relative = preset == AUVMPC_PRESET_DEFAULT;
     s.turning_radius_max = preset == AUVMPC_PRESET_DEFAULT ? s.acceptance_radius : AUVMPC_R(0.0);

@@ -116,5 +116,11 @@ auvmpc_status auvmpc_schedule_settings_validate(const auvmpc_schedule_settings *
     if (status != AUVMPC_STATUS_OK) {
         return status;
     }
+    status = auvmpc_check_real(detail, AUVMPC_FIELD_SCHEDULE_PATH_LOOKAHEAD, -1,
+                               s->path_lookahead, AUVMPC_RULE_CLOSED_RANGE, AUVMPC_R(0.0),
+                               AUVMPC_SCHEDULE_SPAN_MAX);
+    if (status != AUVMPC_STATUS_OK) {
+        return status;
+    }
     return auvmpc_accept(detail);
 }

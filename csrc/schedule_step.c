@@ -11,10 +11,25 @@
 
 /* ---- request from the mission state ------------------------------------------------------- */
 
-static auvmpc_real path_distance(const auvmpc_guidance_leg *leg, auvmpc_real radius)
+/* What the approach to the path adds to the along-track distance: |e|, or with a lookahead
+ * the kinematic LOS approach's Delta G(|e| / Delta) (schedule.h, path_lookahead). */
+static auvmpc_real approach_length(auvmpc_real cross, auvmpc_real lookahead)
+{
+    auvmpc_real a, root;
+    if (!(lookahead > AUVMPC_R(0.0))) {
+        return AUVMPC_FABS(cross);
+    }
+    a = AUVMPC_FABS(cross) / lookahead;
+    root = AUVMPC_SQRT(AUVMPC_R(1.0) + a * a);
+    return lookahead * (root - AUVMPC_R(1.0) - AUVMPC_LOG(AUVMPC_R(0.5) * (AUVMPC_R(1.0) + root)));
+}
+
+static auvmpc_real path_distance(const auvmpc_guidance_leg *leg, auvmpc_real radius,
+                                 auvmpc_real lookahead)
 {
     const auvmpc_real along_left = leg->length - radius - leg->along;
-    return (along_left > AUVMPC_R(0.0) ? along_left : AUVMPC_R(0.0)) + AUVMPC_FABS(leg->cross);
+    return (along_left > AUVMPC_R(0.0) ? along_left : AUVMPC_R(0.0)) +
+           approach_length(leg->cross, lookahead);
 }
 
 /* The along-track current and the present water-relative surge speed. */
@@ -77,7 +92,8 @@ static auvmpc_status request_core(const auvmpc_schedule_settings *settings,
         return AUVMPC_STATUS_OUT_OF_DOMAIN;
     }
     if (settings->distance == AUVMPC_SCHEDULE_DISTANCE_PATH) {
-        req.distance = path_distance(&leg, manager->acceptance_radius);
+        req.distance =
+            path_distance(&leg, manager->acceptance_radius, settings->path_lookahead);
     } else {
         req.distance = leg.distance - manager->acceptance_radius;
     }

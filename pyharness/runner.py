@@ -209,6 +209,8 @@ def _settings(native: Native, mission: Mission, guidance: str, preset: str) -> A
     for key, (group, member) in _SCALAR_OVERRIDES.items():
         if key in overrides:
             setattr(getattr(settings, group) if group else settings, member, overrides[key])
+    if "lookahead" in overrides and settings.schedule.path_lookahead > 0.0:
+        settings.schedule.path_lookahead = overrides["lookahead"]  # the LOS the plan assumes
     if "min_surge_speed" in overrides and "turning_radius_max" not in overrides:
         settings.turning_radius_max = 0.0  # a floor given by the mission is the floor flown
     for key, (group, member) in _FLAG_OVERRIDES.items():

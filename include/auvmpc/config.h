@@ -57,6 +57,9 @@ typedef float auvmpc_real;
 #ifndef AUVMPC_EXP
 #define AUVMPC_EXP expf
 #endif
+#ifndef AUVMPC_LOG
+#define AUVMPC_LOG logf
+#endif
 #else
 typedef double auvmpc_real;
 #define AUVMPC_R(x) x
@@ -91,6 +94,9 @@ typedef double auvmpc_real;
 #endif
 #ifndef AUVMPC_EXP
 #define AUVMPC_EXP exp
+#endif
+#ifndef AUVMPC_LOG
+#define AUVMPC_LOG log
 #endif
 #endif
 

@@ -107,6 +107,12 @@ typedef struct auvmpc_schedule_settings {
     auvmpc_real feedback_period;
     /** Weight of each new block in the filtered factor, (0, 1] (0: off); default 0.5. */
     auvmpc_real feedback_gain;
+    /** Lookahead of the LOS the PATH distance assumes, m (>= 0). 0: the cross-track offset
+     *  counts whole, |e| (a law that turns straight onto the path). > 0: the length of the
+     *  kinematic LOS approach e(s) = e0 exp(-s / Delta) beyond its along-track part,
+     *  Delta G(|e| / Delta), G(a) = sqrt(1 + a^2) - 1 - ln((1 + sqrt(1 + a^2)) / 2), which
+     *  tends to |e| for a short lookahead and to e^2 / (4 Delta) for a long one. */
+    auvmpc_real path_lookahead;
 } auvmpc_schedule_settings;
 
 /** What one plan is asked to do: plain numbers, so it can be computed anywhere. */

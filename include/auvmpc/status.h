@@ -113,6 +113,7 @@ const char *auvmpc_status_name(auvmpc_status status);
     X(SCHEDULE_STEP_PERIOD, "schedule.step_period")                                           \
     X(SCHEDULE_FEEDBACK_PERIOD, "schedule.feedback_period")                                   \
     X(SCHEDULE_FEEDBACK_GAIN, "schedule.feedback_gain")                                       \
+    X(SCHEDULE_PATH_LOOKAHEAD, "schedule.path_lookahead")                                     \
     /* estimator.h: auvmpc_estimator_settings */                                              \
     X(ESTIMATOR_TIME_CONSTANT, "estimator.time_constant")                                     \
     /* autopilot.h: auvmpc_autopilot_settings */                                              \
