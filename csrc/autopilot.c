@@ -49,15 +49,16 @@ auvmpc_status auvmpc_autopilot_settings_default(auvmpc_preset preset, auvmpc_gui
     /* LOS demands a course rate of about U / Delta near the path; with the paper's 5 m that
      * is 20 deg/s at 1.8 m/s, twice what the C-AUV#4 turns at full rudder (10.5 deg/s: a
      * turning radius of 8 m), and it overshot the heading by 13-21 deg after each turn of 60
-     * deg or more. 12 m (1.5 turning radii) brings the overshoot to 0-6 deg; the scheduler
+     * deg or more. 1.5 turning radii at the planned speed brings it to 0-4 deg; the scheduler
      * counts the gentler approach to the path it flies (path_lookahead). */
     if (preset == AUVMPC_PRESET_DEFAULT && law == AUVMPC_GUIDANCE_LOS) {
-        s.guidance.lookahead = AUVMPC_R(12.0);
+        s.lookahead_turning_radii = AUVMPC_R(1.5);
         s.schedule.path_lookahead = s.guidance.lookahead;
     }
     s.acceptance_radius = AUVMPC_GUIDANCE_ACCEPTANCE_RADIUS_DEFAULT;
     s.water_relative = preset == AUVMPC_PRESET_DEFAULT;
     s.turning_radius_max = preset == AUVMPC_PRESET_DEFAULT ? s.acceptance_radius : AUVMPC_R(0.0);
+    s.rudder_weight_speed = preset == AUVMPC_PRESET_DEFAULT ? AUVMPC_R(1.8) : AUVMPC_R(0.0);
     *settings = s;
     return AUVMPC_STATUS_OK;
 }
@@ -104,22 +105,33 @@ auvmpc_status auvmpc_autopilot_settings_validate(const auvmpc_autopilot_settings
     if (status != AUVMPC_STATUS_OK) {
         return status;
     }
+    status = auvmpc_check_real(detail, AUVMPC_FIELD_AUTOPILOT_LOOKAHEAD_TURNING_RADII, -1,
+                               settings->lookahead_turning_radii, AUVMPC_RULE_NON_NEGATIVE,
+                               AUVMPC_R(0.0), AUVMPC_R(0.0));
+    if (status != AUVMPC_STATUS_OK) {
+        return status;
+    }
+    status = auvmpc_check_real(detail, AUVMPC_FIELD_AUTOPILOT_RUDDER_WEIGHT_SPEED, -1,
+                               settings->rudder_weight_speed, AUVMPC_RULE_CLOSED_RANGE,
+                               AUVMPC_R(0.0), AUVMPC_SCHEDULE_SPEED_MAX);
+    if (status != AUVMPC_STATUS_OK) {
+        return status;
+    }
     return auvmpc_accept(detail);
 }
 
-/* The scheduler's floor on u_d: the slowest speed that still turns on turning_radius_max, or
- * the schedule's own floor (when 0, or when the vehicle cannot turn that tightly). Validated
- * settings: the derived speed is finite and positive, within the schedule's speed limit. */
-static auvmpc_real surge_floor(const auvmpc_model *model, const auvmpc_autopilot_settings *s)
+/* The slowest speed that still turns on turning_radius_max, or 0 (when that is 0, or when the
+ * vehicle cannot turn that tightly): the scheduler's floor on u_d in place of its own. */
+static auvmpc_real steering_speed(const auvmpc_model *model, const auvmpc_autopilot_settings *s)
 {
     auvmpc_real speed = AUVMPC_R(0.0);
     if (s->turning_radius_max > AUVMPC_R(0.0) &&
         auvmpc_model_min_steering_speed(model, s->turning_radius_max, &speed) ==
             AUVMPC_STATUS_OK &&
-        speed <= AUVMPC_SCHEDULE_SPEED_MAX) {
+        speed > AUVMPC_R(0.0) && speed <= AUVMPC_SCHEDULE_SPEED_MAX) {
         return speed;
     }
-    return s->schedule.min_surge_speed;
+    return AUVMPC_R(0.0);
 }
 
 auvmpc_status auvmpc_autopilot_init(auvmpc_autopilot *autopilot, const auvmpc_model *model,
@@ -170,11 +182,15 @@ auvmpc_status auvmpc_autopilot_init(auvmpc_autopilot *autopilot, const auvmpc_mo
     autopilot->settings = *settings;
     /* The scheduler is called once per control period (schedule.h, step_period). */
     autopilot->settings.schedule.step_period = settings->solver.sampling_time;
-    autopilot->settings.schedule.min_surge_speed = surge_floor(model, settings);
+    autopilot->steering_speed = steering_speed(model, settings);
+    if (autopilot->steering_speed > AUVMPC_R(0.0)) {
+        autopilot->settings.schedule.min_surge_speed = autopilot->steering_speed;
+    }
     autopilot->manager = manager;
     autopilot->scheduler = scheduler;
     autopilot->estimator = estimator;
     memset(&autopilot->solver_output, 0, sizeof autopilot->solver_output);
+    autopilot->lookahead_min = settings->guidance.lookahead;
     autopilot->last_time = AUVMPC_R(0.0);
     autopilot->steps = 0;
     autopilot->started = 0;
@@ -270,6 +286,22 @@ static void solver_state(auvmpc_autopilot *ap, const auvmpc_real x[AUVMPC_NX],
     }
 }
 
+/* The NMPC's rudder weights for the speed it flies at (rudder_weight_speed): the given ones
+ * times (U / U_ref)^2. Only the weights of the objective change; the solver's scaling, a
+ * change of variables fixed at init, stays valid for any positive weight. */
+static void schedule_rudder_weights(auvmpc_autopilot *ap, const auvmpc_real z[AUVMPC_NX])
+{
+    const auvmpc_real ref = ap->settings.rudder_weight_speed;
+    auvmpc_real ratio;
+    if (!(ref > AUVMPC_R(0.0))) {
+        return;
+    }
+    ratio = AUVMPC_FABS(z[AUVMPC_U]) / ref;
+    ratio = auvmpc_clamp(ratio, AUVMPC_R(0.1), AUVMPC_R(10.0));
+    ap->solver.settings.weights.rudder[0] = ap->settings.solver.weights.rudder[0] * ratio * ratio;
+    ap->solver.settings.weights.rudder[1] = ap->settings.solver.weights.rudder[1] * ratio * ratio;
+}
+
 /* The NMPC update, with its start-up at the first step. Out of line (as guide()), so that
  * the solver's output record is on the stack only during the solver's own call chain. */
 static AUVMPC_NOINLINE auvmpc_status run_solver(auvmpc_autopilot *ap, auvmpc_real t,
@@ -280,6 +312,7 @@ static AUVMPC_NOINLINE auvmpc_status run_solver(auvmpc_autopilot *ap, auvmpc_rea
     auvmpc_real *z = ap->solver_state;
     auvmpc_status status;
     solver_state(ap, x, z);
+    schedule_rudder_weights(ap, z);
     if (!ap->started) {
         (void)auvmpc_cgmres_start(&ap->solver, t, z, ref, so);
         ap->started = 1;
@@ -341,6 +374,29 @@ static AUVMPC_NOINLINE auvmpc_status schedule(auvmpc_autopilot *ap, auvmpc_real 
     }
     return auvmpc_schedule_step_core(&ap->scheduler, &ap->solver.model, s, &ap->manager, t, x,
                                      &ap->estimator, updated);
+}
+
+/* The LOS lookahead for the latest plan's speed (lookahead_turning_radii): k R(u_d) with
+ * R(u) = R_max U_floor / u, never below Delta_0 nor evaluated below the floor. The scheduler's
+ * path distance assumes the same lookahead. */
+static void adapt_lookahead(auvmpc_autopilot *ap)
+{
+    const auvmpc_autopilot_settings *s = &ap->settings;
+    const auvmpc_real floor = ap->steering_speed; /* its turning radius: turning_radius_max */
+    auvmpc_real speed, lookahead;
+    if (!(s->lookahead_turning_radii > AUVMPC_R(0.0)) || !(floor > AUVMPC_R(0.0)) ||
+        !ap->scheduler.has_plan) {
+        return;
+    }
+    speed = ap->scheduler.plan.surge_speed > floor ? ap->scheduler.plan.surge_speed : floor;
+    lookahead = s->lookahead_turning_radii * s->turning_radius_max * floor / speed;
+    if (lookahead < ap->lookahead_min) {
+        lookahead = ap->lookahead_min;
+    }
+    ap->settings.guidance.lookahead = lookahead;
+    if (s->schedule.path_lookahead > AUVMPC_R(0.0)) {
+        ap->settings.schedule.path_lookahead = lookahead;
+    }
 }
 
 /* The scheduler's feedback on the surge model: this step's command and the speed it was
@@ -421,10 +477,12 @@ auvmpc_status auvmpc_autopilot_start(auvmpc_autopilot *autopilot, auvmpc_real t,
     if (status != AUVMPC_STATUS_OK && status != AUVMPC_STATUS_SCHEDULE_INFEASIBLE) {
         return status;
     }
+    adapt_lookahead(ap);
     ref.surge_speed = ap->scheduler.plan.surge_speed;
     ref.thrust = ap->scheduler.plan.thrust;
     ref.heading = g.psi_d;
     solver_state(ap, measurement->state, ap->solver_state);
+    schedule_rudder_weights(ap, ap->solver_state);
     (void)auvmpc_cgmres_start(&ap->solver, t, ap->solver_state, &ref, NULL);
     ap->started = 1;
     return status;
@@ -469,6 +527,7 @@ auvmpc_status auvmpc_autopilot_step(auvmpc_autopilot *autopilot, auvmpc_real t,
         return AUVMPC_STATUS_MISSION_COMPLETE;
     }
     out->schedule_status = (int)schedule(ap, t, measurement->state, &updated);
+    adapt_lookahead(ap);
     out->schedule_updated = updated;
     out->schedule_feasible = ap->scheduler.plan.feasible;
     ref.surge_speed = ap->scheduler.plan.surge_speed;

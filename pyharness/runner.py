@@ -54,6 +54,7 @@ _SCALAR_OVERRIDES = {
     "schedule_period": ("schedule", "period"),
     "min_surge_speed": ("schedule", "min_surge_speed"),
     "turning_radius_max": ("", "turning_radius_max"),
+    "rudder_weight_speed": ("", "rudder_weight_speed"),
 }
 _FLAG_OVERRIDES = {"replan_at_switch": ("schedule", "replan_at_switch"),
                    "use_current": ("schedule", "use_current"),

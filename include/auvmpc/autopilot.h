@@ -47,6 +47,23 @@ typedef struct auvmpc_autopilot_settings {
      *  Default preset: the acceptance radius (a slower vehicle could not turn onto the next leg
      *  within the circle it switches at; C-AUV#4: 0.67 m/s instead of 1.2); paper: 0. */
     auvmpc_real turning_radius_max;
+    /** LOS lookahead in turning radii at the planned speed (>= 0; 0: guidance.lookahead as
+     *  given). LOS asks for a course rate of about U / Delta near the path, and the vehicle
+     *  turns at U / R(U) at most, with a turning radius R that grows like 1 / U at low speed
+     *  (model.h). > 0 (needs turning_radius_max > 0): after each plan the autopilot sets
+     *  guidance.lookahead = max(Delta_0, k R(u_d)) and schedule.path_lookahead to the same,
+     *  with Delta_0 the guidance.lookahead given at init and R(u_d) = R_max U_floor / u_d
+     *  from the floor's speed and radius. Default preset, LOS: 1.5 (13.8 m at 1.8 m/s, 37 m
+     *  at the 0.66 m/s floor for the C-AUV#4); otherwise 0. */
+    auvmpc_real lookahead_turning_radii;
+    /** Speed at which the rudder weights apply as given, m/s (>= 0; 0: always as given). The
+     *  rudders' moment grows with U^2 (Eq. 5), so with fixed weights the NMPC's heading gain
+     *  falls with U^2: at 0.9 m/s it held a 28 deg heading error with 5 deg of rudder. > 0:
+     *  before each update the NMPC's rudder weights are solver.weights.rudder (U / U_ref)^2
+     *  with U the water-relative surge speed (at least a tenth of U_ref), so that the heading
+     *  loop keeps about the same bandwidth at every speed. Default preset 1.8 (the C-AUV#4's
+     *  cruise, where the weights were tuned); paper 0. */
+    auvmpc_real rudder_weight_speed;
 } auvmpc_autopilot_settings;
 
 /** One measurement: the navigation state and, when the DVL has water track, the velocity
@@ -95,6 +112,9 @@ typedef struct auvmpc_autopilot {
                                              here rather than on the step's stack */
     auvmpc_real solver_state[AUVMPC_NX]; /**< scratch of one step: the state the NMPC
                                               predicts from (see water_relative) */
+    auvmpc_real lookahead_min; /**< Delta_0: guidance.lookahead at init (lookahead_turning_radii) */
+    auvmpc_real steering_speed; /**< slowest speed turning on turning_radius_max, m/s; 0: not
+                                     derived (then the schedule's own floor holds) */
     auvmpc_real last_time;    /**< time of the latest accepted step */
     int steps;                /**< accepted steps */
     int started;              /**< 1 once the NMPC has been initialised */
