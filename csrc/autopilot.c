@@ -59,6 +59,8 @@ auvmpc_status auvmpc_autopilot_settings_default(auvmpc_preset preset, auvmpc_gui
     s.water_relative = preset == AUVMPC_PRESET_DEFAULT;
     s.turning_radius_max = preset == AUVMPC_PRESET_DEFAULT ? s.acceptance_radius : AUVMPC_R(0.0);
     s.rudder_weight_speed = preset == AUVMPC_PRESET_DEFAULT ? AUVMPC_R(1.8) : AUVMPC_R(0.0);
+    s.extension_angle_max =
+        preset == AUVMPC_PRESET_DEFAULT ? AUVMPC_PI / AUVMPC_R(3.0) : AUVMPC_R(0.0);
     *settings = s;
     return AUVMPC_STATUS_OK;
 }
@@ -114,6 +116,12 @@ auvmpc_status auvmpc_autopilot_settings_validate(const auvmpc_autopilot_settings
     status = auvmpc_check_real(detail, AUVMPC_FIELD_AUTOPILOT_RUDDER_WEIGHT_SPEED, -1,
                                settings->rudder_weight_speed, AUVMPC_RULE_CLOSED_RANGE,
                                AUVMPC_R(0.0), AUVMPC_SCHEDULE_SPEED_MAX);
+    if (status != AUVMPC_STATUS_OK) {
+        return status;
+    }
+    status = auvmpc_check_real(detail, AUVMPC_FIELD_AUTOPILOT_EXTENSION_ANGLE_MAX, -1,
+                               settings->extension_angle_max, AUVMPC_RULE_CLOSED_RANGE,
+                               AUVMPC_R(0.0), AUVMPC_AUTOPILOT_EXTENSION_ANGLE_LIMIT);
     if (status != AUVMPC_STATUS_OK) {
         return status;
     }
@@ -191,6 +199,8 @@ auvmpc_status auvmpc_autopilot_init(auvmpc_autopilot *autopilot, const auvmpc_mo
     autopilot->estimator = estimator;
     memset(&autopilot->solver_output, 0, sizeof autopilot->solver_output);
     autopilot->lookahead_min = settings->guidance.lookahead;
+    autopilot->extension_angle = AUVMPC_R(0.0);
+    autopilot->extension_side = 1;
     autopilot->last_time = AUVMPC_R(0.0);
     autopilot->steps = 0;
     autopilot->started = 0;
@@ -399,6 +409,54 @@ static void adapt_lookahead(auvmpc_autopilot *ap)
     }
 }
 
+/* Half-width of the S-curve, m: half the acceptance radius, so that a vehicle arriving on
+ * either side of the path still enters the circle. */
+static auvmpc_real extension_half_width(const auvmpc_autopilot *ap)
+{
+    return AUVMPC_R(0.5) * ap->settings.acceptance_radius;
+}
+
+/* The S-curve angle for the latest plan (extension_angle_max): cos(theta) = distance /
+ * covered when even the floor speed covers more than the distance left, else 0; none within
+ * four half-widths of the circle, so that the vehicle is back on the path when it gets there. */
+static void plan_extension(auvmpc_autopilot *ap)
+{
+    const auvmpc_schedule_plan *plan = &ap->scheduler.plan;
+    const auvmpc_real limit = ap->settings.extension_angle_max;
+    auvmpc_real ratio;
+    if (!(limit > AUVMPC_R(0.0)) || !ap->scheduler.has_plan ||
+        plan->reason != AUVMPC_SCHEDULE_TOO_EARLY || !(plan->covered > AUVMPC_R(0.0)) ||
+        plan->distance < AUVMPC_R(4.0) * extension_half_width(ap)) {
+        ap->extension_angle = AUVMPC_R(0.0);
+        return;
+    }
+    ratio = auvmpc_clamp(plan->distance / plan->covered, AUVMPC_COS(limit), AUVMPC_R(1.0));
+    ap->extension_angle = AUVMPC_ATAN2(AUVMPC_SQRT(AUVMPC_R(1.0) - ratio * ratio), ratio);
+}
+
+/* The S-curve on this step's reference: the side flips once the cross-track error reaches
+ * the half-width on it (positive e: starboard of the path, where a course
+ * chi_d + theta leads); the course and the heading turn by the angle together. */
+static void apply_extension(auvmpc_autopilot *ap, auvmpc_autopilot_output *out)
+{
+    const auvmpc_real half_width = extension_half_width(ap);
+    const auvmpc_real theta = ap->extension_angle;
+    if (!(theta > AUVMPC_R(0.0))) {
+        return;
+    }
+    if (ap->extension_side > 0 && out->cross_track >= half_width) {
+        ap->extension_side = -1;
+    } else if (ap->extension_side < 0 && out->cross_track <= -half_width) {
+        ap->extension_side = 1;
+    }
+    {
+        const auvmpc_real turn = ap->extension_side > 0 ? theta : -theta;
+        out->chi_d = AUVMPC_ATAN2(AUVMPC_SIN(out->chi_d + turn), AUVMPC_COS(out->chi_d + turn));
+        out->psi_d = AUVMPC_ATAN2(AUVMPC_SIN(out->psi_d + turn), AUVMPC_COS(out->psi_d + turn));
+        out->extension_angle = theta;
+    }
+}
+
 /* The scheduler's feedback on the surge model: this step's command and the speed it was
  * issued at (through the water when the NMPC sees it so, over ground otherwise). */
 static void observe_surge(auvmpc_autopilot *ap, auvmpc_real t, const auvmpc_autopilot_output *out)
@@ -528,6 +586,8 @@ auvmpc_status auvmpc_autopilot_step(auvmpc_autopilot *autopilot, auvmpc_real t,
     }
     out->schedule_status = (int)schedule(ap, t, measurement->state, &updated);
     adapt_lookahead(ap);
+    plan_extension(ap);
+    apply_extension(ap, out);
     out->schedule_updated = updated;
     out->schedule_feasible = ap->scheduler.plan.feasible;
     ref.surge_speed = ap->scheduler.plan.surge_speed;

@@ -122,7 +122,8 @@ WAYPOINT_FIELDS = ("x", "y", "t")
 CONTROLLER_FIELDS = ("preset", "guidance", "lookahead", "horizon", "horizon_steps", "kmax",
                      "weights", "schedule_period", "min_surge_speed", "schedule_distance",
                      "replan_at_switch", "use_current", "water_relative",
-                     "turning_radius_max", "rudder_weight_speed")
+                     "turning_radius_max", "rudder_weight_speed",
+                     "lookahead_turning_radii", "extension_angle_max_deg")
 WEIGHT_SIZES = {"terminal": 3, "stage": 3, "thrust": None, "rudder": 2, "dummy": 3}
 """Keys of controller.weights and their lengths (None: a single number)."""
 
@@ -398,7 +399,12 @@ class _Checker:
                 out[key] = self.choice(where, item, SCHEDULE_DISTANCES)
             elif key in ("lookahead", "horizon"):
                 out[key] = self.positive(where, item)
-            elif key in ("turning_radius_max", "rudder_weight_speed"):
+            elif key == "extension_angle_max_deg":
+                angle = self.non_negative(where, item)
+                if angle > 85.0:
+                    raise self.fail(where, f"must be at most 85 deg, got {_fmt(angle)}")
+                out[key] = math.radians(angle)
+            elif key in ("turning_radius_max", "rudder_weight_speed", "lookahead_turning_radii"):
                 out[key] = self.non_negative(where, item)
             elif key == "schedule_period":
                 period = self.positive(where, item)

@@ -55,6 +55,8 @@ _SCALAR_OVERRIDES = {
     "min_surge_speed": ("schedule", "min_surge_speed"),
     "turning_radius_max": ("", "turning_radius_max"),
     "rudder_weight_speed": ("", "rudder_weight_speed"),
+    "lookahead_turning_radii": ("", "lookahead_turning_radii"),
+    "extension_angle_max_deg": ("", "extension_angle_max"),
 }
 _FLAG_OVERRIDES = {"replan_at_switch": ("schedule", "replan_at_switch"),
                    "use_current": ("schedule", "use_current"),

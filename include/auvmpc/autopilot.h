@@ -26,6 +26,9 @@
 extern "C" {
 #endif
 
+/** Largest S-curve angle the settings accept, rad (about 86 deg: progress must not stop). */
+#define AUVMPC_AUTOPILOT_EXTENSION_ANGLE_LIMIT AUVMPC_R(1.5)
+
 /** Everything an autopilot can be tuned with. Fill with auvmpc_autopilot_settings_default(). */
 typedef struct auvmpc_autopilot_settings {
     auvmpc_cgmres_settings solver;
@@ -64,6 +67,16 @@ typedef struct auvmpc_autopilot_settings {
      *  loop keeps about the same bandwidth at every speed. Default preset 1.8 (the C-AUV#4's
      *  cruise, where the weights were tuned); paper 0. */
     auvmpc_real rudder_weight_speed;
+    /** Largest angle of the S-curve that burns surplus time, rad, in
+     *  [0, AUVMPC_AUTOPILOT_EXTENSION_ANGLE_LIMIT] (0: none).
+     *  When even the floor speed arrives early (the plan's reason TOO_EARLY: it covers
+     *  `covered` > `distance` in the time left), the course alternates between chi_d + theta
+     *  and chi_d - theta, switching side when the cross-track error reaches half the
+     *  acceptance radius, with cos(theta) = distance / covered (at most this angle): the
+     *  progress along the leg slows by cos(theta), the path grows by 1 / cos(theta). Each plan
+     *  sets theta anew (0 once the floor speed is slow enough). Default preset 60 deg (half
+     *  the progress of the floor speed), paper 0. */
+    auvmpc_real extension_angle_max;
 } auvmpc_autopilot_settings;
 
 /** One measurement: the navigation state and, when the DVL has water track, the velocity
@@ -93,6 +106,8 @@ typedef struct auvmpc_autopilot_output {
     int complete;               /**< 1 once the mission is complete */
     int schedule_updated;       /**< 1 if the scheduler planned in this step */
     int schedule_feasible;      /**< 1 if the latest plan meets its scheduled time */
+    auvmpc_real extension_angle; /**< S-curve angle in effect (extension_angle_max), rad; 0:
+                                      flying the path */
     int saturated;              /**< AUVMPC_CGMRES_SATURATED_* bits of the NMPC command */
     int f_evaluations;          /**< NMPC optimality evaluations in this step */
     /* Statuses as ints: the size of an enum varies with -fshort-enums. */
@@ -113,6 +128,8 @@ typedef struct auvmpc_autopilot {
     auvmpc_real solver_state[AUVMPC_NX]; /**< scratch of one step: the state the NMPC
                                               predicts from (see water_relative) */
     auvmpc_real lookahead_min; /**< Delta_0: guidance.lookahead at init (lookahead_turning_radii) */
+    auvmpc_real extension_angle; /**< S-curve angle of the latest plan, rad (0: none) */
+    int extension_side;       /**< +1: S-curve steering to starboard of the path, -1: port */
     auvmpc_real steering_speed; /**< slowest speed turning on turning_radius_max, m/s; 0: not
                                      derived (then the schedule's own floor holds) */
     auvmpc_real last_time;    /**< time of the latest accepted step */

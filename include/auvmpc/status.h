@@ -121,6 +121,7 @@ const char *auvmpc_status_name(auvmpc_status status);
     X(AUTOPILOT_TURNING_RADIUS_MAX, "autopilot.turning_radius_max")                           \
     X(AUTOPILOT_LOOKAHEAD_TURNING_RADII, "autopilot.lookahead_turning_radii")                 \
     X(AUTOPILOT_RUDDER_WEIGHT_SPEED, "autopilot.rudder_weight_speed")                         \
+    X(AUTOPILOT_EXTENSION_ANGLE_MAX, "autopilot.extension_angle_max")                         \
     /* sim.h: auvmpc_sim_settings */                                                          \
     X(SIM_CURRENT_SPEED, "sim.current.speed")                                                 \
     X(SIM_CURRENT_DIRECTION, "sim.current.direction")                                         \
