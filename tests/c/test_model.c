@@ -64,6 +64,69 @@ static void test_turning_circle(const auvmpc_model *model)
     CHECK(x[AUVMPC_R] > 0); /* d2 = +d, d4 = -d turns to starboard */
 }
 
+/* The steady full-rudder turn of auvmpc_model_turning_radius (Newton on nu_dot = 0) against
+ * the same turn flown with the plant's RK4 until it settles, at three speeds; the radius falls
+ * with speed; the slowest steering speed turns on the radius asked for. */
+static void test_turning_radius(const auvmpc_model *model)
+{
+    static const double speeds[] = {0.5, 1.0, 1.8};
+    const auvmpc_model_params *p = &model->p;
+    double previous = 1e30;
+    auvmpc_real radius = 0, speed = 0, again = 0;
+    int k, i;
+    for (k = 0; k < 3; ++k) {
+        auvmpc_real x[AUVMPC_NX] = {0, 0, 0, 0, 0, 0};
+        auvmpc_real in[AUVMPC_NU];
+        double flown, turn_speed;
+        x[AUVMPC_U] = (auvmpc_real)speeds[k];
+        CHECK_STATUS(auvmpc_model_turning_radius(model, x[AUVMPC_U], &radius), AUVMPC_STATUS_OK);
+        CHECK_STATUS(auvmpc_model_thrust_for_surge_speed(model, x[AUVMPC_U], &in[AUVMPC_FT]),
+                     AUVMPC_STATUS_OK);
+        in[AUVMPC_D2] = p->delta2_min;
+        in[AUVMPC_D4] = p->delta4_max;
+        for (i = 0; i < 6000; ++i) { /* 600 s: the slowest yaw transient is ~60 s at 0.5 m/s */
+            CHECK_STATUS(auvmpc_model_plant_rk4_step(model, x, in, NULL, AUVMPC_R(0.1), x),
+                         AUVMPC_STATUS_OK);
+        }
+        turn_speed = sqrt((double)(x[AUVMPC_U] * x[AUVMPC_U] + x[AUVMPC_V] * x[AUVMPC_V]));
+        flown = turn_speed / fabs((double)x[AUVMPC_R]);
+        /* the C-AUV#4 is symmetric: the widest of the two directions is this one */
+        printf("turning radius at %.1f m/s: Newton %.4f m, flown %.4f m\n", speeds[k],
+               (double)radius, flown);
+        /* the settled RK4 flight against the Newton fixed point: float's 6000 steps round */
+        CHECK_CLOSE(radius, flown, (AUVMPC_USE_FLOAT ? 1e-3 : 1e-6) * flown);
+        CHECK((double)radius < previous);
+        previous = (double)radius;
+    }
+    CHECK_CLOSE(previous, 8.03, 0.05); /* 1.8 m/s, as the turning circle above (16.07 m) */
+    /* the slowest speed that turns on 25 m, and its radius */
+    CHECK_STATUS(auvmpc_model_min_steering_speed(model, AUVMPC_R(25.0), &speed), AUVMPC_STATUS_OK);
+    CHECK_STATUS(auvmpc_model_turning_radius(model, speed, &again), AUVMPC_STATUS_OK);
+    CHECK_CLOSE(again, 25.0, 25.0 * (AUVMPC_USE_FLOAT ? 1e-3 : 1e-8));
+    CHECK(speed > AUVMPC_R(0.6) && speed < AUVMPC_R(0.7));
+    /* tighter than the fastest turn: no speed; the output untouched */
+    again = AUVMPC_R(-7.0);
+    CHECK_STATUS(auvmpc_model_min_steering_speed(model, AUVMPC_R(1.0), &again),
+                 AUVMPC_STATUS_NO_SOLUTION);
+    CHECK_CLOSE(again, -7.0, 0.0);
+    /* argument errors, the output untouched */
+    CHECK_STATUS(auvmpc_model_turning_radius(model, AUVMPC_R(0.0), &again),
+                 AUVMPC_STATUS_OUT_OF_DOMAIN);
+    CHECK_STATUS(auvmpc_model_turning_radius(model, AUVMPC_R(200.0), &again),
+                 AUVMPC_STATUS_OUT_OF_DOMAIN);
+    CHECK_STATUS(auvmpc_model_turning_radius(model, (auvmpc_real)NAN, &again),
+                 AUVMPC_STATUS_NON_FINITE);
+    CHECK_STATUS(auvmpc_model_turning_radius(model, AUVMPC_R(1.0), NULL),
+                 AUVMPC_STATUS_INVALID_ARGUMENT);
+    CHECK_STATUS(auvmpc_model_min_steering_speed(model, AUVMPC_R(-1.0), &again),
+                 AUVMPC_STATUS_OUT_OF_DOMAIN);
+    CHECK_STATUS(auvmpc_model_min_steering_speed(model, (auvmpc_real)INFINITY, &again),
+                 AUVMPC_STATUS_NON_FINITE);
+    CHECK_STATUS(auvmpc_model_min_steering_speed(NULL, AUVMPC_R(25.0), &again),
+                 AUVMPC_STATUS_INVALID_ARGUMENT);
+    CHECK_CLOSE(again, -7.0, 0.0);
+}
+
 static void test_equal_rudders_do_not_steer(const auvmpc_model *model)
 {
     auvmpc_real x[AUVMPC_NX] = {AUVMPC_R(3.0), AUVMPC_R(-2.0), AUVMPC_R(0.7), AUVMPC_R(1.7), 0, 0};
@@ -154,6 +217,7 @@ int main(void)
     auvmpc_model model = make_model();
     test_steady_speeds(&model);
     test_turning_circle(&model);
+    test_turning_radius(&model);
     test_equal_rudders_do_not_steer(&model);
     test_current_is_relative(&model);
     test_bad_arguments(&model);

@@ -377,6 +377,130 @@ static void test_request_build(void)
     CHECK_CLOSE(r.distance, 30.0, 1e-4);
 }
 
+/* The path distance with a lookahead: the kinematic LOS approach Delta G(|e| / Delta) instead
+ * of |e|, which it approaches for a short lookahead. */
+static void test_path_lookahead(void)
+{
+    auvmpc_schedule_settings def = preset(AUVMPC_PRESET_DEFAULT);
+    auvmpc_guidance_manager m;
+    auvmpc_schedule_request r;
+    auvmpc_real x[AUVMPC_NX];
+    const double a = 30.0 / 12.0, root = sqrt(1.0 + a * a);
+    CHECK_STATUS(auvmpc_guidance_manager_init(&m, leg_mission, 3, AUVMPC_R(25.0)),
+                 AUVMPC_STATUS_OK);
+    set_state(x, 100.0, 30.0, 0.0, 1.8, 0.0);
+    def.path_lookahead = AUVMPC_R(12.0);
+    CHECK_STATUS(auvmpc_schedule_settings_validate(&def, &detail), AUVMPC_STATUS_OK);
+    CHECK_STATUS(auvmpc_schedule_request_build(&def, &m, AUVMPC_R(50.0), x, NULL, &r),
+                 AUVMPC_STATUS_OK);
+    CHECK_CLOSE(r.distance, 275.0 + 12.0 * (root - 1.0 - log(0.5 * (1.0 + root))), 1e-3);
+    /* a short lookahead: the approach tends to |e| (minus Delta (ln(2 a) - 1 + ln 2)...) */
+    def.path_lookahead = AUVMPC_R(0.01);
+    CHECK_STATUS(auvmpc_schedule_request_build(&def, &m, AUVMPC_R(50.0), x, NULL, &r),
+                 AUVMPC_STATUS_OK);
+    CHECK_CLOSE(r.distance, 305.0, 0.1);
+    def.path_lookahead = AUVMPC_R(-1.0);
+    CHECK_STATUS(auvmpc_schedule_settings_validate(&def, &detail), AUVMPC_STATUS_OUT_OF_DOMAIN);
+    CHECK(detail.field == AUVMPC_FIELD_SCHEDULE_PATH_LOOKAHEAD);
+}
+
+/* One straight run of @p seconds at constant @p thrust of a surge plant taking @p factor times
+ * it, observed every 0.1 s; returns the water-relative speed at the end. */
+static double fly_surge(auvmpc_schedule *s, const auvmpc_model *model,
+                        const auvmpc_schedule_settings *settings, double *t, double u,
+                        double thrust, double factor, double yaw_rate, double seconds)
+{
+    const int steps = (int)(seconds / 0.1 + 0.5);
+    int k, j;
+    for (k = 0; k < steps; ++k) {
+        CHECK_STATUS(auvmpc_schedule_observe(s, model, settings, (auvmpc_real)*t, (auvmpc_real)u,
+                                             (auvmpc_real)yaw_rate, (auvmpc_real)thrust),
+                     AUVMPC_STATUS_OK);
+        for (j = 0; j < 10; ++j) { /* explicit Euler at 0.01 s: the plant, not the model's sim */
+            const double drag =
+                (double)auvmpc_model_surge_resistance(model, (auvmpc_real)u);
+            u += 0.01 * (factor * thrust - drag) / (double)model->M[0];
+        }
+        *t += 0.1;
+    }
+    return u;
+}
+
+/* The feedback on the surge model learns a thrust factor from straight runs, ignores turns,
+ * and a plan made after it asks for the thrust the water needs. */
+static void test_feedback(const auvmpc_model *model)
+{
+    auvmpc_schedule_settings def = preset(AUVMPC_PRESET_DEFAULT);
+    const auvmpc_schedule_settings paper = preset(AUVMPC_PRESET_PAPER);
+    auvmpc_schedule s, untouched;
+    double t = 0.0, u = 1.5;
+    int n;
+    CHECK(def.feedback_period > AUVMPC_R(0.0) && !(paper.feedback_period > AUVMPC_R(0.0)));
+    CHECK_STATUS(auvmpc_schedule_init(&s), AUVMPC_STATUS_OK);
+    CHECK_CLOSE(s.thrust_factor, 1.0, 0.0);
+    /* a turn: no block completes */
+    u = fly_surge(&s, model, &def, &t, u, 100.0, 0.8, 0.1, 60.0);
+    CHECK(s.blocks == 0u);
+    CHECK_CLOSE(s.thrust_factor, 1.0, 0.0);
+    /* straight, thrust changing between blocks (transients included): kappa -> 0.8 */
+    for (n = 0; n < 12; ++n) {
+        u = fly_surge(&s, model, &def, &t, u, n % 2 ? 150.0 : 90.0, 0.8, 0.0, 20.0);
+    }
+    printf("thrust factor learnt: %.6f after %u blocks\n", (double)s.thrust_factor, s.blocks);
+    CHECK(s.blocks >= 10u);
+    /* Euler at 0.01 s and the trapezoid at 0.1 s bound the block's integral error ~1e-4 */
+    CHECK_CLOSE(s.thrust_factor, 0.8, 2e-3);
+    /* the paper preset learns nothing */
+    {
+        auvmpc_schedule q;
+        double tq = 0.0;
+        CHECK_STATUS(auvmpc_schedule_init(&q), AUVMPC_STATUS_OK);
+        (void)fly_surge(&q, model, &paper, &tq, 1.5, 100.0, 0.8, 0.0, 60.0);
+        CHECK(q.blocks == 0u);
+    }
+    /* The scheduler's first plan with the factor learnt: the water gets the thrust the
+     * model's own plan (factor 1, auvmpc_schedule_compute) asks for, at the same u_d. */
+    {
+        auvmpc_schedule_plan with_model;
+        auvmpc_schedule_request req;
+        auvmpc_guidance_manager m;
+        auvmpc_schedule planner = s;
+        auvmpc_real x[AUVMPC_NX];
+        int updated = 0;
+        CHECK_STATUS(auvmpc_guidance_manager_init(&m, leg_mission, 3, AUVMPC_R(25.0)),
+                     AUVMPC_STATUS_OK);
+        set_state(x, 100.0, 0.0, 0.0, 1.6, 0.0);
+        planner.has_plan = 0;
+        planner.job_active = 0;
+        CHECK_STATUS(auvmpc_schedule_step(&planner, model, &def, &m, AUVMPC_R(50.0), x, NULL,
+                                          &updated),
+                     AUVMPC_STATUS_OK);
+        CHECK(updated);
+        CHECK_STATUS(auvmpc_schedule_request_build(&def, &m, AUVMPC_R(50.0), x, NULL, &req),
+                     AUVMPC_STATUS_OK);
+        CHECK_STATUS(auvmpc_schedule_compute(model, &def, &req, &with_model), AUVMPC_STATUS_OK);
+        /* 24 bisections of the bracket of each: 1e-5 N, scaled by the factor */
+        CHECK_CLOSE(planner.thrust_factor * planner.plan.thrust, with_model.thrust,
+                    AUVMPC_USE_FLOAT ? 2e-2 : 1e-3);
+        CHECK_CLOSE(planner.plan.surge_speed, with_model.surge_speed,
+                    AUVMPC_USE_FLOAT ? 1e-4 : 1e-6);
+    }
+    /* argument errors change nothing */
+    untouched = s;
+    CHECK_STATUS(auvmpc_schedule_observe(&s, model, &def, (auvmpc_real)NAN, 1, 0, 100),
+                 AUVMPC_STATUS_NON_FINITE);
+    CHECK_STATUS(auvmpc_schedule_observe(&s, model, &def, 1, 1, 0, AUVMPC_R(1e6)),
+                 AUVMPC_STATUS_OUT_OF_DOMAIN);
+    CHECK_STATUS(auvmpc_schedule_observe(&s, NULL, &def, 1, 1, 0, 100),
+                 AUVMPC_STATUS_INVALID_ARGUMENT);
+    def.feedback_gain = AUVMPC_R(2.0);
+    CHECK_STATUS(auvmpc_schedule_observe(&s, model, &def, 1, 1, 0, 100),
+                 AUVMPC_STATUS_OUT_OF_DOMAIN);
+    CHECK_STATUS(auvmpc_schedule_settings_validate(&def, &detail), AUVMPC_STATUS_OUT_OF_DOMAIN);
+    CHECK(detail.field == AUVMPC_FIELD_SCHEDULE_FEEDBACK_GAIN);
+    CHECK(memcmp(&s, &untouched, sizeof s) == 0);
+}
+
 /* Presets differ in their plans as described: on the path both distances agree, but against a
  * head current only the default preset asks for the extra water speed. (The distance modes
  * and the replanning at switches are checked in test_request_build and test_period_clock.) */
@@ -807,6 +931,8 @@ int main(void)
     test_domain_sweep(&model);
     test_cost(&model);
     test_request_build();
+    test_path_lookahead();
+    test_feedback(&model);
     test_presets_plan_differently(&model);
     test_period_clock(&model);
     test_spread_plan(&model);
