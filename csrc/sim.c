@@ -145,6 +145,7 @@ static void record(const auvmpc_real x[AUVMPC_NX], auvmpc_real t,
     s->current[0] = o->current[0];
     s->current[1] = o->current[1];
     s->step_time_us = (auvmpc_real)micros;
+    s->extension_angle = o->extension_angle;
     s->active_waypoint = o->active_waypoint;
     s->switched = o->switched;
     s->missed = o->missed;

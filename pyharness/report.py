@@ -43,6 +43,16 @@ import numpy as np
 from pyharness.runner import LAW_NAMES, Run
 
 
+def _extension(run: Any) -> dict[str, Any]:
+    """How much of the run flew the S-curve that burns surplus time (autopilot.h,
+    extension_angle_max): seconds, and the largest angle in degrees."""
+    angle = np.asarray(run["extension_angle"], dtype=np.float64)
+    on = angle > 0.0
+    return {"seconds": _round(float(np.count_nonzero(on)) * float(run.sampling_time)),
+            "max_angle_deg": _round(float(np.max(angle)) * 180.0 / math.pi) if angle.size
+            else 0.0}
+
+
 def _round(value: float, digits: int = 9) -> float:
     """Rounds to @p digits significant digits: the JSON stays readable and exact enough."""
     if value == 0.0 or not math.isfinite(value):
@@ -146,7 +156,8 @@ def result(run: Run) -> dict[str, Any]:
                                 else None,
                                 "non_finite": int(residual_all.size - residual.size)},
                    "status": solver_status},
-        "schedule": {"updates": run.schedule_updates, "infeasible": run.schedule_infeasible},
+        "schedule": {"updates": run.schedule_updates, "infeasible": run.schedule_infeasible,
+                     "extension": _extension(run)},
         "wall_s": _round(run.wall_s, 4),
         # extra fields
         "steps": run.steps,

@@ -46,6 +46,7 @@ typedef struct auvmpc_sim_sample {
     auvmpc_real gmres_residual;
     auvmpc_real current[2];          /**< estimated current (NED), m/s */
     auvmpc_real step_time_us;        /**< wall time of the autopilot step, microseconds */
+    auvmpc_real extension_angle;     /**< S-curve angle in effect, rad (0: on the path) */
     int active_waypoint;
     int switched;
     int missed;
