@@ -105,7 +105,14 @@ static void refuse_model(const auvmpc_model *bad)
     CHECK_STATUS(auvmpc_model_propeller_speed(bad, AUVMPC_R(100.0), &value), NOT_INIT);
     CHECK_STATUS(auvmpc_model_thrust_for_surge_speed(bad, AUVMPC_R(1.5), &value), NOT_INIT);
     CHECK_STATUS(auvmpc_model_steady_surge_speed(bad, AUVMPC_R(100.0), &value), NOT_INIT);
+    CHECK_STATUS(auvmpc_model_turning_radius(bad, AUVMPC_R(1.5), &value), NOT_INIT);
+    CHECK_STATUS(auvmpc_model_min_steering_speed(bad, AUVMPC_R(25.0), &value), NOT_INIT);
     CHECK(SAME(value, value_copy));
+    scheduler_copy = scheduler;
+    CHECK_STATUS(auvmpc_schedule_observe(&scheduler, bad, &settings.schedule, T, AUVMPC_R(1.5),
+                                         0, AUVMPC_R(100.0)),
+                 NOT_INIT);
+    CHECK(SAME(scheduler, scheduler_copy));
 
     CHECK_STATUS(auvmpc_schedule_compute(bad, &settings.schedule, &request, &plan), NOT_INIT);
     CHECK(SAME(plan, plan_copy));
@@ -216,6 +223,9 @@ static void refuse_scheduler(auvmpc_schedule *bad)
     CHECK_STATUS(auvmpc_schedule_accept(bad, &settings.schedule, T, &plan), NOT_INIT);
     CHECK_STATUS(auvmpc_schedule_step(bad, &model, &settings.schedule, &manager, T, state,
                                       &estimator, &updated),
+                 NOT_INIT);
+    CHECK_STATUS(auvmpc_schedule_observe(bad, &model, &settings.schedule, T, AUVMPC_R(1.5), 0,
+                                         AUVMPC_R(100.0)),
                  NOT_INIT);
     CHECK(due == 7 && updated == 7);
     CHECK(SAME(*bad, bad_scheduler_copy));

@@ -207,6 +207,16 @@ def test_settings_errors_name_field_rule_and_value(lib: Native) -> None:
     assert raised.value.detail.startswith("schedule.rk4_steps must be in [1, ")
     assert raised.value.detail.endswith("(got 0)")
     settings.schedule.rk4_steps = 32
+    settings.turning_radius_max = -1.0
+    with pytest.raises(ValidationError) as raised:
+        lib.validate("auvmpc_autopilot_settings_validate", settings)
+    assert raised.value.detail == "autopilot.turning_radius_max must be >= 0 (got -1)"
+    settings.turning_radius_max = 25.0
+    settings.schedule.feedback_gain = 1.5
+    with pytest.raises(ValidationError) as raised:
+        lib.validate("auvmpc_autopilot_settings_validate", settings)
+    assert raised.value.detail.startswith("schedule.feedback_gain must be in [0, 1]")
+    settings.schedule.feedback_gain = 0.5
     settings.estimator.time_constant = -2.0
     with pytest.raises(ValidationError) as raised:
         lib.validate("auvmpc_estimator_settings_validate",

@@ -252,6 +252,11 @@ def test_named_and_inline_models(tmp_path: Path, table2: dict, lib: Native) -> N
     ({"min_surge_speed": 150.0}, "controller.min_surge_speed", ("at most 100",)),
     ({"schedule_distance": "curvy"}, "controller.schedule_distance", ("'path'", "'straight'")),
     ({"replan_at_switch": 1}, "controller.replan_at_switch", ("true or false",)),
+    ({"water_relative": "yes"}, "controller.water_relative", ("true or false",)),
+    ({"turning_radius_max": -5.0}, "controller.turning_radius_max", (">= 0",)),
+    ({"rudder_weight_speed": -1.0}, "controller.rudder_weight_speed", (">= 0",)),
+    ({"lookahead_turning_radii": -1.5}, "controller.lookahead_turning_radii", (">= 0",)),
+    ({"extension_angle_max_deg": 90.0}, "controller.extension_angle_max_deg", ("at most 85",)),
     ({"weights": [1, 2]}, "controller.weights", ("must be an object",)),
     ({"weights": {"rudder": [50, 50, 50]}}, "controller.weights.rudder", ("hold 2 numbers",)),
     ({"weights": {"stage": 20}}, "controller.weights.stage", ("array of 3",)),
@@ -288,6 +293,30 @@ def test_controller_overrides_reach_the_settings(tmp_path: Path, table2: dict, l
     assert list(w.terminal) + list(w.stage) + [w.thrust] + list(w.rudder) + list(w.dummy) == \
         list(range(1, 13))
     assert s.acceptance_radius == 20.0
+
+
+def test_robustness_overrides_reach_the_settings(tmp_path: Path, table2: dict, lib: Native,
+                                                 limits: Limits) -> None:
+    controller = {"water_relative": False, "turning_radius_max": 30.0,
+                  "rudder_weight_speed": 1.5, "lookahead_turning_radii": 2.0,
+                  "extension_angle_max_deg": 45.0, "lookahead": 6.0}
+    mission = load_mission(write(tmp_path, variant(table2, lambda d: d.update(
+        controller=controller))), limits)
+    s = prepare(mission, "los", "default", lib.real).settings
+    assert (s.water_relative, s.turning_radius_max, s.rudder_weight_speed) == (0, 30.0, 1.5)
+    assert (s.lookahead_turning_radii, s.guidance.lookahead) == (2.0, 6.0)
+    assert s.schedule.path_lookahead == 6.0  # the LOS the plan assumes follows the lookahead
+    assert math.isclose(s.extension_angle_max, math.radians(45.0), rel_tol=1e-6)
+    # a floor given alone is the floor flown: no floor from the turning radius
+    mission = load_mission(write(tmp_path, variant(table2, lambda d: d.update(
+        controller={"min_surge_speed": 1.0}))), limits)
+    s = prepare(mission, "pp", "default", lib.real).settings
+    assert (s.schedule.min_surge_speed, s.turning_radius_max) == (1.0, 0.0)
+    # the paper preset has none of them
+    s = prepare(load_mission(write(tmp_path, table2), limits), "los", "paper", lib.real).settings
+    assert (s.water_relative, s.turning_radius_max, s.rudder_weight_speed,
+            s.lookahead_turning_radii, s.extension_angle_max,
+            s.schedule.feedback_period, s.schedule.path_lookahead) == (0, 0, 0, 0, 0, 0, 0)
 
 
 def test_settings_the_library_rejects(tmp_path: Path, table2: dict, lib: Native) -> None:
