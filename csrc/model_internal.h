@@ -54,4 +54,11 @@ auvmpc_real auvmpc_model_surge_speed_bisect(const auvmpc_model *model, auvmpc_re
 auvmpc_real auvmpc_model_surge_force_slope(const auvmpc_model *model, auvmpc_real u,
                                            auvmpc_real th);
 
+/* d nu_dot / d nu (3 x 3, row-major) at a point that auvmpc_model_kinetics filled: the
+ * kinetics block of auvmpc_model_controller_jacobians without its checks and the kinematic
+ * rows (the navigation filter's prediction). */
+void auvmpc_model_kinetics_jacobian(const auvmpc_model *model,
+                                    const auvmpc_model_kinetics_point *point,
+                                    auvmpc_real jacobian[9]);
+
 #endif /* AUVMPC_MODEL_INTERNAL_H */

@@ -264,6 +264,26 @@ auvmpc_status auvmpc_model_controller_jacobians(const auvmpc_model *model,
     return auvmpc_model_publish(ju, AUVMPC_NX * AUVMPC_NU, dfdu);
 }
 
+/* d nu_dot / d nu at a point auvmpc_model_kinetics filled: M^-1 (d g / d nu), row-major
+ * (model_internal.h; the navigation filter's prediction). */
+void auvmpc_model_kinetics_jacobian(const auvmpc_model *model,
+                                    const auvmpc_model_kinetics_point *point,
+                                    auvmpc_real jacobian[9])
+{
+    auvmpc_real dg_dnu[9], dg_din[9];
+    int i, j, l;
+    force_jacobian(model, point, dg_dnu, dg_din);
+    for (i = 0; i < 3; ++i) {
+        for (j = 0; j < 3; ++j) {
+            auvmpc_real a = AUVMPC_R(0.0);
+            for (l = 0; l < 3; ++l) {
+                a += model->Minv[i * 3 + l] * dg_dnu[l * 3 + j];
+            }
+            jacobian[i * 3 + j] = a;
+        }
+    }
+}
+
 auvmpc_real auvmpc_model_surge_resistance(const auvmpc_model *model, auvmpc_real u)
 {
     return (-model->p.X_u + model->p.D_quad * tanh10(u) * u) * u;

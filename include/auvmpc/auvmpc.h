@@ -14,6 +14,7 @@
 #include "auvmpc/sim.h"
 #include "auvmpc/guidance.h"
 #include "auvmpc/estimator.h"
+#include "auvmpc/navigation.h"
 #include "auvmpc/schedule.h"
 
 #endif /* AUVMPC_AUVMPC_H */

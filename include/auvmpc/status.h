@@ -113,6 +113,21 @@ const char *auvmpc_status_name(auvmpc_status status);
     X(SCHEDULE_STEP_PERIOD, "schedule.step_period")                                           \
     /* estimator.h: auvmpc_estimator_settings */                                              \
     X(ESTIMATOR_TIME_CONSTANT, "estimator.time_constant")                                     \
+    /* navigation.h: auvmpc_navigation_settings */                                        \
+    X(NAVIGATION_ENABLED, "navigation.enabled")                                           \
+    X(NAVIGATION_SIGMA_POSITION, "navigation.sigma_position")                             \
+    X(NAVIGATION_SIGMA_HEADING, "navigation.sigma_heading")                               \
+    X(NAVIGATION_SIGMA_VELOCITY, "navigation.sigma_velocity")                             \
+    X(NAVIGATION_SIGMA_YAW_RATE, "navigation.sigma_yaw_rate")                             \
+    X(NAVIGATION_ACCEL_SURGE, "navigation.accel_surge")                                   \
+    X(NAVIGATION_ACCEL_SWAY, "navigation.accel_sway")                                     \
+    X(NAVIGATION_ACCEL_YAW, "navigation.accel_yaw")                                       \
+    X(NAVIGATION_POSITION_WALK, "navigation.position_walk")                               \
+    X(NAVIGATION_HEADING_WALK, "navigation.heading_walk")                                 \
+    X(NAVIGATION_CURRENT_WALK, "navigation.current_walk")                                 \
+    X(NAVIGATION_CURRENT_INITIAL, "navigation.current_initial")                           \
+    X(NAVIGATION_GATE, "navigation.gate")                                                 \
+    X(NAVIGATION_GATE_RESET, "navigation.gate_reset")                                     \
     /* sim.h: auvmpc_sim_settings */                                                          \
     X(SIM_CURRENT_SPEED, "sim.current.speed")                                                 \
     X(SIM_CURRENT_DIRECTION, "sim.current.direction")                                         \
