@@ -6,6 +6,7 @@
 #include "cgmres_internal.h"
 #include "estimator_internal.h"
 #include "guidance_internal.h"
+#include "navigation_internal.h"
 #include "schedule_internal.h"
 #include "status_internal.h"
 
@@ -23,7 +24,8 @@ auvmpc_status auvmpc_autopilot_settings_default(auvmpc_preset preset, auvmpc_gui
     if (auvmpc_cgmres_settings_default(preset, &s.solver) != AUVMPC_STATUS_OK ||
         auvmpc_schedule_settings_default(preset, &s.schedule) != AUVMPC_STATUS_OK ||
         auvmpc_guidance_settings_default(&s.guidance) != AUVMPC_STATUS_OK ||
-        auvmpc_estimator_settings_default(&s.estimator) != AUVMPC_STATUS_OK) {
+        auvmpc_estimator_settings_default(&s.estimator) != AUVMPC_STATUS_OK ||
+        auvmpc_navigation_settings_default(&s.navigation) != AUVMPC_STATUS_OK) {
         return AUVMPC_STATUS_INVALID_ARGUMENT;
     }
     s.guidance.law = (int)law;
@@ -43,6 +45,9 @@ auvmpc_status auvmpc_autopilot_settings_default(auvmpc_preset preset, auvmpc_gui
         s.solver.weights.stage[2] = AUVMPC_R(80.0);
         s.solver.weights.terminal[2] = AUVMPC_R(80.0);
     }
+    /* The paper's controller sees the measured state (its Table 2 results stay bit-identical);
+     * the default filters it (README, "The navigation filter"). */
+    s.navigation.enabled = preset == AUVMPC_PRESET_DEFAULT ? 1 : 0;
     s.acceptance_radius = AUVMPC_GUIDANCE_ACCEPTANCE_RADIUS_DEFAULT;
     *settings = s;
     return AUVMPC_STATUS_OK;
@@ -76,6 +81,10 @@ auvmpc_status auvmpc_autopilot_settings_validate(const auvmpc_autopilot_settings
         return status;
     }
     status = auvmpc_estimator_settings_validate(&settings->estimator, detail);
+    if (status != AUVMPC_STATUS_OK) {
+        return status;
+    }
+    status = auvmpc_navigation_settings_validate(&settings->navigation, detail);
     if (status != AUVMPC_STATUS_OK) {
         return status;
     }
@@ -133,6 +142,9 @@ auvmpc_status auvmpc_autopilot_init(auvmpc_autopilot *autopilot, const auvmpc_mo
     autopilot->manager = manager;
     autopilot->scheduler = scheduler;
     autopilot->estimator = estimator;
+    /* validated with the settings above: cannot fail */
+    (void)auvmpc_navigation_init(&autopilot->navigation, &settings->navigation);
+    memset(autopilot->estimate, 0, sizeof autopilot->estimate);
     memset(&autopilot->solver_output, 0, sizeof autopilot->solver_output);
     autopilot->last_time = AUVMPC_R(0.0);
     autopilot->steps = 0;
@@ -181,7 +193,8 @@ static void estimate_current(auvmpc_autopilot *ap, auvmpc_real t,
 {
     const auvmpc_real dt = t - ap->last_time;
     auvmpc_real ground[2];
-    if (!m->has_water_velocity || ap->steps == 0 || !(dt > AUVMPC_R(0.0))) {
+    if (ap->settings.navigation.enabled || !m->has_water_velocity || ap->steps == 0 ||
+        !(dt > AUVMPC_R(0.0))) {
         return;
     }
     ground[0] = m->state[AUVMPC_U];
@@ -189,6 +202,66 @@ static void estimate_current(auvmpc_autopilot *ap, auvmpc_real t,
     /* The core: the estimator is the autopilot's own, initialised at init. */
     (void)auvmpc_estimator_update_core(&ap->estimator, dt, m->state[AUVMPC_PSI], ground,
                                        m->water_velocity);
+}
+
+/* The current estimate of the step: the navigation filter's when it is on, else the DVL
+ * low-pass estimator's. */
+static void current_estimate(const auvmpc_autopilot *ap, auvmpc_real c[2])
+{
+    if (ap->settings.navigation.enabled && ap->navigation.started) {
+        c[0] = ap->navigation.s[AUVMPC_NAV_CN];
+        c[1] = ap->navigation.s[AUVMPC_NAV_CE];
+    } else {
+        c[0] = ap->estimator.north;
+        c[1] = ap->estimator.east;
+    }
+}
+
+/* 1 if the filter is off or the measurement is within its limits (checked before the step
+ * changes anything: beyond them the step is refused with OUT_OF_DOMAIN). */
+static int navigation_accepts(const auvmpc_autopilot *ap, const auvmpc_autopilot_measurement *m)
+{
+    return !ap->settings.navigation.enabled || auvmpc_navigation_state_ok(m->state);
+}
+
+/* The state the step works with, into ap->estimate: the measurement when the filter is off;
+ * when on, the filter started at the first accepted step (or after a gap beyond
+ * AUVMPC_NAVIGATION_DT_MAX), else predicted over t - last_time with the previous command and
+ * corrected with the measurement, and its current copied to the estimator's fields, which the
+ * scheduler reads. Out of line: the filter's frames stay off the solver's chain. The cores'
+ * preconditions: the filter is ours, initialised with the validated settings; the measurement
+ * passed navigation_accepts; a water track out of range is left out. */
+static AUVMPC_NOINLINE void navigate(auvmpc_autopilot *ap, auvmpc_real t,
+                                     const auvmpc_autopilot_measurement *m)
+{
+    auvmpc_navigation *f = &ap->navigation;
+    const auvmpc_real dt = t - ap->last_time;
+    const auvmpc_real *water =
+        m->has_water_velocity && auvmpc_navigation_velocity_ok(m->water_velocity)
+            ? m->water_velocity : NULL;
+    auvmpc_real c[2];
+    int i;
+    if (!ap->settings.navigation.enabled) {
+        for (i = 0; i < AUVMPC_NX; ++i) {
+            ap->estimate[i] = m->state[i];
+        }
+        return;
+    }
+    if (ap->steps == 0 || !f->started || !(dt <= AUVMPC_NAVIGATION_DT_MAX)) {
+        auvmpc_navigation_start_core(f, m->state, water);
+    } else {
+        /* the command the previous step issued (the solver's output record keeps it) */
+        if (dt > AUVMPC_R(0.0) && auvmpc_navigation_predict_core(f, &ap->solver.model,
+                                                                 ap->solver_output.inputs,
+                                                                 dt) != AUVMPC_STATUS_OK) {
+            auvmpc_navigation_start_core(f, m->state, water);
+        }
+        auvmpc_navigation_correct_state_core(f, m->state, water);
+    }
+    auvmpc_navigation_estimate_core(f, ap->estimate, c);
+    ap->estimator.north = c[0];
+    ap->estimator.east = c[1];
+    ap->estimator.samples = auvmpc_saturating_increment(ap->estimator.samples);
 }
 
 static void fill_guidance(const auvmpc_guidance_output *g, auvmpc_autopilot_output *out)
@@ -240,18 +313,25 @@ static AUVMPC_NOINLINE auvmpc_status guide(auvmpc_autopilot *ap, auvmpc_real t,
                                            auvmpc_autopilot_output *out)
 {
     auvmpc_guidance_output g;
+    auvmpc_status status;
+    int i;
+    /* The filter's estimate is inside its limits, which are inside the manager's domain: with
+     * the filter on, the manager below cannot refuse it. */
+    navigate(ap, t, measurement);
     /* The core: the manager and the settings were validated at init, t and the state are
      * finite (auvmpc_autopilot_step checked them), g is ours. */
-    const auvmpc_status status = auvmpc_guidance_manager_step_core(
-        &ap->manager, &ap->settings.guidance, t, measurement->state, &g);
+    status = auvmpc_guidance_manager_step_core(&ap->manager, &ap->settings.guidance, t,
+                                               ap->estimate, &g);
     if (status != AUVMPC_STATUS_OK && status != AUVMPC_STATUS_MISSION_COMPLETE) {
         return status; /* nothing changed: the manager rejects before it writes */
     }
     estimate_current(ap, t, measurement);
     clear_output(out);
     fill_guidance(&g, out);
-    out->current[0] = ap->estimator.north;
-    out->current[1] = ap->estimator.east;
+    current_estimate(ap, out->current);
+    for (i = 0; i < AUVMPC_NX; ++i) {
+        out->state_estimate[i] = ap->estimate[i];
+    }
     ap->last_time = t;
     ++ap->steps;
     return status;
@@ -365,6 +445,9 @@ auvmpc_status auvmpc_autopilot_step(auvmpc_autopilot *autopilot, auvmpc_real t,
     if (status == AUVMPC_STATUS_OK && !measurement_finite(measurement)) {
         status = AUVMPC_STATUS_NON_FINITE;
     }
+    if (status == AUVMPC_STATUS_OK && !navigation_accepts(ap, measurement)) {
+        status = AUVMPC_STATUS_OUT_OF_DOMAIN;
+    }
     /* A non-finite time is refused like a non-finite measurement: with the safe command. */
     if (status == AUVMPC_STATUS_NON_FINITE && output != NULL) {
         clear_output(out);
@@ -386,7 +469,7 @@ auvmpc_status auvmpc_autopilot_step(auvmpc_autopilot *autopilot, auvmpc_real t,
         out->surge_speed_d = ap->scheduler.plan.surge_speed;
         return AUVMPC_STATUS_MISSION_COMPLETE;
     }
-    out->schedule_status = (int)schedule(ap, t, measurement->state, &updated);
+    out->schedule_status = (int)schedule(ap, t, ap->estimate, &updated);
     out->schedule_updated = updated;
     out->schedule_feasible = ap->scheduler.plan.feasible;
     ref.surge_speed = ap->scheduler.plan.surge_speed;
@@ -394,6 +477,6 @@ auvmpc_status auvmpc_autopilot_step(auvmpc_autopilot *autopilot, auvmpc_real t,
     ref.heading = out->psi_d; /* g.ref.psi_d, copied by fill_guidance */
     out->surge_speed_d = ref.surge_speed;
     out->thrust_nominal = ref.thrust;
-    (void)run_solver(ap, t, measurement->state, &ref, out);
+    (void)run_solver(ap, t, ap->estimate, &ref, out);
     return combined_status(out);
 }

@@ -238,9 +238,26 @@ auvmpc_status auvmpc_navigation_predict_core(auvmpc_navigation *filter,
 
 /* ---- corrections ------------------------------------------------------------------------- */
 
+/* Restarts state @p i from a reopened channel's measurement: its variance widened by the
+ * innovation squared and its correlations dropped, so that the jump moves this state alone
+ * (through the correlations a 30 m position error would be read as a current of 1.5 m/s, which
+ * the gate would then hold for minutes). */
+static void widen_state(auvmpc_navigation *f, int i, auvmpc_real innovation)
+{
+    int j;
+    for (j = 0; j < NS; ++j) {
+        if (j != i) {
+            f->P[AT(i, j)] = AUVMPC_R(0.0);
+            f->P[AT(j, i)] = AUVMPC_R(0.0);
+        }
+    }
+    f->P[AT(i, i)] += square(innovation);
+}
+
 /* One gated scalar update with the measurement row @p hrow (dense, NS values), innovation
- * @p innovation and noise variance @p variance. @p widen is the state whose variance a reopened
- * channel widens. Returns 1 if the measurement was taken. */
+ * @p innovation and noise variance @p variance. A reopened channel widens state @p widen, or,
+ * for @p widen = NS (a velocity over ground, which the water track pins to u_r), the current.
+ * Returns 1 if the measurement was taken. */
 static int scalar_update(auvmpc_navigation *f, const auvmpc_real hrow[NS], auvmpc_real innovation,
                          auvmpc_real variance, int channel, int widen)
 {
@@ -269,7 +286,12 @@ static int scalar_update(auvmpc_navigation *f, const auvmpc_real hrow[NS], auvmp
             return 0;
         }
         /* reopened: the state was wrong (a wrong start, a real jump), not the measurement */
-        f->P[AT(widen, widen)] += square(innovation);
+        if (widen < NS) {
+            widen_state(f, widen, innovation);
+        } else {
+            widen_state(f, AUVMPC_NAV_CN, innovation);
+            widen_state(f, AUVMPC_NAV_CE, innovation);
+        }
     }
     f->rejected_run[channel] = 0;
     for (i = 0; i < NS; ++i) {
@@ -331,20 +353,21 @@ static void ground_velocity(auvmpc_navigation *f, const auvmpc_real v[2], auvmpc
             h[AUVMPC_NAV_CE] = c;
         }
         (void)scalar_update(f, h, v[axis] - predicted, square(sigma),
-                            AUVMPC_NAV_CHANNEL_VELOCITY, AUVMPC_NAV_UR + axis);
+                            AUVMPC_NAV_CHANNEL_SURGE + axis, NS);
     }
 }
 
 static void water_velocity(auvmpc_navigation *f, const auvmpc_real w[2], auvmpc_real sigma)
 {
-    direct(f, AUVMPC_NAV_UR, w[0] - f->s[AUVMPC_NAV_UR], sigma, AUVMPC_NAV_CHANNEL_WATER);
-    direct(f, AUVMPC_NAV_VR, w[1] - f->s[AUVMPC_NAV_VR], sigma, AUVMPC_NAV_CHANNEL_WATER);
+    direct(f, AUVMPC_NAV_UR, w[0] - f->s[AUVMPC_NAV_UR], sigma,
+           AUVMPC_NAV_CHANNEL_WATER_SURGE);
+    direct(f, AUVMPC_NAV_VR, w[1] - f->s[AUVMPC_NAV_VR], sigma, AUVMPC_NAV_CHANNEL_WATER_SWAY);
 }
 
 static void position(auvmpc_navigation *f, const auvmpc_real p[2], auvmpc_real sigma)
 {
-    direct(f, AUVMPC_NAV_X, p[0] - f->s[AUVMPC_NAV_X], sigma, AUVMPC_NAV_CHANNEL_POSITION);
-    direct(f, AUVMPC_NAV_Y, p[1] - f->s[AUVMPC_NAV_Y], sigma, AUVMPC_NAV_CHANNEL_POSITION);
+    direct(f, AUVMPC_NAV_X, p[0] - f->s[AUVMPC_NAV_X], sigma, AUVMPC_NAV_CHANNEL_NORTH);
+    direct(f, AUVMPC_NAV_Y, p[1] - f->s[AUVMPC_NAV_Y], sigma, AUVMPC_NAV_CHANNEL_EAST);
 }
 
 void auvmpc_navigation_correct_state_core(auvmpc_navigation *filter,

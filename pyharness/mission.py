@@ -54,6 +54,11 @@ min_surge_speed      floor on u_d, m/s (schedule.min_surge_speed) 0..100
 schedule_distance    "path" or "straight" (schedule.distance)     one of the two
 replan_at_switch     plan at each switch (schedule.replan_...)    boolean
 use_current          add the estimated current (schedule.use_...) boolean
+navigation           object, any of: enabled (boolean: the        sigmas > 0
+                     autopilot's navigation filter on or off),
+                     sigma_position_m, sigma_heading_deg,
+                     sigma_velocity_m_s, sigma_yaw_rate_deg_s
+                     (navigation.sigma_*)
 ==================== ============================================ =========================
 
 World fields (``plant``, ``actuators``, ``sensors``, ``navigation``; docs/WORLD_AND_CAMPAIGN.md)
@@ -116,7 +121,10 @@ INITIAL_STATE_FIELDS = ("x", "y", "psi_deg", "u", "v", "r")
 WAYPOINT_FIELDS = ("x", "y", "t")
 CONTROLLER_FIELDS = ("preset", "guidance", "lookahead", "horizon", "horizon_steps", "kmax",
                      "weights", "schedule_period", "min_surge_speed", "schedule_distance",
-                     "replan_at_switch", "use_current")
+                     "replan_at_switch", "use_current", "navigation")
+NAVIGATION_FIELDS = {"enabled": None, "sigma_position_m": 1.0, "sigma_heading_deg": math.pi / 180.0,
+                     "sigma_velocity_m_s": 1.0, "sigma_yaw_rate_deg_s": math.pi / 180.0}
+"""Keys of controller.navigation and the factor to SI (None: the boolean)."""
 WEIGHT_SIZES = {"terminal": 3, "stage": 3, "thrust": None, "rudder": 2, "dummy": 3}
 """Keys of controller.weights and their lengths (None: a single number)."""
 
@@ -414,6 +422,19 @@ class _Checker:
                 out[key] = self.boolean(where, item)
             elif key == "weights":
                 out[key] = self.weights(item)
+            elif key == "navigation":
+                out[key] = self.navigation(item)
+        return out
+
+    def navigation(self, value: Any) -> dict[str, Any]:
+        obj = self.obj("controller.navigation", value, tuple(NAVIGATION_FIELDS))
+        out: dict[str, Any] = {}
+        for key in NAVIGATION_FIELDS:
+            if key not in obj:
+                continue
+            where = f"controller.navigation.{key}"
+            out[key] = (self.boolean(where, obj[key]) if key == "enabled"
+                        else self.positive(where, obj[key]))
         return out
 
     def mission(self, document: Any) -> Mission:

@@ -37,7 +37,7 @@ import numpy as np
 
 from pyharness import constants
 from pyharness import params as params_module
-from pyharness.mission import Mission, MissionError, library_limits
+from pyharness.mission import NAVIGATION_FIELDS, Mission, MissionError, library_limits
 from pyharness.native import AuvmpcError, Native, ValidationError, load
 
 LAW_CODES = constants.GUIDANCE_LAW_CONSTANTS
@@ -54,6 +54,10 @@ _SCALAR_OVERRIDES = {
     "schedule_period": ("schedule", "period"),
     "min_surge_speed": ("schedule", "min_surge_speed"),
 }
+_NAVIGATION_MEMBERS = {"sigma_position_m": "sigma_position",
+                       "sigma_heading_deg": "sigma_heading",
+                       "sigma_velocity_m_s": "sigma_velocity",
+                       "sigma_yaw_rate_deg_s": "sigma_yaw_rate"}
 _FLAG_OVERRIDES = {"replan_at_switch": ("schedule", "replan_at_switch"),
                    "use_current": ("schedule", "use_current")}
 
@@ -219,6 +223,18 @@ def _settings(native: Native, mission: Mission, guidance: str, preset: str) -> A
                 getattr(weights, key)[i] = v
         else:
             setattr(weights, key, value)
+    navigation = overrides.get("navigation", {})
+    for key, factor in NAVIGATION_FIELDS.items():
+        if key not in navigation:
+            continue
+        if factor is None:
+            settings.navigation.enabled = int(bool(navigation[key]))
+        else:
+            setattr(settings.navigation, _NAVIGATION_MEMBERS[key], navigation[key] * factor)
+    # Raw sensors go through the run loop's filter (auvmpc_sim_run_world): the autopilot's own
+    # filter is turned off so that nothing is filtered twice.
+    if mission.world is not None and mission.world.navigation_filter == "builtin":
+        settings.navigation.enabled = 0
     settings.acceptance_radius = mission.acceptance_radius
     return settings
 
@@ -229,7 +245,8 @@ def _check_settings(native: Native, mission: Mission, settings: Any) -> None:
     checks = (("auvmpc_guidance_settings_validate", "guidance"),
               ("auvmpc_schedule_settings_validate", "schedule"),
               ("auvmpc_cgmres_settings_validate", "solver"),
-              ("auvmpc_estimator_settings_validate", "estimator"))
+              ("auvmpc_estimator_settings_validate", "estimator"),
+              ("auvmpc_navigation_settings_validate", "navigation"))
     for function, group in checks:
         try:
             native.validate(function, native.ffi.addressof(settings, group))

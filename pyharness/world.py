@@ -20,9 +20,11 @@ through ``auvmpc_sim_run``):
     (``sigma_deg``, ``bias_deg``), ``yaw_rate`` (``sigma_deg_s``), ``dvl`` (``sigma_m_s``);
     state noise and raw sensors both is an error.
 ``navigation``
-    ``filter``: "none" (the autopilot receives the (noisy) state) or "builtin". The navigation
-    filter does not exist yet (the next issue), so "builtin" and the raw sensors are refused
-    with a message saying so.
+    ``filter``: "none" (the autopilot receives the (noisy) state, and filters it itself when
+    its preset's navigation filter is on: ``controller.navigation.enabled``) or "builtin" (the
+    raw sensors go through the library's navigation filter in the run loop and the autopilot
+    receives its estimate, with the autopilot's own filter turned off so that nothing is
+    filtered twice). Raw sensors need "builtin", and "builtin" needs raw sensors.
 
 Choice: the state noise's ``velocity_m_s`` also applies, drawn independently, to the DVL water
 track the autopilot's current estimator receives (a noisy velocity sensor is noisy through the
@@ -57,8 +59,7 @@ TAU_MAX = 60.0
 """s: a lag longer than this is not an actuator but a broken one (the legs last minutes)."""
 RUDDER_RATE_MIN = 0.1
 """deg/s: a slower rudder cannot steer at all within a leg."""
-NO_FILTER_YET = ("the navigation filter does not exist yet (it is the next issue): raw sensors "
-                 "and navigation.filter \"builtin\" cannot be flown; use sensors.state_noise")
+
 
 WEAVE_THRESHOLD_DEG = 1.0
 STRAIGHT_AFTER_S = 60.0
@@ -225,11 +226,15 @@ def check(checker: Any, doc: Mapping[str, Any], mission_model: ModelSource) -> W
         nav = checker.obj("navigation", doc["navigation"], NAVIGATION_FIELDS)
         if "filter" in nav:
             nav_filter = checker.choice("navigation.filter", nav["filter"], FILTERS)
-    if nav_filter == "builtin":
-        raise checker.fail("navigation.filter", NO_FILTER_YET)
-    if raw:
+    if nav_filter == "builtin" and not raw:
+        raise checker.fail("navigation.filter", "\"builtin\" filters the raw sensors "
+                           "(sensors.position_fix, heading, yaw_rate, dvl), and the mission has "
+                           "none; with state noise the autopilot's own filter "
+                           "(controller.navigation) does the filtering")
+    if raw and nav_filter != "builtin":
         raise checker.fail(f"sensors.{next(iter(raw))}", "raw sensors need navigation.filter "
-                           "\"builtin\", and " + NO_FILTER_YET)
+                           "\"builtin\" (the autopilot takes a navigation state, not raw "
+                           "readings)")
     return World(plant_model=plant_model, scale=scale, thrust_gain=gain,
                  rudder_rate_deg_s=rate, rudder_tau_s=taus["rudder_tau_s"],
                  thrust_tau_s=taus["thrust_tau_s"], seed=seed, state_noise=noise, raw=raw,
@@ -275,6 +280,17 @@ def world_settings(native: Any, world: World) -> Any:
     w.noise_heading = n.get("heading_deg", 0.0) * deg
     w.noise_velocity = n.get("velocity_m_s", 0.0)
     w.noise_yaw_rate = n.get("yaw_rate_deg_s", 0.0) * deg
+    if world.raw:
+        raw = world.raw
+        fix = raw.get("position_fix", {})
+        w.fix_sigma = fix.get("sigma_m", 0.0)
+        w.fix_period = fix.get("period_s", 1.0)
+        w.fix_dropout = fix.get("dropout", 0.0)
+        w.heading_sigma = raw.get("heading", {}).get("sigma_deg", 0.0) * deg
+        w.heading_bias = raw.get("heading", {}).get("bias_deg", 0.0) * deg
+        w.gyro_sigma = raw.get("yaw_rate", {}).get("sigma_deg_s", 0.0) * deg
+        w.dvl_sigma = raw.get("dvl", {}).get("sigma_m_s", 0.0)
+        w.raw_sensors = 1
     w.seed = world.seed
     return w
 

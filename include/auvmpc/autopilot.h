@@ -3,9 +3,13 @@
  * @brief The function firmware calls once per control period: waypoint manager, arrival-time
  *        scheduler, guidance and the C/GMRES NMPC combined.
  *
- * One step, in order: validate the measurement; feed the current estimator (when the DVL's
- * water-relative velocity is given); switch waypoints and compute psi_d (guidance); plan u_d
- * and F_Tn when due (scheduler); update the NMPC and return its command.
+ * One step, in order: validate the measurement; when settings.navigation.enabled, run the
+ * navigation filter (start at the first step; later predict over t - last_time with the
+ * previous step's command, then correct with the measurement and its water track) and use its
+ * estimate and current from here on; otherwise feed the current estimator (when the DVL's
+ * water-relative velocity is given) and use the measurement; switch waypoints and compute
+ * psi_d (guidance); plan u_d and F_Tn when due (scheduler); update the NMPC and return its
+ * command. A firmware with its own INS sets settings.navigation.enabled = 0.
  *
  * Safe commands: while a measurement is not finite the step returns NON_FINITE and commands the
  * latest nominal thrust F_Tn with the rudders centred, changing no state; after the last
@@ -19,6 +23,7 @@
 #include "auvmpc/estimator.h"
 #include "auvmpc/guidance.h"
 #include "auvmpc/model.h"
+#include "auvmpc/navigation.h"
 #include "auvmpc/schedule.h"
 #include "auvmpc/status.h"
 
@@ -32,7 +37,8 @@ typedef struct auvmpc_autopilot_settings {
     auvmpc_guidance_settings guidance;
     auvmpc_schedule_settings schedule;
     auvmpc_real acceptance_radius;      /**< m (> 0) */
-    auvmpc_estimator_settings estimator; /**< the current estimate's low-pass */
+    auvmpc_estimator_settings estimator; /**< the current estimate's low-pass (filter off) */
+    auvmpc_navigation_settings navigation; /**< the navigation filter; enabled 0: bypassed */
 } auvmpc_autopilot_settings;
 
 /** One measurement: the navigation state and, when the DVL has water track, the velocity
@@ -56,6 +62,9 @@ typedef struct auvmpc_autopilot_output {
     auvmpc_real residual_after; /**< first-order bound after the update */
     auvmpc_real gmres_residual;
     auvmpc_real current[2];     /**< estimated current, NED north and east, m/s */
+    auvmpc_real state_estimate[AUVMPC_NX]; /**< the state guidance and NMPC used: the
+                                                navigation filter's estimate, or the
+                                                measurement when the filter is off */
     int active_waypoint;        /**< index of the target waypoint */
     int switched;               /**< 1 if this step switched waypoints */
     int missed;                 /**< 1 if that switch was a pass-by */
@@ -75,10 +84,12 @@ typedef struct auvmpc_autopilot {
     auvmpc_autopilot_settings settings;
     auvmpc_guidance_manager manager;
     auvmpc_schedule scheduler;
-    auvmpc_estimator estimator;
+    auvmpc_estimator estimator; /**< filter on: carries the filter's current */
+    auvmpc_navigation navigation; /**< initialised even when settings.navigation.enabled = 0 */
     auvmpc_cgmres solver;
     auvmpc_cgmres_output solver_output; /**< scratch of one step: the solver's report, kept
                                              here rather than on the step's stack */
+    auvmpc_real estimate[AUVMPC_NX]; /**< state of the latest accepted step (filtered) */
     auvmpc_real last_time;    /**< time of the latest accepted step */
     int steps;                /**< accepted steps */
     int started;              /**< 1 once the NMPC has been initialised */
@@ -92,7 +103,7 @@ auvmpc_status auvmpc_autopilot_settings_default(auvmpc_preset preset, auvmpc_gui
 
 /** Checks every part of the settings, in declaration order: solver
  *  (auvmpc_cgmres_settings_validate), guidance, schedule, acceptance radius (finite, > 0),
- *  estimator.
+ *  estimator, navigation.
  * @param[in]  settings settings to check
  * @param[out] detail   the first refused field and its rule, or NULL
  * @return OK or the refusing part's status */
@@ -128,7 +139,8 @@ auvmpc_status auvmpc_autopilot_start(auvmpc_autopilot *autopilot, auvmpc_real t,
  * @return OK, SATURATED (command clamped), SCHEDULE_INFEASIBLE (planned, cannot be met),
  *         RECOVERED / DIVERGED (solver), MISSION_COMPLETE, NON_FINITE (measurement rejected:
  *         the safe command is written, no state changes), INVALID_ARGUMENT / OUT_OF_DOMAIN
- *         (nothing written, no state changes). */
+ *         (nothing written, no state changes; with the navigation filter on, also a
+ *         measurement beyond the filter's AUVMPC_NAVIGATION_*_MAX limits). */
 auvmpc_status auvmpc_autopilot_step(auvmpc_autopilot *autopilot, auvmpc_real t,
                                     const auvmpc_autopilot_measurement *measurement,
                                     auvmpc_autopilot_output *output);

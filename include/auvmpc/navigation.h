@@ -42,11 +42,13 @@ enum auvmpc_navigation_state_index {
     AUVMPC_NAV_R = 5, AUVMPC_NAV_CN = 6, AUVMPC_NAV_CE = 7, AUVMPC_NAV_NS = 8
 };
 
-/** Measurement channels (the gate's consecutive-rejection counters). */
+/** Scalar measurement channels (the gate's consecutive-rejection counters, one per scalar so
+ *  that a good east fix does not reset the count of a rejected north one). */
 enum auvmpc_navigation_channel {
-    AUVMPC_NAV_CHANNEL_POSITION = 0, AUVMPC_NAV_CHANNEL_HEADING = 1,
-    AUVMPC_NAV_CHANNEL_VELOCITY = 2, AUVMPC_NAV_CHANNEL_WATER = 3,
-    AUVMPC_NAV_CHANNEL_YAW_RATE = 4, AUVMPC_NAV_CHANNELS = 5
+    AUVMPC_NAV_CHANNEL_NORTH = 0, AUVMPC_NAV_CHANNEL_EAST = 1, AUVMPC_NAV_CHANNEL_HEADING = 2,
+    AUVMPC_NAV_CHANNEL_SURGE = 3, AUVMPC_NAV_CHANNEL_SWAY = 4, AUVMPC_NAV_CHANNEL_YAW_RATE = 5,
+    AUVMPC_NAV_CHANNEL_WATER_SURGE = 6, AUVMPC_NAV_CHANNEL_WATER_SWAY = 7,
+    AUVMPC_NAV_CHANNELS = 8
 };
 
 /** Longest prediction sub-step, s (explicit Euler of the kinetics stays accurate). */

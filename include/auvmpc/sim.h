@@ -12,6 +12,7 @@
 #include "auvmpc/autopilot.h"
 #include "auvmpc/config.h"
 #include "auvmpc/model.h"
+#include "auvmpc/navigation.h"
 #include "auvmpc/status.h"
 
 #ifdef __cplusplus
@@ -45,6 +46,8 @@ typedef struct auvmpc_sim_sample {
     auvmpc_real residual;
     auvmpc_real gmres_residual;
     auvmpc_real current[2];          /**< estimated current (NED), m/s */
+    auvmpc_real state_estimate[AUVMPC_NX]; /**< the state the autopilot worked with (its
+                                                filter's estimate, or its measurement) */
     auvmpc_real step_time_us;        /**< wall time of the autopilot step, microseconds */
     int active_waypoint;
     int switched;
@@ -123,9 +126,12 @@ auvmpc_status auvmpc_sim_steps(const auvmpc_autopilot *autopilot,
  * double builds and a Gaussian sample is computed from it in double and then rounded to
  * auvmpc_real, so the same seed gives the same run, bit for bit, in each real type.
  * A world with every field at its default (auvmpc_sim_world_settings_default) flies exactly as
- * auvmpc_sim_run. The raw sensors (auvmpc_sim_world_sense) are generated for the navigation
- * filter to come; the run loop does not feed them to the autopilot yet and refuses
- * raw_sensors = 1 (OUT_OF_DOMAIN). */
+ * auvmpc_sim_run. With raw_sensors = 1 the run senses the plant every period
+ * (auvmpc_sim_world_sense), feeds the readings to a navigation filter of its own (navigation.h,
+ * with the autopilot's settings.navigation; started from the first readings, then predicted
+ * with the controller's model and the previous command) and hands the autopilot the filter's
+ * estimate. The autopilot's own filter must then be off (settings.navigation.enabled = 0:
+ * OUT_OF_DOMAIN otherwise), so that nothing is filtered twice. */
 
 /** A small seeded generator: splitmix64 (Steele, Lea and Flood 2014) on a 64-bit state. */
 typedef struct auvmpc_sim_rng {
@@ -163,7 +169,9 @@ typedef struct auvmpc_sim_world_state {
     int dropouts;                     /**< of which lost */
 } auvmpc_sim_world_state;
 
-/** One set of raw sensor readings (auvmpc_sim_world_sense). */
+/** One set of raw sensor readings (auvmpc_sim_world_sense); the run hands them to the
+ *  navigation filter as an auvmpc_navigation_sensors (bottom track always valid, water track
+ *  when the run measures it). */
 typedef struct auvmpc_sim_raw {
     auvmpc_real position[2];        /**< x, y fix, m (valid when position_valid) */
     auvmpc_real heading;            /**< compass, rad */

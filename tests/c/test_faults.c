@@ -293,7 +293,10 @@ static void hook_jump(flight *f, int k, auvmpc_real t, auvmpc_autopilot_measurem
         m->state[AUVMPC_Y] = f->x[AUVMPC_Y];
         f->marker = 1;
     }
-    if (k == JUMP_STEP + 1) {
+    /* The default preset's navigation filter gates the jump for gate_reset measurements (2 s)
+     * before it takes it as a reset (navigation.h): the worst cross-track of the next 5 s. */
+    if (k > JUMP_STEP && k <= JUMP_STEP + 50 &&
+        fabs((double)f->last.cross_track) > f->worst_cross_after_fault) {
         f->worst_cross_after_fault = fabs((double)f->last.cross_track);
     }
     if (k == JUMP_STEP + 601) {

@@ -1,6 +1,7 @@
 /* Objects that their init never made are refused by every function that takes them.
  *
  * For each kind of object (model, guidance manager, scheduler, plan job, current estimator,
+ * navigation filter,
  * C/GMRES solver, autopilot) two impostors: a zeroed struct, and a half-filled one (its
  * parameters or settings copied in by hand, init never called). Each is passed to every
  * function that takes that kind of object; the call must return NOT_INITIALIZED and leave the
@@ -39,6 +40,8 @@ static auvmpc_guidance_manager bad_manager, bad_manager_copy;
 static auvmpc_schedule bad_scheduler, bad_scheduler_copy, scheduler_copy;
 static auvmpc_schedule_job bad_job, bad_job_copy, job_copy;
 static auvmpc_estimator bad_estimator, bad_estimator_copy;
+static auvmpc_navigation navigation, bad_navigation, bad_navigation_copy;
+static auvmpc_model zero_model; /* zeroed: never initialised */
 static auvmpc_cgmres bad_solver, bad_solver_copy;
 static auvmpc_autopilot bad_autopilot, bad_autopilot_copy, autopilot_copy;
 static auvmpc_sim_sample samples[16], samples_copy[16];
@@ -58,6 +61,8 @@ static void make_genuine_objects(void)
                  AUVMPC_STATUS_OK);
     CHECK_STATUS(auvmpc_schedule_init(&scheduler), AUVMPC_STATUS_OK);
     CHECK_STATUS(auvmpc_estimator_init(&estimator, &settings.estimator), AUVMPC_STATUS_OK);
+    CHECK_STATUS(auvmpc_navigation_init(&navigation, &settings.navigation), AUVMPC_STATUS_OK);
+    CHECK_STATUS(auvmpc_navigation_start(&navigation, state, NULL), AUVMPC_STATUS_OK);
     CHECK_STATUS(auvmpc_schedule_request_build(&settings.schedule, &manager, T, state,
                                                &estimator, &request),
                  AUVMPC_STATUS_OK);
@@ -251,6 +256,46 @@ static void test_schedulers(void)
     refuse_job(&bad_job);
 }
 
+/* ---- navigation filter ------------------------------------------------------------------- */
+
+static void refuse_navigation(auvmpc_navigation *bad)
+{
+    const auvmpc_real water[2] = {AUVMPC_R(1.4), AUVMPC_R(0.0)};
+    auvmpc_navigation_sensors sensors;
+    auvmpc_real out[AUVMPC_NX], out_copy[AUVMPC_NX], c[2], c_copy[2];
+    memset(&sensors, 0, sizeof sensors);
+    POISON(out);
+    POISON(c);
+    memcpy(out_copy, out, sizeof out);
+    memcpy(c_copy, c, sizeof c);
+    bad_navigation_copy = *bad;
+    CHECK_STATUS(auvmpc_navigation_check(bad), NOT_INIT);
+    CHECK_STATUS(auvmpc_navigation_start(bad, state, water), NOT_INIT);
+    CHECK_STATUS(auvmpc_navigation_predict(bad, &model, inputs, AUVMPC_R(0.1)), NOT_INIT);
+    CHECK_STATUS(auvmpc_navigation_correct_state(bad, state, water), NOT_INIT);
+    CHECK_STATUS(auvmpc_navigation_correct_sensors(bad, &sensors), NOT_INIT);
+    CHECK_STATUS(auvmpc_navigation_estimate(bad, out, c), NOT_INIT);
+    /* a genuine filter with an impostor model */
+    CHECK_STATUS(auvmpc_navigation_predict(&navigation, &zero_model, inputs, AUVMPC_R(0.1)),
+                 NOT_INIT);
+    CHECK(SAME(*bad, bad_navigation_copy));
+    CHECK(memcmp(out, out_copy, sizeof out) == 0 && memcmp(c, c_copy, sizeof c) == 0);
+}
+
+static void test_navigation_filters(void)
+{
+    const auvmpc_navigation before = navigation;
+    memset(&bad_navigation, 0, sizeof bad_navigation);
+    refuse_navigation(&bad_navigation);
+    bad_navigation.settings = settings.navigation;
+    bad_navigation.started = 1;
+    refuse_navigation(&bad_navigation);
+    bad_navigation = navigation;
+    bad_navigation.magic = 0u;
+    refuse_navigation(&bad_navigation);
+    CHECK(SAME(navigation, before));
+}
+
 /* ---- current estimator ------------------------------------------------------------------- */
 
 static void refuse_estimator(auvmpc_estimator *bad)
@@ -369,6 +414,7 @@ int main(void)
     test_managers();
     test_schedulers();
     test_estimators();
+    test_navigation_filters();
     test_solvers();
     test_autopilots();
     /* The genuine objects were only read. */
@@ -376,6 +422,7 @@ int main(void)
     CHECK_STATUS(auvmpc_guidance_manager_check(&manager), AUVMPC_STATUS_OK);
     CHECK_STATUS(auvmpc_schedule_check(&scheduler), AUVMPC_STATUS_OK);
     CHECK_STATUS(auvmpc_estimator_check(&estimator), AUVMPC_STATUS_OK);
+    CHECK_STATUS(auvmpc_navigation_check(&navigation), AUVMPC_STATUS_OK);
     CHECK_STATUS(auvmpc_autopilot_check(&autopilot), AUVMPC_STATUS_OK);
     return check_report("test_objects");
 }

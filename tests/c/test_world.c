@@ -404,6 +404,9 @@ static void test_plant_scale(void)
     CHECK(x[AUVMPC_U] < AUVMPC_R(1.79)); /* slower than the unscaled plant's 1.8 m/s at 127.7 N */
 }
 
+/* 1: the autopilot's own navigation filter off (raw sensors go through the run's filter). */
+static int fly_filter_off = 0;
+
 static int fly(const auvmpc_model *model, const auvmpc_model *plant,
                const auvmpc_sim_world_settings *world, auvmpc_sim_sample *samples,
                auvmpc_real duration, auvmpc_sim_result *result)
@@ -415,6 +418,9 @@ static int fly(const auvmpc_model *model, const auvmpc_model *plant,
     auvmpc_sim_settings config;
     (void)auvmpc_autopilot_settings_default(AUVMPC_PRESET_DEFAULT, AUVMPC_GUIDANCE_LOS, &settings);
     settings.acceptance_radius = AUVMPC_C_AUV4_TABLE2_ACCEPTANCE_RADIUS;
+    if (fly_filter_off) {
+        settings.navigation.enabled = 0;
+    }
     CHECK_STATUS(auvmpc_autopilot_init(&autopilot, model, &settings, waypoints, count),
                  AUVMPC_STATUS_OK);
     (void)auvmpc_sim_settings_default(&config);
@@ -486,12 +492,30 @@ static void test_ideal_world_and_seed(void)
     }
     CHECK(differ > 4000);
 
-    /* raw sensors have no navigation filter to feed yet: refused */
+    /* raw sensors go through the run's own navigation filter: an autopilot filtering its
+     * measurements itself (the default preset) would filter them twice, refused; with its
+     * filter off the run flies, and the estimate it hands over stays near the truth */
     (void)auvmpc_sim_world_settings_default(&w);
     w.raw_sensors = 1;
     w.fix_period = AUVMPC_R(1.0);
+    w.fix_sigma = AUVMPC_R(2.0);
+    w.heading_sigma = AUVMPC_DEG2RAD(AUVMPC_R(0.5));
+    w.gyro_sigma = AUVMPC_DEG2RAD(AUVMPC_R(0.2));
+    w.dvl_sigma = AUVMPC_R(0.02);
     CHECK_STATUS(fly(&model, &plant, &w, samples_b, AUVMPC_R(10.0), &rb),
                  AUVMPC_STATUS_OUT_OF_DOMAIN);
+    fly_filter_off = 1;
+    CHECK_STATUS(fly(&model, &plant, &w, samples_b, AUVMPC_R(300.0), &rb), AUVMPC_STATUS_OK);
+    fly_filter_off = 0;
+    CHECK(rb.samples == 3000 && rb.out_of_bounds == 0 && rb.non_finite == 0);
+    for (k = 0; k < rb.samples; ++k) {
+        const double ex = (double)samples_b[k].state_estimate[AUVMPC_X] -
+                          (double)samples_b[k].state[AUVMPC_X];
+        const double ey = (double)samples_b[k].state_estimate[AUVMPC_Y] -
+                          (double)samples_b[k].state[AUVMPC_Y];
+        /* fixes of 2 m per axis: the estimate within 3 sigma of a fix, every step */
+        CHECK(sqrt(ex * ex + ey * ey) < 6.0);
+    }
     w.raw_sensors = 0;
     w.rudder_tau = AUVMPC_R(-1.0);
     CHECK_STATUS(fly(&model, &plant, &w, samples_b, AUVMPC_R(10.0), &rb),

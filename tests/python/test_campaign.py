@@ -133,7 +133,7 @@ BAD = [
     (lambda d: d["base"].update(sensors={"state_noise": {"heading_deg": -1}}),
      "base.sensors.state_noise.heading_deg", ">= 0"),
     (lambda d: d["base"].update(navigation={"filter": "builtin"}),
-     "base.navigation.filter", "does not exist yet"),
+     "base.navigation.filter", "has none"),
 ]
 
 
@@ -151,15 +151,11 @@ def test_bad_campaigns_are_refused_before_anything_runs(tmp_path: Path, edit: An
     assert words in message, message
 
 
-def test_the_shipped_campaigns_load_and_s1_is_refused() -> None:
+def test_the_shipped_campaigns_load() -> None:
     files = sorted(SHIPPED.glob("*.json"))
     assert [f.stem for f in files] == ["c1_currents", "m1_model_mismatch", "n1_state_noise",
                                        "n2_state_noise_2m", "r1_realistic", "s1_raw_sensors"]
     for path in files:
-        if path.stem.startswith("s1"):
-            with pytest.raises(cmp.CampaignError, match="navigation filter does not exist"):
-                cmp.load_campaign(path)
-            continue
         c = cmp.load_campaign(path)
         assert c.missions[0].name == "c_auv4_table2" and c.guidance == ("los", "pp")
         assert len(cmp.run_specs(c)) == 2 * c.draws
@@ -227,12 +223,23 @@ def test_resume_runs_only_what_is_missing(tmp_path: Path, lib: Native) -> None:
     assert _same(records, fresh_records) and summary == fresh
 
 
-def test_cli_refuses_s1_and_writes_the_outputs(tmp_path: Path, lib: Native) -> None:
+def test_cli_refuses_a_bad_campaign_flies_s1_and_writes_the_outputs(tmp_path: Path,
+                                                                    lib: Native) -> None:
     env_cmd = [sys.executable, "-m", "pyharness", "campaign"]
-    bad = subprocess.run([*env_cmd, str(SHIPPED / "s1_raw_sensors.json"), "--out",
-                          str(tmp_path / "s1")], capture_output=True, text=True, timeout=120)
-    assert bad.returncode == 2 and "navigation filter does not exist yet" in bad.stderr
-    assert "Traceback" not in bad.stderr and not (tmp_path / "s1").exists()
+    broken = campaign_doc(lib.real, draws=2)
+    broken["base"]["navigation"] = {"filter": "builtin"}  # and no raw sensors
+    bad = subprocess.run([*env_cmd, str(write_campaign(tmp_path, broken, "broken.json")),
+                          "--out", str(tmp_path / "b")], capture_output=True, text=True,
+                         timeout=120)
+    assert bad.returncode == 2 and "has none" in bad.stderr
+    assert "Traceback" not in bad.stderr and not (tmp_path / "b").exists()
+    # s1, raw sensors through the library's navigation filter: one draw of each law
+    s1 = subprocess.run([*env_cmd, str(SHIPPED / "s1_raw_sensors.json"), "--out",
+                         str(tmp_path / "s1"), "--draws", "1", "--workers", "1"],
+                        capture_output=True, text=True, timeout=300)
+    assert s1.returncode == 0, s1.stderr
+    s1_summary = json.loads((tmp_path / "s1" / "summary.json").read_text())
+    assert len(s1_summary["groups"]) == 2
     doc = campaign_doc(lib.real, draws=2)
     path = write_campaign(tmp_path, doc)
     ok = subprocess.run([*env_cmd, str(path), "--out", str(tmp_path / "o"), "--workers", "1"],

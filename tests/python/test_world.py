@@ -219,6 +219,52 @@ def test_a_noisy_world_is_the_same_run_for_the_same_seed(lib: Native, tmp_path: 
     assert "seed 5" in text and "straight rms" in text and "overshoot max" in text
 
 
+RAW_SENSORS = {"position_fix": {"sigma_m": 2.0, "period_s": 1.0, "dropout": 0.1},
+               "heading": {"sigma_deg": 0.5, "bias_deg": 0.0}, "yaw_rate": {"sigma_deg_s": 0.2},
+               "dvl": {"sigma_m_s": 0.02}}
+
+
+def test_builtin_filter_flies_raw_sensors_through_the_library_filter(
+        lib: Native, tmp_path: Path, table2: dict) -> None:
+    """navigation.filter "builtin": the raw sensors go through the library's filter in the run
+    loop, the autopilot's own filter is off (nothing filtered twice), and the estimate the
+    autopilot steers by stays within the fixes' noise of the truth (fixes 2 m per axis at 1 Hz
+    with 10 % lost: the estimate's position error below a fix's sigma, its heading error below
+    the compass's 0.5 deg rms)."""
+    doc = _with(table2, duration=600.0, sensors={"seed": 3, **RAW_SENSORS},
+                navigation={"filter": "builtin"})
+    prepared = runner.prepare(_mission(tmp_path, doc, "s1.json"), "los", "default", lib.real)
+    assert prepared.settings.navigation.enabled == 0
+    assert prepared.world_settings.raw_sensors == 1
+    assert math.isclose(prepared.world_settings.fix_sigma, 2.0)
+    run = runner.execute(prepared, rpm=False)
+    assert run.steps == 6000 and run.out_of_bounds == 0 and run.non_finite == 0
+    truth, estimate = run["state"].astype(float), run["state_estimate"].astype(float)
+    later = run["t"] >= float(run["t"][0]) + 60.0
+    position = np.hypot(*(estimate[later, :2] - truth[later, :2]).T)
+    heading = np.degrees(world._wrap(estimate[later, 2] - truth[later, 2]))
+    assert float(np.sqrt(np.mean(position ** 2))) < 1.0
+    assert float(np.max(position)) < 2.0 * math.sqrt(2.0) * 2.0
+    assert float(np.sqrt(np.mean(heading ** 2))) < 0.5
+    res = report.result(run)
+    assert res["world"]["navigation"]["filter"] == "builtin"
+    assert not res["weave"]
+
+
+def test_controller_navigation_overrides_reach_the_settings(lib: Native, tmp_path: Path,
+                                                            table2: dict) -> None:
+    doc = _with(table2, controller={"navigation": {"enabled": False, "sigma_position_m": 0.5,
+                                                   "sigma_heading_deg": 1.0}})
+    prepared = runner.prepare(_mission(tmp_path, doc, "nav.json"), "los", "default", lib.real)
+    nav = prepared.settings.navigation
+    assert nav.enabled == 0
+    assert math.isclose(nav.sigma_position, 0.5, rel_tol=1e-6)
+    assert math.isclose(nav.sigma_heading, math.radians(1.0), rel_tol=1e-6)
+    default = runner.prepare(_mission(tmp_path, table2, "t2.json"), "los", "default", lib.real)
+    paper = runner.prepare(_mission(tmp_path, table2, "t2p.json"), "los", "paper", lib.real)
+    assert default.settings.navigation.enabled == 1 and paper.settings.navigation.enabled == 0
+
+
 # ---- mission checks ----------------------------------------------------------------------------
 BAD_WORLDS = [
     ({"plant": {"scale": {"D_quadd": 1.1}}}, "plant.scale.D_quadd", "unknown coefficient"),
@@ -242,8 +288,14 @@ BAD_WORLDS = [
      "sensors.position_fix.dropout", "[0, 1]"),
     ({"sensors": {"position_fix": {"sigma_m": 2.0, "period_s": 0.0}}},
      "sensors.position_fix.period_s", "> 0"),
-    ({"sensors": {"dvl": {"sigma_m_s": 0.02}}}, "sensors.dvl", "navigation filter does not"),
-    ({"navigation": {"filter": "builtin"}}, "navigation.filter", "does not exist yet"),
+    ({"sensors": {"dvl": {"sigma_m_s": 0.02}}}, "sensors.dvl", "need navigation.filter"),
+    ({"navigation": {"filter": "builtin"}}, "navigation.filter", "has none"),
+    ({"controller": {"navigation": {"sigma_position_m": 0}}},
+     "controller.navigation.sigma_position_m", "> 0"),
+    ({"controller": {"navigation": {"enabled": 1}}}, "controller.navigation.enabled",
+     "true or false"),
+    ({"controller": {"navigation": {"gate": 3}}}, "controller.navigation.gate",
+     "unknown field"),
     ({"navigation": {"filter": "kalman"}}, "navigation.filter", "one of"),
 ]
 
