@@ -117,8 +117,9 @@ typedef struct auvmpc_navigation {
  *  enabled 1. */
 auvmpc_status auvmpc_navigation_settings_default(auvmpc_navigation_settings *settings);
 
-/** Checks settings field by field in declaration order: enabled a flag; every real finite and
- *  > 0; gate_reset in 1..AUVMPC_NAVIGATION_GATE_RESET_MAX.
+/** Checks settings field by field in declaration order: enabled a flag (INVALID_ARGUMENT);
+ *  every real finite (NON_FINITE) and in (0, 1e6] in float, (0, 1e12] in double, so that its
+ *  square stays finite (OUT_OF_DOMAIN); gate_reset in 1..AUVMPC_NAVIGATION_GATE_RESET_MAX.
  * @param[out] detail the first refused field (AUVMPC_FIELD_NAVIGATION_*), or NULL */
 auvmpc_status auvmpc_navigation_settings_validate(const auvmpc_navigation_settings *settings,
                                                   auvmpc_status_detail *detail);
