@@ -236,17 +236,17 @@ static AUVMPC_NOINLINE void navigate(auvmpc_autopilot *ap, auvmpc_real t,
 {
     auvmpc_navigation *f = &ap->navigation;
     const auvmpc_real dt = t - ap->last_time;
-    const auvmpc_real *water =
-        m->has_water_velocity && auvmpc_navigation_velocity_ok(m->water_velocity)
-            ? m->water_velocity : NULL;
+    const auvmpc_real *water;
     auvmpc_real c[2];
-    int i;
     if (!ap->settings.navigation.enabled) {
+        int i;
         for (i = 0; i < AUVMPC_NX; ++i) {
             ap->estimate[i] = m->state[i];
         }
         return;
     }
+    water = m->has_water_velocity && auvmpc_navigation_velocity_ok(m->water_velocity)
+                ? m->water_velocity : NULL;
     if (ap->steps == 0 || !f->started || !(dt <= AUVMPC_NAVIGATION_DT_MAX)) {
         auvmpc_navigation_start_core(f, m->state, water);
     } else {
