@@ -23,7 +23,9 @@
     X(AUVMPC_CGMRES_SATURATED_FT)                                                              \
     X(AUVMPC_CGMRES_SATURATED_D2)                                                              \
     X(AUVMPC_CGMRES_SATURATED_D4)                                                              \
-    X(AUVMPC_SIM_SUBSTEPS_MAX)
+    X(AUVMPC_SIM_SUBSTEPS_MAX)                                                                 \
+    X(AUVMPC_NAVIGATION_GATE_RESET_MAX)                                                        \
+    X(AUVMPC_NAV_NS)
 
 #define REAL_LIST(X)                                                                           \
     X(AUVMPC_EPS)                                                                              \
@@ -38,7 +40,12 @@
     X(AUVMPC_SCHEDULE_MIN_SPEED_DEFAULT)                                                       \
     X(AUVMPC_ESTIMATOR_TIME_CONSTANT_DEFAULT)                                                  \
     X(AUVMPC_SCHEDULE_SPAN_MAX)                                                                \
-    X(AUVMPC_SCHEDULE_SPEED_MAX)
+    X(AUVMPC_SCHEDULE_SPEED_MAX)                                                               \
+    X(AUVMPC_NAVIGATION_SUBSTEP)                                                               \
+    X(AUVMPC_NAVIGATION_DT_MAX)                                                                \
+    X(AUVMPC_NAVIGATION_POSITION_MAX)                                                          \
+    X(AUVMPC_NAVIGATION_SPEED_MAX)                                                             \
+    X(AUVMPC_NAVIGATION_YAW_RATE_MAX)
 
 #define PRINT_INT(name) fprintf(out, ",\n  \"%s\": %ld", #name, (long)(name));
 /* The value as auvmpc_real first (a float build rounds the literal), then widened exactly. */

@@ -15,10 +15,10 @@
 
 /* Measured reduction factors (rms of the noisy state over rms of the estimate), double build,
  * seed 7: see test_noise_reduction. */
-#define STRAIGHT_POSITION_FACTOR 24.9957731
-#define STRAIGHT_HEADING_FACTOR 5.26987836
-#define TURN_POSITION_FACTOR 21.6477208
-#define TURN_HEADING_FACTOR 5.63354943
+#define STRAIGHT_POSITION_FACTOR 24.9886634
+#define STRAIGHT_HEADING_FACTOR 5.136614
+#define TURN_POSITION_FACTOR 21.6255138
+#define TURN_HEADING_FACTOR 5.44158515
 #define DEG (3.14159265358979323846 / 180.0)
 
 static auvmpc_model model;
