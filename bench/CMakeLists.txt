@@ -5,6 +5,13 @@
 #   auvmpc_bench_n100                    built with AUVMPC_N_MAX=100 for the cost-versus-N sweep
 # Deterministic counts: valgrind --tool=callgrind ./auvmpc_bench 2000 (divide by the updates).
 
+# auvmpc_bench_navigation_<real>: the navigation filter's calls (bench/callgrind_navigation.sh)
+foreach(real ${AUVMPC_REALS})
+  add_executable(auvmpc_bench_navigation_${real} bench_navigation.c)
+  auvmpc_apply_c_settings(auvmpc_bench_navigation_${real})
+  target_link_libraries(auvmpc_bench_navigation_${real} PRIVATE auvmpc_${real} auvmpc_data)
+endforeach()
+
 foreach(real ${AUVMPC_REALS})
   add_executable(auvmpc_bench_${real} bench_cgmres.c)
   auvmpc_apply_c_settings(auvmpc_bench_${real})
