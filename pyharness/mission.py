@@ -59,6 +59,11 @@ replan_at_switch     plan at each switch (schedule.replan_...)    boolean
 use_current          add the estimated current (schedule.use_...) boolean
 water_relative       NMPC fed velocities through the water        boolean
                      (autopilot.water_relative)
+navigation           object, any of: enabled (boolean: the        sigmas > 0
+                     autopilot's navigation filter on or off),
+                     sigma_position_m, sigma_heading_deg,
+                     sigma_velocity_m_s, sigma_yaw_rate_deg_s
+                     (navigation.sigma_*)
 ==================== ============================================ =========================
 
 World fields (``plant``, ``actuators``, ``sensors``, ``navigation``; docs/WORLD_AND_CAMPAIGN.md)
@@ -123,7 +128,10 @@ CONTROLLER_FIELDS = ("preset", "guidance", "lookahead", "horizon", "horizon_step
                      "weights", "schedule_period", "min_surge_speed", "schedule_distance",
                      "replan_at_switch", "use_current", "water_relative",
                      "turning_radius_max", "rudder_weight_speed",
-                     "lookahead_turning_radii", "extension_angle_max_deg")
+                     "lookahead_turning_radii", "extension_angle_max_deg", "navigation")
+NAVIGATION_FIELDS = {"enabled": None, "sigma_position_m": 1.0, "sigma_heading_deg": math.pi / 180.0,
+                     "sigma_velocity_m_s": 1.0, "sigma_yaw_rate_deg_s": math.pi / 180.0}
+"""Keys of controller.navigation and the factor to SI (None: the boolean)."""
 WEIGHT_SIZES = {"terminal": 3, "stage": 3, "thrust": None, "rudder": 2, "dummy": 3}
 """Keys of controller.weights and their lengths (None: a single number)."""
 
@@ -429,6 +437,19 @@ class _Checker:
                 out[key] = self.boolean(where, item)
             elif key == "weights":
                 out[key] = self.weights(item)
+            elif key == "navigation":
+                out[key] = self.navigation(item)
+        return out
+
+    def navigation(self, value: Any) -> dict[str, Any]:
+        obj = self.obj("controller.navigation", value, tuple(NAVIGATION_FIELDS))
+        out: dict[str, Any] = {}
+        for key in NAVIGATION_FIELDS:
+            if key not in obj:
+                continue
+            where = f"controller.navigation.{key}"
+            out[key] = (self.boolean(where, obj[key]) if key == "enabled"
+                        else self.positive(where, obj[key]))
         return out
 
     def mission(self, document: Any) -> Mission:
