@@ -404,7 +404,8 @@ static void case_strict(void)
     CHECK_STATUS(auvmpc_autopilot_settings_default(AUVMPC_PRESET_DEFAULT, AUVMPC_GUIDANCE_LOS, &s),
                  AUVMPC_STATUS_OK);
     s.acceptance_radius = AUVMPC_C_AUV4_TABLE2_ACCEPTANCE_RADIUS;
-    s.solver.divergence_residual = AUVMPC_R(0.01); /* flight residuals are 0.01 to 1 */
+    /* flight residuals are 1e-3 to 1 with the navigation filter (0.01 to 1 without) */
+    s.solver.divergence_residual = AUVMPC_R(1.0e-4);
     s.solver.divergence_updates = 50;
     start(&s);
     fly(600.0);
@@ -466,14 +467,14 @@ static void case_early(void)
 {
     double lag;
     prepare("early", NULL);
-    survey(3.0, 0.0); /* 0.6 m/s asked: below the 1.2 m/s floor */
+    survey(3.0, 0.0); /* 0.6 m/s asked: below the 0.66 m/s floor */
     start_default();
     fly(900.0);
     lag = report();
     CHECK(F.completed);
     CHECK(F.reasons[AUVMPC_SCHEDULE_TOO_EARLY] > 0);
     CHECK(F.status_counts[AUVMPC_STATUS_SCHEDULE_INFEASIBLE] > 0);
-    CHECK(lag > 100.0); /* early, and said so */
+    CHECK(lag > 10.0); /* early (the S-curve burns part of the surplus), and said so */
 }
 
 /* ------------------------------------------------------------------------------------------------ */
