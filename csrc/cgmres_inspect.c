@@ -144,13 +144,14 @@ auvmpc_status auvmpc_cgmres_optimality(const auvmpc_cgmres *solver, auvmpc_cgmre
 }
 
 /* J of Eq. 8: sum_i dt L_i + phi(z_N), with the stage and terminal terms of the backward
- * sweep (cgmres_ocp.c) along the forward sweep of the current solution. */
+ * sweep (cgmres_ocp.c) along the forward sweep of the current solution; L_i includes the
+ * rudder rate term against the previous stage (the last command applied, for the first). */
 auvmpc_status auvmpc_cgmres_cost(const auvmpc_cgmres *solver, auvmpc_cgmres_work *work,
                                  auvmpc_real t, const auvmpc_real x[AUVMPC_NX],
                                  const auvmpc_cgmres_reference *reference, auvmpc_real *cost)
 {
     const auvmpc_status status = check_inspection(solver, work, t, x, reference);
-    auvmpc_real z0[NZ], dt, terminal, sum = AUVMPC_R(0.0);
+    auvmpc_real z0[NZ], prev[AUVMPC_NU], dt, terminal, sum = AUVMPC_R(0.0);
     cgmres_eval ev;
     int i, n;
     if (status != AUVMPC_STATUS_OK) {
@@ -164,13 +165,20 @@ auvmpc_status auvmpc_cgmres_cost(const auvmpc_cgmres *solver, auvmpc_cgmres_work
     auvmpc_cgmres_ocp_reduced_state(x, reference, z0);
     dt = auvmpc_cgmres_ocp_horizon(solver, t) / (auvmpc_real)n;
     auvmpc_cgmres_ocp_forward_sweep(&ev, solver->solution.u, z0, dt);
+    for (i = 0; i < AUVMPC_NU; ++i) {
+        prev[i] = solver->solution.last_inputs[i]; /* the first stage's rate term */
+    }
     for (i = 0; i < n; ++i) {
         const int k = AUVMPC_NU * i;
         auvmpc_real in[AUVMPC_NU], l;
+        int j;
         auvmpc_cgmres_ocp_raw_inputs(solver, &solver->solution.u[k], in);
-        auvmpc_cgmres_ocp_stage(solver, reference, &work->z[i * NZ], in, &solver->solution.w[k],
-                                &l, NULL, NULL);
+        auvmpc_cgmres_ocp_stage(solver, reference, &work->z[i * NZ], in, prev,
+                                &solver->solution.w[k], &l, NULL, NULL, NULL);
         sum += l * dt;
+        for (j = 0; j < AUVMPC_NU; ++j) {
+            prev[j] = in[j];
+        }
     }
     auvmpc_cgmres_ocp_terminal(solver, reference, &work->z[n * NZ], &terminal, NULL);
     sum += terminal;

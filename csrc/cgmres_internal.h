@@ -73,13 +73,17 @@ void auvmpc_cgmres_ocp_reduced_state(const auvmpc_real x[AUVMPC_NX],
                                      const auvmpc_cgmres_reference *reference,
                                      auvmpc_real z0[NZ]);
 
-/* Eq. 8, one stage: L_i = 1/2 [e' Q e + R_FT (F_T - F_Tn)^2 + R2 d2^2 + R4 d4^2] - sum r_j w_j
- * (without the factor dt) into *cost, and its gradient (dL/dz, dL/du in raw units) into dl_dz
- * and dl_du; any output may be NULL. @p wh (normalised dummies) is read only for the cost. */
+/* Eq. 8, one stage: L_i = 1/2 [e' Q e + R_FT (F_T - F_Tn)^2 + R2 d2^2 + R4 d4^2
+ * + sum_j R_rate,j ((d_j - prev_j) / dt_p)^2] - sum r_j w_j (without the factor dt) into *cost,
+ * and its gradient (dL/dz, dL/du in raw units, dL/d(prev rudders)) into dl_dz, dl_du and
+ * dl_dprev; any output may be NULL. @p prev holds the previous stage's raw inputs (the last
+ * command applied, for the first stage). @p wh (normalised dummies) is read only for the
+ * cost. */
 void auvmpc_cgmres_ocp_stage(const auvmpc_cgmres *s, const auvmpc_cgmres_reference *reference,
                              const auvmpc_real z[NZ], const auvmpc_real in[AUVMPC_NU],
-                             const auvmpc_real *wh, auvmpc_real *cost, auvmpc_real dl_dz[NZ],
-                             auvmpc_real dl_du[AUVMPC_NU]);
+                             const auvmpc_real prev[AUVMPC_NU], const auvmpc_real *wh,
+                             auvmpc_real *cost, auvmpc_real dl_dz[NZ],
+                             auvmpc_real dl_du[AUVMPC_NU], auvmpc_real dl_dprev[2]);
 
 /* Eq. 8, terminal term: phi = 1/2 e_N' S_f e_N into *cost and the terminal costate
  * lambda_N = dphi/dz into lambda; either may be NULL. */

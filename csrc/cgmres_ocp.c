@@ -66,19 +66,28 @@ void auvmpc_cgmres_ocp_reduced_state(const auvmpc_real x[AUVMPC_NX],
 
 /* ---- the objective (Eq. 8) ----------------------------------------------------------------- */
 
-/* Eq. 8, stage term L_i with e = [u - u_d, v, psi - psi_d]. The dummy penalties -r_j w_j stand
- * outside the factor 1/2 (Ohtsuka's form; see cgmres.h). Their derivative -r_j is not returned:
- * in normalised units it is the constant of the dummy row 2 mt wh - 1 (local_rows). The stage
- * cost does not depend on r, so dl_dz[Z_R] = 0. */
+/* Eq. 8, stage term L_i with e = [u - u_d, v, psi - psi_d], and the rudder rate term
+ * 1/2 R_rate,j ((d_j,i - d_j,i-1) / dt_p)^2 = 1/2 rate_gain_j (d_j,i - d_j,i-1)^2 against the
+ * previous stage's rudders @p prev (the last command applied, for the first stage). The dummy
+ * penalties -r_j w_j stand outside the factor 1/2 (Ohtsuka's form; see cgmres.h). Their
+ * derivative -r_j is not returned: in normalised units it is the constant of the dummy row
+ * 2 mt wh - 1 (local_rows). The stage cost does not depend on r, so dl_dz[Z_R] = 0. The rate
+ * term's derivative with respect to @p prev is -rate, returned in dl_dprev (the rudders only;
+ * the thrust has no rate term): the backward sweep adds it to the previous stage's gradient. */
 void auvmpc_cgmres_ocp_stage(const auvmpc_cgmres *s, const auvmpc_cgmres_reference *reference,
                              const auvmpc_real z[NZ], const auvmpc_real in[AUVMPC_NU],
-                             const auvmpc_real *wh, auvmpc_real *cost, auvmpc_real dl_dz[NZ],
-                             auvmpc_real dl_du[AUVMPC_NU])
+                             const auvmpc_real prev[AUVMPC_NU], const auvmpc_real *wh,
+                             auvmpc_real *cost, auvmpc_real dl_dz[NZ],
+                             auvmpc_real dl_du[AUVMPC_NU], auvmpc_real dl_dprev[2])
 {
     const auvmpc_cgmres_weights *wt = &s->settings.weights;
     const auvmpc_real *q = wt->stage;
+    const auvmpc_real *kr = s->scaling.rate_gain;
     const auvmpc_real du = z[Z_U] - reference->surge_speed;
     const auvmpc_real dft = in[AUVMPC_FT] - reference->thrust;
+    const auvmpc_real step2 = in[AUVMPC_D2] - prev[AUVMPC_D2];
+    const auvmpc_real step4 = in[AUVMPC_D4] - prev[AUVMPC_D4];
+    const auvmpc_real rate2 = kr[0] * step2, rate4 = kr[1] * step4;
     if (cost != NULL) {
         auvmpc_real l = AUVMPC_R(0.5) * (q[0] * du * du + q[1] * z[Z_V] * z[Z_V] +
                                          q[2] * z[Z_E] * z[Z_E]);
@@ -86,6 +95,7 @@ void auvmpc_cgmres_ocp_stage(const auvmpc_cgmres *s, const auvmpc_cgmres_referen
         l += AUVMPC_R(0.5) * (wt->thrust * dft * dft +
                               wt->rudder[0] * in[AUVMPC_D2] * in[AUVMPC_D2] +
                               wt->rudder[1] * in[AUVMPC_D4] * in[AUVMPC_D4]);
+        l += AUVMPC_R(0.5) * (rate2 * step2 + rate4 * step4);
         for (j = 0; j < AUVMPC_NU; ++j) {
             l -= wt->dummy[j] * s->scaling.half_range[j] * wh[j];
         }
@@ -99,8 +109,12 @@ void auvmpc_cgmres_ocp_stage(const auvmpc_cgmres *s, const auvmpc_cgmres_referen
     }
     if (dl_du != NULL) {
         dl_du[0] = wt->thrust * dft;
-        dl_du[1] = wt->rudder[0] * in[AUVMPC_D2];
-        dl_du[2] = wt->rudder[1] * in[AUVMPC_D4];
+        dl_du[1] = wt->rudder[0] * in[AUVMPC_D2] + rate2;
+        dl_du[2] = wt->rudder[1] * in[AUVMPC_D4] + rate4;
+    }
+    if (dl_dprev != NULL) {
+        dl_dprev[0] = -rate2;
+        dl_dprev[1] = -rate4;
     }
 }
 
@@ -150,7 +164,11 @@ void auvmpc_cgmres_ocp_forward_sweep(cgmres_eval *ev, const auvmpc_real *uh,
 }
 
 /* Costates backward from lambda_N (Eq. 8's terminal term): lambda_i = lambda_{i+1} +
- * dt dH/dz, H = L_i + lambda' f; the input gradient dH/du of each stage, scaled, into g.
+ * dt dH/dz, H = L_i + lambda' f; the input gradient dH/du of each stage, scaled, into g. The
+ * rudder rate term of stage i + 1 depends on the rudders of stage i too: its derivative
+ * (next_rate, from the stage computed just before) joins stage i's gradient, and the first
+ * stage's previous rudders are the last command applied (solution.last_inputs). The costates
+ * do not change: the rate term depends on no state.
  * Out of line, so that its locals are not in auvmpc_cgmres_ocp_evaluate's frame while the
  * forward sweep runs (the deepest call chain of a step). */
 static AUVMPC_NOINLINE void backward_sweep(cgmres_eval *ev, const auvmpc_real *uh, auvmpc_real dt,
@@ -159,16 +177,31 @@ static AUVMPC_NOINLINE void backward_sweep(cgmres_eval *ev, const auvmpc_real *u
     const auvmpc_cgmres *s = ev->solver;
     const auvmpc_cgmres_work *wk = ev->work;
     const int n = s->settings.horizon_steps;
-    auvmpc_real lambda[NZ];
+    auvmpc_real lambda[NZ], next_rate[2] = {AUVMPC_R(0.0), AUVMPC_R(0.0)};
     int i, j;
     auvmpc_cgmres_ocp_terminal(s, ev->reference, &wk->z[n * NZ], NULL, lambda);
     for (i = n - 1; i >= 0; --i) {
         const auvmpc_real *zi = &wk->z[i * NZ];
-        auvmpc_real in[AUVMPC_NU], dh_dz[NZ], dl_du[AUVMPC_NU], vjp_nu[3], vjp_in[3];
+        auvmpc_real in[AUVMPC_NU], prev[AUVMPC_NU], dh_dz[NZ], dl_du[AUVMPC_NU], vjp_nu[3],
+            vjp_in[3], carry[2];
         auvmpc_cgmres_ocp_raw_inputs(s, &uh[AUVMPC_NU * i], in);
+        if (i > 0) {
+            auvmpc_cgmres_ocp_raw_inputs(s, &uh[AUVMPC_NU * (i - 1)], prev);
+        } else {
+            for (j = 0; j < AUVMPC_NU; ++j) {
+                prev[j] = s->solution.last_inputs[j];
+            }
+        }
         auvmpc_model_kinetics_vjp(&s->model, &wk->points[i], &lambda[Z_U], vjp_nu, vjp_in);
         /* dH/dz = dL/dz + (df/dz)' lambda, built in place on dL/dz */
-        auvmpc_cgmres_ocp_stage(s, ev->reference, zi, in, NULL, NULL, dh_dz, dl_du);
+        /* dL_{i+1} / d(rudders of stage i) joins dl_du; the stage's own dL_i / d(prev)
+         * replaces it in next_rate, for stage i - 1 */
+        carry[0] = next_rate[0];
+        carry[1] = next_rate[1];
+        auvmpc_cgmres_ocp_stage(s, ev->reference, zi, in, prev, NULL, NULL, dh_dz, dl_du,
+                                next_rate);
+        dl_du[1] += carry[0];
+        dl_du[2] += carry[1];
         for (j = 0; j < AUVMPC_NU; ++j) {
             g[AUVMPC_NU * i + j] = s->scaling.row_scale[j] * s->scaling.half_range[j] *
                                    (dl_du[j] + vjp_in[j]);

@@ -17,6 +17,10 @@
 #define NEWTON_BACKTRACKS 8
 /* Bound of the Newton iteration and restart counts. */
 #define NEWTON_COUNT_MAX 100
+/* The default preset's rudder rate weight R_rate, 1/(rad/s)^2 (README, "Presets"). */
+#ifndef RUDDER_RATE_DEFAULT
+#define RUDDER_RATE_DEFAULT AUVMPC_R(0.0)
+#endif
 
 /* ---- settings --------------------------------------------------------------------------- */
 
@@ -43,6 +47,12 @@ auvmpc_status auvmpc_cgmres_settings_default(auvmpc_preset preset,
      * late). Lags stay within 1 s (LOS) and 2 s (PP) for R from 25 to 35 (README). */
     s.weights.rudder[0] = preset == AUVMPC_PRESET_PAPER ? AUVMPC_R(50.0) : AUVMPC_R(30.0);
     s.weights.rudder[1] = s.weights.rudder[0];
+    /* The paper has no rudder rate term; the default preset's weight: RUDDER_RATE_DEFAULT. */
+    s.weights.rudder_rate[0] = AUVMPC_R(0.0);
+    if (preset == AUVMPC_PRESET_DEFAULT) {
+        s.weights.rudder_rate[0] = RUDDER_RATE_DEFAULT;
+    }
+    s.weights.rudder_rate[1] = s.weights.rudder_rate[0];
     s.horizon = AUVMPC_R(2.5);
     s.horizon_steps = 25;
     s.sampling_time = AUVMPC_R(0.1);
@@ -93,6 +103,8 @@ static const auvmpc_field_check timing_checks[] = {
     {CGMRES_AT(weights.rudder), AUVMPC_FIELD_CGMRES_RUDDER_WEIGHT, AUVMPC_RULE_NON_NEGATIVE, 2,
      0},
     {CGMRES_AT(weights.dummy), AUVMPC_FIELD_CGMRES_DUMMY_WEIGHT, AUVMPC_RULE_POSITIVE, 3, 0},
+    {CGMRES_AT(weights.rudder_rate), AUVMPC_FIELD_CGMRES_RUDDER_RATE_WEIGHT,
+     AUVMPC_RULE_NON_NEGATIVE, 2, 0},
     {CGMRES_AT(horizon), AUVMPC_FIELD_CGMRES_HORIZON, AUVMPC_RULE_POSITIVE, 0, 0},
     {CGMRES_AT(horizon_steps), AUVMPC_FIELD_CGMRES_HORIZON_STEPS,
      AUVMPC_CHECK_COUNT_OUT_OF_DOMAIN, 1, AUVMPC_N_MAX},
@@ -168,9 +180,22 @@ auvmpc_status auvmpc_cgmres_init(auvmpc_cgmres *solver, const auvmpc_model *mode
     hi[1] = model->p.delta2_max;
     lo[2] = model->p.delta4_min;
     hi[2] = model->p.delta4_max;
+    /* The rudder rate term 1/2 R_rate (delta d / dt_p)^2 adds 2 R_rate / dt_p^2 to the
+     * diagonal of the rudders' Hessian (its own stage and the next one): the row scale counts
+     * it, so that the normalised rows stay of order one. dt_p = T_f / N, the prediction step
+     * of the full horizon (also while the horizon grows, where T(t) / N starts at 0). */
+    {
+        const auvmpc_real dtp = settings->horizon / (auvmpc_real)settings->horizon_steps;
+        for (j = 0; j < 2; ++j) {
+            solver->scaling.rate_gain[j] = settings->weights.rudder_rate[j] / (dtp * dtp);
+        }
+    }
     for (j = 0; j < AUVMPC_NU; ++j) {
         const auvmpc_real h = AUVMPC_R(0.5) * (hi[j] - lo[j]);
-        const auvmpc_real rw = j == 0 ? settings->weights.thrust : settings->weights.rudder[j - 1];
+        const auvmpc_real rw =
+            j == 0 ? settings->weights.thrust
+                   : settings->weights.rudder[j - 1] +
+                         AUVMPC_R(2.0) * solver->scaling.rate_gain[j - 1];
         const auvmpc_real penalty = settings->weights.dummy[j] * h;
         const auvmpc_real scale = rw * h * h + penalty;
         solver->scaling.centre[j] = AUVMPC_R(0.5) * (hi[j] + lo[j]);

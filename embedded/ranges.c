@@ -94,7 +94,8 @@ static void sweep_costates(const auvmpc_cgmres *s, const auvmpc_cgmres_work *wk,
         auvmpc_cgmres_ocp_raw_inputs(s, &s->solution.u[AUVMPC_NU * i], in);
         auvmpc_model_kinetics_vjp(&s->model, &wk->points[i], &lambda[Z_U], vjp_nu, vjp_in);
         track("vjp (d nu_dot/d inputs)^T lambda", "backward sweep (transient)", vjp_in, 3, 1);
-        auvmpc_cgmres_ocp_stage(s, ref, zi, in, NULL, NULL, dl_dz, dl_du);
+        /* the rudder rate term depends on no state: prev = in leaves dl_dz as it is */
+        auvmpc_cgmres_ocp_stage(s, ref, zi, in, in, NULL, NULL, dl_dz, dl_du, NULL);
         dh_dz[Z_E] = dl_dz[Z_E];
         dh_dz[Z_U] = dl_dz[Z_U] + vjp_nu[0];
         dh_dz[Z_V] = dl_dz[Z_V] + vjp_nu[1];

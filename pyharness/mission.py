@@ -117,7 +117,8 @@ WAYPOINT_FIELDS = ("x", "y", "t")
 CONTROLLER_FIELDS = ("preset", "guidance", "lookahead", "horizon", "horizon_steps", "kmax",
                      "weights", "schedule_period", "min_surge_speed", "schedule_distance",
                      "replan_at_switch", "use_current")
-WEIGHT_SIZES = {"terminal": 3, "stage": 3, "thrust": None, "rudder": 2, "dummy": 3}
+WEIGHT_SIZES = {"terminal": 3, "stage": 3, "thrust": None, "rudder": 2, "dummy": 3,
+                "rudder_rate": 2}
 """Keys of controller.weights and their lengths (None: a single number)."""
 
 

@@ -239,6 +239,20 @@ class Solver:
         """The weights the solver was set up with (a dict of floats and lists)."""
         return _to_dict(self.native.ffi, self.ptr.settings.weights)
 
+    @property
+    def previous_command(self) -> np.ndarray:
+        """solution.last_inputs: the last command returned, the previous rudders delta_-1 of
+        the rudder rate term (centred after init, the first command after start)."""
+        return self.native.to_numpy(self.ptr.solution.last_inputs).astype(np.float64)
+
+    @previous_command.setter
+    def previous_command(self, inputs: Any) -> None:
+        values = np.asarray(inputs, dtype=np.float64).ravel()
+        if values.shape != (NU,):
+            raise ValueError(f"previous_command takes {NU} values, not {values.size}")
+        for j, v in enumerate(values):
+            self.ptr.solution.last_inputs[j] = float(v)
+
     # ---- helpers ------------------------------------------------------------------------
     def _state(self, x: Any) -> Any:
         return self.native.reals(x, NX)
@@ -312,9 +326,13 @@ class Solver:
     # ---- the normalisation of cgmres.h, for tests ----------------------------------------
     @property
     def row_scale(self) -> np.ndarray:
-        """s_j = R_j h_j^2 + r_j h_j from the weights (R: thrust, then rudder weights)."""
+        """s_j = (R_j + 2 R_rate,j / dt_p^2) h_j^2 + r_j h_j from the weights (R: thrust, then
+        rudder weights; R_rate: 0 for the thrust, then the rudder rate weights; dt_p = T_f / N)."""
         w, h = self.weights(), self.half_range
-        return np.array([w["thrust"], *w["rudder"]]) * h * h + np.array(w["dummy"]) * h
+        dtp = float(self.ptr.settings.horizon) / self.steps
+        curvature = np.array([w["thrust"], *w["rudder"]]) + \
+            2.0 * np.array([0.0, *w["rudder_rate"]]) / dtp**2
+        return curvature * h * h + np.array(w["dummy"]) * h
 
     @property
     def barrier(self) -> np.ndarray:

@@ -5,17 +5,27 @@
  * Optimal control problem over the horizon T (N Euler steps of the controller's model, no
  * current): minimise
  *   1/2 e_N^T S_f e_N + sum_i dt { 1/2 [ e_i^T Q e_i + R_FT (F_T - F_Tn)^2 + R2 d2^2 + R4 d4^2 ]
+ *                                  + 1/2 sum_{j = 2, 4} R_rate,j ((d_j,i - d_j,i-1) / dt_p)^2
  *                                  - r_1 w_1 - r_2 w_2 - r_3 w_3 }
  * with e = [u - u_d, v, wrap(psi - psi_d)], subject to the bound equalities of Eq. 9,
  *   (u_j - c_j)^2 + w_j^2 - h_j^2 = 0   (c_j centre, h_j half range of input j, w_j dummy).
  * The dummy penalties stand outside the factor 1/2 (Ohtsuka's form); the paper's Eq. 8 puts
  * them inside, which is the same problem with r halved.
  *
+ * The rudder rate term (not in the paper: weight 0 in its preset) penalises the change of each
+ * rudder from one stage to the next, so that the commands are ones a rate-limited servo can
+ * follow. d_j,-1 is the rudder of the previous command, solution.last_inputs: the last command
+ * the solver returned (centred rudders after auvmpc_cgmres_init; auvmpc_cgmres_start solves
+ * against it and then sets it to its own first command). dt_p = T_f / N is the prediction step
+ * of the full horizon (with horizon_growth > 0 the actual step T(t) / N starts at 0). The term
+ * couples neighbouring stages through the inputs only: no state or costate changes.
+ *
  * Internally every unknown is normalised to order one: u_j = c_j + h_j uh_j, w_j = h_j wh_j,
  * and the multiplier mu_j = r_j mt_j / h_j, so that the constraint reads uh^2 + wh^2 = 1 and the
  * dummy condition 2 mt wh = 1. The stationarity row of input j is divided by
- * s_j = R_j h_j^2 + r_j h_j. These are changes of variables and equation scalings only: the
- * optimum is the one of the raw problem with the caller's raw weights (see README).
+ * s_j = (R_j + 2 R_rate,j / dt_p^2) h_j^2 + r_j h_j (R_rate = 0 for the thrust). These are
+ * changes of variables and equation scalings only: the optimum is the one of the raw problem
+ * with the caller's raw weights (see README).
  *
  * The dummies and multipliers are condensed out of the linear system exactly (their rows are
  * local and linear in their own rates), so GMRES runs over the 3N input rates alone.
@@ -43,6 +53,8 @@ typedef struct auvmpc_cgmres_weights {
     auvmpc_real thrust;       /**< R_FT on (F_T - F_Tn)^2, 1/N^2 */
     auvmpc_real rudder[2];    /**< R on [d2, d4], 1/rad^2 */
     auvmpc_real dummy[3];     /**< r_1..r_3 on the dummies of [F_T, d2, d4], 1/N, 1/rad (> 0) */
+    auvmpc_real rudder_rate[2]; /**< R_rate on the rudder rates [(d2_i - d2_{i-1}) / dt_p,
+                                     (d4_i - d4_{i-1}) / dt_p], 1/(rad/s)^2 (>= 0) */
 } auvmpc_cgmres_weights;
 
 /** Solver settings. Fill them with auvmpc_cgmres_settings_default() and adjust. */
@@ -99,6 +111,7 @@ typedef struct auvmpc_cgmres_scaling {
     auvmpc_real half_range[AUVMPC_NU];   /**< h_j */
     auvmpc_real row_scale[AUVMPC_NU];    /**< 1 / s_j */
     auvmpc_real barrier[AUVMPC_NU];      /**< a_j = r_j h_j / s_j */
+    auvmpc_real rate_gain[2];            /**< R_rate,j / dt_p^2 of the two rudders */
 } auvmpc_cgmres_scaling;
 
 /** The solution the solver carries from one update to the next, normalised (3 values per
@@ -108,7 +121,10 @@ typedef struct auvmpc_cgmres_solution {
     auvmpc_real w[AUVMPC_GMRES_DIM_MAX];      /**< dummies wh */
     auvmpc_real mu[AUVMPC_GMRES_DIM_MAX];     /**< multipliers mu~ */
     auvmpc_real u_rate[AUVMPC_GMRES_DIM_MAX]; /**< input rates dU/dt of the last update */
-    auvmpc_real last_inputs[AUVMPC_NU];       /**< last command returned (held on failure) */
+    auvmpc_real last_inputs[AUVMPC_NU];       /**< last command returned (held on failure):
+                                                   the previous rudders d_-1 of the rate term
+                                                   (a caller may set them, e.g. to the servo
+                                                   positions, before auvmpc_cgmres_start) */
     int has_solution;                         /**< 1 after auvmpc_cgmres_start or set_solution */
 } auvmpc_cgmres_solution;
 
@@ -158,7 +174,8 @@ typedef struct auvmpc_cgmres {
 } auvmpc_cgmres;
 
 /** Fills @p settings with a preset. AUVMPC_PRESET_PAPER: S_f = Q = diag(20, 10, 10),
- *  R = diag(50, 50), R_FT = 50, r = 10 on every dummy, T = 2.5 s, dt = 0.1 s, N = 25.
+ *  R = diag(50, 50), R_FT = 50, r = 10 on every dummy, R_rate = 0 (no rate term), T = 2.5 s,
+ *  dt = 0.1 s, N = 25.
  *  AUVMPC_PRESET_DEFAULT: the same weights with the choices documented in the README. */
 auvmpc_status auvmpc_cgmres_settings_default(auvmpc_preset preset,
                                             auvmpc_cgmres_settings *settings);
@@ -211,7 +228,7 @@ auvmpc_status auvmpc_cgmres_set_solution(auvmpc_cgmres *solver, const auvmpc_rea
 /* The three calls below evaluate the problem at (t, x, reference) with the current solution.
  * They read the solver and change nothing in it: the sweeps run in @p work, scratch the caller
  * provides (any auvmpc_cgmres_work: its content on entry is ignored, on return unspecified).
- * It is most of the solver's size (7,720 of 9,660 bytes in float with the default sizes), so
+ * It is most of the solver's size (7,720 of 9,676 bytes in float with the default sizes), so
  * give it static storage on a microcontroller, or heap memory on a host. */
 
 /** The normalised optimality function F (9N values: per step the 3 stationarity rows, then the

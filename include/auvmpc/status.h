@@ -81,6 +81,7 @@ const char *auvmpc_status_name(auvmpc_status status);
     X(CGMRES_THRUST_WEIGHT, "cgmres.weights.thrust")                                          \
     X(CGMRES_RUDDER_WEIGHT, "cgmres.weights.rudder")                                          \
     X(CGMRES_DUMMY_WEIGHT, "cgmres.weights.dummy")                                            \
+    X(CGMRES_RUDDER_RATE_WEIGHT, "cgmres.weights.rudder_rate")                                \
     X(CGMRES_HORIZON, "cgmres.horizon")                                                       \
     X(CGMRES_HORIZON_STEPS, "cgmres.horizon_steps")                                           \
     X(CGMRES_SAMPLING_TIME, "cgmres.sampling_time")                                           \

@@ -1,5 +1,6 @@
 /* C/GMRES solver: start-up, closed-loop heading step, bounds, bad input, the settings rules,
- * unchecked models, and inspection that leaves the solver as it was. */
+ * unchecked models, inspection that leaves the solver as it was, and the rudder rate term
+ * (gradient against finite differences, the previous command at the first stage). */
 #include <string.h>
 
 #include "auvmpc/c_auv4_surrogate.h"
@@ -155,6 +156,8 @@ static void break_setting(auvmpc_cgmres_settings *s, int which, auvmpc_real nan)
     case 20: s->newton_tolerance = AUVMPC_R(0.0); break;
     case 21: s->divergence_residual = AUVMPC_R(-1.0); break;
     case 22: s->divergence_updates = 0; break;
+    case 23: s->weights.rudder_rate[1] = AUVMPC_R(-1.0); break;
+    case 24: s->weights.rudder_rate[0] = nan; break;
     default: s->kmax = 0; s->horizon_steps = 0; break; /* the first in declaration order */
     }
 }
@@ -189,6 +192,8 @@ static void test_settings_rules(void)
         {F(NEWTON_TOLERANCE), R(POSITIVE), -1, OOD, 0, 0},
         {F(DIVERGENCE_RESIDUAL), R(POSITIVE), -1, OOD, 0, 0},
         {F(DIVERGENCE_UPDATES), R(POSITIVE), -1, OOD, 0, 0},
+        {F(RUDDER_RATE_WEIGHT), R(NON_NEGATIVE), 1, OOD, 0, 0},
+        {F(RUDDER_RATE_WEIGHT), R(FINITE), 0, NF, 0, 0},
         {F(HORIZON_STEPS), R(CLOSED_RANGE), -1, OOD, 1, AUVMPC_N_MAX},
     };
 #undef OOD
@@ -285,6 +290,121 @@ static void test_inspection_is_const(const auvmpc_model *model)
                  AUVMPC_STATUS_INVALID_ARGUMENT);
 }
 
+/* The gradient rows G of the stationarity (F_u minus its constraint term 2 a mu~ uh) are
+ * dJ/duh / dt scaled by 1 / s_j: checked against central differences of auvmpc_cgmres_cost
+ * with the rudder rate term on (R_rate 0.5 and 0.8). Then the previous command: moving
+ * solution.last_inputs changes the cost by the first stage's rate term alone and, of the
+ * gradient, the first stage's rudder rows alone, by s_j^-1 h_j R_rate / dt_p^2 times the move. */
+static void test_rate_term_gradient(const auvmpc_model *model)
+{
+    auvmpc_cgmres *s = &solver_storage;
+    static auvmpc_cgmres_work work;
+    static auvmpc_real values[9 * AUVMPC_N_MAX], moved[9 * AUVMPC_N_MAX];
+    auvmpc_cgmres_settings set;
+    auvmpc_cgmres_output out;
+    auvmpc_cgmres_reference ref = {AUVMPC_R(1.8), AUVMPC_R(0.4), AUVMPC_R(127.0)};
+    auvmpc_real x[AUVMPC_NX] = {0, 0, 0, AUVMPC_R(1.7), AUVMPC_R(0.05), AUVMPC_R(-0.02)};
+    auvmpc_real norm = 0, c0 = 0, c1 = 0, cp = 0, cm = 0;
+    const double eps = AUVMPC_USE_FLOAT ? 1.0e-2 : 1.0e-5;
+    const double rel = AUVMPC_USE_FLOAT ? 1.0e-2 : 1.0e-7;
+    double dt, dtp, worst = 0.0, largest = 0.0, expected = 0.0;
+    static double sweep[3 * AUVMPC_N_MAX], differences[3 * AUVMPC_N_MAX];
+    int k, n;
+    CHECK_STATUS(auvmpc_cgmres_settings_default(AUVMPC_PRESET_PAPER, &set), AUVMPC_STATUS_OK);
+    CHECK(!(set.weights.rudder_rate[0] > 0) && !(set.weights.rudder_rate[0] < 0) &&
+          !(set.weights.rudder_rate[1] > 0) && !(set.weights.rudder_rate[1] < 0));
+    set.weights.rudder_rate[0] = AUVMPC_R(0.5);
+    set.weights.rudder_rate[1] = AUVMPC_R(0.8);
+    /* small dummy weights: the dummy terms (with r = 10, -r h w sums to about -5,000 for the
+     * thrust) would leave the cost's rounding larger than the differences in float */
+    set.weights.dummy[0] = AUVMPC_R(0.01);
+    set.weights.dummy[1] = AUVMPC_R(0.01);
+    set.weights.dummy[2] = AUVMPC_R(0.01);
+    CHECK_STATUS(auvmpc_cgmres_init(s, model, &set), AUVMPC_STATUS_OK);
+    s->solution.last_inputs[1] = AUVMPC_R(0.05); /* rudders somewhere off the centre */
+    s->solution.last_inputs[2] = AUVMPC_R(-0.03);
+    CHECK_STATUS(auvmpc_cgmres_start(s, 0, x, &ref, &out), AUVMPC_STATUS_OK);
+    /* a point off the optimum, so that every gradient row is nonzero */
+    CHECK_STATUS(auvmpc_cgmres_update(s, AUVMPC_R(0.0), x, &ref, &out), AUVMPC_STATUS_OK);
+    ref.heading = AUVMPC_R(0.9);
+    s->solution.last_inputs[1] = AUVMPC_R(-0.1);
+    s->solution.last_inputs[2] = AUVMPC_R(0.12);
+    n = 3 * set.horizon_steps;
+    dt = (double)set.horizon / set.horizon_steps;
+    dtp = dt;
+    CHECK_STATUS(auvmpc_cgmres_optimality(s, &work, 0, x, &ref, values, &norm), AUVMPC_STATUS_OK);
+    for (k = 0; k < n; ++k) {
+        const int i = k / 3, j = k % 3;
+        const auvmpc_real keep = s->solution.u[k];
+        const double g = (double)values[9 * i + j] - 2.0 * (double)s->scaling.barrier[j] *
+                                                         (double)s->solution.mu[k] *
+                                                         (double)keep;
+        double fd;
+        s->solution.u[k] = keep + (auvmpc_real)eps;
+        CHECK_STATUS(auvmpc_cgmres_cost(s, &work, 0, x, &ref, &cp), AUVMPC_STATUS_OK);
+        s->solution.u[k] = keep - (auvmpc_real)eps;
+        CHECK_STATUS(auvmpc_cgmres_cost(s, &work, 0, x, &ref, &cm), AUVMPC_STATUS_OK);
+        s->solution.u[k] = keep;
+        fd = ((double)cp - (double)cm) / (2.0 * eps) * (double)s->scaling.row_scale[j] / dt;
+        sweep[k] = g;
+        differences[k] = fd;
+        largest = fabs(g) > largest ? fabs(g) : largest;
+    }
+    /* errors relative to the largest row: the cost's rounding over 2 eps is absolute */
+    for (k = 0; k < n; ++k) {
+        const double err = fabs(differences[k] - sweep[k]) / largest;
+        worst = err > worst ? err : worst;
+        if (err > rel) {
+            printf("gradient row %d (stage %d, input %d): sweep %.9g, differences %.9g\n", k,
+                   k / 3, k % 3, sweep[k], differences[k]);
+        }
+    }
+    printf("rate term: worst gradient error %.3g of the largest row (%.3g) over %d rows\n",
+           worst, largest, n);
+    CHECK(worst <= rel);
+    /* the previous command, honoured at the first stage only */
+    CHECK_STATUS(auvmpc_cgmres_cost(s, &work, 0, x, &ref, &c0), AUVMPC_STATUS_OK);
+    s->solution.last_inputs[1] = AUVMPC_R(0.2);
+    s->solution.last_inputs[2] = AUVMPC_R(-0.15);
+    CHECK_STATUS(auvmpc_cgmres_cost(s, &work, 0, x, &ref, &c1), AUVMPC_STATUS_OK);
+    CHECK_STATUS(auvmpc_cgmres_optimality(s, &work, 0, x, &ref, moved, &norm), AUVMPC_STATUS_OK);
+    {
+        const double d2 = (double)s->scaling.centre[1] +
+                          (double)s->scaling.half_range[1] * (double)s->solution.u[1];
+        const double d4 = (double)s->scaling.centre[2] +
+                          (double)s->scaling.half_range[2] * (double)s->solution.u[2];
+        const double r2 = (double)set.weights.rudder_rate[0] / (dtp * dtp);
+        const double r4 = (double)set.weights.rudder_rate[1] / (dtp * dtp);
+        expected = 0.5 * dt * (r2 * ((d2 - 0.2) * (d2 - 0.2) - (d2 + 0.1) * (d2 + 0.1)) +
+                               r4 * ((d4 + 0.15) * (d4 + 0.15) - (d4 - 0.12) * (d4 - 0.12)));
+        CHECK_CLOSE((double)c1 - (double)c0, expected,
+                    (AUVMPC_USE_FLOAT ? 1.0e-5 : 1.0e-12) * (fabs((double)c0) + 1.0) * 50.0);
+        /* d G_0,j / d prev_j = -s_j^-1 h_j R_rate,j / dt_p^2 */
+        CHECK_CLOSE((double)moved[1] - (double)values[1],
+                    -(double)s->scaling.row_scale[1] * (double)s->scaling.half_range[1] * r2 *
+                        (0.2 + 0.1),
+                    AUVMPC_USE_FLOAT ? 1.0e-4 : 1.0e-12);
+        CHECK_CLOSE((double)moved[2] - (double)values[2],
+                    -(double)s->scaling.row_scale[2] * (double)s->scaling.half_range[2] * r4 *
+                        (-0.15 - 0.12),
+                    AUVMPC_USE_FLOAT ? 1.0e-4 : 1.0e-12);
+    }
+    CHECK(memcmp(&moved[0], &values[0], sizeof moved[0]) == 0); /* no rate term on F_T */
+    for (k = 3; k < 9 * set.horizon_steps; ++k) {
+        /* the first stage's other rows, and every later stage: bit for bit */
+        CHECK(memcmp(&moved[k], &values[k], sizeof moved[k]) == 0);
+    }
+    /* the term is counted in the row scale: s_j = (R_j + 2 R_rate,j / dt_p^2) h_j^2 + r_j h_j */
+    for (k = 1; k < 3; ++k) {
+        const double h = (double)s->scaling.half_range[k];
+        const double sj = ((double)set.weights.rudder[k - 1] +
+                           2.0 * (double)set.weights.rudder_rate[k - 1] / (dtp * dtp)) *
+                              h * h +
+                          (double)set.weights.dummy[k] * h;
+        CHECK_CLOSE(1.0 / (double)s->scaling.row_scale[k], sj, sj * 1.0e-5);
+    }
+}
+
 int main(void)
 {
     auvmpc_model model = make_model();
@@ -295,5 +415,6 @@ int main(void)
     test_settings_rules();
     test_unchecked_model(&model);
     test_inspection_is_const(&model);
+    test_rate_term_gradient(&model);
     return check_report("test_cgmres");
 }

@@ -36,7 +36,11 @@ from pyharness.solver import Solver  # noqa: E402
 # The paper preset as cgmres.h documents it (AUVMPC_PRESET_PAPER): S_f = Q = diag(20, 10, 10),
 # R = diag(50, 50), R_FT = 50, r = 10 on every dummy, T = 2.5 s, N = 25.
 PAPER = {"terminal": [20.0, 10.0, 10.0], "stage": [20.0, 10.0, 10.0], "thrust": 50.0,
-         "rudder": [50.0, 50.0], "dummy": [10.0, 10.0, 10.0]}
+         "rudder": [50.0, 50.0], "dummy": [10.0, 10.0, 10.0], "rudder_rate": [0.0, 0.0]}
+# The rudder rate term 1/2 R_rate ((d_i - d_i-1) / dt)^2 (cgmres.h) at nonzero weights, the
+# first stage against the previous command (solution.last_inputs): the problem it makes is
+# checked against IPOPT with the same tolerances as the paper's.
+RATE_WEIGHTS = ((0.3, 0.3), (1.0, 2.0))
 HORIZON, STEPS = 2.5, 25
 IPOPT_OPTIONS = {"ipopt.tol": 1.0e-10, "ipopt.acceptable_iter": 0, "ipopt.print_level": 0,
                  "ipopt.sb": "yes", "ipopt.max_iter": 500, "print_time": False}
@@ -69,7 +73,8 @@ def kinetics(p: dict[str, float], nu: Any, inputs: Any) -> Any:
 
 @dataclass
 class Oracle:
-    """IPOPT on the discretised problem; parameters [e0, u0, v0, r0, u_d, F_Tn]."""
+    """IPOPT on the discretised problem; parameters [e0, u0, v0, r0, u_d, F_Tn, d2_-1, d4_-1]
+    (the previous rudders count only with a rate weight)."""
 
     solver: Any
     kkt: Any          # (x, p, lam) -> gradient of the Lagrangian and the constraints
@@ -80,9 +85,10 @@ class Oracle:
     lo: np.ndarray
     hi: np.ndarray
 
-    def solve(self, z0: np.ndarray, ref: tuple[float, float, float]) -> dict[str, Any]:
+    def solve(self, z0: np.ndarray, ref: tuple[float, float, float],
+              previous: tuple[float, float] = (0.0, 0.0)) -> dict[str, Any]:
         n = STEPS
-        param = np.array([*z0, ref[0], ref[2]])
+        param = np.array([*z0, ref[0], ref[2], *previous])
         # Start as C/GMRES does: thrust at the reference, rudders centred, dummies off zero.
         guess = np.tile([np.clip(ref[2], 0.95 * self.lo[0], 0.95 * self.hi[0]), 0.0, 0.0], n)
         if self.dummies:
@@ -103,7 +109,7 @@ class Oracle:
         return out
 
 
-_ORACLES: dict[tuple[str, bool], Oracle] = {}
+_ORACLES: dict[tuple[str, bool, tuple[float, float]], Oracle] = {}
 
 
 def vehicle(model: Model) -> dict[str, float]:
@@ -112,8 +118,8 @@ def vehicle(model: Model) -> dict[str, float]:
     return {name: float(getattr(p, name)) for name, _ in model.native.ffi.typeof(p).fields}
 
 
-def oracle(model: Model, dummies: bool) -> Oracle:
-    key = (model.native.real, dummies)
+def oracle(model: Model, dummies: bool, rate: tuple[float, float] = (0.0, 0.0)) -> Oracle:
+    key = (model.native.real, dummies, tuple(rate))
     if key in _ORACLES:
         return _ORACLES[key]
     ca = casadi
@@ -124,11 +130,12 @@ def oracle(model: Model, dummies: bool) -> Oracle:
     n, dt = STEPS, HORIZON / STEPS
     u_var = ca.SX.sym("u", NU * n)
     w_var = ca.SX.sym("w", NU * n)
-    par = ca.SX.sym("p", 6)
+    par = ca.SX.sym("p", 8)
     u_d, f_n = par[4], par[5]
     q, s_f = PAPER["stage"], PAPER["terminal"]
     r_in = [PAPER["thrust"], *PAPER["rudder"]]
     z = par[0:4]  # [psi - psi_d, u, v, r]
+    previous = par[6:8]  # the rudders of the command before the horizon
     cost, cons = 0.0, []
 
     def tracking(weights: list[float], z: Any) -> Any:
@@ -139,6 +146,9 @@ def oracle(model: Model, dummies: bool) -> Oracle:
         ui = u_var[NU * i:NU * (i + 1)]
         stage = tracking(q, z) + 0.5 * (r_in[0] * (ui[0] - f_n)**2 + r_in[1] * ui[1]**2 +
                                         r_in[2] * ui[2]**2)
+        if any(rate):
+            stage += sum(0.5 * rate[j] * ((ui[1 + j] - previous[j]) / dt)**2 for j in range(2))
+        previous = ui[1:3]
         if dummies:
             wi = w_var[NU * i:NU * (i + 1)]
             stage -= sum(PAPER["dummy"][j] * wi[j] for j in range(NU))
@@ -159,7 +169,8 @@ def oracle(model: Model, dummies: bool) -> Oracle:
         kkt = ca.Function("kkt", [x, par, lam], [ca.gradient(lagrangian, x), g])
     else:
         kkt = None
-    solver = ca.nlpsol(f"oracle_{'dummy' if dummies else 'box'}", "ipopt", nlp, IPOPT_OPTIONS)
+    solver = ca.nlpsol(f"oracle_{'dummy' if dummies else 'box'}_{len(_ORACLES)}", "ipopt", nlp,
+                       IPOPT_OPTIONS)
     objective = ca.Function("J", [x, par], [cost])
     _ORACLES[key] = Oracle(solver, kkt, objective, dummies, centre, half, lo, hi)
     return _ORACLES[key]
@@ -214,11 +225,17 @@ def cost_noise(lib: Native, n: int, cost: float, dummy_part: float) -> float:
     return (n + 11) * lib.eps * (abs(cost) + 2.0 * dummy_part)
 
 
-def compare(lib: Native, model: Model, x: np.ndarray,
-            ref: tuple[float, float, float]) -> dict[str, float]:
-    """Solves one case with both solvers, asserts their agreement and returns the figures."""
-    solver = Solver(lib, model, preset="paper")
+def compare(lib: Native, model: Model, x: np.ndarray, ref: tuple[float, float, float],
+            rate: tuple[float, float] = (0.0, 0.0),
+            previous: tuple[float, float] = (0.0, 0.0)) -> dict[str, float]:
+    """Solves one case with both solvers, asserts their agreement and returns the figures.
+    @p rate: the rudder rate weights; @p previous: the rudders of the previous command."""
+    overrides = {"weights": {"rudder_rate": list(rate)}}
+    solver = Solver(lib, model, overrides, preset="paper")
     n, dt = solver.steps, solver.dt
+    solver.previous_command = [ref[2], *previous]
+    # the previous rudders as the library holds them (rounded to its real type)
+    previous = tuple(float(v) for v in solver.previous_command[1:])
     out = solver.start(0.0, x, ref)
     assert out.status == "ok", out
     c_point = examine(solver, x, ref)
@@ -226,7 +243,8 @@ def compare(lib: Native, model: Model, x: np.ndarray,
     sv = np.linalg.svd(a_mat, compute_uv=False)
     kappa, a_norm = 1.0 / sv[-1], sv[0]
 
-    ipopt = oracle(model, dummies=True).solve(reduced_state(lib, x, ref), ref)
+    ipopt = oracle(model, dummies=True, rate=rate).solve(reduced_state(lib, x, ref), ref,
+                                                         previous)
     assert ipopt["status"] == "Solve_Succeeded", ipopt["status"]
     h, c = solver.half_range, solver.centre
     r = np.array(solver.weights()["dummy"])
@@ -238,7 +256,8 @@ def compare(lib: Native, model: Model, x: np.ndarray,
     # The IPOPT point in the C library: its multipliers are dt mu h^2 (the constraint of the
     # CasADi problem is divided by h^2 and the cost carries dt).
     lam = ipopt["lam"].reshape(n, NU)
-    at_ipopt = Solver(lib, model, preset="paper")
+    at_ipopt = Solver(lib, model, overrides, preset="paper")
+    at_ipopt.previous_command = [ref[2], *previous]
     at_ipopt.set_solution(ipopt["inputs"], ipopt["dummies"], lam / (dt * h**2))
     i_point = examine(at_ipopt, x, ref)
 
@@ -326,6 +345,40 @@ def test_cgmres_agrees_with_ipopt(lib: Native, model: Model, u: float, v: float,
     x = np.array([0.0, 0.0, psi_d + math.radians(error_deg), u, v, r])
     ref = (u_d, psi_d, model.thrust_for_surge_speed(u_d) + offset)
     FIGURES.append(compare(lib, model, x, ref))
+
+
+@settings(max_examples=EXAMPLES)
+@given(u=_floats(1.2, 2.2), v=_floats(-0.2, 0.2), r=_floats(-0.1, 0.1),
+       error_deg=_floats(-60.0, 60.0), psi_d=_floats(-math.pi, math.pi),
+       u_d=_floats(1.2, 2.0), offset=_floats(-20.0, 20.0),
+       previous_deg=st.tuples(_floats(-20.0, 20.0), _floats(-20.0, 20.0)),
+       rate=st.sampled_from(RATE_WEIGHTS))
+def test_cgmres_agrees_with_ipopt_with_rudder_rate(lib: Native, model: Model, u: float,
+                                                   v: float, r: float, error_deg: float,
+                                                   psi_d: float, u_d: float, offset: float,
+                                                   previous_deg: tuple[float, float],
+                                                   rate: tuple[float, float]) -> None:
+    """The problem with the rudder rate term: the same agreement, the previous command
+    anywhere within 20 deg (IPOPT's first-stage rate term uses it as a parameter)."""
+    x = np.array([0.0, 0.0, psi_d + math.radians(error_deg), u, v, r])
+    ref = (u_d, psi_d, model.thrust_for_surge_speed(u_d) + offset)
+    previous = (math.radians(previous_deg[0]), math.radians(previous_deg[1]))
+    FIGURES.append(compare(lib, model, x, ref, rate, previous))
+
+
+def test_rate_term_holds_the_first_rudder_near_the_previous_command(lib: Native,
+                                                                    model: Model) -> None:
+    """A 30 deg heading error with the rudders at rest: the rate weight (R_rate 1 on both)
+    makes the first command smaller than without it, in C/GMRES and IPOPT alike."""
+    x = np.array([0.0, 0.0, math.radians(30.0), 1.8, 0.0, 0.0])
+    ref = (1.8, 0.0, model.thrust_for_surge_speed(1.8))
+    firsts = []
+    for rate in ((0.0, 0.0), (1.0, 1.0)):
+        compare(lib, model, x, ref, rate, (0.0, 0.0))
+        solver = Solver(lib, model, {"weights": {"rudder_rate": list(rate)}}, preset="paper")
+        solver.previous_command = [ref[2], 0.0, 0.0]
+        firsts.append(np.abs(solver.start(0.0, x, ref).inputs[1:]))
+    assert np.all(firsts[1] < firsts[0]), firsts
 
 
 def test_dummies_command_less_rudder_than_hard_bounds(lib: Native, model: Model) -> None:

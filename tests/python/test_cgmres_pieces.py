@@ -55,9 +55,11 @@ def point(model: Model, case: tuple[float, ...], speed: float,
 
 
 def scalings(solver: Solver) -> dict[str, np.ndarray]:
-    """The normalisation of cgmres.h from the raw weights: s_j, a_j = r_j h_j / s_j."""
+    """The normalisation of cgmres.h from the raw weights: s_j, a_j = r_j h_j / s_j, with the
+    rudder rate term's 2 R_rate / dt_p^2 in the rudders' curvature."""
     w = solver.weights()
-    rw = np.array([w["thrust"], *w["rudder"]])
+    rw = np.array([w["thrust"], *w["rudder"]]) + \
+        2.0 * np.array([0.0, *w["rudder_rate"]]) / solver.dt**2
     r = np.array(w["dummy"])
     h = solver.half_range
     s = rw * h * h + r * h
@@ -85,11 +87,15 @@ GRADIENT_STEP = {"double": 1.0e-3, "float": 0.1}
 
 
 @settings(max_examples=EXAMPLES)
-@given(case=states, speed=_floats(1.2, 2.0), offset=_floats(-20.0, 20.0), seed=seeds)
+@given(case=states, speed=_floats(1.2, 2.0), offset=_floats(-20.0, 20.0), seed=seeds,
+       rate=st.sampled_from([0.0, 0.3, 2.0]))
 def test_stationarity_rows_are_the_gradient_of_the_cost(lib: Native, model: Model,
                                                         case: tuple[float, ...], speed: float,
-                                                        offset: float, seed: int) -> None:
-    solver = Solver(lib, model, preset="paper")
+                                                        offset: float, seed: int,
+                                                        rate: float) -> None:
+    """With the rudder rate term too (R_rate @p rate on both rudders, previous rudders up to
+    10 deg: the first stage's term)."""
+    solver = Solver(lib, model, {"weights": {"rudder_rate": [rate, rate]}}, preset="paper")
     n, dt = solver.steps, solver.dt
     sc = scalings(solver)
     h, r, s = sc["h"], sc["r"], sc["s"]
@@ -101,6 +107,7 @@ def test_stationarity_rows_are_the_gradient_of_the_cost(lib: Native, model: Mode
                               np.radians(rng.uniform(-10.0, 10.0, (n, 2)))])
     dummies = h * rng.uniform(1.0e-4, 1.0e-3, (n, NU))
     zero = np.zeros((n, NU))
+    solver.previous_command = [ref[2], *np.radians(rng.uniform(-10.0, 10.0, 2))]
     solver.set_solution(inputs, dummies, zero)
     values, _ = solver.optimality(0.0, x, ref)
     gradient_f = f64(values[:, :NU])  # F rows, normalised
@@ -443,7 +450,7 @@ def test_product_rejects_non_finite_direction(lib: Native, model: Model) -> None
 def _bad_settings(lib: Native, n_max: int, kmax_max: int) -> st.SearchStrategy[dict[str, Any]]:
     """One setting out of its domain (cgmres.h field comments), everything else the preset."""
     dt = 0.1  # the preset's sampling time
-    weight_names = [("terminal", 3), ("stage", 3), ("rudder", 2)]
+    weight_names = [("terminal", 3), ("stage", 3), ("rudder", 2), ("rudder_rate", 2)]
 
     def negative_weight(choice: tuple[int, int, float]) -> dict[str, Any]:
         which, index, value = choice
@@ -518,6 +525,10 @@ def _rule_cases(n_max: int, kmax_max: int) -> list[tuple[dict[str, Any], str, st
          (0.0, 0.0)),
         ({"weights": {"dummy": [10.0, 0.0, 10.0]}}, "cgmres.weights.dummy", "must be > 0", 1,
          (0.0, 0.0)),
+        ({"weights": {"rudder_rate": [0.5, -0.5]}}, "cgmres.weights.rudder_rate",
+         "must be >= 0", 1, (0.0, 0.0)),
+        ({"weights": {"rudder_rate": [nan, 0.5]}}, "cgmres.weights.rudder_rate",
+         "must be finite", 0, (0.0, 0.0)),
         ({"horizon": -2.5}, "cgmres.horizon", "must be > 0", -1, (0.0, 0.0)),
         ({"horizon_steps": n_max + 1}, "cgmres.horizon_steps", f"must be in [1, {n_max}]", -1,
          (1.0, float(n_max))),

@@ -274,7 +274,7 @@ def test_controller_overrides_reach_the_settings(tmp_path: Path, table2: dict, l
                   "min_surge_speed": 1.0, "schedule_distance": "path",
                   "replan_at_switch": True, "use_current": True,
                   "weights": {"terminal": [1, 2, 3], "stage": [4, 5, 6], "thrust": 7,
-                              "rudder": [8, 9], "dummy": [10, 11, 12]}}
+                              "rudder": [8, 9], "dummy": [10, 11, 12], "rudder_rate": [13, 14]}}
     mission = load_mission(write(tmp_path, variant(table2, lambda d: d.update(
         controller=controller, acceptance_radius=20.0))), limits)
     assert mission.controller == controller
@@ -285,8 +285,8 @@ def test_controller_overrides_reach_the_settings(tmp_path: Path, table2: dict, l
     assert s.schedule.distance == lib.lib.AUVMPC_SCHEDULE_DISTANCE_PATH
     assert (s.schedule.replan_at_switch, s.schedule.use_current) == (1, 1)
     w = s.solver.weights
-    assert list(w.terminal) + list(w.stage) + [w.thrust] + list(w.rudder) + list(w.dummy) == \
-        list(range(1, 13))
+    assert list(w.terminal) + list(w.stage) + [w.thrust] + list(w.rudder) + list(w.dummy) + \
+        list(w.rudder_rate) == list(range(1, 15))
     assert s.acceptance_radius == 20.0
 
 
