@@ -29,6 +29,8 @@ typedef struct cgmres_eval {
     const auvmpc_cgmres *solver;
     auvmpc_cgmres_work *work;
     const auvmpc_cgmres_reference *reference;
+    const auvmpc_real *previous; /* d_-1 of the rudder rate term: solution.last_inputs, or the
+                                    continuation's time-shifted value (work.op_previous) */
     int evaluations; /* sweep pairs (evaluations of G) run in this context */
 } cgmres_eval;
 
@@ -39,6 +41,7 @@ static inline cgmres_eval cgmres_eval_make(const auvmpc_cgmres *solver, auvmpc_c
     ev.solver = solver;
     ev.work = work;
     ev.reference = reference;
+    ev.previous = solver->solution.last_inputs;
     ev.evaluations = 0;
     return ev;
 }

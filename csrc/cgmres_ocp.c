@@ -167,7 +167,8 @@ void auvmpc_cgmres_ocp_forward_sweep(cgmres_eval *ev, const auvmpc_real *uh,
  * dt dH/dz, H = L_i + lambda' f; the input gradient dH/du of each stage, scaled, into g. The
  * rudder rate term of stage i + 1 depends on the rudders of stage i too: its derivative
  * (next_rate, from the stage computed just before) joins stage i's gradient, and the first
- * stage's previous rudders are the last command applied (solution.last_inputs). The costates
+ * stage's previous rudders are the last command applied (ev->previous: solution.last_inputs,
+ * or its time-shifted value at the continuation's shifted point). The costates
  * do not change: the rate term depends on no state.
  * Out of line, so that its locals are not in auvmpc_cgmres_ocp_evaluate's frame while the
  * forward sweep runs (the deepest call chain of a step). */
@@ -189,7 +190,7 @@ static AUVMPC_NOINLINE void backward_sweep(cgmres_eval *ev, const auvmpc_real *u
             auvmpc_cgmres_ocp_raw_inputs(s, &uh[AUVMPC_NU * (i - 1)], prev);
         } else {
             for (j = 0; j < AUVMPC_NU; ++j) {
-                prev[j] = s->solution.last_inputs[j];
+                prev[j] = ev->previous[j];
             }
         }
         auvmpc_model_kinetics_vjp(&s->model, &wk->points[i], &lambda[Z_U], vjp_nu, vjp_in);

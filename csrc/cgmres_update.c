@@ -25,35 +25,50 @@ static void reduced_rate(auvmpc_cgmres *s, const auvmpc_real z0[NZ], auvmpc_real
     zdot[Z_E] = z0[Z_R];
 }
 
-/* The operator's point (z0 + h zdot, t + h) into the work. Out of line: the rates (and the
+/* The operator's point (z0 + h zdot, t + h) into the work, with the previous command of the
+ * rudder rate term moved along its own rate: the next update's d_-1 is the @p command returned
+ * now, so it moves at (command - last_inputs) / sampling_time. Out of line: the rates (and the
  * input vector of reduced_rate) stay off the stack during the linear solve. */
 static AUVMPC_NOINLINE void shifted_point(auvmpc_cgmres *s, const auvmpc_real z0[NZ],
-                                          auvmpc_real t, auvmpc_real h)
+                                          auvmpc_real t, auvmpc_real h,
+                                          const auvmpc_real command[AUVMPC_NU])
 {
     auvmpc_cgmres_work *wk = &s->work;
+    const auvmpc_real *last = s->solution.last_inputs;
+    const auvmpc_real move = h / s->settings.sampling_time;
     auvmpc_real zdot[NZ];
     int k;
     reduced_rate(s, z0, zdot);
     for (k = 0; k < NZ; ++k) {
         wk->op_z0[k] = z0[k] + h * zdot[k];
     }
+    for (k = 0; k < AUVMPC_NU; ++k) {
+        wk->op_previous[k] = last[k] + move * (command[k] - last[k]);
+    }
     wk->op_time = t + h;
 }
 
-/* Solves the continuation system for the input rates; returns the GMRES status. */
+/* Solves the continuation system for the input rates; returns the GMRES status. The
+ * shifted point and the products use the shifted previous command; @p ev is given back with
+ * solution.last_inputs (the recovery's). */
 static auvmpc_status continuation_direction(auvmpc_cgmres *s, cgmres_eval *ev,
                                             const auvmpc_real z0[NZ], auvmpc_real t,
+                                            const auvmpc_real command[AUVMPC_NU],
                                             auvmpc_gmres_report *rep)
 {
     auvmpc_cgmres_work *wk = &s->work;
     const auvmpc_real h = AUVMPC_FD_STEP;
-    shifted_point(s, z0, t, h);
+    auvmpc_status status;
+    shifted_point(s, z0, t, h, command);
+    ev->previous = wk->op_previous;
     auvmpc_cgmres_ocp_evaluate(ev, s->solution.u, wk->op_z0, wk->op_time, wk->g_shift);
     auvmpc_cgmres_ocp_condensed_system(ev, s->settings.zeta, wk->g_base, wk->g_shift, h);
-    return auvmpc_gmres_solve(&wk->gmres, cgmres_dimension(s),
-                              auvmpc_cgmres_ocp_condensed_product, ev, wk->rhs,
-                              s->solution.u_rate, s->settings.kmax, s->settings.gmres_tolerance,
-                              rep, NULL);
+    status = auvmpc_gmres_solve(&wk->gmres, cgmres_dimension(s),
+                                auvmpc_cgmres_ocp_condensed_product, ev, wk->rhs,
+                                s->solution.u_rate, s->settings.kmax,
+                                s->settings.gmres_tolerance, rep, NULL);
+    ev->previous = s->solution.last_inputs;
+    return status;
 }
 
 /* Largest step fraction in (0, 1] that keeps every dummy and multiplier above half its
@@ -190,7 +205,8 @@ auvmpc_status auvmpc_cgmres_update_core(auvmpc_cgmres *solver, auvmpc_real t,
         out->residual_before = AUVMPC_BIG; /* reported, never returned as NaN or inf */
     }
     if (healthy) {
-        healthy = continuation_direction(solver, &ev, z0, t, &rep) == AUVMPC_STATUS_OK &&
+        healthy = continuation_direction(solver, &ev, z0, t, out->inputs, &rep) ==
+                      AUVMPC_STATUS_OK &&
                   advance_solution(solver);
     }
     if (healthy) {

@@ -151,6 +151,7 @@ typedef struct auvmpc_cgmres_work {
     auvmpc_model_kinetics_point points[AUVMPC_N_MAX];     /**< kinetics of the forward sweep */
     auvmpc_gmres_workspace gmres;
     auvmpc_real op_z0[AUVMPC_CGMRES_NZ]; /**< initial reduced state of the operator */
+    auvmpc_real op_previous[AUVMPC_NU];  /**< previous command d_-1 of the operator */
     auvmpc_real op_time;                 /**< time of the operator */
 } auvmpc_cgmres_work;
 

@@ -405,6 +405,56 @@ static void test_rate_term_gradient(const auvmpc_model *model)
     }
 }
 
+/* Closed loop, 90 deg heading step at cruise from centred rudders (the rudders' position
+ * before start-up, as init leaves solution.last_inputs): the rudder rate weight lowers the
+ * largest commanded rudder rate, the first jump included, and the continuation keeps the
+ * residual small (the previous command moves along its own rate at the shifted point). */
+static double step_rate(const auvmpc_model *model, auvmpc_real weight, double *max_residual)
+{
+    auvmpc_cgmres *s = &solver_storage;
+    auvmpc_cgmres_settings set;
+    auvmpc_cgmres_output out;
+    auvmpc_cgmres_reference ref = {AUVMPC_R(1.8), AUVMPC_R(1.5707963), AUVMPC_R(0.0)};
+    auvmpc_real x[AUVMPC_NX] = {0, 0, 0, AUVMPC_R(1.8), 0, 0};
+    double last = 0.0, fastest = 0.0;
+    int k;
+    CHECK_STATUS(auvmpc_cgmres_settings_default(AUVMPC_PRESET_PAPER, &set), AUVMPC_STATUS_OK);
+    set.weights.rudder_rate[0] = weight;
+    set.weights.rudder_rate[1] = weight;
+    CHECK_STATUS(auvmpc_model_thrust_for_surge_speed(model, ref.surge_speed, &ref.thrust),
+                 AUVMPC_STATUS_OK);
+    CHECK_STATUS(auvmpc_cgmres_init(s, model, &set), AUVMPC_STATUS_OK);
+    CHECK_STATUS(auvmpc_cgmres_start(s, 0, x, &ref, &out), AUVMPC_STATUS_OK);
+    *max_residual = 0.0;
+    for (k = 0; k < 600; ++k) {
+        const auvmpc_status st =
+            auvmpc_cgmres_update(s, (auvmpc_real)k * set.sampling_time, x, &ref, &out);
+        CHECK(st == AUVMPC_STATUS_OK || st == AUVMPC_STATUS_SATURATED);
+        if (k > 0 && (double)out.residual_before > *max_residual) {
+            *max_residual = (double)out.residual_before;
+        }
+        if (fabs((double)out.inputs[1] - last) > fastest) {
+            fastest = fabs((double)out.inputs[1] - last);
+        }
+        last = (double)out.inputs[1];
+        CHECK_STATUS(auvmpc_model_plant_rk4_step(model, x, out.inputs, NULL, set.sampling_time, x),
+                     AUVMPC_STATUS_OK);
+    }
+    CHECK_CLOSE((double)x[AUVMPC_PSI], 1.5707963, 0.02);
+    return fastest / (double)set.sampling_time * 57.29577951308232;
+}
+
+static void test_rate_term_closed_loop(const auvmpc_model *model)
+{
+    double res0 = 0.0, res1 = 0.0;
+    const double fast0 = step_rate(model, AUVMPC_R(0.0), &res0);
+    const double fast1 = step_rate(model, AUVMPC_R(1.0), &res1);
+    printf("90 deg step: largest rudder rate %.2f deg/s (R_rate 0), %.2f deg/s (R_rate 1); "
+           "max residual %.3g, %.3g\n", fast0, fast1, res0, res1);
+    CHECK(fast1 < 0.7 * fast0); /* 97.7 and 61.9 deg/s: the first command, from rest */
+    CHECK(res0 < 0.01 && res1 < 0.1);
+}
+
 int main(void)
 {
     auvmpc_model model = make_model();
@@ -416,5 +466,6 @@ int main(void)
     test_unchecked_model(&model);
     test_inspection_is_const(&model);
     test_rate_term_gradient(&model);
+    test_rate_term_closed_loop(&model);
     return check_report("test_cgmres");
 }
