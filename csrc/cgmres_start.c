@@ -17,10 +17,12 @@
 #define NEWTON_BACKTRACKS 8
 /* Bound of the Newton iteration and restart counts. */
 #define NEWTON_COUNT_MAX 100
-/* The default preset's rudder rate weight R_rate, 1/(rad/s)^2 (README, "Presets"). */
-#ifndef RUDDER_RATE_DEFAULT
-#define RUDDER_RATE_DEFAULT AUVMPC_R(0.0)
-#endif
+/* The default preset's rudder rate weight R_rate, 1/(rad/s)^2, measured (README, "Presets"):
+ * the largest that leaves the Table 2 max lags as they were (LOS 0.9 s, PP 0.5 s; 2 made PP
+ * 0.9 s late, 3 1.5 s). It lowers the commanded rudder rate rms by a half under state noise
+ * (n1 LOS 56.8 -> 27.1 deg/s, PP 3.05 -> 1.71 deg/s; 40 draws) and by a quarter to a half in the
+ * ideal world (Table 2 LOS 3.07 -> 2.35, PP 2.66 -> 1.54 deg/s). */
+#define RUDDER_RATE_DEFAULT AUVMPC_R(1.0)
 
 /* ---- settings --------------------------------------------------------------------------- */
 
