@@ -48,7 +48,8 @@ horizon_steps        N (solver.horizon_steps)                     integer 1..AUV
 kmax                 GMRES iterations (solver.kmax)               integer 1..AUVMPC_KMAX_MAX
 weights              object, any of: terminal [3], stage [3]      finite; dummy > 0,
                      (on [u - u_d, v, psi - psi_d]), thrust,      the others >= 0
-                     rudder [2], dummy [3] (solver.weights)
+                     rudder [2], dummy [3], rudder_rate [2]
+                     (solver.weights)
 schedule_period      s between scheduler plans (schedule.period)  > 0, at most 1e7
 min_surge_speed      floor on u_d, m/s (schedule.min_surge_speed) 0..100
 schedule_distance    "path" or "straight" (schedule.distance)     one of the two
