@@ -672,7 +672,8 @@ static void mutate_solver_settings(reader *r, auvmpc_cgmres_settings *s)
         &w->terminal[0], &w->terminal[1], &w->terminal[2], &w->stage[0], &w->stage[1],
         &w->stage[2],    &w->thrust,      &w->rudder[0],   &w->rudder[1], &w->dummy[0],
         &w->dummy[1],    &w->dummy[2],    &s->horizon,     &s->sampling_time, &s->zeta,
-        &s->horizon_growth, &s->gmres_tolerance, &s->newton_tolerance, &s->divergence_residual};
+        &s->horizon_growth, &s->gmres_tolerance, &s->newton_tolerance, &s->divergence_residual,
+        &w->rudder_rate[0], &w->rudder_rate[1]};
     const int nreal = (int)(sizeof reals / sizeof reals[0]);
     const int k = rd_int(r, 0, nreal + 5);
     if (k < 0 || k > nreal + 5) {
