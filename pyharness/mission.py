@@ -48,7 +48,8 @@ horizon_steps        N (solver.horizon_steps)                     integer 1..AUV
 kmax                 GMRES iterations (solver.kmax)               integer 1..AUVMPC_KMAX_MAX
 weights              object, any of: terminal [3], stage [3]      finite; dummy > 0,
                      (on [u - u_d, v, psi - psi_d]), thrust,      the others >= 0
-                     rudder [2], dummy [3] (solver.weights)
+                     rudder [2], dummy [3], rudder_rate [2]
+                     (solver.weights)
 schedule_period      s between scheduler plans (schedule.period)  > 0, at most 1e7
 min_surge_speed      floor on u_d, m/s (schedule.min_surge_speed) 0..100
                      (given alone, it is the floor: turning_radius_max 0)
@@ -132,7 +133,8 @@ CONTROLLER_FIELDS = ("preset", "guidance", "lookahead", "horizon", "horizon_step
 NAVIGATION_FIELDS = {"enabled": None, "sigma_position_m": 1.0, "sigma_heading_deg": math.pi / 180.0,
                      "sigma_velocity_m_s": 1.0, "sigma_yaw_rate_deg_s": math.pi / 180.0}
 """Keys of controller.navigation and the factor to SI (None: the boolean)."""
-WEIGHT_SIZES = {"terminal": 3, "stage": 3, "thrust": None, "rudder": 2, "dummy": 3}
+WEIGHT_SIZES = {"terminal": 3, "stage": 3, "thrust": None, "rudder": 2, "dummy": 3,
+                "rudder_rate": 2}
 """Keys of controller.weights and their lengths (None: a single number)."""
 
 
