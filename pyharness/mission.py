@@ -58,6 +58,8 @@ turning_radius_max   m; > 0 derives the floor on u_d from the     >= 0
 schedule_distance    "path" or "straight" (schedule.distance)     one of the two
 replan_at_switch     plan at each switch (schedule.replan_...)    boolean
 use_current          add the estimated current (schedule.use_...) boolean
+schedule_feedback_period  s of straight running per thrust-factor  >= 0
+                     block, 0: no feedback (schedule.feedback_period)
 water_relative       NMPC fed velocities through the water        boolean
                      (autopilot.water_relative)
 navigation           object, any of: enabled (boolean: the        sigmas > 0
@@ -129,7 +131,8 @@ CONTROLLER_FIELDS = ("preset", "guidance", "lookahead", "horizon", "horizon_step
                      "weights", "schedule_period", "min_surge_speed", "schedule_distance",
                      "replan_at_switch", "use_current", "water_relative",
                      "turning_radius_max", "rudder_weight_speed",
-                     "lookahead_turning_radii", "extension_angle_max_deg", "navigation")
+                     "lookahead_turning_radii", "extension_angle_max_deg", "navigation",
+                     "schedule_feedback_period")
 NAVIGATION_FIELDS = {"enabled": None, "sigma_position_m": 1.0, "sigma_heading_deg": math.pi / 180.0,
                      "sigma_velocity_m_s": 1.0, "sigma_yaw_rate_deg_s": math.pi / 180.0}
 """Keys of controller.navigation and the factor to SI (None: the boolean)."""
@@ -414,7 +417,8 @@ class _Checker:
                 if angle > 85.0:
                     raise self.fail(where, f"must be at most 85 deg, got {_fmt(angle)}")
                 out[key] = math.radians(angle)
-            elif key in ("turning_radius_max", "rudder_weight_speed", "lookahead_turning_radii"):
+            elif key in ("turning_radius_max", "rudder_weight_speed", "lookahead_turning_radii",
+                         "schedule_feedback_period"):
                 out[key] = self.non_negative(where, item)
             elif key == "schedule_period":
                 period = self.positive(where, item)

@@ -53,6 +53,7 @@ _SCALAR_OVERRIDES = {
     "kmax": ("solver", "kmax"),
     "schedule_period": ("schedule", "period"),
     "min_surge_speed": ("schedule", "min_surge_speed"),
+    "schedule_feedback_period": ("schedule", "feedback_period"),
     "turning_radius_max": ("", "turning_radius_max"),
     "rudder_weight_speed": ("", "rudder_weight_speed"),
     "lookahead_turning_radii": ("", "lookahead_turning_radii"),
