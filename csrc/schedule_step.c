@@ -121,6 +121,17 @@ auvmpc_status auvmpc_schedule_request_build(const auvmpc_schedule_settings *sett
     return request_core(settings, manager, t, x, estimator, request);
 }
 
+/* The feedback's thrust factor for a plan: 1 unless it lies in its range (a factor the
+ * feedback cannot produce, e.g. written by hand, is not planned with; a comparison, so a NaN
+ * fails it too). */
+static auvmpc_real plan_factor(const auvmpc_schedule *s)
+{
+    const auvmpc_real f = s->thrust_factor;
+    return f >= AUVMPC_SCHEDULE_THRUST_FACTOR_MIN && f <= AUVMPC_SCHEDULE_THRUST_FACTOR_MAX
+               ? f
+               : AUVMPC_R(1.0);
+}
+
 /* ---- periodic scheduler ------------------------------------------------------------------- */
 
 auvmpc_status auvmpc_schedule_init(auvmpc_schedule *scheduler)
@@ -376,7 +387,7 @@ static auvmpc_status step_with_request(auvmpc_schedule *scheduler, const auvmpc_
      * included) only on success, so a refused plan leaves the scheduler's job untouched,
      * and no copy of the job is staged on this frame, which stays live while the plan runs. */
     status = auvmpc_schedule_job_start_factor(&scheduler->job, model, settings, request,
-                                              scheduler->thrust_factor);
+                                              plan_factor(scheduler));
     if (status != AUVMPC_STATUS_OK) {
         return status;
     }

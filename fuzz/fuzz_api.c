@@ -554,6 +554,18 @@ static void op_model_eval(reader *r)
     } else {
         CHECK(SAME(value, value_copy));
     }
+
+    /* The steady turn and the slowest steering speed: positive, finite, or nothing written. */
+    value = value_copy;
+    s = auvmpc_model_turning_radius(m, x[AUVMPC_U], &value);
+    EXPECT(s, ST(OK) | ST(NO_SOLUTION) | REJECTS);
+    CHECK(s == AUVMPC_STATUS_OK ? finite(value) && value > AUVMPC_R(0.0)
+                                : SAME(value, value_copy));
+    value = value_copy;
+    s = auvmpc_model_min_steering_speed(m, rd_real(r, AUVMPC_R(25.0)), &value);
+    EXPECT(s, ST(OK) | ST(NO_SOLUTION) | REJECTS);
+    CHECK(s == AUVMPC_STATUS_OK ? finite(value) && value > AUVMPC_R(0.0)
+                                : SAME(value, value_copy));
 }
 
 /* ---- gmres ------------------------------------------------------------------------------- */
@@ -1392,6 +1404,23 @@ static void op_scheduler(reader *r)
     }
     if (s == AUVMPC_STATUS_OK && sc == &W.scheduler) {
         CHECK(finite(W.scheduler.next_time));
+    }
+
+    /* The surge feedback: an observation changes nothing when refused, and the factor stays
+     * finite and inside its range. */
+    if (sc != NULL) {
+        copy = *sc;
+    }
+    s = auvmpc_schedule_observe(sc, &W.model, &settings, rd_real(r, t), rd_real(r, x[AUVMPC_U]),
+                                rd_real(r, x[AUVMPC_R]), rd_real(r, AUVMPC_R(100.0)));
+    EXPECT(s, ST(OK) | REJECTS);
+    if (s != AUVMPC_STATUS_OK && sc != NULL) {
+        CHECK(SAME(*sc, copy));
+    }
+    if (s == AUVMPC_STATUS_OK && sc == &W.scheduler) {
+        CHECK(finite(sc->thrust_factor) &&
+              sc->thrust_factor >= AUVMPC_SCHEDULE_THRUST_FACTOR_MIN * AUVMPC_R(0.999) &&
+              sc->thrust_factor <= AUVMPC_SCHEDULE_THRUST_FACTOR_MAX * AUVMPC_R(1.001));
     }
 }
 
