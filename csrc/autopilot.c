@@ -291,8 +291,7 @@ static int navigation_accepts(const auvmpc_autopilot *ap, const auvmpc_autopilot
     return !ap->settings.navigation.enabled || auvmpc_navigation_state_ok(m->state);
 }
 
-/* The state the step works with, into ap->estimate: the measurement when the filter is off;
- * when on, the filter started at the first accepted step (or after a gap beyond
+/* With the filter on, the state the step works with, into ap->estimate: the filter started at the first accepted step (or after a gap beyond
  * AUVMPC_NAVIGATION_DT_MAX), else predicted over t - last_time with the previous command and
  * corrected with the measurement, and its current copied to the estimator's fields, which the
  * scheduler reads. Out of line: the filter's frames stay off the solver's chain. The cores'
@@ -305,13 +304,6 @@ static AUVMPC_NOINLINE void navigate(auvmpc_autopilot *ap, auvmpc_real t,
     const auvmpc_real dt = t - ap->last_time;
     const auvmpc_real *water;
     auvmpc_real c[2];
-    if (!ap->settings.navigation.enabled) {
-        int i;
-        for (i = 0; i < AUVMPC_NX; ++i) {
-            ap->estimate[i] = m->state[i];
-        }
-        return;
-    }
     water = m->has_water_velocity && auvmpc_navigation_velocity_ok(m->water_velocity)
                 ? m->water_velocity : NULL;
     if (ap->steps == 0 || !f->started || !(dt <= AUVMPC_NAVIGATION_DT_MAX)) {
@@ -419,16 +411,26 @@ static AUVMPC_NOINLINE auvmpc_status guide(auvmpc_autopilot *ap, auvmpc_real t,
 {
     auvmpc_guidance_output g;
     auvmpc_status status;
+    const int filtered = ap->settings.navigation.enabled;
     int i;
     /* The filter's estimate is inside its limits, which are inside the manager's domain: with
-     * the filter on, the manager below cannot refuse it. */
-    navigate(ap, t, measurement);
+     * the filter on, the manager below cannot refuse it. With it off the measurement is the
+     * state, copied only once the manager has accepted it (a refused step changes nothing). */
+    if (filtered) {
+        navigate(ap, t, measurement);
+    }
     /* The core: the manager and the settings were validated at init, t and the state are
      * finite (auvmpc_autopilot_step checked them), g is ours. */
     status = auvmpc_guidance_manager_step_core(&ap->manager, &ap->settings.guidance, t,
-                                               ap->estimate, &g);
+                                               filtered ? ap->estimate : measurement->state,
+                                               &g);
     if (status != AUVMPC_STATUS_OK && status != AUVMPC_STATUS_MISSION_COMPLETE) {
         return status; /* nothing changed: the manager rejects before it writes */
+    }
+    if (!filtered) {
+        for (i = 0; i < AUVMPC_NX; ++i) {
+            ap->estimate[i] = measurement->state[i];
+        }
     }
     estimate_current(ap, t, measurement);
     clear_output(out);
