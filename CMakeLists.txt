@@ -140,6 +140,7 @@ endif()
 
 include(cmake/auvmpc_embedded.cmake)
 include(cmake/auvmpc_install.cmake)
+include(cmake/auvmpc_python_package.cmake)   # the wheel's files (scikit-build-core only)
 
 # Last, when every target exists: the sanitizer/coverage instrumentation of the libraries and
 # test programs, and the tool-driven tests (sanitize.*, valgrind.*, fuzz.*, static.*).

@@ -49,7 +49,8 @@ import numpy as np
 
 from pyharness import paths
 from pyharness.campaign_summary import progress_bar, read_records, summarise, text_report
-from pyharness.mission import GUIDANCE_LAWS, PRESETS, MissionError, parse_mission
+from pyharness.mission import (GUIDANCE_LAWS, PRESETS, MissionError, model_file, parse_mission,
+                               resolve_file)
 
 CAMPAIGN_FIELDS = ("name", "description", "missions", "guidance", "preset", "real", "draws",
                    "seed", "base", "vary")
@@ -99,15 +100,13 @@ class Campaign:
 # ---- reading -----------------------------------------------------------------------------------
 def resolve_mission(entry: str, campaign_dir: Path) -> Optional[Path]:
     """A mission file relative to the campaign file, else a mission shipped with the project
-    (``<data dir>/<name>.json``)."""
+    (``<data dir>/<name>.json``, ``$AUVMPC_DATA_DIR`` first)."""
     candidate = (campaign_dir / entry)
     if candidate.is_file():
         return candidate
     stem = entry[:-5] if entry.endswith(".json") else entry
     if stem and "/" not in stem and "\\" not in stem and not stem.startswith("."):
-        shipped = paths.data_dir() / f"{stem}.json"
-        if shipped.is_file():
-            return shipped
+        return paths.find_data_file(f"{stem}.json")
     return None
 
 
@@ -230,6 +229,7 @@ def load_campaign(path: str | Path, check_runs: bool = True) -> Campaign:
     """Reads and checks a campaign file; with @p check_runs every run's mission is checked too
     (so a bad world field is refused before anything runs)."""
     file = str(path)
+    path = resolve_file(path, "campaigns")  # a shipped campaign by name, from any directory
     try:
         document = json.loads(Path(path).read_text())
     except FileNotFoundError:
@@ -270,6 +270,8 @@ def scale_names(entry: MissionEntry, base: Mapping[str, Any]) -> list[str]:
     from pyharness import world
     plant = base.get("plant", {}) if isinstance(base.get("plant"), Mapping) else {}
     source = plant.get("model", entry.document.get("model", "c_auv4_surrogate"))
+    if isinstance(source, str) and model_file(source) is None:  # a path, from the mission's folder
+        source = str((Path(entry.file).resolve().parent / source).resolve())
     return world.coefficient_names(source)
 
 
@@ -322,7 +324,8 @@ def check_mission(campaign: Campaign, entry: MissionEntry, draw: int) -> None:
     drawn = draw_world(campaign, entry, draw)
     doc = mission_document(campaign, entry, drawn)
     try:
-        parse_mission(json.dumps(doc), f"{entry.file} (draw {draw})")
+        parse_mission(json.dumps(doc), f"{entry.file} (draw {draw})",
+                      base_dir=Path(entry.file).resolve().parent)
     except MissionError as exc:
         top = exc.field.split(".")[0].split("[")[0]
         if any(exc.field == p or exc.field.startswith(p + ".") for p in drawn):
@@ -362,7 +365,7 @@ def fly_spec(spec: Mapping[str, Any]) -> Any:
     """The :class:`pyharness.runner.Run` of a spec (for plots that need the samples)."""
     from pyharness import runner
     mission = parse_mission(json.dumps(spec["document"]), f"{spec['file']} (draw "
-                            f"{spec['draw']})")
+                            f"{spec['draw']})", base_dir=Path(spec["file"]).resolve().parent)
     return runner.execute(runner.prepare(mission, spec["guidance"], spec["preset"],
                                          spec["real"]), rpm=False)
 

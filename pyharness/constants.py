@@ -74,9 +74,10 @@ class Constants:
         return float(value)
 
 
-def constants_file(build: Path, real: str) -> Path:
-    """``<build>/pyharness/auvmpc_constants_<real>.json``."""
-    return build / "pyharness" / f"auvmpc_constants_{real}.json"
+def constants_file(directory: Path, real: str) -> Path:
+    """``<directory>/auvmpc_constants_<real>.json`` (directory: ``paths.native_dir()``, that
+    is ``<build>/pyharness`` or the installed ``pyharness/_native``)."""
+    return directory / f"auvmpc_constants_{real}.json"
 
 
 def _read(path: Path, real: str) -> Constants:
@@ -93,14 +94,14 @@ def _read(path: Path, real: str) -> Constants:
 
 
 @lru_cache(maxsize=None)
-def _load(real: str, build: Path) -> Constants:
-    path = constants_file(build, real)
+def _load(real: str, directory: Path) -> Constants:
+    path = constants_file(directory, real)
     if not path.is_file():
         from pyharness import native  # the build machinery; imported late (native imports us)
 
-        native.build_libraries(build)
+        native.build_libraries(directory)
     if not path.is_file():
-        raise FileNotFoundError(f"build of {build} produced no {path.name}")
+        raise FileNotFoundError(f"{directory} holds no {path.name}")
     return _read(path, real)
 
 
@@ -108,7 +109,7 @@ def load(real: str = "double") -> Constants:
     """The constants of real type @p real ("double" or "float"), once per build dir."""
     if real not in ("double", "float"):
         raise ValueError(f"real type must be one of ('double', 'float'), not {real!r}")
-    return _load(real, paths.build_dir())
+    return _load(real, paths.native_dir())
 
 
 __all__ = ["GUIDANCE_LAW_CONSTANTS", "PRESET_CONSTANTS", "SCHEDULE_DISTANCE_CONSTANTS",

@@ -22,10 +22,11 @@ Rules checked here (pure Python, no library call):
 * waypoint times strictly increasing; consecutive waypoints farther apart than the acceptance
   radius (the C waypoint manager's rule);
 * ``acceptance_radius`` > 0, ``current.speed`` >= 0, ``duration`` > 0;
-* ``model``: the name of a parameter file ``<name>.json`` in the data directory (see
-  ``pyharness.paths``; a JSON file with a ``bounds`` object, so a mission file there is not a
-  model), or an inline object (its keys are checked against the C struct when the
-  run is prepared, see ``pyharness.runner.prepare``);
+* ``model``: the name of a parameter file ``<name>.json`` of the data directories (see
+  ``pyharness.paths``: ``$AUVMPC_DATA_DIR``, then the shipped data; a JSON file with a
+  ``bounds`` object, so a mission file there is not a model), or the path of a parameter file
+  (relative to the mission file's folder, or absolute), or an inline object (its keys are
+  checked against the C struct when the run is prepared, see ``pyharness.runner.prepare``);
 * controller values of the right kind and in range (below).
 
 Defaults (format spec): ``acceptance_radius`` 25 m; no current; ``initial_state`` at the first
@@ -230,9 +231,11 @@ def _fmt(value: float) -> str:
 
 
 class _Checker:
-    def __init__(self, file: str, limits: Limits) -> None:
+    def __init__(self, file: str, limits: Limits, base_dir: Optional[Path] = None) -> None:
         self.file = file
         self.limits = limits
+        self.base_dir = (base_dir or Path.cwd()).resolve()
+        """Folder that relative paths in the file (``model``) start from: the file's own."""
 
     def fail(self, where: str, rule: str) -> MissionError:
         return MissionError(self.file, where, rule)
@@ -350,15 +353,22 @@ class _Checker:
         return state
 
     def model(self, value: Any, where: str = "model") -> Union[str, dict[str, Any]]:
+        """A shipped (or $AUVMPC_DATA_DIR) name is kept as given; a path to a parameter file
+        becomes its absolute path, so the mission means the same file wherever it runs."""
         if isinstance(value, Mapping):
             return dict(value)
         name = self.string(where, value)
         stem = name[:-5] if name.endswith(".json") else name
-        if model_file(name) is None or stem not in known_models():
-            known = ", ".join(known_models()) or "none"
-            raise self.fail(where, f"unknown model {name!r}: no parameter file "
-                            f"{name}.json in {paths.data_dir()} (known: {known})")
-        return name
+        if _is_name(name) and model_file(name) is not None and stem in known_models():
+            return name
+        path = _model_path(name, self.base_dir)
+        if path is not None:
+            return str(path)
+        known = ", ".join(known_models()) or "none"
+        folders = ", ".join(str(d) for d in paths.data_dirs())
+        raise self.fail(where, f"unknown model {name!r}: neither a parameter file at that path "
+                        f"(relative to {self.base_dir}) nor a vehicle of that name in "
+                        f"{folders} (known: {known})")
 
     def weights(self, value: Any) -> dict[str, Any]:
         obj = self.obj("controller.weights", value, tuple(WEIGHT_SIZES))
@@ -453,31 +463,81 @@ class _Checker:
 
 
 # ---- models ------------------------------------------------------------------------------------
-def model_file(name: str) -> Optional[Path]:
-    """``<data dir>/<name>.json`` if @p name is a plain file name that exists there."""
+def _is_name(name: str) -> bool:
     stem = name[:-5] if name.endswith(".json") else name
-    if not stem or "/" in stem or "\\" in stem or stem.startswith("."):
+    return bool(stem) and "/" not in stem and "\\" not in stem and not stem.startswith(".")
+
+
+def _is_parameter_file(path: Path) -> bool:
+    try:
+        document = json.loads(path.read_text())
+    except (OSError, ValueError):
+        return False
+    return isinstance(document, dict) and isinstance(document.get("bounds"), dict)
+
+
+def _model_path(name: str, base_dir: Path) -> Optional[Path]:
+    """The parameter file at path @p name (relative to @p base_dir), None if there is none."""
+    if not name:
         return None
-    path = paths.data_dir() / f"{stem}.json"
-    return path if path.is_file() else None
+    path = (base_dir / Path(name).expanduser()).resolve()
+    return path if path.is_file() and _is_parameter_file(path) else None
+
+
+def model_file(name: str) -> Optional[Path]:
+    """The parameter file of a model: ``<name>.json`` (the suffix may be given) in the first
+    data directory that has it (``pyharness.paths.data_dirs``), or @p name itself when it is
+    the absolute path of a file (what the checker makes of a path in a mission)."""
+    if not _is_name(name):
+        path = Path(name)
+        return path if path.is_absolute() and path.is_file() else None
+    stem = name[:-5] if name.endswith(".json") else name
+    return paths.find_data_file(f"{stem}.json")
 
 
 def known_models() -> list[str]:
-    """Names of the parameter files in the data directory (files with a "bounds" object)."""
-    names = []
-    for path in sorted(paths.data_dir().glob("*.json")):
-        try:
-            document = json.loads(path.read_text())
-        except (OSError, ValueError):
-            continue
-        if isinstance(document, dict) and isinstance(document.get("bounds"), dict):
-            names.append(path.stem)
+    """Names of the parameter files in the data directories (files with a "bounds" object)."""
+    names: list[str] = []
+    for directory in paths.data_dirs():
+        for path in sorted(directory.glob("*.json")):
+            if path.stem not in names and _is_parameter_file(path):
+                names.append(path.stem)
     return names
 
 
+def shipped_file(given: Union[str, Path], folder: str = "") -> Optional[Path]:
+    """A mission (or, with @p folder "campaigns", a campaign) file that does not exist as
+    given, looked up in the data directories by its name: ``data/c_auv4_table2.json``,
+    ``c_auv4_table2.json`` and ``c_auv4_table2`` all find the shipped Table 2 mission from any
+    directory. None if there is no such file."""
+    path = Path(given)
+    if path.is_absolute():
+        return None
+    parts = list(path.parts)
+    if parts and parts[0] == "data":
+        parts = parts[1:]
+    if folder and parts and parts[0] == folder:
+        parts = parts[1:]
+    if len(parts) != 1 or not _is_name(parts[0]):
+        return None
+    name = parts[0] if parts[0].endswith(".json") else f"{parts[0]}.json"
+    return paths.find_data_file(f"{folder}/{name}" if folder else name)
+
+
+def resolve_file(given: Union[str, Path], folder: str = "") -> Path:
+    """@p given if it exists, else the shipped file of that name (:func:`shipped_file`), else
+    @p given unchanged (so that reading it reports "file not found")."""
+    path = Path(given)
+    if path.is_file():
+        return path
+    return shipped_file(given, folder) or path
+
+
 # ---- entry points ------------------------------------------------------------------------------
-def parse_mission(text: str, file: str = "<mission>", limits: Optional[Limits] = None) -> Mission:
-    """Validates the JSON text of a mission; @p file names it in messages."""
+def parse_mission(text: str, file: str = "<mission>", limits: Optional[Limits] = None,
+                  base_dir: Optional[Path] = None) -> Mission:
+    """Validates the JSON text of a mission; @p file names it in messages, @p base_dir is the
+    folder a relative ``model`` path starts from (default: the current directory)."""
     try:
         document = json.loads(text, object_pairs_hook=_object_pairs)
     except json.JSONDecodeError as exc:
@@ -485,18 +545,20 @@ def parse_mission(text: str, file: str = "<mission>", limits: Optional[Limits] =
                            f"not valid JSON: {exc.msg}") from None
     except RecursionError:
         raise MissionError(file, "(top level)", "not valid JSON: nested too deeply") from None
-    return _Checker(file, limits or Limits()).mission(document)
+    return _Checker(file, limits or Limits(), base_dir).mission(document)
 
 
 def load_mission(path: Union[str, Path], limits: Optional[Limits] = None) -> Mission:
     """Reads and validates the mission file @p path; raises MissionError on any breach.
     @p limits: the library's sizes (``library_limits(native)``); default: ``Limits()``, the
-    double build's sizes."""
+    double build's sizes. A @p path that does not exist is looked up among the shipped
+    missions by its name (:func:`resolve_file`)."""
     file = str(path)
+    path = resolve_file(path)
     try:
         text = Path(path).read_text(encoding="utf-8")
     except FileNotFoundError:
         raise MissionError(file, "(file)", "file not found") from None
     except (OSError, UnicodeDecodeError) as exc:
         raise MissionError(file, "(file)", f"cannot be read: {exc}") from None
-    return parse_mission(text, file, limits)
+    return parse_mission(text, file, limits, Path(path).resolve().parent)

@@ -7,10 +7,12 @@ headers run through the C preprocessor by the build) and the code from
 ``cffi.FFI`` (``auvmpc_real`` differs) and opened with ``RTLD_LOCAL`` so that the identically
 named symbols of the two libraries never resolve to each other.
 
-If the files are missing and the package sits in a checkout, the first ``load`` configures and
-builds them with CMake (a fresh clone works after ``pip install -e .``); see ``pyharness.paths``
-for the directories and their environment overrides. Files that exist are used as they are,
-never rebuilt (concurrent test processes share them): rebuild after changing the C code.
+An installed package (``pip install .``, a wheel) carries the files of both real types in
+``pyharness/_native/``. In a checkout (or ``pip install -e .``) they come from the CMake build
+``<repo>/build``, and if they are missing the first ``load`` configures and builds them with
+CMake; see ``pyharness.paths`` for the directories and ``AUVMPC_BUILD_DIR``. Files that exist
+are used as they are, never rebuilt (concurrent test processes share them): after changing the
+C code, rebuild with ``cmake --build build`` (or ``bash scripts/test.sh``).
 """
 
 from __future__ import annotations
@@ -228,8 +230,7 @@ def _find_library(directory: Path, real: str) -> Path | None:
     return None
 
 
-def _artifacts(build: Path, real: str) -> tuple[Path | None, Path]:
-    directory = build / "pyharness"
+def _artifacts(directory: Path, real: str) -> tuple[Path | None, Path]:
     return _find_library(directory, real), directory / f"auvmpc_cdef_{real}.h"
 
 
@@ -243,34 +244,38 @@ def _run(command: list[str]) -> None:
     subprocess.run(command, check=True, stdout=sink)
 
 
-def build_libraries(build: Path) -> None:
-    """Configures @p build from the checkout and builds the harness libraries of both real
-    types (only their targets, so this is quick and touches nothing else)."""
+def build_libraries(directory: Path) -> None:
+    """Configures the build directory of @p directory (``<build>/pyharness``) from the
+    checkout and builds the harness libraries of both real types (only their targets, so this
+    is quick and touches nothing else)."""
+    build = paths.build_dir()
     source = paths.source_dir()
     cmake = shutil.which("cmake")
-    if source is None or cmake is None:
+    if build is None or source is None or cmake is None or directory != build / "pyharness":
+        why = ("cmake not found" if cmake is None else
+               "the package is neither installed with its libraries nor in a checkout")
         raise FileNotFoundError(
-            f"no auvmpc harness libraries in {build / 'pyharness'} and no way to build them "
-            f"({'cmake not found' if cmake is None else 'package is not in a checkout'}); "
-            f"build the project with CMake and set {paths.BUILD_DIR_ENV} to its build dir")
-    _run([cmake, "-S", str(source), "-B", str(build)])
+            f"no auvmpc harness libraries in {directory} and no way to build them ({why}); "
+            f"reinstall the package (pip install .), or build the project with CMake and set "
+            f"{paths.BUILD_DIR_ENV} to its build dir")
+    _run([cmake, "-S", str(source), "-B", str(build), "-DCMAKE_BUILD_TYPE=Release"])
     targets = [arg for real in REAL_TYPES for arg in ("--target", f"auvmpc_py_{real}")]
     _run([cmake, "--build", str(build), *targets])
 
 
-def _ensure_built(build: Path, real: str) -> tuple[Path, Path]:
-    library, cdef = _artifacts(build, real)
+def _ensure_built(directory: Path, real: str) -> tuple[Path, Path]:
+    library, cdef = _artifacts(directory, real)
     if library is None or not cdef.is_file():
-        build_libraries(build)
-        library, cdef = _artifacts(build, real)
+        build_libraries(directory)
+        library, cdef = _artifacts(directory, real)
     if library is None or not cdef.is_file():
-        raise FileNotFoundError(f"build of {build} produced no auvmpc_py_{real} library")
+        raise FileNotFoundError(f"{directory} holds no auvmpc_py_{real} library")
     return library, cdef
 
 
 @lru_cache(maxsize=None)
-def _load(real: str, build: Path) -> Native:
-    library, cdef = _ensure_built(build, real)
+def _load(real: str, directory: Path) -> Native:
+    library, cdef = _ensure_built(directory, real)
     ffi = cffi.FFI()
     ffi.cdef(cdef.read_text())
     lib = ffi.dlopen(str(library), ffi.RTLD_NOW | ffi.RTLD_LOCAL)
@@ -278,7 +283,8 @@ def _load(real: str, build: Path) -> Native:
 
 
 def load(real: str = "double") -> Native:
-    """The library of real type @p real ("double" or "float"), loaded once per build dir."""
+    """The library of real type @p real ("double" or "float"), loaded once per directory
+    (``pyharness.paths.native_dir()``)."""
     if real not in REAL_TYPES:
         raise ValueError(f"real type must be one of {REAL_TYPES}, not {real!r}")
-    return _load(real, paths.build_dir())
+    return _load(real, paths.native_dir())

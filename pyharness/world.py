@@ -116,6 +116,8 @@ def coefficient_names(source: ModelSource) -> list[str]:
     from pyharness.mission import model_file
     if isinstance(source, str):
         path = model_file(source)
+        if path is None:
+            raise params.ParameterError(f"no parameter file {source!r}")
         document = params.read_document(path)
     else:
         document = params.read_document(source)

@@ -149,15 +149,19 @@ def test_parameters_from_a_dict_and_from_a_file(lib: Native, tmp_path: Path) -> 
         assert float(Model(lib, source).ptr.p.m) == 600.0
 
 
-def test_data_dir_can_be_overridden(lib: Native, tmp_path: Path,
-                                    monkeypatch: pytest.MonkeyPatch) -> None:
-    shutil.copy(paths.default_params_file(), tmp_path / paths.DEFAULT_PARAMS_FILE)
+def test_data_dir_adds_vehicles_and_keeps_the_shipped_ones(lib: Native, tmp_path: Path,
+                                                           monkeypatch: pytest.MonkeyPatch) -> None:
+    # A file of the shipped name in $AUVMPC_DATA_DIR takes its place ...
+    document = read_document()
+    document["m"] = 600.0
+    (tmp_path / paths.DEFAULT_PARAMS_FILE).write_text(json.dumps(document))
     monkeypatch.setenv(paths.DATA_DIR_ENV, str(tmp_path))
     assert paths.default_params_file() == tmp_path / paths.DEFAULT_PARAMS_FILE
-    Model(lib)
+    assert float(Model(lib).ptr.p.m) == 600.0
+    # ... and a directory without it (or that does not exist) leaves the shipped data usable.
     monkeypatch.setenv(paths.DATA_DIR_ENV, str(tmp_path / "nowhere"))
-    with pytest.raises(ParameterError, match=paths.DATA_DIR_ENV):
-        Model(lib)
+    assert paths.default_params_file() == paths.shipped_data_dir() / paths.DEFAULT_PARAMS_FILE
+    assert float(Model(lib).ptr.p.m) == read_document(paths.default_params_file())["m"]
 
 
 def _edited(edit: dict) -> dict:
