@@ -1,13 +1,20 @@
-"""Command line of the harness: ``python -m pyharness <command> [options]``.
+"""Command line of the harness: ``pyharness <command> [options]`` (the console script) or
+``python -m pyharness <command> [options]``, the same program.
 
 Each command is a module with ``HELP`` (one line), ``add_arguments(parser)`` and
-``run(args) -> int``; adding a command means adding its module to COMMANDS, nothing else.
+``run(args) -> int``, whose docstring (with its examples) is the command's ``--help``; adding a
+command means adding its module to COMMANDS, nothing else.
+
+Exit status, every command: 0 done; 1 not done (a mission flown but not completed, a run that
+failed in the library, the C libraries missing or failing to build); 2 bad input (command
+line, mission, campaign or parameter file), with one message "FILE: FIELD: RULE" on stderr.
 """
 
 from __future__ import annotations
 
 import argparse
 import importlib
+import os
 import subprocess
 import sys
 from collections.abc import Sequence
@@ -21,16 +28,44 @@ COMMANDS: dict[str, str] = {
 }
 """Command name -> module implementing it (imported when the parser is built)."""
 
+EXIT_DONE = 0
+EXIT_NOT_DONE = 1
+EXIT_BAD_INPUT = 2
+
+EXIT_CODES = """exit status:
+  0  done
+  1  not done: a mission flown but not completed, a run failed in the library, or the
+     C libraries are missing or failed to build
+  2  bad input: command line, mission, campaign or parameter file ("FILE: FIELD: RULE")"""
+
+
+def _prog() -> str:
+    return "python -m pyharness" if os.path.basename(sys.argv[0]) == "__main__.py" \
+        else "pyharness"
+
 
 def build_parser() -> argparse.ArgumentParser:
     """The top-level parser with one sub-parser per command."""
+    from pyharness import __version__
     parser = argparse.ArgumentParser(
-        prog="python -m pyharness",
-        description="Harness of the auvmpc C library (NMPC autopilot for an AUV).")
+        prog=_prog(),
+        description="Harness of the auvmpc C library (NMPC autopilot for an AUV): fly "
+        "missions and campaigns, inspect a vehicle model.",
+        epilog="examples:\n"
+        "  pyharness mission data/c_auv4_table2.json --guidance both --preset both "
+        "--out out/table2\n"
+        "  pyharness campaign data/campaigns/m1_model_mismatch.json --draws 20\n"
+        "  pyharness model-demo --params my_vehicle.json\n"
+        "(`python -m pyharness` is the same program; COMMAND --help for each command)\n\n"
+        + EXIT_CODES,
+        formatter_class=argparse.RawDescriptionHelpFormatter)
+    parser.add_argument("--version", action="version",
+                        version=f"%(prog)s {__version__} (auvmpc harness)")
     commands = parser.add_subparsers(dest="command", metavar="command", required=True)
     for name, module_name in COMMANDS.items():
         module = importlib.import_module(module_name)
         sub = commands.add_parser(name, help=module.HELP, description=module.__doc__,
+                                  epilog=EXIT_CODES,
                                   formatter_class=argparse.RawDescriptionHelpFormatter)
         module.add_arguments(sub)
         sub.set_defaults(run=module.run)
@@ -38,14 +73,18 @@ def build_parser() -> argparse.ArgumentParser:
 
 
 def main(argv: Sequence[str] | None = None) -> int:
-    """Parses @p argv and runs the chosen command; returns the exit status. A missing build or
-    data file, a failed first build and a malformed parameter file end in a one-line message."""
+    """Parses @p argv and runs the chosen command; returns the exit status (EXIT_CODES). A
+    malformed parameter file (2), a missing library or a failed first build (1) end in a
+    one-line message."""
     args = build_parser().parse_args(argv)
     try:
         return int(args.run(args))
-    except (FileNotFoundError, ParameterError, subprocess.CalledProcessError) as error:
+    except ParameterError as error:
         print(f"error: {error}", file=sys.stderr)
-        return 1
+        return EXIT_BAD_INPUT
+    except (FileNotFoundError, subprocess.CalledProcessError) as error:
+        print(f"error: {error}", file=sys.stderr)
+        return EXIT_NOT_DONE
 
 
 if __name__ == "__main__":

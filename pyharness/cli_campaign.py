@@ -8,6 +8,11 @@ report.txt and the plots (lag_max_distribution.png, lag_vs_<field>.png, worst_tr
 A draw depends on (seed, draw) only, so the results are the same locally and on a cluster,
 whatever the number of workers or the order the runs finish in.
 
+FILE is a path or the name of a shipped campaign (data/campaigns/m1_model_mismatch.json and
+m1_model_mismatch find it from any directory). Exit status 0 when every run was flown (runs
+that did not complete the mission are results: the summary counts them), 1 when a run failed in
+the library, 2 for a bad campaign or mission.
+
 Examples:
   python -m pyharness campaign data/campaigns/m1_model_mismatch.json --out out/m1
   python -m pyharness campaign data/campaigns/r1_realistic.json --draws 20 --resume
@@ -30,6 +35,7 @@ EXIT_RUN_FAILED = 1
 
 
 def add_arguments(parser: argparse.ArgumentParser) -> None:
+    """Options of the campaign command."""
     parser.add_argument("campaign", metavar="FILE", help="campaign file (JSON), e.g. "
                         "data/campaigns/m1_model_mismatch.json")
     parser.add_argument("--out", metavar="DIR", type=Path, default=None,

@@ -5,7 +5,12 @@ in C, one auvmpc_sim_run per run; a run stops at the step that completes the mis
 per combination of --guidance x --preset x --real. The file is validated completely, and every
 run prepared and checked by the library, before the first run starts: a mission that breaks a
 rule exits with status 2 and one message "FILE: FIELD: RULE" on stderr (no traceback); a failure
-of the library during a run exits with status 1.
+of the library during a run, or a run that did not complete the mission (reach the last
+waypoint within the duration), exits with status 1 (after writing every output); else 0.
+
+FILE is a path, or the name of a shipped mission: data/c_auv4_table2.json, c_auv4_table2.json
+and c_auv4_table2 find the shipped Table 2 mission from any directory when no such file is
+there.
 
 Printed: the arrival table (scheduled time, then actual time and lag of each run side by side;
 wp 1 is the start, as in Table 2 of the paper) and per run the lag max/rms, cross-track rms/max,
@@ -27,9 +32,11 @@ Outputs:
                result_<guidance>_<preset>_<real>.json per run (a single result object each),
                samples.csv and the figures.
 
-Example (the README's main job):
+Examples:
   python -m pyharness mission data/c_auv4_table2.json --guidance both --preset both \\
-      --out out/table2
+      --out out/table2                                 # the README's main job
+  pyharness mission c_auv4_table2 --real float --json result.json
+  pyharness mission my_mission.json --plots figures/
 """
 
 from __future__ import annotations
@@ -51,6 +58,7 @@ HELP = "fly a mission file (e.g. Table 2) and report arrival times, plots, resul
 
 EXIT_BAD_MISSION = 2
 EXIT_RUN_FAILED = 1
+EXIT_NOT_COMPLETED = 1
 
 
 def add_arguments(parser: argparse.ArgumentParser) -> None:
@@ -183,4 +191,9 @@ def run(args: argparse.Namespace) -> int:
               f"{len(written)} figures", file=sys.stderr)
     elif written:
         print(f"wrote {len(written)} figures into {args.plots}", file=sys.stderr)
+    incomplete = [f"{r['guidance']} {r['preset']} {r['real']}" for r in results
+                  if not r["completed"]]
+    if incomplete:
+        print(f"error: mission not completed by: {', '.join(incomplete)}", file=sys.stderr)
+        return EXIT_NOT_COMPLETED
     return 0

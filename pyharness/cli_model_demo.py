@@ -1,21 +1,35 @@
-"""Prints what the vehicle model does, measured by simulating the C library: steady speed
+"""Prints what a vehicle model does, measured by simulating the C library: steady speed
 against thrust, the thrust that holds the cruise speed, and the steady turning circle with
 the rudders at +-delta (delta2 = +delta, delta4 = -delta for a starboard turn) at cruise
 thrust; also the surge time constant and the sway-yaw eigenvalues at cruise speed.
 Compare with data/PARAMETERS.md. Every real type is run through its own library build.
+
+The vehicle is the shipped C-AUV#4 surrogate, or any parameter file given with --params (a
+path, or the name of a file in $AUVMPC_DATA_DIR or the shipped data). Unless given, the
+numbers of the demo come from that vehicle itself: the thrusts of the table are 1/5 .. 5/5 of
+its largest thrust (F_T bound), the cruise speed is its steady speed at half of that thrust
+(rounded to 0.1 m/s), and the rudder angle is the smaller of its two rudders' largest angles.
+For the C-AUV#4 that is 50 .. 249.8 N, 1.8 m/s and 15 deg.
+
+Examples:
+  python -m pyharness model-demo
+  python -m pyharness model-demo --params my_vehicle.json --real double
+  python -m pyharness model-demo --thrusts 80 160 --cruise-speed 1.5 --rudder-deg 10
 """
 
 from __future__ import annotations
 
 import argparse
 import math
+from dataclasses import dataclass
+from pathlib import Path
 
 from pyharness import maneuvers
 from pyharness.model import Model
 from pyharness.native import REAL_TYPES, load
 
-HELP = "speed, turning circle and time constants of the vehicle model"
-DEFAULT_THRUSTS = (50.0, 100.0, 150.0, 200.0, 249.8)
+HELP = "speed, turning circle and time constants of a vehicle model"
+THRUST_STEPS = 5
 
 
 def add_arguments(parser: argparse.ArgumentParser) -> None:
@@ -23,15 +37,48 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("--real", choices=(*REAL_TYPES, "both"), default="both",
                         help="real type of the library to run (default: both)")
     parser.add_argument("--params", metavar="JSON", default=None,
-                        help="vehicle parameter file (default: data/c_auv4_surrogate.json)")
-    parser.add_argument("--thrusts", metavar="N", type=float, nargs="+",
-                        default=list(DEFAULT_THRUSTS), help="thrusts of the speed table, N")
-    parser.add_argument("--cruise-speed", metavar="M_S", type=float, default=1.8,
-                        help="cruise speed, m/s (default: 1.8)")
-    parser.add_argument("--rudder-deg", metavar="DEG", type=float, default=15.0,
-                        help="rudder angle of the turning circle, deg (default: 15)")
+                        help="vehicle parameter file: a path or a data-file name "
+                        "(default: data/c_auv4_surrogate.json)")
+    parser.add_argument("--thrusts", metavar="N", type=float, nargs="+", default=None,
+                        help="thrusts of the speed table, N (default: 1/5 .. 5/5 of the "
+                        "vehicle's largest thrust)")
+    parser.add_argument("--cruise-speed", metavar="M_S", type=float, default=None,
+                        help="cruise speed, m/s (default: the vehicle's steady speed at half "
+                        "its largest thrust, to 0.1 m/s)")
+    parser.add_argument("--rudder-deg", metavar="DEG", type=float, default=None,
+                        help="rudder angle of the turning circle, deg (default: the vehicle's "
+                        "largest rudder angle)")
     parser.add_argument("--dt", metavar="S", type=float, default=0.05,
                         help="RK4 step of the simulations, s (default: 0.05)")
+
+
+@dataclass(frozen=True)
+class DemoSettings:
+    """The numbers a demo uses: given on the command line or derived from the vehicle."""
+
+    thrusts: list[float]
+    cruise_speed: float
+    rudder_deg: float
+
+
+def settings_for(model: Model, args: argparse.Namespace) -> DemoSettings:
+    """The demo's thrusts, cruise speed and rudder angle: those of @p args where given, else
+    derived from the vehicle's bounds and steady speeds (see the module doc)."""
+    lower, upper = model.input_bounds
+    thrust_max = float(upper[0])
+    thrusts = args.thrusts
+    if thrusts is None:
+        thrusts = [round(thrust_max * k / THRUST_STEPS, 2) for k in range(1, THRUST_STEPS + 1)]
+        thrusts = [t for t in thrusts if t >= float(lower[0])] or [thrust_max]
+    cruise = args.cruise_speed
+    if cruise is None:
+        cruise = round(model.steady_surge_speed(0.5 * thrust_max), 1)
+    rudder = args.rudder_deg
+    if rudder is None:
+        largest = min(max(abs(float(lower[i])), abs(float(upper[i]))) for i in (1, 2))
+        rudder = round(math.degrees(largest), 2)
+    return DemoSettings(thrusts=list(thrusts), cruise_speed=float(cruise),
+                        rudder_deg=float(rudder))
 
 
 def _speed_table(model: Model, thrusts: list[float], dt: float) -> list[str]:
@@ -54,14 +101,15 @@ def _turns(model: Model, rudder_deg: float, thrust: float, dt: float) -> list[st
 
 def report(model: Model, args: argparse.Namespace) -> list[str]:
     """The demo's lines for one model."""
-    cruise = args.cruise_speed
+    demo = settings_for(model, args)
+    cruise = demo.cruise_speed
     thrust = model.thrust_for_surge_speed(cruise)
     eigenvalues = maneuvers.sway_yaw_eigenvalues(model, cruise)
     return [
-        *_speed_table(model, args.thrusts, args.dt),
+        *_speed_table(model, demo.thrusts, args.dt),
         f"thrust for {cruise:g} m/s: {thrust:.2f} N",
-        f"turning circle at +-{args.rudder_deg:g} deg rudders and {thrust:.2f} N:",
-        *_turns(model, args.rudder_deg, thrust, args.dt),
+        f"turning circle at +-{demo.rudder_deg:g} deg rudders and {thrust:.2f} N:",
+        *_turns(model, demo.rudder_deg, thrust, args.dt),
         f"surge time constant at {cruise:g} m/s: "
         f"{maneuvers.surge_time_constant(model, cruise):.3f} s",
         f"sway-yaw eigenvalues at {cruise:g} m/s: "
@@ -71,6 +119,9 @@ def report(model: Model, args: argparse.Namespace) -> list[str]:
 
 def run(args: argparse.Namespace) -> int:
     """Prints the report for each requested real type."""
+    from pyharness.mission import model_file
+    if args.params is not None and not Path(args.params).is_file():
+        args.params = model_file(str(args.params)) or args.params  # a data-file name
     reals = REAL_TYPES if args.real == "both" else (args.real,)
     for real in reals:
         native = load(real)
