@@ -6,8 +6,9 @@ Compare with data/PARAMETERS.md. Every real type is run through its own library 
 
 The vehicle is the shipped C-AUV#4 surrogate, or any parameter file given with --params (a
 path, or the name of a file in $AUVMPC_DATA_DIR or the shipped data). Unless given, the
-numbers of the demo come from that vehicle itself: the thrusts of the table are 1/5 .. 5/5 of
-its largest thrust (F_T bound), the cruise speed is its steady speed at half of that thrust
+numbers of the demo come from that vehicle itself: the thrusts of the table are 1 .. 4 steps
+of a fifth of its largest thrust (F_T bound; the step to two significant digits) and that
+largest thrust, the cruise speed is its steady speed at half of that thrust
 (rounded to 0.1 m/s), and the rudder angle is the smaller of its two rudders' largest angles.
 For the C-AUV#4 that is 50 .. 249.8 N, 1.8 m/s and 15 deg.
 
@@ -40,8 +41,8 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
                         help="vehicle parameter file: a path or a data-file name "
                         "(default: data/c_auv4_surrogate.json)")
     parser.add_argument("--thrusts", metavar="N", type=float, nargs="+", default=None,
-                        help="thrusts of the speed table, N (default: 1/5 .. 5/5 of the "
-                        "vehicle's largest thrust)")
+                        help="thrusts of the speed table, N (default: fifths of the vehicle's "
+                        "largest thrust)")
     parser.add_argument("--cruise-speed", metavar="M_S", type=float, default=None,
                         help="cruise speed, m/s (default: the vehicle's steady speed at half "
                         "its largest thrust, to 0.1 m/s)")
@@ -68,8 +69,9 @@ def settings_for(model: Model, args: argparse.Namespace) -> DemoSettings:
     thrust_max = float(upper[0])
     thrusts = args.thrusts
     if thrusts is None:
-        thrusts = [round(thrust_max * k / THRUST_STEPS, 2) for k in range(1, THRUST_STEPS + 1)]
-        thrusts = [t for t in thrusts if t >= float(lower[0])] or [thrust_max]
+        step = float(f"{thrust_max / THRUST_STEPS:.2g}")  # two significant digits
+        thrusts = [step * k for k in range(1, THRUST_STEPS) if step * k < thrust_max]
+        thrusts = [t for t in [*thrusts, thrust_max] if t >= float(lower[0])]
     cruise = args.cruise_speed
     if cruise is None:
         cruise = round(model.steady_surge_speed(0.5 * thrust_max), 1)
