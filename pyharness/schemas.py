@@ -1,0 +1,507 @@
+"""JSON Schemas (draft 2020-12) of the file formats, generated from the harness's own rules.
+
+The schemas are made here, from the same field lists, choices and limits the checkers use
+(``pyharness.mission``, ``pyharness.world``, ``pyharness.campaign``, the C macros of
+``pyharness.constants``), so that they cannot drift from the validation: the files in
+``docs/schemas/`` (shipped inside the package as ``pyharness/schemas/``) are this module's
+output, and ``tests/python/test_schemas.py`` checks that they still are, and that the schemas
+and the harness give the same verdict on every valid and invalid example the tests hold.
+
+=========================== ======================================================
+``mission.schema.json``     a mission file (docs/MISSION_FORMAT.md), world fields included
+``world.schema.json``       the world fields (docs/WORLD_AND_CAMPAIGN.md): plant, actuators,
+                            sensors, navigation
+``vehicle.schema.json``     a vehicle parameter file (data/c_auv4_surrogate.json), also an
+                            inline ``model``
+``result.schema.json``      a result file (one run), and a list of them
+``campaign.schema.json``    a campaign file
+=========================== ======================================================
+
+What a JSON Schema cannot say, and only the harness checks (:data:`HARNESS_ONLY`): waypoint
+times strictly increasing and waypoints farther apart than the acceptance radius; a key given
+twice; NaN and infinities (not JSON, but Python's parser reads them); an integer written as
+``3.0``; that a named model or mission file exists; the sizes of a library built with other
+than the default ``AUVMPC_*_MAX``; ``uniform`` bounds in order; a campaign's missions with
+distinct names; and, until the navigation filter exists, that raw sensors and
+``navigation.filter: "builtin"`` (valid in the format) cannot be flown yet.
+
+Regenerate after changing a rule: ``python -m pyharness.schemas docs/schemas``.
+"""
+
+from __future__ import annotations
+
+import json
+import sys
+from pathlib import Path
+from typing import Any
+
+from pyharness import campaign, constants, mission, world
+
+DRAFT = "https://json-schema.org/draft/2020-12/schema"
+BASE_ID = "https://auvmpc.example/schemas/"
+"""Where the schemas say they live ($id). A name, not a download address: validators resolve
+the references between the files by it (load them all, see :func:`registry`)."""
+NAMES = ("mission", "world", "vehicle", "result", "campaign")
+
+HARNESS_ONLY: dict[str, str] = {
+    "times must be strictly increasing": "waypoint times in order",
+    "consecutive waypoints must be farther apart": "waypoints apart by the radius",
+    "field given twice": "a key given twice",
+    "must be a finite": "NaN and infinities",
+    "must be an integer, not a number": "an integer written as a float (3.0)",
+    "unknown model": "the named model file exists",
+    "fit the library (AUVMPC_WAYPOINTS_MAX)": "a build's own waypoint count",
+    "(AUVMPC_N_MAX)": "a build's own horizon size",
+    "(AUVMPC_KMAX_MAX)": "a build's own GMRES size",
+    "lo must be <= hi": "uniform bounds in order",
+    "two missions have the same name": "distinct mission names",
+    "no mission file": "the mission file exists",
+    "is not a mission file": "the mission file is one",
+    "cannot read": "the mission file is readable",
+    "the navigation filter does not exist yet": "raw sensors and the builtin filter, for now",
+    "bad parameters": "the plant's parameter file is valid",
+}
+"""Harness rules (a part of their message) that no schema expresses, and what they check."""
+
+
+def file_name(name: str) -> str:
+    return f"{name}.schema.json"
+
+
+def schema_id(name: str) -> str:
+    return BASE_ID + file_name(name)
+
+
+# ---- building blocks ------------------------------------------------------------------------------
+def _number(description: str, **rules: Any) -> dict[str, Any]:
+    return {"type": "number", "description": description, **rules}
+
+
+def _positive(description: str, **rules: Any) -> dict[str, Any]:
+    return _number(description, exclusiveMinimum=0, **rules)
+
+
+def _non_negative(description: str, **rules: Any) -> dict[str, Any]:
+    return _number(description, minimum=0, **rules)
+
+
+def _integer(description: str, lo: int, hi: int) -> dict[str, Any]:
+    return {"type": "integer", "description": description, "minimum": lo, "maximum": hi}
+
+
+def _enum(description: str, choices: Any) -> dict[str, Any]:
+    return {"type": "string", "description": description, "enum": list(choices)}
+
+
+def _vector(description: str, size: int, item: dict[str, Any]) -> dict[str, Any]:
+    return {"type": "array", "description": description, "items": item, "minItems": size,
+            "maxItems": size}
+
+
+def _object(description: str, properties: dict[str, Any], order: Any,
+            required: Any = (), **extra: Any) -> dict[str, Any]:
+    """An object with exactly the fields @p order (the checker's own list), all described."""
+    missing = [key for key in order if key not in properties]
+    unknown = [key for key in properties if key not in order]
+    if missing or unknown:
+        raise AssertionError(f"schema and checker disagree on fields: {missing} {unknown}")
+    out: dict[str, Any] = {"type": "object", "description": description,
+                           "properties": {key: properties[key] for key in order},
+                           "additionalProperties": False}
+    if required:
+        out["required"] = list(required)
+    out.update(extra)
+    return out
+
+
+def _head(name: str, title: str, description: str) -> dict[str, Any]:
+    return {"$schema": DRAFT, "$id": schema_id(name), "title": title,
+            "description": description}
+
+
+def _limits() -> dict[str, float]:
+    c = constants.load("double")
+    return {"waypoints_max": c.integer("AUVMPC_WAYPOINTS_MAX"),
+            "n_max": c.integer("AUVMPC_N_MAX"), "kmax_max": c.integer("AUVMPC_KMAX_MAX"),
+            "radius": c.real("AUVMPC_GUIDANCE_ACCEPTANCE_RADIUS_DEFAULT"),
+            "span_max": c.real("AUVMPC_SCHEDULE_SPAN_MAX"),
+            "speed_max": c.real("AUVMPC_SCHEDULE_SPEED_MAX")}
+
+
+def _coefficients() -> tuple[list[str], list[str]]:
+    """(coefficients, bounded inputs) of auvmpc_model_params, read from the C struct."""
+    from pyharness import native, params
+    return params._field_names(native.load("double"))
+
+
+def _clean(value: float) -> Any:
+    return int(value) if float(value).is_integer() else value
+
+
+# ---- the schemas ----------------------------------------------------------------------------------
+def current_schema(partial: bool = False) -> dict[str, Any]:
+    props = {"speed": _non_negative("m/s, speed of the irrotational constant current"),
+             "direction_deg": _number("deg, direction the water flows toward, NED, from north "
+                                      "clockwise")}
+    return _object("Ocean current (default: none)" + (", any of its fields" if partial else ""),
+                   props, mission.CURRENT_FIELDS, () if partial else mission.CURRENT_FIELDS)
+
+
+def initial_state_schema() -> dict[str, Any]:
+    props = {"x": _number("m, north"), "y": _number("m, east"),
+             "psi_deg": _number("deg, heading"), "u": _number("m/s, surge speed"),
+             "v": _number("m/s, sway speed"), "r": _number("rad/s, yaw rate")}
+    return _object("Initial state; a missing component takes the default: at the first "
+                   "waypoint, heading to the second, at rest", props,
+                   mission.INITIAL_STATE_FIELDS)
+
+
+def mission_schema() -> dict[str, Any]:
+    lim = _limits()
+    weights = {
+        "terminal": _vector("terminal weights S_f on [u - u_d, v, psi - psi_d], >= 0", 3,
+                            _non_negative("weight")),
+        "stage": _vector("stage weights Q on [u - u_d, v, psi - psi_d], >= 0", 3,
+                         _non_negative("weight")),
+        "thrust": _non_negative("R_FT, weight on (F_T - F_Tn)^2, 1/N^2"),
+        "rudder": _vector("R on [delta2, delta4], 1/rad^2, >= 0", 2, _non_negative("weight")),
+        "dummy": _vector("dummy-input penalties r, > 0", 3, _positive("penalty")),
+    }
+    controller = {
+        "preset": _enum("controller preset: this project's tuning or the paper's scheme",
+                        mission.PRESETS),
+        "guidance": _enum("guidance law: line of sight or pure pursuit", mission.GUIDANCE_LAWS),
+        "lookahead": _positive("m, LOS lookahead Delta (guidance.lookahead)"),
+        "horizon": _positive("s, prediction horizon T_f (solver.horizon)"),
+        "horizon_steps": _integer(f"N, horizon steps (solver.horizon_steps), at most "
+                                  f"AUVMPC_N_MAX ({lim['n_max']} in a default build)",
+                                  1, int(lim["n_max"])),
+        "kmax": _integer(f"GMRES iterations per update (solver.kmax), at most AUVMPC_KMAX_MAX "
+                         f"({lim['kmax_max']} in a default build)", 1, int(lim["kmax_max"])),
+        "weights": _object("NMPC weights (solver.weights), in raw units; any of them",
+                           weights, tuple(mission.WEIGHT_SIZES)),
+        "schedule_period": _positive("s between scheduler plans (schedule.period)",
+                                     maximum=_clean(lim["span_max"])),
+        "min_surge_speed": _non_negative("m/s, floor on u_d (schedule.min_surge_speed)",
+                                         maximum=_clean(lim["speed_max"])),
+        "schedule_distance": _enum("distance the scheduler plans with: along the path or "
+                                   "straight to the waypoint", mission.SCHEDULE_DISTANCES),
+        "replan_at_switch": {"type": "boolean",
+                             "description": "plan at each waypoint switch"},
+        "use_current": {"type": "boolean",
+                        "description": "add the estimated current to the scheduler's plans"},
+    }
+    waypoint = _object("A waypoint and its scheduled arrival time",
+                       {"x": _number("m, north (NED)"), "y": _number("m, east (NED)"),
+                        "t": _number("s, scheduled arrival time; the first waypoint's is the "
+                                     "start time; strictly increasing")},
+                       mission.WAYPOINT_FIELDS, mission.WAYPOINT_FIELDS)
+    world_ref = {key: {"$ref": f"{file_name('world')}#/$defs/{key}"}
+                 for key in world.WORLD_FIELDS}
+    props = {
+        "name": {"type": "string", "description": "identifier, used in reports",
+                 "pattern": "\\S"},
+        "description": {"type": "string", "description": "free text"},
+        "acceptance_radius": _positive(f"m, switch to the next waypoint inside this distance "
+                                       f"(default {_clean(lim['radius'])})"),
+        "current": current_schema(),
+        "initial_state": initial_state_schema(),
+        "waypoints": {"type": "array", "description": f"the waypoints, at least 2, at most "
+                      f"AUVMPC_WAYPOINTS_MAX ({lim['waypoints_max']} in a default build); "
+                      "times strictly increasing, consecutive waypoints farther apart than the "
+                      "acceptance radius", "items": waypoint, "minItems": 2,
+                      "maxItems": int(lim["waypoints_max"])},
+        "duration": _positive("s simulated from the first waypoint's time (default: the last "
+                              f"scheduled time plus {_clean(mission.DURATION_MARGIN)} s)"),
+        "model": model_schema("the controller's vehicle"),
+        "controller": _object("overrides of controller settings; unknown keys are an error",
+                              controller, mission.CONTROLLER_FIELDS),
+        **world_ref,
+    }
+    out = _head("mission", "auvmpc mission file",
+                "A mission for the auvmpc autopilot (docs/MISSION_FORMAT.md): waypoints with "
+                "arrival times, current, vehicle, controller overrides and the simulated world "
+                "(docs/WORLD_AND_CAMPAIGN.md).")
+    out.update(_object(out["description"], props, mission.TOP_LEVEL_FIELDS,
+                       mission.TOP_LEVEL_REQUIRED))
+    return out
+
+
+def model_schema(what: str) -> dict[str, Any]:
+    return {"description": f"{what}: the name of a parameter file shipped with the project "
+            "or in $AUVMPC_DATA_DIR (c_auv4_surrogate), the path of a parameter file relative "
+            "to this file, or an inline parameter object (vehicle.schema.json)",
+            "anyOf": [{"type": "string", "minLength": 1},
+                      {"$ref": file_name("vehicle")}]}
+
+
+def world_schema() -> dict[str, Any]:
+    coefficients, _ = _coefficients()
+    plant = _object("The vehicle simulated, when it differs from the controller's model", {
+        "model": model_schema("the plant's vehicle (default: the controller's model)"),
+        "scale": {"type": "object", "description": "factor (> 0) by coefficient name, applied "
+                  "to the plant only", "propertyNames": {"enum": coefficients},
+                  "additionalProperties": _positive("factor")},
+        "thrust_gain": _positive("thrust the plant receives per newton commanded",
+                                 maximum=_clean(world.THRUST_GAIN_MAX)),
+    }, world.PLANT_FIELDS)
+    tau = _non_negative("s, first-order lag; 0: none", maximum=_clean(world.TAU_MAX))
+    actuators = _object("Actuator dynamics (default: ideal)", {
+        "rudder_rate_deg_s": {"description": "deg/s, rate limit of each rudder; absent or "
+                              "null: none", "anyOf": [
+                                  {"type": "number", "minimum": world.RUDDER_RATE_MIN},
+                                  {"type": "null"}]},
+        "rudder_tau_s": {**tau, "description": "s, first-order lag of each rudder; 0: none"},
+        "thrust_tau_s": {**tau, "description": "s, first-order lag of the thrust; 0: none"},
+    }, world.ACTUATOR_FIELDS)
+    sigma = "sigma >= 0"
+    raw = {
+        "position_fix": _object("raw position fixes (USBL/GNSS-like)", {
+            "sigma_m": _non_negative(f"m per axis, {sigma}"),
+            "period_s": _positive("s between fixes"),
+            "dropout": _number("probability that a fix is lost", minimum=0, maximum=1)},
+            world.RAW_SENSOR_FIELDS["position_fix"]),
+        "heading": _object("raw compass", {"sigma_deg": _non_negative(f"deg, {sigma}"),
+                                           "bias_deg": _number("deg, constant bias")},
+                           world.RAW_SENSOR_FIELDS["heading"]),
+        "yaw_rate": _object("raw gyro", {"sigma_deg_s": _non_negative(f"deg/s, {sigma}")},
+                            world.RAW_SENSOR_FIELDS["yaw_rate"]),
+        "dvl": _object("raw DVL velocity (bottom and water track)",
+                       {"sigma_m_s": _non_negative(f"m/s per axis, {sigma}")},
+                       world.RAW_SENSOR_FIELDS["dvl"]),
+    }
+    noise = _object("white Gaussian noise on the navigation state the autopilot receives", {
+        "position_m": _non_negative("m, x and y"),
+        "heading_deg": _non_negative("deg, psi"),
+        "velocity_m_s": _non_negative("m/s, u and v over ground (and the DVL water track)"),
+        "yaw_rate_deg_s": _non_negative("deg/s, r")}, world.STATE_NOISE_FIELDS)
+    sensors = _object(
+        "Measurement error: state_noise, or the raw sensors (not both). Raw sensors need "
+        "navigation.filter \"builtin\"; the harness refuses both until the navigation filter "
+        "exists", {
+            "seed": _integer("seed of every random draw of the run", 0, world.SEED_MAX),
+            "state_noise": noise, **raw}, world.SENSOR_FIELDS,
+        **{"not": {"required": ["state_noise"],
+                   "anyOf": [{"required": [key]} for key in world.RAW_SENSOR_FIELDS]}})
+    navigation = _object("Navigation", {
+        "filter": _enum("\"none\": the autopilot receives the (noisy) state; \"builtin\": the "
+                        "raw sensors go through the library's navigation filter (refused by "
+                        "the harness until it exists)", world.FILTERS)},
+        world.NAVIGATION_FIELDS)
+    out = _head("world", "auvmpc simulated world",
+                "The world fields of a mission file (docs/WORLD_AND_CAMPAIGN.md), all "
+                "optional: a mission without them flies the ideal world.")
+    defs = {"plant": plant, "actuators": actuators, "sensors": sensors,
+            "navigation": navigation}
+    out.update({"type": "object", "$defs": defs,
+                "properties": {key: {"$ref": f"#/$defs/{key}"} for key in world.WORLD_FIELDS}})
+    return out
+
+
+def vehicle_schema() -> dict[str, Any]:
+    coefficients, bounded = _coefficients()
+    from pyharness import params
+    pair = {"type": "array", "description": "[lo, hi]", "items": {"type": "number"},
+            "minItems": 2, "maxItems": 2}
+    bound_props: dict[str, Any] = {}
+    for name in bounded:
+        bound_props[name] = {**pair, "description": f"[lo, hi] of {name}, SI units"}
+        bound_props[name + "_deg"] = {**pair, "description": f"[lo, hi] of {name}, degrees"}
+    bounds = {"type": "object", "description": "input bounds; a _deg suffix means degrees",
+              "properties": bound_props, "additionalProperties": False,
+              "allOf": [{"oneOf": [{"required": [n]}, {"required": [n + "_deg"]}]}
+                        for n in bounded]}
+    props: dict[str, Any] = {key: {"description": "informational"}
+                             for key in sorted(params.INFORMATIONAL_KEYS)}
+    props["name"] = {"type": "string", "description": "informational: the vehicle's name"}
+    props["about"] = {"type": "string", "description": "informational: where it comes from"}
+    for name in coefficients:
+        props[name] = _number(f"coefficient {name} of auvmpc_model_params, SI units "
+                              "(data/PARAMETERS.md)")
+    props["bounds"] = bounds
+    out = _head("vehicle", "auvmpc vehicle parameter file",
+                "Every coefficient of auvmpc_model_params and the input bounds "
+                "(data/c_auv4_surrogate.json, data/PARAMETERS.md); ranges are the C "
+                "library's (auvmpc_model_params_validate).")
+    out.update({"type": "object", "properties": props, "additionalProperties": False,
+                "required": [*coefficients, "bounds"]})
+    return out
+
+
+def result_schema() -> dict[str, Any]:
+    nullable = {"type": ["number", "null"]}
+    stat = {"type": "object", "additionalProperties": {"type": ["number", "null"]}}
+    arrival = {"type": "object", "description": "one waypoint after the first",
+               "required": ["wp", "scheduled", "actual", "lag"], "properties": {
+                   "wp": {"type": "integer", "minimum": 2,
+                          "description": "waypoint number (wp 1 is the start)"},
+                   "scheduled": _number("s, scheduled arrival time"),
+                   "actual": {**nullable, "description": "s, time of switching to the next "
+                              "waypoint (the last: of entering its circle); null if never"},
+                   "lag": {**nullable, "description": "s, actual - scheduled; null if never"},
+                   "missed": {"type": "boolean", "description": "passed without entering the "
+                              "acceptance circle"}}}
+    rng = {"type": ["array", "null"], "items": {"type": "number"}, "minItems": 2,
+           "maxItems": 2}
+    props = {
+        "mission": {"type": "string", "description": "the mission's name"},
+        "guidance": _enum("guidance law flown", mission.GUIDANCE_LAWS),
+        "preset": _enum("controller preset flown", mission.PRESETS),
+        "real": _enum("real type of the library", ("double", "float")),
+        "completed": {"type": "boolean",
+                      "description": "the last waypoint was reached within duration"},
+        "arrivals": {"type": "array", "description": "one entry per waypoint after the first",
+                     "items": arrival},
+        "lag": {**stat, "description": "s, over the reached waypoints: max_abs, rms, ...",
+                "required": ["max_abs", "rms"]},
+        "cross_track": {**stat, "description": "m, distance from the active leg: rms, max",
+                        "required": ["rms", "max"]},
+        "inputs": {"type": "object", "description": "range of the commanded inputs",
+                   "required": ["within_bounds", "F_T", "delta2_deg", "delta4_deg"],
+                   "properties": {
+                       "within_bounds": {"type": "boolean",
+                                         "description": "every command inside the bounds"},
+                       "F_T": {**rng, "description": "N, [min, max] commanded"},
+                       "delta2_deg": {**rng, "description": "deg, [min, max] commanded"},
+                       "delta4_deg": {**rng, "description": "deg, [min, max] commanded"}}},
+        "solver": {"type": "object", "description": "the NMPC's updates",
+                   "required": ["updates", "time_us", "residual", "status"], "properties": {
+                       "updates": {"type": "integer", "minimum": 0,
+                                   "description": "number of updates"},
+                       "time_us": {**stat, "description": "us, wall time of an update in the "
+                                   "host process: median, p99, max"},
+                       "residual": {"type": "object", "description": "optimality residual "
+                                    "norm after each update: median, max"},
+                       "status": {"type": "object", "description": "updates by status name",
+                                  "additionalProperties": {"type": "integer", "minimum": 0}}}},
+        "schedule": {"type": "object", "description": "arrival-time scheduler",
+                     "required": ["updates", "infeasible"], "properties": {
+                         "updates": {"type": "integer", "minimum": 0,
+                                     "description": "plans made"},
+                         "infeasible": {"type": "integer", "minimum": 0,
+                                        "description": "plans whose schedule cannot be met"}}},
+        "wall_s": _non_negative("s, wall time of the run"),
+        "rudder": {"type": "object", "description": "docs/WORLD_AND_CAMPAIGN.md", "properties": {
+            "rate_rms_deg_s": {**nullable, "description": "deg/s, rms commanded rudder rate"},
+            "straight_rms_deg": {**nullable, "description": "deg, rms rudder on straight legs"}}},
+        "weave": {"type": "boolean", "description": "rudder.straight_rms_deg > 1 deg"},
+        "heading_overshoot_deg": {"type": "object", "description": "deg, per turn of at least "
+                                  "60 deg and the largest", "properties": {
+                                      "max": _number("deg, largest overshoot"),
+                                      "per_turn": {"type": "array", "description": "each turn",
+                                                   "items": {"type": "object"}}}},
+        "world": {"type": "object", "description": "the world the run flew"},
+    }
+    one = {"type": "object", "description": "The result of one run (extra fields allowed)",
+           "required": ["mission", "guidance", "preset", "real", "completed", "arrivals", "lag",
+                        "cross_track", "inputs", "solver", "schedule", "wall_s"],
+           "properties": props}
+    out = _head("result", "auvmpc mission result",
+                "A result file of `pyharness mission --json` (docs/MISSION_FORMAT.md, "
+                "docs/WORLD_AND_CAMPAIGN.md): one result object, or a list of them for "
+                "several runs. Adding fields is allowed.")
+    out.update({"$defs": {"run": one},
+                "oneOf": [{"$ref": "#/$defs/run"},
+                          {"type": "array", "items": {"$ref": "#/$defs/run"}, "minItems": 1}]})
+    return out
+
+
+def campaign_schema() -> dict[str, Any]:
+    roots = "|".join(campaign.VARY_ROOTS)
+    distribution = {"description": "a distribution: uniform [lo, hi], normal [mean, sigma] or "
+                    "choice [a, b, ...]", "type": "object", "minProperties": 1,
+                    "maxProperties": 1, "additionalProperties": False, "properties": {
+                        "uniform": {"type": "array", "description": "[lo, hi], lo <= hi",
+                                    "prefixItems": [{"type": "number"}, {"type": "number"}],
+                                    "minItems": 2, "maxItems": 2},
+                        "normal": {"type": "array", "description": "[mean, sigma], sigma >= 0",
+                                   "prefixItems": [{"type": "number"},
+                                                   {"type": "number", "minimum": 0}],
+                                   "minItems": 2, "maxItems": 2},
+                        "choice": {"type": "array", "description": "the values to choose from",
+                                   "minItems": 1}}}
+
+    def strings(description: str, choices: Any = None) -> dict[str, Any]:
+        item: dict[str, Any] = {"type": "string"}
+        if choices is not None:
+            item["enum"] = list(choices)
+        return {"type": "array", "description": description, "items": item, "minItems": 1,
+                "uniqueItems": True}
+
+    world_ref = {key: {"$ref": f"{file_name('world')}#/$defs/{key}"}
+                 for key in world.WORLD_FIELDS}
+    base = _object("world fields applied to every run (merged into each mission)", {
+        **world_ref, "current": current_schema(partial=True),
+        "initial_state": initial_state_schema()}, campaign.VARY_ROOTS)
+    props = {
+        "name": {"type": "string", "description": "the campaign's name (default output "
+                 "folder out/<name>)", "pattern": "\\S"},
+        "description": {"type": "string", "description": "free text"},
+        "missions": strings("mission files (relative to the campaign file) or names of "
+                            "missions shipped with the project"),
+        "guidance": strings("guidance laws, each flown for every draw", mission.GUIDANCE_LAWS),
+        "preset": strings("presets, each flown for every draw", mission.PRESETS),
+        "real": strings("real types, each flown for every draw", campaign.REAL_TYPES),
+        "draws": _integer("number of random worlds", 1, campaign.DRAWS_MAX),
+        "seed": _integer("draw i uses a seed derived from (seed, i) only", 0, 2 ** 63 - 1),
+        "base": base,
+        "vary": {"type": "object", "description": "dotted field paths, each with a "
+                 f"distribution; {campaign.SCALE_ALL} draws every coefficient",
+                 "propertyNames": {"pattern": f"^(?:plant\\.scale\\.\\*|(?:{roots})"
+                                   "(?:\\.[^.*]+)+)$"},
+                 "additionalProperties": distribution},
+    }
+    out = _head("campaign", "auvmpc Monte-Carlo campaign file",
+                "Many missions in many worlds (docs/WORLD_AND_CAMPAIGN.md, \"Campaign file\"): "
+                "every draw for every mission x guidance x preset x real type.")
+    out.update(_object(out["description"], props, campaign.CAMPAIGN_FIELDS,
+                       campaign.CAMPAIGN_REQUIRED))
+    return out
+
+
+def build() -> dict[str, dict[str, Any]]:
+    """Every schema by name (:data:`NAMES`)."""
+    return {"mission": mission_schema(), "world": world_schema(), "vehicle": vehicle_schema(),
+            "result": result_schema(), "campaign": campaign_schema()}
+
+
+def text(schema: dict[str, Any]) -> str:
+    """The file's content: indented JSON, one trailing newline."""
+    return json.dumps(schema, indent=1) + "\n"
+
+
+def load(name: str) -> dict[str, Any]:
+    """The shipped schema @p name (``pyharness.paths.schema_dir()``)."""
+    from pyharness import paths
+    document: dict[str, Any] = json.loads((paths.schema_dir() / file_name(name)).read_text())
+    return document
+
+
+def registry() -> Any:
+    """A ``referencing.Registry`` of every shipped schema (needs the jsonschema package)."""
+    from referencing import Registry, Resource
+    return Registry().with_resources(
+        (schema_id(name), Resource.from_contents(load(name))) for name in NAMES)
+
+
+def validator(name: str) -> Any:
+    """A ``jsonschema.Draft202012Validator`` of schema @p name, references resolved."""
+    import jsonschema
+    return jsonschema.Draft202012Validator(load(name), registry=registry())
+
+
+def main(argv: list[str]) -> int:
+    """``python -m pyharness.schemas DIR``: writes every schema into DIR."""
+    if len(argv) != 1:
+        print("usage: python -m pyharness.schemas DIR", file=sys.stderr)
+        return 2
+    folder = Path(argv[0])
+    folder.mkdir(parents=True, exist_ok=True)
+    for name, schema in build().items():
+        (folder / file_name(name)).write_text(text(schema))
+    print(f"wrote {len(NAMES)} schemas into {folder}", file=sys.stderr)
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main(sys.argv[1:]))
