@@ -132,6 +132,7 @@ endif()
 if(AUVMPC_BUILD_TESTS)
   enable_testing()
   add_subdirectory(tests)
+  add_subdirectory(examples)   # built with the tests, run by ctest (example.*)
 endif()
 
 if(AUVMPC_BUILD_BENCH)

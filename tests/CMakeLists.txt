@@ -50,6 +50,15 @@ if(AUVMPC_BUILD_PYTHON)
       endforeach()
     endforeach()
 
+    # The wheel as a new user gets it: pip wheel ., installed into a new virtual environment,
+    # Table 2 flown in double and float from outside the tree (scripts/check_wheel.sh; skipped
+    # with a message when pip cannot reach a package index).
+    add_test(NAME package.wheel
+      COMMAND bash ${PROJECT_SOURCE_DIR}/scripts/check_wheel.sh ${Python3_EXECUTABLE}
+              ${PROJECT_BINARY_DIR}/package-wheel)
+    set_tests_properties(package.wheel PROPERTIES LABELS "package;python" TIMEOUT 900
+      SKIP_REGULAR_EXPRESSION "SKIPPED: ")
+
     # Static types of the harness: mypy with the configuration of pyproject.toml [tool.mypy].
     execute_process(COMMAND ${Python3_EXECUTABLE} -m mypy --version
                     RESULT_VARIABLE mypy_rc OUTPUT_QUIET ERROR_QUIET)
