@@ -132,7 +132,6 @@ endif()
 if(AUVMPC_BUILD_TESTS)
   enable_testing()
   add_subdirectory(tests)
-  add_subdirectory(examples)   # built with the tests, run by ctest (example.*)
 endif()
 
 if(AUVMPC_BUILD_BENCH)
@@ -142,6 +141,11 @@ endif()
 include(cmake/auvmpc_embedded.cmake)
 include(cmake/auvmpc_install.cmake)
 include(cmake/auvmpc_python_package.cmake)   # the wheel's files (scikit-build-core only)
+# The examples are built with the tests and run by ctest (example.*); after the install rules,
+# whose AUVMPC_INSTALL example.find_package needs.
+if(AUVMPC_BUILD_TESTS)
+  add_subdirectory(examples)
+endif()
 
 # Last, when every target exists: the sanitizer/coverage instrumentation of the libraries and
 # test programs, and the tool-driven tests (sanitize.*, valgrind.*, fuzz.*, static.*).
