@@ -60,9 +60,19 @@ for run in [*runs, pp]:
 assert paths.installed() and paths.source_dir() is None, paths.PACKAGE_DIR
 assert not (pathlib.Path.cwd() / "build").exists()
 print(f"   libraries from {paths.native_dir()}")
+from pyharness import schemas
+for name in schemas.NAMES:  # shipped inside the package, with the data they describe
+    schema = schemas.load(name)
+    assert schema["$id"] == schemas.schema_id(name), name
+assert paths.schema_dir() == paths.PACKAGED_SCHEMA_DIR, paths.schema_dir()
+shipped = sorted(p.name for p in (paths.data_dir() / "campaigns").glob("*.json"))
+assert paths.data_dir() == paths.PACKAGED_DATA_DIR and len(shipped) >= 6, shipped
+print(f"   {len(schemas.NAMES)} schemas in {paths.schema_dir()}, {len(shipped)} campaigns in "
+      f"{paths.data_dir() / 'campaigns'}")
 try:
     import jsonschema  # noqa: F401  (not a dependency of the package)
 except ImportError:
-    print("   (jsonschema not installed in this environment: schemas checked by the tests)")
+    print("   (jsonschema is not installed here: the schemas are checked against the data by "
+          "the tests)")
 PY
 echo "package.wheel: OK"
