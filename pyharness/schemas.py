@@ -166,6 +166,17 @@ def mission_schema() -> dict[str, Any]:
         "thrust": _non_negative("R_FT, weight on (F_T - F_Tn)^2, 1/N^2"),
         "rudder": _vector("R on [delta2, delta4], 1/rad^2, >= 0", 2, _non_negative("weight")),
         "dummy": _vector("dummy-input penalties r, > 0", 3, _positive("penalty")),
+        "rudder_rate": _vector("R_rate on the rudder rates [d delta2/dt, d delta4/dt], "
+                               "1/(rad/s)^2, >= 0", 2, _non_negative("weight")),
+    }
+    navigation = {
+        "enabled": {"type": "boolean",
+                    "description": "the autopilot's navigation filter on (default preset) or "
+                                   "off (paper preset; a vehicle with its own INS)"},
+        "sigma_position_m": _positive("m, position sigma the filter assumes"),
+        "sigma_heading_deg": _positive("deg, heading sigma the filter assumes"),
+        "sigma_velocity_m_s": _positive("m/s, velocity sigma the filter assumes"),
+        "sigma_yaw_rate_deg_s": _positive("deg/s, yaw-rate sigma the filter assumes"),
     }
     controller = {
         "preset": _enum("controller preset: this project's tuning or the paper's scheme",
@@ -190,6 +201,27 @@ def mission_schema() -> dict[str, Any]:
                              "description": "plan at each waypoint switch"},
         "use_current": {"type": "boolean",
                         "description": "add the estimated current to the scheduler's plans"},
+        "water_relative": {"type": "boolean",
+                           "description": "NMPC fed the velocities through the water "
+                                          "(autopilot.water_relative)"},
+        "turning_radius_max": _non_negative("m; > 0: the floor on u_d is the slowest speed "
+                                            "whose full-rudder turning radius is this "
+                                            "(autopilot.turning_radius_max)"),
+        "rudder_weight_speed": _non_negative("m/s at which the rudder weights apply as given; "
+                                             "they scale with (U / this)^2; 0: fixed "
+                                             "(autopilot.rudder_weight_speed)"),
+        "lookahead_turning_radii": _non_negative("LOS lookahead in full-rudder turning radii "
+                                                 "at the planned speed; 0: the lookahead as "
+                                                 "given (autopilot.lookahead_turning_radii)"),
+        "extension_angle_max_deg": _non_negative("deg, largest S-curve angle that burns "
+                                                 "surplus time; 0: none "
+                                                 "(autopilot.extension_angle_max)",
+                                                 maximum=85),
+        "schedule_feedback_period": _non_negative("s of straight running per thrust-factor "
+                                                  "block; 0: no feedback "
+                                                  "(schedule.feedback_period)"),
+        "navigation": _object("the autopilot's navigation filter (navigation.h); any of",
+                              navigation, tuple(mission.NAVIGATION_FIELDS)),
     }
     waypoint = _object("A waypoint and its scheduled arrival time",
                        {"x": _number("m, north (NED)"), "y": _number("m, east (NED)"),
