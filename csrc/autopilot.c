@@ -527,8 +527,8 @@ static void apply_extension(auvmpc_autopilot *ap, auvmpc_autopilot_output *out)
     }
     {
         const auvmpc_real turn = ap->extension_side > 0 ? theta : -theta;
-        out->chi_d = AUVMPC_ATAN2(AUVMPC_SIN(out->chi_d + turn), AUVMPC_COS(out->chi_d + turn));
-        out->psi_d = AUVMPC_ATAN2(AUVMPC_SIN(out->psi_d + turn), AUVMPC_COS(out->psi_d + turn));
+        out->chi_d = auvmpc_wrap_pi(out->chi_d + turn);
+        out->psi_d = auvmpc_wrap_pi(out->psi_d + turn);
         out->extension_angle = theta;
     }
 }

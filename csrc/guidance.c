@@ -13,7 +13,7 @@
  * (-2pi, 2pi); one shift then lands in (-pi, pi]. Both shifts subtract numbers within a
  * factor two of each other, which is exact too (Sterbenz), so the bounds hold in floating
  * point. */
-static AUVMPC_NOINLINE auvmpc_real wrap(auvmpc_real a)
+auvmpc_real auvmpc_wrap_pi(auvmpc_real a)
 {
     const auvmpc_real two_pi = AUVMPC_R(2.0) * AUVMPC_PI;
     auvmpc_real w = AUVMPC_FMOD(a, two_pi);
@@ -33,7 +33,7 @@ auvmpc_status auvmpc_guidance_wrap_angle(auvmpc_real angle, auvmpc_real *wrapped
     if (!AUVMPC_ISFINITE(angle)) {
         return AUVMPC_STATUS_NON_FINITE;
     }
-    *wrapped = wrap(angle);
+    *wrapped = auvmpc_wrap_pi(angle);
     return AUVMPC_STATUS_OK;
 }
 
@@ -95,7 +95,7 @@ void auvmpc_guidance_leg_core(const auvmpc_guidance_waypoint *from,
     leg->along = dx * cx + dy * cy;
     leg->cross = -dx * cy + dy * cx;
     leg->length = length;
-    leg->course = wrap(AUVMPC_ATAN2(ly, lx));
+    leg->course = auvmpc_wrap_pi(AUVMPC_ATAN2(ly, lx));
     leg->distance = AUVMPC_SQRT(tx * tx + ty * ty);
 }
 
@@ -190,9 +190,9 @@ static void reference_on_leg(const auvmpc_guidance_settings *settings, int law,
         chi = los_course(leg, settings->lookahead);
     }
     ref->leg = *leg;
-    ref->chi_d = wrap(chi);
+    ref->chi_d = auvmpc_wrap_pi(chi);
     ref->beta = sideslip(x[AUVMPC_U], x[AUVMPC_V], settings->min_speed);
-    ref->psi_d = wrap(ref->chi_d - ref->beta);
+    ref->psi_d = auvmpc_wrap_pi(ref->chi_d - ref->beta);
 }
 
 /* Speeds beyond this are no vehicle's; it also keeps u^2 + v^2 finite in float. */

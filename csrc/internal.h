@@ -36,6 +36,10 @@ auvmpc_status auvmpc_refuse(auvmpc_status_detail *detail, auvmpc_status status, 
 /* Marks a validation as passed (status_check.c). */
 auvmpc_status auvmpc_accept(auvmpc_status_detail *detail);
 
+/* An angle wrapped to (-pi, pi] with one exact fmod, for any finite angle (guidance.c: one copy
+ * for the guidance, the navigation filter and the autopilot). */
+auvmpc_real auvmpc_wrap_pi(auvmpc_real angle);
+
 /* count + 1, held at UINT_MAX: a counter of a long mission never wraps to zero. */
 static inline unsigned int auvmpc_saturating_increment(unsigned int count)
 {

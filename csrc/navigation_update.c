@@ -24,18 +24,6 @@ static const auvmpc_real variance_floor[NS] = {
 /* Ceiling of the diagonal: a filter left predicting for hours stays finite in float. */
 #define VARIANCE_MAX AUVMPC_R(1.0e12)
 
-static auvmpc_real wrap(auvmpc_real a)
-{
-    const auvmpc_real two_pi = AUVMPC_R(2.0) * AUVMPC_PI;
-    auvmpc_real w = AUVMPC_FMOD(a, two_pi);
-    if (w > AUVMPC_PI) {
-        w -= two_pi;
-    } else if (w <= -AUVMPC_PI) {
-        w += two_pi;
-    }
-    return w;
-}
-
 static auvmpc_real square(auvmpc_real a)
 {
     return a * a;
@@ -324,9 +312,9 @@ static void direct(auvmpc_navigation *f, int index, auvmpc_real innovation, auvm
  * multiple of 2 pi: nothing else changes), so that it reads like the heading it replaces. */
 static void heading(auvmpc_navigation *f, auvmpc_real psi, auvmpc_real sigma)
 {
-    direct(f, AUVMPC_NAV_PSI, wrap(psi - f->s[AUVMPC_NAV_PSI]), sigma,
+    direct(f, AUVMPC_NAV_PSI, auvmpc_wrap_pi(psi - f->s[AUVMPC_NAV_PSI]), sigma,
            AUVMPC_NAV_CHANNEL_HEADING);
-    f->s[AUVMPC_NAV_PSI] = psi + wrap(f->s[AUVMPC_NAV_PSI] - psi);
+    f->s[AUVMPC_NAV_PSI] = psi + auvmpc_wrap_pi(f->s[AUVMPC_NAV_PSI] - psi);
 }
 
 /* The velocity over ground [u, v] = nu_r + R(psi)' c, linearised at the current estimate. */
