@@ -67,8 +67,23 @@ static auvmpc_real surge_accel(const surge_sim *sim, auvmpc_real thrust, auvmpc_
            sim->s->inv_mass;
 }
 
-/* Ground distance covered at constant thrust: RK4 on (u, s) with s' = u + c, then the rest of
- * the time at the settled speed. Cost: 4 steps' worth of force evaluations per step. */
+/* The part of the speed u through the water that goes along the track: all of it without a
+ * cross current (exactly u: the paper's plans are unchanged), else what is left once the
+ * vehicle crabs into it. */
+static auvmpc_real along(const surge_sim *sim, auvmpc_real u)
+{
+    const auvmpc_real c2 = sim->s->cross_sq;
+    auvmpc_real a2;
+    if (!(c2 > AUVMPC_R(0.0))) {
+        return u;
+    }
+    a2 = u * u - c2;
+    a2 = a2 > AUVMPC_R(0.0) ? AUVMPC_SQRT(a2) : AUVMPC_R(0.0);
+    return u < AUVMPC_R(0.0) ? -a2 : a2;
+}
+
+/* Ground distance covered at constant thrust: RK4 on (u, s) with s' = a(u) + c, then the rest
+ * of the time at the settled speed. Cost: 4 steps' worth of force evaluations per step. */
 static auvmpc_real simulate(const surge_sim *sim, auvmpc_real thrust)
 {
     auvmpc_real u = sim->s->u0, s = AUVMPC_R(0.0);
@@ -82,10 +97,12 @@ static auvmpc_real simulate(const surge_sim *sim, auvmpc_real thrust)
         const auvmpc_real k3 = surge_accel(sim, thrust, u2);
         const auvmpc_real u3 = u + h * k3;
         const auvmpc_real k4 = surge_accel(sim, thrust, u3);
-        s += h6 * (u + AUVMPC_R(2.0) * (u1 + u2) + u3) + h * sim->s->current;
+        s += h6 * (along(sim, u) + AUVMPC_R(2.0) * (along(sim, u1) + along(sim, u2)) +
+                   along(sim, u3)) +
+             h * sim->s->current;
         u += h6 * (k1 + AUVMPC_R(2.0) * (k2 + k3) + k4);
     }
-    return s + sim->s->remainder * (u + sim->s->current);
+    return s + sim->s->remainder * (along(sim, u) + sim->s->current);
 }
 
 /* Step size: the time left over the step count, capped by the stiffness at the fastest speed
@@ -104,6 +121,7 @@ static void setup_sim(const auvmpc_model *model, const auvmpc_schedule_settings 
     sim->inv_mass = AUVMPC_R(1.0) / mass;
     sim->u0 = req->surge_speed;
     sim->current = req->current_along;
+    sim->cross_sq = req->current_cross * req->current_cross;
     sim->steps = settings->rk4_steps;
     /* h slope / mass is h / tau at the stiffest point. */
     if (slope * req->time_left > STEP_PER_TAU * mass * n) {
@@ -120,13 +138,15 @@ static void setup_sim(const auvmpc_model *model, const auvmpc_schedule_settings 
 static auvmpc_status check_request(const auvmpc_schedule_request *r)
 {
     if (!AUVMPC_ISFINITE(r->distance) || !AUVMPC_ISFINITE(r->time_left) ||
-        !AUVMPC_ISFINITE(r->surge_speed) || !AUVMPC_ISFINITE(r->current_along)) {
+        !AUVMPC_ISFINITE(r->surge_speed) || !AUVMPC_ISFINITE(r->current_along) ||
+        !AUVMPC_ISFINITE(r->current_cross)) {
         return AUVMPC_STATUS_NON_FINITE;
     }
     if (AUVMPC_FABS(r->distance) > AUVMPC_SCHEDULE_SPAN_MAX ||
         r->time_left > AUVMPC_SCHEDULE_SPAN_MAX ||
         AUVMPC_FABS(r->surge_speed) > AUVMPC_SCHEDULE_SPEED_MAX ||
-        AUVMPC_FABS(r->current_along) > AUVMPC_SCHEDULE_SPEED_MAX) {
+        AUVMPC_FABS(r->current_along) > AUVMPC_SCHEDULE_SPEED_MAX ||
+        AUVMPC_FABS(r->current_cross) > AUVMPC_SCHEDULE_SPEED_MAX) {
         return AUVMPC_STATUS_OUT_OF_DOMAIN;
     }
     return AUVMPC_STATUS_OK;
@@ -299,6 +319,7 @@ auvmpc_status auvmpc_schedule_job_start_factor(auvmpc_schedule_job *job,
         j.sim.inv_mass = AUVMPC_R(0.0);
         j.sim.u0 = AUVMPC_R(0.0);
         j.sim.current = AUVMPC_R(0.0);
+        j.sim.cross_sq = AUVMPC_R(0.0);
         j.sim.h = AUVMPC_R(0.0);
         j.sim.remainder = AUVMPC_R(0.0);
         j.sim.thrust_factor = factor;

@@ -32,17 +32,20 @@ static auvmpc_real path_distance(const auvmpc_guidance_leg *leg, auvmpc_real rad
            approach_length(leg->cross, lookahead);
 }
 
-/* The along-track current and the present water-relative surge speed. */
+/* The along- and cross-track current and the present water-relative surge speed. */
 static void current_terms(const auvmpc_schedule_settings *settings,
                           const auvmpc_estimator *estimator, const auvmpc_guidance_leg *leg,
                           const auvmpc_real x[], auvmpc_schedule_request *req)
 {
     req->current_along = AUVMPC_R(0.0);
+    req->current_cross = AUVMPC_R(0.0);
     req->surge_speed = x[AUVMPC_U];
     if (settings->use_current && estimator != NULL && estimator->samples > 0u) {
         const auvmpc_real psi = x[AUVMPC_PSI];
         req->current_along = estimator->north * AUVMPC_COS(leg->course) +
                              estimator->east * AUVMPC_SIN(leg->course);
+        req->current_cross = -estimator->north * AUVMPC_SIN(leg->course) +
+                             estimator->east * AUVMPC_COS(leg->course);
         req->surge_speed = x[AUVMPC_U] - (estimator->north * AUVMPC_COS(psi) +
                                           estimator->east * AUVMPC_SIN(psi));
     }

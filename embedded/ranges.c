@@ -195,6 +195,7 @@ static void scan(const auvmpc_autopilot *ap, const auvmpc_real x[AUVMPC_NX],
         track1("job.request.time_left", "scheduler job", jb->request.time_left);
         track1("job.request.surge_speed", "scheduler job", jb->request.surge_speed);
         track1("job.request.current_along", "scheduler job", jb->request.current_along);
+        track1("job.request.current_cross", "scheduler job", jb->request.current_cross);
         track1("job.sim.inv_mass", "scheduler job", jb->sim.inv_mass);
         track1("job.sim.u0", "scheduler job", jb->sim.u0);
         track1("job.sim.h", "scheduler job", jb->sim.h);

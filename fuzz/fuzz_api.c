@@ -1266,6 +1266,7 @@ static void rd_request(reader *r, auvmpc_schedule_request *q)
     q->surge_speed = rd_real(r, AUVMPC_R(1.6));
     q->current_along = rd_real(r, AUVMPC_R(0.1));
     q->target = rd_int(r, 0, 8);
+    q->current_cross = rd_real(r, AUVMPC_R(0.1));
 }
 
 static void op_schedule(reader *r)
@@ -1367,7 +1368,7 @@ static void op_scheduler(reader *r)
     EXPECT(s, ST(OK) | ST(MISSION_COMPLETE) | REJECTS);
     if (s == AUVMPC_STATUS_OK) {
         CHECK(finite(q.distance) && finite(q.time_left) && finite(q.surge_speed) &&
-              finite(q.current_along));
+              finite(q.current_along) && finite(q.current_cross));
         CHECK(q.target == W.manager.active);
     } else {
         CHECK(SAME(q, q_copy));

@@ -351,6 +351,7 @@ def schedule_request(native: Native, settings: ScheduleSettings, manager: Waypoi
                 ffi.NULL if estimator is None else estimator, out)
     return {"distance": float(out.distance), "time_left": float(out.time_left),
             "surge_speed": float(out.surge_speed), "current_along": float(out.current_along),
+            "current_cross": float(out.current_cross),
             "target": int(out.target)}
 
 

@@ -6,9 +6,11 @@
  * using straight-ahead simulation results". Here a plan is: the constant thrust F_Tn that,
  * applied from now until the active waypoint's scheduled time, makes the straight-ahead surge
  * model (v = r = 0)
- *     (m - X_udot) du_r/dt = F + X_u u_r - D_quad tanh(10 u_r) u_r^2,   ds/dt = u_r + c_a
+ *     (m - X_udot) du_r/dt = F + X_u u_r - D_quad tanh(10 u_r) u_r^2,   ds/dt = a(u_r) + c_a
  * cover the distance left, starting from the present water-relative surge speed u_r (c_a is
- * the along-track current, 0 when the settings ignore the current). F_Tn is found by bisection
+ * the along-track current, 0 when the settings ignore the current; a(u) = u without a
+ * cross-track current c_x, else sign(u) sqrt(max(u^2 - c_x^2, 0)): the vehicle crabs into a
+ * cross current, and only that part of its speed goes along the track). F_Tn is found by bisection
  * between the thrust that holds the floor speed and the maximum thrust; u_d is the steady
  * water-relative surge speed that F_Tn holds, so the two references the NMPC tracks agree with
  * each other once the speed has settled.
@@ -85,7 +87,9 @@ typedef struct auvmpc_schedule_settings {
     auvmpc_real period;               /**< s between periodic plans (> 0) */
     int distance;                     /**< auvmpc_schedule_distance: distance left to plan for
                                            (an int: enum sizes vary with -fshort-enums) */
-    int use_current;                  /**< 1: add the estimated along-track current */
+    int use_current;                  /**< 1: plan with the estimated current: its along-track
+                                           part adds to the ground speed, its cross-track part
+                                           takes the crab angle off it */
     int replan_at_switch;             /**< 1: plan again at each waypoint switch (and restart
                                            the period there); 0: fixed grid t0 + k period */
     auvmpc_real min_surge_speed;      /**< floor on u_d, m/s (>= 0) */
@@ -121,6 +125,9 @@ typedef struct auvmpc_schedule_request {
     auvmpc_real time_left;     /**< time until the scheduled arrival, s (<= 0: past due) */
     auvmpc_real surge_speed;   /**< present water-relative surge speed u_r, m/s */
     auvmpc_real current_along; /**< along-track current added to the ground speed, m/s */
+    auvmpc_real current_cross; /**< cross-track current, m/s: the vehicle crabs against it,
+                                    and only sqrt(u^2 - c_x^2) of its speed u through the
+                                    water goes along the track (0: none) */
     int target;                /**< waypoint index the plan is for (bookkeeping only) */
 } auvmpc_schedule_request;
 
@@ -143,6 +150,7 @@ typedef struct auvmpc_schedule_sim {
     auvmpc_real inv_mass;  /**< 1 / (m - X_udot) */
     auvmpc_real u0;        /**< initial water-relative surge speed, m/s */
     auvmpc_real current;   /**< along-track current, m/s */
+    auvmpc_real cross_sq;  /**< square of the cross-track current, m^2/s^2 */
     auvmpc_real h;         /**< RK4 step, s */
     auvmpc_real remainder; /**< time left after the RK4 steps, covered at the final speed, s */
     auvmpc_real thrust_factor; /**< thrust the water takes per newton commanded (1: model) */

@@ -59,6 +59,7 @@ static auvmpc_schedule_request request(double distance, double time_left, double
     r.time_left = (auvmpc_real)time_left;
     r.surge_speed = (auvmpc_real)u0;
     r.current_along = (auvmpc_real)c;
+    r.current_cross = AUVMPC_R(0.0);
     r.target = 1;
     return r;
 }
@@ -402,6 +403,25 @@ static void test_path_lookahead(void)
     def.path_lookahead = AUVMPC_R(-1.0);
     CHECK_STATUS(auvmpc_schedule_settings_validate(&def, &detail), AUVMPC_STATUS_OUT_OF_DOMAIN);
     CHECK(detail.field == AUVMPC_FIELD_SCHEDULE_PATH_LOOKAHEAD);
+}
+
+/* A cross current takes the crab angle off the speed along the track: to make good 1.8 m/s
+ * along a leg across a 0.5 m/s current the vehicle needs sqrt(1.8^2 + 0.5^2) = 1.868 m/s
+ * through the water; started at that speed, the plan holds it (no transient to speak of). */
+static void test_cross_current(const auvmpc_model *model)
+{
+    const auvmpc_schedule_settings def = preset(AUVMPC_PRESET_DEFAULT);
+    const double need = sqrt(1.8 * 1.8 + 0.25);
+    auvmpc_schedule_request r = request(360.0, 200.0, need, 0.0);
+    auvmpc_schedule_plan plain, crabbed;
+    CHECK_STATUS(auvmpc_schedule_compute(model, &def, &r, &plain), AUVMPC_STATUS_OK);
+    r.current_cross = AUVMPC_R(-0.5); /* either side: the same */
+    CHECK_STATUS(auvmpc_schedule_compute(model, &def, &r, &crabbed), AUVMPC_STATUS_OK);
+    CHECK_CLOSE(plain.surge_speed, 1.8, 2e-3);
+    CHECK_CLOSE(crabbed.surge_speed, need, 2e-3);
+    CHECK(crabbed.thrust > plain.thrust);
+    r.current_cross = AUVMPC_R(2.0) * AUVMPC_SCHEDULE_SPEED_MAX;
+    CHECK_STATUS(auvmpc_schedule_compute(model, &def, &r, &crabbed), AUVMPC_STATUS_OUT_OF_DOMAIN);
 }
 
 /* One straight run of @p seconds at constant @p thrust of a surge plant taking @p factor times
@@ -933,6 +953,7 @@ int main(void)
     test_request_build();
     test_path_lookahead();
     test_feedback(&model);
+    test_cross_current(&model);
     test_presets_plan_differently(&model);
     test_period_clock(&model);
     test_spread_plan(&model);
