@@ -4,6 +4,7 @@
 #include <stddef.h>
 #include <string.h>
 
+#include "autopilot_internal.h"
 #include "cgmres_internal.h"
 #include "estimator_internal.h"
 #include "guidance_internal.h"
@@ -12,130 +13,6 @@
 #include "status_internal.h"
 
 #define AUTOPILOT_MAGIC 0x4155544fu
-
-auvmpc_status auvmpc_autopilot_settings_default(auvmpc_preset preset, auvmpc_guidance_law law,
-                                               auvmpc_autopilot_settings *settings)
-{
-    auvmpc_autopilot_settings s;
-    if (settings == NULL ||
-        (law != AUVMPC_GUIDANCE_LOS && law != AUVMPC_GUIDANCE_PURE_PURSUIT)) {
-        return AUVMPC_STATUS_INVALID_ARGUMENT;
-    }
-    memset(&s, 0, sizeof s); /* defined padding (see auvmpc_model_init) */
-    if (auvmpc_cgmres_settings_default(preset, &s.solver) != AUVMPC_STATUS_OK ||
-        auvmpc_schedule_settings_default(preset, &s.schedule) != AUVMPC_STATUS_OK ||
-        auvmpc_guidance_settings_default(&s.guidance) != AUVMPC_STATUS_OK ||
-        auvmpc_estimator_settings_default(&s.estimator) != AUVMPC_STATUS_OK ||
-        auvmpc_navigation_settings_default(&s.navigation) != AUVMPC_STATUS_OK) {
-        return AUVMPC_STATUS_INVALID_ARGUMENT;
-    }
-    s.guidance.law = (int)law;
-    /* Measured on Table 2 (README): LOS flies the leg, so the path distance suits it; pure
-     * pursuit flies straight at the waypoint, cutting the corner the path distance assumes,
-     * so the straight-line distance suits it (max lags 6.0 s for LOS and 4.4 s for PP with
-     * the distances swapped). */
-    if (preset == AUVMPC_PRESET_DEFAULT && law == AUVMPC_GUIDANCE_PURE_PURSUIT) {
-        s.schedule.distance = AUVMPC_SCHEDULE_DISTANCE_STRAIGHT;
-    }
-    /* LOS with the paper's 5 m lookahead (1.3 vehicle lengths) is a fast outer loop: with the
-     * heading weight 10 the vehicle weaved about every leg after a switch (rudder still
-     * +-1 deg 120 s later). A heading weight of 80 damps it (0.0 deg after 120 s) and brings
-     * the Table 2 lags to 0.9 s max, 0.23 s rms; 70 to 100 behave alike. Pure pursuit needs
-     * it too once the scheduler may slow below 1.2 m/s (turning_radius_max): the rudder moment
-     * falls with U^2, and with the weight 10 the NMPC turned a 68 deg heading error with
-     * 1.4 deg of rudder at 0.9 m/s (Table 2, WP 17: 3.7 s late; 0.8 s with 80). */
-    if (preset == AUVMPC_PRESET_DEFAULT) {
-        s.solver.weights.stage[2] = AUVMPC_R(80.0);
-        s.solver.weights.terminal[2] = AUVMPC_R(80.0);
-    }
-    /* LOS demands a course rate of about U / Delta near the path; with the paper's 5 m that
-     * is 20 deg/s at 1.8 m/s, twice what the C-AUV#4 turns at full rudder (10.5 deg/s: a
-     * turning radius of 8 m), and it overshot the heading by 13-21 deg after each turn of 60
-     * deg or more. 1.5 turning radii at the planned speed brings it to 0-4 deg; the scheduler
-     * counts the gentler approach to the path it flies (path_lookahead). */
-    if (preset == AUVMPC_PRESET_DEFAULT && law == AUVMPC_GUIDANCE_LOS) {
-        s.lookahead_turning_radii = AUVMPC_R(1.5);
-        s.schedule.path_lookahead = s.guidance.lookahead;
-    }
-    /* The paper's controller sees the measured state (its Table 2 results stay bit-identical);
-     * the default filters it (README, "The navigation filter"). */
-    s.navigation.enabled = preset == AUVMPC_PRESET_DEFAULT ? 1 : 0;
-    s.acceptance_radius = AUVMPC_GUIDANCE_ACCEPTANCE_RADIUS_DEFAULT;
-    s.water_relative = preset == AUVMPC_PRESET_DEFAULT;
-    s.turning_radius_max = preset == AUVMPC_PRESET_DEFAULT ? s.acceptance_radius : AUVMPC_R(0.0);
-    s.rudder_weight_speed = preset == AUVMPC_PRESET_DEFAULT ? AUVMPC_R(1.8) : AUVMPC_R(0.0);
-    s.extension_angle_max =
-        preset == AUVMPC_PRESET_DEFAULT ? AUVMPC_PI / AUVMPC_R(3.0) : AUVMPC_R(0.0);
-    *settings = s;
-    return AUVMPC_STATUS_OK;
-}
-
-auvmpc_status auvmpc_autopilot_settings_validate(const auvmpc_autopilot_settings *settings,
-                                                auvmpc_status_detail *detail)
-{
-    auvmpc_status status;
-    if (settings == NULL) {
-        return auvmpc_refuse(detail, AUVMPC_STATUS_INVALID_ARGUMENT, AUVMPC_FIELD_NONE,
-                             AUVMPC_RULE_NONE, -1, AUVMPC_R(0.0), AUVMPC_R(0.0));
-    }
-    (void)auvmpc_accept(detail); /* a part that refuses without a detail leaves field NONE */
-    status = auvmpc_cgmres_settings_validate(&settings->solver, detail);
-    if (status != AUVMPC_STATUS_OK) {
-        return status;
-    }
-    status = auvmpc_guidance_settings_validate(&settings->guidance, detail);
-    if (status != AUVMPC_STATUS_OK) {
-        return status;
-    }
-    status = auvmpc_schedule_settings_validate(&settings->schedule, detail);
-    if (status != AUVMPC_STATUS_OK) {
-        return status;
-    }
-    status = auvmpc_check_real(detail, AUVMPC_FIELD_GUIDANCE_ACCEPTANCE_RADIUS, -1,
-                               settings->acceptance_radius, AUVMPC_RULE_POSITIVE, AUVMPC_R(0.0),
-                               AUVMPC_R(0.0));
-    if (status != AUVMPC_STATUS_OK) {
-        return status;
-    }
-    status = auvmpc_estimator_settings_validate(&settings->estimator, detail);
-    if (status != AUVMPC_STATUS_OK) {
-        return status;
-    }
-    status = auvmpc_check_flag(detail, AUVMPC_FIELD_AUTOPILOT_WATER_RELATIVE,
-                               settings->water_relative);
-    if (status != AUVMPC_STATUS_OK) {
-        return status;
-    }
-    status = auvmpc_check_real(detail, AUVMPC_FIELD_AUTOPILOT_TURNING_RADIUS_MAX, -1,
-                               settings->turning_radius_max, AUVMPC_RULE_NON_NEGATIVE,
-                               AUVMPC_R(0.0), AUVMPC_R(0.0));
-    if (status != AUVMPC_STATUS_OK) {
-        return status;
-    }
-    status = auvmpc_check_real(detail, AUVMPC_FIELD_AUTOPILOT_LOOKAHEAD_TURNING_RADII, -1,
-                               settings->lookahead_turning_radii, AUVMPC_RULE_NON_NEGATIVE,
-                               AUVMPC_R(0.0), AUVMPC_R(0.0));
-    if (status != AUVMPC_STATUS_OK) {
-        return status;
-    }
-    status = auvmpc_check_real(detail, AUVMPC_FIELD_AUTOPILOT_RUDDER_WEIGHT_SPEED, -1,
-                               settings->rudder_weight_speed, AUVMPC_RULE_CLOSED_RANGE,
-                               AUVMPC_R(0.0), AUVMPC_SCHEDULE_SPEED_MAX);
-    if (status != AUVMPC_STATUS_OK) {
-        return status;
-    }
-    status = auvmpc_check_real(detail, AUVMPC_FIELD_AUTOPILOT_EXTENSION_ANGLE_MAX, -1,
-                               settings->extension_angle_max, AUVMPC_RULE_CLOSED_RANGE,
-                               AUVMPC_R(0.0), AUVMPC_AUTOPILOT_EXTENSION_ANGLE_LIMIT);
-    if (status != AUVMPC_STATUS_OK) {
-        return status;
-    }
-    status = auvmpc_navigation_settings_validate(&settings->navigation, detail);
-    if (status != AUVMPC_STATUS_OK) {
-        return status;
-    }
-    return auvmpc_accept(detail);
-}
 
 /* The slowest speed that still turns on turning_radius_max, or 0 (when that is 0, or when the
  * vehicle cannot turn that tightly): the scheduler's floor on u_d in place of its own. */
@@ -271,19 +148,6 @@ static void estimate_current(auvmpc_autopilot *ap, auvmpc_real t,
                                        m->water_velocity);
 }
 
-/* The current estimate of the step: the navigation filter's when it is on, else the DVL
- * low-pass estimator's. */
-static void current_estimate(const auvmpc_autopilot *ap, auvmpc_real c[2])
-{
-    if (ap->settings.navigation.enabled && ap->navigation.started) {
-        c[0] = ap->navigation.s[AUVMPC_NAV_CN];
-        c[1] = ap->navigation.s[AUVMPC_NAV_CE];
-    } else {
-        c[0] = ap->estimator.north;
-        c[1] = ap->estimator.east;
-    }
-}
-
 /* 1 if the filter is off or the measurement is within its limits (checked before the step
  * changes anything: beyond them the step is refused with OUT_OF_DOMAIN). */
 static int navigation_accepts(const auvmpc_autopilot *ap, const auvmpc_autopilot_measurement *m)
@@ -335,41 +199,6 @@ static void fill_guidance(const auvmpc_guidance_output *g, auvmpc_autopilot_outp
     out->complete = g->complete;
 }
 
-/* The state the NMPC predicts from: the measured one, with the body velocities through the
- * water when the settings ask for them: nu_r = nu - R(psi)^T c (Fossen 2011, Sec. 10.3), the
- * current rotated into the body frame. */
-static void solver_state(auvmpc_autopilot *ap, const auvmpc_real x[AUVMPC_NX],
-                         auvmpc_real z[AUVMPC_NX])
-{
-    int i;
-    for (i = 0; i < AUVMPC_NX; ++i) {
-        z[i] = x[i];
-    }
-    if (ap->settings.water_relative) {
-        auvmpc_real c[2];
-        const auvmpc_real cp = AUVMPC_COS(x[AUVMPC_PSI]), sp = AUVMPC_SIN(x[AUVMPC_PSI]);
-        current_estimate(ap, c);
-        z[AUVMPC_U] -= c[0] * cp + c[1] * sp;
-        z[AUVMPC_V] -= -c[0] * sp + c[1] * cp;
-    }
-}
-
-/* The NMPC's rudder weights for the speed it flies at (rudder_weight_speed): the given ones
- * times (U / U_ref)^2. Only the weights of the objective change; the solver's scaling, a
- * change of variables fixed at init, stays valid for any positive weight. */
-static void schedule_rudder_weights(auvmpc_autopilot *ap, const auvmpc_real z[AUVMPC_NX])
-{
-    const auvmpc_real ref = ap->settings.rudder_weight_speed;
-    auvmpc_real ratio;
-    if (!(ref > AUVMPC_R(0.0))) {
-        return;
-    }
-    ratio = AUVMPC_FABS(z[AUVMPC_U]) / ref;
-    ratio = auvmpc_clamp(ratio, AUVMPC_R(0.1), AUVMPC_R(10.0));
-    ap->solver.settings.weights.rudder[0] = ap->settings.solver.weights.rudder[0] * ratio * ratio;
-    ap->solver.settings.weights.rudder[1] = ap->settings.solver.weights.rudder[1] * ratio * ratio;
-}
-
 /* The NMPC update, with its start-up at the first step. Out of line (as guide()), so that
  * the solver's output record is on the stack only during the solver's own call chain. */
 static AUVMPC_NOINLINE auvmpc_status run_solver(auvmpc_autopilot *ap, auvmpc_real t,
@@ -379,8 +208,8 @@ static AUVMPC_NOINLINE auvmpc_status run_solver(auvmpc_autopilot *ap, auvmpc_rea
     auvmpc_cgmres_output *so = &ap->solver_output;
     auvmpc_real *z = ap->solver_state;
     auvmpc_status status;
-    solver_state(ap, x, z);
-    schedule_rudder_weights(ap, z);
+    auvmpc_autopilot_solver_state(ap, x, z);
+    auvmpc_autopilot_rudder_weights(ap, z);
     if (!ap->started) {
         (void)auvmpc_cgmres_start(&ap->solver, t, z, ref, so);
         ap->started = 1;
@@ -435,7 +264,7 @@ static AUVMPC_NOINLINE auvmpc_status guide(auvmpc_autopilot *ap, auvmpc_real t,
     estimate_current(ap, t, measurement);
     clear_output(out);
     fill_guidance(&g, out);
-    current_estimate(ap, out->current);
+    auvmpc_autopilot_current_estimate(ap, out->current);
     for (i = 0; i < AUVMPC_NX; ++i) {
         out->state_estimate[i] = ap->estimate[i];
     }
@@ -460,90 +289,6 @@ static AUVMPC_NOINLINE auvmpc_status schedule(auvmpc_autopilot *ap, auvmpc_real 
     }
     return auvmpc_schedule_step_core(&ap->scheduler, &ap->solver.model, s, &ap->manager, t, x,
                                      &ap->estimator, updated);
-}
-
-/* The LOS lookahead for the latest plan's speed (lookahead_turning_radii): k R(u_d) with
- * R(u) = R_max U_floor / u, never below Delta_0 nor evaluated below the floor. The scheduler's
- * path distance assumes the same lookahead. */
-static void adapt_lookahead(auvmpc_autopilot *ap)
-{
-    const auvmpc_autopilot_settings *s = &ap->settings;
-    const auvmpc_real floor = ap->steering_speed; /* its turning radius: turning_radius_max */
-    auvmpc_real speed, lookahead;
-    if (!(s->lookahead_turning_radii > AUVMPC_R(0.0)) || !(floor > AUVMPC_R(0.0)) ||
-        !ap->scheduler.has_plan) {
-        return;
-    }
-    speed = ap->scheduler.plan.surge_speed > floor ? ap->scheduler.plan.surge_speed : floor;
-    lookahead = s->lookahead_turning_radii * s->turning_radius_max * floor / speed;
-    if (lookahead < ap->lookahead_min) {
-        lookahead = ap->lookahead_min;
-    }
-    ap->settings.guidance.lookahead = lookahead;
-    if (s->schedule.path_lookahead > AUVMPC_R(0.0)) {
-        ap->settings.schedule.path_lookahead = lookahead;
-    }
-}
-
-/* Half-width of the S-curve, m: half the acceptance radius, so that a vehicle arriving on
- * either side of the path still enters the circle. */
-static auvmpc_real extension_half_width(const auvmpc_autopilot *ap)
-{
-    return AUVMPC_R(0.5) * ap->settings.acceptance_radius;
-}
-
-/* The S-curve angle for the latest plan (extension_angle_max): cos(theta) = distance /
- * covered when even the floor speed covers more than the distance left, else 0; none within
- * four half-widths of the circle, so that the vehicle is back on the path when it gets there. */
-static void plan_extension(auvmpc_autopilot *ap)
-{
-    const auvmpc_schedule_plan *plan = &ap->scheduler.plan;
-    const auvmpc_real limit = ap->settings.extension_angle_max;
-    auvmpc_real ratio;
-    if (!(limit > AUVMPC_R(0.0)) || !ap->scheduler.has_plan ||
-        plan->reason != AUVMPC_SCHEDULE_TOO_EARLY || !(plan->covered > AUVMPC_R(0.0)) ||
-        plan->distance < AUVMPC_R(4.0) * extension_half_width(ap)) {
-        ap->extension_angle = AUVMPC_R(0.0);
-        return;
-    }
-    ratio = auvmpc_clamp(plan->distance / plan->covered, AUVMPC_COS(limit), AUVMPC_R(1.0));
-    ap->extension_angle = AUVMPC_ATAN2(AUVMPC_SQRT(AUVMPC_R(1.0) - ratio * ratio), ratio);
-}
-
-/* The S-curve on this step's reference: the side flips once the cross-track error reaches
- * the half-width on it (positive e: starboard of the path, where a course
- * chi_d + theta leads); the course and the heading turn by the angle together. */
-static void apply_extension(auvmpc_autopilot *ap, auvmpc_autopilot_output *out)
-{
-    const auvmpc_real half_width = extension_half_width(ap);
-    const auvmpc_real theta = ap->extension_angle;
-    if (!(theta > AUVMPC_R(0.0))) {
-        return;
-    }
-    if (ap->extension_side > 0 && out->cross_track >= half_width) {
-        ap->extension_side = -1;
-    } else if (ap->extension_side < 0 && out->cross_track <= -half_width) {
-        ap->extension_side = 1;
-    }
-    {
-        const auvmpc_real turn = ap->extension_side > 0 ? theta : -theta;
-        out->chi_d = auvmpc_wrap_pi(out->chi_d + turn);
-        out->psi_d = auvmpc_wrap_pi(out->psi_d + turn);
-        out->extension_angle = theta;
-    }
-}
-
-/* The scheduler's feedback on the surge model: this step's command and the speed it was
- * issued at (through the water when the NMPC sees it so, over ground otherwise). */
-static void observe_surge(auvmpc_autopilot *ap, auvmpc_real t, const auvmpc_autopilot_output *out)
-{
-    const auvmpc_real *z = ap->solver_state;
-    const auvmpc_real u = auvmpc_clamp(z[AUVMPC_U], -AUVMPC_SCHEDULE_SPEED_MAX,
-                                       AUVMPC_SCHEDULE_SPEED_MAX);
-    /* The core: scheduler, model and settings the autopilot's own, validated at init; the
-     * state finite (checked by the step), the command inside the bounds (the solver's). */
-    auvmpc_schedule_observe_core(&ap->scheduler, &ap->solver.model, &ap->settings.schedule, t, u,
-                                 z[AUVMPC_R], out->inputs[AUVMPC_FT]);
 }
 
 static auvmpc_status combined_status(const auvmpc_autopilot_output *out)
@@ -611,12 +356,12 @@ auvmpc_status auvmpc_autopilot_start(auvmpc_autopilot *autopilot, auvmpc_real t,
     if (status != AUVMPC_STATUS_OK && status != AUVMPC_STATUS_SCHEDULE_INFEASIBLE) {
         return status;
     }
-    adapt_lookahead(ap);
+    auvmpc_autopilot_adapt_lookahead(ap);
     ref.surge_speed = ap->scheduler.plan.surge_speed;
     ref.thrust = ap->scheduler.plan.thrust;
     ref.heading = g.psi_d;
-    solver_state(ap, measurement->state, ap->solver_state);
-    schedule_rudder_weights(ap, ap->solver_state);
+    auvmpc_autopilot_solver_state(ap, measurement->state, ap->solver_state);
+    auvmpc_autopilot_rudder_weights(ap, ap->solver_state);
     (void)auvmpc_cgmres_start(&ap->solver, t, ap->solver_state, &ref, NULL);
     ap->started = 1;
     return status;
@@ -664,9 +409,9 @@ auvmpc_status auvmpc_autopilot_step(auvmpc_autopilot *autopilot, auvmpc_real t,
         return AUVMPC_STATUS_MISSION_COMPLETE;
     }
     out->schedule_status = (int)schedule(ap, t, ap->estimate, &updated);
-    adapt_lookahead(ap);
-    plan_extension(ap);
-    apply_extension(ap, out);
+    auvmpc_autopilot_adapt_lookahead(ap);
+    auvmpc_autopilot_plan_extension(ap);
+    auvmpc_autopilot_apply_extension(ap, out);
     out->schedule_updated = updated;
     out->schedule_feasible = ap->scheduler.plan.feasible;
     ref.surge_speed = ap->scheduler.plan.surge_speed;
@@ -675,6 +420,6 @@ auvmpc_status auvmpc_autopilot_step(auvmpc_autopilot *autopilot, auvmpc_real t,
     out->surge_speed_d = ref.surge_speed;
     out->thrust_nominal = ref.thrust;
     (void)run_solver(ap, t, ap->estimate, &ref, out);
-    observe_surge(ap, t, out);
+    auvmpc_autopilot_observe_surge(ap, t, out);
     return combined_status(out);
 }
