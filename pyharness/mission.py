@@ -90,6 +90,11 @@ from pathlib import Path
 from typing import Any, Optional, Union
 
 from pyharness import constants, paths
+from pyharness.mission_files import _is_name, _model_path
+from pyharness.mission_files import known_models as known_models
+from pyharness.mission_files import model_file as model_file
+from pyharness.mission_files import resolve_file as resolve_file
+from pyharness.mission_files import shipped_file as shipped_file
 
 DURATION_MARGIN = 120.0
 """s simulated after the last scheduled time when the mission gives no duration."""
@@ -502,77 +507,6 @@ class _Checker:
                        current_direction_deg=direction, has_current=has_current,
                        initial_state=state, waypoints=waypoints, duration=duration,
                        model=model, controller=controller, world=world)
-
-
-# ---- models ------------------------------------------------------------------------------------
-def _is_name(name: str) -> bool:
-    stem = name[:-5] if name.endswith(".json") else name
-    return bool(stem) and "/" not in stem and "\\" not in stem and not stem.startswith(".")
-
-
-def _is_parameter_file(path: Path) -> bool:
-    try:
-        document = json.loads(path.read_text())
-    except (OSError, ValueError):
-        return False
-    return isinstance(document, dict) and isinstance(document.get("bounds"), dict)
-
-
-def _model_path(name: str, base_dir: Path) -> Optional[Path]:
-    """The parameter file at path @p name (relative to @p base_dir), None if there is none."""
-    if not name:
-        return None
-    path = (base_dir / Path(name).expanduser()).resolve()
-    return path if path.is_file() and _is_parameter_file(path) else None
-
-
-def model_file(name: str) -> Optional[Path]:
-    """The parameter file of a model: ``<name>.json`` (the suffix may be given) in the first
-    data directory that has it (``pyharness.paths.data_dirs``), or @p name itself when it is
-    the absolute path of a file (what the checker makes of a path in a mission)."""
-    if not _is_name(name):
-        path = Path(name)
-        return path if path.is_absolute() and path.is_file() else None
-    stem = name[:-5] if name.endswith(".json") else name
-    return paths.find_data_file(f"{stem}.json")
-
-
-def known_models() -> list[str]:
-    """Names of the parameter files in the data directories (files with a "bounds" object)."""
-    names: list[str] = []
-    for directory in paths.data_dirs():
-        for path in sorted(directory.glob("*.json")):
-            if path.stem not in names and _is_parameter_file(path):
-                names.append(path.stem)
-    return names
-
-
-def shipped_file(given: Union[str, Path], folder: str = "") -> Optional[Path]:
-    """A mission (or, with @p folder "campaigns", a campaign) file that does not exist as
-    given, looked up in the data directories by its name: ``data/c_auv4_table2.json``,
-    ``c_auv4_table2.json`` and ``c_auv4_table2`` all find the shipped Table 2 mission from any
-    directory. None if there is no such file."""
-    path = Path(given)
-    if path.is_absolute():
-        return None
-    parts = list(path.parts)
-    if parts and parts[0] == "data":
-        parts = parts[1:]
-    if folder and parts and parts[0] == folder:
-        parts = parts[1:]
-    if len(parts) != 1 or not _is_name(parts[0]):
-        return None
-    name = parts[0] if parts[0].endswith(".json") else f"{parts[0]}.json"
-    return paths.find_data_file(f"{folder}/{name}" if folder else name)
-
-
-def resolve_file(given: Union[str, Path], folder: str = "") -> Path:
-    """@p given if it exists, else the shipped file of that name (:func:`shipped_file`), else
-    @p given unchanged (so that reading it reports "file not found")."""
-    path = Path(given)
-    if path.is_file():
-        return path
-    return shipped_file(given, folder) or path
 
 
 # ---- entry points ------------------------------------------------------------------------------
