@@ -22,8 +22,8 @@ times strictly increasing and waypoints farther apart than the acceptance radius
 twice; NaN and infinities (not JSON, but Python's parser reads them); an integer written as
 ``3.0``; that a named model or mission file exists; the sizes of a library built with other
 than the default ``AUVMPC_*_MAX``; ``uniform`` bounds in order; a campaign's missions with
-distinct names; and, until the navigation filter exists, that raw sensors and
-``navigation.filter: "builtin"`` (valid in the format) cannot be flown yet.
+distinct names; and that raw sensors and ``navigation.filter: "builtin"`` go together (a
+rule between two top-level fields).
 
 Regenerate after changing a rule: ``python -m pyharness.schemas docs/schemas``.
 """
@@ -58,7 +58,8 @@ HARNESS_ONLY: dict[str, str] = {
     "no mission file": "the mission file exists",
     "is not a mission file": "the mission file is one",
     "cannot read": "the mission file is readable",
-    "the navigation filter does not exist yet": "raw sensors and the builtin filter, for now",
+    "raw sensors need navigation.filter": "raw sensors fly through the builtin filter",
+    "\"builtin\" filters the raw sensors": "the builtin filter needs raw sensors",
     "bad parameters": "the plant's parameter file is valid",
 }
 """Harness rules (a part of their message) that no schema expresses, and what they check."""
