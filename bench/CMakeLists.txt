@@ -1,5 +1,6 @@
 # Benchmarks: programs that print numbers, never timed tests.
-#   auvmpc_bench [updates] [N] [kmax]    closed-loop C/GMRES updates, real type AUVMPC_REAL
+#   auvmpc_bench [updates] [N] [kmax] [preset]  closed-loop C/GMRES updates, real type
+#                                        AUVMPC_REAL; preset "default" (the default) or "paper"
 #                                        (links auvmpc, i.e. auvmpc_<AUVMPC_REAL>)
 #   auvmpc_bench_float / _double         the same for each real type built (auvmpc_<real>)
 #   auvmpc_bench_n100                    built with AUVMPC_N_MAX=100 for the cost-versus-N sweep

@@ -4,7 +4,8 @@
  * a speed reference that alternates between 1.8 and 1.4 m/s every 45 s, so the solver works
  * through turns and speed changes. Prints wall time per update (median, p99, max), optimality
  * evaluations per update, an analytic count of floating-point operations per update, and
- * residual statistics. Usage: auvmpc_bench [updates] [N] [kmax]. */
+ * residual statistics. Usage: auvmpc_bench [updates] [N] [kmax] [preset], preset "default"
+ * (the solver's default settings, rudder rate term included) or "paper". */
 #define _POSIX_C_SOURCE 199309L
 #include <stdio.h>
 #include <stdlib.h>
@@ -61,14 +62,22 @@ int main(int argc, char **argv)
     auvmpc_cgmres_output out;
     auvmpc_real x[AUVMPC_NX] = {0, 0, 0, AUVMPC_R(1.8), 0, 0};
     int updates = argc > 1 ? atoi(argv[1]) : 3000;
+    const char *preset_name = argc > 4 ? argv[4] : "default";
+    auvmpc_preset preset = AUVMPC_PRESET_DEFAULT;
     long evaluations = 0, iterations = 0;
     int k, bad = 0;
     if (updates < 1 || updates > MAX_UPDATES) {
         fprintf(stderr, "updates must be 1..%d\n", MAX_UPDATES);
         return 2;
     }
+    if (strcmp(preset_name, "paper") == 0) {
+        preset = AUVMPC_PRESET_PAPER;
+    } else if (strcmp(preset_name, "default") != 0) {
+        fprintf(stderr, "preset must be \"default\" or \"paper\", got \"%s\"\n", preset_name);
+        return 2;
+    }
     if (auvmpc_model_init(&model, &params) != AUVMPC_STATUS_OK ||
-        auvmpc_cgmres_settings_default(AUVMPC_PRESET_DEFAULT, &set) != AUVMPC_STATUS_OK) {
+        auvmpc_cgmres_settings_default(preset, &set) != AUVMPC_STATUS_OK) {
         return 1;
     }
     if (argc > 2) {
@@ -105,8 +114,8 @@ int main(int argc, char **argv)
     }
     qsort(times, (size_t)updates, sizeof times[0], compare_doubles);
     qsort(residuals, (size_t)updates, sizeof residuals[0], compare_doubles);
-    printf("auvmpc_bench real=%s N=%d kmax=%d updates=%d workspace=%zu bytes\n", AUVMPC_REAL_NAME,
-           set.horizon_steps, set.kmax, updates, sizeof solver);
+    printf("auvmpc_bench real=%s preset=%s N=%d kmax=%d updates=%d workspace=%zu bytes\n",
+           AUVMPC_REAL_NAME, preset_name, set.horizon_steps, set.kmax, updates, sizeof solver);
     printf("time_us median=%.2f p99=%.2f max=%.2f\n", percentile(times, updates, 0.5),
            percentile(times, updates, 0.99), times[updates - 1]);
     printf("f_evaluations/update=%.2f gmres_iterations/update=%.2f flops/update=%.0f\n",
