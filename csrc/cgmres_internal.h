@@ -31,6 +31,11 @@ typedef struct cgmres_eval {
     const auvmpc_cgmres_reference *reference;
     const auvmpc_real *previous; /* d_-1 of the rudder rate term: solution.last_inputs, or the
                                     continuation's time-shifted value (work.op_previous) */
+    /* NULL: evaluations are exact and write work.points. Set (to work.points, holding the
+       operator's base point G(U, z', t')) for the difference quotients of the condensed
+       product: their sweeps expand tanh and atan to first order about it
+       (auvmpc_model_kinetics_point_near) and leave work.points as it is. */
+    const auvmpc_model_kinetics_point *expansion;
     int evaluations; /* sweep pairs (evaluations of G) run in this context */
 } cgmres_eval;
 
@@ -42,6 +47,7 @@ static inline cgmres_eval cgmres_eval_make(const auvmpc_cgmres *solver, auvmpc_c
     ev.work = work;
     ev.reference = reference;
     ev.previous = solver->solution.last_inputs;
+    ev.expansion = NULL;
     ev.evaluations = 0;
     return ev;
 }
@@ -102,9 +108,19 @@ void auvmpc_cgmres_ocp_forward_sweep(cgmres_eval *ev, const auvmpc_real *uh,
 void auvmpc_cgmres_ocp_evaluate(cgmres_eval *ev, const auvmpc_real *uh, const auvmpc_real z0[NZ],
                                 auvmpc_real t, auvmpc_real *g);
 
-/* The stationarity, dummy and constraint rows of entry k of F for the gradient entry g. */
-void auvmpc_cgmres_ocp_local_rows(const auvmpc_cgmres *s, int k, auvmpc_real g, auvmpc_real *fu,
-                                  auvmpc_real *fw, auvmpc_real *fc);
+/* The stationarity, dummy and constraint rows of entry k of F for the gradient entry g:
+ * stationarity fu = G + 2 a mu~ uh, dummy row fw = 2 mu~ wh - 1, constraint (Eq. 9,
+ * normalised) fc = uh^2 + wh^2 - 1. Inline: every row loop of the update calls it. */
+static inline void auvmpc_cgmres_ocp_local_rows(const auvmpc_cgmres *s, int k, auvmpc_real g,
+                                                auvmpc_real *fu, auvmpc_real *fw,
+                                                auvmpc_real *fc)
+{
+    const int j = k % AUVMPC_NU;
+    const auvmpc_real u = s->solution.u[k], w = s->solution.w[k], mu = s->solution.mu[k];
+    *fu = g + AUVMPC_R(2.0) * s->scaling.barrier[j] * mu * u;
+    *fw = AUVMPC_R(2.0) * mu * w - AUVMPC_R(1.0);
+    *fc = u * u + w * w - AUVMPC_R(1.0);
+}
 
 /* ||F|| over all 9N rows for the gradient g. */
 auvmpc_real auvmpc_cgmres_ocp_optimality_norm(const auvmpc_cgmres *s, const auvmpc_real *g);
@@ -118,9 +134,19 @@ void auvmpc_cgmres_ocp_condensed_system(cgmres_eval *ev, auvmpc_real zeta,
 /* The condensed product (an auvmpc_gmres_operator; context: a cgmres_eval). */
 void auvmpc_cgmres_ocp_condensed_product(void *context, const auvmpc_real *v, auvmpc_real *out);
 
-/* Dummy and multiplier rates of entry k for an input rate. */
-void auvmpc_cgmres_ocp_dual_rates(const auvmpc_cgmres *s, int k, auvmpc_real zeta, auvmpc_real g,
-                                  auvmpc_real udot, auvmpc_real *wdot, auvmpc_real *mudot);
+/* Dummy and multiplier rates of entry k for an input rate (the closed forms of the condensed
+ * system, cgmres_ocp.c): wdot = -(zeta Fc + 2 u udot) / (2 w),
+ * mudot = -(zeta Fw + 2 mu wdot) / (2 w). The stationarity row is not needed. */
+static inline void auvmpc_cgmres_ocp_dual_rates(const auvmpc_cgmres *s, int k, auvmpc_real zeta,
+                                                auvmpc_real udot, auvmpc_real *wdot,
+                                                auvmpc_real *mudot)
+{
+    const auvmpc_real u = s->solution.u[k], w = s->solution.w[k], mu = s->solution.mu[k];
+    const auvmpc_real fw = AUVMPC_R(2.0) * mu * w - AUVMPC_R(1.0);
+    const auvmpc_real fc = u * u + w * w - AUVMPC_R(1.0);
+    *wdot = -(zeta * fc + AUVMPC_R(2.0) * u * udot) / (AUVMPC_R(2.0) * w);
+    *mudot = -(zeta * fw + AUVMPC_R(2.0) * mu * *wdot) / (AUVMPC_R(2.0) * w);
+}
 
 /* ---- cgmres_start.c ---------------------------------------------------------------------- */
 

@@ -7,6 +7,7 @@
 #include <stddef.h>
 
 #include "cgmres_internal.h"
+#include "model_kernels.h"
 
 static auvmpc_real wrap_angle(auvmpc_real a)
 {
@@ -155,12 +156,70 @@ void auvmpc_cgmres_ocp_forward_sweep(cgmres_eval *ev, const auvmpc_real *uh,
         auvmpc_real *znext = &wk->z[(i + 1) * NZ];
         auvmpc_real in[AUVMPC_NU], nu_dot[3];
         auvmpc_cgmres_ocp_raw_inputs(s, &uh[AUVMPC_NU * i], in);
-        auvmpc_model_kinetics(&s->model, &zi[Z_U], in, &wk->points[i], nu_dot);
+        model_kinetics(&s->model, &zi[Z_U], in, &wk->points[i], nu_dot);
         znext[Z_E] = zi[Z_E] + dt * zi[Z_R];
         znext[Z_U] = zi[Z_U] + dt * nu_dot[0];
         znext[Z_V] = zi[Z_V] + dt * nu_dot[1];
         znext[Z_R] = zi[Z_R] + dt * nu_dot[2];
     }
+}
+
+/* The forward sweep of a difference quotient (ev->expansion set): each stage's kinetics point
+ * expanded about the base point's (auvmpc_model_kinetics_point_near), work.points left as it
+ * is. The expanded factors [tanh(10 u), U_f, beta_f] of stage i go to factors[3i..3i+2]: the
+ * evaluation's output g, whose stage-i entries the backward sweep writes only after it has
+ * read them back (expanded_point), so they need no RAM of their own. */
+static void expanded_forward_sweep(cgmres_eval *ev, const auvmpc_real *uh,
+                                   const auvmpc_real z0[NZ], auvmpc_real dt,
+                                   auvmpc_real *factors)
+{
+    const auvmpc_cgmres *s = ev->solver;
+    auvmpc_cgmres_work *wk = ev->work;
+    const int n = s->settings.horizon_steps;
+    int i, k;
+    for (k = 0; k < NZ; ++k) {
+        wk->z[k] = z0[k];
+    }
+    for (i = 0; i < n; ++i) {
+        const auvmpc_real *zi = &wk->z[i * NZ];
+        auvmpc_real *znext = &wk->z[(i + 1) * NZ];
+        auvmpc_real in[AUVMPC_NU], nu_dot[3];
+        auvmpc_model_kinetics_point pt;
+        auvmpc_cgmres_ocp_raw_inputs(s, &uh[AUVMPC_NU * i], in);
+        model_kinetics_point_near(&ev->expansion[i], &zi[Z_U], in, &pt);
+        factors[AUVMPC_NU * i] = pt.tanh10u;
+        factors[AUVMPC_NU * i + 1] = pt.uf;
+        factors[AUVMPC_NU * i + 2] = pt.beta_f;
+        model_kinetics_at(&s->model, &pt, in, nu_dot);
+        znext[Z_E] = zi[Z_E] + dt * zi[Z_R];
+        znext[Z_U] = zi[Z_U] + dt * nu_dot[0];
+        znext[Z_V] = zi[Z_V] + dt * nu_dot[1];
+        znext[Z_R] = zi[Z_R] + dt * nu_dot[2];
+    }
+}
+
+/* Stage i's kinetics point for the backward sweep: work.points[i] of an exact evaluation, or
+ * for a difference quotient the point expanded_forward_sweep built, rebuilt from z, the
+ * inputs and the factors it left in g (U_f^2 as auvmpc_model_kinetics_point_near computes it,
+ * bit for bit). */
+static const auvmpc_model_kinetics_point *stage_point(const cgmres_eval *ev, int i,
+                                                      const auvmpc_real nu[3],
+                                                      const auvmpc_real in[AUVMPC_NU],
+                                                      const auvmpc_real *g,
+                                                      auvmpc_model_kinetics_point *scratch)
+{
+    if (ev->expansion == NULL) {
+        return &ev->work->points[i];
+    }
+    scratch->nu[0] = nu[0];
+    scratch->nu[1] = nu[1];
+    scratch->nu[2] = nu[2];
+    scratch->tanh10u = g[AUVMPC_NU * i];
+    scratch->uf2 = nu[0] * nu[0] + nu[1] * nu[1];
+    scratch->uf = g[AUVMPC_NU * i + 1];
+    scratch->beta_f = g[AUVMPC_NU * i + 2];
+    scratch->rudder_diff = in[AUVMPC_D2] - in[AUVMPC_D4];
+    return scratch;
 }
 
 /* Costates backward from lambda_N (Eq. 8's terminal term): lambda_i = lambda_{i+1} +
@@ -169,7 +228,8 @@ void auvmpc_cgmres_ocp_forward_sweep(cgmres_eval *ev, const auvmpc_real *uh,
  * (next_rate, from the stage computed just before) joins stage i's gradient, and the first
  * stage's previous rudders are the last command applied (ev->previous: solution.last_inputs,
  * or its time-shifted value at the continuation's shifted point). The costates
- * do not change: the rate term depends on no state.
+ * do not change: the rate term depends on no state. Stage i's raw inputs are the previous
+ * inputs of stage i + 1, computed there and carried down.
  * Out of line, so that its locals are not in auvmpc_cgmres_ocp_evaluate's frame while the
  * forward sweep runs (the deepest call chain of a step). */
 static AUVMPC_NOINLINE void backward_sweep(cgmres_eval *ev, const auvmpc_real *uh, auvmpc_real dt,
@@ -177,15 +237,20 @@ static AUVMPC_NOINLINE void backward_sweep(cgmres_eval *ev, const auvmpc_real *u
 {
     const auvmpc_cgmres *s = ev->solver;
     const auvmpc_cgmres_work *wk = ev->work;
+    const auvmpc_real *gradient_scale = s->scaling.gradient_scale;
     const int n = s->settings.horizon_steps;
     auvmpc_real lambda[NZ], next_rate[2] = {AUVMPC_R(0.0), AUVMPC_R(0.0)};
+    auvmpc_real in[AUVMPC_NU], prev[AUVMPC_NU];
     int i, j;
     auvmpc_cgmres_ocp_terminal(s, ev->reference, &wk->z[n * NZ], NULL, lambda);
+    auvmpc_cgmres_ocp_raw_inputs(s, &uh[AUVMPC_NU * (n - 1)], prev);
     for (i = n - 1; i >= 0; --i) {
         const auvmpc_real *zi = &wk->z[i * NZ];
-        auvmpc_real in[AUVMPC_NU], prev[AUVMPC_NU], dh_dz[NZ], dl_du[AUVMPC_NU], vjp_nu[3],
-            vjp_in[3], carry[2];
-        auvmpc_cgmres_ocp_raw_inputs(s, &uh[AUVMPC_NU * i], in);
+        auvmpc_real dh_dz[NZ], dl_du[AUVMPC_NU], vjp_nu[3], vjp_in[3], carry[2];
+        auvmpc_model_kinetics_point scratch;
+        for (j = 0; j < AUVMPC_NU; ++j) {
+            in[j] = prev[j];
+        }
         if (i > 0) {
             auvmpc_cgmres_ocp_raw_inputs(s, &uh[AUVMPC_NU * (i - 1)], prev);
         } else {
@@ -193,7 +258,8 @@ static AUVMPC_NOINLINE void backward_sweep(cgmres_eval *ev, const auvmpc_real *u
                 prev[j] = ev->previous[j];
             }
         }
-        auvmpc_model_kinetics_vjp(&s->model, &wk->points[i], &lambda[Z_U], vjp_nu, vjp_in);
+        model_kinetics_vjp(&s->model, stage_point(ev, i, &zi[Z_U], in, g, &scratch),
+                                  &lambda[Z_U], vjp_nu, vjp_in);
         /* dH/dz = dL/dz + (df/dz)' lambda, built in place on dL/dz */
         /* dL_{i+1} / d(rudders of stage i) joins dl_du; the stage's own dL_i / d(prev)
          * replaces it in next_rate, for stage i - 1 */
@@ -204,8 +270,7 @@ static AUVMPC_NOINLINE void backward_sweep(cgmres_eval *ev, const auvmpc_real *u
         dl_du[1] += carry[0];
         dl_du[2] += carry[1];
         for (j = 0; j < AUVMPC_NU; ++j) {
-            g[AUVMPC_NU * i + j] = s->scaling.row_scale[j] * s->scaling.half_range[j] *
-                                   (dl_du[j] + vjp_in[j]);
+            g[AUVMPC_NU * i + j] = gradient_scale[j] * (dl_du[j] + vjp_in[j]);
         }
         dh_dz[Z_U] += vjp_nu[0];
         dh_dz[Z_V] += vjp_nu[1];
@@ -221,24 +286,16 @@ void auvmpc_cgmres_ocp_evaluate(cgmres_eval *ev, const auvmpc_real *uh, const au
 {
     const auvmpc_real dt =
         auvmpc_cgmres_ocp_horizon(ev->solver, t) / (auvmpc_real)ev->solver->settings.horizon_steps;
-    auvmpc_cgmres_ocp_forward_sweep(ev, uh, z0, dt);
+    if (ev->expansion != NULL) {
+        expanded_forward_sweep(ev, uh, z0, dt, g);
+    } else {
+        auvmpc_cgmres_ocp_forward_sweep(ev, uh, z0, dt);
+    }
     backward_sweep(ev, uh, dt, g);
     ++ev->evaluations;
 }
 
 /* ---- the rows of F (Eq. 9 and the dummy condition) ----------------------------------------- */
-
-/* Stationarity fu = G + 2 a mu~ uh, dummy row fw = 2 mu~ wh - 1, constraint (Eq. 9,
- * normalised) fc = uh^2 + wh^2 - 1. */
-void auvmpc_cgmres_ocp_local_rows(const auvmpc_cgmres *s, int k, auvmpc_real g, auvmpc_real *fu,
-                                  auvmpc_real *fw, auvmpc_real *fc)
-{
-    const int j = k % AUVMPC_NU;
-    const auvmpc_real u = s->solution.u[k], w = s->solution.w[k], mu = s->solution.mu[k];
-    *fu = g + AUVMPC_R(2.0) * s->scaling.barrier[j] * mu * u;
-    *fw = AUVMPC_R(2.0) * mu * w - AUVMPC_R(1.0);
-    *fc = u * u + w * w - AUVMPC_R(1.0);
-}
 
 auvmpc_real auvmpc_cgmres_ocp_optimality_norm(const auvmpc_cgmres *s, const auvmpc_real *g)
 {
@@ -300,15 +357,4 @@ void auvmpc_cgmres_ocp_condensed_product(void *context, const auvmpc_real *v, au
     for (k = 0; k < n; ++k) {
         out[k] = (wk->g_probe[k] - wk->g_shift[k]) / h + wk->diag[k] * v[k];
     }
-}
-
-/* Dummy and multiplier rates for an input rate (see the condensed system above). */
-void auvmpc_cgmres_ocp_dual_rates(const auvmpc_cgmres *s, int k, auvmpc_real zeta, auvmpc_real g,
-                                  auvmpc_real udot, auvmpc_real *wdot, auvmpc_real *mudot)
-{
-    auvmpc_real fu, fw, fc;
-    const auvmpc_real w = s->solution.w[k];
-    auvmpc_cgmres_ocp_local_rows(s, k, g, &fu, &fw, &fc);
-    *wdot = -(zeta * fc + AUVMPC_R(2.0) * s->solution.u[k] * udot) / (AUVMPC_R(2.0) * w);
-    *mudot = -(zeta * fw + AUVMPC_R(2.0) * s->solution.mu[k] * *wdot) / (AUVMPC_R(2.0) * w);
 }

@@ -204,6 +204,7 @@ auvmpc_status auvmpc_cgmres_init(auvmpc_cgmres *solver, const auvmpc_model *mode
         solver->scaling.half_range[j] = h;
         solver->scaling.row_scale[j] = AUVMPC_R(1.0) / scale;
         solver->scaling.barrier[j] = penalty / scale;
+        solver->scaling.gradient_scale[j] = solver->scaling.row_scale[j] * h;
         solver->solution.last_inputs[j] = auvmpc_clamp(AUVMPC_R(0.0), lo[j], hi[j]);
     }
     solver->info.bad_updates = 0;
@@ -245,14 +246,13 @@ static void initial_guess(auvmpc_cgmres *s, const auvmpc_cgmres_reference *refer
 
 /* Applies step * (du, dw, dmu) with the dual rates of the Newton system; keeps the dummies
  * above a fraction of their value (they must not cross zero). */
-static void apply_newton_step(auvmpc_cgmres *s, const auvmpc_real *du, auvmpc_real step,
-                              const auvmpc_real *g)
+static void apply_newton_step(auvmpc_cgmres *s, const auvmpc_real *du, auvmpc_real step)
 {
     auvmpc_cgmres_solution *x = &s->solution;
     int k;
     for (k = 0; k < cgmres_dimension(s); ++k) {
         auvmpc_real dw, dmu, w;
-        auvmpc_cgmres_ocp_dual_rates(s, k, AUVMPC_R(1.0), g[k], du[k], &dw, &dmu);
+        auvmpc_cgmres_ocp_dual_rates(s, k, AUVMPC_R(1.0), du[k], &dw, &dmu);
         w = x->w[k] + step * dw;
         x->u[k] += step * du[k];
         x->w[k] = w > AUVMPC_R(0.1) * x->w[k] ? w : AUVMPC_R(0.1) * x->w[k];
@@ -323,7 +323,7 @@ static auvmpc_real newton_iteration(auvmpc_cgmres *s, cgmres_eval *ev, const auv
     copy3(n, saved_u, saved_w, saved_mu, x->u, x->w, x->mu);
     for (attempt = 0; attempt < NEWTON_BACKTRACKS; ++attempt) {
         auvmpc_real trial;
-        apply_newton_step(s, x->u_rate, step, wk->g_base);
+        apply_newton_step(s, x->u_rate, step);
         auvmpc_cgmres_ocp_evaluate(ev, x->u, z0, t, wk->g_probe);
         trial = auvmpc_cgmres_ocp_optimality_norm(s, wk->g_probe);
         if (AUVMPC_ISFINITE(trial) && trial < norm) {

@@ -63,10 +63,12 @@ static auvmpc_status continuation_direction(auvmpc_cgmres *s, cgmres_eval *ev,
     ev->previous = wk->op_previous;
     auvmpc_cgmres_ocp_evaluate(ev, s->solution.u, wk->op_z0, wk->op_time, wk->g_shift);
     auvmpc_cgmres_ocp_condensed_system(ev, s->settings.zeta, wk->g_base, wk->g_shift, h);
+    ev->expansion = wk->points; /* the shifted point's sweep, the products' base */
     status = auvmpc_gmres_solve(&wk->gmres, cgmres_dimension(s),
                                 auvmpc_cgmres_ocp_condensed_product, ev, wk->rhs,
                                 s->solution.u_rate, s->settings.kmax,
                                 s->settings.gmres_tolerance, rep, NULL);
+    ev->expansion = NULL;
     ev->previous = s->solution.last_inputs;
     return status;
 }
@@ -102,15 +104,17 @@ static int advance_solution(auvmpc_cgmres *s)
      * auvmpc_cgmres_work) */
     auvmpc_real *w_step = s->work.g_probe, *mu_step = s->work.rhs;
     auvmpc_real alpha;
-    int k;
+    int k, finite = 1;
     for (k = 0; k < n; ++k) {
         auvmpc_real wdot, mudot;
-        auvmpc_cgmres_ocp_dual_rates(s, k, zeta, s->work.g_base[k], x->u_rate[k], &wdot, &mudot);
+        auvmpc_cgmres_ocp_dual_rates(s, k, zeta, x->u_rate[k], &wdot, &mudot);
         w_step[k] = dt * wdot;
         mu_step[k] = dt * mudot;
+        /* one pass: the three checks of auvmpc_all_finite, fused */
+        finite &= AUVMPC_ISFINITE(w_step[k]) & AUVMPC_ISFINITE(mu_step[k]) &
+                  AUVMPC_ISFINITE(x->u_rate[k]);
     }
-    if (!auvmpc_all_finite(w_step, n) || !auvmpc_all_finite(mu_step, n) ||
-        !auvmpc_all_finite(x->u_rate, n)) {
+    if (!finite) {
         return 0;
     }
     alpha = step_fraction(x->w, w_step, n);

@@ -34,20 +34,23 @@ static auvmpc_real arnoldi_step(auvmpc_gmres_workspace *ws, int n, int k,
                                 auvmpc_real *product_norm)
 {
     auvmpc_real *w = &ws->basis[(k + 1) * AUVMPC_GMRES_DIM_MAX];
-    auvmpc_real norm;
+    auvmpc_real norm, projected = AUVMPC_R(0.0);
     int j, i;
     op(context, &ws->basis[k * AUVMPC_GMRES_DIM_MAX], w);
-    *product_norm = AUVMPC_SQRT(dot(w, w, n));
     for (j = 0; j <= k; ++j) {
         const auvmpc_real *vj = &ws->basis[j * AUVMPC_GMRES_DIM_MAX];
         const auvmpc_real h = dot(w, vj, n);
         ws->hessenberg[H_INDEX(j, k)] = h;
+        projected += h * h;
         for (i = 0; i < n; ++i) {
             w[i] -= h * vj[i];
         }
     }
     norm = AUVMPC_SQRT(dot(w, w, n));
     ws->hessenberg[H_INDEX(k + 1, k)] = norm;
+    /* ||A v_k||^2 = sum_j h_jk^2 + ||w||^2 (Pythagoras over the orthonormal basis and the
+     * remainder): the scale of the breakdown test without a dot product of its own */
+    *product_norm = AUVMPC_SQRT(projected + norm * norm);
     return norm;
 }
 

@@ -111,6 +111,7 @@ typedef struct auvmpc_cgmres_scaling {
     auvmpc_real half_range[AUVMPC_NU];   /**< h_j */
     auvmpc_real row_scale[AUVMPC_NU];    /**< 1 / s_j */
     auvmpc_real barrier[AUVMPC_NU];      /**< a_j = r_j h_j / s_j */
+    auvmpc_real gradient_scale[AUVMPC_NU]; /**< h_j / s_j: raw input gradient to its row */
     auvmpc_real rate_gain[2];            /**< R_rate,j / dt_p^2 of the two rudders */
 } auvmpc_cgmres_scaling;
 
