@@ -11,6 +11,16 @@
 
 /* ---- kinetics ----------------------------------------------------------------------------- */
 
+/* Above this |10 u| the tanh rounds to exactly 1 in auvmpc_real: 1 - exp(-2a) and
+ * 1 + exp(-2a) both round to 1 once exp(-2a) < eps / 4, i.e. a > ln(4 / eps) / 2 (8.7 in
+ * float, 18.7 in double). Returning 1 there is bit-identical and skips the exp: in float
+ * every surge speed above 0.9 m/s, the whole of a cruise and of the scheduler's plans. */
+#if AUVMPC_USE_FLOAT
+#define MODEL_TANH_IS_ONE AUVMPC_R(9.0)
+#else
+#define MODEL_TANH_IS_ONE AUVMPC_R(19.0)
+#endif
+
 /* tanh(10 u). Away from zero it is evaluated through one exp, which is several times cheaper
  * than libm's tanh and as accurate there (no cancellation for |10 u| >= 0.5); near zero, where
  * 1 - exp(-2y) would cancel, libm's tanh is used. */
@@ -22,7 +32,10 @@ static inline auvmpc_real model_tanh10(auvmpc_real u)
     if (a < AUVMPC_R(0.5)) {
         return AUVMPC_TANH(y);
     }
-    t = a < AUVMPC_R(40.0) ? AUVMPC_EXP(AUVMPC_R(-2.0) * a) : AUVMPC_R(0.0);
+    if (a >= MODEL_TANH_IS_ONE) {
+        return y < AUVMPC_R(0.0) ? AUVMPC_R(-1.0) : AUVMPC_R(1.0);
+    }
+    t = AUVMPC_EXP(AUVMPC_R(-2.0) * a);
     th = (AUVMPC_R(1.0) - t) / (AUVMPC_R(1.0) + t);
     return y < AUVMPC_R(0.0) ? -th : th;
 }
@@ -220,6 +233,13 @@ static inline void model_kinetics_vjp(const auvmpc_model *model, const auvmpc_mo
     out_inputs[0] = w[0];
     out_inputs[1] = -model->lift_gain * point->uf2 * lever;
     out_inputs[2] = -out_inputs[1];
+}
+
+/* Straight-ahead surge resistance -X_u u + D_quad tanh(10 u) u^2 (auvmpc_model_surge_resistance;
+ * inline for the scheduler's straight-ahead simulations, four per RK4 step). */
+static inline auvmpc_real model_surge_resistance(const auvmpc_model *model, auvmpc_real u)
+{
+    return (-model->p.X_u + model->p.D_quad * model_tanh10(u) * u) * u;
 }
 
 #endif /* AUVMPC_MODEL_KERNELS_H */

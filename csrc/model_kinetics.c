@@ -133,5 +133,5 @@ void auvmpc_model_kinetics_jacobian(const auvmpc_model *model,
 
 auvmpc_real auvmpc_model_surge_resistance(const auvmpc_model *model, auvmpc_real u)
 {
-    return (-model->p.X_u + model->p.D_quad * model_tanh10(u) * u) * u;
+    return model_surge_resistance(model, u);
 }

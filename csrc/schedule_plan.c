@@ -6,7 +6,7 @@
 #include <stddef.h>
 #include <string.h>
 
-#include "model_internal.h"
+#include "model_kernels.h"
 #include "schedule_internal.h"
 
 /* Iterations of the steady-speed inversion. The count is fixed (no early stop) and the bracket
@@ -63,7 +63,7 @@ typedef struct surge_sim {
 /* The thrust the water takes is thrust_factor times the commanded one (1: the model). */
 static auvmpc_real surge_accel(const surge_sim *sim, auvmpc_real thrust, auvmpc_real u)
 {
-    return (sim->s->thrust_factor * thrust - auvmpc_model_surge_resistance(sim->model, u)) *
+    return (sim->s->thrust_factor * thrust - model_surge_resistance(sim->model, u)) *
            sim->s->inv_mass;
 }
 

@@ -23,9 +23,11 @@ auvmpc_status auvmpc_schedule_settings_default(auvmpc_preset preset,
     s.rk4_steps = AUVMPC_SCHEDULE_RK4_STEPS_MAX < 32 ? AUVMPC_SCHEDULE_RK4_STEPS_MAX : 32;
     s.bisection_iterations =
         AUVMPC_SCHEDULE_BISECTIONS_MAX < 24 ? AUVMPC_SCHEDULE_BISECTIONS_MAX : 24;
-    /* A plan of 27 simulations over 9 control steps (0.9 s, led by that much) instead of one,
-     * so that no step costs much more than another (README, embedded budget). */
-    s.simulations_per_step = 3;
+    /* A plan of 27 simulations spread over control steps (and led by their duration) instead
+     * of made in one, so that no step costs much more than another (README, embedded
+     * budget): the default preset runs one per step (27 steps, 2.6 s: a plan step costs at
+     * most 1.2 times a plain one on the M4, issue 12), the paper preset three (9 steps). */
+    s.simulations_per_step = preset == AUVMPC_PRESET_PAPER ? 3 : 1;
     s.step_period = AUVMPC_R(0.0);
     if (preset == AUVMPC_PRESET_PAPER) {
         /* Sec. 2.2 as written: "updated every 20 s by using straight-ahead simulation". */
