@@ -31,18 +31,23 @@ static int compare_doubles(const void *a, const void *b)
 }
 
 /* Floating-point operations of one update, counted from the source of cgmres_ocp.c,
- * cgmres_update.c, gmres.c and model.c (additions, multiplications, divisions and square roots
- * each count 1; tanh and atan count 1 each, though libm spends tens of instructions on them).
- * Per horizon step: forward sweep 85 (kinetics 68, raw inputs 6, Euler 8, tanh/atan/sqrt 3),
- * backward sweep 150 (force Jacobian 70, three 3x3 transposed products 45, the rest 35). */
+ * cgmres_update.c, gmres.c and model_kernels.h (additions, multiplications, divisions and
+ * square roots each count 1; tanh and atan count 1 each, though libm spends tens of
+ * instructions on them). Per horizon step of an exact evaluation (the base and the shifted
+ * point): forward sweep 85 (kinetics 68, raw inputs 6, Euler 8, tanh/atan/sqrt 3), backward
+ * sweep 150 (force Jacobian 70, three 3x3 transposed products 45, the rest 35). The
+ * evaluations of the difference quotients (kmax + 1) expand tanh and atan about the shifted
+ * point instead: 12 more per step (9 in the forward sweep, 3 to rebuild the point). */
 static double flops_per_update(int n_steps, int kmax, int evaluations)
 {
     const double n = 3.0 * n_steps;
-    const double per_eval = 235.0 * n_steps + 12.0;
+    const double exact = 235.0 * n_steps + 12.0, expanded = 247.0 * n_steps + 12.0;
+    const int products = evaluations > 2 ? evaluations - 2 : 0;
     const double arnoldi = 2.0 * n * kmax * (kmax + 1) + 3.0 * n * kmax + 2.0 * n * kmax;
-    const double products = (kmax + 1) * 5.0 * n;    /* probe point and difference quotient */
+    const double quotients = (kmax + 1) * 5.0 * n; /* probe point and difference quotient */
     const double system = 20.0 * n + 24.0 * n + 20.0 * n; /* rhs, advance, two norms */
-    return evaluations * per_eval + arnoldi + products + system;
+    return (evaluations - products) * exact + products * expanded + arnoldi + quotients +
+           system;
 }
 
 static double percentile(double *sorted, int count, double p)

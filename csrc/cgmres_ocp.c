@@ -141,65 +141,57 @@ void auvmpc_cgmres_ocp_terminal(const auvmpc_cgmres *s, const auvmpc_cgmres_refe
 
 /* ---- the sweeps: G = normalised gradient of H without the constraint term ------------------ */
 
+/* Explicit-Euler prediction. An exact evaluation fills work.points; the evaluation of a
+ * difference quotient (ev->expansion set) expands each stage's kinetics point about the base
+ * point's instead (auvmpc_model_kinetics_point_near), leaves work.points as it is, and puts
+ * the expanded factors [tanh(10 u), U_f, beta_f] of stage i in factors[3i..3i+2]: the
+ * evaluation's output g, whose stage-i entries the backward sweep writes only after it has
+ * read them back (stage_point), so they need no RAM of their own. One loop for both, so
+ * that the force terms are compiled once. */
+static void predict(cgmres_eval *ev, const auvmpc_real *uh, const auvmpc_real z0[NZ],
+                    auvmpc_real dt, auvmpc_real *factors)
+{
+    const auvmpc_cgmres *s = ev->solver;
+    auvmpc_cgmres_work *wk = ev->work;
+    const int n = s->settings.horizon_steps;
+    int i, k;
+    for (k = 0; k < NZ; ++k) {
+        wk->z[k] = z0[k];
+    }
+    for (i = 0; i < n; ++i) {
+        const auvmpc_real *zi = &wk->z[i * NZ];
+        auvmpc_real *znext = &wk->z[(i + 1) * NZ];
+        auvmpc_real in[AUVMPC_NU], nu_dot[3];
+        auvmpc_model_kinetics_point expanded, *pt = &wk->points[i];
+        auvmpc_cgmres_ocp_raw_inputs(s, &uh[AUVMPC_NU * i], in);
+        if (ev->expansion != NULL) {
+            pt = &expanded;
+            model_kinetics_point_near(&ev->expansion[i], &zi[Z_U], in, pt);
+            factors[AUVMPC_NU * i] = pt->tanh10u;
+            factors[AUVMPC_NU * i + 1] = pt->uf;
+            factors[AUVMPC_NU * i + 2] = pt->beta_f;
+        } else {
+            model_fill_point(&zi[Z_U], in, pt);
+        }
+        model_kinetics_at(&s->model, pt, in, nu_dot);
+        znext[Z_E] = zi[Z_E] + dt * zi[Z_R];
+        znext[Z_U] = zi[Z_U] + dt * nu_dot[0];
+        znext[Z_V] = zi[Z_V] + dt * nu_dot[1];
+        znext[Z_R] = zi[Z_R] + dt * nu_dot[2];
+    }
+}
+
 void auvmpc_cgmres_ocp_forward_sweep(cgmres_eval *ev, const auvmpc_real *uh,
                                      const auvmpc_real z0[NZ], auvmpc_real dt)
 {
-    const auvmpc_cgmres *s = ev->solver;
-    auvmpc_cgmres_work *wk = ev->work;
-    const int n = s->settings.horizon_steps;
-    int i, k;
-    for (k = 0; k < NZ; ++k) {
-        wk->z[k] = z0[k];
-    }
-    for (i = 0; i < n; ++i) {
-        const auvmpc_real *zi = &wk->z[i * NZ];
-        auvmpc_real *znext = &wk->z[(i + 1) * NZ];
-        auvmpc_real in[AUVMPC_NU], nu_dot[3];
-        auvmpc_cgmres_ocp_raw_inputs(s, &uh[AUVMPC_NU * i], in);
-        model_kinetics(&s->model, &zi[Z_U], in, &wk->points[i], nu_dot);
-        znext[Z_E] = zi[Z_E] + dt * zi[Z_R];
-        znext[Z_U] = zi[Z_U] + dt * nu_dot[0];
-        znext[Z_V] = zi[Z_V] + dt * nu_dot[1];
-        znext[Z_R] = zi[Z_R] + dt * nu_dot[2];
-    }
-}
-
-/* The forward sweep of a difference quotient (ev->expansion set): each stage's kinetics point
- * expanded about the base point's (auvmpc_model_kinetics_point_near), work.points left as it
- * is. The expanded factors [tanh(10 u), U_f, beta_f] of stage i go to factors[3i..3i+2]: the
- * evaluation's output g, whose stage-i entries the backward sweep writes only after it has
- * read them back (expanded_point), so they need no RAM of their own. */
-static void expanded_forward_sweep(cgmres_eval *ev, const auvmpc_real *uh,
-                                   const auvmpc_real z0[NZ], auvmpc_real dt,
-                                   auvmpc_real *factors)
-{
-    const auvmpc_cgmres *s = ev->solver;
-    auvmpc_cgmres_work *wk = ev->work;
-    const int n = s->settings.horizon_steps;
-    int i, k;
-    for (k = 0; k < NZ; ++k) {
-        wk->z[k] = z0[k];
-    }
-    for (i = 0; i < n; ++i) {
-        const auvmpc_real *zi = &wk->z[i * NZ];
-        auvmpc_real *znext = &wk->z[(i + 1) * NZ];
-        auvmpc_real in[AUVMPC_NU], nu_dot[3];
-        auvmpc_model_kinetics_point pt;
-        auvmpc_cgmres_ocp_raw_inputs(s, &uh[AUVMPC_NU * i], in);
-        model_kinetics_point_near(&ev->expansion[i], &zi[Z_U], in, &pt);
-        factors[AUVMPC_NU * i] = pt.tanh10u;
-        factors[AUVMPC_NU * i + 1] = pt.uf;
-        factors[AUVMPC_NU * i + 2] = pt.beta_f;
-        model_kinetics_at(&s->model, &pt, in, nu_dot);
-        znext[Z_E] = zi[Z_E] + dt * zi[Z_R];
-        znext[Z_U] = zi[Z_U] + dt * nu_dot[0];
-        znext[Z_V] = zi[Z_V] + dt * nu_dot[1];
-        znext[Z_R] = zi[Z_R] + dt * nu_dot[2];
-    }
+    const auvmpc_model_kinetics_point *expansion = ev->expansion;
+    ev->expansion = NULL; /* exact: work.points filled */
+    predict(ev, uh, z0, dt, NULL);
+    ev->expansion = expansion;
 }
 
 /* Stage i's kinetics point for the backward sweep: work.points[i] of an exact evaluation, or
- * for a difference quotient the point expanded_forward_sweep built, rebuilt from z, the
+ * for a difference quotient the point predict() expanded, rebuilt from z, the
  * inputs and the factors it left in g (U_f^2 as auvmpc_model_kinetics_point_near computes it,
  * bit for bit). */
 static const auvmpc_model_kinetics_point *stage_point(const cgmres_eval *ev, int i,
@@ -286,11 +278,7 @@ void auvmpc_cgmres_ocp_evaluate(cgmres_eval *ev, const auvmpc_real *uh, const au
 {
     const auvmpc_real dt =
         auvmpc_cgmres_ocp_horizon(ev->solver, t) / (auvmpc_real)ev->solver->settings.horizon_steps;
-    if (ev->expansion != NULL) {
-        expanded_forward_sweep(ev, uh, z0, dt, g);
-    } else {
-        auvmpc_cgmres_ocp_forward_sweep(ev, uh, z0, dt);
-    }
+    predict(ev, uh, z0, dt, g);
     backward_sweep(ev, uh, dt, g);
     ++ev->evaluations;
 }
