@@ -830,7 +830,7 @@ static void test_spread_plan(const auvmpc_model *model)
     CHECK_STATUS(auvmpc_schedule_request_build(&s, &m, AUVMPC_R(20.0), x, NULL, &req),
                  AUVMPC_STATUS_OK);
     CHECK_STATUS(auvmpc_schedule_compute(model, &s, &req, &whole), AUVMPC_STATUS_OK);
-    for (k = 0; k < 20 && steps_taken == 0; ++k) {
+    for (k = 0; k < expected_steps + 5 && steps_taken == 0; ++k) {
         const auvmpc_real t = AUVMPC_R(20.0) + (auvmpc_real)k * AUVMPC_R(0.1);
         CHECK_STATUS(auvmpc_schedule_step(&sch, model, &s, &m, t, x, NULL, &updated),
                      AUVMPC_STATUS_OK);
@@ -855,7 +855,7 @@ static void test_spread_plan(const auvmpc_model *model)
     }
     CHECK_STATUS(auvmpc_schedule_compute(model, &s, &req, &whole), AUVMPC_STATUS_OK);
     steps_taken = 0;
-    for (k = 0; k < 20 && steps_taken == 0; ++k) {
+    for (k = 0; k < expected_steps + 5 && steps_taken == 0; ++k) {
         const auvmpc_real t = AUVMPC_R(20.0) + (auvmpc_real)k * AUVMPC_R(0.1);
         CHECK_STATUS(auvmpc_schedule_step(&sch, model, &s, &m, t, x, NULL, &updated),
                      AUVMPC_STATUS_OK);
