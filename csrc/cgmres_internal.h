@@ -34,7 +34,7 @@ typedef struct cgmres_eval {
     /* NULL: evaluations are exact and write work.points. Set (to work.points, holding the
        operator's base point G(U, z', t')) for the difference quotients of the condensed
        product: their sweeps expand tanh and atan to first order about it
-       (auvmpc_model_kinetics_point_near) and leave work.points as it is. */
+       (model_kinetics_point_near) and leave work.points as it is. */
     const auvmpc_model_kinetics_point *expansion;
     int evaluations; /* sweep pairs (evaluations of G) run in this context */
 } cgmres_eval;

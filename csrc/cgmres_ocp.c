@@ -143,7 +143,7 @@ void auvmpc_cgmres_ocp_terminal(const auvmpc_cgmres *s, const auvmpc_cgmres_refe
 
 /* Explicit-Euler prediction. An exact evaluation fills work.points; the evaluation of a
  * difference quotient (ev->expansion set) expands each stage's kinetics point about the base
- * point's instead (auvmpc_model_kinetics_point_near), leaves work.points as it is, and puts
+ * point's instead (model_kinetics_point_near), leaves work.points as it is, and puts
  * the expanded factors [tanh(10 u), U_f, beta_f] of stage i in factors[3i..3i+2]: the
  * evaluation's output g, whose stage-i entries the backward sweep writes only after it has
  * read them back (stage_point), so they need no RAM of their own. One loop for both, so
@@ -192,7 +192,7 @@ void auvmpc_cgmres_ocp_forward_sweep(cgmres_eval *ev, const auvmpc_real *uh,
 
 /* Stage i's kinetics point for the backward sweep: work.points[i] of an exact evaluation, or
  * for a difference quotient the point predict() expanded, rebuilt from z, the
- * inputs and the factors it left in g (U_f^2 as auvmpc_model_kinetics_point_near computes it,
+ * inputs and the factors it left in g (U_f^2 as model_kinetics_point_near computes it,
  * bit for bit). */
 static const auvmpc_model_kinetics_point *stage_point(const cgmres_eval *ev, int i,
                                                       const auvmpc_real nu[3],
