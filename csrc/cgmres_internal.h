@@ -30,12 +30,16 @@ typedef struct cgmres_eval {
     auvmpc_cgmres_work *work;
     const auvmpc_cgmres_reference *reference;
     const auvmpc_real *previous; /* d_-1 of the rudder rate term: solution.last_inputs, or the
-                                    continuation's time-shifted value (work.op_previous) */
+                                    continuation's time-shifted value */
     /* NULL: evaluations are exact and write work.points. Set (to work.points, holding the
-       operator's base point G(U, z', t')) for the difference quotients of the condensed
-       product: their sweeps expand tanh and atan to first order about it
-       (model_kinetics_point_near) and leave work.points as it is. */
+       sweep of the base point G(U, z0, t)) for the difference quotients of the update: their
+       sweeps expand tanh and atan to first order about it (model_kinetics_point_near) and
+       leave work.points as it is. */
     const auvmpc_model_kinetics_point *expansion;
+    /* The point (z0, t) of the condensed product, whose G(U, z0, t) is work.g_base (set by
+       cgmres_eval_at before the product is handed to GMRES). */
+    const auvmpc_real *operator_z0;
+    auvmpc_real operator_time;
     int evaluations; /* sweep pairs (evaluations of G) run in this context */
 } cgmres_eval;
 
@@ -48,8 +52,18 @@ static inline cgmres_eval cgmres_eval_make(const auvmpc_cgmres *solver, auvmpc_c
     ev.reference = reference;
     ev.previous = solver->solution.last_inputs;
     ev.expansion = NULL;
+    ev.operator_z0 = NULL;
+    ev.operator_time = AUVMPC_R(0.0);
     ev.evaluations = 0;
     return ev;
+}
+
+/* The condensed product of @p ev at (z0, t): the caller has G(U, z0, t) in work.g_base. */
+static inline void cgmres_eval_at(cgmres_eval *ev, const auvmpc_real z0[AUVMPC_CGMRES_NZ],
+                                  auvmpc_real t)
+{
+    ev->operator_z0 = z0;
+    ev->operator_time = t;
 }
 
 /* Number of unknowns of the condensed system, 3N. */
@@ -125,11 +139,14 @@ static inline void auvmpc_cgmres_ocp_local_rows(const auvmpc_cgmres *s, int k, a
 /* ||F|| over all 9N rows for the gradient g. */
 auvmpc_real auvmpc_cgmres_ocp_optimality_norm(const auvmpc_cgmres *s, const auvmpc_real *g);
 
-/* The condensed system's right-hand side (work->rhs) and curvature (work->diag); g_shift NULL
- * for Newton's system. */
+/* The condensed system's right-hand side (work->rhs) and curvature (work->diag) at the base
+ * point g_base. With @p g_shift NULL (Newton's system) the right-hand side is b. Otherwise
+ * g_shift is G(U + h U'_0, z0 + h z0', t + h) and @p warm_start U'_0 (h = fd_step), and the
+ * right-hand side is the initial residual b - A U'_0 of the continuation system, with the
+ * time derivative and the product A U'_0 in one difference quotient (cgmres_ocp.c). */
 void auvmpc_cgmres_ocp_condensed_system(cgmres_eval *ev, auvmpc_real zeta,
                                         const auvmpc_real *g_base, const auvmpc_real *g_shift,
-                                        auvmpc_real fd_step);
+                                        const auvmpc_real *warm_start, auvmpc_real fd_step);
 
 /* The condensed product (an auvmpc_gmres_operator; context: a cgmres_eval). */
 void auvmpc_cgmres_ocp_condensed_product(void *context, const auvmpc_real *v, auvmpc_real *out);

@@ -302,13 +302,23 @@ auvmpc_real auvmpc_cgmres_ocp_optimality_norm(const auvmpc_cgmres *s, const auvm
  * multiplier rates in closed form from the input rate:
  *   wdot  = -(zeta Fc + 2 u udot) / (2 w),   mudot = -(zeta Fw + 2 mu wdot) / (2 w),
  * and substituting them into the stationarity rows leaves, for the input rates alone,
- *   dG/dU udot + diag udot = -zeta Fu + a zeta u (Fw / w - mu Fc / w^2) - dG/dt,
- *   diag = 2 a mu (1 + u^2 / w^2).
- * Newton's method is the same system with zeta = 1 and no time derivative. */
+ *   A udot = b,  A = dG/dU + diag,  diag = 2 a mu (1 + u^2 / w^2),
+ *   b = -zeta Fu + a zeta u (Fw / w - mu Fc / w^2) - dG/dt,
+ * where dG/dt is the total derivative along the state's rate. Newton's method is the same
+ * system with zeta = 1 and no time derivative.
+ *
+ * The continuation solves it from the last rates U'_0 (a warm start), so GMRES needs the
+ * initial residual b - A U'_0, whose two derivatives are forward differences of G with the
+ * same step h: dG/dt ~ (G(U, z0 + h z0', t + h) - G) / h and dG/dU U'_0 ~ (G(U + h U'_0, z0,
+ * t) - G) / h. Their sum is, to the same first order in h, the single quotient
+ *   (G(U + h U'_0, z0 + h z0', t + h) - G(U, z0, t)) / h,
+ * one evaluation of G instead of two (Ohtsuka's operator needs G at the shifted point for
+ * every product; here the products are taken at the base point (z0, t), whose G the update
+ * has already, which differs from the shifted point's by O(h)). */
 
 void auvmpc_cgmres_ocp_condensed_system(cgmres_eval *ev, auvmpc_real zeta,
                                         const auvmpc_real *g_base, const auvmpc_real *g_shift,
-                                        auvmpc_real fd_step)
+                                        const auvmpc_real *warm_start, auvmpc_real fd_step)
 {
     const auvmpc_cgmres *s = ev->solver;
     auvmpc_cgmres_work *wk = ev->work;
@@ -320,16 +330,16 @@ void auvmpc_cgmres_ocp_condensed_system(cgmres_eval *ev, auvmpc_real zeta,
         auvmpc_real fu, fw, fc, rhs;
         auvmpc_cgmres_ocp_local_rows(s, k, g_base[k], &fu, &fw, &fc);
         rhs = -zeta * fu + a * zeta * u * (fw / w - mu * fc / (w * w));
+        wk->diag[k] = AUVMPC_R(2.0) * a * mu * (AUVMPC_R(1.0) + u * u / (w * w));
         if (g_shift != NULL) {
-            rhs -= (g_shift[k] - g_base[k]) / fd_step;
+            rhs -= (g_shift[k] - g_base[k]) / fd_step + wk->diag[k] * warm_start[k];
         }
         wk->rhs[k] = rhs;
-        wk->diag[k] = AUVMPC_R(2.0) * a * mu * (AUVMPC_R(1.0) + u * u / (w * w));
     }
 }
 
-/* A v = (G(U + h v, z', t') - G(U, z', t')) / h + diag v, with (z', t') and G(U, z', t') in the
- * work's operator fields (op_z0, op_time, g_shift). */
+/* A v = (G(U + h v, z0, t) - G(U, z0, t)) / h + diag v at the operator's point (z0, t) of the
+ * context (cgmres_eval_at), whose G(U, z0, t) is work.g_base. */
 void auvmpc_cgmres_ocp_condensed_product(void *context, const auvmpc_real *v, auvmpc_real *out)
 {
     cgmres_eval *ev = (cgmres_eval *)context;
@@ -341,8 +351,8 @@ void auvmpc_cgmres_ocp_condensed_product(void *context, const auvmpc_real *v, au
     for (k = 0; k < n; ++k) {
         wk->u_probe[k] = u[k] + h * v[k];
     }
-    auvmpc_cgmres_ocp_evaluate(ev, wk->u_probe, wk->op_z0, wk->op_time, wk->g_probe);
+    auvmpc_cgmres_ocp_evaluate(ev, wk->u_probe, ev->operator_z0, ev->operator_time, wk->g_probe);
     for (k = 0; k < n; ++k) {
-        out[k] = (wk->g_probe[k] - wk->g_shift[k]) / h + wk->diag[k] * v[k];
+        out[k] = (wk->g_probe[k] - wk->g_base[k]) / h + wk->diag[k] * v[k];
     }
 }

@@ -282,15 +282,12 @@ static int newton_direction(auvmpc_cgmres *s, cgmres_eval *ev, const auvmpc_real
     auvmpc_cgmres_work *wk = &s->work;
     const int n = cgmres_dimension(s);
     int k, restart;
-    auvmpc_cgmres_ocp_condensed_system(ev, AUVMPC_R(1.0), wk->g_base, NULL, AUVMPC_FD_STEP);
+    auvmpc_cgmres_ocp_condensed_system(ev, AUVMPC_R(1.0), wk->g_base, NULL, NULL,
+                                       AUVMPC_FD_STEP);
     for (k = 0; k < n; ++k) {
-        wk->g_shift[k] = wk->g_base[k];
         s->solution.u_rate[k] = AUVMPC_R(0.0);
     }
-    for (k = 0; k < NZ; ++k) {
-        wk->op_z0[k] = z0[k];
-    }
-    wk->op_time = t;
+    cgmres_eval_at(ev, z0, t);
     for (restart = 0; restart < s->settings.newton_restarts; ++restart) {
         auvmpc_gmres_report rep;
         if (auvmpc_gmres_solve(&wk->gmres, n, auvmpc_cgmres_ocp_condensed_product, ev, wk->rhs,

@@ -6,6 +6,7 @@
 #include <stddef.h>
 
 #include "cgmres_internal.h"
+#include "model_kernels.h"
 
 /* Floor of the normalised dummy after a step: the dummy's optimum 2 mt w = 1 keeps it away from
  * zero, and this only catches a step that would cross it (the constraint is singular at 0). */
@@ -13,44 +14,54 @@
 /* A residual this many times divergence_residual triggers re-initialisation at once. */
 #define AUVMPC_DIVERGENCE_FACTOR AUVMPC_R(100.0)
 
-/* Rate of the reduced state under the command being applied (the controller's model). The
- * kinetics point it needs is scratch: work.points[0] is free here (the base point's backward
- * sweep is done, and the next forward sweep rewrites it), which keeps 32 bytes off the stack
- * of the update, the root of the deepest call chain. */
-static void reduced_rate(auvmpc_cgmres *s, const auvmpc_real z0[NZ], auvmpc_real zdot[NZ])
+/* Rate of the reduced state under the command being applied (the controller's model), at
+ * the kinetics point of the base point's first stage: the base sweep filled work.points[0] at
+ * (z0, the first stage's inputs) already. */
+static void reduced_rate(const auvmpc_cgmres *s, const auvmpc_real z0[NZ], auvmpc_real zdot[NZ])
 {
     auvmpc_real in[AUVMPC_NU];
     auvmpc_cgmres_ocp_raw_inputs(s, s->solution.u, in);
-    auvmpc_model_kinetics(&s->model, &z0[Z_U], in, &s->work.points[0], &zdot[Z_U]);
+    model_kinetics_at(&s->model, &s->work.points[0], in, &zdot[Z_U]);
     zdot[Z_E] = z0[Z_R];
 }
 
-/* The operator's point (z0 + h zdot, t + h) into the work, with the previous command of the
- * rudder rate term moved along its own rate: the next update's d_-1 is the @p command returned
- * now, so it moves at (command - last_inputs) / sampling_time. Out of line: the rates (and the
- * input vector of reduced_rate) stay off the stack during the linear solve. */
-static AUVMPC_NOINLINE void shifted_point(auvmpc_cgmres *s, const auvmpc_real z0[NZ],
-                                          auvmpc_real t, auvmpc_real h,
-                                          const auvmpc_real command[AUVMPC_NU])
+/* G(U + h U'_0, z0 + h z0', t + h) into work.g_shift: the time derivative and the warm start's
+ * product in one difference quotient (auvmpc_cgmres_ocp_condensed_system), expanded about the
+ * base point's sweep like every quotient of the update. The previous command of the rudder
+ * rate term moves along its own rate: the next update's d_-1 is the @p command returned now,
+ * so it moves at (command - last_inputs) / sampling_time. Out of line: the shifted point stays
+ * off the stack during the linear solve. */
+static AUVMPC_NOINLINE void shifted_evaluation(const auvmpc_cgmres *s, cgmres_eval *ev,
+                                               const auvmpc_real z0[NZ], auvmpc_real t,
+                                               auvmpc_real h,
+                                               const auvmpc_real command[AUVMPC_NU])
 {
-    auvmpc_cgmres_work *wk = &s->work;
+    auvmpc_cgmres_work *wk = ev->work;
     const auvmpc_real *last = s->solution.last_inputs;
     const auvmpc_real move = h / s->settings.sampling_time;
-    auvmpc_real zdot[NZ];
+    auvmpc_real zdot[NZ], z_shift[NZ], previous[AUVMPC_NU];
     int k;
     reduced_rate(s, z0, zdot);
     for (k = 0; k < NZ; ++k) {
-        wk->op_z0[k] = z0[k] + h * zdot[k];
+        z_shift[k] = z0[k] + h * zdot[k];
     }
     for (k = 0; k < AUVMPC_NU; ++k) {
-        wk->op_previous[k] = last[k] + move * (command[k] - last[k]);
+        previous[k] = last[k] + move * (command[k] - last[k]);
     }
-    wk->op_time = t + h;
+    for (k = 0; k < cgmres_dimension(s); ++k) {
+        wk->u_probe[k] = s->solution.u[k] + h * s->solution.u_rate[k];
+    }
+    ev->previous = previous;
+    ev->expansion = wk->points;
+    auvmpc_cgmres_ocp_evaluate(ev, wk->u_probe, z_shift, t + h, wk->g_shift);
+    ev->expansion = NULL;
+    ev->previous = last;
 }
 
-/* Solves the continuation system for the input rates; returns the GMRES status. The
- * shifted point and the products use the shifted previous command; @p ev is given back with
- * solution.last_inputs (the recovery's). */
+/* Solves the continuation system for the input rates from the last ones; returns the GMRES
+ * status. GMRES solves for the correction d = U' - U'_0 from zero, so that it needs no product
+ * for the initial residual (the shifted evaluation holds it); d is kept in g_shift, free once
+ * the right-hand side is formed. The products are taken at the base point (z0, t). */
 static auvmpc_status continuation_direction(auvmpc_cgmres *s, cgmres_eval *ev,
                                             const auvmpc_real z0[NZ], auvmpc_real t,
                                             const auvmpc_real command[AUVMPC_NU],
@@ -58,18 +69,27 @@ static auvmpc_status continuation_direction(auvmpc_cgmres *s, cgmres_eval *ev,
 {
     auvmpc_cgmres_work *wk = &s->work;
     const auvmpc_real h = AUVMPC_FD_STEP;
+    const int n = cgmres_dimension(s);
+    auvmpc_real *correction = wk->g_shift;
     auvmpc_status status;
-    shifted_point(s, z0, t, h, command);
-    ev->previous = wk->op_previous;
-    auvmpc_cgmres_ocp_evaluate(ev, s->solution.u, wk->op_z0, wk->op_time, wk->g_shift);
-    auvmpc_cgmres_ocp_condensed_system(ev, s->settings.zeta, wk->g_base, wk->g_shift, h);
-    ev->expansion = wk->points; /* the shifted point's sweep, the products' base */
-    status = auvmpc_gmres_solve(&wk->gmres, cgmres_dimension(s),
-                                auvmpc_cgmres_ocp_condensed_product, ev, wk->rhs,
-                                s->solution.u_rate, s->settings.kmax,
-                                s->settings.gmres_tolerance, rep, NULL);
+    int k;
+    shifted_evaluation(s, ev, z0, t, h, command);
+    auvmpc_cgmres_ocp_condensed_system(ev, s->settings.zeta, wk->g_base, wk->g_shift,
+                                       s->solution.u_rate, h);
+    for (k = 0; k < n; ++k) {
+        correction[k] = AUVMPC_R(0.0);
+    }
+    cgmres_eval_at(ev, z0, t);
+    ev->expansion = wk->points;
+    status = auvmpc_gmres_solve(&wk->gmres, n, auvmpc_cgmres_ocp_condensed_product, ev, wk->rhs,
+                                correction, s->settings.kmax, s->settings.gmres_tolerance, rep,
+                                NULL);
     ev->expansion = NULL;
-    ev->previous = s->solution.last_inputs;
+    if (status == AUVMPC_STATUS_OK) {
+        for (k = 0; k < n; ++k) {
+            s->solution.u_rate[k] += correction[k];
+        }
+    }
     return status;
 }
 

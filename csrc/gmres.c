@@ -110,6 +110,30 @@ static int arguments_ok(const auvmpc_gmres_workspace *ws, int n, auvmpc_gmres_op
            AUVMPC_ISFINITE(tolerance) && tolerance >= AUVMPC_R(0.0);
 }
 
+/* r0 = b - A x0 into basis[0]; returns the products it took. A zero initial guess takes none
+ * (r0 = b): a caller that has b - A x0 by other means (C/GMRES folds A x0 into the difference
+ * quotient of its right-hand side) solves for the correction from zero at kmax products. */
+static int initial_residual(auvmpc_gmres_workspace *ws, int n, auvmpc_gmres_operator op,
+                            void *context, const auvmpc_real *b, const auvmpc_real *x)
+{
+    auvmpc_real *v0 = ws->basis;
+    int i, zero = 1;
+    for (i = 0; i < n; ++i) {
+        zero &= !(AUVMPC_FABS(x[i]) > AUVMPC_R(0.0));
+    }
+    if (zero) {
+        for (i = 0; i < n; ++i) {
+            v0[i] = b[i];
+        }
+        return 0;
+    }
+    op(context, x, v0);
+    for (i = 0; i < n; ++i) {
+        v0[i] = b[i] - v0[i];
+    }
+    return 1;
+}
+
 auvmpc_status auvmpc_gmres_solve(auvmpc_gmres_workspace *ws, int n, auvmpc_gmres_operator op,
                                  void *context, const auvmpc_real *b, auvmpc_real *x, int kmax,
                                  auvmpc_real tolerance, auvmpc_gmres_report *report,
@@ -117,7 +141,7 @@ auvmpc_status auvmpc_gmres_solve(auvmpc_gmres_workspace *ws, int n, auvmpc_gmres
 {
     auvmpc_real *v0;
     auvmpc_real beta, bnorm, residual;
-    int i, k, m = 0;
+    int i, k, m = 0, products;
     if (!arguments_ok(ws, n, op, b, x, kmax, tolerance)) {
         return AUVMPC_STATUS_INVALID_ARGUMENT;
     }
@@ -125,10 +149,7 @@ auvmpc_status auvmpc_gmres_solve(auvmpc_gmres_workspace *ws, int n, auvmpc_gmres
         return AUVMPC_STATUS_NON_FINITE;
     }
     v0 = ws->basis;
-    op(context, x, v0);
-    for (i = 0; i < n; ++i) {
-        v0[i] = b[i] - v0[i];
-    }
+    products = initial_residual(ws, n, op, context, b, x);
     beta = AUVMPC_SQRT(dot(v0, v0, n));
     bnorm = AUVMPC_SQRT(dot(b, b, n));
     if (!AUVMPC_ISFINITE(beta)) {
@@ -189,7 +210,7 @@ auvmpc_status auvmpc_gmres_solve(auvmpc_gmres_workspace *ws, int n, auvmpc_gmres
     }
     if (report != NULL) {
         report->iterations = m;
-        report->operator_calls = m + 1;
+        report->operator_calls = m + products;
         report->initial_residual = beta;
         report->residual = residual;
     }

@@ -157,8 +157,6 @@ static void scan(const auvmpc_autopilot *ap, const auvmpc_real x[AUVMPC_NX],
         track(z_names[j], "cgmres prediction", &wk->z[j], s->settings.horizon_steps + 1,
               AUVMPC_CGMRES_NZ);
     }
-    track("solver.work.op_z0", "cgmres", wk->op_z0, AUVMPC_CGMRES_NZ, 1);
-    track1("solver.work.op_time", "cgmres", wk->op_time);
     for (i = 0; i < s->settings.horizon_steps; ++i) {
         const auvmpc_model_kinetics_point *p = &wk->points[i];
         track("points.nu", "kinetics point", p->nu, 3, 1);

@@ -659,7 +659,17 @@ static void op_gmres(reader *r)
     CHECK(all_finite(x, n));
     CHECK(memcmp(&x[n], &x_copy[n], sizeof x - (size_t)n * sizeof x[0]) == 0);
     CHECK(report.iterations >= 0 && report.iterations <= kmax);
-    CHECK(report.operator_calls == report.iterations + 1);
+    {
+        /* A zero initial guess has residual b: no product for it. */
+        int zero = 1;
+        for (i = 0; i < n; ++i) {
+            zero &= !(x_copy[i] < AUVMPC_R(0.0) || x_copy[i] > AUVMPC_R(0.0));
+        }
+        CHECK(report.operator_calls == report.iterations + (zero ? 0 : 1));
+        if (nan_at >= 0) {
+            CHECK(op.calls == report.operator_calls);
+        }
+    }
     CHECK(finite(report.residual) && report.residual >= AUVMPC_R(0.0));
     CHECK(finite(report.initial_residual) && report.initial_residual >= AUVMPC_R(0.0));
     /* Givens rotations never increase the least-squares residual (up to rounding). */

@@ -134,16 +134,18 @@ typedef struct auvmpc_cgmres_solution {
  *  leave the solver as it was.
  *
  *  Three phases reuse buffers whose first content is dead by then (no extra RAM for them):
+ *  - the linear solve of an update (cgmres_update.c): GMRES's correction to the last input
+ *    rates is held in g_shift, once the right-hand side is formed from it;
  *  - advance (cgmres_update.c): the dummy step dt wdot is held in g_probe and the
  *    multiplier step dt mudot in rhs, once the rates are solved;
  *  - a Newton iteration (cgmres_start.c): the iterate to backtrack to is saved in rhs (inputs),
- *    diag (dummies) and g_shift (multipliers), once the direction is solved;
- *  - the rate of the measured state (cgmres_update.c) uses points[0] as its kinetics scratch,
- *    between the base point's backward sweep and the next forward sweep. */
+ *    diag (dummies) and g_shift (multipliers), once the direction is solved. */
 typedef struct auvmpc_cgmres_work {
-    auvmpc_real g_base[AUVMPC_GMRES_DIM_MAX];  /**< G at (U, x, t) */
-    auvmpc_real g_shift[AUVMPC_GMRES_DIM_MAX]; /**< G at (U, x + h xdot, t + h): the operator's
-                                                    base point */
+    auvmpc_real g_base[AUVMPC_GMRES_DIM_MAX];  /**< G at (U, x, t): the base point, where the
+                                                    condensed products are taken */
+    auvmpc_real g_shift[AUVMPC_GMRES_DIM_MAX]; /**< G at (U + h U'_0, x + h xdot, t + h): the
+                                                    time derivative and the warm start's
+                                                    product in one difference quotient */
     auvmpc_real g_probe[AUVMPC_GMRES_DIM_MAX]; /**< G at a probe point U + h v */
     auvmpc_real u_probe[AUVMPC_GMRES_DIM_MAX]; /**< the probe point U + h v */
     auvmpc_real rhs[AUVMPC_GMRES_DIM_MAX];     /**< right-hand side of the condensed system */
@@ -151,9 +153,6 @@ typedef struct auvmpc_cgmres_work {
     auvmpc_real z[(AUVMPC_N_MAX + 1) * AUVMPC_CGMRES_NZ]; /**< predicted reduced states */
     auvmpc_model_kinetics_point points[AUVMPC_N_MAX];     /**< kinetics of the forward sweep */
     auvmpc_gmres_workspace gmres;
-    auvmpc_real op_z0[AUVMPC_CGMRES_NZ]; /**< initial reduced state of the operator */
-    auvmpc_real op_previous[AUVMPC_NU];  /**< previous command d_-1 of the operator */
-    auvmpc_real op_time;                 /**< time of the operator */
 } auvmpc_cgmres_work;
 
 /** Counters and clocks of the solver. */

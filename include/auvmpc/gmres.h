@@ -35,7 +35,8 @@ typedef struct auvmpc_gmres_workspace {
 /** What a GMRES call did. */
 typedef struct auvmpc_gmres_report {
     int iterations;                /**< Krylov iterations taken (<= kmax) */
-    int operator_calls;            /**< products A v evaluated (iterations + 1) */
+    int operator_calls;            /**< products A v evaluated: iterations, plus 1 for A x0
+                                        unless the initial guess is zero */
     auvmpc_real initial_residual;  /**< ||b - A x0|| */
     auvmpc_real residual;          /**< ||b - A x|| of the returned x (least-squares value) */
 } auvmpc_gmres_report;
@@ -43,7 +44,8 @@ typedef struct auvmpc_gmres_report {
 /** Solves A x = b approximately in the Krylov space of the initial residual.
  * @param[in]     ws         scratch memory
  * @param[in]     n          dimension, 1..AUVMPC_GMRES_DIM_MAX
- * @param[in]     op         the operator A (called iterations + 1 times)
+ * @param[in]     op         the operator A (called iterations + 1 times; iterations times
+ *                           for an initial guess of zeros, whose residual is b)
  * @param[in]     context    passed to @p op
  * @param[in]     b          right-hand side, n values
  * @param[in,out] x          initial guess on entry (warm start), solution on return

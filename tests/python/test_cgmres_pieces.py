@@ -268,7 +268,8 @@ def test_gmres_matches_numpy(lib: Native, sizes: dict[str, int], data: st.DataOb
     true_residual = float(np.linalg.norm(b_r - a_r @ x))
     initial = float(np.linalg.norm(b_r - a_r @ x0_r))
     m = report.iterations
-    assert 0 <= m <= kmax and report.operator_calls == m + 1
+    # A zero initial guess has residual b: GMRES takes no product for it.
+    assert 0 <= m <= kmax and report.operator_calls == m + (1 if np.any(x0_r != 0.0) else 0)
     # Backward stability of MGS-GMRES (Paige, Rozloznik and Strakos 2006): the computed x and
     # the least-squares residual estimate carry errors of c m n eps (||A|| ||x|| + ||b||); with
     # the first residual formed explicitly, c = 4 covers the products and Givens rotations.
