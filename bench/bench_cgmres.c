@@ -5,7 +5,8 @@
  * through turns and speed changes. Prints wall time per update (median, p99, max), optimality
  * evaluations per update, an analytic count of floating-point operations per update, and
  * residual statistics. Usage: auvmpc_bench [updates] [N] [kmax] [preset], preset "default"
- * (the solver's default settings, rudder rate term included) or "paper". */
+ * (the solver's default settings, rudder rate term included) or "paper"; kmax "preset" keeps
+ * the preset's own (3 default, 2 paper). */
 #define _POSIX_C_SOURCE 199309L
 #include <stdio.h>
 #include <stdlib.h>
@@ -33,21 +34,22 @@ static int compare_doubles(const void *a, const void *b)
 /* Floating-point operations of one update, counted from the source of cgmres_ocp.c,
  * cgmres_update.c, gmres.c and model_kernels.h (additions, multiplications, divisions and
  * square roots each count 1; tanh and atan count 1 each, though libm spends tens of
- * instructions on them). Per horizon step of an exact evaluation (the base and the shifted
- * point): forward sweep 85 (kinetics 68, raw inputs 6, Euler 8, tanh/atan/sqrt 3), backward
- * sweep 150 (force Jacobian 70, three 3x3 transposed products 45, the rest 35). The
- * evaluations of the difference quotients (kmax + 1) expand tanh and atan about the shifted
- * point instead: 12 more per step (9 in the forward sweep, 3 to rebuild the point). */
+ * instructions on them). Per horizon step of an exact evaluation (the base point): forward
+ * sweep 85 (kinetics 68, raw inputs 6, Euler 8, tanh/atan/sqrt 3), backward sweep 150 (force
+ * Jacobian 70, three 3x3 transposed products 45, the rest 35). The evaluations of the
+ * difference quotients (the shifted point with the warm start, and kmax products) expand tanh
+ * and atan about the base point instead: 12 more per step (9 in the forward sweep, 3 to
+ * rebuild the point). */
 static double flops_per_update(int n_steps, int kmax, int evaluations)
 {
     const double n = 3.0 * n_steps;
     const double exact = 235.0 * n_steps + 12.0, expanded = 247.0 * n_steps + 12.0;
-    const int products = evaluations > 2 ? evaluations - 2 : 0;
+    const int quotient_evaluations = evaluations > 1 ? evaluations - 1 : 0;
     const double arnoldi = 2.0 * n * kmax * (kmax + 1) + 3.0 * n * kmax + 2.0 * n * kmax;
     const double quotients = (kmax + 1) * 5.0 * n; /* probe point and difference quotient */
-    const double system = 20.0 * n + 24.0 * n + 20.0 * n; /* rhs, advance, two norms */
-    return (evaluations - products) * exact + products * expanded + arnoldi + quotients +
-           system;
+    const double system = 22.0 * n + 24.0 * n + 20.0 * n; /* rhs, advance, two norms */
+    return (evaluations - quotient_evaluations) * exact + quotient_evaluations * expanded +
+           arnoldi + quotients + system;
 }
 
 static double percentile(double *sorted, int count, double p)
@@ -88,7 +90,7 @@ int main(int argc, char **argv)
     if (argc > 2) {
         set.horizon_steps = atoi(argv[2]);
     }
-    if (argc > 3) {
+    if (argc > 3 && strcmp(argv[3], "preset") != 0) {
         set.kmax = atoi(argv[3]);
     }
     if (auvmpc_cgmres_init(&solver, &model, &set) != AUVMPC_STATUS_OK) {

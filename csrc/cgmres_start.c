@@ -60,7 +60,11 @@ auvmpc_status auvmpc_cgmres_settings_default(auvmpc_preset preset,
     s.sampling_time = AUVMPC_R(0.1);
     s.zeta = AUVMPC_R(1.0) / s.sampling_time; /* deadbeat Euler on dF/dt = -zeta F */
     s.horizon_growth = AUVMPC_R(0.0);
-    s.kmax = 3; /* residuals equal those of kmax = 5 and 10 in the benchmark loop (README) */
+    /* Krylov iterations, measured in the benchmark loop (README, "Choosing kmax and N"): the
+     * paper's problem reaches its residuals at 2 (p99 7.9e-3; 7.7e-3 at 3, 4 and 5), the
+     * default preset's, with the rudder rate term and the heavier heading weight, at 3 (p99
+     * 2.9e-2; 0.15 at 2, 2.0e-2 at 4). */
+    s.kmax = preset == AUVMPC_PRESET_PAPER ? 2 : 3;
     s.gmres_tolerance = AUVMPC_R(0.0);
     s.newton_iterations = 30;
     s.newton_restarts = 10;
