@@ -141,7 +141,7 @@ auvmpc_status auvmpc_gmres_solve(auvmpc_gmres_workspace *ws, int n, auvmpc_gmres
 {
     auvmpc_real *v0;
     auvmpc_real beta, bnorm, residual;
-    int i, k, m = 0, products;
+    int k, m = 0, products;
     if (!arguments_ok(ws, n, op, b, x, kmax, tolerance)) {
         return AUVMPC_STATUS_INVALID_ARGUMENT;
     }
@@ -157,7 +157,7 @@ auvmpc_status auvmpc_gmres_solve(auvmpc_gmres_workspace *ws, int n, auvmpc_gmres
     }
     residual = beta;
     if (beta > AUVMPC_R(0.0)) {
-        int j;
+        int i, j;
         for (i = 0; i < n; ++i) {
             v0[i] /= beta;
         }
