@@ -52,16 +52,18 @@ static void reset_covariance(auvmpc_navigation *f, auvmpc_real current_sigma)
  * the start covariance. */
 static void condition(auvmpc_navigation *f)
 {
-    int i, j;
+    int i, j, finite = 1;
     for (i = 0; i < NS; ++i) {
         for (j = i + 1; j < NS; ++j) {
             const auvmpc_real m = AUVMPC_R(0.5) * (f->P[AT(i, j)] + f->P[AT(j, i)]);
             f->P[AT(i, j)] = m;
             f->P[AT(j, i)] = m;
+            finite &= AUVMPC_ISFINITE(m); /* both halves: one check */
         }
         f->P[AT(i, i)] = auvmpc_clamp(f->P[AT(i, i)], variance_floor[i], VARIANCE_MAX);
+        finite &= AUVMPC_ISFINITE(f->P[AT(i, i)]);
     }
-    if (!auvmpc_all_finite(f->P, NS * NS)) {
+    if (!finite) {
         reset_covariance(f, f->settings.current_initial);
     }
 }
@@ -242,32 +244,62 @@ static void widen_state(auvmpc_navigation *f, int i, auvmpc_real innovation)
     f->P[AT(i, i)] += square(innovation);
 }
 
-/* One gated scalar update with the measurement row @p hrow (dense, NS values), innovation
- * @p innovation and noise variance @p variance. A reopened channel widens state @p widen, or,
- * for @p widen = NS (a velocity over ground, which the water track pins to u_r), the current.
- * Returns 1 if the measurement was taken. */
-static int scalar_update(auvmpc_navigation *f, const auvmpc_real hrow[NS], auvmpc_real innovation,
+/* A measurement row: its nonzero entries (at most four: a velocity over ground), in
+ * increasing index order, so that sums over them add the same terms in the same order as over
+ * the dense row (the zero terms add exact zeros): results are those of the dense row. */
+#define ROW_MAX 4
+typedef struct nav_row {
+    int count;
+    int index[ROW_MAX];
+    auvmpc_real value[ROW_MAX];
+} nav_row;
+
+/* ph = P h' and S = variance + h P h' for the sparse row @p h. */
+static auvmpc_real project(const auvmpc_navigation *f, const nav_row *h, auvmpc_real variance,
+                           auvmpc_real ph[NS])
+{
+    auvmpc_real S = variance;
+    int i, k;
+    for (i = 0; i < NS; ++i) {
+        auvmpc_real sum = AUVMPC_R(0.0);
+        for (k = 0; k < h->count; ++k) {
+            sum += f->P[AT(i, h->index[k])] * h->value[k];
+        }
+        ph[i] = sum;
+    }
+    for (k = 0; k < h->count; ++k) {
+        S += h->value[k] * ph[h->index[k]];
+    }
+    return S;
+}
+
+/* P <- P - ph ph' / S on the upper triangle, mirrored: P is symmetric on entry (condition()
+ * leaves it so, and every change to it here is symmetric), and ph_i ph_j = ph_j ph_i, so the
+ * mirrored entries are the ones the full update computes. */
+static void downdate(auvmpc_navigation *f, const auvmpc_real ph[NS], auvmpc_real S)
+{
+    int i, j;
+    for (i = 0; i < NS; ++i) {
+        for (j = i; j < NS; ++j) {
+            const auvmpc_real p = f->P[AT(i, j)] - ph[i] * ph[j] / S;
+            f->P[AT(i, j)] = p;
+            f->P[AT(j, i)] = p;
+        }
+    }
+}
+
+/* One gated scalar update with the measurement row @p h, innovation @p innovation and noise
+ * variance @p variance. A reopened channel widens state @p widen, or, for @p widen = NS (a
+ * velocity over ground, which the water track pins to u_r), the current. Returns 1 if the
+ * measurement was taken. */
+static int scalar_update(auvmpc_navigation *f, const nav_row *h, auvmpc_real innovation,
                          auvmpc_real variance, int channel, int widen)
 {
     auvmpc_real ph[NS], next[NS];
-    auvmpc_real S = variance;
+    auvmpc_real S = project(f, h, variance, ph);
     const auvmpc_real gate2 = square(f->settings.gate);
-    int i, j, again;
-    for (again = 0; again < 2; ++again) {
-        S = variance;
-        for (i = 0; i < NS; ++i) {
-            auvmpc_real sum = AUVMPC_R(0.0);
-            for (j = 0; j < NS; ++j) {
-                sum += f->P[AT(i, j)] * hrow[j];
-            }
-            ph[i] = sum;
-        }
-        for (i = 0; i < NS; ++i) {
-            S += hrow[i] * ph[i];
-        }
-        if (!(square(innovation) > gate2 * S) || again == 1) {
-            break;
-        }
+    int i;
+    if (square(innovation) > gate2 * S) {
         if (f->rejected_run[channel] + 1 < f->settings.gate_reset) {
             ++f->rejected_run[channel];
             f->rejected = auvmpc_saturating_increment(f->rejected);
@@ -280,6 +312,7 @@ static int scalar_update(auvmpc_navigation *f, const auvmpc_real hrow[NS], auvmp
             widen_state(f, AUVMPC_NAV_CN, innovation);
             widen_state(f, AUVMPC_NAV_CE, innovation);
         }
+        S = project(f, h, variance, ph);
     }
     f->rejected_run[channel] = 0;
     for (i = 0; i < NS; ++i) {
@@ -290,10 +323,8 @@ static int scalar_update(auvmpc_navigation *f, const auvmpc_real hrow[NS], auvmp
     }
     for (i = 0; i < NS; ++i) {
         f->s[i] = next[i];
-        for (j = 0; j < NS; ++j) {
-            f->P[AT(i, j)] -= ph[i] * ph[j] / S;
-        }
     }
+    downdate(f, ph, S);
     bound_state(f->s);
     f->accepted = auvmpc_saturating_increment(f->accepted);
     return 1;
@@ -303,9 +334,11 @@ static int scalar_update(auvmpc_navigation *f, const auvmpc_real hrow[NS], auvmp
 static void direct(auvmpc_navigation *f, int index, auvmpc_real innovation, auvmpc_real sigma,
                    int channel)
 {
-    auvmpc_real h[NS] = {0};
-    h[index] = AUVMPC_R(1.0);
-    (void)scalar_update(f, h, innovation, square(sigma), channel, index);
+    nav_row h;
+    h.count = 1;
+    h.index[0] = index;
+    h.value[0] = AUVMPC_R(1.0);
+    (void)scalar_update(f, &h, innovation, square(sigma), channel, index);
 }
 
 /* A heading: innovation wrapped, then the estimate put on the measurement's branch (a
@@ -325,22 +358,26 @@ static void ground_velocity(auvmpc_navigation *f, const auvmpc_real v[2], auvmpc
         const auvmpc_real *s = f->s;
         const auvmpc_real c = AUVMPC_COS(s[AUVMPC_NAV_PSI]), sn = AUVMPC_SIN(s[AUVMPC_NAV_PSI]);
         const auvmpc_real cn = s[AUVMPC_NAV_CN], ce = s[AUVMPC_NAV_CE];
-        auvmpc_real h[NS] = {0};
+        nav_row h;
         auvmpc_real predicted;
+        h.count = 4;
+        h.index[0] = AUVMPC_NAV_PSI;
+        h.index[1] = axis == 0 ? AUVMPC_NAV_UR : AUVMPC_NAV_VR;
+        h.index[2] = AUVMPC_NAV_CN;
+        h.index[3] = AUVMPC_NAV_CE;
+        h.value[1] = AUVMPC_R(1.0);
         if (axis == 0) {
             predicted = s[AUVMPC_NAV_UR] + cn * c + ce * sn;
-            h[AUVMPC_NAV_PSI] = -cn * sn + ce * c;
-            h[AUVMPC_NAV_UR] = AUVMPC_R(1.0);
-            h[AUVMPC_NAV_CN] = c;
-            h[AUVMPC_NAV_CE] = sn;
+            h.value[0] = -cn * sn + ce * c;
+            h.value[2] = c;
+            h.value[3] = sn;
         } else {
             predicted = s[AUVMPC_NAV_VR] - cn * sn + ce * c;
-            h[AUVMPC_NAV_PSI] = -cn * c - ce * sn;
-            h[AUVMPC_NAV_VR] = AUVMPC_R(1.0);
-            h[AUVMPC_NAV_CN] = -sn;
-            h[AUVMPC_NAV_CE] = c;
+            h.value[0] = -cn * c - ce * sn;
+            h.value[2] = -sn;
+            h.value[3] = c;
         }
-        (void)scalar_update(f, h, v[axis] - predicted, square(sigma),
+        (void)scalar_update(f, &h, v[axis] - predicted, square(sigma),
                             AUVMPC_NAV_CHANNEL_SURGE + axis, NS);
     }
 }
