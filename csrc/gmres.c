@@ -110,28 +110,35 @@ static int arguments_ok(const auvmpc_gmres_workspace *ws, int n, auvmpc_gmres_op
            AUVMPC_ISFINITE(tolerance) && tolerance >= AUVMPC_R(0.0);
 }
 
-/* r0 = b - A x0 into basis[0]; returns the products it took. A zero initial guess takes none
- * (r0 = b): a caller that has b - A x0 by other means (C/GMRES folds A x0 into the difference
- * quotient of its right-hand side) solves for the correction from zero at kmax products. */
-static int initial_residual(auvmpc_gmres_workspace *ws, int n, auvmpc_gmres_operator op,
-                            void *context, const auvmpc_real *b, const auvmpc_real *x)
+/* 1 if every entry of x is zero (a NaN is not). */
+static int all_zero(const auvmpc_real *x, int n)
 {
-    auvmpc_real *v0 = ws->basis;
     int i, zero = 1;
     for (i = 0; i < n; ++i) {
-        zero &= !(AUVMPC_FABS(x[i]) > AUVMPC_R(0.0));
+        zero &= x[i] >= AUVMPC_R(0.0) && x[i] <= AUVMPC_R(0.0);
     }
+    return zero;
+}
+
+/* r0 = b - A x0 into basis[0], or b itself for a zero initial guess (@p zero), which takes no
+ * product: a caller that has b - A x0 by other means (C/GMRES folds A x0 into the difference
+ * quotient of its right-hand side) solves for the correction from zero at kmax products. */
+static void initial_residual(auvmpc_gmres_workspace *ws, int n, auvmpc_gmres_operator op,
+                             void *context, const auvmpc_real *b, const auvmpc_real *x,
+                             int zero)
+{
+    auvmpc_real *v0 = ws->basis;
+    int i;
     if (zero) {
         for (i = 0; i < n; ++i) {
             v0[i] = b[i];
         }
-        return 0;
+        return;
     }
     op(context, x, v0);
     for (i = 0; i < n; ++i) {
         v0[i] = b[i] - v0[i];
     }
-    return 1;
 }
 
 auvmpc_status auvmpc_gmres_solve(auvmpc_gmres_workspace *ws, int n, auvmpc_gmres_operator op,
@@ -141,17 +148,19 @@ auvmpc_status auvmpc_gmres_solve(auvmpc_gmres_workspace *ws, int n, auvmpc_gmres
 {
     auvmpc_real *v0;
     auvmpc_real beta, bnorm, residual;
-    int k, m = 0, products;
+    int k, m = 0, zero;
     if (!arguments_ok(ws, n, op, b, x, kmax, tolerance)) {
         return AUVMPC_STATUS_INVALID_ARGUMENT;
     }
-    if (!auvmpc_all_finite(b, n) || !auvmpc_all_finite(x, n)) {
+    zero = all_zero(x, n); /* a zero x is finite */
+    if (!auvmpc_all_finite(b, n) || (!zero && !auvmpc_all_finite(x, n))) {
         return AUVMPC_STATUS_NON_FINITE;
     }
     v0 = ws->basis;
-    products = initial_residual(ws, n, op, context, b, x);
+    initial_residual(ws, n, op, context, b, x, zero);
     beta = AUVMPC_SQRT(dot(v0, v0, n));
-    bnorm = AUVMPC_SQRT(dot(b, b, n));
+    /* from a zero guess r0 is b itself, bit for bit */
+    bnorm = zero ? beta : AUVMPC_SQRT(dot(b, b, n));
     if (!AUVMPC_ISFINITE(beta)) {
         return AUVMPC_STATUS_NON_FINITE;
     }
@@ -210,7 +219,7 @@ auvmpc_status auvmpc_gmres_solve(auvmpc_gmres_workspace *ws, int n, auvmpc_gmres
     }
     if (report != NULL) {
         report->iterations = m;
-        report->operator_calls = m + products;
+        report->operator_calls = zero ? m : m + 1;
         report->initial_residual = beta;
         report->residual = residual;
     }

@@ -8,7 +8,8 @@
  * region to `out` (or to QEMU's log with qemu_plugin_outs when no `out` is given). The counts
  * are those of the code between the two calls, the markers' own few instructions included, and
  * are deterministic: one vCPU, no interrupts, no timing. Addresses as printed by nm; the Thumb
- * bit is ignored.
+ * bit is ignored. With profile=FILE it also counts executions per instruction address over the
+ * whole run (embedded/m4_profile.py sums them by function).
  *
  * Debian ships no QEMU plugin header, so the few declarations used here are written out
  * below as include/qemu/qemu-plugin.h declares them for plugin API version 1, the version
@@ -70,6 +71,12 @@ static uint64_t begin_count;  /* `executed` at the latest begin marker */
 static uint64_t begin_addr, end_addr;
 static uint64_t regions, open_regions;
 static FILE *out;
+/* profile=FILE: executions per instruction address in the image's first PROFILE_SPAN bytes
+ * (flash), the whole run, written as "<address> <count>" lines at exit for
+ * embedded/m4_profile.py to sum by function. Halfword granularity (Thumb). */
+#define PROFILE_SPAN (1u << 20)
+static uint64_t *profile;
+static FILE *profile_out;
 
 static void emit(const char *text)
 {
@@ -119,6 +126,10 @@ static void on_translate(qemu_plugin_id_t id, struct qemu_plugin_tb *tb)
             qemu_plugin_register_vcpu_insn_exec_cb(insn, on_end, QEMU_PLUGIN_CB_NO_REGS, NULL);
         }
         qemu_plugin_register_vcpu_insn_exec_inline(insn, QEMU_PLUGIN_INLINE_ADD_U64, &executed, 1);
+        if (profile != NULL && at < PROFILE_SPAN) {
+            qemu_plugin_register_vcpu_insn_exec_inline(insn, QEMU_PLUGIN_INLINE_ADD_U64,
+                                                       &profile[at / 2], 1);
+        }
     }
 }
 
@@ -133,6 +144,16 @@ static void on_atexit(qemu_plugin_id_t id, void *userdata)
     if (out != NULL) {
         fclose(out);
         out = NULL;
+    }
+    if (profile_out != NULL) {
+        uint64_t a;
+        for (a = 0; a < PROFILE_SPAN / 2; ++a) {
+            if (profile[a] != 0) {
+                fprintf(profile_out, "%" PRIx64 " %" PRIu64 "\n", a * 2, profile[a]);
+            }
+        }
+        fclose(profile_out);
+        profile_out = NULL;
     }
 }
 
@@ -150,6 +171,13 @@ QEMU_PLUGIN_EXPORT int qemu_plugin_install(qemu_plugin_id_t id, const qemu_info_
             out = fopen(argv[i] + 4, "w");
             if (out == NULL) {
                 fprintf(stderr, "qemu_insn_plugin: cannot write %s\n", argv[i] + 4);
+                return -1;
+            }
+        } else if (strncmp(argv[i], "profile=", 8) == 0) {
+            profile_out = fopen(argv[i] + 8, "w");
+            profile = calloc(PROFILE_SPAN / 2, sizeof *profile);
+            if (profile_out == NULL || profile == NULL) {
+                fprintf(stderr, "qemu_insn_plugin: cannot profile to %s\n", argv[i] + 8);
                 return -1;
             }
         } else {
