@@ -79,6 +79,12 @@ auvmpc_status auvmpc_autopilot_init(auvmpc_autopilot *autopilot, const auvmpc_mo
     autopilot->steering_speed = steering_speed(model, settings);
     if (autopilot->steering_speed > AUVMPC_R(0.0)) {
         autopilot->settings.schedule.min_surge_speed = autopilot->steering_speed;
+        /* R U at the floor, where R is turning_radius_max by the floor's definition (a value
+         * of the caller's own is kept) */
+        if (!(settings->schedule.turn_radius_speed > AUVMPC_R(0.0))) {
+            autopilot->settings.schedule.turn_radius_speed =
+                settings->turning_radius_max * autopilot->steering_speed;
+        }
     }
     autopilot->manager = manager;
     autopilot->scheduler = scheduler;

@@ -48,7 +48,10 @@ auvmpc_status auvmpc_schedule_settings_default(auvmpc_preset preset,
          * factor learnt within a minute of straight running. */
         s.feedback_period = AUVMPC_SCHEDULE_PERIOD_DEFAULT;
         s.feedback_gain = AUVMPC_R(0.5);
+        s.wait_for_lead = 1;
     }
+    /* turn_radius_speed 0 in both: the vehicle's turn is the model's, which these settings do
+     * not know; the autopilot derives it (auvmpc_autopilot_settings.turning_radius_max). */
     *settings = s;
     return AUVMPC_STATUS_OK;
 }
@@ -121,6 +124,16 @@ auvmpc_status auvmpc_schedule_settings_validate(const auvmpc_schedule_settings *
     status = auvmpc_check_real(detail, AUVMPC_FIELD_SCHEDULE_PATH_LOOKAHEAD, -1,
                                s->path_lookahead, AUVMPC_RULE_CLOSED_RANGE, AUVMPC_R(0.0),
                                AUVMPC_SCHEDULE_SPAN_MAX);
+    if (status != AUVMPC_STATUS_OK) {
+        return status;
+    }
+    status = auvmpc_check_real(detail, AUVMPC_FIELD_SCHEDULE_TURN_RADIUS_SPEED, -1,
+                               s->turn_radius_speed, AUVMPC_RULE_CLOSED_RANGE, AUVMPC_R(0.0),
+                               AUVMPC_SCHEDULE_SPAN_MAX);
+    if (status != AUVMPC_STATUS_OK) {
+        return status;
+    }
+    status = auvmpc_check_flag(detail, AUVMPC_FIELD_SCHEDULE_WAIT_FOR_LEAD, s->wait_for_lead);
     if (status != AUVMPC_STATUS_OK) {
         return status;
     }

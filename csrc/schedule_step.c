@@ -32,6 +32,33 @@ static auvmpc_real path_distance(const auvmpc_guidance_leg *leg, auvmpc_real rad
            approach_length(leg->cross, lookahead);
 }
 
+/* Slowest speed the turn allowance evaluates the radius at, m/s: a vehicle nearly at rest
+ * (and a zero floor) would otherwise get a radius without bound. */
+#define TURN_SPEED_MIN AUVMPC_R(0.1)
+
+/* What the turn still to make adds to the distance (schedule.h, turn_radius_speed): the arc
+ * of radius R = turn_radius_speed / U through dpsi, less the straight line it replaces
+ * (R dpsi of arc for R sin dpsi of progress along the new course). */
+static auvmpc_real turn_allowance(const auvmpc_schedule_settings *settings,
+                                  const auvmpc_guidance_manager *manager,
+                                  const auvmpc_guidance_leg *leg, const auvmpc_real x[],
+                                  auvmpc_real water_speed)
+{
+    const auvmpc_guidance_waypoint *wp = &manager->waypoints[manager->active];
+    auvmpc_real target, course, dpsi, speed;
+    if (!(settings->turn_radius_speed > AUVMPC_R(0.0))) {
+        return AUVMPC_R(0.0);
+    }
+    target = settings->distance == AUVMPC_SCHEDULE_DISTANCE_PATH
+                 ? leg->course
+                 : AUVMPC_ATAN2(wp->y - x[AUVMPC_Y], wp->x - x[AUVMPC_X]);
+    course = x[AUVMPC_PSI] + AUVMPC_ATAN2(x[AUVMPC_V], x[AUVMPC_U]); /* over ground */
+    dpsi = AUVMPC_FABS(auvmpc_wrap_pi(target - course));
+    speed = water_speed > settings->min_surge_speed ? water_speed : settings->min_surge_speed;
+    speed = speed > TURN_SPEED_MIN ? speed : TURN_SPEED_MIN;
+    return settings->turn_radius_speed / speed * (dpsi - AUVMPC_SIN(dpsi));
+}
+
 /* The along- and cross-track current and the present water-relative surge speed. */
 static void current_terms(const auvmpc_schedule_settings *settings,
                           const auvmpc_estimator *estimator, const auvmpc_guidance_leg *leg,
@@ -101,6 +128,7 @@ static auvmpc_status request_core(const auvmpc_schedule_settings *settings,
         req.distance = leg.distance - manager->acceptance_radius;
     }
     current_terms(settings, estimator, &leg, x, &req);
+    req.distance += turn_allowance(settings, manager, &leg, x, req.surge_speed);
     *request = req;
     return AUVMPC_STATUS_OK;
 }
@@ -272,9 +300,14 @@ static auvmpc_status accept_core(auvmpc_schedule *scheduler,
     return AUVMPC_STATUS_OK;
 }
 
-/* Runs the plan in progress by the step's budget and records it once done. */
+/* Runs the plan in progress by the step's budget and records it once done and, with
+ * wait_for_lead, due: a plan whose request was led (lead_request) then takes effect at the
+ * time it was made for even when its bisection stops early (a schedule found too early or
+ * too late after a simulation or two), because its distance already counts the lead as
+ * flown under the plan in force. */
 static auvmpc_status continue_job(auvmpc_schedule *scheduler, const auvmpc_model *model,
-                                  const auvmpc_schedule_settings *settings, int *updated)
+                                  const auvmpc_schedule_settings *settings, auvmpc_real t,
+                                  int *updated)
 {
     const int whole = PLAN_SIMULATIONS_MAX;
     const int budget = !scheduler->has_plan || settings->simulations_per_step == 0
@@ -288,7 +321,8 @@ static auvmpc_status continue_job(auvmpc_schedule *scheduler, const auvmpc_model
         return plan_status;
     }
     *updated = 0;
-    if (!done) {
+    if (!done || (settings->wait_for_lead &&
+                  t + AUVMPC_R(0.5) * settings->step_period < scheduler->job.effective_at)) {
         return AUVMPC_STATUS_OK;
     }
     scheduler->job_active = 0;
@@ -300,30 +334,60 @@ static auvmpc_status continue_job(auvmpc_schedule *scheduler, const auvmpc_model
     return plan_status;
 }
 
+/* Control steps a spread plan takes: at most 3 + bisection_iterations simulations,
+ * simulations_per_step (> 0) of them per step. */
+static int plan_steps(const auvmpc_schedule_settings *settings)
+{
+    const int per_step = settings->simulations_per_step;
+    const int steps = (3 + settings->bisection_iterations + per_step - 1) / per_step;
+    return steps;
+}
+
 /* A plan spread over k steps takes effect k - 1 step periods after its request: plan for
  * then, assuming the present ground speed meanwhile (the plan in force holds it). */
-static void lead_request(const auvmpc_schedule *scheduler,
-                         const auvmpc_schedule_settings *settings,
-                         auvmpc_schedule_request *request)
+static auvmpc_real lead_request(const auvmpc_schedule *scheduler,
+                                const auvmpc_schedule_settings *settings,
+                                auvmpc_schedule_request *request)
 {
     const int per_step = settings->simulations_per_step;
     auvmpc_real lead;
     int steps;
     if (!scheduler->has_plan || per_step == 0) {
-        return; /* made at once: no lead */
+        return AUVMPC_R(0.0); /* made at once: no lead */
     }
-    steps = (3 + settings->bisection_iterations + per_step - 1) / per_step;
+    steps = plan_steps(settings);
     lead = (auvmpc_real)(steps - 1) * settings->step_period;
     if (!(lead < request->time_left)) {
-        return; /* too close to the deadline to lead it */
+        return AUVMPC_R(0.0); /* too close to the deadline to lead it */
     }
     request->distance -= (request->surge_speed + request->current_along) * lead;
     request->time_left -= lead;
+    return lead;
 }
 
 static auvmpc_status step_with_request(auvmpc_schedule *scheduler, const auvmpc_model *model,
                                        const auvmpc_schedule_settings *settings, auvmpc_real t,
                                        int due, auvmpc_schedule_request *request, int *updated);
+
+/* 1 if a periodic plan for the waypoint of the plan in force is held back: with re-planning
+ * at the switch, a vehicle that reaches the acceptance circle at its present ground speed
+ * within twice the time a spread plan takes to take effect would get a plan for a few
+ * seconds at most (measured: full thrust for a fraction of a second's lateness, 1 m/s more
+ * speed at the switch), which the next leg, planned at the switch anyway, then inherits as
+ * a speed transient (Table 2 at 1 m/s: the last waypoint 12 s early). */
+static int holds(const auvmpc_schedule *scheduler, const auvmpc_schedule_settings *settings,
+                 const auvmpc_schedule_request *request)
+{
+    const int per_step = settings->simulations_per_step;
+    auvmpc_real hold, speed;
+    if (!scheduler->has_plan || !settings->replan_at_switch || per_step == 0 ||
+        scheduler->plan.target != request->target) {
+        return 0;
+    }
+    hold = AUVMPC_R(2.0) * (auvmpc_real)plan_steps(settings) * settings->step_period;
+    speed = request->surge_speed + request->current_along;
+    return speed > AUVMPC_R(0.0) && request->distance < speed * hold;
+}
 
 auvmpc_status auvmpc_schedule_step(auvmpc_schedule *scheduler, const auvmpc_model *model,
                                     const auvmpc_schedule_settings *settings,
@@ -374,18 +438,22 @@ static auvmpc_status step_with_request(auvmpc_schedule *scheduler, const auvmpc_
                                        const auvmpc_schedule_settings *settings, auvmpc_real t,
                                        int due, auvmpc_schedule_request *request, int *updated)
 {
+    auvmpc_real lead;
     auvmpc_status status;
     /* A plan in progress for a waypoint that is behind us now is dropped. */
     if (scheduler->job_active &&
         !(settings->replan_at_switch && scheduler->job.request.target != request->target)) {
-        return continue_job(scheduler, model, settings, updated);
+        return continue_job(scheduler, model, settings, t, updated);
+    }
+    if (due && holds(scheduler, settings, request)) {
+        due = 0;
     }
     if (!due) {
         scheduler->job_active = 0;
         *updated = 0;
         return AUVMPC_STATUS_OK;
     }
-    lead_request(scheduler, settings, request);
+    lead = lead_request(scheduler, settings, request);
     /* Built in place: auvmpc_schedule_job_start writes the whole job (zeroed padding
      * included) only on success, so a refused plan leaves the scheduler's job untouched,
      * and no copy of the job is staged on this frame, which stays live while the plan runs. */
@@ -395,7 +463,8 @@ static auvmpc_status step_with_request(auvmpc_schedule *scheduler, const auvmpc_
         return status;
     }
     scheduler->job.requested_at = t;
+    scheduler->job.effective_at = t + lead;
     scheduler->job_active = 1;
-    return continue_job(scheduler, model, settings, updated);
+    return continue_job(scheduler, model, settings, t, updated);
 }
 

@@ -100,8 +100,8 @@ typedef struct auvmpc_schedule_settings {
      *  control steps so none of them costs much more than the others. 0: whole plans. */
     int simulations_per_step;
     /** Period at which auvmpc_schedule_step() is called, s (>= 0): a plan spread over k
-     *  steps is made for k - 1 periods after its request. 0: no lead. The autopilot sets it
-     *  to its control period. */
+     *  steps is made for k - 1 periods after its request (wait_for_lead). 0: no lead. The
+     *  autopilot sets it to its control period. */
     auvmpc_real step_period;
     /** Feedback on the surge model (s, >= 0; 0: off): every block of this length flown
      *  straight (|r| below AUVMPC_SCHEDULE_FEEDBACK_YAW_RATE) measures the thrust factor
@@ -117,6 +117,26 @@ typedef struct auvmpc_schedule_settings {
      *  Delta G(|e| / Delta), G(a) = sqrt(1 + a^2) - 1 - ln((1 + sqrt(1 + a^2)) / 2), which
      *  tends to |e| for a short lookahead and to e^2 / (4 Delta) for a long one. */
     auvmpc_real path_lookahead;
+    /** Turn allowance, m^2/s (0 .. AUVMPC_SCHEDULE_SPAN_MAX; 0: straight-line plans, the
+     *  paper preset): the vehicle's turning radius times its speed, R(U) U, which the radius's
+     *  1/U growth at low speed keeps about constant (C-AUV#4 at full rudder: 16.6 at 0.66 m/s,
+     *  14.4 at 2.2 m/s). The request's distance gains R (dpsi - sin dpsi), the excess of an arc
+     *  of radius R through dpsi over the straight line it replaces, for the heading change
+     *  dpsi still to make: from the course over ground to the leg's course (PATH: the vehicle
+     *  ends on it; the approach that distance counts turns at once) or to the bearing of the
+     *  waypoint (STRAIGHT); R = turn_radius_speed / U at the present water speed U, at least
+     *  min_surge_speed. The autopilot, when it derives the floor speed from
+     *  turning_radius_max (default preset), sets a 0 here to turning_radius_max times that
+     *  speed; a plan then counts the slow, wide turns of a slow schedule instead of arriving
+     *  late after them. */
+    auvmpc_real turn_radius_speed;
+    /** 1: a spread plan takes effect when its led request was made for (step_period), even
+     *  when its bisection stops sooner: a schedule found too early or too late in a
+     *  simulation or two would otherwise act a lead early on a distance that already counts
+     *  the lead as flown (measured: a floor-speed plan 2.6 s early, 3.1 s late at the last
+     *  waypoint of c1 in a 0.39 m/s head current). 0: as soon as it is done (the paper
+     *  preset, whose Table 2 results predate it). */
+    int wait_for_lead;
 } auvmpc_schedule_settings;
 
 /** What one plan is asked to do: plain numbers, so it can be computed anywhere. */
@@ -168,6 +188,9 @@ typedef struct auvmpc_schedule_job {
     auvmpc_real top;           /**< top of the steady-speed bracket, m/s */
     auvmpc_real u_max, u_floor;
     auvmpc_real requested_at;  /**< time the request describes, s (set by the scheduler) */
+    auvmpc_real effective_at;  /**< time the plan takes effect, s: requested_at plus the lead
+                                    its request was made for (set by the scheduler; with
+                                    wait_for_lead a plan done sooner waits until then) */
     int iterations, iteration, stage;
     unsigned int magic;
 } auvmpc_schedule_job;

@@ -115,6 +115,8 @@ const char *auvmpc_status_name(auvmpc_status status);
     X(SCHEDULE_FEEDBACK_PERIOD, "schedule.feedback_period")                                   \
     X(SCHEDULE_FEEDBACK_GAIN, "schedule.feedback_gain")                                       \
     X(SCHEDULE_PATH_LOOKAHEAD, "schedule.path_lookahead")                                     \
+    X(SCHEDULE_TURN_RADIUS_SPEED, "schedule.turn_radius_speed")                               \
+    X(SCHEDULE_WAIT_FOR_LEAD, "schedule.wait_for_lead")                                       \
     /* estimator.h: auvmpc_estimator_settings */                                              \
     X(ESTIMATOR_TIME_CONSTANT, "estimator.time_constant")                                     \
     /* autopilot.h: auvmpc_autopilot_settings */                                              \

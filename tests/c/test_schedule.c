@@ -941,6 +941,146 @@ static void test_mission_on_time(const auvmpc_model *model)
     }
 }
 
+/* The turn allowance (turn_radius_speed): R (dpsi - sin dpsi) with R = turn_radius_speed / U,
+ * dpsi from the course over ground to the leg's course (PATH) or to the waypoint's bearing
+ * (STRAIGHT); nothing when the vehicle already flies that course; validated like the other
+ * distances. */
+static void test_turn_allowance(void)
+{
+    auvmpc_schedule_settings def = preset(AUVMPC_PRESET_DEFAULT);
+    auvmpc_schedule_settings straight = preset(AUVMPC_PRESET_DEFAULT);
+    auvmpc_guidance_manager m;
+    auvmpc_schedule_request plain, turned;
+    auvmpc_real x[AUVMPC_NX];
+    const double trs = 16.0, u = 1.6, half_pi = 1.5707963267948966;
+    const double tol = AUVMPC_USE_FLOAT ? 1e-3 : 1e-9;
+    CHECK(!(def.turn_radius_speed > AUVMPC_R(0.0))); /* off unless the autopilot sets it */
+    straight.distance = AUVMPC_SCHEDULE_DISTANCE_STRAIGHT;
+    CHECK_STATUS(auvmpc_guidance_manager_init(&m, leg_mission, 3, AUVMPC_R(25.0)),
+                 AUVMPC_STATUS_OK);
+    /* on the first leg (course 0), heading north-east... */
+    set_state(x, 100.0, 0.0, 0.5 * half_pi, u, 0.0);
+    CHECK_STATUS(auvmpc_schedule_request_build(&def, &m, AUVMPC_R(50.0), x, NULL, &plain),
+                 AUVMPC_STATUS_OK);
+    def.turn_radius_speed = (auvmpc_real)trs;
+    CHECK_STATUS(auvmpc_schedule_settings_validate(&def, &detail), AUVMPC_STATUS_OK);
+    CHECK_STATUS(auvmpc_schedule_request_build(&def, &m, AUVMPC_R(50.0), x, NULL, &turned),
+                 AUVMPC_STATUS_OK);
+    CHECK_CLOSE(turned.distance - plain.distance,
+                trs / u * (0.5 * half_pi - sin(0.5 * half_pi)), tol);
+    /* ...a crab angle counts: the course over ground is psi + atan2(v, u) */
+    set_state(x, 100.0, 0.0, 0.5 * half_pi, u, -u);
+    CHECK_STATUS(auvmpc_schedule_request_build(&def, &m, AUVMPC_R(50.0), x, NULL, &turned),
+                 AUVMPC_STATUS_OK);
+    CHECK_CLOSE(turned.distance, plain.distance, tol);
+    /* along the leg: nothing to add; the slowest speed counted is the floor */
+    set_state(x, 100.0, 0.0, 0.0, 0.05, 0.0);
+    CHECK_STATUS(auvmpc_schedule_request_build(&def, &m, AUVMPC_R(50.0), x, NULL, &turned),
+                 AUVMPC_STATUS_OK);
+    CHECK_CLOSE(turned.distance, 275.0, 1e-3);
+    set_state(x, 100.0, 0.0, half_pi, 0.05, 0.0);
+    CHECK_STATUS(auvmpc_schedule_request_build(&def, &m, AUVMPC_R(50.0), x, NULL, &turned),
+                 AUVMPC_STATUS_OK);
+    CHECK_CLOSE((double)turned.distance - 275.0, trs / (double)def.min_surge_speed * (half_pi - 1.0),
+                AUVMPC_USE_FLOAT ? 1e-3 : 1e-6);
+    /* STRAIGHT: to the bearing of the waypoint, here 45 deg off a vehicle heading east */
+    straight.turn_radius_speed = (auvmpc_real)trs;
+    set_state(x, 100.0, -300.0, 0.0, u, 0.0);
+    CHECK_STATUS(auvmpc_schedule_request_build(&straight, &m, AUVMPC_R(50.0), x, NULL,
+                                               &turned),
+                 AUVMPC_STATUS_OK);
+    CHECK_CLOSE((double)turned.distance - (sqrt(2.0) * 300.0 - 25.0),
+                trs / u * (0.5 * half_pi - sin(0.5 * half_pi)), AUVMPC_USE_FLOAT ? 1e-3 : 1e-6);
+    def.turn_radius_speed = AUVMPC_R(-1.0);
+    CHECK_STATUS(auvmpc_schedule_settings_validate(&def, &detail), AUVMPC_STATUS_OUT_OF_DOMAIN);
+    CHECK(detail.field == AUVMPC_FIELD_SCHEDULE_TURN_RADIUS_SPEED);
+}
+
+/* A spread plan whose bisection stops early (too early: two simulations) takes effect when its
+ * led request was made for, not sooner; and with re-planning at the switch, a periodic plan is
+ * held back while the vehicle reaches the circle within twice that lead at its present speed. */
+static void test_lead_and_hold(const auvmpc_model *model)
+{
+    auvmpc_schedule_settings s = preset(AUVMPC_PRESET_DEFAULT);
+    auvmpc_guidance_settings gs;
+    auvmpc_guidance_manager m;
+    auvmpc_schedule sch;
+    auvmpc_guidance_output out;
+    auvmpc_real x[AUVMPC_NX];
+    int k, updated = 0, steps_taken = 0;
+    const int expected_steps = (3 + s.bisection_iterations + s.simulations_per_step - 1) /
+                               s.simulations_per_step;
+    s.step_period = AUVMPC_R(0.1);
+    CHECK_STATUS(auvmpc_guidance_settings_default(&gs), AUVMPC_STATUS_OK);
+    CHECK_STATUS(auvmpc_guidance_manager_init(&m, leg_mission, 3, AUVMPC_R(25.0)),
+                 AUVMPC_STATUS_OK);
+    CHECK_STATUS(auvmpc_schedule_init(&sch), AUVMPC_STATUS_OK);
+    set_state(x, 0.0, 0.0, 0.0, 1.5, 0.0);
+    CHECK_STATUS(auvmpc_guidance_manager_step(&m, &gs, 0, x, &out), AUVMPC_STATUS_OK);
+    CHECK_STATUS(auvmpc_schedule_step(&sch, model, &s, &m, 0, x, NULL, &updated),
+                 AUVMPC_STATUS_OK);
+    CHECK(updated == 1);
+    /* at 20 s, 300 m along (75 m left, 230 s to go): far too early, found in 2 simulations */
+    set_state(x, 300.0, 0.0, 0.0, 1.5, 0.0);
+    for (k = 0; k < expected_steps + 5 && steps_taken == 0; ++k) {
+        const auvmpc_real t = AUVMPC_R(20.0) + (auvmpc_real)k * AUVMPC_R(0.1);
+        const auvmpc_status st = auvmpc_schedule_step(&sch, model, &s, &m, t, x, NULL, &updated);
+        CHECK(st == (updated ? AUVMPC_STATUS_SCHEDULE_INFEASIBLE : AUVMPC_STATUS_OK));
+        if (updated) {
+            steps_taken = k + 1;
+        }
+    }
+    CHECK(sch.plan.reason == AUVMPC_SCHEDULE_TOO_EARLY && sch.plan.simulations == 2);
+    CHECK(steps_taken == expected_steps);
+    {
+        /* without wait_for_lead (the paper preset) it takes effect once done: 2 steps */
+        auvmpc_schedule_settings eager = s;
+        auvmpc_schedule quick;
+        int quick_steps = 0;
+        eager.wait_for_lead = 0;
+        CHECK(preset(AUVMPC_PRESET_PAPER).wait_for_lead == 0 && s.wait_for_lead == 1);
+        CHECK_STATUS(auvmpc_schedule_init(&quick), AUVMPC_STATUS_OK);
+        set_state(x, 0.0, 0.0, 0.0, 1.5, 0.0);
+        CHECK_STATUS(auvmpc_schedule_step(&quick, model, &eager, &m, 0, x, NULL, &updated),
+                     AUVMPC_STATUS_OK);
+        set_state(x, 300.0, 0.0, 0.0, 1.5, 0.0);
+        for (k = 0; k < expected_steps + 5 && quick_steps == 0; ++k) {
+            const auvmpc_real t = AUVMPC_R(20.0) + (auvmpc_real)k * AUVMPC_R(0.1);
+            const auvmpc_status st =
+                auvmpc_schedule_step(&quick, model, &eager, &m, t, x, NULL, &updated);
+            CHECK(st == AUVMPC_STATUS_OK || st == AUVMPC_STATUS_SCHEDULE_INFEASIBLE);
+            if (updated) {
+                quick_steps = k + 1;
+            }
+        }
+        CHECK(quick_steps == 2);
+        eager.wait_for_lead = 2;
+        CHECK_STATUS(auvmpc_schedule_settings_validate(&eager, &detail),
+                     AUVMPC_STATUS_INVALID_ARGUMENT);
+        CHECK(detail.field == AUVMPC_FIELD_SCHEDULE_WAIT_FOR_LEAD);
+    }
+    /* 5 m from the circle at 1.5 m/s: 3.3 s, inside twice the 2.6 s lead: no periodic plan */
+    set_state(x, 370.0, 0.0, 0.0, 1.5, 0.0);
+    for (k = 0; k < 60; ++k) {
+        const auvmpc_real t = AUVMPC_R(40.0) + (auvmpc_real)k * AUVMPC_R(0.1);
+        CHECK_STATUS(auvmpc_schedule_step(&sch, model, &s, &m, t, x, NULL, &updated),
+                     AUVMPC_STATUS_OK);
+        CHECK(updated == 0 && sch.job_active == 0);
+    }
+    /* 20 m from it (13 s): planned as usual */
+    set_state(x, 355.0, 0.0, 0.0, 1.5, 0.0);
+    steps_taken = 0;
+    for (k = 0; k < expected_steps + 5 && steps_taken == 0; ++k) {
+        const auvmpc_real t = AUVMPC_R(46.0) + (auvmpc_real)k * AUVMPC_R(0.1);
+        const auvmpc_status st = auvmpc_schedule_step(&sch, model, &s, &m, t, x, NULL, &updated);
+        CHECK(st == AUVMPC_STATUS_OK || st == AUVMPC_STATUS_SCHEDULE_INFEASIBLE);
+        if (updated) {
+            steps_taken = k + 1;
+        }
+    }
+    CHECK(steps_taken == expected_steps);
+}
+
 int main(void)
 {
     auvmpc_model model = make_model();
@@ -957,6 +1097,8 @@ int main(void)
     test_presets_plan_differently(&model);
     test_period_clock(&model);
     test_spread_plan(&model);
+    test_turn_allowance();
+    test_lead_and_hold(&model);
     test_estimator();
     test_bad_arguments(&model);
     test_mission_on_time(&model);
