@@ -101,11 +101,13 @@ static auvmpc_status check_build_args(const auvmpc_schedule_settings *settings,
 }
 
 /* auvmpc_schedule_request_build past its argument checks: the settings valid, the manager
- * initialised, t and x finite, x's position in range, the estimator NULL or initialised. */
+ * initialised, t and x finite, x's position in range, the estimator NULL or initialised.
+ * @p with_turn 0 leaves the turn allowance out: the step builds a request on every call to
+ * check it, but plans (and so needs the allowance) only when one is due. */
 static auvmpc_status request_core(const auvmpc_schedule_settings *settings,
                                   const auvmpc_guidance_manager *manager, auvmpc_real t,
                                   const auvmpc_real x[], const auvmpc_estimator *estimator,
-                                  auvmpc_schedule_request *request)
+                                  int with_turn, auvmpc_schedule_request *request)
 {
     auvmpc_schedule_request req;
     auvmpc_guidance_leg leg;
@@ -128,7 +130,9 @@ static auvmpc_status request_core(const auvmpc_schedule_settings *settings,
         req.distance = leg.distance - manager->acceptance_radius;
     }
     current_terms(settings, estimator, &leg, x, &req);
-    req.distance += turn_allowance(settings, manager, &leg, x, req.surge_speed);
+    if (with_turn) {
+        req.distance += turn_allowance(settings, manager, &leg, x, req.surge_speed);
+    }
     *request = req;
     return AUVMPC_STATUS_OK;
 }
@@ -149,7 +153,7 @@ auvmpc_status auvmpc_schedule_request_build(const auvmpc_schedule_settings *sett
     if (status != AUVMPC_STATUS_OK) {
         return status;
     }
-    return request_core(settings, manager, t, x, estimator, request);
+    return request_core(settings, manager, t, x, estimator, 1, request);
 }
 
 /* The feedback's thrust factor for a plan: 1 unless it lies in its range (a factor the
@@ -426,7 +430,7 @@ auvmpc_status auvmpc_schedule_step_core(auvmpc_schedule *scheduler, const auvmpc
 {
     auvmpc_schedule_request request;
     const int due = due_core(scheduler, settings, manager, t);
-    const auvmpc_status status = request_core(settings, manager, t, x, estimator, &request);
+    const auvmpc_status status = request_core(settings, manager, t, x, estimator, due, &request);
     if (status != AUVMPC_STATUS_OK) {
         return status; /* MISSION_COMPLETE included: nothing changes */
     }
