@@ -1245,8 +1245,10 @@ static void op_manager_update(reader *r)
 
 static void mutate_schedule_settings(reader *r, auvmpc_schedule_settings *s)
 {
-    switch (rd_int(r, 0, 7)) {
+    switch (rd_int(r, 0, 9)) {
     case 0: s->period = rd_real(r, s->period); break;
+    case 8: s->turn_radius_speed = rd_real(r, AUVMPC_R(16.0)); break;
+    case 9: s->wait_for_lead = rd_int(r, 0, 2); break; /* 2: refused */
     case 1: s->distance = (auvmpc_schedule_distance)rd_int(r, 0, 1); break;
     case 2: s->use_current = rd_int(r, 0, 1); break;
     case 3: s->replan_at_switch = rd_int(r, 0, 1); break;
