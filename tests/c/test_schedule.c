@@ -996,89 +996,80 @@ static void test_turn_allowance(void)
     CHECK(detail.field == AUVMPC_FIELD_SCHEDULE_TURN_RADIUS_SPEED);
 }
 
+/* The leg mission started at rest at the origin and its first plan (made whole) taken. */
+static void start_leg_mission(const auvmpc_model *model, const auvmpc_schedule_settings *s,
+                              auvmpc_guidance_manager *m, auvmpc_schedule *sch)
+{
+    auvmpc_guidance_settings gs;
+    auvmpc_guidance_output out;
+    auvmpc_real x[AUVMPC_NX];
+    int updated = 0;
+    CHECK_STATUS(auvmpc_guidance_settings_default(&gs), AUVMPC_STATUS_OK);
+    CHECK_STATUS(auvmpc_guidance_manager_init(m, leg_mission, 3, AUVMPC_R(25.0)),
+                 AUVMPC_STATUS_OK);
+    CHECK_STATUS(auvmpc_schedule_init(sch), AUVMPC_STATUS_OK);
+    set_state(x, 0.0, 0.0, 0.0, 1.5, 0.0);
+    CHECK_STATUS(auvmpc_guidance_manager_step(m, &gs, 0, x, &out), AUVMPC_STATUS_OK);
+    CHECK_STATUS(auvmpc_schedule_step(sch, model, s, m, 0, x, NULL, &updated), AUVMPC_STATUS_OK);
+    CHECK(updated == 1);
+}
+
+/* Steps of 0.1 s from @p t0 with the state held at @p x until a plan is taken: the number of
+ * steps (0 if none within @p max_steps). A taken plan may be infeasible. */
+static int steps_until_plan(const auvmpc_model *model, const auvmpc_schedule_settings *s,
+                            const auvmpc_guidance_manager *m, auvmpc_schedule *sch,
+                            double t0, const auvmpc_real x[AUVMPC_NX], int max_steps)
+{
+    int k, updated = 0;
+    for (k = 0; k < max_steps; ++k) {
+        const auvmpc_real t = (auvmpc_real)t0 + (auvmpc_real)k * AUVMPC_R(0.1);
+        const auvmpc_status st = auvmpc_schedule_step(sch, model, s, m, t, x, NULL, &updated);
+        CHECK(st == AUVMPC_STATUS_OK || (updated && st == AUVMPC_STATUS_SCHEDULE_INFEASIBLE));
+        if (updated) {
+            return k + 1;
+        }
+    }
+    return 0;
+}
+
 /* A spread plan whose bisection stops early (too early: two simulations) takes effect when its
- * led request was made for, not sooner; and with re-planning at the switch, a periodic plan is
- * held back while the vehicle reaches the circle within twice that lead at its present speed. */
+ * led request was made for, not sooner (without wait_for_lead: once done); and with
+ * re-planning at the switch, a periodic plan is held back while the vehicle reaches the
+ * circle within twice that lead at its present speed. */
 static void test_lead_and_hold(const auvmpc_model *model)
 {
     auvmpc_schedule_settings s = preset(AUVMPC_PRESET_DEFAULT);
-    auvmpc_guidance_settings gs;
+    auvmpc_schedule_settings eager;
     auvmpc_guidance_manager m;
     auvmpc_schedule sch;
-    auvmpc_guidance_output out;
     auvmpc_real x[AUVMPC_NX];
-    int k, updated = 0, steps_taken = 0;
     const int expected_steps = (3 + s.bisection_iterations + s.simulations_per_step - 1) /
                                s.simulations_per_step;
     s.step_period = AUVMPC_R(0.1);
-    CHECK_STATUS(auvmpc_guidance_settings_default(&gs), AUVMPC_STATUS_OK);
-    CHECK_STATUS(auvmpc_guidance_manager_init(&m, leg_mission, 3, AUVMPC_R(25.0)),
-                 AUVMPC_STATUS_OK);
-    CHECK_STATUS(auvmpc_schedule_init(&sch), AUVMPC_STATUS_OK);
-    set_state(x, 0.0, 0.0, 0.0, 1.5, 0.0);
-    CHECK_STATUS(auvmpc_guidance_manager_step(&m, &gs, 0, x, &out), AUVMPC_STATUS_OK);
-    CHECK_STATUS(auvmpc_schedule_step(&sch, model, &s, &m, 0, x, NULL, &updated),
-                 AUVMPC_STATUS_OK);
-    CHECK(updated == 1);
+    eager = s;
+    eager.wait_for_lead = 0;
+    CHECK(preset(AUVMPC_PRESET_PAPER).wait_for_lead == 0 && s.wait_for_lead == 1);
     /* at 20 s, 300 m along (75 m left, 230 s to go): far too early, found in 2 simulations */
     set_state(x, 300.0, 0.0, 0.0, 1.5, 0.0);
-    for (k = 0; k < expected_steps + 5 && steps_taken == 0; ++k) {
-        const auvmpc_real t = AUVMPC_R(20.0) + (auvmpc_real)k * AUVMPC_R(0.1);
-        const auvmpc_status st = auvmpc_schedule_step(&sch, model, &s, &m, t, x, NULL, &updated);
-        CHECK(st == (updated ? AUVMPC_STATUS_SCHEDULE_INFEASIBLE : AUVMPC_STATUS_OK));
-        if (updated) {
-            steps_taken = k + 1;
-        }
-    }
+    start_leg_mission(model, &s, &m, &sch);
+    CHECK(steps_until_plan(model, &s, &m, &sch, 20.0, x, expected_steps + 5) == expected_steps);
     CHECK(sch.plan.reason == AUVMPC_SCHEDULE_TOO_EARLY && sch.plan.simulations == 2);
-    CHECK(steps_taken == expected_steps);
     {
-        /* without wait_for_lead (the paper preset) it takes effect once done: 2 steps */
-        auvmpc_schedule_settings eager = s;
         auvmpc_schedule quick;
-        int quick_steps = 0;
-        eager.wait_for_lead = 0;
-        CHECK(preset(AUVMPC_PRESET_PAPER).wait_for_lead == 0 && s.wait_for_lead == 1);
-        CHECK_STATUS(auvmpc_schedule_init(&quick), AUVMPC_STATUS_OK);
-        set_state(x, 0.0, 0.0, 0.0, 1.5, 0.0);
-        CHECK_STATUS(auvmpc_schedule_step(&quick, model, &eager, &m, 0, x, NULL, &updated),
-                     AUVMPC_STATUS_OK);
-        set_state(x, 300.0, 0.0, 0.0, 1.5, 0.0);
-        for (k = 0; k < expected_steps + 5 && quick_steps == 0; ++k) {
-            const auvmpc_real t = AUVMPC_R(20.0) + (auvmpc_real)k * AUVMPC_R(0.1);
-            const auvmpc_status st =
-                auvmpc_schedule_step(&quick, model, &eager, &m, t, x, NULL, &updated);
-            CHECK(st == AUVMPC_STATUS_OK || st == AUVMPC_STATUS_SCHEDULE_INFEASIBLE);
-            if (updated) {
-                quick_steps = k + 1;
-            }
-        }
-        CHECK(quick_steps == 2);
-        eager.wait_for_lead = 2;
-        CHECK_STATUS(auvmpc_schedule_settings_validate(&eager, &detail),
-                     AUVMPC_STATUS_INVALID_ARGUMENT);
-        CHECK(detail.field == AUVMPC_FIELD_SCHEDULE_WAIT_FOR_LEAD);
+        start_leg_mission(model, &eager, &m, &quick);
+        CHECK(steps_until_plan(model, &eager, &m, &quick, 20.0, x, expected_steps + 5) == 2);
     }
     /* 5 m from the circle at 1.5 m/s: 3.3 s, inside twice the 2.6 s lead: no periodic plan */
     set_state(x, 370.0, 0.0, 0.0, 1.5, 0.0);
-    for (k = 0; k < 60; ++k) {
-        const auvmpc_real t = AUVMPC_R(40.0) + (auvmpc_real)k * AUVMPC_R(0.1);
-        CHECK_STATUS(auvmpc_schedule_step(&sch, model, &s, &m, t, x, NULL, &updated),
-                     AUVMPC_STATUS_OK);
-        CHECK(updated == 0 && sch.job_active == 0);
-    }
+    CHECK(steps_until_plan(model, &s, &m, &sch, 40.0, x, 60) == 0);
+    CHECK(sch.job_active == 0);
     /* 20 m from it (13 s): planned as usual */
     set_state(x, 355.0, 0.0, 0.0, 1.5, 0.0);
-    steps_taken = 0;
-    for (k = 0; k < expected_steps + 5 && steps_taken == 0; ++k) {
-        const auvmpc_real t = AUVMPC_R(46.0) + (auvmpc_real)k * AUVMPC_R(0.1);
-        const auvmpc_status st = auvmpc_schedule_step(&sch, model, &s, &m, t, x, NULL, &updated);
-        CHECK(st == AUVMPC_STATUS_OK || st == AUVMPC_STATUS_SCHEDULE_INFEASIBLE);
-        if (updated) {
-            steps_taken = k + 1;
-        }
-    }
-    CHECK(steps_taken == expected_steps);
+    CHECK(steps_until_plan(model, &s, &m, &sch, 46.0, x, expected_steps + 5) == expected_steps);
+    eager.wait_for_lead = 2;
+    CHECK_STATUS(auvmpc_schedule_settings_validate(&eager, &detail),
+                 AUVMPC_STATUS_INVALID_ARGUMENT);
+    CHECK(detail.field == AUVMPC_FIELD_SCHEDULE_WAIT_FOR_LEAD);
 }
 
 int main(void)
