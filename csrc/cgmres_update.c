@@ -155,7 +155,7 @@ static int advance_solution(auvmpc_cgmres *s)
 
 /* The residual the update leaves, to first order: dF/dt = -zeta F + r with r the GMRES
  * residual, so one Euler period leaves at most |1 - zeta dt| ||F|| + dt ||r|| (triangle
- * inequality). Evaluating F again would cost one more sweep pair per update (a seventh of the
+ * inequality). Evaluating F again would cost one more sweep pair per update (a sixth of the
  * update at kmax = 3); the exact value at the measured state is the next update's
  * residual_before. */
 static auvmpc_real predicted_residual(const auvmpc_cgmres *s, auvmpc_real before,
