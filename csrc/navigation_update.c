@@ -184,7 +184,9 @@ static auvmpc_status predict_step(auvmpc_navigation *f, const auvmpc_model *mode
 }
 
 /* Keeps the state inside the filter's limits (what the public functions accept), so that a
- * prediction from the model can never carry it where the kinetics overflow. */
+ * prediction from the model can never carry it where the kinetics overflow: after each
+ * prediction sub-step and once after a set of corrections (which evaluate no kinetics, and
+ * whose accepted steps are finite: scalar_update checks them). */
 static void bound_state(auvmpc_real *s)
 {
     const auvmpc_real pmax = AUVMPC_NAVIGATION_POSITION_MAX;
@@ -325,7 +327,6 @@ static int scalar_update(auvmpc_navigation *f, const nav_row *h, auvmpc_real inn
         f->s[i] = next[i];
     }
     downdate(f, ph, S);
-    bound_state(f->s);
     f->accepted = auvmpc_saturating_increment(f->accepted);
     return 1;
 }
@@ -411,6 +412,7 @@ void auvmpc_navigation_correct_state_core(auvmpc_navigation *filter,
            AUVMPC_NAV_CHANNEL_YAW_RATE);
     heading(f, x[AUVMPC_PSI], c->sigma_heading);
     position(f, &x[AUVMPC_X], c->sigma_position);
+    bound_state(f->s);
     condition(f);
 }
 
@@ -431,6 +433,7 @@ void auvmpc_navigation_correct_sensors_core(auvmpc_navigation *filter,
     if (m->position_valid) {
         position(f, m->position, c->sigma_position);
     }
+    bound_state(f->s);
     condition(f);
 }
 
