@@ -430,7 +430,19 @@ auvmpc_status auvmpc_schedule_step_core(auvmpc_schedule *scheduler, const auvmpc
 {
     auvmpc_schedule_request request;
     const int due = due_core(scheduler, settings, manager, t);
-    const auvmpc_status status = request_core(settings, manager, t, x, estimator, due, &request);
+    auvmpc_status status;
+    /* Nothing to plan and nothing in progress: step_with_request would only clear the flag,
+     * so the request (the leg, the current terms: four sines and cosines) is not built. The
+     * request's own failures cannot happen here but for a completed mission: t is finite
+     * and so is every waypoint's time. */
+    if (!due && !scheduler->job_active) {
+        if (manager->complete) {
+            return AUVMPC_STATUS_MISSION_COMPLETE;
+        }
+        *updated = 0;
+        return AUVMPC_STATUS_OK;
+    }
+    status = request_core(settings, manager, t, x, estimator, due, &request);
     if (status != AUVMPC_STATUS_OK) {
         return status; /* MISSION_COMPLETE included: nothing changes */
     }
