@@ -209,8 +209,8 @@ auvmpc_status auvmpc_cgmres_product(const auvmpc_cgmres *solver, auvmpc_cgmres_w
     ev = cgmres_eval_make(solver, work, reference);
     auvmpc_cgmres_ocp_reduced_state(x, reference, z0);
     auvmpc_cgmres_ocp_evaluate(&ev, solver->solution.u, z0, t, work->g_base);
-    auvmpc_cgmres_ocp_condensed_system(&ev, AUVMPC_R(1.0), work->g_base, NULL, NULL,
-                                       AUVMPC_FD_STEP);
+    (void)auvmpc_cgmres_ocp_condensed_system(&ev, AUVMPC_R(1.0), work->g_base, NULL, NULL,
+                                             AUVMPC_FD_STEP);
     cgmres_eval_at(&ev, z0, t);
     auvmpc_cgmres_ocp_condensed_product(&ev, v, out);
     return AUVMPC_STATUS_OK;

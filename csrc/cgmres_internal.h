@@ -143,10 +143,15 @@ auvmpc_real auvmpc_cgmres_ocp_optimality_norm(const auvmpc_cgmres *s, const auvm
  * point g_base. With @p g_shift NULL (Newton's system) the right-hand side is b. Otherwise
  * g_shift is G(U + h U'_0, z0 + h z0', t + h) and @p warm_start U'_0 (h = fd_step), and the
  * right-hand side is the initial residual b - A U'_0 of the continuation system, with the
- * time derivative and the product A U'_0 in one difference quotient (cgmres_ocp.c). */
-void auvmpc_cgmres_ocp_condensed_system(cgmres_eval *ev, auvmpc_real zeta,
-                                        const auvmpc_real *g_base, const auvmpc_real *g_shift,
-                                        const auvmpc_real *warm_start, auvmpc_real fd_step);
+ * time derivative and the product A U'_0 in one difference quotient (cgmres_ocp.c). Returns
+ * ||F|| at the base point, from the rows the loop forms anyway (bit for bit
+ * auvmpc_cgmres_ocp_optimality_norm of g_base: the update's residual without a pass of its
+ * own). */
+auvmpc_real auvmpc_cgmres_ocp_condensed_system(cgmres_eval *ev, auvmpc_real zeta,
+                                               const auvmpc_real *g_base,
+                                               const auvmpc_real *g_shift,
+                                               const auvmpc_real *warm_start,
+                                               auvmpc_real fd_step);
 
 /* The condensed product (an auvmpc_gmres_operator; context: a cgmres_eval). */
 void auvmpc_cgmres_ocp_condensed_product(void *context, const auvmpc_real *v, auvmpc_real *out);

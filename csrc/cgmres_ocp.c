@@ -316,12 +316,15 @@ auvmpc_real auvmpc_cgmres_ocp_optimality_norm(const auvmpc_cgmres *s, const auvm
  * every product; here the products are taken at the base point (z0, t), whose G the update
  * has already, which differs from the shifted point's by O(h)). */
 
-void auvmpc_cgmres_ocp_condensed_system(cgmres_eval *ev, auvmpc_real zeta,
-                                        const auvmpc_real *g_base, const auvmpc_real *g_shift,
-                                        const auvmpc_real *warm_start, auvmpc_real fd_step)
+auvmpc_real auvmpc_cgmres_ocp_condensed_system(cgmres_eval *ev, auvmpc_real zeta,
+                                               const auvmpc_real *g_base,
+                                               const auvmpc_real *g_shift,
+                                               const auvmpc_real *warm_start,
+                                               auvmpc_real fd_step)
 {
     const auvmpc_cgmres *s = ev->solver;
     auvmpc_cgmres_work *wk = ev->work;
+    auvmpc_real sum = AUVMPC_R(0.0);
     int k;
     for (k = 0; k < cgmres_dimension(s); ++k) {
         const int j = k % AUVMPC_NU;
@@ -329,6 +332,7 @@ void auvmpc_cgmres_ocp_condensed_system(cgmres_eval *ev, auvmpc_real zeta,
         const auvmpc_real a = s->scaling.barrier[j];
         auvmpc_real fu, fw, fc, rhs;
         auvmpc_cgmres_ocp_local_rows(s, k, g_base[k], &fu, &fw, &fc);
+        sum += fu * fu + fw * fw + fc * fc; /* as auvmpc_cgmres_ocp_optimality_norm */
         rhs = -zeta * fu + a * zeta * u * (fw / w - mu * fc / (w * w));
         wk->diag[k] = AUVMPC_R(2.0) * a * mu * (AUVMPC_R(1.0) + u * u / (w * w));
         if (g_shift != NULL) {
@@ -336,6 +340,7 @@ void auvmpc_cgmres_ocp_condensed_system(cgmres_eval *ev, auvmpc_real zeta,
         }
         wk->rhs[k] = rhs;
     }
+    return AUVMPC_SQRT(sum);
 }
 
 /* A v = (G(U + h v, z0, t) - G(U, z0, t)) / h + diag v at the operator's point (z0, t) of the

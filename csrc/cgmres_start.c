@@ -286,8 +286,8 @@ static int newton_direction(auvmpc_cgmres *s, cgmres_eval *ev, const auvmpc_real
     auvmpc_cgmres_work *wk = &s->work;
     const int n = cgmres_dimension(s);
     int k, restart;
-    auvmpc_cgmres_ocp_condensed_system(ev, AUVMPC_R(1.0), wk->g_base, NULL, NULL,
-                                       AUVMPC_FD_STEP);
+    (void)auvmpc_cgmres_ocp_condensed_system(ev, AUVMPC_R(1.0), wk->g_base, NULL, NULL,
+                                             AUVMPC_FD_STEP);
     for (k = 0; k < n; ++k) {
         s->solution.u_rate[k] = AUVMPC_R(0.0);
     }

@@ -6,6 +6,7 @@
 #include <stddef.h>
 
 #include "cgmres_internal.h"
+#include "gmres_internal.h"
 #include "model_kernels.h"
 
 /* Floor of the normalised dummy after a step: the dummy's optimum 2 mt w = 1 keeps it away from
@@ -58,32 +59,42 @@ static AUVMPC_NOINLINE void shifted_evaluation(const auvmpc_cgmres *s, cgmres_ev
     ev->previous = last;
 }
 
-/* Solves the continuation system for the input rates from the last ones; returns the GMRES
- * status. GMRES solves for the correction d = U' - U'_0 from zero, so that it needs no product
- * for the initial residual (the shifted evaluation holds it); d is kept in g_shift, free once
- * the right-hand side is formed. The products are taken at the base point (z0, t). */
-static auvmpc_status continuation_direction(auvmpc_cgmres *s, cgmres_eval *ev,
-                                            const auvmpc_real z0[NZ], auvmpc_real t,
-                                            const auvmpc_real command[AUVMPC_NU],
-                                            auvmpc_gmres_report *rep)
+/* The continuation system at the base point, whose G is work.g_base: the shifted evaluation
+ * and the condensed system (work.rhs, work.diag); returns ||F|| at the base point, which the
+ * condensed system's loop forms on the way (the update's health check needs it before the
+ * linear solve, and an unhealthy update has spent one evaluation for nothing: rare, and the
+ * recovery that follows costs far more). */
+static auvmpc_real continuation_system(auvmpc_cgmres *s, cgmres_eval *ev,
+                                       const auvmpc_real z0[NZ], auvmpc_real t,
+                                       const auvmpc_real command[AUVMPC_NU])
 {
     auvmpc_cgmres_work *wk = &s->work;
     const auvmpc_real h = AUVMPC_FD_STEP;
+    shifted_evaluation(s, ev, z0, t, h, command);
+    return auvmpc_cgmres_ocp_condensed_system(ev, s->settings.zeta, wk->g_base, wk->g_shift,
+                                              s->solution.u_rate, h);
+}
+
+/* Solves the continuation system (continuation_system) for the input rates from the last
+ * ones; returns the GMRES status. GMRES solves for the correction d = U' - U'_0 from zero, so
+ * that it needs no product for the initial residual (the shifted evaluation holds it); d is
+ * kept in g_shift, free once the right-hand side is formed. The products are taken at the
+ * base point (z0, t). */
+static auvmpc_status continuation_direction(auvmpc_cgmres *s, cgmres_eval *ev,
+                                            const auvmpc_real z0[NZ], auvmpc_real t,
+                                            auvmpc_gmres_report *rep)
+{
+    auvmpc_cgmres_work *wk = &s->work;
     const int n = cgmres_dimension(s);
     auvmpc_real *correction = wk->g_shift;
     auvmpc_status status;
     int k;
-    shifted_evaluation(s, ev, z0, t, h, command);
-    auvmpc_cgmres_ocp_condensed_system(ev, s->settings.zeta, wk->g_base, wk->g_shift,
-                                       s->solution.u_rate, h);
-    for (k = 0; k < n; ++k) {
-        correction[k] = AUVMPC_R(0.0);
-    }
     cgmres_eval_at(ev, z0, t);
     ev->expansion = wk->points;
-    status = auvmpc_gmres_solve(&wk->gmres, n, auvmpc_cgmres_ocp_condensed_product, ev, wk->rhs,
-                                correction, s->settings.kmax, s->settings.gmres_tolerance, rep,
-                                NULL);
+    /* the solver's settings were validated at init: kmax and the tolerance in range */
+    status = auvmpc_gmres_solve_from_zero_core(&wk->gmres, n, auvmpc_cgmres_ocp_condensed_product,
+                                               ev, wk->rhs, correction, s->settings.kmax,
+                                               s->settings.gmres_tolerance, rep);
     ev->expansion = NULL;
     if (status == AUVMPC_STATUS_OK) {
         for (k = 0; k < n; ++k) {
@@ -93,21 +104,17 @@ static auvmpc_status continuation_direction(auvmpc_cgmres *s, cgmres_eval *ev,
     return status;
 }
 
-/* Largest step fraction in (0, 1] that keeps every dummy and multiplier above half its
- * value: the interior-point "fraction to the boundary" rule. A full Euler step with
+/* The step fraction @p alpha, lowered if need be so that @p value + alpha @p change stays
+ * above half of @p value; over every dummy and multiplier, the largest fraction in (0, 1]
+ * that keeps each above half its value: the interior-point "fraction to the boundary" rule. A full Euler step with
  * zeta dt = 1 is a Newton step of the linearised system; after a large reference jump (a
  * nominal thrust moving off its bound, where the dummy is small) it can cross w = 0, where the
  * constraint is singular, and the iteration blows up. */
-static AUVMPC_NOINLINE auvmpc_real step_fraction(const auvmpc_real *value,
-                                                 const auvmpc_real *change, int n)
+static auvmpc_real step_fraction(auvmpc_real alpha, auvmpc_real value, auvmpc_real change)
 {
-    auvmpc_real alpha = AUVMPC_R(1.0);
-    int k;
-    for (k = 0; k < n; ++k) {
-        if (change[k] < AUVMPC_R(0.0) && value[k] + change[k] < AUVMPC_R(0.5) * value[k]) {
-            const auvmpc_real a = AUVMPC_R(0.5) * value[k] / -change[k];
-            alpha = a < alpha ? a : alpha;
-        }
+    if (change < AUVMPC_R(0.0) && value + change < AUVMPC_R(0.5) * value) {
+        const auvmpc_real a = AUVMPC_R(0.5) * value / -change;
+        return a < alpha ? a : alpha;
     }
     return alpha;
 }
@@ -123,24 +130,22 @@ static int advance_solution(auvmpc_cgmres *s)
     /* dt wdot and dt mudot, in g_probe and rhs: free once the rates are solved (see
      * auvmpc_cgmres_work) */
     auvmpc_real *w_step = s->work.g_probe, *mu_step = s->work.rhs;
-    auvmpc_real alpha;
+    auvmpc_real alpha = AUVMPC_R(1.0);
     int k, finite = 1;
+    /* one pass: the rates, the three checks of auvmpc_all_finite and the step fraction over
+     * dummies and multipliers (a minimum: the same in any order) */
     for (k = 0; k < n; ++k) {
         auvmpc_real wdot, mudot;
         auvmpc_cgmres_ocp_dual_rates(s, k, zeta, x->u_rate[k], &wdot, &mudot);
         w_step[k] = dt * wdot;
         mu_step[k] = dt * mudot;
-        /* one pass: the three checks of auvmpc_all_finite, fused */
         finite &= AUVMPC_ISFINITE(w_step[k]) & AUVMPC_ISFINITE(mu_step[k]) &
                   AUVMPC_ISFINITE(x->u_rate[k]);
+        alpha = step_fraction(alpha, x->w[k], w_step[k]);
+        alpha = step_fraction(alpha, x->mu[k], mu_step[k]);
     }
     if (!finite) {
         return 0;
-    }
-    alpha = step_fraction(x->w, w_step, n);
-    {
-        const auvmpc_real beta = step_fraction(x->mu, mu_step, n);
-        alpha = beta < alpha ? beta : alpha;
     }
     for (k = 0; k < n; ++k) {
         const auvmpc_real w = x->w[k] + alpha * w_step[k];
@@ -219,8 +224,8 @@ auvmpc_status auvmpc_cgmres_update_core(auvmpc_cgmres *solver, auvmpc_real t,
     auvmpc_cgmres_clear_output(out);
     auvmpc_cgmres_ocp_reduced_state(x, reference, z0);
     auvmpc_cgmres_ocp_evaluate(&ev, solver->solution.u, z0, t, solver->work.g_base);
-    out->residual_before = auvmpc_cgmres_ocp_optimality_norm(solver, solver->work.g_base);
     out->saturated = auvmpc_cgmres_first_command(solver, out->inputs);
+    out->residual_before = continuation_system(solver, &ev, z0, t, out->inputs);
     /* A residual far above the threshold is a divergence now, not after divergence_updates. */
     healthy = AUVMPC_ISFINITE(out->residual_before) &&
               out->residual_before <
@@ -229,7 +234,7 @@ auvmpc_status auvmpc_cgmres_update_core(auvmpc_cgmres *solver, auvmpc_real t,
         out->residual_before = AUVMPC_BIG; /* reported, never returned as NaN or inf */
     }
     if (healthy) {
-        healthy = continuation_direction(solver, &ev, z0, t, out->inputs, &rep) ==
+        healthy = continuation_direction(solver, &ev, z0, t, &rep) ==
                       AUVMPC_STATUS_OK &&
                   advance_solution(solver);
     }

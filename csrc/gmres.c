@@ -1,6 +1,6 @@
 #include "auvmpc/gmres.h"
 
-#include "internal.h"
+#include "gmres_internal.h"
 
 #include <math.h>
 #include <stddef.h>
@@ -25,28 +25,53 @@ static auvmpc_real dot(const auvmpc_real *a, const auvmpc_real *b, int n)
     return (s0 + s1) + (s2 + s3);
 }
 
+/* w -= h v, and then dot(w, next) of the updated w (next may be w itself), in one pass with
+ * dot()'s four partial sums in dot()'s order: bit for bit the two loops it replaces. */
+static auvmpc_real subtract_then_dot(auvmpc_real *w, const auvmpc_real *v, auvmpc_real h,
+                                     const auvmpc_real *next, int n)
+{
+    auvmpc_real s0 = AUVMPC_R(0.0), s1 = AUVMPC_R(0.0), s2 = AUVMPC_R(0.0), s3 = AUVMPC_R(0.0);
+    int i;
+    for (i = 0; i + 3 < n; i += 4) {
+        w[i] -= h * v[i];
+        w[i + 1] -= h * v[i + 1];
+        w[i + 2] -= h * v[i + 2];
+        w[i + 3] -= h * v[i + 3];
+        s0 += w[i] * next[i];
+        s1 += w[i + 1] * next[i + 1];
+        s2 += w[i + 2] * next[i + 2];
+        s3 += w[i + 3] * next[i + 3];
+    }
+    for (; i < n; ++i) {
+        w[i] -= h * v[i];
+        s0 += w[i] * next[i];
+    }
+    return (s0 + s1) + (s2 + s3);
+}
+
 /* One Arnoldi step: basis[k+1] = A basis[k], orthogonalised against basis[0..k] by modified
- * Gram-Schmidt, its coefficients in column k of the Hessenberg matrix. Returns the norm of the
- * new vector before normalisation; @p product_norm gets ||A basis[k]|| before the
- * orthogonalisation, the scale the breakdown test compares with. */
+ * Gram-Schmidt, its coefficients in column k of the Hessenberg matrix. Each projection's
+ * subtraction and the next coefficient's dot product (or, after the last, the squared norm)
+ * share one pass. Returns the norm of the new vector before normalisation; @p product_norm
+ * gets ||A basis[k]|| before the orthogonalisation, the scale the breakdown test compares
+ * with. */
 static auvmpc_real arnoldi_step(auvmpc_gmres_workspace *ws, int n, int k,
                                 auvmpc_gmres_operator op, void *context,
                                 auvmpc_real *product_norm)
 {
     auvmpc_real *w = &ws->basis[(k + 1) * AUVMPC_GMRES_DIM_MAX];
-    auvmpc_real norm, projected = AUVMPC_R(0.0);
-    int j, i;
+    auvmpc_real norm, h, projected = AUVMPC_R(0.0);
+    int j;
     op(context, &ws->basis[k * AUVMPC_GMRES_DIM_MAX], w);
+    h = dot(w, ws->basis, n);
     for (j = 0; j <= k; ++j) {
         const auvmpc_real *vj = &ws->basis[j * AUVMPC_GMRES_DIM_MAX];
-        const auvmpc_real h = dot(w, vj, n);
+        const auvmpc_real *next = j < k ? vj + AUVMPC_GMRES_DIM_MAX : w;
         ws->hessenberg[H_INDEX(j, k)] = h;
         projected += h * h;
-        for (i = 0; i < n; ++i) {
-            w[i] -= h * vj[i];
-        }
+        h = subtract_then_dot(w, vj, h, next, n); /* the next coefficient, or ||w||^2 */
     }
-    norm = AUVMPC_SQRT(dot(w, w, n));
+    norm = AUVMPC_SQRT(h);
     ws->hessenberg[H_INDEX(k + 1, k)] = norm;
     /* ||A v_k||^2 = sum_j h_jk^2 + ||w||^2 (Pythagoras over the orthonormal basis and the
      * remainder): the scale of the breakdown test without a dot product of its own */
@@ -120,55 +145,46 @@ static int all_zero(const auvmpc_real *x, int n)
     return zero;
 }
 
-/* r0 = b - A x0 into basis[0], or b itself for a zero initial guess (@p zero), which takes no
- * product: a caller that has b - A x0 by other means (C/GMRES folds A x0 into the difference
- * quotient of its right-hand side) solves for the correction from zero at kmax products. */
+/* r0 = b - A x0 into basis[0] (a nonzero initial guess). */
 static void initial_residual(auvmpc_gmres_workspace *ws, int n, auvmpc_gmres_operator op,
-                             void *context, const auvmpc_real *b, const auvmpc_real *x,
-                             int zero)
+                             void *context, const auvmpc_real *b, const auvmpc_real *x)
 {
     auvmpc_real *v0 = ws->basis;
     int i;
-    if (zero) {
-        for (i = 0; i < n; ++i) {
-            v0[i] = b[i];
-        }
-        return;
-    }
     op(context, x, v0);
     for (i = 0; i < n; ++i) {
         v0[i] = b[i] - v0[i];
     }
 }
 
-auvmpc_status auvmpc_gmres_solve(auvmpc_gmres_workspace *ws, int n, auvmpc_gmres_operator op,
-                                 void *context, const auvmpc_real *b, auvmpc_real *x, int kmax,
-                                 auvmpc_real tolerance, auvmpc_gmres_report *report,
-                                 auvmpc_real *history)
+/* The solve past the argument checks. From a zero initial guess (@p from_zero) x is written,
+ * not read, r0 is b itself and takes no product (a caller that has b - A x0 by other means,
+ * as C/GMRES folds A x0 into the difference quotient of its right-hand side, solves for the
+ * correction from zero at kmax products), and v0 = b / beta is formed in one pass; otherwise
+ * r0 = b - A x0 and x is added to. Either way x is changed only on success. */
+static auvmpc_status solve(auvmpc_gmres_workspace *ws, int n, auvmpc_gmres_operator op,
+                           void *context, const auvmpc_real *b, auvmpc_real *x, int kmax,
+                           auvmpc_real tolerance, auvmpc_gmres_report *report,
+                           auvmpc_real *history, int from_zero)
 {
-    auvmpc_real *v0;
+    auvmpc_real *v0 = ws->basis;
     auvmpc_real beta, bnorm, residual;
-    int k, m = 0, zero;
-    if (!arguments_ok(ws, n, op, b, x, kmax, tolerance)) {
-        return AUVMPC_STATUS_INVALID_ARGUMENT;
+    int k, i, j, m = 0;
+    if (from_zero) {
+        beta = AUVMPC_SQRT(dot(b, b, n));
+        bnorm = beta;
+    } else {
+        initial_residual(ws, n, op, context, b, x);
+        beta = AUVMPC_SQRT(dot(v0, v0, n));
+        bnorm = AUVMPC_SQRT(dot(b, b, n));
     }
-    zero = all_zero(x, n); /* a zero x is finite */
-    if (!auvmpc_all_finite(b, n) || (!zero && !auvmpc_all_finite(x, n))) {
-        return AUVMPC_STATUS_NON_FINITE;
-    }
-    v0 = ws->basis;
-    initial_residual(ws, n, op, context, b, x, zero);
-    beta = AUVMPC_SQRT(dot(v0, v0, n));
-    /* from a zero guess r0 is b itself, bit for bit */
-    bnorm = zero ? beta : AUVMPC_SQRT(dot(b, b, n));
     if (!AUVMPC_ISFINITE(beta)) {
         return AUVMPC_STATUS_NON_FINITE;
     }
     residual = beta;
     if (beta > AUVMPC_R(0.0)) {
-        int i, j;
         for (i = 0; i < n; ++i) {
-            v0[i] /= beta;
+            v0[i] = (from_zero ? b[i] : v0[i]) / beta;
         }
         ws->rhs[0] = beta;
         for (k = 0; k < kmax; ++k) {
@@ -194,11 +210,19 @@ auvmpc_status auvmpc_gmres_solve(auvmpc_gmres_workspace *ws, int n, auvmpc_gmres
         if (m > 0 && !back_substitute(ws, m)) {
             return AUVMPC_STATUS_NON_FINITE;
         }
-        for (j = 0; j < m; ++j) {
-            const auvmpc_real *vj = &ws->basis[j * AUVMPC_GMRES_DIM_MAX];
-            for (i = 0; i < n; ++i) {
-                x[i] += ws->rhs[j] * vj[i];
-            }
+    }
+    /* x = x0 + V y; from zero, the first term is 0 + y_0 v_0, as if x had been zeroed */
+    j = 0;
+    if (from_zero) {
+        for (i = 0; i < n; ++i) {
+            x[i] = m > 0 ? AUVMPC_R(0.0) + ws->rhs[0] * v0[i] : AUVMPC_R(0.0);
+        }
+        j = 1;
+    }
+    for (; j < m; ++j) {
+        const auvmpc_real *vj = &ws->basis[j * AUVMPC_GMRES_DIM_MAX];
+        for (i = 0; i < n; ++i) {
+            x[i] += ws->rhs[j] * vj[i];
         }
     }
     /* The residuals are published only on success: a failed call leaves history untouched.
@@ -219,11 +243,39 @@ auvmpc_status auvmpc_gmres_solve(auvmpc_gmres_workspace *ws, int n, auvmpc_gmres
     }
     if (report != NULL) {
         report->iterations = m;
-        report->operator_calls = zero ? m : m + 1;
+        report->operator_calls = from_zero ? m : m + 1;
         report->initial_residual = beta;
         report->residual = residual;
     }
     return AUVMPC_STATUS_OK;
+}
+
+auvmpc_status auvmpc_gmres_solve(auvmpc_gmres_workspace *ws, int n, auvmpc_gmres_operator op,
+                                 void *context, const auvmpc_real *b, auvmpc_real *x, int kmax,
+                                 auvmpc_real tolerance, auvmpc_gmres_report *report,
+                                 auvmpc_real *history)
+{
+    int zero;
+    if (!arguments_ok(ws, n, op, b, x, kmax, tolerance)) {
+        return AUVMPC_STATUS_INVALID_ARGUMENT;
+    }
+    zero = all_zero(x, n); /* a zero x is finite */
+    if (!auvmpc_all_finite(b, n) || (!zero && !auvmpc_all_finite(x, n))) {
+        return AUVMPC_STATUS_NON_FINITE;
+    }
+    return solve(ws, n, op, context, b, x, kmax, tolerance, report, history, zero);
+}
+
+/* Preconditions: gmres_internal.h. A b that is not finite makes beta so (its sum of squares
+ * is not finite: every term is nonnegative), which solve() refuses before anything is
+ * written: the public function's check of b is not repeated. */
+auvmpc_status auvmpc_gmres_solve_from_zero_core(auvmpc_gmres_workspace *ws, int n,
+                                                auvmpc_gmres_operator op, void *context,
+                                                const auvmpc_real *b, auvmpc_real *x, int kmax,
+                                                auvmpc_real tolerance,
+                                                auvmpc_gmres_report *report)
+{
+    return solve(ws, n, op, context, b, x, kmax, tolerance, report, NULL, 1);
 }
 
 typedef struct dense_operator {
