@@ -7,6 +7,7 @@
 #include <stddef.h>
 
 #include "autopilot_internal.h"
+#include "cgmres_internal.h"
 #include "navigation_internal.h"
 #include "schedule_internal.h"
 
@@ -42,20 +43,30 @@ void auvmpc_autopilot_solver_state(auvmpc_autopilot *ap, const auvmpc_real x[AUV
     }
 }
 
-/* The NMPC's rudder weights for the speed it flies at (rudder_weight_speed): the given ones
- * times (U / U_ref)^2. Only the weights of the objective change; the solver's scaling, a
- * change of variables fixed at init, stays valid for any positive weight. */
+/* The NMPC's rudder weights for the speed it flies at (rudder_weight_speed): the given weights
+ * and the rudders' dummy penalties times (U / U_ref)^2. The heading error the rudder can take
+ * off within the horizon grows with U^2 (Eq. 5), so every term that prices the rudder scales
+ * with it, the penalty that keeps it off its bound too: with the weights alone scaled, that
+ * penalty held the rudder at 9 deg of 15 through a 90 deg turn at 0.85 m/s (a 1.0 m/s
+ * schedule: 3-4 s late at the last waypoint). The rate term, a property of the servo, stays.
+ * Only the objective changes; the solver's scaling, a change of variables fixed at init, stays
+ * valid for any positive weight. */
 void auvmpc_autopilot_rudder_weights(auvmpc_autopilot *ap, const auvmpc_real z[AUVMPC_NX])
 {
+    const auvmpc_cgmres_weights *given = &ap->settings.solver.weights;
     const auvmpc_real ref = ap->settings.rudder_weight_speed;
-    auvmpc_real ratio;
+    auvmpc_real ratio, factor, rudder[2], dummy[2];
+    int j;
     if (!(ref > AUVMPC_R(0.0))) {
         return;
     }
-    ratio = AUVMPC_FABS(z[AUVMPC_U]) / ref;
-    ratio = auvmpc_clamp(ratio, AUVMPC_R(0.1), AUVMPC_R(10.0));
-    ap->solver.settings.weights.rudder[0] = ap->settings.solver.weights.rudder[0] * ratio * ratio;
-    ap->solver.settings.weights.rudder[1] = ap->settings.solver.weights.rudder[1] * ratio * ratio;
+    ratio = auvmpc_clamp(AUVMPC_FABS(z[AUVMPC_U]) / ref, AUVMPC_R(0.1), AUVMPC_R(10.0));
+    factor = ratio * ratio;
+    for (j = 0; j < 2; ++j) {
+        rudder[j] = given->rudder[j] * factor;
+        dummy[j] = given->dummy[j + 1] * factor;
+    }
+    auvmpc_cgmres_set_rudder_weights(&ap->solver, rudder, dummy);
 }
 
 /* The LOS lookahead for the latest plan's speed (lookahead_turning_radii): k R(u_d) with

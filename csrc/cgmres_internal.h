@@ -189,6 +189,14 @@ auvmpc_real auvmpc_cgmres_restart(auvmpc_cgmres *s, cgmres_eval *ev, const auvmp
 
 /* ---- cgmres_update.c ----------------------------------------------------------------------- */
 
+/* The rudders' weights R_2, R_4 and their dummy penalties r_2, r_4 (settings.weights), and the
+ * barriers a_j = r_j h_j / s_j that carry the penalties into the rows, with the row scales s_j
+ * of init (a change of variables, valid for any positive weight). For the autopilot's weights
+ * for the speed flown (autopilot.rudder_weight_speed); the caller passes weights the settings'
+ * rules accept (rudder >= 0, dummy > 0). */
+void auvmpc_cgmres_set_rudder_weights(auvmpc_cgmres *s, const auvmpc_real rudder[2],
+                                      const auvmpc_real dummy[2]);
+
 /* auvmpc_cgmres_update past its argument checks, for the autopilot's every step. The caller
  * guarantees what auvmpc_cgmres_ocp_check_call and the update check: @p solver initialised
  * and started (has_solution), @p t and @p x finite, @p reference non-NULL with finite values

@@ -189,6 +189,19 @@ static auvmpc_status recover(auvmpc_cgmres *s, cgmres_eval *ev, const auvmpc_rea
     return AUVMPC_STATUS_DIVERGED;
 }
 
+void auvmpc_cgmres_set_rudder_weights(auvmpc_cgmres *s, const auvmpc_real rudder[2],
+                                      const auvmpc_real dummy[2])
+{
+    int j;
+    for (j = 0; j < 2; ++j) {
+        const int input = j + 1; /* the inputs are [F_T, d2, d4] */
+        s->settings.weights.rudder[j] = rudder[j];
+        s->settings.weights.dummy[input] = dummy[j];
+        s->scaling.barrier[input] =
+            dummy[j] * s->scaling.half_range[input] * s->scaling.row_scale[input];
+    }
+}
+
 auvmpc_status auvmpc_cgmres_update(auvmpc_cgmres *solver, auvmpc_real t,
                                    const auvmpc_real x[AUVMPC_NX],
                                    const auvmpc_cgmres_reference *reference,

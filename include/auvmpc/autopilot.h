@@ -68,10 +68,13 @@ typedef struct auvmpc_autopilot_settings {
     /** Speed at which the rudder weights apply as given, m/s (>= 0; 0: always as given). The
      *  rudders' moment grows with U^2 (Eq. 5), so with fixed weights the NMPC's heading gain
      *  falls with U^2: at 0.9 m/s it held a 28 deg heading error with 5 deg of rudder. > 0:
-     *  before each update the NMPC's rudder weights are solver.weights.rudder (U / U_ref)^2
-     *  with U the water-relative surge speed (at least a tenth of U_ref), so that the heading
-     *  loop keeps about the same bandwidth at every speed. Default preset 1.8 (the C-AUV#4's
-     *  cruise, where the weights were tuned); paper 0. */
+     *  before each update the NMPC's rudder weights and the rudders' dummy penalties are
+     *  solver.weights.rudder and .dummy[1..2] times (U / U_ref)^2, with U the water-relative
+     *  surge speed (at least a tenth of U_ref), so that the heading loop keeps about the same
+     *  bandwidth at every speed (the penalty that keeps a rudder off its bound counts too: with
+     *  the weights alone scaled it held the rudder at 9 deg of 15 through a 90 deg turn at
+     *  0.85 m/s). The rate weights, a property of the servo, stay. Default preset 1.8 (the
+     *  C-AUV#4's cruise, where the weights were tuned); paper 0. */
     auvmpc_real rudder_weight_speed;
     /** Largest angle of the S-curve that burns surplus time, rad, in
      *  [0, AUVMPC_AUTOPILOT_EXTENSION_ANGLE_LIMIT] (0: none).
