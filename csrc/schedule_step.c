@@ -36,30 +36,81 @@ static auvmpc_real path_distance(const auvmpc_guidance_leg *leg, auvmpc_real rad
  * (and a zero floor) would otherwise get a radius without bound. */
 #define TURN_SPEED_MIN AUVMPC_R(0.1)
 
-/* What the turn still to make adds to the distance (schedule.h, turn_radius_speed): the arc
- * of radius R = turn_radius_speed / U through dpsi, less the straight line it replaces
- * (R dpsi of arc for R sin dpsi of progress along the new course). */
+/* What a turn of radius R toward a point at distance D and bearing b off the course adds to
+ * D (pure pursuit): the arc R phi to the tangent through the point and the tangent L, less D
+ * (a Dubins turn-straight path). With the turn's centre at R to the side of the point,
+ * L^2 = D^2 - 2 D R sin b and phi = atan2(D sin b - R, D cos b) + atan2(R, L). For D >> R
+ * this is the course formula R (b - sin b); the two part when R nears D, as at low speed
+ * (a 90 deg turn onto a 56 m leg at 0.66 m/s, R = 25 m: 15.6 m against 9.7 m). phi is
+ * taken in [0, 2 pi), b in [0, pi]. A point inside the turning circle (L^2 <= 0) is not
+ * reachable this way: the course formula. */
+static auvmpc_real pursuit_allowance(auvmpc_real radius, auvmpc_real distance,
+                                     auvmpc_real bearing)
+{
+    const auvmpc_real sb = AUVMPC_SIN(bearing);
+    const auvmpc_real tangent_sq = distance * (distance - AUVMPC_R(2.0) * radius * sb);
+    auvmpc_real tangent, turn;
+    if (!(tangent_sq > AUVMPC_R(0.0))) {
+        return radius * (bearing - sb);
+    }
+    tangent = AUVMPC_SQRT(tangent_sq);
+    turn = AUVMPC_ATAN2(distance * sb - radius, distance * AUVMPC_COS(bearing)) +
+           AUVMPC_ATAN2(radius, tangent);
+    if (turn < AUVMPC_R(0.0)) { /* a point behind: phi in [pi, 2 pi) */
+        turn += AUVMPC_R(2.0) * AUVMPC_PI;
+    }
+    return radius * turn + tangent - distance;
+}
+
+/* What the turn still to make adds to the distance (schedule.h, turn_radius_speed), with
+ * R = turn_radius_speed / U. For the path distance (LOS) the arc through dpsi to the course of
+ * the LOS approach, chi_p + atan(-e / Delta) with the path lookahead Delta (the leg's course
+ * without one), less the straight line it replaces (R dpsi of arc for R sin dpsi of progress
+ * along that course): from there on the approach's own length (approach_length) counts the
+ * rest of the turn onto the leg, which a lookahead of more than a turning radius lets the
+ * vehicle follow. Counting the turn to the leg's course counted that part twice (c1, WP 17
+ * after a 90 deg turn: up to 2.4 s early). For the straight distance (PP) the turn toward the
+ * waypoint itself. */
 static auvmpc_real turn_allowance(const auvmpc_schedule_settings *settings,
                                   const auvmpc_guidance_manager *manager,
                                   const auvmpc_guidance_leg *leg, const auvmpc_real x[],
                                   auvmpc_real water_speed)
 {
     const auvmpc_guidance_waypoint *wp = &manager->waypoints[manager->active];
-    auvmpc_real target, course, dpsi, speed;
+    auvmpc_real target, course, dpsi, speed, radius;
     if (!(settings->turn_radius_speed > AUVMPC_R(0.0))) {
         return AUVMPC_R(0.0);
     }
-    target = settings->distance == AUVMPC_SCHEDULE_DISTANCE_PATH
-                 ? leg->course
-                 : AUVMPC_ATAN2(wp->y - x[AUVMPC_Y], wp->x - x[AUVMPC_X]);
+    if (settings->distance != AUVMPC_SCHEDULE_DISTANCE_PATH) {
+        target = AUVMPC_ATAN2(wp->y - x[AUVMPC_Y], wp->x - x[AUVMPC_X]);
+    } else if (settings->path_lookahead > AUVMPC_R(0.0)) {
+        target = leg->course + AUVMPC_ATAN(-leg->cross / settings->path_lookahead);
+    } else {
+        target = leg->course;
+    }
     course = x[AUVMPC_PSI] + AUVMPC_ATAN2(x[AUVMPC_V], x[AUVMPC_U]); /* over ground */
     dpsi = AUVMPC_FABS(auvmpc_wrap_pi(target - course));
     speed = water_speed > settings->min_surge_speed ? water_speed : settings->min_surge_speed;
     speed = speed > TURN_SPEED_MIN ? speed : TURN_SPEED_MIN;
-    return settings->turn_radius_speed / speed * (dpsi - AUVMPC_SIN(dpsi));
+    radius = settings->turn_radius_speed / speed;
+    if (settings->distance != AUVMPC_SCHEDULE_DISTANCE_PATH) {
+        return pursuit_allowance(radius, leg->distance, dpsi);
+    }
+    return radius * (dpsi - AUVMPC_SIN(dpsi));
 }
 
-/* The along- and cross-track current and the present water-relative surge speed. */
+/* Below this distance to go, m, the request keeps the leg's component of the current. */
+#define DISPLACEMENT_DISTANCE_MIN AUVMPC_R(1.0)
+
+/* 1 when the plans count the current (use_current, and an estimate to count). */
+static int uses_current(const auvmpc_schedule_settings *settings,
+                        const auvmpc_estimator *estimator)
+{
+    return settings->use_current && estimator != NULL && estimator->samples > 0u;
+}
+
+/* The along- and cross-track current (the leg's components) and the present water-relative
+ * surge speed. */
 static void current_terms(const auvmpc_schedule_settings *settings,
                           const auvmpc_estimator *estimator, const auvmpc_guidance_leg *leg,
                           const auvmpc_real x[], auvmpc_schedule_request *req)
@@ -67,7 +118,7 @@ static void current_terms(const auvmpc_schedule_settings *settings,
     req->current_along = AUVMPC_R(0.0);
     req->current_cross = AUVMPC_R(0.0);
     req->surge_speed = x[AUVMPC_U];
-    if (settings->use_current && estimator != NULL && estimator->samples > 0u) {
+    if (uses_current(settings, estimator)) {
         const auvmpc_real psi = x[AUVMPC_PSI];
         req->current_along = estimator->north * AUVMPC_COS(leg->course) +
                              estimator->east * AUVMPC_SIN(leg->course);
@@ -76,6 +127,45 @@ static void current_terms(const auvmpc_schedule_settings *settings,
         req->surge_speed = x[AUVMPC_U] - (estimator->north * AUVMPC_COS(psi) +
                                           estimator->east * AUVMPC_SIN(psi));
     }
+}
+
+/* The current's share of the ground distance, m/s: its component along the displacement to
+ * the acceptance circle over the distance the request flies. The line integral of a constant
+ * current along any path is its dot product with the path's displacement, so this is the mean
+ * of its component along the path actually flown: the LOS approach from a cross-track error,
+ * or the line straight to the waypoint (PP), not the leg's course. With the leg's component
+ * the plans missed by up to 2.4 s (LOS) and 2.0 s (PP) on the 31 s leg after a 90 deg turn in
+ * 0.3-0.4 m/s currents (c1): flown at 57 deg to the leg at first, the approach met a current
+ * the plan had not counted. The distance includes the approach's and the turn's extra
+ * lengths, which add no displacement. Keeps the leg's component below 1 m to go. */
+static auvmpc_real current_along_path(const auvmpc_schedule_settings *settings,
+                                      const auvmpc_guidance_manager *manager,
+                                      const auvmpc_guidance_leg *leg, const auvmpc_real x[],
+                                      const auvmpc_estimator *estimator,
+                                      const auvmpc_schedule_request *req)
+{
+    const auvmpc_real radius = manager->acceptance_radius;
+    auvmpc_real along_displacement;
+    if (!(req->distance > DISPLACEMENT_DISTANCE_MIN)) {
+        return req->current_along;
+    }
+    if (settings->distance == AUVMPC_SCHEDULE_DISTANCE_PATH) {
+        /* to the point of the leg a radius before its end: along the leg, and back across */
+        const auvmpc_real left = leg->length - radius - leg->along;
+        along_displacement = req->current_along * (left > AUVMPC_R(0.0) ? left : AUVMPC_R(0.0)) -
+                             req->current_cross * leg->cross;
+    } else {
+        /* to the circle on the line to the waypoint */
+        const auvmpc_guidance_waypoint *wp = &manager->waypoints[manager->active];
+        const auvmpc_real left = leg->distance - radius;
+        if (!(left > AUVMPC_R(0.0))) {
+            return req->current_along;
+        }
+        along_displacement = (estimator->north * (wp->x - x[AUVMPC_X]) +
+                              estimator->east * (wp->y - x[AUVMPC_Y])) *
+                             (left / leg->distance);
+    }
+    return along_displacement / req->distance;
 }
 
 static auvmpc_status check_build_args(const auvmpc_schedule_settings *settings,
@@ -132,6 +222,9 @@ static auvmpc_status request_core(const auvmpc_schedule_settings *settings,
     current_terms(settings, estimator, &leg, x, &req);
     if (with_turn) {
         req.distance += turn_allowance(settings, manager, &leg, x, req.surge_speed);
+    }
+    if (uses_current(settings, estimator)) {
+        req.current_along = current_along_path(settings, manager, &leg, x, estimator, &req);
     }
     *request = req;
     return AUVMPC_STATUS_OK;

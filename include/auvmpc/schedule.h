@@ -87,9 +87,11 @@ typedef struct auvmpc_schedule_settings {
     auvmpc_real period;               /**< s between periodic plans (> 0) */
     int distance;                     /**< auvmpc_schedule_distance: distance left to plan for
                                            (an int: enum sizes vary with -fshort-enums) */
-    int use_current;                  /**< 1: plan with the estimated current: its along-track
-                                           part adds to the ground speed, its cross-track part
-                                           takes the crab angle off it */
+    int use_current;                  /**< 1: plan with the estimated current: its mean
+                                           component along the path flown (its component
+                                           along the displacement to the circle over the
+                                           request's distance) adds to the ground speed, its
+                                           part across the leg takes the crab angle off it */
     int replan_at_switch;             /**< 1: plan again at each waypoint switch (and restart
                                            the period there); 0: fixed grid t0 + k period */
     auvmpc_real min_surge_speed;      /**< floor on u_d, m/s (>= 0) */
@@ -122,10 +124,13 @@ typedef struct auvmpc_schedule_settings {
      *  1/U growth at low speed keeps about constant (C-AUV#4 at full rudder: 16.6 at 0.66 m/s,
      *  14.4 at 2.2 m/s). The request's distance gains R (dpsi - sin dpsi), the excess of an arc
      *  of radius R through dpsi over the straight line it replaces, for the heading change
-     *  dpsi still to make: from the course over ground to the leg's course (PATH: the vehicle
-     *  ends on it; the approach that distance counts turns at once) or to the bearing of the
-     *  waypoint (STRAIGHT); R = turn_radius_speed / U at the present water speed U, at least
-     *  min_surge_speed. The autopilot, when it derives the floor speed from
+     *  dpsi still to make from the course over ground: to the course of the LOS approach,
+     *  chi_p + atan(-e / path_lookahead) (PATH; the leg's course without a lookahead; the
+     *  approach's own length counts the rest of the turn onto the leg), or, for STRAIGHT, the
+     *  exact turn-then-tangent (Dubins) path toward the waypoint, R phi + L - D, which is
+     *  R (dpsi - sin dpsi) to the waypoint's bearing far from it and more when R nears the
+     *  distance D (the bearing moves while the vehicle turns); R = turn_radius_speed / U at
+     *  the present water speed U, at least min_surge_speed. The autopilot, when it derives the floor speed from
      *  turning_radius_max (default preset), sets a 0 here to turning_radius_max times that
      *  speed; a plan then counts the slow, wide turns of a slow schedule instead of arriving
      *  late after them. */
@@ -144,7 +149,9 @@ typedef struct auvmpc_schedule_request {
     auvmpc_real distance;      /**< ground distance left, m (<= 0: already there) */
     auvmpc_real time_left;     /**< time until the scheduled arrival, s (<= 0: past due) */
     auvmpc_real surge_speed;   /**< present water-relative surge speed u_r, m/s */
-    auvmpc_real current_along; /**< along-track current added to the ground speed, m/s */
+    auvmpc_real current_along; /**< current added to the ground speed, m/s: its mean
+                                    component along the path (c . displacement / distance;
+                                    the leg's component below 1 m to go) */
     auvmpc_real current_cross; /**< cross-track current, m/s: the vehicle crabs against it,
                                     and only sqrt(u^2 - c_x^2) of its speed u through the
                                     water goes along the track (0: none) */

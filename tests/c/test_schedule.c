@@ -365,8 +365,35 @@ static void test_request_build(void)
     CHECK_STATUS(auvmpc_schedule_request_build(&def, &m, AUVMPC_R(50.0), x, &est, &r),
                  AUVMPC_STATUS_OK);
     CHECK_CLOSE(r.distance, 400.0 - 25.0 - 100.0 + 30.0, 1e-3);
-    CHECK_CLOSE(r.current_along, -0.2, EST_TOL);
+    /* the current along the displacement to the circle's crossing of the leg (275 m north,
+     * 30 m west), over the distance flown: -0.2 m/s x 275 m / 305 m */
+    CHECK_CLOSE(r.current_along, -0.2 * 275.0 / 305.0, EST_TOL);
+    CHECK_CLOSE(r.current_cross, 0.0, EST_TOL);
     CHECK_CLOSE(r.surge_speed, 1.8 + 0.2 * cos(0.5235988), 1e-5); /* u_r = u - u_c */
+    /* A current across the leg (0.3 m/s east, the vehicle 30 m east of it): it works against
+     * the approach, -0.3 x 30 m over 305 m; to the waypoint (PP) its component along the
+     * 275.5 m of the line to the circle, (300, -30) / 301.5 m. */
+    {
+        auvmpc_estimator cross_est;
+        const auvmpc_real g2[2] = {AUVMPC_R(2.0), AUVMPC_R(0.4)};
+        auvmpc_schedule_settings pp = def;
+        const double line = sqrt(300.0 * 300.0 + 900.0);
+        pp.distance = AUVMPC_SCHEDULE_DISTANCE_STRAIGHT;
+        CHECK_STATUS(auvmpc_estimator_init(&cross_est, &tau30), AUVMPC_STATUS_OK);
+        set_state(x, 0.0, 0.0, 0.0, 1.8, 0.1);
+        CHECK_STATUS(auvmpc_estimator_update(&cross_est, AUVMPC_R(0.1), 0, g2, water),
+                     AUVMPC_STATUS_OK);
+        CHECK_CLOSE(cross_est.east, 0.3, EST_TOL);
+        set_state(x, 100.0, 30.0, 0.5235988, 1.8, 0.1);
+        CHECK_STATUS(auvmpc_schedule_request_build(&def, &m, AUVMPC_R(50.0), x, &cross_est, &r),
+                     AUVMPC_STATUS_OK);
+        CHECK_CLOSE(r.current_cross, 0.3, EST_TOL);
+        CHECK_CLOSE(r.current_along, -0.3 * 30.0 / 305.0, EST_TOL);
+        CHECK_STATUS(auvmpc_schedule_request_build(&pp, &m, AUVMPC_R(50.0), x, &cross_est, &r),
+                     AUVMPC_STATUS_OK);
+        CHECK_CLOSE(r.distance, line - 25.0, 1e-3);
+        CHECK_CLOSE(r.current_along, 0.3 * -30.0 / line, EST_TOL);
+    }
     /* No estimator, or one without samples: no current. */
     CHECK_STATUS(auvmpc_schedule_request_build(&def, &m, AUVMPC_R(50.0), x, NULL, &r),
                  AUVMPC_STATUS_OK);
@@ -941,10 +968,39 @@ static void test_mission_on_time(const auvmpc_model *model)
     }
 }
 
-/* The turn allowance (turn_radius_speed): R (dpsi - sin dpsi) with R = turn_radius_speed / U,
- * dpsi from the course over ground to the leg's course (PATH) or to the waypoint's bearing
- * (STRAIGHT); nothing when the vehicle already flies that course; validated like the other
- * distances. */
+/* The pursuit turn (STRAIGHT) built point by point: from the vehicle at the origin heading
+ * along x, a turn of radius @p r toward the side of the point (d cos b, d sin b), b in
+ * [0, pi], through phi, then the tangent of length L to the point. Returns R phi + L - d for
+ * the phi in (0, 2 pi) whose tangent passes through the point (found by bisection on the
+ * cross product), checking on the way that the tangent leaves the circle along the heading. */
+static double pursuit_by_construction(double r, double d, double b)
+{
+    const double tx = d * cos(b), ty = d * sin(b);
+    double lo = 0.0, hi = 3.141592653589793, phi = 0.0, px, py, len;
+    int i;
+    /* cross((cos phi, sin phi), T - P(phi)) falls from positive to 0 at the tangent */
+    for (i = 0; i < 200; ++i) {
+        phi = 0.5 * (lo + hi);
+        px = r * sin(phi);
+        py = r - r * cos(phi);
+        if (cos(phi) * (ty - py) - sin(phi) * (tx - px) > 0.0) {
+            lo = phi;
+        } else {
+            hi = phi;
+        }
+    }
+    px = r * sin(phi);
+    py = r - r * cos(phi);
+    len = hypot(tx - px, ty - py);
+    CHECK(cos(phi) * (tx - px) + sin(phi) * (ty - py) > 0.0); /* ahead, not behind */
+    return r * phi + len - d;
+}
+
+/* The turn allowance (turn_radius_speed), with R = turn_radius_speed / U: R (dpsi - sin dpsi)
+ * with dpsi from the course over ground to the LOS approach course chi_p + atan(-e / Delta)
+ * (PATH; the leg's course on it, or without a lookahead), or the Dubins turn toward the
+ * waypoint (STRAIGHT), R (dpsi - sin dpsi) far from it; nothing when the vehicle already flies
+ * that course; validated like the other distances. */
 static void test_turn_allowance(void)
 {
     auvmpc_schedule_settings def = preset(AUVMPC_PRESET_DEFAULT);
@@ -990,7 +1046,42 @@ static void test_turn_allowance(void)
                                                &turned),
                  AUVMPC_STATUS_OK);
     CHECK_CLOSE((double)turned.distance - (sqrt(2.0) * 300.0 - 25.0),
-                trs / u * (0.5 * half_pi - sin(0.5 * half_pi)), AUVMPC_USE_FLOAT ? 1e-3 : 1e-6);
+                pursuit_by_construction(trs / u, sqrt(2.0) * 300.0, 0.5 * half_pi),
+                AUVMPC_USE_FLOAT ? 2e-3 : 1e-6);
+    /* far from the waypoint that is the course formula, to 1.3 % here (R = 10 m, 424 m) */
+    CHECK(fabs((double)turned.distance - (sqrt(2.0) * 300.0 - 25.0) -
+               trs / u * (0.5 * half_pi - sin(0.5 * half_pi))) < 0.02);
+    /* slow, below the preset's floor speed (a floor the autopilot lowers to its steering
+     * speed) */
+    straight.min_surge_speed = AUVMPC_R(0.5);
+    CHECK_STATUS(auvmpc_schedule_settings_validate(&straight, &detail), AUVMPC_STATUS_OK);
+    /* behind it: heading away, the turn through more than pi */
+    set_state(x, 400.0, -60.0, -half_pi, 0.64, 0.0);
+    CHECK_STATUS(auvmpc_schedule_request_build(&straight, &m, AUVMPC_R(50.0), x, NULL,
+                                               &turned),
+                 AUVMPC_STATUS_OK);
+    CHECK((double)turned.distance - 35.0 > (trs / 0.64) * 3.141592653589793);
+    /* near it, where the turn moves the bearing: 60 m off, 90 deg to starboard, R = 25 m
+     * (1.6 times the course formula's 14.3 m) */
+    set_state(x, 400.0, -60.0, 0.0, 0.64, 0.0);
+    CHECK_STATUS(auvmpc_schedule_request_build(&straight, &m, AUVMPC_R(50.0), x, NULL,
+                                               &turned),
+                 AUVMPC_STATUS_OK);
+    CHECK_CLOSE((double)turned.distance - (60.0 - 25.0),
+                pursuit_by_construction(trs / 0.64, 60.0, half_pi),
+                AUVMPC_USE_FLOAT ? 2e-3 : 1e-6);
+    CHECK((double)turned.distance - 35.0 > 1.5 * (trs / 0.64) * (half_pi - 1.0));
+    /* PATH off the leg: to the LOS approach course, 10 m to starboard with Delta = 20 m,
+     * heading along the leg: atan(10 / 20) to turn */
+    def.path_lookahead = AUVMPC_R(20.0);
+    set_state(x, 100.0, 10.0, 0.0, u, 0.0);
+    CHECK_STATUS(auvmpc_schedule_request_build(&def, &m, AUVMPC_R(50.0), x, NULL, &turned),
+                 AUVMPC_STATUS_OK);
+    def.turn_radius_speed = AUVMPC_R(0.0);
+    CHECK_STATUS(auvmpc_schedule_request_build(&def, &m, AUVMPC_R(50.0), x, NULL, &plain),
+                 AUVMPC_STATUS_OK);
+    CHECK_CLOSE((double)turned.distance - (double)plain.distance,
+                trs / u * (atan(0.5) - sin(atan(0.5))), tol);
     def.turn_radius_speed = AUVMPC_R(-1.0);
     CHECK_STATUS(auvmpc_schedule_settings_validate(&def, &detail), AUVMPC_STATUS_OUT_OF_DOMAIN);
     CHECK(detail.field == AUVMPC_FIELD_SCHEDULE_TURN_RADIUS_SPEED);
