@@ -132,20 +132,23 @@ static int advance_solution(auvmpc_cgmres *s)
     auvmpc_real *w_step = s->work.g_probe, *mu_step = s->work.rhs;
     auvmpc_real alpha = AUVMPC_R(1.0);
     int k, finite = 1;
-    /* one pass: the rates, the three checks of auvmpc_all_finite and the step fraction over
-     * dummies and multipliers (a minimum: the same in any order) */
     for (k = 0; k < n; ++k) {
         auvmpc_real wdot, mudot;
         auvmpc_cgmres_ocp_dual_rates(s, k, zeta, x->u_rate[k], &wdot, &mudot);
         w_step[k] = dt * wdot;
         mu_step[k] = dt * mudot;
+        /* one pass: the three checks of auvmpc_all_finite, fused */
         finite &= AUVMPC_ISFINITE(w_step[k]) & AUVMPC_ISFINITE(mu_step[k]) &
                   AUVMPC_ISFINITE(x->u_rate[k]);
-        alpha = step_fraction(alpha, x->w[k], w_step[k]);
-        alpha = step_fraction(alpha, x->mu[k], mu_step[k]);
     }
     if (!finite) {
         return 0;
+    }
+    /* the step fraction over dummies and multipliers in one pass (a minimum: any order); a
+     * loop of its own, so that the one above stays branch-free (vectorised on hosts) */
+    for (k = 0; k < n; ++k) {
+        alpha = step_fraction(alpha, x->w[k], w_step[k]);
+        alpha = step_fraction(alpha, x->mu[k], mu_step[k]);
     }
     for (k = 0; k < n; ++k) {
         const auvmpc_real w = x->w[k] + alpha * w_step[k];

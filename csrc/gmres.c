@@ -25,10 +25,12 @@ static auvmpc_real dot(const auvmpc_real *a, const auvmpc_real *b, int n)
     return (s0 + s1) + (s2 + s3);
 }
 
-/* w -= h v, and then dot(w, next) of the updated w (next may be w itself), in one pass with
- * dot()'s four partial sums in dot()'s order: bit for bit the two loops it replaces. */
-static auvmpc_real subtract_then_dot(auvmpc_real *w, const auvmpc_real *v, auvmpc_real h,
-                                     const auvmpc_real *next, int n)
+/* w -= h v, and then dot(w, next) of the updated w, in one pass with dot()'s four partial
+ * sums in dot()'s order: bit for bit the two loops it replaces. The three vectors are
+ * distinct basis vectors (restrict: the compiler may vectorise). */
+static auvmpc_real subtract_then_dot(auvmpc_real *restrict w,
+                                     const auvmpc_real *restrict v, auvmpc_real h,
+                                     const auvmpc_real *restrict next, int n)
 {
     auvmpc_real s0 = AUVMPC_R(0.0), s1 = AUVMPC_R(0.0), s2 = AUVMPC_R(0.0), s3 = AUVMPC_R(0.0);
     int i;
@@ -45,6 +47,30 @@ static auvmpc_real subtract_then_dot(auvmpc_real *w, const auvmpc_real *v, auvmp
     for (; i < n; ++i) {
         w[i] -= h * v[i];
         s0 += w[i] * next[i];
+    }
+    return (s0 + s1) + (s2 + s3);
+}
+
+/* The same with next = w: the squared norm of the updated w. */
+static auvmpc_real subtract_then_square(auvmpc_real *restrict w,
+                                        const auvmpc_real *restrict v, auvmpc_real h,
+                                        int n)
+{
+    auvmpc_real s0 = AUVMPC_R(0.0), s1 = AUVMPC_R(0.0), s2 = AUVMPC_R(0.0), s3 = AUVMPC_R(0.0);
+    int i;
+    for (i = 0; i + 3 < n; i += 4) {
+        w[i] -= h * v[i];
+        w[i + 1] -= h * v[i + 1];
+        w[i + 2] -= h * v[i + 2];
+        w[i + 3] -= h * v[i + 3];
+        s0 += w[i] * w[i];
+        s1 += w[i + 1] * w[i + 1];
+        s2 += w[i + 2] * w[i + 2];
+        s3 += w[i + 3] * w[i + 3];
+    }
+    for (; i < n; ++i) {
+        w[i] -= h * v[i];
+        s0 += w[i] * w[i];
     }
     return (s0 + s1) + (s2 + s3);
 }
@@ -66,10 +92,11 @@ static auvmpc_real arnoldi_step(auvmpc_gmres_workspace *ws, int n, int k,
     h = dot(w, ws->basis, n);
     for (j = 0; j <= k; ++j) {
         const auvmpc_real *vj = &ws->basis[j * AUVMPC_GMRES_DIM_MAX];
-        const auvmpc_real *next = j < k ? vj + AUVMPC_GMRES_DIM_MAX : w;
         ws->hessenberg[H_INDEX(j, k)] = h;
         projected += h * h;
-        h = subtract_then_dot(w, vj, h, next, n); /* the next coefficient, or ||w||^2 */
+        /* the next coefficient, or after the last ||w||^2 */
+        h = j < k ? subtract_then_dot(w, vj, h, vj + AUVMPC_GMRES_DIM_MAX, n)
+                  : subtract_then_square(w, vj, h, n);
     }
     norm = AUVMPC_SQRT(h);
     ws->hessenberg[H_INDEX(k + 1, k)] = norm;
@@ -183,8 +210,14 @@ static auvmpc_status solve(auvmpc_gmres_workspace *ws, int n, auvmpc_gmres_opera
     }
     residual = beta;
     if (beta > AUVMPC_R(0.0)) {
-        for (i = 0; i < n; ++i) {
-            v0[i] = (from_zero ? b[i] : v0[i]) / beta;
+        if (from_zero) {
+            for (i = 0; i < n; ++i) {
+                v0[i] = b[i] / beta;
+            }
+        } else {
+            for (i = 0; i < n; ++i) {
+                v0[i] /= beta;
+            }
         }
         ws->rhs[0] = beta;
         for (k = 0; k < kmax; ++k) {
@@ -213,11 +246,16 @@ static auvmpc_status solve(auvmpc_gmres_workspace *ws, int n, auvmpc_gmres_opera
     }
     /* x = x0 + V y; from zero, the first term is 0 + y_0 v_0, as if x had been zeroed */
     j = 0;
-    if (from_zero) {
+    if (from_zero && m > 0) {
+        const auvmpc_real y0 = ws->rhs[0];
         for (i = 0; i < n; ++i) {
-            x[i] = m > 0 ? AUVMPC_R(0.0) + ws->rhs[0] * v0[i] : AUVMPC_R(0.0);
+            x[i] = AUVMPC_R(0.0) + y0 * v0[i];
         }
         j = 1;
+    } else if (from_zero) {
+        for (i = 0; i < n; ++i) {
+            x[i] = AUVMPC_R(0.0);
+        }
     }
     for (; j < m; ++j) {
         const auvmpc_real *vj = &ws->basis[j * AUVMPC_GMRES_DIM_MAX];
