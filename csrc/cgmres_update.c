@@ -88,7 +88,6 @@ static auvmpc_status continuation_direction(auvmpc_cgmres *s, cgmres_eval *ev,
     const int n = cgmres_dimension(s);
     auvmpc_real *correction = wk->g_shift;
     auvmpc_status status;
-    int k;
     cgmres_eval_at(ev, z0, t);
     ev->expansion = wk->points;
     /* the solver's settings were validated at init: kmax and the tolerance in range */
@@ -97,6 +96,7 @@ static auvmpc_status continuation_direction(auvmpc_cgmres *s, cgmres_eval *ev,
                                                s->settings.gmres_tolerance, rep);
     ev->expansion = NULL;
     if (status == AUVMPC_STATUS_OK) {
+        int k;
         for (k = 0; k < n; ++k) {
             s->solution.u_rate[k] += correction[k];
         }
@@ -106,10 +106,10 @@ static auvmpc_status continuation_direction(auvmpc_cgmres *s, cgmres_eval *ev,
 
 /* The step fraction @p alpha, lowered if need be so that @p value + alpha @p change stays
  * above half of @p value; over every dummy and multiplier, the largest fraction in (0, 1]
- * that keeps each above half its value: the interior-point "fraction to the boundary" rule. A full Euler step with
- * zeta dt = 1 is a Newton step of the linearised system; after a large reference jump (a
- * nominal thrust moving off its bound, where the dummy is small) it can cross w = 0, where the
- * constraint is singular, and the iteration blows up. */
+ * that keeps each above half its value: the interior-point "fraction to the boundary" rule.
+ * A full Euler step with zeta dt = 1 is a Newton step of the linearised system; after a large
+ * reference jump (a nominal thrust moving off its bound, where the dummy is small) it can
+ * cross w = 0, where the constraint is singular, and the iteration blows up. */
 static auvmpc_real step_fraction(auvmpc_real alpha, auvmpc_real value, auvmpc_real change)
 {
     if (change < AUVMPC_R(0.0) && value + change < AUVMPC_R(0.5) * value) {
