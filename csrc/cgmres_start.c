@@ -6,6 +6,7 @@
 #include <string.h>
 
 #include "cgmres_internal.h"
+#include "gmres_internal.h"
 #include "status_internal.h"
 
 /* Floor of the start-up dummy: the dummy's optimum 2 mt w = 1 keeps it away from zero, where
@@ -294,9 +295,12 @@ static int newton_direction(auvmpc_cgmres *s, cgmres_eval *ev, const auvmpc_real
     cgmres_eval_at(ev, z0, t);
     for (restart = 0; restart < s->settings.newton_restarts; ++restart) {
         auvmpc_gmres_report rep;
-        if (auvmpc_gmres_solve(&wk->gmres, n, auvmpc_cgmres_ocp_condensed_product, ev, wk->rhs,
-                               s->solution.u_rate, AUVMPC_KMAX_MAX, AUVMPC_R(1.0e-3), &rep,
-                               NULL) != AUVMPC_STATUS_OK) {
+        /* the core: its arguments are in range by construction; x is zero on the first pass
+         * and a finished solve's finite result on the later ones */
+        if (auvmpc_gmres_solve_core(&wk->gmres, n, auvmpc_cgmres_ocp_condensed_product, ev,
+                                    wk->rhs, s->solution.u_rate, AUVMPC_KMAX_MAX,
+                                    AUVMPC_R(1.0e-3), &rep, NULL,
+                                    restart == 0) != AUVMPC_STATUS_OK) {
             return 0;
         }
         if (rep.residual <= AUVMPC_R(1.0e-3) * rep.initial_residual) {

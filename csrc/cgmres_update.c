@@ -91,9 +91,9 @@ static auvmpc_status continuation_direction(auvmpc_cgmres *s, cgmres_eval *ev,
     cgmres_eval_at(ev, z0, t);
     ev->expansion = wk->points;
     /* the solver's settings were validated at init: kmax and the tolerance in range */
-    status = auvmpc_gmres_solve_from_zero_core(&wk->gmres, n, auvmpc_cgmres_ocp_condensed_product,
-                                               ev, wk->rhs, correction, s->settings.kmax,
-                                               s->settings.gmres_tolerance, rep);
+    status = auvmpc_gmres_solve_core(&wk->gmres, n, auvmpc_cgmres_ocp_condensed_product, ev,
+                                     wk->rhs, correction, s->settings.kmax,
+                                     s->settings.gmres_tolerance, rep, NULL, 1);
     ev->expansion = NULL;
     if (status == AUVMPC_STATUS_OK) {
         int k;

@@ -184,15 +184,16 @@ static void initial_residual(auvmpc_gmres_workspace *ws, int n, auvmpc_gmres_ope
     }
 }
 
-/* The solve past the argument checks. From a zero initial guess (@p from_zero) x is written,
- * not read, r0 is b itself and takes no product (a caller that has b - A x0 by other means,
- * as C/GMRES folds A x0 into the difference quotient of its right-hand side, solves for the
- * correction from zero at kmax products), and v0 = b / beta is formed in one pass; otherwise
- * r0 = b - A x0 and x is added to. Either way x is changed only on success. */
-static auvmpc_status solve(auvmpc_gmres_workspace *ws, int n, auvmpc_gmres_operator op,
-                           void *context, const auvmpc_real *b, auvmpc_real *x, int kmax,
-                           auvmpc_real tolerance, auvmpc_gmres_report *report,
-                           auvmpc_real *history, int from_zero)
+/* Preconditions: gmres_internal.h. From a zero initial guess (@p from_zero) r0 is b itself
+ * and takes no product, and v0 = b / beta is formed in one pass; otherwise r0 = b - A x0 and
+ * x is added to. A b that is not finite makes beta so (its sum of squares is not finite: every
+ * term is nonnegative), which is refused before anything is written: the public function's
+ * check of b need not be repeated. */
+auvmpc_status auvmpc_gmres_solve_core(auvmpc_gmres_workspace *ws, int n, auvmpc_gmres_operator op,
+                                      void *context, const auvmpc_real *b, auvmpc_real *x,
+                                      int kmax, auvmpc_real tolerance,
+                                      auvmpc_gmres_report *report, auvmpc_real *history,
+                                      int from_zero)
 {
     auvmpc_real *v0 = ws->basis;
     auvmpc_real beta, bnorm, residual;
@@ -301,19 +302,8 @@ auvmpc_status auvmpc_gmres_solve(auvmpc_gmres_workspace *ws, int n, auvmpc_gmres
     if (!auvmpc_all_finite(b, n) || (!zero && !auvmpc_all_finite(x, n))) {
         return AUVMPC_STATUS_NON_FINITE;
     }
-    return solve(ws, n, op, context, b, x, kmax, tolerance, report, history, zero);
-}
-
-/* Preconditions: gmres_internal.h. A b that is not finite makes beta so (its sum of squares
- * is not finite: every term is nonnegative), which solve() refuses before anything is
- * written: the public function's check of b is not repeated. */
-auvmpc_status auvmpc_gmres_solve_from_zero_core(auvmpc_gmres_workspace *ws, int n,
-                                                auvmpc_gmres_operator op, void *context,
-                                                const auvmpc_real *b, auvmpc_real *x, int kmax,
-                                                auvmpc_real tolerance,
-                                                auvmpc_gmres_report *report)
-{
-    return solve(ws, n, op, context, b, x, kmax, tolerance, report, NULL, 1);
+    return auvmpc_gmres_solve_core(ws, n, op, context, b, x, kmax, tolerance, report, history,
+                                   zero);
 }
 
 typedef struct dense_operator {
