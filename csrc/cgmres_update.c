@@ -145,7 +145,7 @@ static int advance_solution(auvmpc_cgmres *s)
         return 0;
     }
     /* the step fraction over dummies and multipliers in one pass (a minimum: any order); a
-     * loop of its own, so that the one above stays branch-free (vectorised on hosts) */
+     * loop of its own, so that the one above has no branches (vectorised on hosts) */
     for (k = 0; k < n; ++k) {
         alpha = step_fraction(alpha, x->w[k], w_step[k]);
         alpha = step_fraction(alpha, x->mu[k], mu_step[k]);

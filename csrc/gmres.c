@@ -25,12 +25,11 @@ static auvmpc_real dot(const auvmpc_real *a, const auvmpc_real *b, int n)
     return (s0 + s1) + (s2 + s3);
 }
 
-/* w -= h v, and then dot(w, next) of the updated w, in one pass with dot()'s four partial
- * sums in dot()'s order: bit for bit the two loops it replaces. The three vectors are
- * distinct basis vectors (restrict: the compiler may vectorise). */
-static auvmpc_real subtract_then_dot(auvmpc_real *restrict w,
-                                     const auvmpc_real *restrict v, auvmpc_real h,
-                                     const auvmpc_real *restrict next, int n)
+/* w -= h v, and then dot(w, next) of the updated w (next may be w itself: the squared
+ * norm), in one pass with dot()'s four partial sums in dot()'s order: bit for bit the two
+ * loops it replaces. */
+static auvmpc_real subtract_then_dot(auvmpc_real *w, const auvmpc_real *v, auvmpc_real h,
+                                     const auvmpc_real *next, int n)
 {
     auvmpc_real s0 = AUVMPC_R(0.0), s1 = AUVMPC_R(0.0), s2 = AUVMPC_R(0.0), s3 = AUVMPC_R(0.0);
     int i;
@@ -47,30 +46,6 @@ static auvmpc_real subtract_then_dot(auvmpc_real *restrict w,
     for (; i < n; ++i) {
         w[i] -= h * v[i];
         s0 += w[i] * next[i];
-    }
-    return (s0 + s1) + (s2 + s3);
-}
-
-/* The same with next = w: the squared norm of the updated w. */
-static auvmpc_real subtract_then_square(auvmpc_real *restrict w,
-                                        const auvmpc_real *restrict v, auvmpc_real h,
-                                        int n)
-{
-    auvmpc_real s0 = AUVMPC_R(0.0), s1 = AUVMPC_R(0.0), s2 = AUVMPC_R(0.0), s3 = AUVMPC_R(0.0);
-    int i;
-    for (i = 0; i + 3 < n; i += 4) {
-        w[i] -= h * v[i];
-        w[i + 1] -= h * v[i + 1];
-        w[i + 2] -= h * v[i + 2];
-        w[i + 3] -= h * v[i + 3];
-        s0 += w[i] * w[i];
-        s1 += w[i + 1] * w[i + 1];
-        s2 += w[i + 2] * w[i + 2];
-        s3 += w[i + 3] * w[i + 3];
-    }
-    for (; i < n; ++i) {
-        w[i] -= h * v[i];
-        s0 += w[i] * w[i];
     }
     return (s0 + s1) + (s2 + s3);
 }
@@ -95,8 +70,7 @@ static auvmpc_real arnoldi_step(auvmpc_gmres_workspace *ws, int n, int k,
         ws->hessenberg[H_INDEX(j, k)] = h;
         projected += h * h;
         /* the next coefficient, or after the last ||w||^2 */
-        h = j < k ? subtract_then_dot(w, vj, h, vj + AUVMPC_GMRES_DIM_MAX, n)
-                  : subtract_then_square(w, vj, h, n);
+        h = subtract_then_dot(w, vj, h, j < k ? vj + AUVMPC_GMRES_DIM_MAX : w, n);
     }
     norm = AUVMPC_SQRT(h);
     ws->hessenberg[H_INDEX(k + 1, k)] = norm;
