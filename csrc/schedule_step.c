@@ -165,7 +165,14 @@ static auvmpc_real current_along_path(const auvmpc_schedule_settings *settings,
                               estimator->east * (wp->y - x[AUVMPC_Y])) *
                              (left / leg->distance);
     }
-    return along_displacement / req->distance;
+    {
+        /* the mean component of a constant current along a path cannot exceed its speed; the
+         * LOS approach length, shorter than |e|, could make it seem to where the approach will
+         * not close e before the circle */
+        const auvmpc_real speed = AUVMPC_SQRT(estimator->north * estimator->north +
+                                              estimator->east * estimator->east);
+        return auvmpc_clamp(along_displacement / req->distance, -speed, speed);
+    }
 }
 
 static auvmpc_status check_build_args(const auvmpc_schedule_settings *settings,

@@ -393,6 +393,19 @@ static void test_request_build(void)
                      AUVMPC_STATUS_OK);
         CHECK_CLOSE(r.distance, line - 25.0, 1e-3);
         CHECK_CLOSE(r.current_along, 0.3 * -30.0 / line, EST_TOL);
+        /* 5 m before the circle's crossing, 24 m off with a 20 m lookahead: the approach
+         * length (6.3 m) is shorter than the displacement across (24 m), whose current
+         * component would be 0.64 m/s of a 0.3 m/s current; held at the current's speed */
+        {
+            auvmpc_schedule_settings los = def;
+            los.path_lookahead = AUVMPC_R(20.0);
+            set_state(x, 370.0, 24.0, 0.0, 1.8, 0.1);
+            CHECK_STATUS(auvmpc_schedule_request_build(&los, &m, AUVMPC_R(50.0), x, &cross_est,
+                                                       &r),
+                         AUVMPC_STATUS_OK);
+            CHECK(r.distance < AUVMPC_R(12.0));
+            CHECK_CLOSE(r.current_along, -0.3, EST_TOL);
+        }
     }
     /* No estimator, or one without samples: no current. */
     CHECK_STATUS(auvmpc_schedule_request_build(&def, &m, AUVMPC_R(50.0), x, NULL, &r),
