@@ -105,7 +105,8 @@ typedef struct auvmpc_cgmres_output {
 } auvmpc_cgmres_output;
 
 /** Scaling of the unknowns and rows (see the file comment), fixed by auvmpc_cgmres_init from
- *  the model's bounds and the weights. */
+ *  the model's bounds and the weights; the rudders' barriers follow their dummy penalties when
+ *  the autopilot scales those with the speed (autopilot.rudder_weight_speed). */
 typedef struct auvmpc_cgmres_scaling {
     auvmpc_real centre[AUVMPC_NU];       /**< c_j */
     auvmpc_real half_range[AUVMPC_NU];   /**< h_j */
