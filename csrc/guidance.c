@@ -162,21 +162,6 @@ static auvmpc_real sideslip(auvmpc_real u, auvmpc_real v, auvmpc_real min_speed)
     return AUVMPC_ASIN(auvmpc_clamp(v / speed, AUVMPC_R(-1.0), AUVMPC_R(1.0)));
 }
 
-static auvmpc_real los_course(const auvmpc_guidance_leg *leg, auvmpc_real lookahead)
-{
-    return leg->course + AUVMPC_ATAN(-leg->cross / lookahead);
-}
-
-/* Pure pursuit; on top of the waypoint the bearing is undefined, so keep the leg course. */
-static auvmpc_real pursuit_course(const auvmpc_guidance_leg *leg,
-                                  const auvmpc_guidance_waypoint *to,
-                                  auvmpc_real x, auvmpc_real y)
-{
-    if (leg->distance <= AUVMPC_EPS * leg->length) {
-        return leg->course;
-    }
-    return AUVMPC_ATAN2(to->y - y, to->x - x);
-}
 
 /* Unchecked: arguments validated, the leg already computed. */
 static void reference_on_leg(const auvmpc_guidance_settings *settings, int law,
@@ -185,9 +170,9 @@ static void reference_on_leg(const auvmpc_guidance_settings *settings, int law,
 {
     auvmpc_real chi;
     if (law == AUVMPC_GUIDANCE_PURE_PURSUIT) {
-        chi = pursuit_course(leg, to, x[AUVMPC_X], x[AUVMPC_Y]);
+        chi = auvmpc_guidance_pursuit_course(leg, to, x[AUVMPC_X], x[AUVMPC_Y]);
     } else {
-        chi = los_course(leg, settings->lookahead);
+        chi = auvmpc_guidance_los_course(leg, settings->lookahead);
     }
     ref->leg = *leg;
     ref->chi_d = auvmpc_wrap_pi(chi);

@@ -36,4 +36,25 @@ void auvmpc_guidance_leg_core(const auvmpc_guidance_waypoint *from,
                               const auvmpc_guidance_waypoint *to, auvmpc_real x, auvmpc_real y,
                               auvmpc_guidance_leg *leg);
 
+/* The two guidance laws' course over ground on a leg (inline: the scheduler's turn allowance
+ * counts the turn to the same course the guidance will ask for). LOS: chi_p + atan(-e / Delta),
+ * @p lookahead > 0. */
+static inline auvmpc_real auvmpc_guidance_los_course(const auvmpc_guidance_leg *leg,
+                                                     auvmpc_real lookahead)
+{
+    return leg->course + AUVMPC_ATAN(-leg->cross / lookahead);
+}
+
+/* Pure pursuit: the bearing of @p to from (x, y); on top of the waypoint the bearing is
+ * undefined, so the leg course. */
+static inline auvmpc_real auvmpc_guidance_pursuit_course(const auvmpc_guidance_leg *leg,
+                                                         const auvmpc_guidance_waypoint *to,
+                                                         auvmpc_real x, auvmpc_real y)
+{
+    if (leg->distance <= AUVMPC_EPS * leg->length) {
+        return leg->course;
+    }
+    return AUVMPC_ATAN2(to->y - y, to->x - x);
+}
+
 #endif /* AUVMPC_GUIDANCE_INTERNAL_H */

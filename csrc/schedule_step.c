@@ -82,9 +82,9 @@ static auvmpc_real turn_allowance(const auvmpc_schedule_settings *settings,
         return AUVMPC_R(0.0);
     }
     if (settings->distance != AUVMPC_SCHEDULE_DISTANCE_PATH) {
-        target = AUVMPC_ATAN2(wp->y - x[AUVMPC_Y], wp->x - x[AUVMPC_X]);
+        target = auvmpc_guidance_pursuit_course(leg, wp, x[AUVMPC_X], x[AUVMPC_Y]);
     } else if (settings->path_lookahead > AUVMPC_R(0.0)) {
-        target = leg->course + AUVMPC_ATAN(-leg->cross / settings->path_lookahead);
+        target = auvmpc_guidance_los_course(leg, settings->path_lookahead);
     } else {
         target = leg->course;
     }
