@@ -86,6 +86,11 @@ auvmpc_status auvmpc_autopilot_init(auvmpc_autopilot *autopilot, const auvmpc_mo
                 settings->turning_radius_max * autopilot->steering_speed;
         }
     }
+    /* the LOS the plans' path distance assumes is the guidance's */
+    if (settings->schedule.path_lookahead > AUVMPC_R(0.0)) {
+        autopilot->settings.schedule.path_lookahead_far_ratio =
+            settings->guidance.lookahead_far_ratio;
+    }
     autopilot->manager = manager;
     autopilot->scheduler = scheduler;
     autopilot->estimator = estimator;

@@ -45,10 +45,16 @@ auvmpc_status auvmpc_autopilot_settings_default(auvmpc_preset preset, auvmpc_gui
      * is 20 deg/s at 1.8 m/s, twice what the C-AUV#4 turns at full rudder (10.5 deg/s: a
      * turning radius of 8 m), and it overshot the heading by 13-21 deg after each turn of 60
      * deg or more. 1.5 turning radii at the planned speed brings it to 0-4 deg; the scheduler
-     * counts the gentler approach to the path it flies (path_lookahead). */
+     * counts the gentler approach to the path it flies (path_lookahead). That lookahead closes
+     * an offset at U / Delta only: 23 m off the next leg after a switch, the vehicle was still
+     * closing it at the next switch of a 38 s leg (heading 5.4 deg past the leg's mean
+     * reference); halving the lookahead beyond |e| = Delta / 2 makes for the leg more
+     * directly and keeps Delta on it (README, "Presets"). */
     if (preset == AUVMPC_PRESET_DEFAULT && law == AUVMPC_GUIDANCE_LOS) {
         s.lookahead_turning_radii = AUVMPC_R(1.5);
         s.schedule.path_lookahead = s.guidance.lookahead;
+        s.guidance.lookahead_far_ratio = AUVMPC_R(0.5);
+        s.schedule.path_lookahead_far_ratio = s.guidance.lookahead_far_ratio;
     }
     /* The paper's controller sees the measured state (its Table 2 results stay bit-identical);
      * the default filters it (README, "The navigation filter"). */

@@ -45,6 +45,7 @@ auvmpc_status auvmpc_guidance_settings_default(auvmpc_guidance_settings *setting
     settings->law = AUVMPC_GUIDANCE_LOS;
     settings->lookahead = AUVMPC_GUIDANCE_LOOKAHEAD_DEFAULT;
     settings->min_speed = AUVMPC_GUIDANCE_MIN_SPEED_DEFAULT;
+    settings->lookahead_far_ratio = AUVMPC_GUIDANCE_LOOKAHEAD_FAR_RATIO_DEFAULT;
     return AUVMPC_STATUS_OK;
 }
 
@@ -67,6 +68,12 @@ auvmpc_status auvmpc_guidance_settings_validate(const auvmpc_guidance_settings *
     }
     status = auvmpc_check_fields(detail, settings, settings_checks,
                                  AUVMPC_CHECKS(settings_checks));
+    if (status != AUVMPC_STATUS_OK) {
+        return status;
+    }
+    status = auvmpc_check_real(detail, AUVMPC_FIELD_GUIDANCE_LOOKAHEAD_FAR_RATIO, -1,
+                               settings->lookahead_far_ratio, AUVMPC_RULE_LEFT_OPEN_RANGE,
+                               AUVMPC_R(0.0), AUVMPC_R(1.0));
     if (status != AUVMPC_STATUS_OK) {
         return status;
     }
@@ -172,7 +179,8 @@ static void reference_on_leg(const auvmpc_guidance_settings *settings, int law,
     if (law == AUVMPC_GUIDANCE_PURE_PURSUIT) {
         chi = auvmpc_guidance_pursuit_course(leg, to, x[AUVMPC_X], x[AUVMPC_Y]);
     } else {
-        chi = auvmpc_guidance_los_course(leg, settings->lookahead);
+        chi = auvmpc_guidance_los_course(leg, settings->lookahead,
+                                         settings->lookahead_far_ratio);
     }
     ref->leg = *leg;
     ref->chi_d = auvmpc_wrap_pi(chi);

@@ -36,13 +36,37 @@ void auvmpc_guidance_leg_core(const auvmpc_guidance_waypoint *from,
                               const auvmpc_guidance_waypoint *to, auvmpc_real x, auvmpc_real y,
                               auvmpc_guidance_leg *leg);
 
-/* The two guidance laws' course over ground on a leg (inline: the scheduler's turn allowance
- * counts the turn to the same course the guidance will ask for). LOS: chi_p + atan(-e / Delta),
- * @p lookahead > 0. */
-static inline auvmpc_real auvmpc_guidance_los_course(const auvmpc_guidance_leg *leg,
-                                                     auvmpc_real lookahead)
+/* Beyond this |e| / (f Delta) the lookahead is f Delta: exp(-81) is below every real type's
+ * resolution, and the square of a larger ratio could overflow float. */
+#define AUVMPC_GUIDANCE_LOOKAHEAD_FAR_EDGE AUVMPC_R(9.0)
+
+/* The LOS lookahead at the cross-track error @p cross (guidance.h): Delta on the path, falling
+ * to f Delta beyond |e| = f Delta; @p lookahead > 0, @p far_ratio in (0, 1]. f = 1 returns
+ * Delta itself (the paper's law, with no exp to evaluate). */
+static inline auvmpc_real auvmpc_guidance_lookahead_at(auvmpc_real cross, auvmpc_real lookahead,
+                                                       auvmpc_real far_ratio)
 {
-    return leg->course + AUVMPC_ATAN(-leg->cross / lookahead);
+    auvmpc_real far, q;
+    if (!(far_ratio < AUVMPC_R(1.0))) {
+        return lookahead;
+    }
+    far = far_ratio * lookahead;
+    q = AUVMPC_FABS(cross) / far;
+    if (q >= AUVMPC_GUIDANCE_LOOKAHEAD_FAR_EDGE) {
+        return far;
+    }
+    return far + (lookahead - far) * AUVMPC_EXP(-q * q);
+}
+
+/* The two guidance laws' course over ground on a leg (inline: the scheduler's turn allowance
+ * counts the turn to the same course the guidance will ask for). LOS: chi_p + atan(-e /
+ * Delta(e)), @p lookahead > 0, @p far_ratio in (0, 1]. */
+static inline auvmpc_real auvmpc_guidance_los_course(const auvmpc_guidance_leg *leg,
+                                                     auvmpc_real lookahead,
+                                                     auvmpc_real far_ratio)
+{
+    const auvmpc_real delta = auvmpc_guidance_lookahead_at(leg->cross, lookahead, far_ratio);
+    return leg->course + AUVMPC_ATAN(-leg->cross / delta);
 }
 
 /* Pure pursuit: the bearing of @p to from (x, y); on top of the waypoint the bearing is

@@ -29,6 +29,7 @@ auvmpc_status auvmpc_schedule_settings_default(auvmpc_preset preset,
      * most 1.2 times a plain one on the M4, issue 12), the paper preset three (9 steps). */
     s.simulations_per_step = preset == AUVMPC_PRESET_PAPER ? 3 : 1;
     s.step_period = AUVMPC_R(0.0);
+    s.path_lookahead_far_ratio = AUVMPC_R(1.0);
     if (preset == AUVMPC_PRESET_PAPER) {
         /* Sec. 2.2 as written: "updated every 20 s by using straight-ahead simulation". */
         s.distance = AUVMPC_SCHEDULE_DISTANCE_STRAIGHT;
@@ -124,6 +125,12 @@ auvmpc_status auvmpc_schedule_settings_validate(const auvmpc_schedule_settings *
     status = auvmpc_check_real(detail, AUVMPC_FIELD_SCHEDULE_PATH_LOOKAHEAD, -1,
                                s->path_lookahead, AUVMPC_RULE_CLOSED_RANGE, AUVMPC_R(0.0),
                                AUVMPC_SCHEDULE_SPAN_MAX);
+    if (status != AUVMPC_STATUS_OK) {
+        return status;
+    }
+    status = auvmpc_check_real(detail, AUVMPC_FIELD_SCHEDULE_PATH_LOOKAHEAD_FAR_RATIO, -1,
+                               s->path_lookahead_far_ratio, AUVMPC_RULE_LEFT_OPEN_RANGE,
+                               AUVMPC_R(0.0), AUVMPC_R(1.0));
     if (status != AUVMPC_STATUS_OK) {
         return status;
     }

@@ -11,25 +11,66 @@
 
 /* ---- request from the mission state ------------------------------------------------------- */
 
-/* What the approach to the path adds to the along-track distance: |e|, or with a lookahead
- * the kinematic LOS approach's Delta G(|e| / Delta) (schedule.h, path_lookahead). */
-static auvmpc_real approach_length(auvmpc_real cross, auvmpc_real lookahead)
+/* The excess over the along-track distance of the kinematic LOS approach from |e| with a
+ * constant lookahead: Delta G(|e| / Delta) (schedule.h, path_lookahead). */
+static auvmpc_real constant_approach(auvmpc_real cross, auvmpc_real lookahead)
 {
-    auvmpc_real a, root;
-    if (!(lookahead > AUVMPC_R(0.0))) {
-        return AUVMPC_FABS(cross);
-    }
-    a = AUVMPC_FABS(cross) / lookahead;
-    root = AUVMPC_SQRT(AUVMPC_R(1.0) + a * a);
+    const auvmpc_real a = AUVMPC_FABS(cross) / lookahead;
+    const auvmpc_real root = AUVMPC_SQRT(AUVMPC_R(1.0) + a * a);
     return lookahead * (root - AUVMPC_R(1.0) - AUVMPC_LOG(AUVMPC_R(0.5) * (AUVMPC_R(1.0) + root)));
 }
 
+/* The far ratio's edge of the quadrature, in far lookaheads (schedule.h). */
+#define APPROACH_QUADRATURE_EDGE AUVMPC_R(3.0)
+
+/* The same with the cross-track-dependent lookahead Delta(e) (guidance.h): the integral of
+ * (sqrt(e^2 + D^2) - D) / e = e / (sqrt(e^2 + D^2) + D), D = Delta(e), by 4-point
+ * Gauss-Legendre over [0, min(|e|, 3 f Delta)], plus the constant formula at f Delta beyond. */
+static auvmpc_real varying_approach(auvmpc_real cross, auvmpc_real lookahead,
+                                    auvmpc_real far_ratio)
+{
+    static const auvmpc_real node[4] = {AUVMPC_R(0.0694318442029737), AUVMPC_R(0.3300094782075719),
+                                        AUVMPC_R(0.6699905217924281), AUVMPC_R(0.9305681557970263)};
+    static const auvmpc_real weight[4] = {AUVMPC_R(0.1739274225687269), AUVMPC_R(0.3260725774312731),
+                                          AUVMPC_R(0.3260725774312731), AUVMPC_R(0.1739274225687269)};
+    const auvmpc_real far = far_ratio * lookahead;
+    const auvmpc_real distance = AUVMPC_FABS(cross);
+    const auvmpc_real edge = APPROACH_QUADRATURE_EDGE * far;
+    const auvmpc_real span = distance < edge ? distance : edge;
+    auvmpc_real sum = AUVMPC_R(0.0);
+    int i;
+    for (i = 0; i < 4; ++i) {
+        const auvmpc_real e = node[i] * span;
+        const auvmpc_real d = auvmpc_guidance_lookahead_at(e, lookahead, far_ratio);
+        sum += weight[i] * e / (AUVMPC_SQRT(e * e + d * d) + d);
+    }
+    sum *= span;
+    if (distance > edge) {
+        sum += constant_approach(distance, far) - constant_approach(edge, far);
+    }
+    return sum;
+}
+
+/* What the approach to the path adds to the along-track distance: |e| without a lookahead,
+ * else the kinematic LOS approach's excess. */
+static auvmpc_real approach_length(auvmpc_real cross, const auvmpc_schedule_settings *settings)
+{
+    if (!(settings->path_lookahead > AUVMPC_R(0.0))) {
+        return AUVMPC_FABS(cross);
+    }
+    if (settings->path_lookahead_far_ratio < AUVMPC_R(1.0)) {
+        return varying_approach(cross, settings->path_lookahead,
+                                settings->path_lookahead_far_ratio);
+    }
+    return constant_approach(cross, settings->path_lookahead);
+}
+
 static auvmpc_real path_distance(const auvmpc_guidance_leg *leg, auvmpc_real radius,
-                                 auvmpc_real lookahead)
+                                 const auvmpc_schedule_settings *settings)
 {
     const auvmpc_real along_left = leg->length - radius - leg->along;
     return (along_left > AUVMPC_R(0.0) ? along_left : AUVMPC_R(0.0)) +
-           approach_length(leg->cross, lookahead);
+           approach_length(leg->cross, settings);
 }
 
 /* Slowest speed the turn allowance evaluates the radius at, m/s: a vehicle nearly at rest
@@ -84,7 +125,8 @@ static auvmpc_real turn_allowance(const auvmpc_schedule_settings *settings,
     if (settings->distance != AUVMPC_SCHEDULE_DISTANCE_PATH) {
         target = auvmpc_guidance_pursuit_course(leg, wp, x[AUVMPC_X], x[AUVMPC_Y]);
     } else if (settings->path_lookahead > AUVMPC_R(0.0)) {
-        target = auvmpc_guidance_los_course(leg, settings->path_lookahead);
+        target = auvmpc_guidance_los_course(leg, settings->path_lookahead,
+                                            settings->path_lookahead_far_ratio);
     } else {
         target = leg->course;
     }
@@ -222,7 +264,7 @@ static auvmpc_status request_core(const auvmpc_schedule_settings *settings,
     }
     if (settings->distance == AUVMPC_SCHEDULE_DISTANCE_PATH) {
         req.distance =
-            path_distance(&leg, manager->acceptance_radius, settings->path_lookahead);
+            path_distance(&leg, manager->acceptance_radius, settings);
     } else {
         req.distance = leg.distance - manager->acceptance_radius;
     }

@@ -1,6 +1,7 @@
 /**
  * @file guidance.h
- * @brief Guidance laws (LOS with constant lookahead, pure pursuit) and the waypoint manager.
+ * @brief Guidance laws (LOS, with a constant or cross-track-dependent lookahead; pure pursuit)
+ *        and the waypoint manager.
  *
  * Conventions: NED frame, angles in radians from north clockwise, wrapped to (-pi, pi].
  * The active leg runs from the previous waypoint to the active (target) waypoint; the first
@@ -11,12 +12,20 @@
  *   cross  e = -(x - x0) sin chi_p + (y - y0) cos chi_p   (positive: vehicle to starboard of
  *                                                          the path, i.e. to its right)
  * Guidance (seed paper Sec. 2.3, Eq. 10; Fossen 2011, Sec. 10.3.2):
- *   LOS           chi_d = chi_p + atan(-e / Delta)        (lookahead-based steering)
+ *   LOS           chi_d = chi_p + atan(-e / Delta(e))     (lookahead-based steering)
  *   pure pursuit  chi_d = atan2(y1 - y, x1 - x)
  *   both          psi_d = wrap(chi_d - beta),  beta = asin(v / U),  U = sqrt(u^2 + v^2)
  * with u, v the body velocities over ground, so that beta is the crab angle a current causes.
  * Below the speed U_min the ratio is v / U_min instead of v / U: beta then fades continuously
  * to zero at rest instead of jumping, and no division by zero can occur.
+ *
+ * The lookahead (Fossen 2011, Sec. 10.3.2, the time-varying lookahead
+ * Delta(e) = (Delta_max - Delta_min) exp(-gamma e^2) + Delta_min), with the far ratio f:
+ *   Delta(e) = f Delta + (1 - f) Delta exp(-(e / (f Delta))^2)
+ * Delta on the path, where a long lookahead keeps position noise out of chi_d, falling to
+ * f Delta once |e| exceeds f Delta, so that a vehicle far from the path (after a switch onto
+ * the next leg, 20 m off it) makes for it more directly instead of closing the offset at the
+ * slow rate U / Delta of a long lookahead. f = 1: the constant lookahead of the paper.
  */
 #ifndef AUVMPC_GUIDANCE_H
 #define AUVMPC_GUIDANCE_H
@@ -33,6 +42,8 @@ extern "C" {
 #define AUVMPC_GUIDANCE_LOOKAHEAD_DEFAULT AUVMPC_R(5.0)
 /** Default acceptance radius, m (the C-AUV#4's value, Sec. 3.1). */
 #define AUVMPC_GUIDANCE_ACCEPTANCE_RADIUS_DEFAULT AUVMPC_R(25.0)
+/** Default far ratio of the lookahead: 1, a constant lookahead. */
+#define AUVMPC_GUIDANCE_LOOKAHEAD_FAR_RATIO_DEFAULT AUVMPC_R(1.0)
 /** Default speed below which the sideslip fades out, m/s. */
 #define AUVMPC_GUIDANCE_MIN_SPEED_DEFAULT AUVMPC_R(0.05)
 
@@ -56,6 +67,8 @@ typedef struct auvmpc_guidance_settings {
                                    enum sizes vary with -fshort-enums) */
     auvmpc_real lookahead;    /**< Delta, m (> 0); default 5 */
     auvmpc_real min_speed;    /**< U_min of the sideslip, m/s (> 0); default 0.05 */
+    auvmpc_real lookahead_far_ratio; /**< f of Delta(e) (file comment), (0, 1]; default 1
+                                          (constant); the autopilot's default preset 0.5 */
 } auvmpc_guidance_settings;
 
 /** Geometry of the vehicle relative to one leg (see the file comment for the formulas). */
@@ -103,12 +116,12 @@ typedef struct auvmpc_guidance_manager {
  * @param[out] wrapped rad, (-pi, pi]; written only on success */
 auvmpc_status auvmpc_guidance_wrap_angle(auvmpc_real angle, auvmpc_real *wrapped);
 
-/** Default guidance settings: LOS, lookahead 5 m, sideslip fade-out below 0.05 m/s.
+/** Default guidance settings: LOS, constant lookahead 5 m, sideslip fade-out below 0.05 m/s.
  * @param[out] settings filled on success */
 auvmpc_status auvmpc_guidance_settings_default(auvmpc_guidance_settings *settings);
 
 /** Checks guidance settings field by field in declaration order: a known law, finite positive
- *  lookahead and min_speed.
+ *  lookahead and min_speed, a far ratio in (0, 1].
  * @param[in]  settings settings to check
  * @param[out] detail   the first refused field and its rule, or NULL
  * @return OK, INVALID_ARGUMENT (NULL, unknown law), NON_FINITE or OUT_OF_DOMAIN */

@@ -119,6 +119,14 @@ typedef struct auvmpc_schedule_settings {
      *  Delta G(|e| / Delta), G(a) = sqrt(1 + a^2) - 1 - ln((1 + sqrt(1 + a^2)) / 2), which
      *  tends to |e| for a short lookahead and to e^2 / (4 Delta) for a long one. */
     auvmpc_real path_lookahead;
+    /** Far ratio f of that LOS's lookahead, (0, 1]; default 1 (constant). < 1: the lookahead
+     *  falls from Delta on the path to f Delta beyond |e| = f Delta (guidance.h), and the
+     *  approach's length beyond its along-track part is the integral of
+     *  (sqrt(e^2 + Delta(e)^2) - Delta(e)) / e over [0, |e|] (for a constant Delta the formula
+     *  above), by 4-point Gauss-Legendre up to 3 f Delta, where the lookahead has reached
+     *  f Delta to within 1e-4, and by the constant formula beyond (within 0.03 m of the
+     *  exact integral for f = 0.3 to 1). The autopilot sets it to its guidance's. */
+    auvmpc_real path_lookahead_far_ratio;
     /** Turn allowance, m^2/s (0 .. AUVMPC_SCHEDULE_SPAN_MAX; 0: straight-line plans, the
      *  paper preset): the vehicle's turning radius times its speed, R(U) U, which the radius's
      *  1/U growth at low speed keeps about constant (C-AUV#4 at full rudder: 16.6 at 0.66 m/s,

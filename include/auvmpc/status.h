@@ -98,6 +98,7 @@ const char *auvmpc_status_name(auvmpc_status status);
     X(GUIDANCE_LAW, "guidance.law")                                                           \
     X(GUIDANCE_LOOKAHEAD, "guidance.lookahead")                                               \
     X(GUIDANCE_MIN_SPEED, "guidance.min_speed")                                               \
+    X(GUIDANCE_LOOKAHEAD_FAR_RATIO, "guidance.lookahead_far_ratio")                           \
     X(GUIDANCE_WAYPOINT_COUNT, "guidance.waypoint_count")                                     \
     X(GUIDANCE_WAYPOINT_POSITION, "guidance.waypoints.position")                              \
     X(GUIDANCE_WAYPOINT_TIME, "guidance.waypoints.t")                                         \
@@ -115,6 +116,7 @@ const char *auvmpc_status_name(auvmpc_status status);
     X(SCHEDULE_FEEDBACK_PERIOD, "schedule.feedback_period")                                   \
     X(SCHEDULE_FEEDBACK_GAIN, "schedule.feedback_gain")                                       \
     X(SCHEDULE_PATH_LOOKAHEAD, "schedule.path_lookahead")                                     \
+    X(SCHEDULE_PATH_LOOKAHEAD_FAR_RATIO, "schedule.path_lookahead_far_ratio")                 \
     X(SCHEDULE_TURN_RADIUS_SPEED, "schedule.turn_radius_speed")                               \
     X(SCHEDULE_WAIT_FOR_LEAD, "schedule.wait_for_lead")                                       \
     /* estimator.h: auvmpc_estimator_settings */                                              \

@@ -162,6 +162,55 @@ static void test_pure_pursuit(void)
 
 /* Closed loop with a kinematic unicycle at 1.8 m/s whose turn rate is a proportional heading
  * controller limited to the vehicle's 0.18 rad/s: LOS must bring a 40 m offset down to zero. */
+/* The cross-track-dependent lookahead, Delta(e) = f Delta + (1 - f) Delta exp(-(e / f Delta)^2):
+ * on the path chi_d is that of the lookahead Delta, far from it that of f Delta, between them
+ * the formula, f = 1 the constant law bit for bit; the course stays odd in e and moves toward
+ * the path monotonically (no course reversal anywhere). */
+static void test_los_varying_lookahead(void)
+{
+    auvmpc_guidance_settings s = los_settings(), constant = los_settings();
+    auvmpc_guidance_waypoint a = {0, 0, 0}, b = {AUVMPC_R(300.0), 0, AUVMPC_R(100.0)};
+    auvmpc_real x[AUVMPC_NX];
+    auvmpc_guidance_ref ref, ref_constant;
+    const double delta = 16.0, f = 0.5;
+    double previous = 0.0;
+    int k;
+    s.lookahead = (auvmpc_real)delta;
+    constant.lookahead = (auvmpc_real)delta;
+    s.lookahead_far_ratio = (auvmpc_real)f;
+    for (k = 0; k <= 40; ++k) {
+        const double e = 0.5 * k, d = f * delta + (1.0 - f) * delta * exp(-pow(e / (f * delta), 2));
+        set_state(x, 50.0, e, 0.0, 1.8, 0.0);
+        CHECK_STATUS(auvmpc_guidance_compute(&s, &a, &b, x, &ref), AUVMPC_STATUS_OK);
+        CHECK_CLOSE(ref.chi_d, atan(-e / d), ANGLE_TOL);
+        CHECK(k == 0 || (double)ref.chi_d < previous); /* monotone toward the path */
+        previous = (double)ref.chi_d;
+        set_state(x, 50.0, -e, 0.0, 1.8, 0.0); /* mirrored: the opposite course */
+        CHECK_STATUS(auvmpc_guidance_compute(&s, &a, &b, x, &ref_constant), AUVMPC_STATUS_OK);
+        CHECK_CLOSE(ref_constant.chi_d, -ref.chi_d, ANGLE_TOL);
+    }
+    /* Far off (beyond 9 f Delta, no exp evaluated) the lookahead is f Delta. */
+    set_state(x, 50.0, 100.0, 0.0, 1.8, 0.0);
+    CHECK_STATUS(auvmpc_guidance_compute(&s, &a, &b, x, &ref), AUVMPC_STATUS_OK);
+    CHECK_CLOSE(ref.chi_d, atan(-100.0 / (f * delta)), ANGLE_TOL);
+    /* Near the path it is Delta: the course of the constant law to second order in e. */
+    set_state(x, 50.0, 0.01, 0.0, 1.8, 0.0);
+    CHECK_STATUS(auvmpc_guidance_compute(&s, &a, &b, x, &ref), AUVMPC_STATUS_OK);
+    CHECK_STATUS(auvmpc_guidance_compute(&constant, &a, &b, x, &ref_constant), AUVMPC_STATUS_OK);
+    CHECK_CLOSE(ref.chi_d, ref_constant.chi_d, AUVMPC_USE_FLOAT ? 1e-6 : 1e-9);
+    /* f = 1 is the constant law, bit for bit. */
+    s.lookahead_far_ratio = AUVMPC_R(1.0);
+    set_state(x, 50.0, 7.0, 0.0, 1.8, 0.0);
+    CHECK_STATUS(auvmpc_guidance_compute(&s, &a, &b, x, &ref), AUVMPC_STATUS_OK);
+    CHECK_STATUS(auvmpc_guidance_compute(&constant, &a, &b, x, &ref_constant), AUVMPC_STATUS_OK);
+    CHECK(memcmp(&ref.chi_d, &ref_constant.chi_d, sizeof ref.chi_d) == 0);
+    /* The ratio must be in (0, 1]. */
+    s.lookahead_far_ratio = AUVMPC_R(0.0);
+    CHECK_STATUS(auvmpc_guidance_compute(&s, &a, &b, x, &ref), AUVMPC_STATUS_OUT_OF_DOMAIN);
+    s.lookahead_far_ratio = AUVMPC_R(1.5);
+    CHECK_STATUS(auvmpc_guidance_settings_validate(&s, NULL), AUVMPC_STATUS_OUT_OF_DOMAIN);
+}
+
 static void test_los_converges_unicycle(void)
 {
     auvmpc_guidance_settings s = los_settings();
@@ -586,6 +635,7 @@ int main(void)
     test_wrap();
     test_leg_geometry();
     test_los_and_sideslip_formulas();
+    test_los_varying_lookahead();
     test_pure_pursuit();
     test_los_converges_unicycle();
     test_los_converges_plant_with_current();

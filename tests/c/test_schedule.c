@@ -418,8 +418,27 @@ static void test_request_build(void)
     CHECK_CLOSE(r.distance, 30.0, 1e-4);
 }
 
+/* The excess of the kinematic LOS approach from |e| over its along-track part with the
+ * lookahead Delta(e) of far ratio f (guidance.h): the integral of (sqrt(e^2 + D^2) - D) / e,
+ * by composite Simpson on 20,000 intervals (the reference of the scheduler's quadrature). */
+static double approach_reference(double cross, double delta, double f)
+{
+    const int n = 20000;
+    const double h = cross / n;
+    double sum = 0.0;
+    int i;
+    for (i = 0; i <= n; ++i) {
+        const double e = i * h;
+        const double d = f * delta + (1.0 - f) * delta * exp(-pow(e / (f * delta), 2));
+        const double g = e > 0.0 ? (sqrt(e * e + d * d) - d) / e : 0.0;
+        sum += (i == 0 || i == n ? 1.0 : (i % 2 ? 4.0 : 2.0)) * g;
+    }
+    return sum * h / 3.0;
+}
+
 /* The path distance with a lookahead: the kinematic LOS approach Delta G(|e| / Delta) instead
- * of |e|, which it approaches for a short lookahead. */
+ * of |e|, which it approaches for a short lookahead; with a far ratio below 1 the approach of
+ * the varying lookahead, within 0.03 m (schedule.h) from 1 m to 300 m off the path. */
 static void test_path_lookahead(void)
 {
     auvmpc_schedule_settings def = preset(AUVMPC_PRESET_DEFAULT);
@@ -440,6 +459,34 @@ static void test_path_lookahead(void)
     CHECK_STATUS(auvmpc_schedule_request_build(&def, &m, AUVMPC_R(50.0), x, NULL, &r),
                  AUVMPC_STATUS_OK);
     CHECK_CLOSE(r.distance, 305.0, 0.1);
+    {
+        static const double offsets[] = {1.0, 5.0, 12.0, 30.0, 90.0, 300.0};
+        static const double ratios[] = {0.3, 0.5, 0.8};
+        int i, j;
+        def.path_lookahead = AUVMPC_R(12.0);
+        for (j = 0; j < 3; ++j) {
+            def.path_lookahead_far_ratio = (auvmpc_real)ratios[j];
+            CHECK_STATUS(auvmpc_schedule_settings_validate(&def, &detail), AUVMPC_STATUS_OK);
+            for (i = 0; i < 6; ++i) {
+                set_state(x, 100.0, offsets[i], 0.0, 1.8, 0.0);
+                CHECK_STATUS(auvmpc_schedule_request_build(&def, &m, AUVMPC_R(50.0), x, NULL, &r),
+                             AUVMPC_STATUS_OK);
+                CHECK_CLOSE(r.distance, 275.0 + approach_reference(offsets[i], 12.0, ratios[j]),
+                            AUVMPC_USE_FLOAT ? 0.04 : 0.03);
+            }
+        }
+        /* a ratio of 1 is the constant formula */
+        def.path_lookahead_far_ratio = AUVMPC_R(1.0);
+        set_state(x, 100.0, 30.0, 0.0, 1.8, 0.0);
+        CHECK_STATUS(auvmpc_schedule_request_build(&def, &m, AUVMPC_R(50.0), x, NULL, &r),
+                     AUVMPC_STATUS_OK);
+        CHECK_CLOSE(r.distance, 275.0 + 12.0 * (root - 1.0 - log(0.5 * (1.0 + root))), 1e-3);
+        def.path_lookahead_far_ratio = AUVMPC_R(0.0);
+        CHECK_STATUS(auvmpc_schedule_settings_validate(&def, &detail),
+                     AUVMPC_STATUS_OUT_OF_DOMAIN);
+        CHECK(detail.field == AUVMPC_FIELD_SCHEDULE_PATH_LOOKAHEAD_FAR_RATIO);
+        def.path_lookahead_far_ratio = AUVMPC_R(1.0);
+    }
     def.path_lookahead = AUVMPC_R(-1.0);
     CHECK_STATUS(auvmpc_schedule_settings_validate(&def, &detail), AUVMPC_STATUS_OUT_OF_DOMAIN);
     CHECK(detail.field == AUVMPC_FIELD_SCHEDULE_PATH_LOOKAHEAD);
@@ -1095,6 +1142,19 @@ static void test_turn_allowance(void)
                  AUVMPC_STATUS_OK);
     CHECK_CLOSE((double)turned.distance - (double)plain.distance,
                 trs / u * (atan(0.5) - sin(atan(0.5))), tol);
+    /* with the far ratio 0.5 the approach course is that of Delta(10 m) = 10 + 10 exp(-1) */
+    {
+        const double approach = atan(10.0 / (10.0 + 10.0 * exp(-1.0)));
+        def.path_lookahead_far_ratio = AUVMPC_R(0.5);
+        CHECK_STATUS(auvmpc_schedule_request_build(&def, &m, AUVMPC_R(50.0), x, NULL, &plain),
+                     AUVMPC_STATUS_OK);
+        def.turn_radius_speed = (auvmpc_real)trs;
+        CHECK_STATUS(auvmpc_schedule_request_build(&def, &m, AUVMPC_R(50.0), x, NULL, &turned),
+                     AUVMPC_STATUS_OK);
+        CHECK_CLOSE((double)turned.distance - (double)plain.distance,
+                    trs / u * (approach - sin(approach)), tol);
+        def.path_lookahead_far_ratio = AUVMPC_R(1.0);
+    }
     def.turn_radius_speed = AUVMPC_R(-1.0);
     CHECK_STATUS(auvmpc_schedule_settings_validate(&def, &detail), AUVMPC_STATUS_OUT_OF_DOMAIN);
     CHECK(detail.field == AUVMPC_FIELD_SCHEDULE_TURN_RADIUS_SPEED);
