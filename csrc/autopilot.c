@@ -370,7 +370,7 @@ auvmpc_status auvmpc_autopilot_start(auvmpc_autopilot *autopilot, auvmpc_real t,
     auvmpc_autopilot_adapt_lookahead(ap);
     ref.surge_speed = ap->scheduler.plan.surge_speed;
     ref.thrust = ap->scheduler.plan.thrust;
-    ref.heading = g.psi_d;
+    ref.heading = auvmpc_autopilot_crab_heading(ap, measurement->state, g.chi_d, g.psi_d);
     auvmpc_autopilot_solver_state(ap, measurement->state, ap->solver_state);
     auvmpc_autopilot_rudder_weights(ap, ap->solver_state);
     (void)auvmpc_cgmres_start(&ap->solver, t, ap->solver_state, &ref, NULL);
@@ -423,11 +423,12 @@ auvmpc_status auvmpc_autopilot_step(auvmpc_autopilot *autopilot, auvmpc_real t,
     auvmpc_autopilot_adapt_lookahead(ap);
     auvmpc_autopilot_plan_extension(ap);
     auvmpc_autopilot_apply_extension(ap, out);
+    out->psi_d = auvmpc_autopilot_crab_heading(ap, ap->estimate, out->chi_d, out->psi_d);
     out->schedule_updated = updated;
     out->schedule_feasible = ap->scheduler.plan.feasible;
     ref.surge_speed = ap->scheduler.plan.surge_speed;
     ref.thrust = ap->scheduler.plan.thrust;
-    ref.heading = out->psi_d; /* g.ref.psi_d, copied by fill_guidance */
+    ref.heading = out->psi_d; /* the guidance's (fill_guidance), S-curve and crab applied */
     out->surge_speed_d = ref.surge_speed;
     out->thrust_nominal = ref.thrust;
     (void)run_solver(ap, t, ap->estimate, &ref, out);

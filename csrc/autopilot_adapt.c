@@ -92,6 +92,29 @@ void auvmpc_autopilot_adapt_lookahead(auvmpc_autopilot *ap)
     }
 }
 
+/* The heading for the course @p chi_d (crab_from_current): chi_d less the crab angle of the
+ * estimated current at the latest plan's speed; @p psi_d (the guidance's) when off. */
+auvmpc_real auvmpc_autopilot_crab_heading(const auvmpc_autopilot *ap,
+                                          const auvmpc_real x[AUVMPC_NX], auvmpc_real chi_d,
+                                          auvmpc_real psi_d)
+{
+    auvmpc_real c[2], speed, across;
+    if (!ap->settings.crab_from_current) {
+        return psi_d;
+    }
+    auvmpc_autopilot_current_estimate(ap, c);
+    speed = ap->scheduler.has_plan
+                ? ap->scheduler.plan.surge_speed
+                : AUVMPC_SQRT(x[AUVMPC_U] * x[AUVMPC_U] + x[AUVMPC_V] * x[AUVMPC_V]);
+    if (speed < ap->settings.guidance.min_speed) {
+        speed = ap->settings.guidance.min_speed;
+    }
+    /* the current's component to starboard of the course, which the crab turns into */
+    across = -c[0] * AUVMPC_SIN(chi_d) + c[1] * AUVMPC_COS(chi_d);
+    return auvmpc_wrap_pi(chi_d -
+                          AUVMPC_ASIN(auvmpc_clamp(across / speed, AUVMPC_R(-1.0), AUVMPC_R(1.0))));
+}
+
 /* Half-width of the S-curve, m: half the acceptance radius, so that a vehicle arriving on
  * either side of the path still enters the circle. */
 static auvmpc_real extension_half_width(const auvmpc_autopilot *ap)

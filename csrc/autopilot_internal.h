@@ -32,6 +32,12 @@ void auvmpc_autopilot_adapt_lookahead(auvmpc_autopilot *ap);
 void auvmpc_autopilot_plan_extension(auvmpc_autopilot *ap);
 void auvmpc_autopilot_apply_extension(auvmpc_autopilot *ap, auvmpc_autopilot_output *out);
 
+/* The heading for the course @p chi_d: with crab_from_current, chi_d less the current's crab
+ * angle at the planned speed; otherwise @p psi_d, the guidance's. */
+auvmpc_real auvmpc_autopilot_crab_heading(const auvmpc_autopilot *ap,
+                                          const auvmpc_real x[AUVMPC_NX], auvmpc_real chi_d,
+                                          auvmpc_real psi_d);
+
 /* This step's command and speed into the scheduler's surge feedback (schedule.feedback_period). */
 void auvmpc_autopilot_observe_surge(auvmpc_autopilot *ap, auvmpc_real t,
                                     const auvmpc_autopilot_output *out);

@@ -65,6 +65,7 @@ auvmpc_status auvmpc_autopilot_settings_default(auvmpc_preset preset, auvmpc_gui
     s.rudder_weight_speed = preset == AUVMPC_PRESET_DEFAULT ? AUVMPC_R(1.8) : AUVMPC_R(0.0);
     s.extension_angle_max =
         preset == AUVMPC_PRESET_DEFAULT ? AUVMPC_PI / AUVMPC_R(3.0) : AUVMPC_R(0.0);
+    s.crab_from_current = preset == AUVMPC_PRESET_DEFAULT;
     *settings = s;
     return AUVMPC_STATUS_OK;
 }
@@ -130,6 +131,11 @@ auvmpc_status auvmpc_autopilot_settings_validate(const auvmpc_autopilot_settings
         return status;
     }
     status = auvmpc_navigation_settings_validate(&settings->navigation, detail);
+    if (status != AUVMPC_STATUS_OK) {
+        return status;
+    }
+    status = auvmpc_check_flag(detail, AUVMPC_FIELD_AUTOPILOT_CRAB_FROM_CURRENT,
+                               settings->crab_from_current);
     if (status != AUVMPC_STATUS_OK) {
         return status;
     }

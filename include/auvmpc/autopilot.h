@@ -86,6 +86,17 @@ typedef struct auvmpc_autopilot_settings {
      *  sets theta anew (0 once the floor speed is slow enough). Default preset 60 deg (half
      *  the progress of the floor speed), paper 0. */
     auvmpc_real extension_angle_max;
+    /** 1: the heading reference holds the crab angle of the estimated current,
+     *  psi_d = chi_d - asin(c_perp / U) with c_perp the current's component to starboard of
+     *  the course chi_d (after the S-curve's turn) and U the latest plan's surge speed (the
+     *  measured speed before the first plan), at least guidance.min_speed; the ratio clamped
+     *  to [-1, 1]. 0: the guidance's measured sideslip, asin(v / U) over ground (the paper).
+     *  The measured sideslip also holds the sway of the turn itself, which swings through
+     *  the turn (C-AUV#4, 80 deg turn in Table 2's current: beta from -6.5 to +7 deg), so
+     *  that psi_d moved under the NMPC and it overshot the final heading by 5 deg; the crab
+     *  of the current is the steady heading offset the course needs, known before the turn.
+     *  Default preset 1, paper 0. */
+    int crab_from_current;
 } auvmpc_autopilot_settings;
 
 /** One measurement: the navigation state and, when the DVL has water track, the velocity

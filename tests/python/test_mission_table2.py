@@ -76,6 +76,29 @@ def test_commands_inside_the_bounds_and_everything_finite(runs: dict, results: d
     json.dumps(results[case], allow_nan=False)  # the result file is strict JSON in any case
 
 
+@pytest.mark.parametrize("case", CASES, ids=IDS)
+def test_heading_reference_is_the_course_less_the_crab(runs: dict, case: tuple[str, str]) -> None:
+    """psi_d = chi_d - beta at every NMPC step. Default preset (crab_from_current): beta the
+    estimated current's crab angle at the planned speed, asin(c_perp / u_d) with c_perp the
+    current to starboard of chi_d; paper: the measured sideslip asin(v / U) over ground."""
+    run = runs[case]
+    mask = run.update_mask()
+    chi, psi_d = run["chi_d"][mask], run["psi_d"][mask]
+    if case[0] == "default":
+        c = run["current"][mask]
+        across = -c[:, 0] * np.sin(chi) + c[:, 1] * np.cos(chi)
+        beta = np.arcsin(np.clip(across / np.maximum(run["surge_speed_d"][mask], 0.05), -1, 1))
+    else:
+        x = run["state_estimate"][mask]
+        speed = np.maximum(np.hypot(x[:, 3], x[:, 4]), 0.05)
+        beta = np.arcsin(np.clip(x[:, 4] / speed, -1, 1))
+    error = (psi_d - (chi - beta) + np.pi) % (2 * np.pi) - np.pi
+    tol = 2e-5 if run.real == "float" else 1e-12
+    assert np.max(np.abs(error)) < tol
+    # the current of the Table 2 mission crabs the default's heading by up to asin(0.194 / u_d)
+    assert np.max(np.abs(beta)) > 0.05
+
+
 # ---- golden files ------------------------------------------------------------------------------
 # Tolerances. Arrivals are recorded at control steps (dt = 0.1 s), so a rounding difference
 # (another compiler, FMA contraction, libm) that moves a waypoint switch across a step boundary
