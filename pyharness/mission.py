@@ -44,6 +44,9 @@ key                  meaning (C field)                            rule
 preset               "default" or "paper" (auvmpc_preset)         one of the two
 guidance             "los" or "pp" (auvmpc_guidance_law)          one of the two
 lookahead            LOS lookahead Delta, m (guidance.lookahead)  > 0
+lookahead_far_ratio  f: the LOS lookahead falls from Delta on the  in (0, 1]
+                     path to f Delta beyond |e| = f Delta
+                     (guidance.lookahead_far_ratio)
 horizon              prediction horizon T_f, s (solver.horizon)   > 0
 horizon_steps        N (solver.horizon_steps)                     integer 1..AUVMPC_N_MAX
 kmax                 GMRES iterations (solver.kmax)               integer 1..AUVMPC_KMAX_MAX
@@ -63,6 +66,9 @@ schedule_feedback_period  s of straight running per thrust-factor  >= 0
                      block, 0: no feedback (schedule.feedback_period)
 water_relative       NMPC fed velocities through the water        boolean
                      (autopilot.water_relative)
+crab_from_current    psi_d holds the estimated current's crab     boolean
+                     angle, not the measured sideslip
+                     (autopilot.crab_from_current)
 navigation           object, any of: enabled (boolean: the        sigmas > 0
                      autopilot's navigation filter on or off),
                      sigma_position_m, sigma_heading_deg,
@@ -138,7 +144,7 @@ CONTROLLER_FIELDS = ("preset", "guidance", "lookahead", "horizon", "horizon_step
                      "replan_at_switch", "use_current", "water_relative",
                      "turning_radius_max", "rudder_weight_speed",
                      "lookahead_turning_radii", "extension_angle_max_deg", "navigation",
-                     "schedule_feedback_period")
+                     "schedule_feedback_period", "lookahead_far_ratio", "crab_from_current")
 NAVIGATION_FIELDS = {"enabled": None, "sigma_position_m": 1.0, "sigma_heading_deg": math.pi / 180.0,
                      "sigma_velocity_m_s": 1.0, "sigma_yaw_rate_deg_s": math.pi / 180.0}
 """Keys of controller.navigation and the factor to SI (None: the boolean)."""
@@ -427,6 +433,11 @@ class _Checker:
                 out[key] = self.choice(where, item, SCHEDULE_DISTANCES)
             elif key in ("lookahead", "horizon"):
                 out[key] = self.positive(where, item)
+            elif key == "lookahead_far_ratio":
+                ratio = self.positive(where, item)
+                if ratio > 1.0:
+                    raise self.fail(where, f"must be in (0, 1], got {_fmt(ratio)}")
+                out[key] = ratio
             elif key == "extension_angle_max_deg":
                 angle = self.non_negative(where, item)
                 if angle > 85.0:
@@ -454,7 +465,7 @@ class _Checker:
                                     f"(AUVMPC_SCHEDULE_SPEED_MAX), got {_fmt(speed)}")
                 out[key] = speed
             elif key in ("replan_at_switch", "use_current", "water_relative",
-                     "turning_radius_max"):
+                         "crab_from_current"):
                 out[key] = self.boolean(where, item)
             elif key == "weights":
                 out[key] = self.weights(item)

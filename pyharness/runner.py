@@ -48,6 +48,7 @@ LAW_NAMES = {"los": "LOS", "pp": "PP"}
 # controller key -> (member path in auvmpc_autopilot_settings)
 _SCALAR_OVERRIDES = {
     "lookahead": ("guidance", "lookahead"),
+    "lookahead_far_ratio": ("guidance", "lookahead_far_ratio"),
     "horizon": ("solver", "horizon"),
     "horizon_steps": ("solver", "horizon_steps"),
     "kmax": ("solver", "kmax"),
@@ -65,7 +66,8 @@ _NAVIGATION_MEMBERS = {"sigma_position_m": "sigma_position",
                        "sigma_yaw_rate_deg_s": "sigma_yaw_rate"}
 _FLAG_OVERRIDES = {"replan_at_switch": ("schedule", "replan_at_switch"),
                    "use_current": ("schedule", "use_current"),
-                   "water_relative": ("", "water_relative")}
+                   "water_relative": ("", "water_relative"),
+                   "crab_from_current": ("", "crab_from_current")}
 
 
 def cdata_to_python(ffi: Any, value: Any) -> Any:

@@ -205,6 +205,13 @@ def mission_schema() -> dict[str, Any]:
         "water_relative": {"type": "boolean",
                            "description": "NMPC fed the velocities through the water "
                                           "(autopilot.water_relative)"},
+        "crab_from_current": {"type": "boolean",
+                              "description": "psi_d holds the estimated current's crab angle "
+                                             "at the planned speed, not the measured sideslip "
+                                             "(autopilot.crab_from_current)"},
+        "lookahead_far_ratio": _positive("f: the LOS lookahead falls from Delta on the path "
+                                         "to f Delta beyond |e| = f Delta "
+                                         "(guidance.lookahead_far_ratio)", maximum=1),
         "turning_radius_max": _non_negative("m; > 0: the floor on u_d is the slowest speed "
                                             "whose full-rudder turning radius is this "
                                             "(autopilot.turning_radius_max)"),
