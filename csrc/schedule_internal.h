@@ -1,4 +1,5 @@
-/* Private to the scheduler's sources (schedule_settings.c, schedule_plan.c, schedule_step.c):
+/* Private to the scheduler's sources (schedule_settings.c, schedule_plan.c, schedule_request.c,
+ * schedule_step.c, schedule_feedback.c):
  * not installed, not part of the API. */
 #ifndef AUVMPC_SCHEDULE_INTERNAL_H
 #define AUVMPC_SCHEDULE_INTERNAL_H
@@ -53,6 +54,17 @@ void auvmpc_schedule_observe_core(auvmpc_schedule *scheduler, const auvmpc_model
  * non-NULL, @p max_simulations >= 1, @p model initialised. The job's magic is checked here. */
 auvmpc_status auvmpc_schedule_job_step_core(auvmpc_schedule_job *job, const auvmpc_model *model,
                                             int max_simulations, int *done);
+
+/* auvmpc_schedule_request_build past its argument checks: @p settings valid, @p manager
+ * initialised, @p t and @p x finite, @p x's position in range, @p estimator NULL or
+ * initialised, @p request non-NULL. @p with_turn 0 leaves the turn allowance out: the step
+ * builds a request on every call to check it, but plans (and so needs the allowance) only when
+ * one is due. MISSION_COMPLETE after the last waypoint, OUT_OF_DOMAIN for a time left that is
+ * not finite; nothing written then. */
+auvmpc_status auvmpc_schedule_request_core(const auvmpc_schedule_settings *settings,
+                                           const auvmpc_guidance_manager *manager, auvmpc_real t,
+                                           const auvmpc_real x[], const auvmpc_estimator *estimator,
+                                           int with_turn, auvmpc_schedule_request *request);
 
 /* auvmpc_schedule_step past its argument checks. The caller guarantees: @p updated non-NULL,
  * @p model initialised, @p scheduler initialised (auvmpc_schedule_init), @p settings valid,
