@@ -30,10 +30,13 @@ static auvmpc_real constant_approach(auvmpc_real cross, auvmpc_real lookahead)
 static auvmpc_real varying_approach(auvmpc_real cross, auvmpc_real lookahead,
                                     auvmpc_real far_ratio)
 {
-    static const auvmpc_real node[4] = {AUVMPC_R(0.0694318442029737), AUVMPC_R(0.3300094782075719),
-                                        AUVMPC_R(0.6699905217924281), AUVMPC_R(0.9305681557970263)};
-    static const auvmpc_real weight[4] = {AUVMPC_R(0.1739274225687269), AUVMPC_R(0.3260725774312731),
-                                          AUVMPC_R(0.3260725774312731), AUVMPC_R(0.1739274225687269)};
+    /* 4-point Gauss-Legendre on [0, 1]: nodes (1 -+ x_i) / 2, weights w_i / 2 */
+    static const auvmpc_real node[4] = {
+        AUVMPC_R(0.0694318442029737), AUVMPC_R(0.3300094782075719),
+        AUVMPC_R(0.6699905217924281), AUVMPC_R(0.9305681557970263)};
+    static const auvmpc_real weight[4] = {
+        AUVMPC_R(0.1739274225687269), AUVMPC_R(0.3260725774312731),
+        AUVMPC_R(0.3260725774312731), AUVMPC_R(0.1739274225687269)};
     const auvmpc_real far = far_ratio * lookahead;
     const auvmpc_real distance = AUVMPC_FABS(cross);
     const auvmpc_real edge = APPROACH_QUADRATURE_EDGE * far;
