@@ -257,6 +257,9 @@ def test_named_and_inline_models(tmp_path: Path, table2: dict, lib: Native) -> N
     ({"rudder_weight_speed": -1.0}, "controller.rudder_weight_speed", (">= 0",)),
     ({"lookahead_turning_radii": -1.5}, "controller.lookahead_turning_radii", (">= 0",)),
     ({"extension_angle_max_deg": 90.0}, "controller.extension_angle_max_deg", ("at most 85",)),
+    ({"lookahead_far_ratio": 0.0}, "controller.lookahead_far_ratio", ("> 0",)),
+    ({"lookahead_far_ratio": 1.5}, "controller.lookahead_far_ratio", ("(0, 1]", "got 1.5")),
+    ({"crab_from_current": 1}, "controller.crab_from_current", ("true or false",)),
     ({"weights": [1, 2]}, "controller.weights", ("must be an object",)),
     ({"weights": {"rudder": [50, 50, 50]}}, "controller.weights.rudder", ("hold 2 numbers",)),
     ({"weights": {"stage": 20}}, "controller.weights.stage", ("array of 3",)),
@@ -299,10 +302,12 @@ def test_robustness_overrides_reach_the_settings(tmp_path: Path, table2: dict, l
                                                  limits: Limits) -> None:
     controller = {"water_relative": False, "turning_radius_max": 30.0,
                   "rudder_weight_speed": 1.5, "lookahead_turning_radii": 2.0,
-                  "extension_angle_max_deg": 45.0, "lookahead": 6.0}
+                  "extension_angle_max_deg": 45.0, "lookahead": 6.0,
+                  "lookahead_far_ratio": 0.75, "crab_from_current": False}
     mission = load_mission(write(tmp_path, variant(table2, lambda d: d.update(
         controller=controller))), limits)
     s = prepare(mission, "los", "default", lib.real).settings
+    assert (s.guidance.lookahead_far_ratio, s.crab_from_current) == (0.75, 0)
     assert (s.water_relative, s.turning_radius_max, s.rudder_weight_speed) == (0, 30.0, 1.5)
     assert (s.lookahead_turning_radii, s.guidance.lookahead) == (2.0, 6.0)
     assert s.schedule.path_lookahead == 6.0  # the LOS the plan assumes follows the lookahead
@@ -317,6 +322,12 @@ def test_robustness_overrides_reach_the_settings(tmp_path: Path, table2: dict, l
     assert (s.water_relative, s.turning_radius_max, s.rudder_weight_speed,
             s.lookahead_turning_radii, s.extension_angle_max,
             s.schedule.feedback_period, s.schedule.path_lookahead) == (0, 0, 0, 0, 0, 0, 0)
+    assert (s.crab_from_current, s.guidance.lookahead_far_ratio,
+            s.schedule.path_lookahead_far_ratio) == (0, 1, 1)
+    # the default preset's LOS: the crab, and the far lookahead in guidance and plans alike
+    s = prepare(load_mission(write(tmp_path, table2), limits), "los", "default", lib.real).settings
+    assert (s.crab_from_current, s.guidance.lookahead_far_ratio,
+            s.schedule.path_lookahead_far_ratio) == (1, 0.5, 0.5)
 
 
 def test_settings_the_library_rejects(tmp_path: Path, table2: dict, lib: Native) -> None:
