@@ -76,10 +76,15 @@ include(cmake/auvmpc_variants.cmake)
 include(cmake/auvmpc_robustness.cmake)
 
 # The firmware library: everything but the simulator.
-file(GLOB AUVMPC_ALL_SOURCES CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/csrc/*.c)
-set(AUVMPC_SIM_SOURCES ${PROJECT_SOURCE_DIR}/csrc/sim.c ${PROJECT_SOURCE_DIR}/csrc/sim_world.c)
-set(AUVMPC_CORE_SOURCES ${AUVMPC_ALL_SOURCES})
-list(REMOVE_ITEM AUVMPC_CORE_SOURCES ${AUVMPC_SIM_SOURCES})
+# One folder per module (csrc/<module>/, README "Layout"); sim/ is the host-side simulator.
+set(AUVMPC_FIRMWARE_MODULES core model solver guidance navigation schedule autopilot)
+set(AUVMPC_CORE_SOURCES "")
+foreach(module ${AUVMPC_FIRMWARE_MODULES})
+  file(GLOB module_sources CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/csrc/${module}/*.c)
+  list(APPEND AUVMPC_CORE_SOURCES ${module_sources})
+endforeach()
+file(GLOB AUVMPC_SIM_SOURCES CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/csrc/sim/*.c)
+set(AUVMPC_ALL_SOURCES ${AUVMPC_CORE_SOURCES} ${AUVMPC_SIM_SOURCES})
 
 # The real types built, AUVMPC_REAL first.
 set(AUVMPC_REALS ${AUVMPC_REAL})
@@ -112,7 +117,7 @@ target_include_directories(auvmpc_data INTERFACE
   $<BUILD_INTERFACE:${PROJECT_BINARY_DIR}/generated> $<INSTALL_INTERFACE:include>)
 
 # The simulator is host-side (POSIX clock): not built for a bare-metal cross target.
-if(EXISTS ${PROJECT_SOURCE_DIR}/csrc/sim.c AND NOT CMAKE_SYSTEM_NAME STREQUAL "Generic")
+if(AUVMPC_SIM_SOURCES AND NOT CMAKE_SYSTEM_NAME STREQUAL "Generic")
   foreach(real ${AUVMPC_REALS})
     auvmpc_add_library(auvmpc_sim_${real} ${real} STATIC "${AUVMPC_SIM_SOURCES}")
     target_link_libraries(auvmpc_sim_${real} PUBLIC auvmpc_${real})

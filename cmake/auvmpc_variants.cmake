@@ -60,7 +60,8 @@ function(auvmpc_add_library target real kind sources)
 endfunction()
 
 # The harness's shared library plus the cffi declarations, produced by the C preprocessor from
-# the public headers (so nothing is retyped by hand), and the values of the public macros as
+# the public headers (the firmware face auvmpc.h, then the host-side sim.h: nothing retyped by
+# hand), and the values of the public macros as
 # JSON (auvmpc_constants_<real>, tools/constants_json.c), all in <build>/pyharness/. The
 # declarations and the constants see the same sizes as the library (auvmpc/build_config.h).
 function(auvmpc_add_python_library real sources)
@@ -80,8 +81,8 @@ function(auvmpc_add_python_library real sources)
   add_custom_command(OUTPUT ${cdef}
     COMMAND ${CMAKE_C_COMPILER} -E -P -std=c99 -DAUVMPC_USE_FLOAT=${flag}
             -DAUVMPC_HAVE_BUILD_CONFIG=1 -I${PROJECT_SOURCE_DIR}/include
-            -I${PROJECT_BINARY_DIR}/generated ${PROJECT_SOURCE_DIR}/include/auvmpc/auvmpc.h
-            -o ${cdef}
+            -I${PROJECT_BINARY_DIR}/generated -include auvmpc/auvmpc.h
+            ${PROJECT_SOURCE_DIR}/include/auvmpc/sim.h -o ${cdef}
     DEPENDS ${headers} ${build_config}
     COMMENT "cffi declarations for ${real}")
 

@@ -1,5 +1,5 @@
 # ctest driver of static.cppcheck and static.clang_tidy (cmake/auvmpc_robustness.cmake): runs one
-# analyser on the library (csrc/*.c and the public headers they include) for both real types.
+# analyser on the library (csrc/*/*.c and the public headers they include) for both real types.
 # Any finding fails the test. Configuration lives in the source tree:
 #   .clang-tidy               the checks (all findings are errors)
 #   .cppcheck-suppressions    cppcheck suppressions, each with its reason
@@ -13,7 +13,7 @@ foreach(required TOOL EXE SOURCE_DIR)
   endif()
 endforeach()
 
-file(GLOB sources ${SOURCE_DIR}/csrc/*.c)
+file(GLOB_RECURSE sources ${SOURCE_DIR}/csrc/*.c)
 list(SORT sources)
 set(failed "")
 foreach(flag 0 1)

@@ -47,15 +47,15 @@ if(CMAKE_C_COMPILER_ID STREQUAL "GNU")
 endif()
 
 # arm-none-eabi-gcc uses short enums (AAPCS bare-metal ABI), so a cast of an auvmpc_status to
-# int has the range of an unsigned char and `(int)status < 0` in csrc/status.c trips
+# int has the range of an unsigned char and `(int)status < 0` in csrc/core/status.c trips
 # -Wtype-limits under -Werror. Until status.c is changed, silence that one warning in that one
 # file; the check retires itself when the pattern is gone.
-file(READ ${AUVMPC_SOURCE_DIR}/csrc/status.c auvmpc_status_c)
+file(READ ${AUVMPC_SOURCE_DIR}/csrc/core/status.c auvmpc_status_c)
 string(FIND "${auvmpc_status_c}" "(int)status < 0" auvmpc_status_at)
 if(NOT auvmpc_status_at EQUAL -1 AND CMAKE_C_COMPILER_ID STREQUAL "GNU")
-  set_source_files_properties(${AUVMPC_SOURCE_DIR}/csrc/status.c
+  set_source_files_properties(${AUVMPC_SOURCE_DIR}/csrc/core/status.c
     DIRECTORY ${AUVMPC_SOURCE_DIR} PROPERTIES COMPILE_OPTIONS -Wno-type-limits)
-  message(STATUS "auvmpc image: -Wno-type-limits on csrc/status.c (short enums: see embedded/CMakeLists.txt)")
+  message(STATUS "auvmpc image: -Wno-type-limits on csrc/core/status.c (short enums: see embedded/CMakeLists.txt)")
 endif()
 
 add_executable(auvmpc_m4_mission m4_mission.c)

@@ -2,7 +2,7 @@
  * mps2-an386) and, built from this same file with the host compiler, its host twin.
  *
  * The plant (auvmpc_model_plant_rk4_step with the Table 2 current, one RK4 step per control
- * period) runs in the same program as the autopilot, exactly as the host runner csrc/sim.c
+ * period) runs in the same program as the autopilot, exactly as the host runner csrc/sim/sim.c
  * does it (sim.c itself needs POSIX clocks, so the loop is written out here): measure, step
  * the autopilot, advance the plant with the command held.
  *
@@ -121,7 +121,7 @@ static auvmpc_autopilot autopilot; /* 12 KiB in float: static, never on the stac
 static char line[512];
 static char out_buffer[4096];
 
-/* What the navigation system reports (as csrc/sim.c): the plant state and the DVL water track,
+/* What the navigation system reports (as csrc/sim/sim.c): the plant state and the DVL water track,
  * the over-ground velocity minus the current in body axes. */
 static void measure(const auvmpc_model_current *c, const auvmpc_real x[AUVMPC_NX],
                     auvmpc_autopilot_measurement *m)

@@ -159,13 +159,13 @@ def count_fp_bytes(args: str) -> int:
 
 
 def cmd_stack(a) -> int:
-    ci_paths = sorted(glob.glob(os.path.join(a.ci_dir, "*.ci")))
+    ci_paths = sorted(glob.glob(os.path.join(a.ci_dir, "**", "*.ci"), recursive=True))
     if not ci_paths:
         print(f"no .ci files in {a.ci_dir} (built with -fcallgraph-info=su?)")
         return 1
     nodes, edges, ci_files = parse_ci(ci_paths)
-    objects = sorted(glob.glob(os.path.join(a.ci_dir, "*.obj")) +
-                     glob.glob(os.path.join(a.ci_dir, "*.o")))
+    objects = sorted(glob.glob(os.path.join(a.ci_dir, "**", "*.obj"), recursive=True) +
+                     glob.glob(os.path.join(a.ci_dir, "**", "*.o"), recursive=True))
     taken = address_taken(a.objdump, objects, ci_files, nodes)
     frames, dcalls = parse_disassembly(a.objdump, a.elf) if a.elf else ({}, {})
     if frames:  # only what the image links can be called
@@ -342,11 +342,11 @@ def image_call_graph(objdump: str, elf: str, ci_dir: str | None):
     image contains."""
     frames, calls = parse_disassembly(objdump, elf)
     if ci_dir:
-        ci_paths = sorted(glob.glob(os.path.join(ci_dir, "*.ci")))
+        ci_paths = sorted(glob.glob(os.path.join(ci_dir, "**", "*.ci"), recursive=True))
         if ci_paths:
             nodes, edges, ci_files = parse_ci(ci_paths)
-            objects = sorted(glob.glob(os.path.join(ci_dir, "*.obj")) +
-                             glob.glob(os.path.join(ci_dir, "*.o")))
+            objects = sorted(glob.glob(os.path.join(ci_dir, "**", "*.obj"), recursive=True) +
+                             glob.glob(os.path.join(ci_dir, "**", "*.o"), recursive=True))
             taken = {nodes[t]["name"] for t in address_taken(objdump, objects, ci_files, nodes)}
             taken = {name for name in frames if name.split(".")[0] in taken}
             for title, targets in edges.items():

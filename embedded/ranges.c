@@ -1,5 +1,5 @@
 /* Ranges for a fixed-point port: the whole Table 2 mission (default preset, LOS, Table 2
- * current, plant and measurement as in csrc/sim.c), run step by step with
+ * current, plant and measurement as in csrc/sim/sim.c), run step by step with
  * auvmpc_autopilot_step; after every step the largest magnitude of every state, input,
  * costate, multiplier and workspace array of the autopilot is recorded. Prints one table row
  * per quantity: name, max |x|, the integer bits of a signed Q format that holds it
@@ -7,8 +7,8 @@
  *
  * The costates are not stored by the library (the backward sweep keeps them in a local
  * array): they are recomputed after each step by sweep_costates(), the backward sweep of
- * csrc/cgmres_ocp.c with a max-tracker added. It calls the same terminal and stage functions
- * (Eq. 8, through the private csrc/cgmres_internal.h) on the forward sweep that
+ * csrc/solver/cgmres_ocp.c with a max-tracker added. It calls the same terminal and stage functions
+ * (Eq. 8, through the private csrc/solver/cgmres_internal.h) on the forward sweep that
  * auvmpc_cgmres_optimality() leaves in a separate work at the step's (t, x, reference), so
  * the mission is not disturbed. Only the costate recursion itself is repeated here: keep it in
  * step with backward_sweep().
@@ -21,7 +21,7 @@
 #include "auvmpc/autopilot.h"
 #include "auvmpc/c_auv4_surrogate.h"
 #include "auvmpc/c_auv4_table2.h"
-#include "../csrc/cgmres_internal.h"
+#include "../csrc/solver/cgmres_internal.h"
 
 #define MAX_ROWS 128
 
@@ -71,7 +71,7 @@ static auvmpc_autopilot autopilot;
 static auvmpc_cgmres_work probe;
 static auvmpc_real values[9 * AUVMPC_N_MAX];
 
-/* backward_sweep() of csrc/cgmres_ocp.c recording the costates lambda = [lambda_e, lambda_u,
+/* backward_sweep() of csrc/solver/cgmres_ocp.c recording the costates lambda = [lambda_e, lambda_u,
  * lambda_v, lambda_r] of every stage, on a work whose z and points hold the forward sweep of
  * the solver's solution. */
 static void sweep_costates(const auvmpc_cgmres *s, const auvmpc_cgmres_work *wk,

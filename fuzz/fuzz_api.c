@@ -26,6 +26,7 @@
 #include <string.h>
 
 #include "auvmpc/auvmpc.h"
+#include "auvmpc/sim.h"
 #include "auvmpc/c_auv4_surrogate.h"
 #include "auvmpc/c_auv4_table2.h"
 

@@ -50,6 +50,17 @@ if(AUVMPC_BUILD_PYTHON)
       endforeach()
     endforeach()
 
+    # The house: every include and every call between modules runs down the floors of
+    # tools/check_layers.py (core < model < solver, guidance, navigation < schedule < autopilot
+    # < sim), and the calls stand on at most 8 floors.
+    foreach(real ${AUVMPC_REALS})
+      add_test(NAME layout.layers.${real}
+        COMMAND ${Python3_EXECUTABLE} ${PROJECT_SOURCE_DIR}/tools/check_layers.py
+                --source ${PROJECT_SOURCE_DIR} --nm ${CMAKE_NM}
+                --objects ${PROJECT_BINARY_DIR}/CMakeFiles/auvmpc_${real}.dir/csrc)
+      set_tests_properties(layout.layers.${real} PROPERTIES LABELS "layout;${real}")
+    endforeach()
+
     # The wheel as a new user gets it: pip wheel ., installed into a new virtual environment,
     # Table 2 flown in double and float from outside the tree (scripts/check_wheel.sh; skipped
     # with a message when pip cannot reach a package index).

@@ -10,6 +10,7 @@
 #include <stdio.h>
 
 #include "auvmpc/auvmpc.h"
+#include "auvmpc/sim.h"
 
 #define INT_LIST(X)                                                                            \
     X(AUVMPC_USE_FLOAT)                                                                        \

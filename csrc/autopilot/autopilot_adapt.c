@@ -1,0 +1,178 @@
+/* What the default preset adds to the paper's step (real time; README, "Presets"): the state
+ * the NMPC predicts from (through the water), its rudder weights for the speed flown, the LOS
+ * lookahead for the planned speed, the S-curve that burns surplus time, and the scheduler's
+ * observation of the surge. Each does nothing while its setting is 0, so the paper preset's
+ * step is the paper's. */
+#include <math.h>
+#include <stddef.h>
+
+#include "autopilot_internal.h"
+#include "../solver/cgmres_internal.h"
+#include "../navigation/navigation_internal.h"
+#include "../schedule/schedule_internal.h"
+
+/* The current estimate of the step: the navigation filter's when it is on, else the DVL
+ * low-pass estimator's. */
+void auvmpc_autopilot_current_estimate(const auvmpc_autopilot *ap, auvmpc_real c[2])
+{
+    if (ap->settings.navigation.enabled && ap->navigation.started) {
+        c[0] = ap->navigation.s[AUVMPC_NAV_CN];
+        c[1] = ap->navigation.s[AUVMPC_NAV_CE];
+    } else {
+        c[0] = ap->estimator.north;
+        c[1] = ap->estimator.east;
+    }
+}
+
+/* The state the NMPC predicts from: the measured one, with the body velocities through the
+ * water when the settings ask for them: nu_r = nu - R(psi)^T c (Fossen 2011, Sec. 10.3), the
+ * current rotated into the body frame. */
+void auvmpc_autopilot_solver_state(auvmpc_autopilot *ap, const auvmpc_real x[AUVMPC_NX],
+                                   auvmpc_real z[AUVMPC_NX])
+{
+    int i;
+    for (i = 0; i < AUVMPC_NX; ++i) {
+        z[i] = x[i];
+    }
+    if (ap->settings.water_relative) {
+        auvmpc_real c[2];
+        const auvmpc_real cp = AUVMPC_COS(x[AUVMPC_PSI]), sp = AUVMPC_SIN(x[AUVMPC_PSI]);
+        auvmpc_autopilot_current_estimate(ap, c);
+        z[AUVMPC_U] -= c[0] * cp + c[1] * sp;
+        z[AUVMPC_V] -= -c[0] * sp + c[1] * cp;
+    }
+}
+
+/* The NMPC's rudder weights for the speed it flies at (rudder_weight_speed): the given weights
+ * and the rudders' dummy penalties times (U / U_ref)^2. The heading error the rudder can take
+ * off within the horizon grows with U^2 (Eq. 5), so every term that prices the rudder scales
+ * with it, the penalty that keeps it off its bound too: with the weights alone scaled, that
+ * penalty held the rudder at 9 deg of 15 through a 90 deg turn at 0.85 m/s (a 1.0 m/s
+ * schedule: 3-4 s late at the last waypoint). The rate term, a property of the servo, stays.
+ * Only the objective changes; the solver's scaling, a change of variables fixed at init, stays
+ * valid for any positive weight. */
+void auvmpc_autopilot_rudder_weights(auvmpc_autopilot *ap, const auvmpc_real z[AUVMPC_NX])
+{
+    const auvmpc_cgmres_weights *given = &ap->settings.solver.weights;
+    const auvmpc_real ref = ap->settings.rudder_weight_speed;
+    auvmpc_real ratio, factor, rudder[2], dummy[2];
+    int j;
+    if (!(ref > AUVMPC_R(0.0))) {
+        return;
+    }
+    ratio = auvmpc_clamp(AUVMPC_FABS(z[AUVMPC_U]) / ref, AUVMPC_R(0.1), AUVMPC_R(10.0));
+    factor = ratio * ratio;
+    for (j = 0; j < 2; ++j) {
+        rudder[j] = given->rudder[j] * factor;
+        dummy[j] = given->dummy[j + 1] * factor;
+    }
+    auvmpc_cgmres_set_rudder_weights(&ap->solver, rudder, dummy);
+}
+
+/* The LOS lookahead for the latest plan's speed (lookahead_turning_radii): k R(u_d) with
+ * R(u) = R_max U_floor / u, never below Delta_0 nor evaluated below the floor. The scheduler's
+ * path distance assumes the same lookahead. */
+void auvmpc_autopilot_adapt_lookahead(auvmpc_autopilot *ap)
+{
+    const auvmpc_autopilot_settings *s = &ap->settings;
+    const auvmpc_real floor = ap->steering_speed; /* its turning radius: turning_radius_max */
+    auvmpc_real speed, lookahead;
+    if (!(s->lookahead_turning_radii > AUVMPC_R(0.0)) || !(floor > AUVMPC_R(0.0)) ||
+        !ap->scheduler.has_plan) {
+        return;
+    }
+    speed = ap->scheduler.plan.surge_speed > floor ? ap->scheduler.plan.surge_speed : floor;
+    lookahead = s->lookahead_turning_radii * s->turning_radius_max * floor / speed;
+    if (lookahead < ap->lookahead_min) {
+        lookahead = ap->lookahead_min;
+    }
+    ap->settings.guidance.lookahead = lookahead;
+    if (s->schedule.path_lookahead > AUVMPC_R(0.0)) {
+        ap->settings.schedule.path_lookahead = lookahead;
+    }
+}
+
+/* The heading for the course @p chi_d (crab_from_current): chi_d less the crab angle of the
+ * estimated current at the latest plan's speed; @p psi_d (the guidance's) when off. */
+auvmpc_real auvmpc_autopilot_crab_heading(const auvmpc_autopilot *ap,
+                                          const auvmpc_real x[AUVMPC_NX], auvmpc_real chi_d,
+                                          auvmpc_real psi_d)
+{
+    auvmpc_real c[2], speed, across;
+    if (!ap->settings.crab_from_current) {
+        return psi_d;
+    }
+    auvmpc_autopilot_current_estimate(ap, c);
+    speed = ap->scheduler.has_plan
+                ? ap->scheduler.plan.surge_speed
+                : AUVMPC_SQRT(x[AUVMPC_U] * x[AUVMPC_U] + x[AUVMPC_V] * x[AUVMPC_V]);
+    if (speed < ap->settings.guidance.min_speed) {
+        speed = ap->settings.guidance.min_speed;
+    }
+    /* the current's component to starboard of the course, which the crab turns into */
+    across = -c[0] * AUVMPC_SIN(chi_d) + c[1] * AUVMPC_COS(chi_d);
+    return auvmpc_wrap_pi(chi_d -
+                          AUVMPC_ASIN(auvmpc_clamp(across / speed, AUVMPC_R(-1.0), AUVMPC_R(1.0))));
+}
+
+/* Half-width of the S-curve, m: half the acceptance radius, so that a vehicle arriving on
+ * either side of the path still enters the circle. */
+static auvmpc_real extension_half_width(const auvmpc_autopilot *ap)
+{
+    return AUVMPC_R(0.5) * ap->settings.acceptance_radius;
+}
+
+/* The S-curve angle for the latest plan (extension_angle_max): cos(theta) = distance /
+ * covered when even the floor speed covers more than the distance left, else 0; none within
+ * four half-widths of the circle, so that the vehicle is back on the path when it gets there. */
+void auvmpc_autopilot_plan_extension(auvmpc_autopilot *ap)
+{
+    const auvmpc_schedule_plan *plan = &ap->scheduler.plan;
+    const auvmpc_real limit = ap->settings.extension_angle_max;
+    auvmpc_real ratio;
+    if (!(limit > AUVMPC_R(0.0)) || !ap->scheduler.has_plan ||
+        plan->reason != AUVMPC_SCHEDULE_TOO_EARLY || !(plan->covered > AUVMPC_R(0.0)) ||
+        plan->distance < AUVMPC_R(4.0) * extension_half_width(ap)) {
+        ap->extension_angle = AUVMPC_R(0.0);
+        return;
+    }
+    ratio = auvmpc_clamp(plan->distance / plan->covered, AUVMPC_COS(limit), AUVMPC_R(1.0));
+    ap->extension_angle = AUVMPC_ATAN2(AUVMPC_SQRT(AUVMPC_R(1.0) - ratio * ratio), ratio);
+}
+
+/* The S-curve on this step's reference: the side flips once the cross-track error reaches
+ * the half-width on it (positive e: starboard of the path, where a course
+ * chi_d + theta leads); the course and the heading turn by the angle together. */
+void auvmpc_autopilot_apply_extension(auvmpc_autopilot *ap, auvmpc_autopilot_output *out)
+{
+    const auvmpc_real half_width = extension_half_width(ap);
+    const auvmpc_real theta = ap->extension_angle;
+    if (!(theta > AUVMPC_R(0.0))) {
+        return;
+    }
+    if (ap->extension_side > 0 && out->cross_track >= half_width) {
+        ap->extension_side = -1;
+    } else if (ap->extension_side < 0 && out->cross_track <= -half_width) {
+        ap->extension_side = 1;
+    }
+    {
+        const auvmpc_real turn = ap->extension_side > 0 ? theta : -theta;
+        out->chi_d = auvmpc_wrap_pi(out->chi_d + turn);
+        out->psi_d = auvmpc_wrap_pi(out->psi_d + turn);
+        out->extension_angle = theta;
+    }
+}
+
+/* The scheduler's feedback on the surge model: this step's command and the speed it was
+ * issued at (through the water when the NMPC sees it so, over ground otherwise). */
+void auvmpc_autopilot_observe_surge(auvmpc_autopilot *ap, auvmpc_real t,
+                                    const auvmpc_autopilot_output *out)
+{
+    const auvmpc_real *z = ap->solver_state;
+    const auvmpc_real u = auvmpc_clamp(z[AUVMPC_U], -AUVMPC_SCHEDULE_SPEED_MAX,
+                                       AUVMPC_SCHEDULE_SPEED_MAX);
+    /* The core: scheduler, model and settings the autopilot's own, validated at init; the
+     * state finite (checked by the step), the command inside the bounds (the solver's). */
+    auvmpc_schedule_observe_core(&ap->scheduler, &ap->solver.model, &ap->settings.schedule, t, u,
+                                 z[AUVMPC_R], out->inputs[AUVMPC_FT]);
+}

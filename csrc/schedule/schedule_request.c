@@ -1,0 +1,300 @@
+/* The scheduler's request from the mission state: the distance to go (along the path with the
+ * LOS approach, or straight to the circle), the turn still to make, the current's share, and
+ * auvmpc_schedule_request_build. */
+#include "auvmpc/schedule.h"
+
+#include <math.h>
+#include <stddef.h>
+#include <string.h>
+
+#include "../guidance/guidance_internal.h"
+#include "schedule_internal.h"
+
+/* ---- request from the mission state ------------------------------------------------------- */
+
+/* The excess over the along-track distance of the kinematic LOS approach from |e| with a
+ * constant lookahead: Delta G(|e| / Delta) (schedule.h, path_lookahead). */
+static auvmpc_real constant_approach(auvmpc_real cross, auvmpc_real lookahead)
+{
+    const auvmpc_real a = AUVMPC_FABS(cross) / lookahead;
+    const auvmpc_real root = AUVMPC_SQRT(AUVMPC_R(1.0) + a * a);
+    return lookahead * (root - AUVMPC_R(1.0) - AUVMPC_LOG(AUVMPC_R(0.5) * (AUVMPC_R(1.0) + root)));
+}
+
+/* The far ratio's edge of the quadrature, in far lookaheads (schedule.h). */
+#define APPROACH_QUADRATURE_EDGE AUVMPC_R(3.0)
+
+/* The same with the cross-track-dependent lookahead Delta(e) (guidance.h): the integral of
+ * (sqrt(e^2 + D^2) - D) / e = e / (sqrt(e^2 + D^2) + D), D = Delta(e), by 4-point
+ * Gauss-Legendre over [0, min(|e|, 3 f Delta)], plus the constant formula at f Delta beyond. */
+static auvmpc_real varying_approach(auvmpc_real cross, auvmpc_real lookahead,
+                                    auvmpc_real far_ratio)
+{
+    /* 4-point Gauss-Legendre on [0, 1]: nodes (1 -+ x_i) / 2, weights w_i / 2 */
+    static const auvmpc_real node[4] = {
+        AUVMPC_R(0.0694318442029737), AUVMPC_R(0.3300094782075719),
+        AUVMPC_R(0.6699905217924281), AUVMPC_R(0.9305681557970263)};
+    static const auvmpc_real weight[4] = {
+        AUVMPC_R(0.1739274225687269), AUVMPC_R(0.3260725774312731),
+        AUVMPC_R(0.3260725774312731), AUVMPC_R(0.1739274225687269)};
+    const auvmpc_real far = far_ratio * lookahead;
+    const auvmpc_real distance = AUVMPC_FABS(cross);
+    const auvmpc_real edge = APPROACH_QUADRATURE_EDGE * far;
+    const auvmpc_real span = distance < edge ? distance : edge;
+    auvmpc_real sum = AUVMPC_R(0.0);
+    int i;
+    for (i = 0; i < 4; ++i) {
+        const auvmpc_real e = node[i] * span;
+        const auvmpc_real d = auvmpc_guidance_lookahead_at(e, lookahead, far_ratio);
+        sum += weight[i] * e / (AUVMPC_SQRT(e * e + d * d) + d);
+    }
+    sum *= span;
+    if (distance > edge) {
+        sum += constant_approach(distance, far) - constant_approach(edge, far);
+    }
+    return sum;
+}
+
+/* What the approach to the path adds to the along-track distance: |e| without a lookahead,
+ * else the kinematic LOS approach's excess. */
+static auvmpc_real approach_length(auvmpc_real cross, const auvmpc_schedule_settings *settings)
+{
+    if (!(settings->path_lookahead > AUVMPC_R(0.0))) {
+        return AUVMPC_FABS(cross);
+    }
+    if (settings->path_lookahead_far_ratio < AUVMPC_R(1.0)) {
+        return varying_approach(cross, settings->path_lookahead,
+                                settings->path_lookahead_far_ratio);
+    }
+    return constant_approach(cross, settings->path_lookahead);
+}
+
+static auvmpc_real path_distance(const auvmpc_guidance_leg *leg, auvmpc_real radius,
+                                 const auvmpc_schedule_settings *settings)
+{
+    const auvmpc_real along_left = leg->length - radius - leg->along;
+    return (along_left > AUVMPC_R(0.0) ? along_left : AUVMPC_R(0.0)) +
+           approach_length(leg->cross, settings);
+}
+
+/* Slowest speed the turn allowance evaluates the radius at, m/s: a vehicle nearly at rest
+ * (and a zero floor) would otherwise get a radius without bound. */
+#define TURN_SPEED_MIN AUVMPC_R(0.1)
+
+/* What a turn of radius R toward a point at distance D and bearing b off the course adds to
+ * D (pure pursuit): the arc R phi to the tangent through the point and the tangent L, less D
+ * (a Dubins turn-straight path). With the turn's centre at R to the side of the point,
+ * L^2 = D^2 - 2 D R sin b and phi = atan2(D sin b - R, D cos b) + atan2(R, L). For D >> R
+ * this is the course formula R (b - sin b); the two part when R nears D, as at low speed
+ * (a 90 deg turn onto a 56 m leg at 0.66 m/s, R = 25 m: 15.6 m against 9.7 m). phi is
+ * taken in [0, 2 pi), b in [0, pi]. A point inside the turning circle (L^2 <= 0) is not
+ * reachable this way: the course formula. */
+static auvmpc_real pursuit_allowance(auvmpc_real radius, auvmpc_real distance,
+                                     auvmpc_real bearing)
+{
+    const auvmpc_real sb = AUVMPC_SIN(bearing);
+    const auvmpc_real tangent_sq = distance * (distance - AUVMPC_R(2.0) * radius * sb);
+    auvmpc_real tangent, turn;
+    if (!(tangent_sq > AUVMPC_R(0.0))) {
+        return radius * (bearing - sb);
+    }
+    tangent = AUVMPC_SQRT(tangent_sq);
+    turn = AUVMPC_ATAN2(distance * sb - radius, distance * AUVMPC_COS(bearing)) +
+           AUVMPC_ATAN2(radius, tangent);
+    if (turn < AUVMPC_R(0.0)) { /* a point behind: phi in [pi, 2 pi) */
+        turn += AUVMPC_R(2.0) * AUVMPC_PI;
+    }
+    return radius * turn + tangent - distance;
+}
+
+/* What the turn still to make adds to the distance (schedule.h, turn_radius_speed), with
+ * R = turn_radius_speed / U. For the path distance (LOS) the arc through dpsi to the course of
+ * the LOS approach, chi_p + atan(-e / Delta) with the path lookahead Delta (the leg's course
+ * without one), less the straight line it replaces (R dpsi of arc for R sin dpsi of progress
+ * along that course): from there on the approach's own length (approach_length) counts the
+ * rest of the turn onto the leg, which a lookahead of more than a turning radius lets the
+ * vehicle follow. Counting the turn to the leg's course counted that part twice (c1, WP 17
+ * after a 90 deg turn: up to 2.4 s early). For the straight distance (PP) the turn toward the
+ * waypoint itself. */
+static auvmpc_real turn_allowance(const auvmpc_schedule_settings *settings,
+                                  const auvmpc_guidance_manager *manager,
+                                  const auvmpc_guidance_leg *leg, const auvmpc_real x[],
+                                  auvmpc_real water_speed)
+{
+    const auvmpc_guidance_waypoint *wp = &manager->waypoints[manager->active];
+    auvmpc_real target, course, dpsi, speed, radius;
+    if (!(settings->turn_radius_speed > AUVMPC_R(0.0))) {
+        return AUVMPC_R(0.0);
+    }
+    if (settings->distance != AUVMPC_SCHEDULE_DISTANCE_PATH) {
+        target = auvmpc_guidance_pursuit_course(leg, wp, x[AUVMPC_X], x[AUVMPC_Y]);
+    } else if (settings->path_lookahead > AUVMPC_R(0.0)) {
+        target = auvmpc_guidance_los_course(leg, settings->path_lookahead,
+                                            settings->path_lookahead_far_ratio);
+    } else {
+        target = leg->course;
+    }
+    course = x[AUVMPC_PSI] + AUVMPC_ATAN2(x[AUVMPC_V], x[AUVMPC_U]); /* over ground */
+    dpsi = AUVMPC_FABS(auvmpc_wrap_pi(target - course));
+    speed = water_speed > settings->min_surge_speed ? water_speed : settings->min_surge_speed;
+    speed = speed > TURN_SPEED_MIN ? speed : TURN_SPEED_MIN;
+    radius = settings->turn_radius_speed / speed;
+    if (settings->distance != AUVMPC_SCHEDULE_DISTANCE_PATH) {
+        return pursuit_allowance(radius, leg->distance, dpsi);
+    }
+    return radius * (dpsi - AUVMPC_SIN(dpsi));
+}
+
+/* Below this distance to go, m, the request keeps the leg's component of the current. */
+#define DISPLACEMENT_DISTANCE_MIN AUVMPC_R(1.0)
+
+/* 1 when the plans count the current (use_current, and an estimate to count). */
+static int uses_current(const auvmpc_schedule_settings *settings,
+                        const auvmpc_estimator *estimator)
+{
+    return settings->use_current && estimator != NULL && estimator->samples > 0u;
+}
+
+/* The along- and cross-track current (the leg's components) and the present water-relative
+ * surge speed. */
+static void current_terms(const auvmpc_schedule_settings *settings,
+                          const auvmpc_estimator *estimator, const auvmpc_guidance_leg *leg,
+                          const auvmpc_real x[], auvmpc_schedule_request *req)
+{
+    req->current_along = AUVMPC_R(0.0);
+    req->current_cross = AUVMPC_R(0.0);
+    req->surge_speed = x[AUVMPC_U];
+    if (uses_current(settings, estimator)) {
+        const auvmpc_real psi = x[AUVMPC_PSI];
+        req->current_along = estimator->north * AUVMPC_COS(leg->course) +
+                             estimator->east * AUVMPC_SIN(leg->course);
+        req->current_cross = -estimator->north * AUVMPC_SIN(leg->course) +
+                             estimator->east * AUVMPC_COS(leg->course);
+        req->surge_speed = x[AUVMPC_U] - (estimator->north * AUVMPC_COS(psi) +
+                                          estimator->east * AUVMPC_SIN(psi));
+    }
+}
+
+/* The current's share of the ground distance, m/s: its component along the displacement to
+ * the acceptance circle over the distance the request flies. The line integral of a constant
+ * current along any path is its dot product with the path's displacement, so this is the mean
+ * of its component along the path actually flown: the LOS approach from a cross-track error,
+ * or the line straight to the waypoint (PP), not the leg's course. With the leg's component
+ * the plans missed by up to 2.4 s (LOS) and 2.0 s (PP) on the 31 s leg after a 90 deg turn in
+ * 0.3-0.4 m/s currents (c1): flown at 57 deg to the leg at first, the approach met a current
+ * the plan had not counted. The distance includes the approach's and the turn's extra
+ * lengths, which add no displacement. Keeps the leg's component below 1 m to go. */
+static auvmpc_real current_along_path(const auvmpc_schedule_settings *settings,
+                                      const auvmpc_guidance_manager *manager,
+                                      const auvmpc_guidance_leg *leg, const auvmpc_real x[],
+                                      const auvmpc_estimator *estimator,
+                                      const auvmpc_schedule_request *req)
+{
+    const auvmpc_real radius = manager->acceptance_radius;
+    auvmpc_real along_displacement;
+    if (!(req->distance > DISPLACEMENT_DISTANCE_MIN)) {
+        return req->current_along;
+    }
+    if (settings->distance == AUVMPC_SCHEDULE_DISTANCE_PATH) {
+        /* to the point of the leg a radius before its end: along the leg, and back across */
+        const auvmpc_real left = leg->length - radius - leg->along;
+        along_displacement = req->current_along * (left > AUVMPC_R(0.0) ? left : AUVMPC_R(0.0)) -
+                             req->current_cross * leg->cross;
+    } else {
+        /* to the circle on the line to the waypoint */
+        const auvmpc_guidance_waypoint *wp = &manager->waypoints[manager->active];
+        const auvmpc_real left = leg->distance - radius;
+        if (!(left > AUVMPC_R(0.0))) {
+            return req->current_along;
+        }
+        along_displacement = (estimator->north * (wp->x - x[AUVMPC_X]) +
+                              estimator->east * (wp->y - x[AUVMPC_Y])) *
+                             (left / leg->distance);
+    }
+    {
+        /* the mean component of a constant current along a path cannot exceed its speed; the
+         * LOS approach length, shorter than |e|, could make it seem to where the approach will
+         * not close e before the circle */
+        const auvmpc_real speed = AUVMPC_SQRT(estimator->north * estimator->north +
+                                              estimator->east * estimator->east);
+        return auvmpc_clamp(along_displacement / req->distance, -speed, speed);
+    }
+}
+
+static auvmpc_status check_build_args(const auvmpc_schedule_settings *settings,
+                                      const auvmpc_guidance_manager *manager, auvmpc_real t,
+                                      const auvmpc_real x[],
+                                      const auvmpc_estimator *estimator,
+                                      const auvmpc_schedule_request *request)
+{
+    auvmpc_status status = auvmpc_schedule_settings_validate(settings, NULL);
+    if (status != AUVMPC_STATUS_OK) {
+        return status;
+    }
+    if (manager == NULL || x == NULL || request == NULL) {
+        return AUVMPC_STATUS_INVALID_ARGUMENT;
+    }
+    if (estimator != NULL && auvmpc_estimator_check(estimator) != AUVMPC_STATUS_OK) {
+        return AUVMPC_STATUS_NOT_INITIALIZED;
+    }
+    if (!AUVMPC_ISFINITE(t)) {
+        return AUVMPC_STATUS_NON_FINITE;
+    }
+    return auvmpc_all_finite(x, AUVMPC_NX) ? AUVMPC_STATUS_OK : AUVMPC_STATUS_NON_FINITE;
+}
+
+/* Preconditions: schedule_internal.h. */
+auvmpc_status auvmpc_schedule_request_core(const auvmpc_schedule_settings *settings,
+                                           const auvmpc_guidance_manager *manager, auvmpc_real t,
+                                           const auvmpc_real x[], const auvmpc_estimator *estimator,
+                                           int with_turn, auvmpc_schedule_request *request)
+{
+    auvmpc_schedule_request req;
+    auvmpc_guidance_leg leg;
+    if (manager->complete) {
+        return AUVMPC_STATUS_MISSION_COMPLETE;
+    }
+    auvmpc_guidance_leg_core(&manager->waypoints[manager->active - 1],
+                             &manager->waypoints[manager->active], x[AUVMPC_X], x[AUVMPC_Y],
+                             &leg);
+    memset(&req, 0, sizeof req); /* defined padding (see auvmpc_model_init) */
+    req.target = manager->active;
+    req.time_left = manager->waypoints[manager->active].t - t;
+    if (!AUVMPC_ISFINITE(req.time_left)) {
+        return AUVMPC_STATUS_OUT_OF_DOMAIN;
+    }
+    if (settings->distance == AUVMPC_SCHEDULE_DISTANCE_PATH) {
+        req.distance =
+            path_distance(&leg, manager->acceptance_radius, settings);
+    } else {
+        req.distance = leg.distance - manager->acceptance_radius;
+    }
+    current_terms(settings, estimator, &leg, x, &req);
+    if (with_turn) {
+        req.distance += turn_allowance(settings, manager, &leg, x, req.surge_speed);
+    }
+    if (uses_current(settings, estimator)) {
+        req.current_along = current_along_path(settings, manager, &leg, x, estimator, &req);
+    }
+    *request = req;
+    return AUVMPC_STATUS_OK;
+}
+
+auvmpc_status auvmpc_schedule_request_build(const auvmpc_schedule_settings *settings,
+                                            const auvmpc_guidance_manager *manager,
+                                            auvmpc_real t, const auvmpc_real x[AUVMPC_NX],
+                                            const auvmpc_estimator *estimator,
+                                            auvmpc_schedule_request *request)
+{
+    auvmpc_guidance_leg leg;
+    auvmpc_status status = check_build_args(settings, manager, t, x, estimator, request);
+    if (status != AUVMPC_STATUS_OK) {
+        return status;
+    }
+    /* Validates the manager and the position (the core computes the same leg again). */
+    status = auvmpc_guidance_manager_active_leg(manager, x[AUVMPC_X], x[AUVMPC_Y], &leg);
+    if (status != AUVMPC_STATUS_OK) {
+        return status;
+    }
+    return auvmpc_schedule_request_core(settings, manager, t, x, estimator, 1, request);
+}
