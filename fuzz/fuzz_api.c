@@ -1355,7 +1355,8 @@ static void op_scheduler(reader *r)
     auvmpc_schedule_plan plan;
     auvmpc_real x[AUVMPC_NX];
     auvmpc_schedule *sc = &W.scheduler;
-    const auvmpc_estimator *est = rd_byte(r) % 4u == 0u ? NULL : &W.estimator;
+    const auvmpc_real current[2] = {W.estimator.north, W.estimator.east};
+    const auvmpc_real *est = rd_byte(r) % 4u == 0u ? NULL : current;
     const auvmpc_real t = rd_real(r, W.t + AUVMPC_R(1.0));
     const unsigned pick = rd_byte(r) % 16u;
     int due = 0x5a5a, updated = 0x5a5a;

@@ -1,3 +1,7 @@
+/* The autopilot object and its step: init, update_settings, start, and the step as its phases
+ * (estimate -> guide -> plan -> shape the reference -> solve -> report), each a function over
+ * the autopilot and its step context (ap->step). The measurement is checked once, at the door;
+ * past it no phase can refuse the step. */
 #include "auvmpc/autopilot.h"
 
 #include <math.h>
@@ -5,14 +9,16 @@
 #include <string.h>
 
 #include "autopilot_internal.h"
-#include "../solver/cgmres_internal.h"
-#include "../navigation/estimator_internal.h"
+#include "../core/core_internal.h"
 #include "../guidance/guidance_internal.h"
+#include "../navigation/estimator_internal.h"
 #include "../navigation/navigation_internal.h"
 #include "../schedule/schedule_internal.h"
-#include "../core/core_internal.h"
+#include "../solver/cgmres_internal.h"
 
 #define AUTOPILOT_MAGIC 0x4155544fu
+
+/* ---- settings: what the autopilot derives from them ----------------------------------------- */
 
 /* The slowest speed that still turns on turning_radius_max, or 0 (when that is 0, or when the
  * vehicle cannot turn that tightly): the scheduler's floor on u_d in place of its own. */
@@ -26,6 +32,32 @@ static auvmpc_real steering_speed(const auvmpc_model *model, const auvmpc_autopi
         return speed;
     }
     return AUVMPC_R(0.0);
+}
+
+/* The guidance's and the scheduler's settings in use, from the caller's (auvmpc_autopilot_adapted);
+ * the lookahead for the latest plan's speed follows (a plan may already exist). */
+static void derive(auvmpc_autopilot *ap, const auvmpc_model *model)
+{
+    const auvmpc_autopilot_settings *s = &ap->settings;
+    auvmpc_autopilot_adapted *a = &ap->adapted;
+    a->guidance = s->guidance;
+    a->schedule = s->schedule;
+    /* The scheduler is called once per control period (schedule.h, step_period). */
+    a->schedule.step_period = s->solver.sampling_time;
+    a->steering_speed = steering_speed(model, s);
+    if (a->steering_speed > AUVMPC_R(0.0)) {
+        a->schedule.min_surge_speed = a->steering_speed;
+        /* R U at the floor, where R is turning_radius_max by the floor's definition (a value
+         * of the caller's own is kept) */
+        if (!(s->schedule.turn_radius_speed > AUVMPC_R(0.0))) {
+            a->schedule.turn_radius_speed = s->turning_radius_max * a->steering_speed;
+        }
+    }
+    /* the LOS the plans' path distance assumes is the guidance's */
+    if (s->schedule.path_lookahead > AUVMPC_R(0.0)) {
+        a->schedule.path_lookahead_far_ratio = s->guidance.lookahead_far_ratio;
+    }
+    auvmpc_autopilot_adapt_lookahead(ap);
 }
 
 auvmpc_status auvmpc_autopilot_init(auvmpc_autopilot *autopilot, const auvmpc_model *model,
@@ -74,33 +106,17 @@ auvmpc_status auvmpc_autopilot_init(auvmpc_autopilot *autopilot, const auvmpc_mo
     }
     /* the model: auvmpc_cgmres_init copied it into autopilot->solver.model */
     autopilot->settings = *settings;
-    /* The scheduler is called once per control period (schedule.h, step_period). */
-    autopilot->settings.schedule.step_period = settings->solver.sampling_time;
-    autopilot->steering_speed = steering_speed(model, settings);
-    if (autopilot->steering_speed > AUVMPC_R(0.0)) {
-        autopilot->settings.schedule.min_surge_speed = autopilot->steering_speed;
-        /* R U at the floor, where R is turning_radius_max by the floor's definition (a value
-         * of the caller's own is kept) */
-        if (!(settings->schedule.turn_radius_speed > AUVMPC_R(0.0))) {
-            autopilot->settings.schedule.turn_radius_speed =
-                settings->turning_radius_max * autopilot->steering_speed;
-        }
-    }
-    /* the LOS the plans' path distance assumes is the guidance's */
-    if (settings->schedule.path_lookahead > AUVMPC_R(0.0)) {
-        autopilot->settings.schedule.path_lookahead_far_ratio =
-            settings->guidance.lookahead_far_ratio;
-    }
     autopilot->manager = manager;
     autopilot->scheduler = scheduler;
     autopilot->estimator = estimator;
     /* validated with the settings above: cannot fail */
     (void)auvmpc_navigation_init(&autopilot->navigation, &settings->navigation);
-    memset(autopilot->estimate, 0, sizeof autopilot->estimate);
+    memset(&autopilot->adapted, 0, sizeof autopilot->adapted);
+    autopilot->adapted.extension_side = 1;
+    derive(autopilot, model);
+    memset(&autopilot->step, 0, sizeof autopilot->step);
     memset(&autopilot->solver_output, 0, sizeof autopilot->solver_output);
-    autopilot->lookahead_min = settings->guidance.lookahead;
-    autopilot->extension_angle = AUVMPC_R(0.0);
-    autopilot->extension_side = 1;
+    memset(autopilot->estimate, 0, sizeof autopilot->estimate);
     autopilot->last_time = AUVMPC_R(0.0);
     autopilot->steps = 0;
     autopilot->started = 0;
@@ -117,9 +133,85 @@ auvmpc_status auvmpc_autopilot_check(const auvmpc_autopilot *autopilot)
                                                : AUVMPC_STATUS_NOT_INITIALIZED;
 }
 
-static int measurement_finite(const auvmpc_autopilot_measurement *m)
+/* The first autopilot-level field that cannot change in flight and that @p next changes. */
+static int fixed_field_changed(const auvmpc_autopilot_settings *now,
+                               const auvmpc_autopilot_settings *next)
 {
-    return auvmpc_all_finite(m->state, AUVMPC_NX);
+    if (!(next->acceptance_radius <= now->acceptance_radius &&
+          next->acceptance_radius >= now->acceptance_radius)) {
+        return AUVMPC_FIELD_GUIDANCE_ACCEPTANCE_RADIUS;
+    }
+    if (next->navigation.enabled != now->navigation.enabled) {
+        return AUVMPC_FIELD_NAVIGATION_ENABLED;
+    }
+    return AUVMPC_FIELD_NONE;
+}
+
+auvmpc_status auvmpc_autopilot_update_settings(auvmpc_autopilot *autopilot,
+                                               const auvmpc_autopilot_settings *settings,
+                                               auvmpc_status_detail *detail)
+{
+    auvmpc_status status = auvmpc_autopilot_check(autopilot);
+    int fixed;
+    if (status != AUVMPC_STATUS_OK) {
+        return status;
+    }
+    status = auvmpc_autopilot_settings_validate(settings, detail);
+    if (status != AUVMPC_STATUS_OK) {
+        return status;
+    }
+    fixed = fixed_field_changed(&autopilot->settings, settings);
+    if (fixed != AUVMPC_FIELD_NONE) {
+        return auvmpc_refuse(detail, AUVMPC_STATUS_OUT_OF_DOMAIN, fixed,
+                             AUVMPC_RULE_FIXED_AFTER_INIT, -1, AUVMPC_R(0.0), AUVMPC_R(0.0));
+    }
+    /* the last check that can refuse (the solver's time grid); nothing changed before it */
+    status = auvmpc_cgmres_update_settings(&autopilot->solver, &settings->solver, detail);
+    if (status != AUVMPC_STATUS_OK) {
+        return status;
+    }
+    autopilot->settings = *settings;
+    autopilot->navigation.settings = settings->navigation;
+    autopilot->estimator.time_constant = settings->estimator.time_constant;
+    derive(autopilot, &autopilot->solver.model);
+    return auvmpc_accept(detail);
+}
+
+/* ---- the door: the measurement, checked once --------------------------------------------- */
+
+/* The arguments of start and step, and the measurement: INVALID_ARGUMENT, NOT_INITIALIZED,
+ * NON_FINITE (time or state), OUT_OF_DOMAIN (time going back; a state beyond the navigation
+ * filter's limits with the filter on, beyond the guidance's domain with it off). Past it the
+ * step cannot be refused: the filter's estimate stays inside its limits, which lie inside the
+ * guidance's domain. Out of line: one copy for start and step. */
+static AUVMPC_NOINLINE auvmpc_status door(const auvmpc_autopilot *ap, auvmpc_real t,
+                                          const auvmpc_autopilot_measurement *m)
+{
+    auvmpc_status status;
+    if (m == NULL) {
+        return AUVMPC_STATUS_INVALID_ARGUMENT;
+    }
+    status = auvmpc_autopilot_check(ap);
+    if (status != AUVMPC_STATUS_OK) {
+        return status;
+    }
+    if (m->has_water_velocity != 0 && m->has_water_velocity != 1) {
+        return AUVMPC_STATUS_INVALID_ARGUMENT;
+    }
+    if (!AUVMPC_ISFINITE(t)) {
+        return AUVMPC_STATUS_NON_FINITE;
+    }
+    if (ap->steps > 0 && t < ap->last_time) {
+        return AUVMPC_STATUS_OUT_OF_DOMAIN;
+    }
+    if (!auvmpc_all_finite(m->state, AUVMPC_NX)) {
+        return AUVMPC_STATUS_NON_FINITE;
+    }
+    if (ap->settings.navigation.enabled ? !auvmpc_navigation_state_ok(m->state)
+                                        : !auvmpc_guidance_state_in_domain(m->state)) {
+        return AUVMPC_STATUS_OUT_OF_DOMAIN;
+    }
+    return AUVMPC_STATUS_OK;
 }
 
 /* Latest nominal thrust (zero before the first plan) with the rudders centred. Out of line:
@@ -142,49 +234,25 @@ static void clear_output(auvmpc_autopilot_output *out)
     out->schedule_status = (int)AUVMPC_STATUS_OK;
 }
 
-/* The DVL sample, if any; a non-finite one is skipped (the estimator rejects it). */
-static void estimate_current(auvmpc_autopilot *ap, auvmpc_real t,
-                             const auvmpc_autopilot_measurement *m)
-{
-    const auvmpc_real dt = t - ap->last_time;
-    auvmpc_real ground[2];
-    if (ap->settings.navigation.enabled || !m->has_water_velocity || ap->steps == 0 ||
-        !(dt > AUVMPC_R(0.0))) {
-        return;
-    }
-    ground[0] = m->state[AUVMPC_U];
-    ground[1] = m->state[AUVMPC_V];
-    /* The core: the estimator is the autopilot's own, initialised at init. */
-    (void)auvmpc_estimator_update_core(&ap->estimator, dt, m->state[AUVMPC_PSI], ground,
-                                       m->water_velocity);
-}
+/* ---- phase 1: estimate --------------------------------------------------------------------- */
 
-/* 1 if the filter is off or the measurement is within its limits (checked before the step
- * changes anything: beyond them the step is refused with OUT_OF_DOMAIN). */
-static int navigation_accepts(const auvmpc_autopilot *ap, const auvmpc_autopilot_measurement *m)
-{
-    return !ap->settings.navigation.enabled || auvmpc_navigation_state_ok(m->state);
-}
-
-/* With the filter on, the state the step works with, into ap->estimate: the filter started at the first accepted step (or after a gap beyond
+/* The navigation filter, into ap->estimate: started at the first step (or after a gap beyond
  * AUVMPC_NAVIGATION_DT_MAX), else predicted over t - last_time with the previous command and
- * corrected with the measurement, and its current copied to the estimator's fields, which the
- * scheduler reads. Out of line: the filter's frames stay off the solver's chain. The cores'
- * preconditions: the filter is ours, initialised with the validated settings; the measurement
- * passed navigation_accepts; a water track out of range is left out. */
+ * corrected with the measurement. Out of line: the filter's frames stay off the solver's
+ * chain. The cores' preconditions: the filter is ours, initialised with the validated
+ * settings; the measurement passed the door; a water track out of range is left out. */
 static AUVMPC_NOINLINE void navigate(auvmpc_autopilot *ap, auvmpc_real t,
                                      const auvmpc_autopilot_measurement *m)
 {
     auvmpc_navigation *f = &ap->navigation;
     const auvmpc_real dt = t - ap->last_time;
     const auvmpc_real *water;
-    auvmpc_real c[2];
     water = m->has_water_velocity && auvmpc_navigation_velocity_ok(m->water_velocity)
                 ? m->water_velocity : NULL;
     if (ap->steps == 0 || !f->started || !(dt <= AUVMPC_NAVIGATION_DT_MAX)) {
         auvmpc_navigation_start_core(f, m->state, water);
     } else {
-        /* the command the previous step issued (the solver's output record keeps it) */
+        /* the command the previous step issued (the solver's report keeps it) */
         if (dt > AUVMPC_R(0.0) && auvmpc_navigation_predict_core(f, &ap->solver.model,
                                                                  ap->solver_output.inputs,
                                                                  dt) != AUVMPC_STATUS_OK) {
@@ -192,90 +260,71 @@ static AUVMPC_NOINLINE void navigate(auvmpc_autopilot *ap, auvmpc_real t,
         }
         auvmpc_navigation_correct_state_core(f, m->state, water);
     }
-    auvmpc_navigation_estimate_core(f, ap->estimate, c);
-    ap->estimator.north = c[0];
-    ap->estimator.east = c[1];
-    ap->estimator.samples = auvmpc_saturating_increment(ap->estimator.samples);
+    auvmpc_navigation_estimate_core(f, ap->estimate, ap->step.current);
+    ap->step.has_current = 1;
 }
 
-static void fill_guidance(const auvmpc_guidance_output *g, auvmpc_autopilot_output *out)
+/* Without the filter: the measurement is the state, and the DVL's water track (if any; a
+ * non-finite one is skipped by the estimator) feeds the current's low-pass. */
+static void measure(auvmpc_autopilot *ap, auvmpc_real t, const auvmpc_autopilot_measurement *m)
 {
-    out->psi_d = g->ref.psi_d;
-    out->chi_d = g->ref.chi_d;
-    out->cross_track = g->ref.leg.cross;
-    out->along_track = g->ref.leg.along;
-    out->active_waypoint = g->active;
-    out->switched = g->switched;
-    out->missed = g->missed;
-    out->complete = g->complete;
-}
-
-/* The NMPC update, with its start-up at the first step. Out of line (as guide()), so that
- * the solver's output record is on the stack only during the solver's own call chain. */
-static AUVMPC_NOINLINE auvmpc_status run_solver(auvmpc_autopilot *ap, auvmpc_real t,
-                                                const auvmpc_real x[],
-                                const auvmpc_cgmres_reference *ref, auvmpc_autopilot_output *out)
-{
-    auvmpc_cgmres_output *so = &ap->solver_output;
-    auvmpc_real *z = ap->solver_state;
-    auvmpc_status status;
-    auvmpc_autopilot_solver_state(ap, x, z);
-    auvmpc_autopilot_rudder_weights(ap, z);
-    if (!ap->started) {
-        (void)auvmpc_cgmres_start(&ap->solver, t, z, ref, so);
-        ap->started = 1;
+    const auvmpc_real dt = t - ap->last_time;
+    int i;
+    for (i = 0; i < AUVMPC_NX; ++i) {
+        ap->estimate[i] = m->state[i];
     }
-    /* The core: the solver is initialised (init) and started (above: auvmpc_cgmres_start
-     * refuses only what auvmpc_cgmres_ocp_check_call refuses, and that holds here), t and x
-     * are finite (checked by the step), the reference's values are finite (a plan is accepted
-     * only finite, the heading comes from the guidance's wrap), the output is ours. */
-    status = auvmpc_cgmres_update_core(&ap->solver, t, z, ref, so);
-    out->inputs[0] = so->inputs[0];
-    out->inputs[1] = so->inputs[1];
-    out->inputs[2] = so->inputs[2];
-    out->residual = so->residual_before;
-    out->residual_after = so->residual_after;
-    out->gmres_residual = so->gmres_residual;
-    out->saturated = so->saturated;
-    out->f_evaluations = so->f_evaluations;
-    out->solver_status = (int)status;
-    return status;
+    if (m->has_water_velocity && ap->steps > 0 && dt > AUVMPC_R(0.0)) {
+        auvmpc_real ground[2];
+        ground[0] = m->state[AUVMPC_U];
+        ground[1] = m->state[AUVMPC_V];
+        /* The core: the estimator is the autopilot's own, initialised at init. */
+        (void)auvmpc_estimator_update_core(&ap->estimator, dt, m->state[AUVMPC_PSI], ground,
+                                           m->water_velocity);
+    }
+    ap->step.current[0] = ap->estimator.north;
+    ap->step.current[1] = ap->estimator.east;
+    ap->step.has_current = ap->estimator.samples > 0u;
 }
 
-/* The waypoint manager and the current estimate of one step; fills the guidance part of the
- * output. Out of line: the manager's output record stays off the solver's call chain. On a
- * status other than OK and MISSION_COMPLETE nothing has changed. */
+/* The state the step works with (ap->estimate) and the current (ap->step). */
+static void estimate(auvmpc_autopilot *ap, auvmpc_real t, const auvmpc_autopilot_measurement *m)
+{
+    if (ap->settings.navigation.enabled) {
+        navigate(ap, t, m);
+    } else {
+        measure(ap, t, m);
+    }
+}
+
+/* ---- phase 2: guide ------------------------------------------------------------------------ */
+
+/* The waypoint manager: switches waypoints, gives the course and heading to the step context
+ * and the guidance telemetry to the output. Out of line: the manager's output record stays off
+ * the solver's call chain. OK or MISSION_COMPLETE (past the door nothing else). */
 static AUVMPC_NOINLINE auvmpc_status guide(auvmpc_autopilot *ap, auvmpc_real t,
-                                           const auvmpc_autopilot_measurement *measurement,
                                            auvmpc_autopilot_output *out)
 {
     auvmpc_guidance_output g;
-    auvmpc_status status;
-    const int filtered = ap->settings.navigation.enabled;
     int i;
-    /* The filter's estimate is inside its limits, which are inside the manager's domain: with
-     * the filter on, the manager below cannot refuse it. With it off the measurement is the
-     * state, copied only once the manager has accepted it (a refused step changes nothing). */
-    if (filtered) {
-        navigate(ap, t, measurement);
-    }
     /* The core: the manager and the settings were validated at init, t and the state are
-     * finite (auvmpc_autopilot_step checked them), g is ours. */
-    status = auvmpc_guidance_manager_step_core(&ap->manager, &ap->settings.guidance, t,
-                                               filtered ? ap->estimate : measurement->state,
-                                               &g);
+     * finite and in the domain (the door, or the filter's limits), g is ours. */
+    const auvmpc_status status =
+        auvmpc_guidance_manager_step_core(&ap->manager, &ap->adapted.guidance, t, ap->estimate, &g);
     if (status != AUVMPC_STATUS_OK && status != AUVMPC_STATUS_MISSION_COMPLETE) {
-        return status; /* nothing changed: the manager rejects before it writes */
+        return status; /* not reached past the door; the manager rejects before it writes */
     }
-    if (!filtered) {
-        for (i = 0; i < AUVMPC_NX; ++i) {
-            ap->estimate[i] = measurement->state[i];
-        }
-    }
-    estimate_current(ap, t, measurement);
     clear_output(out);
-    fill_guidance(&g, out);
-    auvmpc_autopilot_current_estimate(ap, out->current);
+    ap->step.chi_d = g.ref.chi_d;
+    ap->step.psi_d = g.ref.psi_d;
+    ap->step.cross_track = g.ref.leg.cross;
+    out->cross_track = g.ref.leg.cross;
+    out->along_track = g.ref.leg.along;
+    out->active_waypoint = g.active;
+    out->switched = g.switched;
+    out->missed = g.missed;
+    out->complete = g.complete;
+    out->current[0] = ap->step.current[0];
+    out->current[1] = ap->step.current[1];
     for (i = 0; i < AUVMPC_NX; ++i) {
         out->state_estimate[i] = ap->estimate[i];
     }
@@ -284,79 +333,128 @@ static AUVMPC_NOINLINE auvmpc_status guide(auvmpc_autopilot *ap, auvmpc_real t,
     return status;
 }
 
+/* ---- phase 3: plan ------------------------------------------------------------------------- */
+
 /* The scheduler's step by its core (schedule_internal.h): the model, the scheduler, the
- * manager and the estimator are the autopilot's own, initialised at init; t and the state are
- * finite and the position in range (checked by the caller and the guidance). The settings were
- * validated at init before step_period was set to the control period: the one rule that can
- * fail since, step_period <= period, is checked here with auvmpc_schedule_settings_validate's
- * status (OUT_OF_DOMAIN), as auvmpc_schedule_step would refuse. Out of line: one copy for
- * start and step, and its frame is off the solver's chain. */
+ * manager are the autopilot's own, initialised at init; t and the state are finite and the
+ * position in range. The derived settings were validated at init but for step_period, the
+ * control period: the one rule that can fail, step_period <= period, is checked here with
+ * auvmpc_schedule_settings_validate's status (OUT_OF_DOMAIN), as auvmpc_schedule_step would
+ * refuse. Out of line: one copy for start and step, and its frame is off the solver's chain. */
 static AUVMPC_NOINLINE auvmpc_status schedule(auvmpc_autopilot *ap, auvmpc_real t,
                                               const auvmpc_real x[], int *updated)
 {
-    const auvmpc_schedule_settings *s = &ap->settings.schedule;
+    const auvmpc_schedule_settings *s = &ap->adapted.schedule;
     if (!(s->step_period <= s->period)) {
         return AUVMPC_STATUS_OUT_OF_DOMAIN;
     }
     return auvmpc_schedule_step_core(&ap->scheduler, &ap->solver.model, s, &ap->manager, t, x,
-                                     &ap->estimator, updated);
+                                     ap->step.has_current ? ap->step.current : NULL, updated);
 }
 
-static auvmpc_status combined_status(const auvmpc_autopilot_output *out)
+/* u_d and F_Tn when due, and what follows from the plan: the LOS lookahead for its speed and
+ * the S-curve angle for its surplus time. */
+static void plan(auvmpc_autopilot *ap, auvmpc_real t)
 {
-    const auvmpc_status solver = (auvmpc_status)out->solver_status;
+    ap->step.schedule_updated = 0;
+    ap->step.schedule_status = (int)schedule(ap, t, ap->estimate, &ap->step.schedule_updated);
+    auvmpc_autopilot_adapt_lookahead(ap);
+    auvmpc_autopilot_plan_extension(ap);
+}
+
+/* ---- phase 4: shape the reference ---------------------------------------------------------- */
+
+/* What the NMPC tracks: the plan's u_d and F_Tn, and the heading for the course after the
+ * S-curve, with the current's crab (crab_from_current) or the guidance's sideslip. */
+static void shape_reference(auvmpc_autopilot *ap, const auvmpc_real x[AUVMPC_NX])
+{
+    auvmpc_autopilot_step_context *c = &ap->step;
+    auvmpc_autopilot_apply_extension(ap);
+    c->reference.surge_speed = ap->scheduler.plan.surge_speed;
+    c->reference.thrust = ap->scheduler.plan.thrust;
+    c->reference.heading = auvmpc_autopilot_crab_heading(ap, x, c->chi_d, c->psi_d);
+}
+
+/* ---- phase 5: solve ------------------------------------------------------------------------ */
+
+/* The NMPC update, with its start-up at the first step. Out of line (as guide()), so that
+ * its frame is on the stack only during the solver's own call chain. */
+static AUVMPC_NOINLINE auvmpc_status solve(auvmpc_autopilot *ap, auvmpc_real t)
+{
+    auvmpc_autopilot_step_context *c = &ap->step;
+    auvmpc_autopilot_solver_state(ap, ap->estimate, c->solver_state);
+    auvmpc_autopilot_rudder_weights(ap, c->solver_state);
+    if (!ap->started) {
+        (void)auvmpc_cgmres_start(&ap->solver, t, c->solver_state, &c->reference,
+                                  &ap->solver_output);
+        ap->started = 1;
+    }
+    /* The core: the solver is initialised (init) and started (above: auvmpc_cgmres_start
+     * refuses only what auvmpc_cgmres_ocp_check_call refuses, and that holds here), t and x
+     * are finite (the door), the reference's values are finite (a plan is accepted only
+     * finite, the heading comes from the guidance's wrap), the output is ours. */
+    return auvmpc_cgmres_update_core(&ap->solver, t, c->solver_state, &c->reference,
+                                     &ap->solver_output);
+}
+
+/* ---- phase 6: report ----------------------------------------------------------------------- */
+
+static auvmpc_status combined_status(auvmpc_status solver, int schedule_status)
+{
     if (solver == AUVMPC_STATUS_RECOVERED || solver == AUVMPC_STATUS_DIVERGED) {
         return solver;
     }
-    if (out->schedule_status == (int)AUVMPC_STATUS_SCHEDULE_INFEASIBLE) {
+    if (schedule_status == (int)AUVMPC_STATUS_SCHEDULE_INFEASIBLE) {
         return AUVMPC_STATUS_SCHEDULE_INFEASIBLE;
     }
     return solver;
 }
 
-/* Out of line: one copy for auvmpc_autopilot_start and _step. */
-static AUVMPC_NOINLINE auvmpc_status step_arguments(const auvmpc_autopilot *ap, auvmpc_real t,
-                                                    const auvmpc_autopilot_measurement *m)
+/* The command and the telemetry of the step, and the scheduler's observation of the command. */
+static auvmpc_status report(auvmpc_autopilot *ap, auvmpc_real t, auvmpc_status solver,
+                            auvmpc_autopilot_output *out)
 {
-    auvmpc_status status;
-    if (m == NULL) {
-        return AUVMPC_STATUS_INVALID_ARGUMENT;
-    }
-    status = auvmpc_autopilot_check(ap);
-    if (status != AUVMPC_STATUS_OK) {
-        return status;
-    }
-    if (m->has_water_velocity != 0 && m->has_water_velocity != 1) {
-        return AUVMPC_STATUS_INVALID_ARGUMENT;
-    }
-    if (!AUVMPC_ISFINITE(t)) {
-        return AUVMPC_STATUS_NON_FINITE;
-    }
-    if (ap->steps > 0 && t < ap->last_time) {
-        return AUVMPC_STATUS_OUT_OF_DOMAIN;
-    }
-    return AUVMPC_STATUS_OK;
+    const auvmpc_autopilot_step_context *c = &ap->step;
+    const auvmpc_cgmres_output *so = &ap->solver_output;
+    out->inputs[0] = so->inputs[0];
+    out->inputs[1] = so->inputs[1];
+    out->inputs[2] = so->inputs[2];
+    out->psi_d = c->reference.heading;
+    out->chi_d = c->chi_d;
+    out->surge_speed_d = c->reference.surge_speed;
+    out->thrust_nominal = c->reference.thrust;
+    out->extension_angle = ap->adapted.extension_angle;
+    out->schedule_updated = c->schedule_updated;
+    out->schedule_feasible = ap->scheduler.plan.feasible;
+    out->schedule_status = c->schedule_status;
+    out->residual = so->residual_before;
+    out->residual_after = so->residual_after;
+    out->gmres_residual = so->gmres_residual;
+    out->saturated = so->saturated;
+    out->f_evaluations = so->f_evaluations;
+    out->solver_status = (int)solver;
+    auvmpc_autopilot_observe_surge(ap, t);
+    return combined_status(solver, c->schedule_status);
 }
+
+/* ---- start and step ------------------------------------------------------------------------ */
 
 auvmpc_status auvmpc_autopilot_start(auvmpc_autopilot *autopilot, auvmpc_real t,
                                      const auvmpc_autopilot_measurement *measurement)
 {
     auvmpc_autopilot *ap = autopilot;
     auvmpc_guidance_ref g;
-    auvmpc_cgmres_reference ref;
-    auvmpc_status status = step_arguments(ap, t, measurement);
+    auvmpc_status status = door(ap, t, measurement);
     int updated = 0;
-    if (status != AUVMPC_STATUS_OK) {
-        return status;
+    if (status != AUVMPC_STATUS_OK || ap->started || ap->manager.complete) {
+        return status; /* refused, or nothing left to do ahead of the loop */
     }
-    if (ap->started || ap->manager.complete) {
-        return AUVMPC_STATUS_OK; /* nothing left to do ahead of the loop */
-    }
-    if (!measurement_finite(measurement)) {
-        return AUVMPC_STATUS_NON_FINITE;
-    }
-    /* The core: settings and mission validated at init, the state finite (checked above). */
-    status = auvmpc_guidance_compute_core(&ap->settings.guidance,
+    /* No estimate yet: the measurement is the state, and no current is known. */
+    ap->step.current[0] = AUVMPC_R(0.0);
+    ap->step.current[1] = AUVMPC_R(0.0);
+    ap->step.has_current = 0;
+    /* The core: settings and mission validated at init, the state checked by the door. */
+    status = auvmpc_guidance_compute_core(&ap->adapted.guidance,
                                           &ap->manager.waypoints[ap->manager.active - 1],
                                           &ap->manager.waypoints[ap->manager.active],
                                           measurement->state, &g);
@@ -368,12 +466,13 @@ auvmpc_status auvmpc_autopilot_start(auvmpc_autopilot *autopilot, auvmpc_real t,
         return status;
     }
     auvmpc_autopilot_adapt_lookahead(ap);
-    ref.surge_speed = ap->scheduler.plan.surge_speed;
-    ref.thrust = ap->scheduler.plan.thrust;
-    ref.heading = auvmpc_autopilot_crab_heading(ap, measurement->state, g.chi_d, g.psi_d);
-    auvmpc_autopilot_solver_state(ap, measurement->state, ap->solver_state);
-    auvmpc_autopilot_rudder_weights(ap, ap->solver_state);
-    (void)auvmpc_cgmres_start(&ap->solver, t, ap->solver_state, &ref, NULL);
+    ap->step.reference.surge_speed = ap->scheduler.plan.surge_speed;
+    ap->step.reference.thrust = ap->scheduler.plan.thrust;
+    ap->step.reference.heading =
+        auvmpc_autopilot_crab_heading(ap, measurement->state, g.chi_d, g.psi_d);
+    auvmpc_autopilot_solver_state(ap, measurement->state, ap->step.solver_state);
+    auvmpc_autopilot_rudder_weights(ap, ap->step.solver_state);
+    (void)auvmpc_cgmres_start(&ap->solver, t, ap->step.solver_state, &ap->step.reference, NULL);
     ap->started = 1;
     return status;
 }
@@ -382,56 +481,39 @@ auvmpc_status auvmpc_autopilot_step(auvmpc_autopilot *autopilot, auvmpc_real t,
                                     const auvmpc_autopilot_measurement *measurement,
                                     auvmpc_autopilot_output *output)
 {
-    /* The output is written in place once the call can no longer be rejected: a copy staged
+    /* The output is written in place once the call can no longer be refused: a copy staged
      * on the stack would cost a microcontroller 100 bytes of its budget. */
     auvmpc_autopilot *ap = autopilot;
-    auvmpc_autopilot_output *out = output;
-    auvmpc_cgmres_reference ref;
-    auvmpc_status status = step_arguments(ap, t, measurement);
-    int updated = 0;
+    auvmpc_status status = door(ap, t, measurement);
     if (status == AUVMPC_STATUS_OK && output == NULL) {
         status = AUVMPC_STATUS_INVALID_ARGUMENT;
     }
-    if (status == AUVMPC_STATUS_OK && !measurement_finite(measurement)) {
-        status = AUVMPC_STATUS_NON_FINITE;
-    }
-    if (status == AUVMPC_STATUS_OK && !navigation_accepts(ap, measurement)) {
-        status = AUVMPC_STATUS_OUT_OF_DOMAIN;
-    }
-    /* A non-finite time is refused like a non-finite measurement: with the safe command. */
     if (status == AUVMPC_STATUS_NON_FINITE && output != NULL) {
-        clear_output(out);
-        safe_command(ap, 1, out->inputs);
-        out->active_waypoint = ap->manager.active;
-        out->complete = ap->manager.complete;
-        out->thrust_nominal = out->inputs[AUVMPC_FT];
+        /* the safe command, and no state changes */
+        clear_output(output);
+        safe_command(ap, 1, output->inputs);
+        output->active_waypoint = ap->manager.active;
+        output->complete = ap->manager.complete;
+        output->thrust_nominal = output->inputs[AUVMPC_FT];
         return AUVMPC_STATUS_NON_FINITE;
     }
     if (status != AUVMPC_STATUS_OK) {
         return status;
     }
-    status = guide(ap, t, measurement, out);
+    estimate(ap, t, measurement);
+    status = guide(ap, t, output);
     if (status != AUVMPC_STATUS_OK && status != AUVMPC_STATUS_MISSION_COMPLETE) {
         return status;
     }
     if (status == AUVMPC_STATUS_MISSION_COMPLETE) {
-        safe_command(ap, 0, out->inputs);
-        out->surge_speed_d = ap->scheduler.plan.surge_speed;
+        safe_command(ap, 0, output->inputs);
+        output->psi_d = ap->step.psi_d;
+        output->chi_d = ap->step.chi_d;
+        output->surge_speed_d = ap->scheduler.plan.surge_speed;
         return AUVMPC_STATUS_MISSION_COMPLETE;
     }
-    out->schedule_status = (int)schedule(ap, t, ap->estimate, &updated);
-    auvmpc_autopilot_adapt_lookahead(ap);
-    auvmpc_autopilot_plan_extension(ap);
-    auvmpc_autopilot_apply_extension(ap, out);
-    out->psi_d = auvmpc_autopilot_crab_heading(ap, ap->estimate, out->chi_d, out->psi_d);
-    out->schedule_updated = updated;
-    out->schedule_feasible = ap->scheduler.plan.feasible;
-    ref.surge_speed = ap->scheduler.plan.surge_speed;
-    ref.thrust = ap->scheduler.plan.thrust;
-    ref.heading = out->psi_d; /* the guidance's (fill_guidance), S-curve and crab applied */
-    out->surge_speed_d = ref.surge_speed;
-    out->thrust_nominal = ref.thrust;
-    (void)run_solver(ap, t, ap->estimate, &ref, out);
-    auvmpc_autopilot_observe_surge(ap, t, out);
-    return combined_status(out);
+    plan(ap, t);
+    shape_reference(ap, ap->estimate);
+    status = solve(ap, t);
+    return report(ap, t, status, output);
 }

@@ -8,26 +8,12 @@
 
 #include "autopilot_internal.h"
 #include "../solver/cgmres_internal.h"
-#include "../navigation/navigation_internal.h"
 #include "../schedule/schedule_internal.h"
-
-/* The current estimate of the step: the navigation filter's when it is on, else the DVL
- * low-pass estimator's. */
-void auvmpc_autopilot_current_estimate(const auvmpc_autopilot *ap, auvmpc_real c[2])
-{
-    if (ap->settings.navigation.enabled && ap->navigation.started) {
-        c[0] = ap->navigation.s[AUVMPC_NAV_CN];
-        c[1] = ap->navigation.s[AUVMPC_NAV_CE];
-    } else {
-        c[0] = ap->estimator.north;
-        c[1] = ap->estimator.east;
-    }
-}
 
 /* The state the NMPC predicts from: the measured one, with the body velocities through the
  * water when the settings ask for them: nu_r = nu - R(psi)^T c (Fossen 2011, Sec. 10.3), the
  * current rotated into the body frame. */
-void auvmpc_autopilot_solver_state(auvmpc_autopilot *ap, const auvmpc_real x[AUVMPC_NX],
+void auvmpc_autopilot_solver_state(const auvmpc_autopilot *ap, const auvmpc_real x[AUVMPC_NX],
                                    auvmpc_real z[AUVMPC_NX])
 {
     int i;
@@ -35,9 +21,8 @@ void auvmpc_autopilot_solver_state(auvmpc_autopilot *ap, const auvmpc_real x[AUV
         z[i] = x[i];
     }
     if (ap->settings.water_relative) {
-        auvmpc_real c[2];
+        const auvmpc_real *c = ap->step.current;
         const auvmpc_real cp = AUVMPC_COS(x[AUVMPC_PSI]), sp = AUVMPC_SIN(x[AUVMPC_PSI]);
-        auvmpc_autopilot_current_estimate(ap, c);
         z[AUVMPC_U] -= c[0] * cp + c[1] * sp;
         z[AUVMPC_V] -= -c[0] * sp + c[1] * cp;
     }
@@ -75,7 +60,7 @@ void auvmpc_autopilot_rudder_weights(auvmpc_autopilot *ap, const auvmpc_real z[A
 void auvmpc_autopilot_adapt_lookahead(auvmpc_autopilot *ap)
 {
     const auvmpc_autopilot_settings *s = &ap->settings;
-    const auvmpc_real floor = ap->steering_speed; /* its turning radius: turning_radius_max */
+    const auvmpc_real floor = ap->adapted.steering_speed; /* its radius: turning_radius_max */
     auvmpc_real speed, lookahead;
     if (!(s->lookahead_turning_radii > AUVMPC_R(0.0)) || !(floor > AUVMPC_R(0.0)) ||
         !ap->scheduler.has_plan) {
@@ -83,12 +68,12 @@ void auvmpc_autopilot_adapt_lookahead(auvmpc_autopilot *ap)
     }
     speed = ap->scheduler.plan.surge_speed > floor ? ap->scheduler.plan.surge_speed : floor;
     lookahead = s->lookahead_turning_radii * s->turning_radius_max * floor / speed;
-    if (lookahead < ap->lookahead_min) {
-        lookahead = ap->lookahead_min;
+    if (lookahead < s->guidance.lookahead) {
+        lookahead = s->guidance.lookahead;
     }
-    ap->settings.guidance.lookahead = lookahead;
+    ap->adapted.guidance.lookahead = lookahead;
     if (s->schedule.path_lookahead > AUVMPC_R(0.0)) {
-        ap->settings.schedule.path_lookahead = lookahead;
+        ap->adapted.schedule.path_lookahead = lookahead;
     }
 }
 
@@ -98,11 +83,11 @@ auvmpc_real auvmpc_autopilot_crab_heading(const auvmpc_autopilot *ap,
                                           const auvmpc_real x[AUVMPC_NX], auvmpc_real chi_d,
                                           auvmpc_real psi_d)
 {
-    auvmpc_real c[2], speed, across;
+    const auvmpc_real *c = ap->step.current;
+    auvmpc_real speed, across;
     if (!ap->settings.crab_from_current) {
         return psi_d;
     }
-    auvmpc_autopilot_current_estimate(ap, c);
     speed = ap->scheduler.has_plan
                 ? ap->scheduler.plan.surge_speed
                 : AUVMPC_SQRT(x[AUVMPC_U] * x[AUVMPC_U] + x[AUVMPC_V] * x[AUVMPC_V]);
@@ -133,46 +118,46 @@ void auvmpc_autopilot_plan_extension(auvmpc_autopilot *ap)
     if (!(limit > AUVMPC_R(0.0)) || !ap->scheduler.has_plan ||
         plan->reason != AUVMPC_SCHEDULE_TOO_EARLY || !(plan->covered > AUVMPC_R(0.0)) ||
         plan->distance < AUVMPC_R(4.0) * extension_half_width(ap)) {
-        ap->extension_angle = AUVMPC_R(0.0);
+        ap->adapted.extension_angle = AUVMPC_R(0.0);
         return;
     }
     ratio = auvmpc_clamp(plan->distance / plan->covered, AUVMPC_COS(limit), AUVMPC_R(1.0));
-    ap->extension_angle = AUVMPC_ATAN2(AUVMPC_SQRT(AUVMPC_R(1.0) - ratio * ratio), ratio);
+    ap->adapted.extension_angle = AUVMPC_ATAN2(AUVMPC_SQRT(AUVMPC_R(1.0) - ratio * ratio), ratio);
 }
 
-/* The S-curve on this step's reference: the side flips once the cross-track error reaches
- * the half-width on it (positive e: starboard of the path, where a course
- * chi_d + theta leads); the course and the heading turn by the angle together. */
-void auvmpc_autopilot_apply_extension(auvmpc_autopilot *ap, auvmpc_autopilot_output *out)
+/* The S-curve on this step's course and heading: the side flips once the cross-track error
+ * reaches the half-width on it (positive e: starboard of the path, where a course chi_d + theta
+ * leads); the course and the heading turn by the angle together. */
+void auvmpc_autopilot_apply_extension(auvmpc_autopilot *ap)
 {
+    auvmpc_autopilot_step_context *c = &ap->step;
+    auvmpc_autopilot_adapted *a = &ap->adapted;
     const auvmpc_real half_width = extension_half_width(ap);
-    const auvmpc_real theta = ap->extension_angle;
+    const auvmpc_real theta = a->extension_angle;
     if (!(theta > AUVMPC_R(0.0))) {
         return;
     }
-    if (ap->extension_side > 0 && out->cross_track >= half_width) {
-        ap->extension_side = -1;
-    } else if (ap->extension_side < 0 && out->cross_track <= -half_width) {
-        ap->extension_side = 1;
+    if (a->extension_side > 0 && c->cross_track >= half_width) {
+        a->extension_side = -1;
+    } else if (a->extension_side < 0 && c->cross_track <= -half_width) {
+        a->extension_side = 1;
     }
     {
-        const auvmpc_real turn = ap->extension_side > 0 ? theta : -theta;
-        out->chi_d = auvmpc_wrap_pi(out->chi_d + turn);
-        out->psi_d = auvmpc_wrap_pi(out->psi_d + turn);
-        out->extension_angle = theta;
+        const auvmpc_real turn = a->extension_side > 0 ? theta : -theta;
+        c->chi_d = auvmpc_wrap_pi(c->chi_d + turn);
+        c->psi_d = auvmpc_wrap_pi(c->psi_d + turn);
     }
 }
 
 /* The scheduler's feedback on the surge model: this step's command and the speed it was
  * issued at (through the water when the NMPC sees it so, over ground otherwise). */
-void auvmpc_autopilot_observe_surge(auvmpc_autopilot *ap, auvmpc_real t,
-                                    const auvmpc_autopilot_output *out)
+void auvmpc_autopilot_observe_surge(auvmpc_autopilot *ap, auvmpc_real t)
 {
-    const auvmpc_real *z = ap->solver_state;
+    const auvmpc_real *z = ap->step.solver_state;
     const auvmpc_real u = auvmpc_clamp(z[AUVMPC_U], -AUVMPC_SCHEDULE_SPEED_MAX,
                                        AUVMPC_SCHEDULE_SPEED_MAX);
     /* The core: scheduler, model and settings the autopilot's own, validated at init; the
      * state finite (checked by the step), the command inside the bounds (the solver's). */
-    auvmpc_schedule_observe_core(&ap->scheduler, &ap->solver.model, &ap->settings.schedule, t, u,
-                                 z[AUVMPC_R], out->inputs[AUVMPC_FT]);
+    auvmpc_schedule_observe_core(&ap->scheduler, &ap->solver.model, &ap->adapted.schedule, t, u,
+                                 z[AUVMPC_R], ap->solver_output.inputs[AUVMPC_FT]);
 }

@@ -1,6 +1,6 @@
 /* Private to the autopilot's sources (not installed, not part of the API):
  *   autopilot_settings.c  start-up: the presets and the settings' validation
- *   autopilot.c           init, start, step: measurement, navigation, guidance, scheduler, NMPC
+ *   autopilot.c           init, update_settings, start, and the step as its phases
  *   autopilot_adapt.c     real time: what the default preset adds to the paper's step
  * The functions below are called by the step on its own, initialised autopilot, with a finite
  * state (the step's checks): they check nothing. */
@@ -11,35 +11,30 @@
 
 #include "../core/core_internal.h"
 
-/* The current estimate of the step: the navigation filter's when it is on, else the DVL
- * low-pass estimator's (NED north, east, m/s). */
-void auvmpc_autopilot_current_estimate(const auvmpc_autopilot *ap, auvmpc_real c[2]);
-
 /* The state the NMPC predicts from (water_relative): @p x with the body velocities through the
- * water, into @p z. */
-void auvmpc_autopilot_solver_state(auvmpc_autopilot *ap, const auvmpc_real x[AUVMPC_NX],
+ * water (the step's current), into @p z. */
+void auvmpc_autopilot_solver_state(const auvmpc_autopilot *ap, const auvmpc_real x[AUVMPC_NX],
                                    auvmpc_real z[AUVMPC_NX]);
 
 /* The NMPC's rudder weights for the water-relative surge speed of @p z (rudder_weight_speed). */
 void auvmpc_autopilot_rudder_weights(auvmpc_autopilot *ap, const auvmpc_real z[AUVMPC_NX]);
 
 /* The LOS lookahead, and the scheduler's path lookahead, for the latest plan's speed
- * (lookahead_turning_radii). */
+ * (lookahead_turning_radii), into ap->adapted. */
 void auvmpc_autopilot_adapt_lookahead(auvmpc_autopilot *ap);
 
-/* The S-curve angle for the latest plan, and the S-curve on this step's reference
+/* The S-curve angle for the latest plan, and the S-curve on this step's course and heading
  * (extension_angle_max). */
 void auvmpc_autopilot_plan_extension(auvmpc_autopilot *ap);
-void auvmpc_autopilot_apply_extension(auvmpc_autopilot *ap, auvmpc_autopilot_output *out);
+void auvmpc_autopilot_apply_extension(auvmpc_autopilot *ap);
 
-/* The heading for the course @p chi_d: with crab_from_current, chi_d less the current's crab
- * angle at the planned speed; otherwise @p psi_d, the guidance's. */
+/* The heading for the course @p chi_d: with crab_from_current, chi_d less the crab angle of the
+ * step's current at the planned speed; otherwise @p psi_d, the guidance's. */
 auvmpc_real auvmpc_autopilot_crab_heading(const auvmpc_autopilot *ap,
                                           const auvmpc_real x[AUVMPC_NX], auvmpc_real chi_d,
                                           auvmpc_real psi_d);
 
 /* This step's command and speed into the scheduler's surge feedback (schedule.feedback_period). */
-void auvmpc_autopilot_observe_surge(auvmpc_autopilot *ap, auvmpc_real t,
-                                    const auvmpc_autopilot_output *out);
+void auvmpc_autopilot_observe_surge(auvmpc_autopilot *ap, auvmpc_real t);
 
 #endif /* AUVMPC_AUTOPILOT_INTERNAL_H */

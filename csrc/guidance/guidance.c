@@ -179,9 +179,9 @@ static int speeds_in_range(const auvmpc_real x[])
            AUVMPC_FABS(x[AUVMPC_V]) <= AUVMPC_R(1.0e6);
 }
 
-/* The domain checks of the cores: speeds and position in range. Out of line: one copy for
- * the two cores. */
-static AUVMPC_NOINLINE int state_in_domain(const auvmpc_real x[])
+/* Preconditions: guidance_internal.h. Out of line: one copy for the two cores and the
+ * autopilot's measurement check. */
+AUVMPC_NOINLINE int auvmpc_guidance_state_in_domain(const auvmpc_real x[AUVMPC_NX])
 {
     return speeds_in_range(x) && positions_in_range(x[AUVMPC_X], x[AUVMPC_Y]);
 }
@@ -229,7 +229,7 @@ auvmpc_status auvmpc_guidance_compute_core(const auvmpc_guidance_settings *setti
 {
     auvmpc_guidance_leg leg;
     auvmpc_guidance_ref result;
-    if (!state_in_domain(x)) {
+    if (!auvmpc_guidance_state_in_domain(x)) {
         return AUVMPC_STATUS_OUT_OF_DOMAIN;
     }
     auvmpc_guidance_leg_core(from, to, x[AUVMPC_X], x[AUVMPC_Y], &leg);
@@ -463,7 +463,7 @@ auvmpc_status auvmpc_guidance_manager_step_core(auvmpc_guidance_manager *manager
     auvmpc_guidance_output result;
     auvmpc_guidance_manager *m = manager;
     int kind = 0;
-    if (!state_in_domain(x)) {
+    if (!auvmpc_guidance_state_in_domain(x)) {
         return AUVMPC_STATUS_OUT_OF_DOMAIN;
     }
     /* Everything is validated: from here on the call cannot fail, so it may change state. */

@@ -11,6 +11,10 @@
 
 #include "../core/core_internal.h"
 
+/* 1 if the speeds and the position of the finite state @p x are within the domain of the
+ * guidance (the cores' own check, for a caller that checks its measurement once). */
+int auvmpc_guidance_state_in_domain(const auvmpc_real x[AUVMPC_NX]);
+
 /* auvmpc_guidance_compute past its argument checks. The caller guarantees: @p settings valid
  * (auvmpc_guidance_settings_validate), @p from and @p to a leg of a validated mission (finite,
  * in range, apart), @p x finite, @p ref non-NULL. Returns OUT_OF_DOMAIN (nothing written) for

@@ -56,25 +56,24 @@ auvmpc_status auvmpc_schedule_job_step_core(auvmpc_schedule_job *job, const auvm
                                             int max_simulations, int *done);
 
 /* auvmpc_schedule_request_build past its argument checks: @p settings valid, @p manager
- * initialised, @p t and @p x finite, @p x's position in range, @p estimator NULL or
- * initialised, @p request non-NULL. @p with_turn 0 leaves the turn allowance out: the step
+ * initialised, @p t and @p x finite, @p x's position in range, @p current NULL or finite,
+ * @p request non-NULL. @p with_turn 0 leaves the turn allowance out: the step
  * builds a request on every call to check it, but plans (and so needs the allowance) only when
  * one is due. MISSION_COMPLETE after the last waypoint, OUT_OF_DOMAIN for a time left that is
  * not finite; nothing written then. */
 auvmpc_status auvmpc_schedule_request_core(const auvmpc_schedule_settings *settings,
                                            const auvmpc_guidance_manager *manager, auvmpc_real t,
-                                           const auvmpc_real x[], const auvmpc_estimator *estimator,
+                                           const auvmpc_real x[], const auvmpc_real *current,
                                            int with_turn, auvmpc_schedule_request *request);
 
 /* auvmpc_schedule_step past its argument checks. The caller guarantees: @p updated non-NULL,
  * @p model initialised, @p scheduler initialised (auvmpc_schedule_init), @p settings valid,
  * @p manager initialised (auvmpc_guidance_manager_init), @p t and @p x finite, @p x's
- * position in range (the guidance step refuses it otherwise), @p estimator NULL or
- * initialised. */
+ * position in range (the guidance step refuses it otherwise), @p current NULL or finite. */
 auvmpc_status auvmpc_schedule_step_core(auvmpc_schedule *scheduler, const auvmpc_model *model,
                                         const auvmpc_schedule_settings *settings,
                                         const auvmpc_guidance_manager *manager, auvmpc_real t,
                                         const auvmpc_real x[AUVMPC_NX],
-                                        const auvmpc_estimator *estimator, int *updated);
+                                        const auvmpc_real *current, int *updated);
 
 #endif /* AUVMPC_SCHEDULE_INTERNAL_H */

@@ -149,29 +149,28 @@ static auvmpc_real turn_allowance(const auvmpc_schedule_settings *settings,
 #define DISPLACEMENT_DISTANCE_MIN AUVMPC_R(1.0)
 
 /* 1 when the plans count the current (use_current, and an estimate to count). */
-static int uses_current(const auvmpc_schedule_settings *settings,
-                        const auvmpc_estimator *estimator)
+static int uses_current(const auvmpc_schedule_settings *settings, const auvmpc_real *current)
 {
-    return settings->use_current && estimator != NULL && estimator->samples > 0u;
+    return settings->use_current && current != NULL;
 }
 
 /* The along- and cross-track current (the leg's components) and the present water-relative
  * surge speed. */
 static void current_terms(const auvmpc_schedule_settings *settings,
-                          const auvmpc_estimator *estimator, const auvmpc_guidance_leg *leg,
+                          const auvmpc_real *current, const auvmpc_guidance_leg *leg,
                           const auvmpc_real x[], auvmpc_schedule_request *req)
 {
     req->current_along = AUVMPC_R(0.0);
     req->current_cross = AUVMPC_R(0.0);
     req->surge_speed = x[AUVMPC_U];
-    if (uses_current(settings, estimator)) {
+    if (uses_current(settings, current)) {
         const auvmpc_real psi = x[AUVMPC_PSI];
-        req->current_along = estimator->north * AUVMPC_COS(leg->course) +
-                             estimator->east * AUVMPC_SIN(leg->course);
-        req->current_cross = -estimator->north * AUVMPC_SIN(leg->course) +
-                             estimator->east * AUVMPC_COS(leg->course);
-        req->surge_speed = x[AUVMPC_U] - (estimator->north * AUVMPC_COS(psi) +
-                                          estimator->east * AUVMPC_SIN(psi));
+        req->current_along = current[0] * AUVMPC_COS(leg->course) +
+                             current[1] * AUVMPC_SIN(leg->course);
+        req->current_cross = -current[0] * AUVMPC_SIN(leg->course) +
+                             current[1] * AUVMPC_COS(leg->course);
+        req->surge_speed = x[AUVMPC_U] - (current[0] * AUVMPC_COS(psi) +
+                                          current[1] * AUVMPC_SIN(psi));
     }
 }
 
@@ -187,7 +186,7 @@ static void current_terms(const auvmpc_schedule_settings *settings,
 static auvmpc_real current_along_path(const auvmpc_schedule_settings *settings,
                                       const auvmpc_guidance_manager *manager,
                                       const auvmpc_guidance_leg *leg, const auvmpc_real x[],
-                                      const auvmpc_estimator *estimator,
+                                      const auvmpc_real *current,
                                       const auvmpc_schedule_request *req)
 {
     const auvmpc_real radius = manager->acceptance_radius;
@@ -207,16 +206,16 @@ static auvmpc_real current_along_path(const auvmpc_schedule_settings *settings,
         if (!(left > AUVMPC_R(0.0))) {
             return req->current_along;
         }
-        along_displacement = (estimator->north * (wp->x - x[AUVMPC_X]) +
-                              estimator->east * (wp->y - x[AUVMPC_Y])) *
+        along_displacement = (current[0] * (wp->x - x[AUVMPC_X]) +
+                              current[1] * (wp->y - x[AUVMPC_Y])) *
                              (left / leg->distance);
     }
     {
         /* the mean component of a constant current along a path cannot exceed its speed; the
          * LOS approach length, shorter than |e|, could make it seem to where the approach will
          * not close e before the circle */
-        const auvmpc_real speed = AUVMPC_SQRT(estimator->north * estimator->north +
-                                              estimator->east * estimator->east);
+        const auvmpc_real speed = AUVMPC_SQRT(current[0] * current[0] +
+                                              current[1] * current[1]);
         return auvmpc_clamp(along_displacement / req->distance, -speed, speed);
     }
 }
@@ -224,7 +223,7 @@ static auvmpc_real current_along_path(const auvmpc_schedule_settings *settings,
 static auvmpc_status check_build_args(const auvmpc_schedule_settings *settings,
                                       const auvmpc_guidance_manager *manager, auvmpc_real t,
                                       const auvmpc_real x[],
-                                      const auvmpc_estimator *estimator,
+                                      const auvmpc_real *current,
                                       const auvmpc_schedule_request *request)
 {
     auvmpc_status status = auvmpc_schedule_settings_validate(settings, NULL);
@@ -234,10 +233,7 @@ static auvmpc_status check_build_args(const auvmpc_schedule_settings *settings,
     if (manager == NULL || x == NULL || request == NULL) {
         return AUVMPC_STATUS_INVALID_ARGUMENT;
     }
-    if (estimator != NULL && auvmpc_estimator_check(estimator) != AUVMPC_STATUS_OK) {
-        return AUVMPC_STATUS_NOT_INITIALIZED;
-    }
-    if (!AUVMPC_ISFINITE(t)) {
+    if (!AUVMPC_ISFINITE(t) || (current != NULL && !auvmpc_all_finite(current, 2))) {
         return AUVMPC_STATUS_NON_FINITE;
     }
     return auvmpc_all_finite(x, AUVMPC_NX) ? AUVMPC_STATUS_OK : AUVMPC_STATUS_NON_FINITE;
@@ -246,7 +242,7 @@ static auvmpc_status check_build_args(const auvmpc_schedule_settings *settings,
 /* Preconditions: schedule_internal.h. */
 auvmpc_status auvmpc_schedule_request_core(const auvmpc_schedule_settings *settings,
                                            const auvmpc_guidance_manager *manager, auvmpc_real t,
-                                           const auvmpc_real x[], const auvmpc_estimator *estimator,
+                                           const auvmpc_real x[], const auvmpc_real *current,
                                            int with_turn, auvmpc_schedule_request *request)
 {
     auvmpc_schedule_request req;
@@ -269,12 +265,12 @@ auvmpc_status auvmpc_schedule_request_core(const auvmpc_schedule_settings *setti
     } else {
         req.distance = leg.distance - manager->acceptance_radius;
     }
-    current_terms(settings, estimator, &leg, x, &req);
+    current_terms(settings, current, &leg, x, &req);
     if (with_turn) {
         req.distance += turn_allowance(settings, manager, &leg, x, req.surge_speed);
     }
-    if (uses_current(settings, estimator)) {
-        req.current_along = current_along_path(settings, manager, &leg, x, estimator, &req);
+    if (uses_current(settings, current)) {
+        req.current_along = current_along_path(settings, manager, &leg, x, current, &req);
     }
     *request = req;
     return AUVMPC_STATUS_OK;
@@ -283,11 +279,11 @@ auvmpc_status auvmpc_schedule_request_core(const auvmpc_schedule_settings *setti
 auvmpc_status auvmpc_schedule_request_build(const auvmpc_schedule_settings *settings,
                                             const auvmpc_guidance_manager *manager,
                                             auvmpc_real t, const auvmpc_real x[AUVMPC_NX],
-                                            const auvmpc_estimator *estimator,
+                                            const auvmpc_real *current,
                                             auvmpc_schedule_request *request)
 {
     auvmpc_guidance_leg leg;
-    auvmpc_status status = check_build_args(settings, manager, t, x, estimator, request);
+    auvmpc_status status = check_build_args(settings, manager, t, x, current, request);
     if (status != AUVMPC_STATUS_OK) {
         return status;
     }
@@ -296,5 +292,5 @@ auvmpc_status auvmpc_schedule_request_build(const auvmpc_schedule_settings *sett
     if (status != AUVMPC_STATUS_OK) {
         return status;
     }
-    return auvmpc_schedule_request_core(settings, manager, t, x, estimator, 1, request);
+    return auvmpc_schedule_request_core(settings, manager, t, x, current, 1, request);
 }

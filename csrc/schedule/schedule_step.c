@@ -208,7 +208,7 @@ auvmpc_status auvmpc_schedule_step(auvmpc_schedule *scheduler, const auvmpc_mode
                                     const auvmpc_schedule_settings *settings,
                                     const auvmpc_guidance_manager *manager, auvmpc_real t,
                                     const auvmpc_real x[AUVMPC_NX],
-                                    const auvmpc_estimator *estimator, int *updated)
+                                    const auvmpc_real *current, int *updated)
 {
     auvmpc_schedule_request request;
     int due = 0;
@@ -225,7 +225,7 @@ auvmpc_status auvmpc_schedule_step(auvmpc_schedule *scheduler, const auvmpc_mode
         return status;
     }
     /* Build even when not due, so that bad arguments are reported on every call. */
-    status = auvmpc_schedule_request_build(settings, manager, t, x, estimator, &request);
+    status = auvmpc_schedule_request_build(settings, manager, t, x, current, &request);
     if (status != AUVMPC_STATUS_OK) {
         return status; /* MISSION_COMPLETE included: nothing changes */
     }
@@ -237,7 +237,7 @@ auvmpc_status auvmpc_schedule_step_core(auvmpc_schedule *scheduler, const auvmpc
                                         const auvmpc_schedule_settings *settings,
                                         const auvmpc_guidance_manager *manager, auvmpc_real t,
                                         const auvmpc_real x[AUVMPC_NX],
-                                        const auvmpc_estimator *estimator, int *updated)
+                                        const auvmpc_real *current, int *updated)
 {
     auvmpc_schedule_request request;
     const int due = due_core(scheduler, settings, manager, t);
@@ -253,7 +253,7 @@ auvmpc_status auvmpc_schedule_step_core(auvmpc_schedule *scheduler, const auvmpc
         *updated = 0;
         return AUVMPC_STATUS_OK;
     }
-    status = auvmpc_schedule_request_core(settings, manager, t, x, estimator, due, &request);
+    status = auvmpc_schedule_request_core(settings, manager, t, x, current, due, &request);
     if (status != AUVMPC_STATUS_OK) {
         return status; /* MISSION_COMPLETE included: nothing changes */
     }

@@ -24,7 +24,7 @@ auvmpc_status auvmpc_cgmres_get_solution(const auvmpc_cgmres *solver, auvmpc_rea
             dummies[k] = h * solver->solution.w[k];
         }
         if (multipliers != NULL) {
-            multipliers[k] = solver->settings.weights.dummy[j] * solver->solution.mu[k] / h;
+            multipliers[k] = solver->weights.dummy[j] * solver->solution.mu[k] / h;
         }
     }
     return AUVMPC_STATUS_OK;
@@ -52,7 +52,7 @@ static auvmpc_status check_entry(const auvmpc_cgmres *solver, int k, const auvmp
         }
     }
     if (multipliers != NULL &&
-        !AUVMPC_ISFINITE(multipliers[k] * h / solver->settings.weights.dummy[j])) {
+        !AUVMPC_ISFINITE(multipliers[k] * h / solver->weights.dummy[j])) {
         return AUVMPC_STATUS_OUT_OF_DOMAIN;
     }
     return AUVMPC_STATUS_OK;
@@ -92,7 +92,7 @@ auvmpc_status auvmpc_cgmres_set_solution(auvmpc_cgmres *solver, const auvmpc_rea
             x->mu[k] = AUVMPC_R(1.0) / (AUVMPC_R(2.0) * x->w[k]);
         }
         if (multipliers != NULL) {
-            x->mu[k] = multipliers[k] * h / solver->settings.weights.dummy[j];
+            x->mu[k] = multipliers[k] * h / solver->weights.dummy[j];
         }
     }
     return AUVMPC_STATUS_OK;

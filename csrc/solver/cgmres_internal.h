@@ -189,7 +189,7 @@ auvmpc_real auvmpc_cgmres_restart(auvmpc_cgmres *s, cgmres_eval *ev, const auvmp
 
 /* ---- cgmres_update.c ----------------------------------------------------------------------- */
 
-/* The rudders' weights R_2, R_4 and their dummy penalties r_2, r_4 (settings.weights), and the
+/* The rudders' weights R_2, R_4 and their dummy penalties r_2, r_4 (of the weights in use), and the
  * barriers a_j = r_j h_j / s_j that carry the penalties into the rows, with the row scales s_j
  * of init (a change of variables, valid for any positive weight). For the autopilot's weights
  * for the speed flown (autopilot.rudder_weight_speed); the caller passes weights the settings'

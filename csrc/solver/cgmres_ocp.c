@@ -76,7 +76,7 @@ void auvmpc_cgmres_ocp_stage(const auvmpc_cgmres *s, const auvmpc_cgmres_referen
                              auvmpc_real *cost, auvmpc_real dl_dz[NZ],
                              auvmpc_real dl_du[AUVMPC_NU], auvmpc_real dl_dprev[2])
 {
-    const auvmpc_cgmres_weights *wt = &s->settings.weights;
+    const auvmpc_cgmres_weights *wt = &s->weights;
     const auvmpc_real *q = wt->stage;
     const auvmpc_real *kr = s->scaling.rate_gain;
     const auvmpc_real du = z[Z_U] - reference->surge_speed;
@@ -120,7 +120,7 @@ void auvmpc_cgmres_ocp_terminal(const auvmpc_cgmres *s, const auvmpc_cgmres_refe
                                 const auvmpc_real zn[NZ], auvmpc_real *cost,
                                 auvmpc_real lambda[NZ])
 {
-    const auvmpc_real *sf = s->settings.weights.terminal;
+    const auvmpc_real *sf = s->weights.terminal;
     const auvmpc_real du = zn[Z_U] - reference->surge_speed;
     if (cost != NULL) {
         *cost = AUVMPC_R(0.5) * (sf[0] * du * du + sf[1] * zn[Z_V] * zn[Z_V] +

@@ -181,6 +181,7 @@ auvmpc_status auvmpc_cgmres_init(auvmpc_cgmres *solver, const auvmpc_model *mode
     }
     solver->model = *model;
     solver->settings = *settings;
+    solver->weights = settings->weights;
     lo[0] = model->p.F_T_min;
     hi[0] = model->p.F_T_max;
     lo[1] = model->p.delta2_min;
@@ -218,6 +219,77 @@ auvmpc_status auvmpc_cgmres_init(auvmpc_cgmres *solver, const auvmpc_model *mode
     solver->solution.has_solution = 0;
     solver->info.t0 = AUVMPC_R(0.0);
     solver->magic = CGMRES_MAGIC;
+    return AUVMPC_STATUS_OK;
+}
+
+/* The weights in use become @p next; the rate gains R_rate,j / dt_p^2 and the barriers
+ * a_j = r_j h_j / s_j (with the row scales of init) follow those of its weights that differ
+ * from @p now, the caller's previous ones (the others keep their values bit for bit). */
+static void follow_weights(auvmpc_cgmres *s, const auvmpc_cgmres_weights *now,
+                           const auvmpc_cgmres_weights *next)
+{
+    const auvmpc_real dtp = s->settings.horizon / (auvmpc_real)s->settings.horizon_steps;
+    int j;
+    s->weights = *next;
+    for (j = 0; j < 2; ++j) {
+        if (!(next->rudder_rate[j] <= now->rudder_rate[j] &&
+              next->rudder_rate[j] >= now->rudder_rate[j])) {
+            s->scaling.rate_gain[j] = next->rudder_rate[j] / (dtp * dtp);
+        }
+    }
+    for (j = 0; j < AUVMPC_NU; ++j) {
+        if (!(next->dummy[j] <= now->dummy[j] && next->dummy[j] >= now->dummy[j])) {
+            s->scaling.barrier[j] =
+                next->dummy[j] * s->scaling.half_range[j] * s->scaling.row_scale[j];
+        }
+    }
+}
+
+/* The first of the fields that fix the time grid and the workspace that @p next changes. */
+static int fixed_field_changed(const auvmpc_cgmres_settings *now,
+                               const auvmpc_cgmres_settings *next)
+{
+    /* exact comparisons on purpose: any change to these is refused */
+    if (!(next->horizon <= now->horizon && next->horizon >= now->horizon)) {
+        return AUVMPC_FIELD_CGMRES_HORIZON;
+    }
+    if (next->horizon_steps != now->horizon_steps) {
+        return AUVMPC_FIELD_CGMRES_HORIZON_STEPS;
+    }
+    if (!(next->sampling_time <= now->sampling_time &&
+          next->sampling_time >= now->sampling_time)) {
+        return AUVMPC_FIELD_CGMRES_SAMPLING_TIME;
+    }
+    if (!(next->horizon_growth <= now->horizon_growth &&
+          next->horizon_growth >= now->horizon_growth)) {
+        return AUVMPC_FIELD_CGMRES_HORIZON_GROWTH;
+    }
+    return AUVMPC_FIELD_NONE;
+}
+
+auvmpc_status auvmpc_cgmres_update_settings(auvmpc_cgmres *solver,
+                                            const auvmpc_cgmres_settings *settings,
+                                            auvmpc_status_detail *detail)
+{
+    auvmpc_status status;
+    int fixed;
+    if (solver == NULL || settings == NULL) {
+        return AUVMPC_STATUS_INVALID_ARGUMENT;
+    }
+    if (solver->magic != CGMRES_MAGIC) {
+        return AUVMPC_STATUS_NOT_INITIALIZED;
+    }
+    status = auvmpc_cgmres_settings_validate(settings, detail);
+    if (status != AUVMPC_STATUS_OK) {
+        return status;
+    }
+    fixed = fixed_field_changed(&solver->settings, settings);
+    if (fixed != AUVMPC_FIELD_NONE) {
+        return auvmpc_refuse(detail, AUVMPC_STATUS_OUT_OF_DOMAIN, fixed,
+                             AUVMPC_RULE_FIXED_AFTER_INIT, -1, AUVMPC_R(0.0), AUVMPC_R(0.0));
+    }
+    follow_weights(solver, &solver->settings.weights, &settings->weights);
+    solver->settings = *settings;
     return AUVMPC_STATUS_OK;
 }
 

@@ -198,8 +198,8 @@ void auvmpc_cgmres_set_rudder_weights(auvmpc_cgmres *s, const auvmpc_real rudder
     int j;
     for (j = 0; j < 2; ++j) {
         const int input = j + 1; /* the inputs are [F_T, d2, d4] */
-        s->settings.weights.rudder[j] = rudder[j];
-        s->settings.weights.dummy[input] = dummy[j];
+        s->weights.rudder[j] = rudder[j];
+        s->weights.dummy[input] = dummy[j];
         s->scaling.barrier[input] =
             dummy[j] * s->scaling.half_range[input] * s->scaling.row_scale[input];
     }

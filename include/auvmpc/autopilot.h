@@ -138,24 +138,50 @@ typedef struct auvmpc_autopilot_output {
     int schedule_status;        /**< auvmpc_status of the scheduler step */
 } auvmpc_autopilot_output;
 
+/** What the autopilot derives from its settings at init and adapts in flight. The settings
+ *  stay as the caller passed them; the guidance and the scheduler run with these. */
+typedef struct auvmpc_autopilot_adapted {
+    /** settings.guidance, with the LOS lookahead for the latest plan's speed
+     *  (lookahead_turning_radii) */
+    auvmpc_guidance_settings guidance;
+    /** settings.schedule, with the control period as step_period, the steering speed as the
+     *  floor min_surge_speed (turning_radius_max), and the guidance's LOS for the plans' path
+     *  (path_lookahead, path_lookahead_far_ratio) */
+    auvmpc_schedule_settings schedule;
+    auvmpc_real steering_speed; /**< slowest speed turning on turning_radius_max, m/s; 0: not
+                                     derived (then the schedule's own floor holds) */
+    auvmpc_real extension_angle; /**< S-curve angle of the latest plan, rad (0: none) */
+    int extension_side;       /**< +1: S-curve steering to starboard of the path, -1: port */
+} auvmpc_autopilot_adapted;
+
+/** What one step's phases hand each other (scratch: nothing in it survives a step). Kept in
+ *  the object rather than on the stack, so that it costs no stack on the solver's call chain. */
+typedef struct auvmpc_autopilot_step_context {
+    auvmpc_real current[2];       /**< the current estimate, NED north and east, m/s (0: none) */
+    int has_current;              /**< 1 once there is an estimate (the filter's or the DVL's) */
+    int schedule_updated;         /**< 1 if the scheduler planned in this step */
+    int schedule_status;          /**< auvmpc_status of the scheduler step */
+    auvmpc_real chi_d;            /**< the guidance's course, then the S-curve's, rad */
+    auvmpc_real psi_d;            /**< the guidance's heading (chi_d - beta), then the S-curve's */
+    auvmpc_real cross_track;      /**< the guidance's cross-track error, m */
+    auvmpc_cgmres_reference reference; /**< what the NMPC tracks */
+    auvmpc_real solver_state[AUVMPC_NX]; /**< the state the NMPC predicts from (see
+                                              water_relative) */
+} auvmpc_autopilot_step_context;
+
 /** An autopilot: caller-owned, fixed size. Create it with auvmpc_autopilot_init(). */
 typedef struct auvmpc_autopilot {
     /* The model is the solver's copy, solver.model (one copy, not two). */
-    auvmpc_autopilot_settings settings;
+    auvmpc_autopilot_settings settings; /**< as the caller passed them (init, update_settings) */
+    auvmpc_autopilot_adapted adapted;
     auvmpc_guidance_manager manager;
     auvmpc_schedule scheduler;
-    auvmpc_estimator estimator; /**< filter on: carries the filter's current */
+    auvmpc_estimator estimator; /**< the DVL low-pass (navigation filter off) */
     auvmpc_navigation navigation; /**< initialised even when settings.navigation.enabled = 0 */
     auvmpc_cgmres solver;
-    auvmpc_cgmres_output solver_output; /**< scratch of one step: the solver's report, kept
-                                             here rather than on the step's stack */
-    auvmpc_real solver_state[AUVMPC_NX]; /**< scratch of one step: the state the NMPC
-                                              predicts from (see water_relative) */
-    auvmpc_real lookahead_min; /**< Delta_0: guidance.lookahead at init (lookahead_turning_radii) */
-    auvmpc_real extension_angle; /**< S-curve angle of the latest plan, rad (0: none) */
-    int extension_side;       /**< +1: S-curve steering to starboard of the path, -1: port */
-    auvmpc_real steering_speed; /**< slowest speed turning on turning_radius_max, m/s; 0: not
-                                     derived (then the schedule's own floor holds) */
+    auvmpc_autopilot_step_context step; /**< scratch of one step */
+    auvmpc_cgmres_output solver_output; /**< the NMPC's latest report: its inputs are the
+                                             command the navigation filter predicts with */
     auvmpc_real estimate[AUVMPC_NX]; /**< state of the latest accepted step (filtered) */
     auvmpc_real last_time;    /**< time of the latest accepted step */
     int steps;                /**< accepted steps */
@@ -187,6 +213,19 @@ auvmpc_status auvmpc_autopilot_settings_validate(const auvmpc_autopilot_settings
 auvmpc_status auvmpc_autopilot_init(auvmpc_autopilot *autopilot, const auvmpc_model *model,
                                     const auvmpc_autopilot_settings *settings,
                                     const auvmpc_guidance_waypoint waypoints[], int count);
+
+/** Changes the settings of a running autopilot, validated like auvmpc_autopilot_init(); the
+ *  mission, the plan, the filter's estimate and the NMPC's solution are kept, and what the
+ *  autopilot derives from the settings is derived again. Every field may change but
+ *  acceptance_radius (the mission's switching circles), navigation.enabled, and the solver's
+ *  time grid (auvmpc_cgmres_update_settings): OUT_OF_DOMAIN with rule FIXED_AFTER_INIT in
+ *  @p detail. On error nothing changes.
+ * @param[in,out] autopilot initialised autopilot (NOT_INITIALIZED otherwise)
+ * @param[in]     settings  the new settings
+ * @param[out]    detail    the first refused field and its rule, or NULL */
+auvmpc_status auvmpc_autopilot_update_settings(auvmpc_autopilot *autopilot,
+                                               const auvmpc_autopilot_settings *settings,
+                                               auvmpc_status_detail *detail);
 
 /** Checks that @p autopilot was made by auvmpc_autopilot_init.
  * @return OK, INVALID_ARGUMENT (NULL) or NOT_INITIALIZED */

@@ -105,8 +105,8 @@ typedef struct auvmpc_cgmres_output {
 } auvmpc_cgmres_output;
 
 /** Scaling of the unknowns and rows (see the file comment), fixed by auvmpc_cgmres_init from
- *  the model's bounds and the weights; the rudders' barriers follow their dummy penalties when
- *  the autopilot scales those with the speed (autopilot.rudder_weight_speed). */
+ *  the model's bounds and the weights; the barriers and rate gains follow the weights in use
+ *  (auvmpc_cgmres.weights) when those change. */
 typedef struct auvmpc_cgmres_scaling {
     auvmpc_real centre[AUVMPC_NU];       /**< c_j */
     auvmpc_real half_range[AUVMPC_NU];   /**< h_j */
@@ -167,7 +167,11 @@ typedef struct auvmpc_cgmres_info {
 /** Solver state and workspace: caller-owned, sized by AUVMPC_N_MAX and AUVMPC_KMAX_MAX. */
 typedef struct auvmpc_cgmres {
     auvmpc_model model;
-    auvmpc_cgmres_settings settings;
+    auvmpc_cgmres_settings settings; /**< as the caller passed them (init, update_settings) */
+    /** The objective's weights in use: settings.weights, with the rudder weights and the
+     *  rudders' dummy penalties as the autopilot scales them with the speed flown
+     *  (autopilot.rudder_weight_speed). */
+    auvmpc_cgmres_weights weights;
     auvmpc_cgmres_scaling scaling;
     auvmpc_cgmres_solution solution;
     auvmpc_cgmres_work work;
@@ -195,6 +199,19 @@ auvmpc_status auvmpc_cgmres_settings_validate(const auvmpc_cgmres_settings *sett
  *  auvmpc_model_init(). On error @p solver is untouched. */
 auvmpc_status auvmpc_cgmres_init(auvmpc_cgmres *solver, const auvmpc_model *model,
                                   const auvmpc_cgmres_settings *settings);
+
+/** Changes the settings of a running solver, validated like auvmpc_cgmres_init(); the solution
+ *  is kept. Every field may change but those that fix the time grid and the workspace:
+ *  horizon, horizon_steps, sampling_time and horizon_growth (OUT_OF_DOMAIN, rule
+ *  FIXED_AFTER_INIT in @p detail). New weights replace the weights in use; the row scaling
+ *  stays (a change of variables, valid for any positive weight), the barriers and the rate
+ *  gains follow the new weights. On error nothing changes.
+ * @param[in,out] solver   initialised solver (NOT_INITIALIZED otherwise)
+ * @param[in]     settings the new settings
+ * @param[out]    detail   the first refused field and its rule, or NULL */
+auvmpc_status auvmpc_cgmres_update_settings(auvmpc_cgmres *solver,
+                                            const auvmpc_cgmres_settings *settings,
+                                            auvmpc_status_detail *detail);
 
 /** Start-up: solves F(U, x, t) = 0 by Newton-GMRES from dummies placed off the singular
  *  point. Returns OK, or NOT_CONVERGED with the best iterate kept (still usable). */

@@ -42,7 +42,6 @@
 #define AUVMPC_SCHEDULE_H
 
 #include "auvmpc/config.h"
-#include "auvmpc/estimator.h"
 #include "auvmpc/guidance.h"
 #include "auvmpc/model.h"
 #include "auvmpc/status.h"
@@ -261,14 +260,14 @@ auvmpc_status auvmpc_schedule_settings_validate(const auvmpc_schedule_settings *
  * @param[in]  manager   initialised waypoint manager, mission not complete
  * @param[in]  t         time, s
  * @param[in]  x         vehicle state, AUVMPC_NX values (u over ground)
- * @param[in]  estimator initialised current estimator, or NULL (no current known); its
- *                       estimate is used only with settings->use_current
+ * @param[in]  current   the estimated current, NED north and east, m/s (finite), or NULL (no
+ *                       current known); used only with settings->use_current
  * @param[out] request   written only on success
  * @return MISSION_COMPLETE (nothing written) once the mission is complete */
 auvmpc_status auvmpc_schedule_request_build(const auvmpc_schedule_settings *settings,
                                             const auvmpc_guidance_manager *manager,
                                             auvmpc_real t, const auvmpc_real x[AUVMPC_NX],
-                                            const auvmpc_estimator *estimator,
+                                            const auvmpc_real *current,
                                             auvmpc_schedule_request *request);
 
 /** Computes a plan (pure: no state). Bounded cost, see the file comment.
@@ -341,7 +340,7 @@ auvmpc_status auvmpc_schedule_accept(auvmpc_schedule *scheduler,
  * @param[in]     manager   initialised waypoint manager (after this step's guidance update)
  * @param[in]     t         time, s
  * @param[in]     x         vehicle state, AUVMPC_NX values
- * @param[in]     estimator current estimate or NULL
+ * @param[in]     current   estimated current, NED north and east, m/s, or NULL (none known)
  * @param[out]    updated   1 if a new plan was made this step
  * @return OK; SCHEDULE_INFEASIBLE if a plan was made this step and cannot meet its schedule;
  *         MISSION_COMPLETE (nothing changed) once the mission is complete; or an argument
@@ -350,7 +349,7 @@ auvmpc_status auvmpc_schedule_step(auvmpc_schedule *scheduler, const auvmpc_mode
                                     const auvmpc_schedule_settings *settings,
                                     const auvmpc_guidance_manager *manager, auvmpc_real t,
                                     const auvmpc_real x[AUVMPC_NX],
-                                    const auvmpc_estimator *estimator, int *updated);
+                                    const auvmpc_real *current, int *updated);
 
 /** Feedback on the surge model: one observation per control step of what the vehicle did.
  *  The thrust @p thrust commanded at @p t is taken to act until the next observation. Does

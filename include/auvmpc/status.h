@@ -188,7 +188,8 @@ const char *auvmpc_status_name(auvmpc_status status);
     X(INCREASING, "must increase strictly from one waypoint to the next")                     \
     X(SEPARATED, "must be farther from the previous waypoint than the acceptance radius")     \
     X(LEFT_OPEN_RANGE, "must be in (low, high]")                                              \
-    X(NOT_WITH_STATE_NOISE, "must be 0 while a state-noise sigma is set")
+    X(NOT_WITH_STATE_NOISE, "must be 0 while a state-noise sigma is set")                    \
+    X(FIXED_AFTER_INIT, "cannot change after init")
 
 #define AUVMPC_FIELD_ENUM_(code, name) AUVMPC_FIELD_##code,
 #define AUVMPC_RULE_ENUM_(code, text) AUVMPC_RULE_##code,

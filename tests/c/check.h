@@ -6,6 +6,7 @@
 #include <stdio.h>
 
 #include "auvmpc/config.h"
+#include "auvmpc/estimator.h"
 
 static int check_failures = 0;
 
@@ -47,5 +48,19 @@ static int check_report(const char *name)
     printf("%s [%s]: %d checks failed\n", name, AUVMPC_REAL_NAME, check_failures);
     return 1;
 }
+
+/* The current of an estimator as the scheduler takes it: NULL until the estimator has a sample
+ * (no current known), else its (north, east), in a buffer of its own. */
+static inline const auvmpc_real *check_current_of(const auvmpc_estimator *estimator)
+{
+    static auvmpc_real current[2];
+    if (estimator->samples == 0u) {
+        return NULL;
+    }
+    current[0] = estimator->north;
+    current[1] = estimator->east;
+    return current;
+}
+#define CURRENT_OF(estimator) check_current_of(estimator)
 
 #endif

@@ -342,8 +342,9 @@ static void hook_current(flight *f, int k, auvmpc_real t, auvmpc_autopilot_measu
     }
     if (k == CURRENT_STEP + 1500) { /* 150 s later: the estimate has converged */
         const double n = 0.5 * cos(-120.0 / DEG), e = 0.5 * sin(-120.0 / DEG);
+        /* the estimate the previous step reported */
         f->worst_cross_after_fault =
-            hypot((double)f->ap.estimator.north - n, (double)f->ap.estimator.east - e);
+            hypot((double)f->last.current[0] - n, (double)f->last.current[1] - e);
     }
 }
 

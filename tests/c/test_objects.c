@@ -65,7 +65,7 @@ static void make_genuine_objects(void)
     CHECK_STATUS(auvmpc_navigation_init(&navigation, &settings.navigation), AUVMPC_STATUS_OK);
     CHECK_STATUS(auvmpc_navigation_start(&navigation, state, NULL), AUVMPC_STATUS_OK);
     CHECK_STATUS(auvmpc_schedule_request_build(&settings.schedule, &manager, T, state,
-                                               &estimator, &request),
+                                               CURRENT_OF(&estimator), &request),
                  AUVMPC_STATUS_OK);
     CHECK_STATUS(auvmpc_schedule_job_start(&job, &model, &settings.schedule, &request),
                  AUVMPC_STATUS_OK);
@@ -132,7 +132,7 @@ static void refuse_model(const auvmpc_model *bad)
     CHECK(SAME(job, job_copy) && done == 7);
     scheduler_copy = scheduler;
     CHECK_STATUS(auvmpc_schedule_step(&scheduler, bad, &settings.schedule, &manager, T, state,
-                                      &estimator, &updated),
+                                      CURRENT_OF(&estimator), &updated),
                  NOT_INIT);
     CHECK(SAME(scheduler, scheduler_copy) && updated == 7);
 
@@ -185,14 +185,15 @@ static void refuse_manager(auvmpc_guidance_manager *bad)
     CHECK(reached == 7 && missed == 7 && when > AUVMPC_R(6.0) && when < AUVMPC_R(8.0));
     CHECK_STATUS(auvmpc_guidance_manager_step(bad, &settings.guidance, T, state, &out), NOT_INIT);
     CHECK(SAME(out, out_copy));
-    CHECK_STATUS(auvmpc_schedule_request_build(&settings.schedule, bad, T, state, &estimator,
+    CHECK_STATUS(auvmpc_schedule_request_build(&settings.schedule, bad, T, state,
+                                               CURRENT_OF(&estimator),
                                                &req),
                  NOT_INIT);
     CHECK(SAME(req, req_copy));
     scheduler_copy = scheduler;
     CHECK_STATUS(auvmpc_schedule_is_due(&scheduler, &settings.schedule, bad, T, &due), NOT_INIT);
     CHECK_STATUS(auvmpc_schedule_step(&scheduler, &model, &settings.schedule, bad, T, state,
-                                      &estimator, &updated),
+                                      CURRENT_OF(&estimator), &updated),
                  NOT_INIT);
     CHECK(SAME(scheduler, scheduler_copy) && due == 7 && updated == 7);
     CHECK(SAME(*bad, bad_manager_copy));
@@ -228,7 +229,7 @@ static void refuse_scheduler(auvmpc_schedule *bad)
     CHECK_STATUS(auvmpc_schedule_is_due(bad, &settings.schedule, &manager, T, &due), NOT_INIT);
     CHECK_STATUS(auvmpc_schedule_accept(bad, &settings.schedule, T, &plan), NOT_INIT);
     CHECK_STATUS(auvmpc_schedule_step(bad, &model, &settings.schedule, &manager, T, state,
-                                      &estimator, &updated),
+                                      CURRENT_OF(&estimator), &updated),
                  NOT_INIT);
     CHECK_STATUS(auvmpc_schedule_observe(bad, &model, &settings.schedule, T, AUVMPC_R(1.5), 0,
                                          AUVMPC_R(100.0)),
@@ -321,16 +322,20 @@ static void refuse_estimator(auvmpc_estimator *bad)
     CHECK_STATUS(auvmpc_estimator_check(bad), NOT_INIT);
     CHECK_STATUS(auvmpc_estimator_update(bad, AUVMPC_R(0.1), AUVMPC_R(0.0), ground, water),
                  NOT_INIT);
-    CHECK_STATUS(auvmpc_schedule_request_build(&settings.schedule, &manager, T, state, bad,
-                                               &req),
-                 NOT_INIT);
-    CHECK(SAME(req, req_copy));
-    scheduler_copy = scheduler;
-    CHECK_STATUS(auvmpc_schedule_step(&scheduler, &model, &settings.schedule, &manager, T, state,
-                                      bad, &updated),
-                 NOT_INIT);
-    CHECK(SAME(scheduler, scheduler_copy) && updated == 7);
     CHECK(SAME(*bad, bad_estimator_copy));
+    /* the scheduler takes the current itself: a non-finite one is refused, nothing written */
+    {
+        const auvmpc_real bad_current[2] = {AUVMPC_R(0.1), (auvmpc_real)NAN};
+        CHECK_STATUS(auvmpc_schedule_request_build(&settings.schedule, &manager, T, state,
+                                                   bad_current, &req),
+                     AUVMPC_STATUS_NON_FINITE);
+        CHECK(SAME(req, req_copy));
+        scheduler_copy = scheduler;
+        CHECK_STATUS(auvmpc_schedule_step(&scheduler, &model, &settings.schedule, &manager, T,
+                                          state, bad_current, &updated),
+                     AUVMPC_STATUS_NON_FINITE);
+        CHECK(SAME(scheduler, scheduler_copy) && updated == 7);
+    }
 }
 
 static void test_estimators(void)

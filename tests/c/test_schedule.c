@@ -355,14 +355,14 @@ static void test_request_build(void)
     CHECK_CLOSE(est.east, 0.0, EST_TOL);
     /* 100 m along the first leg, 30 m to starboard, heading 30 deg. */
     set_state(x, 100.0, 30.0, 0.5235988, 1.8, 0.1);
-    CHECK_STATUS(auvmpc_schedule_request_build(&paper, &m, AUVMPC_R(50.0), x, &est, &r),
+    CHECK_STATUS(auvmpc_schedule_request_build(&paper, &m, AUVMPC_R(50.0), x, CURRENT_OF(&est), &r),
                  AUVMPC_STATUS_OK);
     CHECK_CLOSE(r.distance, sqrt(300.0 * 300.0 + 900.0) - 25.0, 1e-3);
     CHECK_CLOSE(r.time_left, 200.0, 1e-4);
     CHECK_CLOSE(r.surge_speed, 1.8, 1e-6);  /* paper: no current */
     CHECK_CLOSE(r.current_along, 0.0, 0.0);
     CHECK(r.target == 1);
-    CHECK_STATUS(auvmpc_schedule_request_build(&def, &m, AUVMPC_R(50.0), x, &est, &r),
+    CHECK_STATUS(auvmpc_schedule_request_build(&def, &m, AUVMPC_R(50.0), x, CURRENT_OF(&est), &r),
                  AUVMPC_STATUS_OK);
     CHECK_CLOSE(r.distance, 400.0 - 25.0 - 100.0 + 30.0, 1e-3);
     /* the current along the displacement to the circle's crossing of the leg (275 m north,
@@ -385,11 +385,11 @@ static void test_request_build(void)
                      AUVMPC_STATUS_OK);
         CHECK_CLOSE(cross_est.east, 0.3, EST_TOL);
         set_state(x, 100.0, 30.0, 0.5235988, 1.8, 0.1);
-        CHECK_STATUS(auvmpc_schedule_request_build(&def, &m, AUVMPC_R(50.0), x, &cross_est, &r),
+        CHECK_STATUS(auvmpc_schedule_request_build(&def, &m, AUVMPC_R(50.0), x, CURRENT_OF(&cross_est), &r),
                      AUVMPC_STATUS_OK);
         CHECK_CLOSE(r.current_cross, 0.3, EST_TOL);
         CHECK_CLOSE(r.current_along, -0.3 * 30.0 / 305.0, EST_TOL);
-        CHECK_STATUS(auvmpc_schedule_request_build(&pp, &m, AUVMPC_R(50.0), x, &cross_est, &r),
+        CHECK_STATUS(auvmpc_schedule_request_build(&pp, &m, AUVMPC_R(50.0), x, CURRENT_OF(&cross_est), &r),
                      AUVMPC_STATUS_OK);
         CHECK_CLOSE(r.distance, line - 25.0, 1e-3);
         CHECK_CLOSE(r.current_along, 0.3 * -30.0 / line, EST_TOL);
@@ -400,7 +400,7 @@ static void test_request_build(void)
             auvmpc_schedule_settings los = def;
             los.path_lookahead = AUVMPC_R(20.0);
             set_state(x, 370.0, 24.0, 0.0, 1.8, 0.1);
-            CHECK_STATUS(auvmpc_schedule_request_build(&los, &m, AUVMPC_R(50.0), x, &cross_est,
+            CHECK_STATUS(auvmpc_schedule_request_build(&los, &m, AUVMPC_R(50.0), x, CURRENT_OF(&cross_est),
                                                        &r),
                          AUVMPC_STATUS_OK);
             CHECK(r.distance < AUVMPC_R(12.0));
@@ -628,8 +628,8 @@ static void test_presets_plan_differently(const auvmpc_model *model)
     CHECK_STATUS(auvmpc_estimator_update(&est, AUVMPC_R(0.1), 0, ground, water),
                  AUVMPC_STATUS_OK);
     set_state(x, 0.0, 0.0, 0.0, 1.6, 0.0);
-    CHECK_STATUS(auvmpc_schedule_request_build(&paper, &m, 0, x, &est, &rp), AUVMPC_STATUS_OK);
-    CHECK_STATUS(auvmpc_schedule_request_build(&def, &m, 0, x, &est, &rd), AUVMPC_STATUS_OK);
+    CHECK_STATUS(auvmpc_schedule_request_build(&paper, &m, 0, x, CURRENT_OF(&est), &rp), AUVMPC_STATUS_OK);
+    CHECK_STATUS(auvmpc_schedule_request_build(&def, &m, 0, x, CURRENT_OF(&est), &rd), AUVMPC_STATUS_OK);
     CHECK_CLOSE(rp.distance, rd.distance, 1e-3); /* on the path both distances agree */
     CHECK_STATUS(auvmpc_schedule_compute(model, &paper, &rp, &pp), AUVMPC_STATUS_OK);
     CHECK_STATUS(auvmpc_schedule_compute(model, &def, &rd, &pd), AUVMPC_STATUS_OK);
@@ -869,10 +869,9 @@ static void test_bad_arguments(const auvmpc_model *model)
     CHECK_STATUS(auvmpc_schedule_step(&sch, model, &s, &m, 0, x, NULL, NULL),
                  AUVMPC_STATUS_INVALID_ARGUMENT);
     {
-        auvmpc_estimator stray_est;
-        memset(&stray_est, 0, sizeof stray_est);
-        CHECK_STATUS(auvmpc_schedule_step(&sch, model, &s, &m, 0, x, &stray_est, &updated),
-                     AUVMPC_STATUS_NOT_INITIALIZED);
+        const auvmpc_real stray_current[2] = {zero / zero, AUVMPC_R(0.0)};
+        CHECK_STATUS(auvmpc_schedule_step(&sch, model, &s, &m, 0, x, stray_current, &updated),
+                     AUVMPC_STATUS_NON_FINITE);
     }
     CHECK(memcmp(&sch, &sch_before, sizeof sch) == 0);
     CHECK(updated == 7);
@@ -998,7 +997,7 @@ static void test_mission_on_time(const auvmpc_model *model)
                 break;
             }
             CHECK(st == AUVMPC_STATUS_OK);
-            (void)auvmpc_schedule_step(&sch, model, &s, &m, t, x, &est, &updated);
+            (void)auvmpc_schedule_step(&sch, model, &s, &m, t, x, CURRENT_OF(&est), &updated);
             in[AUVMPC_FT] = sch.plan.thrust;
             err = wrapd_local((double)(out.ref.psi_d - x[AUVMPC_PSI]));
             d = 1.0 * err - 1.5 * (double)x[AUVMPC_R];
