@@ -1,13 +1,22 @@
 """Helpers for tests that compare results of a real type against bounds derived from its
-machine epsilon (in the spirit of numpy.testing). They compute no model quantity themselves:
-the scales come from the library's own derivative and Jacobian.
+machine epsilon (in the spirit of numpy.testing), and for tests of bad input that check a
+refused call wrote nothing. They compute no model quantity themselves: the scales come from the
+library's own derivative and Jacobian. Shared here so that the property tests of each module
+(tests/python/test_*_properties.py) use one definition.
 """
 
 from __future__ import annotations
 
+import math
+from typing import Any
+
 import numpy as np
 
 from pyharness.model import NX, PSI, X, Y, Model
+from pyharness.native import Native
+
+SENTINEL_BYTE = 0xA5
+"""The byte a bad-input test fills an output with, to see that a refused call left it alone."""
 
 
 def f64(values: object) -> np.ndarray:
@@ -66,3 +75,38 @@ def _jacobian(model: Model, x: np.ndarray, u: np.ndarray) -> np.ndarray:
     """[df/dx, df/du] of the C library as one float64 6 x 9 array."""
     dfdx, dfdu = model.jacobians(x, u)
     return f64(np.hstack([dfdx, dfdu]))
+
+
+# ---- bad input: the right status and nothing written ------------------------------------------
+def real(lib: Native, value: float) -> float:
+    """@p value rounded to the library's real type (as C receives it), back as a float64."""
+    return float(lib.np_dtype(value))
+
+
+def status_code(lib: Native, name: str) -> int:
+    """The code of status @p name ("non_finite") in the loaded library."""
+    return int(getattr(lib.lib, "AUVMPC_STATUS_" + name.upper()))
+
+
+def filled(lib: Native, ctype: str) -> Any:
+    """A new ``ctype *`` with every byte SENTINEL_BYTE."""
+    ffi = lib.ffi
+    out = ffi.new(ctype + " *")
+    size = ffi.sizeof(ctype)
+    ffi.memmove(out, bytes([SENTINEL_BYTE]) * size, size)
+    return out
+
+
+def snapshot(lib: Native, cdata: Any) -> bytes:
+    """The bytes of @p cdata, to compare before and after a refused call."""
+    return bytes(lib.ffi.buffer(cdata))
+
+
+def big(lib: Native) -> float:
+    """A finite value beyond AUVMPC_BIG (1e30 float, 1e150 double): non-finite to the library."""
+    return 2.0e30 if lib.real == "float" else 2.0e150
+
+
+def bad_values(lib: Native) -> list[float]:
+    """Values every real input must refuse as non-finite."""
+    return [math.nan, math.inf, -math.inf, big(lib), -big(lib)]
