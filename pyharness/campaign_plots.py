@@ -16,7 +16,8 @@ from typing import Any
 
 import numpy as np
 
-from pyharness.campaign import Campaign, fly_spec
+from pyharness.campaign_file import Campaign
+from pyharness.campaign_runs import fly_spec
 from pyharness.campaign_summary import metric
 
 COLORS = {"los": "tab:blue", "pp": "tab:orange"}

@@ -10,12 +10,11 @@ import sys
 import math
 from collections.abc import Iterable, Mapping, Sequence
 from pathlib import Path
-from typing import TYPE_CHECKING, Any, Optional
+from typing import Any, Optional
 
 import numpy as np
 
-if TYPE_CHECKING:  # campaign.py imports this module: the type only, no import cycle
-    from pyharness.campaign import Campaign
+from pyharness.campaign_file import Campaign
 
 METRICS = ("lag.max_abs", "lag.rms", "cross_track.rms", "rudder.rate_rms_deg_s",
            "rudder.straight_rms_deg", "heading_overshoot_deg.max")

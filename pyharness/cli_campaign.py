@@ -55,7 +55,7 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
 
 def run(args: argparse.Namespace) -> int:
     from pyharness import campaign as campaign_module
-    from pyharness import campaign_summary
+    from pyharness import campaign_file, campaign_summary
     from pyharness.native import AuvmpcError
     if args.draws is not None and args.draws < 1:
         print("error: --draws must be >= 1", file=sys.stderr)
@@ -64,13 +64,13 @@ def run(args: argparse.Namespace) -> int:
         print("error: --workers must be >= 1", file=sys.stderr)
         return EXIT_BAD_CAMPAIGN
     try:
-        campaign = campaign_module.load_campaign(args.campaign, check_runs=False)
+        campaign = campaign_file.load_campaign(args.campaign, check_runs=False)
         if args.draws is not None:
             campaign = dataclasses.replace(campaign, draws=args.draws)
         for entry in campaign.missions:
             for draw in range(campaign.draws):
-                campaign_module.check_mission(campaign, entry, draw)
-    except (campaign_module.CampaignError, MissionError) as exc:
+                campaign_file.check_mission(campaign, entry, draw)
+    except (campaign_file.CampaignError, MissionError) as exc:
         print(f"error: {exc}", file=sys.stderr)
         return EXIT_BAD_CAMPAIGN
     out = args.out if args.out is not None else Path("out") / campaign.name

@@ -1,7 +1,7 @@
 """JSON Schemas (draft 2020-12) of the file formats, generated from the harness's own rules.
 
 The schemas are made here, from the same field lists, choices and limits the checkers use
-(``pyharness.mission``, ``pyharness.world``, ``pyharness.campaign``, the C macros of
+(``pyharness.mission``, ``pyharness.world``, ``pyharness.campaign_file``, the C macros of
 ``pyharness.constants``), so that they cannot drift from the validation: the files in
 ``docs/schemas/`` (shipped inside the package as ``pyharness/schemas/``) are this module's
 output, and ``tests/python/test_schemas.py`` checks that they still are, and that the schemas
@@ -35,7 +35,7 @@ import sys
 from pathlib import Path
 from typing import Any
 
-from pyharness import campaign, constants, mission, world
+from pyharness import campaign_file, constants, mission, native, params, paths, world
 
 DRAFT = "https://json-schema.org/draft/2020-12/schema"
 BASE_ID = "https://auvmpc.example/schemas/"
@@ -131,7 +131,6 @@ def _limits() -> dict[str, float]:
 
 def _coefficients() -> tuple[list[str], list[str]]:
     """(coefficients, bounded inputs) of auvmpc_model_params, read from the C struct."""
-    from pyharness import native, params
     return params._field_names(native.load("double"))
 
 
@@ -340,7 +339,6 @@ def world_schema() -> dict[str, Any]:
 
 def vehicle_schema() -> dict[str, Any]:
     coefficients, bounded = _coefficients()
-    from pyharness import params
     pair = {"type": "array", "description": "[lo, hi]", "items": {"type": "number"},
             "minItems": 2, "maxItems": 2}
     bound_props: dict[str, Any] = {}
@@ -447,7 +445,7 @@ def result_schema() -> dict[str, Any]:
 
 
 def campaign_schema() -> dict[str, Any]:
-    roots = "|".join(campaign.VARY_ROOTS)
+    roots = "|".join(campaign_file.VARY_ROOTS)
     distribution = {"description": "a distribution: uniform [lo, hi], normal [mean, sigma] or "
                     "choice [a, b, ...]", "type": "object", "minProperties": 1,
                     "maxProperties": 1, "additionalProperties": False, "properties": {
@@ -472,7 +470,7 @@ def campaign_schema() -> dict[str, Any]:
                  for key in world.WORLD_FIELDS}
     base = _object("world fields applied to every run (merged into each mission)", {
         **world_ref, "current": current_schema(partial=True),
-        "initial_state": initial_state_schema()}, campaign.VARY_ROOTS)
+        "initial_state": initial_state_schema()}, campaign_file.VARY_ROOTS)
     props = {
         "name": {"type": "string", "description": "the campaign's name (default output "
                  "folder out/<name>)", "pattern": "\\S"},
@@ -481,12 +479,12 @@ def campaign_schema() -> dict[str, Any]:
                             "missions shipped with the project"),
         "guidance": strings("guidance laws, each flown for every draw", mission.GUIDANCE_LAWS),
         "preset": strings("presets, each flown for every draw", mission.PRESETS),
-        "real": strings("real types, each flown for every draw", campaign.REAL_TYPES),
-        "draws": _integer("number of random worlds", 1, campaign.DRAWS_MAX),
+        "real": strings("real types, each flown for every draw", campaign_file.REAL_TYPES),
+        "draws": _integer("number of random worlds", 1, campaign_file.DRAWS_MAX),
         "seed": _integer("draw i uses a seed derived from (seed, i) only", 0, 2 ** 63 - 1),
         "base": base,
         "vary": {"type": "object", "description": "dotted field paths, each with a "
-                 f"distribution; {campaign.SCALE_ALL} draws every coefficient",
+                 f"distribution; {campaign_file.SCALE_ALL} draws every coefficient",
                  "propertyNames": {"pattern": f"^(?:plant\\.scale\\.\\*|(?:{roots})"
                                    "(?:\\.[^.*]+)+)$"},
                  "additionalProperties": distribution},
@@ -494,8 +492,8 @@ def campaign_schema() -> dict[str, Any]:
     out = _head("campaign", "auvmpc Monte-Carlo campaign file",
                 "Many missions in many worlds (docs/WORLD_AND_CAMPAIGN.md, \"Campaign file\"): "
                 "every draw for every mission x guidance x preset x real type.")
-    out.update(_object(out["description"], props, campaign.CAMPAIGN_FIELDS,
-                       campaign.CAMPAIGN_REQUIRED))
+    out.update(_object(out["description"], props, campaign_file.CAMPAIGN_FIELDS,
+                       campaign_file.CAMPAIGN_REQUIRED))
     return out
 
 
@@ -512,7 +510,6 @@ def text(schema: dict[str, Any]) -> str:
 
 def load(name: str) -> dict[str, Any]:
     """The shipped schema @p name (``pyharness.paths.schema_dir()``)."""
-    from pyharness import paths
     document: dict[str, Any] = json.loads((paths.schema_dir() / file_name(name)).read_text())
     return document
 

@@ -24,7 +24,7 @@ from pathlib import Path
 REPO = Path(__file__).resolve().parent.parent
 sys.path.insert(0, str(REPO))
 
-from pyharness import campaign as campaign_mod  # noqa: E402
+from pyharness import campaign_file, campaign_runs  # noqa: E402
 from pyharness import mission as mission_mod  # noqa: E402
 from pyharness import runner  # noqa: E402
 
@@ -55,11 +55,11 @@ def runs(missions: Path | None, campaigns: Path | None, draws: int):
                 yield (f"{path.stem}/{law}", lambda m=mission, l=law: runner.fly(m, l))
     if campaigns is not None:
         for path in sorted(campaigns.glob("*.json")):
-            camp = campaign_mod.load_campaign(path, check_runs=False)
-            for spec in campaign_mod.run_specs(camp):
+            camp = campaign_file.load_campaign(path, check_runs=False)
+            for spec in campaign_file.run_specs(camp):
                 if spec["draw"] < draws:
                     yield (f"{path.stem}/{spec['key']}",
-                           lambda s=spec: campaign_mod.fly_spec(s))
+                           lambda s=spec: campaign_runs.fly_spec(s))
 
 
 def main() -> int:

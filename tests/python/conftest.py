@@ -43,7 +43,7 @@ def _record_documents(path: str) -> None:
     import functools
     import json as json_module
 
-    from pyharness import campaign, mission
+    from pyharness import campaign_file, mission
 
     def write(kind: str, document: object, ok: bool, error: object, base_dir: object) -> None:
         try:
@@ -70,19 +70,19 @@ def _record_documents(path: str) -> None:
 
     mission._Checker.mission = recorded_mission  # type: ignore[method-assign]
 
-    parse_campaign = campaign.parse_campaign
+    parse_campaign = campaign_file.parse_campaign
 
     @functools.wraps(parse_campaign)
     def recorded_campaign(document: object, file: str, campaign_dir: object) -> object:
         try:
             result = parse_campaign(document, file, campaign_dir)  # type: ignore[arg-type]
-        except campaign.CampaignError as error:
+        except campaign_file.CampaignError as error:
             write("campaign", document, False, error, campaign_dir)
             raise
         write("campaign", document, True, None, campaign_dir)
         return result
 
-    campaign.parse_campaign = recorded_campaign  # type: ignore[assignment]
+    campaign_file.parse_campaign = recorded_campaign  # type: ignore[assignment]
 
 
 if os.environ.get("AUVMPC_SCHEMA_RECORD"):

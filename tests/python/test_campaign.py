@@ -20,6 +20,8 @@ from hypothesis import strategies as st
 
 from pyharness import Native, paths
 from pyharness import campaign as cmp
+from pyharness import campaign_file as cf
+from pyharness import campaign_runs as cr
 from pyharness import campaign_summary
 
 TABLE2 = paths.data_dir() / "c_auv4_table2.json"
@@ -56,10 +58,10 @@ def write_campaign(tmp_path: Path, doc: dict[str, Any], name: str = "c.json") ->
 
 
 # ---- seed derivation ---------------------------------------------------------------------------
-def _campaign(seed: int, draws: int, vary: dict[str, Any]) -> cmp.Campaign:
+def _campaign(seed: int, draws: int, vary: dict[str, Any]) -> cf.Campaign:
     doc = {"name": "p", "missions": ["c_auv4_table2"], "draws": draws, "seed": seed,
            "vary": vary}
-    return cmp.parse_campaign(doc, "p.json", paths.data_dir())
+    return cf.parse_campaign(doc, "p.json", paths.data_dir())
 
 
 VARY = {"plant.scale.*": {"uniform": [0.8, 1.2]}, "plant.thrust_gain": {"uniform": [0.9, 1.1]},
@@ -76,14 +78,14 @@ def test_a_draw_depends_on_seed_and_draw_only(seed: int, draws: list[int], extra
     small = _campaign(seed, max(draws) + 1, VARY)
     big = _campaign(seed, max(draws) + 1 + extra, VARY)
     entry = small.missions[0]
-    alone = {i: cmp.draw_world(small, entry, i) for i in draws}
+    alone = {i: cf.draw_world(small, entry, i) for i in draws}
     order = list(draws)
     random.Random(shuffle_seed).shuffle(order)
     for i in order:  # any order, a campaign with more draws: the same worlds
-        assert cmp.draw_world(big, entry, i) == alone[i]
+        assert cf.draw_world(big, entry, i) == alone[i]
     # every coefficient of the parameter file, each in its range, drawn independently
     names = [k for k in alone[draws[0]] if k.startswith("plant.scale.")]
-    assert len(names) == len(cmp.scale_names(entry, {})) >= 12
+    assert len(names) == len(cf.scale_names(entry, {})) >= 12
     for world in alone.values():
         assert all(0.8 <= world[k] <= 1.2 for k in names)
         assert world["sensors.state_noise.position_m"] in (0.0, 0.5, 2.0)
@@ -97,8 +99,8 @@ def test_a_draw_depends_on_seed_and_draw_only(seed: int, draws: list[int], extra
 def test_a_field_does_not_depend_on_the_other_fields(seed: int, draw: int) -> None:
     every = _campaign(seed, draw + 1, VARY)
     one = _campaign(seed, draw + 1, {"plant.thrust_gain": VARY["plant.thrust_gain"]})
-    a = cmp.draw_world(every, every.missions[0], draw)
-    b = cmp.draw_world(one, one.missions[0], draw)
+    a = cf.draw_world(every, every.missions[0], draw)
+    b = cf.draw_world(one, one.missions[0], draw)
     assert a["plant.thrust_gain"] == b["plant.thrust_gain"]
     assert a["sensors.seed"] == b["sensors.seed"]
 
@@ -106,9 +108,9 @@ def test_a_field_does_not_depend_on_the_other_fields(seed: int, draw: int) -> No
 def test_base_sets_the_sensor_seed_for_every_draw() -> None:
     doc = {"name": "p", "missions": ["c_auv4_table2"], "draws": 4, "seed": 1,
            "base": {"sensors": {"seed": 9}}, "vary": {}}
-    c = cmp.parse_campaign(doc, "p.json", paths.data_dir())
-    assert all("sensors.seed" not in cmp.draw_world(c, c.missions[0], i) for i in range(4))
-    spec = cmp.run_specs(c)[3]
+    c = cf.parse_campaign(doc, "p.json", paths.data_dir())
+    assert all("sensors.seed" not in cf.draw_world(c, c.missions[0], i) for i in range(4))
+    spec = cf.run_specs(c)[3]
     assert spec["document"]["sensors"]["seed"] == 9
 
 
@@ -144,8 +146,8 @@ def test_bad_campaigns_are_refused_before_anything_runs(tmp_path: Path, edit: An
     doc["vary"]["sensors.state_noise.position_m"] = {"uniform": [0.0, 0.5]}
     edit(doc)
     path = write_campaign(tmp_path, doc)
-    with pytest.raises(cmp.CampaignError) as info:
-        cmp.load_campaign(path)
+    with pytest.raises(cf.CampaignError) as info:
+        cf.load_campaign(path)
     message = str(info.value)
     assert message.startswith(f"{path}: {where}"), message
     assert words in message, message
@@ -156,9 +158,9 @@ def test_the_shipped_campaigns_load() -> None:
     assert [f.stem for f in files] == ["c1_currents", "m1_model_mismatch", "n1_state_noise",
                                        "n2_state_noise_2m", "r1_realistic", "s1_raw_sensors"]
     for path in files:
-        c = cmp.load_campaign(path)
+        c = cf.load_campaign(path)
         assert c.missions[0].name == "c_auv4_table2" and c.guidance == ("los", "pp")
-        assert len(cmp.run_specs(c)) == 2 * c.draws
+        assert len(cf.run_specs(c)) == 2 * c.draws
 
 
 def test_a_mission_path_relative_to_the_campaign_file(tmp_path: Path) -> None:
@@ -170,7 +172,7 @@ def test_a_mission_path_relative_to_the_campaign_file(tmp_path: Path) -> None:
     doc["missions"] = ["../scenarios/c_auv4_table2.json"]
     path = tmp_path / "campaigns" / "m1.json"
     path.write_text(json.dumps(doc))
-    c = cmp.load_campaign(path, check_runs=False)
+    c = cf.load_campaign(path, check_runs=False)
     assert Path(c.missions[0].file).resolve() == \
         (tmp_path / "scenarios" / "c_auv4_table2.json").resolve()
 
@@ -179,16 +181,16 @@ def test_a_mission_path_relative_to_the_campaign_file(tmp_path: Path) -> None:
 def _run(tmp_path: Path, lib: Native, out: str, workers: int, draws: int = 3,
          resume: bool = False) -> tuple[dict[str, Any], list[dict[str, Any]]]:
     path = write_campaign(tmp_path, campaign_doc(lib.real))
-    c = dataclasses.replace(cmp.load_campaign(path), draws=draws)
+    c = dataclasses.replace(cf.load_campaign(path), draws=draws)
     summary = cmp.run_campaign(c, tmp_path / out, workers=workers, resume=resume, plots=False,
                                log=lambda s: None)
-    return summary, cmp.read_records(tmp_path / out / "runs.jsonl")
+    return summary, campaign_summary.read_records(tmp_path / out / "runs.jsonl")
 
 
 def _same(a: list[dict[str, Any]], b: list[dict[str, Any]]) -> bool:
     key = lambda r: r["key"]  # noqa: E731
-    return [cmp.comparable(r) for r in sorted(a, key=key)] == \
-        [cmp.comparable(r) for r in sorted(b, key=key)]
+    return [cr.comparable(r) for r in sorted(a, key=key)] == \
+        [cr.comparable(r) for r in sorted(b, key=key)]
 
 
 def test_results_are_the_same_whatever_the_workers(tmp_path: Path, lib: Native) -> None:

@@ -18,7 +18,8 @@ from pathlib import Path
 import pytest
 
 from pyharness import Native, paths
-from pyharness import campaign as cmp
+from pyharness import campaign_runs as cr
+from pyharness import campaign_summary
 
 pytest.importorskip("distributed")
 
@@ -103,10 +104,10 @@ def test_a_campaign_on_dask_gives_the_local_results(tmp_path: Path, cluster: str
     local = subprocess.run([*command, "--out", str(tmp_path / "local"), "--workers", "1"],
                            capture_output=True, text=True, timeout=RUN_TIMEOUT)
     assert local.returncode == 0, local.stderr
-    a = sorted(cmp.read_records(tmp_path / "dask" / "runs.jsonl"), key=lambda r: r["key"])
-    b = sorted(cmp.read_records(tmp_path / "local" / "runs.jsonl"), key=lambda r: r["key"])
+    a = sorted(campaign_summary.read_records(tmp_path / "dask" / "runs.jsonl"), key=lambda r: r["key"])
+    b = sorted(campaign_summary.read_records(tmp_path / "local" / "runs.jsonl"), key=lambda r: r["key"])
     assert len(a) == len(b) == 8
-    assert [cmp.comparable(r) for r in a] == [cmp.comparable(r) for r in b]
+    assert [cr.comparable(r) for r in a] == [cr.comparable(r) for r in b]
     # the runs ran in the worker processes (one or both), not in the client
     pids = {r["timing"]["pid"] for r in a}
     assert 1 <= len(pids) <= 2 and not pids & {r["timing"]["pid"] for r in b}

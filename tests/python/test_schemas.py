@@ -19,7 +19,7 @@ import pytest
 jsonschema = pytest.importorskip("jsonschema")
 
 from pyharness import Native, paths, schemas  # noqa: E402
-from pyharness import campaign as cmp  # noqa: E402
+from pyharness import campaign_file as cf  # noqa: E402
 from pyharness.mission import MissionError, parse_mission  # noqa: E402
 
 SUITES = ("test_mission_file.py", "test_world.py", "test_campaign.py", "test_cli.py")
@@ -93,11 +93,11 @@ def _harness_refuses_later(record: dict[str, Any], document: Any) -> bool:
             prepare(parse_mission(record["document"], "<recorded>", base_dir=base_dir), "los",
                     "default", "double")
         else:
-            campaign = cmp.parse_campaign(document, "<recorded>", base_dir or Path.cwd())
+            campaign = cf.parse_campaign(document, "<recorded>", base_dir or Path.cwd())
             for entry in campaign.missions:
                 for draw in range(min(campaign.draws, 3)):
-                    cmp.check_mission(campaign, entry, draw)
-    except (MissionError, cmp.CampaignError):
+                    cf.check_mission(campaign, entry, draw)
+    except (MissionError, cf.CampaignError):
         return True
     return False
 
