@@ -30,7 +30,7 @@ from functools import lru_cache
 from pathlib import Path
 from typing import Union
 
-from pyharness import paths
+from pyharness import native, paths
 
 PRESET_CONSTANTS: dict[str, str] = {"default": "AUVMPC_PRESET_DEFAULT",
                                     "paper": "AUVMPC_PRESET_PAPER"}
@@ -97,8 +97,6 @@ def _read(path: Path, real: str) -> Constants:
 def _load(real: str, directory: Path) -> Constants:
     path = constants_file(directory, real)
     if not path.is_file():
-        from pyharness import native  # the build machinery; imported late (native imports us)
-
         native.build_libraries(directory)
     if not path.is_file():
         raise FileNotFoundError(f"{directory} holds no {path.name}")

@@ -77,7 +77,7 @@ navigation           object, any of: enabled (boolean: the        sigmas > 0
 ==================== ============================================ =========================
 
 World fields (``plant``, ``actuators``, ``sensors``, ``navigation``; docs/WORLD_AND_CAMPAIGN.md)
-are checked by ``pyharness.world.check`` with this checker, so their errors read the same.
+are checked by ``pyharness.world.check_world`` with this checker, so their errors read the same.
 
 ``acceptance_radius`` is a top-level field, not a controller key. Command-line options (e.g.
 ``--guidance both``) override ``preset`` and ``guidance`` of the file. Checks that need the
@@ -95,8 +95,10 @@ from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any, Optional, Union
 
-from pyharness import constants, paths
-from pyharness.mission_files import _is_name, _model_path
+from pyharness import constants
+from pyharness.world import World, check_world
+from pyharness.checker import Checker, fmt, kind, object_pairs
+from pyharness.checker import MissionError as MissionError
 from pyharness.mission_files import known_models as known_models
 from pyharness.mission_files import model_file as model_file
 from pyharness.mission_files import resolve_file as resolve_file
@@ -153,17 +155,6 @@ WEIGHT_SIZES = {"terminal": 3, "stage": 3, "thrust": None, "rudder": 2, "dummy":
 """Keys of controller.weights and their lengths (None: a single number)."""
 
 
-class MissionError(ValueError):
-    """A mission file breaks a rule of docs/MISSION_FORMAT.md. ``str()`` is
-    ``"<file>: <field>: <rule>"``; the parts are kept as attributes."""
-
-    def __init__(self, file: str, field_path: str, rule: str) -> None:
-        super().__init__(f"{file}: {field_path}: {rule}")
-        self.file = file
-        self.field = field_path
-        self.rule = rule
-
-
 def _size(macro: str, real: str = "double") -> int:
     return constants.load(real).integer(macro)
 
@@ -211,7 +202,7 @@ class Mission:
     duration: float                # s simulated from waypoints[0].t
     model: Union[str, dict[str, Any]]  # a data-file name or an inline parameter object
     controller: dict[str, Any] = field(default_factory=dict)  # validated overrides
-    world: Any = None  # pyharness.world.World: plant, actuators, sensors, navigation
+    world: Optional[World] = None  # plant, actuators, sensors, navigation
 
     @property
     def start_time(self) -> float:
@@ -222,136 +213,25 @@ class Mission:
         return model_file(self.model) if isinstance(self.model, str) else None
 
 
-# ---- JSON with duplicate-key detection ---------------------------------------------------------
-class _Object(dict[str, Any]):
-    """A JSON object that remembers keys given twice (json keeps the last silently)."""
-
-    duplicates: tuple[str, ...] = ()
-
-
-def _object_pairs(pairs: list[tuple[str, Any]]) -> _Object:
-    obj = _Object()
-    seen: list[str] = []
-    for key, value in pairs:
-        if key in obj:
-            seen.append(key)
-        obj[key] = value
-    obj.duplicates = tuple(seen)
-    return obj
-
-
 # ---- the checker -------------------------------------------------------------------------------
-def _kind(value: Any) -> str:
-    if value is None:
-        return "null"
-    if isinstance(value, bool):
-        return "a boolean"
-    if isinstance(value, (int, float)):
-        return "a number"
-    if isinstance(value, str):
-        return f"a string ({value!r})" if len(value) <= 40 else "a string"
-    if isinstance(value, Mapping):
-        return "an object"
-    if isinstance(value, (list, tuple)):
-        return "an array"
-    return type(value).__name__
+class _Checker(Checker):
+    """The sections of a mission file, of the shape checks of :class:`Checker`, against the
+    library's sizes @p limits."""
 
-
-def _fmt(value: float) -> str:
-    return f"{value:g}"
-
-
-class _Checker:
     def __init__(self, file: str, limits: Limits, base_dir: Optional[Path] = None) -> None:
-        self.file = file
+        super().__init__(file, base_dir)
         self.limits = limits
-        self.base_dir = (base_dir or Path.cwd()).resolve()
-        """Folder that relative paths in the file (``model``) start from: the file's own."""
 
-    def fail(self, where: str, rule: str) -> MissionError:
-        return MissionError(self.file, where, rule)
-
-    # -- shapes
-    def obj(self, where: str, value: Any, known: Sequence[str],
-            required: Sequence[str] = ()) -> Mapping[str, Any]:
-        if not isinstance(value, Mapping):
-            raise self.fail(where, f"must be an object, not {_kind(value)}")
-        prefix = f"{where}." if where else ""
-        for key in getattr(value, "duplicates", ()):
-            raise self.fail(prefix + key, "field given twice")
-        for key in value:
-            if key not in known:
-                raise self.fail(prefix + key, f"unknown field (known: {', '.join(known)})")
-        for key in required:
-            if key not in value:
-                raise self.fail(prefix + key, "missing required field")
-        return value
-
-    def number(self, where: str, value: Any) -> float:
-        if isinstance(value, bool) or not isinstance(value, (int, float)):
-            raise self.fail(where, f"must be a number, not {_kind(value)}")
-        number = float(value)
-        if not math.isfinite(number):
-            raise self.fail(where, f"must be a finite number, not {value!r}")
-        return number
-
-    def positive(self, where: str, value: Any, what: str = "") -> float:
-        number = self.number(where, value)
-        if not number > 0.0:
-            raise self.fail(where, f"{what or 'must be'} > 0 (got {_fmt(number)})")
-        return number
-
-    def non_negative(self, where: str, value: Any) -> float:
-        number = self.number(where, value)
-        if number < 0.0:
-            raise self.fail(where, f"must be >= 0 (got {_fmt(number)})")
-        return number
-
-    def integer(self, where: str, value: Any, lo: int, hi: int, limit: str) -> int:
-        if isinstance(value, bool) or not isinstance(value, int):
-            if isinstance(value, float) and not math.isfinite(value):
-                raise self.fail(where, f"must be a finite integer, not {value!r}")
-            raise self.fail(where, f"must be an integer, not {_kind(value)}"
-                            + (f" {value!r}" if isinstance(value, float) else ""))
-        if not lo <= value <= hi:
-            raise self.fail(where, f"must be in {lo}..{hi} ({limit}), got {value}")
-        return int(value)
-
-    def string(self, where: str, value: Any) -> str:
-        if not isinstance(value, str):
-            raise self.fail(where, f"must be a string, not {_kind(value)}")
-        return value
-
-    def choice(self, where: str, value: Any, choices: Sequence[str]) -> str:
-        text = self.string(where, value)
-        if text not in choices:
-            raise self.fail(where, f"must be one of {', '.join(map(repr, choices))}, "
-                            f"not {text!r}")
-        return text
-
-    def boolean(self, where: str, value: Any) -> bool:
-        if not isinstance(value, bool):
-            raise self.fail(where, f"must be true or false, not {_kind(value)}")
-        return value
-
-    def vector(self, where: str, value: Any, size: int) -> list[float]:
-        if not isinstance(value, (list, tuple)):
-            raise self.fail(where, f"must be an array of {size} numbers, not {_kind(value)}")
-        if len(value) != size:
-            raise self.fail(where, f"must hold {size} numbers, not {len(value)}")
-        return [self.number(f"{where}[{i}]", v) for i, v in enumerate(value)]
-
-    # -- sections
     def current(self, value: Any) -> tuple[float, float]:
         obj = self.obj("current", value, CURRENT_FIELDS, CURRENT_FIELDS)
         speed = self.number("current.speed", obj["speed"])
         if speed < 0.0:
-            raise self.fail("current.speed", f"speed must be >= 0 (got {_fmt(speed)})")
+            raise self.fail("current.speed", f"speed must be >= 0 (got {fmt(speed)})")
         return speed, self.number("current.direction_deg", obj["direction_deg"])
 
     def waypoints(self, value: Any, radius: float) -> tuple[Waypoint, ...]:
         if not isinstance(value, (list, tuple)):
-            raise self.fail("waypoints", f"must be an array of waypoints, not {_kind(value)}")
+            raise self.fail("waypoints", f"must be an array of waypoints, not {kind(value)}")
         if len(value) < 2:
             raise self.fail("waypoints", f"at least 2 waypoints are required (got {len(value)})")
         if len(value) > self.limits.waypoints_max:
@@ -366,12 +246,12 @@ class _Checker:
                 prev = points[-1]
                 if not point.t > prev.t:
                     raise self.fail(f"{where}.t", "times must be strictly increasing "
-                                    f"({_fmt(point.t)} after {_fmt(prev.t)})")
+                                    f"({fmt(point.t)} after {fmt(prev.t)})")
                 gap = math.hypot(point.x - prev.x, point.y - prev.y)
                 if not gap > radius:
                     raise self.fail(where, f"consecutive waypoints must be farther apart than "
                                     f"the acceptance radius ({gap:.3g} m from waypoints[{i - 1}],"
-                                    f" radius {_fmt(radius)} m)")
+                                    f" radius {fmt(radius)} m)")
             points.append(point)
         return tuple(points)
 
@@ -382,24 +262,6 @@ class _Checker:
             if key in obj:
                 state[key] = self.number(f"initial_state.{key}", obj[key])
         return state
-
-    def model(self, value: Any, where: str = "model") -> Union[str, dict[str, Any]]:
-        """A shipped (or $AUVMPC_DATA_DIR) name is kept as given; a path to a parameter file
-        becomes its absolute path, so the mission means the same file wherever it runs."""
-        if isinstance(value, Mapping):
-            return dict(value)
-        name = self.string(where, value)
-        stem = name[:-5] if name.endswith(".json") else name
-        if _is_name(name) and model_file(name) is not None and stem in known_models():
-            return name
-        path = _model_path(name, self.base_dir)
-        if path is not None:
-            return str(path)
-        known = ", ".join(known_models()) or "none"
-        folders = ", ".join(str(d) for d in paths.data_dirs())
-        raise self.fail(where, f"unknown model {name!r}: neither a parameter file at that path "
-                        f"(relative to {self.base_dir}) nor a vehicle of that name in "
-                        f"{folders} (known: {known})")
 
     def weights(self, value: Any) -> dict[str, Any]:
         obj = self.obj("controller.weights", value, tuple(WEIGHT_SIZES))
@@ -413,9 +275,9 @@ class _Checker:
             for i, v in enumerate(values):
                 at = where if size is None else f"{where}[{i}]"
                 if key == "dummy" and not v > 0.0:
-                    raise self.fail(at, f"dummy weights must be > 0 (got {_fmt(v)})")
+                    raise self.fail(at, f"dummy weights must be > 0 (got {fmt(v)})")
                 if v < 0.0:
-                    raise self.fail(at, f"weights must be >= 0 (got {_fmt(v)})")
+                    raise self.fail(at, f"weights must be >= 0 (got {fmt(v)})")
             out[key] = values[0] if size is None else values
         return out
 
@@ -436,12 +298,12 @@ class _Checker:
             elif key == "lookahead_far_ratio":
                 ratio = self.positive(where, item)
                 if ratio > 1.0:
-                    raise self.fail(where, f"must be in (0, 1], got {_fmt(ratio)}")
+                    raise self.fail(where, f"must be in (0, 1], got {fmt(ratio)}")
                 out[key] = ratio
             elif key == "extension_angle_max_deg":
                 angle = self.non_negative(where, item)
                 if angle > 85.0:
-                    raise self.fail(where, f"must be at most 85 deg, got {_fmt(angle)}")
+                    raise self.fail(where, f"must be at most 85 deg, got {fmt(angle)}")
                 out[key] = math.radians(angle)
             elif key in ("turning_radius_max", "rudder_weight_speed", "lookahead_turning_radii",
                          "schedule_feedback_period"):
@@ -450,8 +312,8 @@ class _Checker:
                 period = self.positive(where, item)
                 span_max = _macro("SCHEDULE_SPAN_MAX")
                 if period > span_max:
-                    raise self.fail(where, f"must be at most {_fmt(span_max)} s "
-                                    f"(AUVMPC_SCHEDULE_SPAN_MAX), got {_fmt(period)}")
+                    raise self.fail(where, f"must be at most {fmt(span_max)} s "
+                                    f"(AUVMPC_SCHEDULE_SPAN_MAX), got {fmt(period)}")
                 out[key] = period
             elif key == "horizon_steps":
                 out[key] = self.integer(where, item, 1, lim.horizon_steps_max, "AUVMPC_N_MAX")
@@ -461,8 +323,8 @@ class _Checker:
                 speed = self.non_negative(where, item)
                 speed_max = _macro("SCHEDULE_SPEED_MAX")
                 if speed > speed_max:
-                    raise self.fail(where, f"must be at most {_fmt(speed_max)} m/s "
-                                    f"(AUVMPC_SCHEDULE_SPEED_MAX), got {_fmt(speed)}")
+                    raise self.fail(where, f"must be at most {fmt(speed_max)} m/s "
+                                    f"(AUVMPC_SCHEDULE_SPEED_MAX), got {fmt(speed)}")
                 out[key] = speed
             elif key in ("replan_at_switch", "use_current", "water_relative",
                          "crab_from_current"):
@@ -488,7 +350,7 @@ class _Checker:
         doc = self.obj("", document, TOP_LEVEL_FIELDS, TOP_LEVEL_REQUIRED) \
             if isinstance(document, Mapping) else None
         if doc is None:
-            raise self.fail("(top level)", f"must be an object, not {_kind(document)}")
+            raise self.fail("(top level)", f"must be an object, not {kind(document)}")
         name = self.string("name", doc["name"])
         if not name.strip():
             raise self.fail("name", "must not be empty")
@@ -511,13 +373,12 @@ class _Checker:
                     else waypoints[-1].t - waypoints[0].t + DURATION_MARGIN)
         model = self.model(doc["model"]) if "model" in doc else DEFAULT_MODEL
         controller = self.controller(doc["controller"]) if "controller" in doc else {}
-        from pyharness import world as world_module
-        world = world_module.check(self, doc, model)
+        flown = check_world(self, doc, model)
         return Mission(file=self.file, name=name, description=description,
                        acceptance_radius=radius, current_speed=speed,
                        current_direction_deg=direction, has_current=has_current,
                        initial_state=state, waypoints=waypoints, duration=duration,
-                       model=model, controller=controller, world=world)
+                       model=model, controller=controller, world=flown)
 
 
 # ---- entry points ------------------------------------------------------------------------------
@@ -526,7 +387,7 @@ def parse_mission(text: str, file: str = "<mission>", limits: Optional[Limits] =
     """Validates the JSON text of a mission; @p file names it in messages, @p base_dir is the
     folder a relative ``model`` path starts from (default: the current directory)."""
     try:
-        document = json.loads(text, object_pairs_hook=_object_pairs)
+        document = json.loads(text, object_pairs_hook=object_pairs)
     except json.JSONDecodeError as exc:
         raise MissionError(file, f"line {exc.lineno} column {exc.colno}",
                            f"not valid JSON: {exc.msg}") from None

@@ -35,12 +35,14 @@ plus extra fields (allowed by the format) marked below:
 from __future__ import annotations
 
 import math
-from collections.abc import Sequence
+from collections.abc import Mapping, Sequence
 from typing import Any, Optional
 
 import numpy as np
 
+from pyharness import world_metrics
 from pyharness.runner import LAW_NAMES, Run
+from pyharness.world import World
 
 
 def _extension(run: Any) -> dict[str, Any]:
@@ -175,15 +177,9 @@ def result(run: Run) -> dict[str, Any]:
     })
 
 
-def _world_lines(runs: Sequence[Run], results: Sequence[dict[str, Any]]) -> list[str]:
-    from pyharness import world
-    return world.report_lines([run_title(r) for r in runs], results)
-
-
 def _world_fields(run: Run) -> dict[str, Any]:
-    from pyharness import world
-    fields = world.metrics(run)
-    flown = run.mission.world if run.mission.world is not None else world.World()
+    fields = world_metrics.metrics(run)
+    flown = run.mission.world if run.mission.world is not None else World()
     fields["world"] = flown.describe()
     return fields
 
@@ -267,3 +263,49 @@ def text_report(runs: Sequence[Run], results: Optional[Sequence[dict[str, Any]]]
             lines.append(f"  {run_title(run)}: WARNING non-finite {name} in {len(ts)} "
                          f"sample(s), t = {shown} s")
     return "\n".join(lines) + "\n"
+
+
+def _world_lines(runs: Sequence[Run], results: Sequence[dict[str, Any]]) -> list[str]:
+    """Lines of the mission report: the world flown (when not ideal) and per run the rudder
+    rate rms, straight-leg rms, weave flag and largest heading overshoot."""
+    titles = [run_title(r) for r in runs]
+    if not results:
+        return []
+    lines = [""]
+    flown = results[0].get("world", {})
+    if not flown.get("ideal", True):
+        lines.append("World: " + _describe_line(flown))
+    lines.append(f"{'run':<20} {'rudder rate rms':>15} {'straight rms':>12} {'weave':>5} "
+                 f"{'overshoot max':>13}")
+    lines.append(f"{'':<20} {'deg/s':>15} {'deg':>12} {'':>5} {'deg':>13}")
+    for title, res in zip(titles, results):
+        rudder = res.get("rudder", {})
+
+        def f(value: Any) -> str:
+            return "-" if value is None else f"{value:.2f}"
+        lines.append(f"{title:<20} {f(rudder.get('rate_rms_deg_s')):>15} "
+                     f"{f(rudder.get('straight_rms_deg')):>12} "
+                     f"{'yes' if res.get('weave') else 'no':>5} "
+                     f"{f(res.get('heading_overshoot_deg', {}).get('max')):>13}")
+    return lines
+
+
+def _describe_line(flown: Mapping[str, Any]) -> str:
+    plant, act, sensors = flown["plant"], flown["actuators"], flown["sensors"]
+    parts = []
+    if plant["model"] is not None:
+        parts.append(f"plant {plant['model']}")
+    if plant["scale"]:
+        parts.append("scale " + ", ".join(f"{k} x{v:.3g}" for k, v in plant["scale"].items()))
+    if plant["thrust_gain"] != 1.0:
+        parts.append(f"thrust gain {plant['thrust_gain']:.3g}")
+    if act["rudder_rate_deg_s"] is not None:
+        parts.append(f"rudder rate {act['rudder_rate_deg_s']:g} deg/s")
+    for key, name in (("rudder_tau_s", "rudder lag"), ("thrust_tau_s", "thrust lag")):
+        if act[key]:
+            parts.append(f"{name} {act[key]:g} s")
+    noise = {k: v for k, v in sensors["state_noise"].items() if v}
+    if noise:
+        parts.append("state noise " + ", ".join(f"{k} {v:g}" for k, v in noise.items()))
+    parts.append(f"seed {sensors['seed']}")
+    return "; ".join(parts)

@@ -35,7 +35,7 @@ from typing import Any, Optional
 
 import numpy as np
 
-from pyharness import constants
+from pyharness import constants, world_build
 from pyharness import params as params_module
 from pyharness.mission import NAVIGATION_FIELDS, Mission, MissionError, library_limits
 from pyharness.native import AuvmpcError, Native, ValidationError, load
@@ -361,12 +361,11 @@ def _check_against_the_model(native: Native, mission: Mission, model: Any,
 def _world(native: Native, mission: Mission) -> tuple[Any, Any]:
     """(plant, world settings) of the mission's world; (None, None) without world fields, so that
     such a mission flies through auvmpc_sim_run exactly as before."""
-    from pyharness import world as world_module
     world = mission.world
     if world is None or not world.given:
         return None, None
-    plant = world_module.plant_model(native, mission)
-    settings = world_module.world_settings(native, world)
+    plant = world_build.plant_model(native, mission)
+    settings = world_build.world_settings(native, world)
     try:
         native.validate("auvmpc_sim_world_settings_validate", settings)
     except ValidationError as exc:

@@ -1,6 +1,7 @@
-"""The simulated world of a mission (docs/WORLD_AND_CAMPAIGN.md): checking its fields, building
-the plant and ``auvmpc_sim_world_settings`` for the C runner, and the result fields a control
-engineer checks (rudder rate and straight-leg rms, weave, heading overshoot, the world flown).
+"""The simulated world of a mission (docs/WORLD_AND_CAMPAIGN.md): its fields and their checks,
+into a :class:`World`. Building the C inputs of a world is :mod:`pyharness.world_build`, the
+result fields a control engineer reads (rudder rate and straight-leg rms, weave, heading
+overshoot) :mod:`pyharness.world_metrics`, their lines of the report :mod:`pyharness.report`.
 
 Mission fields (all optional; a mission without them flies today's ideal world, bit for bit,
 through ``auvmpc_sim_run``):
@@ -33,12 +34,13 @@ water as over ground); the 30 s low-pass of the estimator filters it.
 
 from __future__ import annotations
 
-import math
-from collections.abc import Mapping, Sequence
+from collections.abc import Mapping
 from dataclasses import dataclass, field
 from typing import Any, Optional, Union
 
-import numpy as np
+from pyharness import params
+from pyharness.checker import Checker
+from pyharness.mission_files import model_file
 
 ModelSource = Union[str, dict[str, Any], None]
 
@@ -59,12 +61,6 @@ TAU_MAX = 60.0
 """s: a lag longer than this is not an actuator but a broken one (the legs last minutes)."""
 RUDDER_RATE_MIN = 0.1
 """deg/s: a slower rudder cannot steer at all within a leg."""
-
-
-WEAVE_THRESHOLD_DEG = 1.0
-STRAIGHT_AFTER_S = 60.0
-STRAIGHT_MIN_LEG_S = 90.0
-TURN_MIN_DEG = 60.0
 
 
 @dataclass(frozen=True)
@@ -113,8 +109,6 @@ class World:
 def coefficient_names(source: ModelSource) -> list[str]:
     """Coefficients of a parameter file (every number at its top level: bounds and the
     informational keys excluded), in the file's order."""
-    from pyharness import params
-    from pyharness.mission import model_file
     if isinstance(source, str):
         path = model_file(source)
         if path is None:
@@ -127,7 +121,7 @@ def coefficient_names(source: ModelSource) -> list[str]:
             and isinstance(v, (int, float)) and not isinstance(v, bool)]
 
 
-def check(checker: Any, doc: Mapping[str, Any], mission_model: ModelSource) -> World:
+def check_world(checker: Checker, doc: Mapping[str, Any], mission_model: ModelSource) -> World:
     """The world fields of a mission document, checked with the mission's checker (so that a
     breach reads "FILE: FIELD: RULE" like every other mission error)."""
     given = any(key in doc for key in WORLD_FIELDS)
@@ -241,172 +235,3 @@ def check(checker: Any, doc: Mapping[str, Any], mission_model: ModelSource) -> W
                  rudder_rate_deg_s=rate, rudder_tau_s=taus["rudder_tau_s"],
                  thrust_tau_s=taus["thrust_tau_s"], seed=seed, state_noise=noise, raw=raw,
                  navigation_filter=nav_filter, given=given, controller_model=mission_model)
-
-
-# ---- building the C inputs ---------------------------------------------------------------------
-def plant_model(native: Any, mission: Any) -> Any:
-    """The plant's ``auvmpc_model *``: the world's plant model (default: the mission's) with
-    the scale factors applied to its parameters before ``auvmpc_model_init``."""
-    from pyharness import params
-    from pyharness.mission import MissionError, model_file
-    from pyharness.native import AuvmpcError
-    world: World = mission.world
-    source = world.plant_model if world.plant_model is not None else mission.model
-    where = "plant.model" if world.plant_model is not None else "model"
-    try:
-        fields = params.struct_fields(native, model_file(source) if isinstance(source, str)
-                                      else source)
-        for name, factor in world.scale.items():
-            fields[name] *= factor
-        model = native.ffi.new("auvmpc_model *")
-        native.call("auvmpc_model_init", model, native.ffi.new("auvmpc_model_params *", fields))
-    except params.ParameterError as exc:
-        raise MissionError(mission.file, where, f"bad parameters: {exc}") from None
-    except AuvmpcError as exc:
-        raise MissionError(mission.file, "plant.scale" if world.scale else where,
-                           f"plant rejected by the library ({exc.status_name})") from None
-    return model
-
-
-def world_settings(native: Any, world: World) -> Any:
-    """``auvmpc_sim_world_settings *`` of @p world (SI units, radians)."""
-    w = native.ffi.new("auvmpc_sim_world_settings *")
-    native.call("auvmpc_sim_world_settings_default", w)
-    deg = math.pi / 180.0
-    w.thrust_gain = world.thrust_gain
-    w.rudder_rate = 0.0 if world.rudder_rate_deg_s is None else world.rudder_rate_deg_s * deg
-    w.rudder_tau = world.rudder_tau_s
-    w.thrust_tau = world.thrust_tau_s
-    n = world.state_noise
-    w.noise_position = n.get("position_m", 0.0)
-    w.noise_heading = n.get("heading_deg", 0.0) * deg
-    w.noise_velocity = n.get("velocity_m_s", 0.0)
-    w.noise_yaw_rate = n.get("yaw_rate_deg_s", 0.0) * deg
-    if world.raw:
-        raw = world.raw
-        fix = raw.get("position_fix", {})
-        w.fix_sigma = fix.get("sigma_m", 0.0)
-        w.fix_period = fix.get("period_s", 1.0)
-        w.fix_dropout = fix.get("dropout", 0.0)
-        w.heading_sigma = raw.get("heading", {}).get("sigma_deg", 0.0) * deg
-        w.heading_bias = raw.get("heading", {}).get("bias_deg", 0.0) * deg
-        w.gyro_sigma = raw.get("yaw_rate", {}).get("sigma_deg_s", 0.0) * deg
-        w.dvl_sigma = raw.get("dvl", {}).get("sigma_m_s", 0.0)
-        w.raw_sensors = 1
-    w.seed = world.seed
-    return w
-
-
-# ---- result fields -----------------------------------------------------------------------------
-def _wrap(angle: np.ndarray) -> np.ndarray:
-    return (angle + np.pi) % (2.0 * np.pi) - np.pi
-
-
-def _rms(values: np.ndarray) -> Optional[float]:
-    values = values[np.isfinite(values)]
-    return float(np.sqrt(np.mean(values ** 2))) if values.size else None
-
-
-def metrics(run: Any) -> dict[str, Any]:
-    """rudder.rate_rms_deg_s, rudder.straight_rms_deg, weave and heading_overshoot_deg of a
-    run, by the definitions of docs/WORLD_AND_CAMPAIGN.md, from its samples. Choices: the
-    completion step's safe command (rudders centred, not an NMPC command) is left out; the start
-    of the mission counts as the switch that begins the first leg and the end of the run ends
-    the last; angles in degrees."""
-    t = np.asarray(run["t"], dtype=np.float64)
-    rudders = np.asarray(run["inputs"][:, 1:3], dtype=np.float64)
-    mask = run.update_mask()
-    dt = float(run.sampling_time)
-    deg = 180.0 / math.pi
-    # commanded rudder rate between consecutive NMPC commands
-    keep = mask[1:] & mask[:-1]
-    rate = (np.diff(rudders, axis=0)[keep] / dt * deg).ravel()
-    switched = np.flatnonzero(np.asarray(run["switched"]) != 0)
-    switches = t[switched]
-    bounds = np.concatenate(([t[0]] if t.size else [], switches,
-                             [t[-1] + dt] if t.size else []))
-    straight = np.zeros(t.shape, dtype=bool)
-    for start, end in zip(bounds[:-1], bounds[1:]):
-        if end - start >= STRAIGHT_MIN_LEG_S:
-            straight |= (t >= start + STRAIGHT_AFTER_S) & (t < end)
-    straight &= mask
-    straight_rms = _rms(rudders[straight].ravel() * deg)
-
-    waypoints = run.mission.waypoints
-    psi = np.asarray(run["state"][:, 2], dtype=np.float64)
-    psi_d = np.asarray(run["psi_d"], dtype=np.float64)
-    active = np.asarray(run["active_waypoint"])
-    turns = []
-    for n, k in enumerate(switched):
-        target = int(active[k])          # the waypoint the vehicle now steers to
-        if target < 2 or target >= len(waypoints):
-            continue                     # completion, or no leg before the switched waypoint
-        a, b, c = waypoints[target - 2], waypoints[target - 1], waypoints[target]
-        old = math.atan2(b.y - a.y, b.x - a.x)
-        new = math.atan2(c.y - b.y, c.x - b.x)
-        change = float(_wrap(np.array(new - old)))
-        if abs(change) * deg < TURN_MIN_DEG:
-            continue
-        s = t[k]
-        end = switches[n + 1] if n + 1 < switches.size else t[-1] + dt
-        length = end - s
-        window = (t >= s + min(length / 2.0, 60.0)) & (t <= s + min(length, 120.0))
-        if not window.any():
-            continue
-        ref = math.atan2(float(np.mean(np.sin(psi_d[window]))),
-                         float(np.mean(np.cos(psi_d[window]))))
-        leg = (t >= s) & (t < end)
-        past = np.sign(change) * _wrap(psi[leg] - ref)
-        overshoot = max(0.0, float(np.max(past)) * deg) if past.size else 0.0
-        turns.append({"wp": target, "t": float(s), "course_change_deg": change * deg,
-                      "overshoot_deg": overshoot})
-    return {"rudder": {"rate_rms_deg_s": _rms(rate), "straight_rms_deg": straight_rms},
-            "weave": bool(straight_rms is not None and straight_rms > WEAVE_THRESHOLD_DEG),
-            "heading_overshoot_deg": {"max": max((x["overshoot_deg"] for x in turns),
-                                                 default=0.0),
-                                      "per_turn": turns}}
-
-
-def report_lines(titles: Sequence[str], results: Sequence[dict[str, Any]]) -> list[str]:
-    """Lines of the mission report: the world flown (when not ideal) and per run the rudder
-    rate rms, straight-leg rms, weave flag and largest heading overshoot."""
-    if not results:
-        return []
-    lines = [""]
-    flown = results[0].get("world", {})
-    if not flown.get("ideal", True):
-        lines.append("World: " + _describe_line(flown))
-    lines.append(f"{'run':<20} {'rudder rate rms':>15} {'straight rms':>12} {'weave':>5} "
-                 f"{'overshoot max':>13}")
-    lines.append(f"{'':<20} {'deg/s':>15} {'deg':>12} {'':>5} {'deg':>13}")
-    for title, res in zip(titles, results):
-        rudder = res.get("rudder", {})
-
-        def f(value: Any) -> str:
-            return "-" if value is None else f"{value:.2f}"
-        lines.append(f"{title:<20} {f(rudder.get('rate_rms_deg_s')):>15} "
-                     f"{f(rudder.get('straight_rms_deg')):>12} "
-                     f"{'yes' if res.get('weave') else 'no':>5} "
-                     f"{f(res.get('heading_overshoot_deg', {}).get('max')):>13}")
-    return lines
-
-
-def _describe_line(flown: Mapping[str, Any]) -> str:
-    plant, act, sensors = flown["plant"], flown["actuators"], flown["sensors"]
-    parts = []
-    if plant["model"] is not None:
-        parts.append(f"plant {plant['model']}")
-    if plant["scale"]:
-        parts.append("scale " + ", ".join(f"{k} x{v:.3g}" for k, v in plant["scale"].items()))
-    if plant["thrust_gain"] != 1.0:
-        parts.append(f"thrust gain {plant['thrust_gain']:.3g}")
-    if act["rudder_rate_deg_s"] is not None:
-        parts.append(f"rudder rate {act['rudder_rate_deg_s']:g} deg/s")
-    for key, name in (("rudder_tau_s", "rudder lag"), ("thrust_tau_s", "thrust lag")):
-        if act[key]:
-            parts.append(f"{name} {act[key]:g} s")
-    noise = {k: v for k, v in sensors["state_noise"].items() if v}
-    if noise:
-        parts.append("state noise " + ", ".join(f"{k} {v:g}" for k, v in noise.items()))
-    parts.append(f"seed {sensors['seed']}")
-    return "; ".join(parts)

@@ -18,7 +18,7 @@ from typing import Any
 import numpy as np
 import pytest
 
-from pyharness import Native, paths, report, runner, world
+from pyharness import Native, paths, report, runner, world_build, world_metrics
 from pyharness.mission import MissionError, Waypoint, load_mission, parse_mission
 
 TABLE2 = paths.data_dir() / "c_auv4_table2.json"
@@ -162,7 +162,7 @@ def test_plant_scale_changes_the_steady_speed_as_the_model_predicts(
         lib: Native, tmp_path: Path, table2: dict) -> None:
     doc = _with(table2, plant={"scale": {"D_quad": 1.2, "X_u": 0.8}, "thrust_gain": 0.9})
     mission = _mission(tmp_path, doc)
-    plant = world.plant_model(lib, mission)
+    plant = world_build.plant_model(lib, mission)
     model = runner.prepare(mission, "los", "default", lib.real).model
     d, xu = float(model.p.D_quad) * 1.2, -float(model.p.X_u) * 0.8
     assert float(plant.p.D_quad) == pytest.approx(d, rel=1e-6)
@@ -242,7 +242,7 @@ def test_builtin_filter_flies_raw_sensors_through_the_library_filter(
     truth, estimate = run["state"].astype(float), run["state_estimate"].astype(float)
     later = run["t"] >= float(run["t"][0]) + 60.0
     position = np.hypot(*(estimate[later, :2] - truth[later, :2]).T)
-    heading = np.degrees(world._wrap(estimate[later, 2] - truth[later, 2]))
+    heading = np.degrees(world_metrics.wrap(estimate[later, 2] - truth[later, 2]))
     assert float(np.sqrt(np.mean(position ** 2))) < 1.0
     assert float(np.max(position)) < 2.0 * math.sqrt(2.0) * 2.0
     assert float(np.sqrt(np.mean(heading ** 2))) < 0.5
@@ -366,7 +366,7 @@ def test_result_fields_follow_the_spec_definitions() -> None:
             "state": np.column_stack([np.zeros((n, 2)), psi, np.zeros((n, 3))]),
             "psi_d": psi_d, "switched": switched, "active_waypoint": active}
     run = _Run(data=data, mission=SimpleNamespace(waypoints=wps), sampling_time=dt)
-    m = world.metrics(run)
+    m = world_metrics.metrics(run)
     # straight parts: from 60 s after each leg's start to its end, legs >= 90 s (all three)
     straight = ((t >= 60) & (t < 300)) | ((t >= 360) & (t < 500)) | (t >= 560)
     want = math.sqrt(np.mean(np.degrees(rudder[straight]) ** 2))
@@ -383,4 +383,4 @@ def test_result_fields_follow_the_spec_definitions() -> None:
     assert m["heading_overshoot_deg"]["max"] == pytest.approx(7.0, abs=1e-9)
     # a turn below 60 deg is not counted; a heading that never passes gives 0
     run.data["state"][:, 2] = np.minimum(psi_d, math.radians(80.0))
-    assert world.metrics(run)["heading_overshoot_deg"]["max"] == 0.0
+    assert world_metrics.metrics(run)["heading_overshoot_deg"]["max"] == 0.0
