@@ -15,6 +15,9 @@ from typing import Any, Optional, Union
 from pyharness import paths
 from pyharness.mission_files import _is_name, _model_path, known_models, model_file
 
+INT_MAX = 2 ** 31 - 1
+"""The largest C int (an int32 platform's: every target of the library)."""
+
 
 class MissionError(ValueError):
     """A mission file breaks a rule of docs/MISSION_FORMAT.md. ``str()`` is
@@ -118,14 +121,15 @@ class Checker:
             raise self.fail(where, f"must be >= 0 (got {fmt(number)})")
         return number
 
-    def integer(self, where: str, value: Any, lo: int, hi: int, limit: str) -> int:
+    def integer(self, where: str, value: Any) -> int:
+        """A JSON integer that fits a C int (its range is the library's to judge)."""
         if isinstance(value, bool) or not isinstance(value, int):
             if isinstance(value, float) and not math.isfinite(value):
                 raise self.fail(where, f"must be a finite integer, not {value!r}")
             raise self.fail(where, f"must be an integer, not {kind(value)}"
                             + (f" {value!r}" if isinstance(value, float) else ""))
-        if not lo <= value <= hi:
-            raise self.fail(where, f"must be in {lo}..{hi} ({limit}), got {value}")
+        if not -INT_MAX - 1 <= value <= INT_MAX:
+            raise self.fail(where, f"must fit a C int, got {value}")
         return int(value)
 
     def string(self, where: str, value: Any) -> str:

@@ -6,75 +6,30 @@ raises :class:`MissionError`, whose message names the file, the field (a JSON pa
 
     c_auv4_table2.json: waypoints[3].t: times must be strictly increasing (1018.5 after 1216.8)
 
-Rules checked here (pure Python, no library call):
+Rules checked here, before anything runs:
 
 * the file exists and is JSON whose top level is an object; no key appears twice in an object;
 * missing required field (``name``, ``waypoints``, ``waypoints[i].x/.y/.t``, and
   ``current.speed`` / ``current.direction_deg`` once ``current`` is given);
-* unknown field, at every level (top level, ``current``, ``initial_state``, each waypoint,
-  ``controller``, ``controller.weights``);
+* unknown field, at every level;
 * wrong type (a number must be a JSON number, not a boolean or a string; an integer setting
-  must be an integer; a string, object or array where one is expected);
-* non-finite number (Python's json parser accepts ``NaN``, ``Infinity`` and overflows such as
-  ``1e999``: all rejected);
-* at least 2 and at most ``waypoints_max`` waypoints (the C constant AUVMPC_WAYPOINTS_MAX, 64 by
-  default: :func:`library_limits` gives the loaded library's, from pyharness.constants);
-* waypoint times strictly increasing; consecutive waypoints farther apart than the acceptance
-  radius (the C waypoint manager's rule);
-* ``acceptance_radius`` > 0, ``current.speed`` >= 0, ``duration`` > 0;
-* ``model``: the name of a parameter file ``<name>.json`` of the data directories (see
-  ``pyharness.paths``: ``$AUVMPC_DATA_DIR``, then the shipped data; a JSON file with a
-  ``bounds`` object, so a mission file there is not a model), or the path of a parameter file
-  (relative to the mission file's folder, or absolute), or an inline object (its keys are
-  checked against the C struct when the run is prepared, see ``pyharness.runner.prepare``);
-* controller values of the right kind and in range (below).
+  must be an integer; a string, object or array where one is expected); non-finite numbers;
+* at least 2 and at most ``waypoints_max`` waypoints (AUVMPC_WAYPOINTS_MAX of the build, from
+  pyharness.constants); waypoint times strictly increasing; consecutive waypoints farther apart
+  than the acceptance radius; ``acceptance_radius`` > 0, ``current.speed`` >= 0, ``duration`` > 0;
+* ``model``: a parameter file by name or path, or an inline object (checked against the C
+  struct when the run is prepared, see ``pyharness.runner.prepare``);
+* the ``controller`` keys (docs/MISSION_FORMAT.md holds their table, generated from
+  :data:`pyharness.fields.CONTROLLER`): their kinds here, their ranges by the C library's own
+  validator (``auvmpc_autopilot_settings_validate`` of the double build, with the file's preset
+  and guidance law), whose refusal names the key in the file's unit
+  (:func:`pyharness.fields.refusal_error`): no C rule is restated in Python.
 
-Defaults (format spec): ``acceptance_radius`` 25 m; no current; ``initial_state`` at the first
-waypoint, heading to the second, at rest (u = v = r = 0; the spec's default, kept although the
-C autopilot is tuned for a running vehicle); a partial ``initial_state`` takes the missing
-components from that default; ``duration`` runs from the first waypoint's time (the start) to the
-last scheduled time plus :data:`DURATION_MARGIN` (120 s); ``model`` the shipped
-``c_auv4_surrogate``.
-
-Controller overrides (``controller`` object; every key optional, unknown keys are an error):
-
-==================== ============================================ =========================
-key                  meaning (C field)                            rule
-==================== ============================================ =========================
-preset               "default" or "paper" (auvmpc_preset)         one of the two
-guidance             "los" or "pp" (auvmpc_guidance_law)          one of the two
-lookahead            LOS lookahead Delta, m (guidance.lookahead)  > 0
-lookahead_far_ratio  f: the LOS lookahead falls from Delta on the  in (0, 1]
-                     path to f Delta beyond |e| = f Delta
-                     (guidance.lookahead_far_ratio)
-horizon              prediction horizon T_f, s (solver.horizon)   > 0
-horizon_steps        N (solver.horizon_steps)                     integer 1..AUVMPC_N_MAX
-kmax                 GMRES iterations (solver.kmax)               integer 1..AUVMPC_KMAX_MAX
-weights              object, any of: terminal [3], stage [3]      finite; dummy > 0,
-                     (on [u - u_d, v, psi - psi_d]), thrust,      the others >= 0
-                     rudder [2], dummy [3], rudder_rate [2]
-                     (solver.weights)
-schedule_period      s between scheduler plans (schedule.period)  > 0, at most 1e7
-min_surge_speed      floor on u_d, m/s (schedule.min_surge_speed) 0..100
-                     (given alone, it is the floor: turning_radius_max 0)
-turning_radius_max   m; > 0 derives the floor on u_d from the     >= 0
-                     full-rudder turning radius (autopilot.turning_radius_max)
-schedule_distance    "path" or "straight" (schedule.distance)     one of the two
-replan_at_switch     plan at each switch (schedule.replan_...)    boolean
-use_current          add the estimated current (schedule.use_...) boolean
-schedule_feedback_period  s of straight running per thrust-factor  >= 0
-                     block, 0: no feedback (schedule.feedback_period)
-water_relative       NMPC fed velocities through the water        boolean
-                     (autopilot.water_relative)
-crab_from_current    psi_d holds the estimated current's crab     boolean
-                     angle, not the measured sideslip
-                     (autopilot.crab_from_current)
-navigation           object, any of: enabled (boolean: the        sigmas > 0
-                     autopilot's navigation filter on or off),
-                     sigma_position_m, sigma_heading_deg,
-                     sigma_velocity_m_s, sigma_yaw_rate_deg_s
-                     (navigation.sigma_*)
-==================== ============================================ =========================
+Defaults (format spec): ``acceptance_radius`` the library's (25 m); no current; ``initial_state``
+at the first waypoint, heading to the second, at rest (u = v = r = 0); a partial
+``initial_state`` takes the missing components from that default; ``duration`` runs from the
+first waypoint's time to the last scheduled time plus :data:`DURATION_MARGIN` (120 s);
+``model`` the shipped ``c_auv4_surrogate``.
 
 World fields (``plant``, ``actuators``, ``sensors``, ``navigation``; docs/WORLD_AND_CAMPAIGN.md)
 are checked by ``pyharness.world.check_world`` with this checker, so their errors read the same.
@@ -83,26 +38,27 @@ are checked by ``pyharness.world.check_world`` with this checker, so their error
 ``--guidance both``) override ``preset`` and ``guidance`` of the file. Checks that need the
 library run in ``pyharness.runner.prepare`` and raise the same MissionError, still before any
 run: an inline model's keys and ranges (field ``model``), and the C validators of the settings
-(field ``controller``; e.g. a weight too large for the real type, 1e200 in either build).
+(field ``controller.<key>``; e.g. a weight of 1e40, finite in double, too large for float).
 """
 
 from __future__ import annotations
 
 import json
 import math
-from collections.abc import Mapping, Sequence
+from collections.abc import Mapping
 from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any, Optional, Union
 
-from pyharness import constants
-from pyharness.world import World, check_world
+from pyharness import constants, fields, settings
 from pyharness.checker import Checker, fmt, kind, object_pairs
 from pyharness.checker import MissionError as MissionError
 from pyharness.mission_files import known_models as known_models
 from pyharness.mission_files import model_file as model_file
 from pyharness.mission_files import resolve_file as resolve_file
 from pyharness.mission_files import shipped_file as shipped_file
+from pyharness.native import load
+from pyharness.world import World, check_world
 
 DURATION_MARGIN = 120.0
 """s simulated after the last scheduled time when the mission gives no duration."""
@@ -110,27 +66,12 @@ DEFAULT_MODEL = "c_auv4_surrogate"
 
 GUIDANCE_LAWS = tuple(constants.GUIDANCE_LAW_CONSTANTS)
 PRESETS = tuple(constants.PRESET_CONSTANTS)
-SCHEDULE_DISTANCES = tuple(constants.SCHEDULE_DISTANCE_CONSTANTS)
-
-# C macros the rules use, read from the build's constants file (pyharness.constants, double
-# build: the file format's rules do not depend on the real type) when first used:
-#   DEFAULT_ACCEPTANCE_RADIUS  m, the format's default (AUVMPC_GUIDANCE_ACCEPTANCE_RADIUS_DEFAULT)
-#   SCHEDULE_SPEED_MAX         m/s, the largest floor speed the scheduler accepts
-#   SCHEDULE_SPAN_MAX          s, the longest schedule period the scheduler accepts
-_MACROS = {"DEFAULT_ACCEPTANCE_RADIUS": "AUVMPC_GUIDANCE_ACCEPTANCE_RADIUS_DEFAULT",
-           "SCHEDULE_SPEED_MAX": "AUVMPC_SCHEDULE_SPEED_MAX",
-           "SCHEDULE_SPAN_MAX": "AUVMPC_SCHEDULE_SPAN_MAX"}
 
 
-def _macro(name: str) -> float:
-    return constants.load("double").real(_MACROS[name])
 
-
-def __getattr__(name: str) -> float:
-    """DEFAULT_ACCEPTANCE_RADIUS, SCHEDULE_SPEED_MAX, SCHEDULE_SPAN_MAX (see _MACROS)."""
-    if name in _MACROS:
-        return _macro(name)
-    raise AttributeError(f"module {__name__!r} has no attribute {name!r}")
+def default_acceptance_radius() -> float:
+    """m, the format's default acceptance radius: the library's (double build)."""
+    return constants.load("double").real("AUVMPC_GUIDANCE_ACCEPTANCE_RADIUS_DEFAULT")
 
 
 TOP_LEVEL_FIELDS = ("name", "description", "acceptance_radius", "current", "initial_state",
@@ -141,20 +82,6 @@ TOP_LEVEL_REQUIRED = ("name", "waypoints")
 CURRENT_FIELDS = ("speed", "direction_deg")
 INITIAL_STATE_FIELDS = ("x", "y", "psi_deg", "u", "v", "r")
 WAYPOINT_FIELDS = ("x", "y", "t")
-CONTROLLER_FIELDS = ("preset", "guidance", "lookahead", "horizon", "horizon_steps", "kmax",
-                     "weights", "schedule_period", "min_surge_speed", "schedule_distance",
-                     "replan_at_switch", "use_current", "water_relative",
-                     "turning_radius_max", "rudder_weight_speed",
-                     "lookahead_turning_radii", "extension_angle_max_deg", "navigation",
-                     "schedule_feedback_period", "lookahead_far_ratio", "crab_from_current")
-NAVIGATION_FIELDS = {"enabled": None, "sigma_position_m": 1.0, "sigma_heading_deg": math.pi / 180.0,
-                     "sigma_velocity_m_s": 1.0, "sigma_yaw_rate_deg_s": math.pi / 180.0}
-"""Keys of controller.navigation and the factor to SI (None: the boolean)."""
-WEIGHT_SIZES = {"terminal": 3, "stage": 3, "thrust": None, "rudder": 2, "dummy": 3,
-                "rudder_rate": 2}
-"""Keys of controller.weights and their lengths (None: a single number)."""
-
-
 def _size(macro: str, real: str = "double") -> int:
     return constants.load(real).integer(macro)
 
@@ -263,87 +190,34 @@ class _Checker(Checker):
                 state[key] = self.number(f"initial_state.{key}", obj[key])
         return state
 
-    def weights(self, value: Any) -> dict[str, Any]:
-        obj = self.obj("controller.weights", value, tuple(WEIGHT_SIZES))
-        out: dict[str, Any] = {}
-        for key, size in WEIGHT_SIZES.items():
-            if key not in obj:
-                continue
-            where = f"controller.weights.{key}"
-            values = ([self.number(where, obj[key])] if size is None
-                      else self.vector(where, obj[key], size))
-            for i, v in enumerate(values):
-                at = where if size is None else f"{where}[{i}]"
-                if key == "dummy" and not v > 0.0:
-                    raise self.fail(at, f"dummy weights must be > 0 (got {fmt(v)})")
-                if v < 0.0:
-                    raise self.fail(at, f"weights must be >= 0 (got {fmt(v)})")
-            out[key] = values[0] if size is None else values
-        return out
+    def value(self, where: str, row: fields.Setting, value: Any) -> Any:
+        """A controller value of the kind its row gives; its range is the library's."""
+        if row.kind == "choice":
+            return self.choice(where, value, row.choices)
+        if row.kind == "boolean":
+            return self.boolean(where, value)
+        if row.kind == "integer":
+            return self.integer(where, value)
+        if row.kind == "vector":
+            return self.vector(where, value, row.size or 0)
+        if row.kind == "object":
+            obj = self.obj(where, value, fields.keys(row.key))
+            return {key: self.value(f"{where}.{key}", fields.setting(f"{row.key}.{key}"),
+                                    obj[key])
+                    for key in fields.keys(row.key) if key in obj}
+        return self.number(where, value)
 
-    def controller(self, value: Any) -> dict[str, Any]:
-        obj = self.obj("controller", value, CONTROLLER_FIELDS)
-        lim = self.limits
-        out: dict[str, Any] = {}
-        for key, item in obj.items():
-            where = f"controller.{key}"
-            if key == "preset":
-                out[key] = self.choice(where, item, PRESETS)
-            elif key == "guidance":
-                out[key] = self.choice(where, item, GUIDANCE_LAWS)
-            elif key == "schedule_distance":
-                out[key] = self.choice(where, item, SCHEDULE_DISTANCES)
-            elif key in ("lookahead", "horizon"):
-                out[key] = self.positive(where, item)
-            elif key == "lookahead_far_ratio":
-                ratio = self.positive(where, item)
-                if ratio > 1.0:
-                    raise self.fail(where, f"must be in (0, 1], got {fmt(ratio)}")
-                out[key] = ratio
-            elif key == "extension_angle_max_deg":
-                angle = self.non_negative(where, item)
-                if angle > 85.0:
-                    raise self.fail(where, f"must be at most 85 deg, got {fmt(angle)}")
-                out[key] = math.radians(angle)
-            elif key in ("turning_radius_max", "rudder_weight_speed", "lookahead_turning_radii",
-                         "schedule_feedback_period"):
-                out[key] = self.non_negative(where, item)
-            elif key == "schedule_period":
-                period = self.positive(where, item)
-                span_max = _macro("SCHEDULE_SPAN_MAX")
-                if period > span_max:
-                    raise self.fail(where, f"must be at most {fmt(span_max)} s "
-                                    f"(AUVMPC_SCHEDULE_SPAN_MAX), got {fmt(period)}")
-                out[key] = period
-            elif key == "horizon_steps":
-                out[key] = self.integer(where, item, 1, lim.horizon_steps_max, "AUVMPC_N_MAX")
-            elif key == "kmax":
-                out[key] = self.integer(where, item, 1, lim.kmax_max, "AUVMPC_KMAX_MAX")
-            elif key == "min_surge_speed":
-                speed = self.non_negative(where, item)
-                speed_max = _macro("SCHEDULE_SPEED_MAX")
-                if speed > speed_max:
-                    raise self.fail(where, f"must be at most {fmt(speed_max)} m/s "
-                                    f"(AUVMPC_SCHEDULE_SPEED_MAX), got {fmt(speed)}")
-                out[key] = speed
-            elif key in ("replan_at_switch", "use_current", "water_relative",
-                         "crab_from_current"):
-                out[key] = self.boolean(where, item)
-            elif key == "weights":
-                out[key] = self.weights(item)
-            elif key == "navigation":
-                out[key] = self.navigation(item)
-        return out
-
-    def navigation(self, value: Any) -> dict[str, Any]:
-        obj = self.obj("controller.navigation", value, tuple(NAVIGATION_FIELDS))
-        out: dict[str, Any] = {}
-        for key in NAVIGATION_FIELDS:
-            if key not in obj:
-                continue
-            where = f"controller.navigation.{key}"
-            out[key] = (self.boolean(where, obj[key]) if key == "enabled"
-                        else self.positive(where, obj[key]))
+    def controller(self, value: Any, radius: float) -> dict[str, Any]:
+        """The overrides, each of its kind (:data:`pyharness.fields.CONTROLLER`), then the
+        settings they make judged by the library's validators (the double build; a run's own
+        library judges them again when it is prepared)."""
+        obj = self.obj("controller", value, fields.keys())
+        out = {key: self.value(f"controller.{key}", fields.setting(key), item)
+               for key, item in obj.items()}
+        native = load("double")
+        flown = settings.build(native, out, out.get("guidance", GUIDANCE_LAWS[0]),
+                               out.get("preset", PRESETS[0]), radius)
+        settings.check(native, self.file, out, flown)
         return out
 
     def mission(self, document: Any) -> Mission:
@@ -357,7 +231,7 @@ class _Checker(Checker):
         description = self.string("description", doc.get("description", ""))
         radius = (self.positive("acceptance_radius", doc["acceptance_radius"],
                                 "acceptance radius must be")
-                  if "acceptance_radius" in doc else _macro("DEFAULT_ACCEPTANCE_RADIUS"))
+                  if "acceptance_radius" in doc else default_acceptance_radius())
         has_current = "current" in doc
         speed, direction = self.current(doc["current"]) if has_current else (0.0, 0.0)
         waypoints = self.waypoints(doc["waypoints"], radius)
@@ -372,7 +246,8 @@ class _Checker(Checker):
                     if "duration" in doc
                     else waypoints[-1].t - waypoints[0].t + DURATION_MARGIN)
         model = self.model(doc["model"]) if "model" in doc else DEFAULT_MODEL
-        controller = self.controller(doc["controller"]) if "controller" in doc else {}
+        controller = (self.controller(doc["controller"], radius) if "controller" in doc
+                      else {})
         flown = check_world(self, doc, model)
         return Mission(file=self.file, name=name, description=description,
                        acceptance_radius=radius, current_speed=speed,

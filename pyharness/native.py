@@ -50,7 +50,9 @@ class AuvmpcError(RuntimeError):
 class Refusal:
     """What a validate function refused (``auvmpc_status_detail``): the status name, the field
     ("cgmres.horizon_steps"), the rule's text with its bounds filled in ("must be in [1, 32]"),
-    the array element (or -1), the bounds and the status code."""
+    the array element (or -1), the bounds, the status code and the rule's text before the
+    bounds are filled in ("must be in [low, high]", for a caller that states them in its own
+    unit)."""
 
     status: str
     field: str
@@ -59,6 +61,7 @@ class Refusal:
     low: float
     high: float
     code: int
+    template: str
 
     def __str__(self) -> str:
         where = f"{self.field}[{self.index}]" if self.index >= 0 else self.field
@@ -208,7 +211,8 @@ class Native:
                           field=ffi.string(lib.auvmpc_status_field_name(int(detail.field)))
                           .decode("ascii"),
                           rule=rule.replace("low", _number(low)).replace("high", _number(high)),
-                          index=int(detail.index), low=low, high=high, code=int(status))
+                          index=int(detail.index), low=low, high=high, code=int(status),
+                          template=rule)
         struct = (args[0] if args and isinstance(args[0], ffi.CData)
                   and ffi.typeof(args[0]).kind in ("pointer", "array") else None)
         return refusal, self.detail_text(detail, struct)

@@ -35,39 +35,13 @@ from typing import Any, Optional
 
 import numpy as np
 
-from pyharness import constants, world_build
+from pyharness import world_build
 from pyharness import params as params_module
-from pyharness.mission import NAVIGATION_FIELDS, Mission, MissionError, library_limits
+from pyharness import settings as autopilot_settings
+from pyharness.mission import Mission, MissionError, library_limits
 from pyharness.native import AuvmpcError, Native, ValidationError, load
 
-LAW_CODES = constants.GUIDANCE_LAW_CONSTANTS
-PRESET_CODES = constants.PRESET_CONSTANTS
-DISTANCE_CODES = constants.SCHEDULE_DISTANCE_CONSTANTS
 LAW_NAMES = {"los": "LOS", "pp": "PP"}
-
-# controller key -> (member path in auvmpc_autopilot_settings)
-_SCALAR_OVERRIDES = {
-    "lookahead": ("guidance", "lookahead"),
-    "lookahead_far_ratio": ("guidance", "lookahead_far_ratio"),
-    "horizon": ("solver", "horizon"),
-    "horizon_steps": ("solver", "horizon_steps"),
-    "kmax": ("solver", "kmax"),
-    "schedule_period": ("schedule", "period"),
-    "min_surge_speed": ("schedule", "min_surge_speed"),
-    "schedule_feedback_period": ("schedule", "feedback_period"),
-    "turning_radius_max": ("", "turning_radius_max"),
-    "rudder_weight_speed": ("", "rudder_weight_speed"),
-    "lookahead_turning_radii": ("", "lookahead_turning_radii"),
-    "extension_angle_max_deg": ("", "extension_angle_max"),
-}
-_NAVIGATION_MEMBERS = {"sigma_position_m": "sigma_position",
-                       "sigma_heading_deg": "sigma_heading",
-                       "sigma_velocity_m_s": "sigma_velocity",
-                       "sigma_yaw_rate_deg_s": "sigma_yaw_rate"}
-_FLAG_OVERRIDES = {"replan_at_switch": ("schedule", "replan_at_switch"),
-                   "use_current": ("schedule", "use_current"),
-                   "water_relative": ("", "water_relative"),
-                   "crab_from_current": ("", "crab_from_current")}
 
 
 def cdata_to_python(ffi: Any, value: Any) -> Any:
@@ -210,72 +184,6 @@ def _model(native: Native, mission: Mission) -> Any:
                            f"rejected by the library ({exc.status_name})") from None
 
 
-def _settings(native: Native, mission: Mission, guidance: str, preset: str) -> Any:
-    lib, ffi = native.lib, native.ffi
-    settings = ffi.new("auvmpc_autopilot_settings *")
-    native.call("auvmpc_autopilot_settings_default", getattr(lib, PRESET_CODES[preset]),
-                getattr(lib, LAW_CODES[guidance]), settings)
-    overrides = mission.controller
-    for key, (group, member) in _SCALAR_OVERRIDES.items():
-        if key in overrides:
-            setattr(getattr(settings, group) if group else settings, member, overrides[key])
-    if "lookahead" in overrides and settings.schedule.path_lookahead > 0.0:
-        settings.schedule.path_lookahead = overrides["lookahead"]  # the LOS the plan assumes
-    if "min_surge_speed" in overrides and "turning_radius_max" not in overrides:
-        settings.turning_radius_max = 0.0  # a floor given by the mission is the floor flown
-    for key, (group, member) in _FLAG_OVERRIDES.items():
-        if key in overrides:
-            owner = getattr(settings, group) if group else settings
-            setattr(owner, member, int(bool(overrides[key])))
-    if "schedule_distance" in overrides:
-        settings.schedule.distance = getattr(lib, DISTANCE_CODES[overrides["schedule_distance"]])
-    weights = settings.solver.weights
-    for key, value in overrides.get("weights", {}).items():
-        if isinstance(value, list):
-            for i, v in enumerate(value):
-                getattr(weights, key)[i] = v
-        else:
-            setattr(weights, key, value)
-    navigation = overrides.get("navigation", {})
-    for key, factor in NAVIGATION_FIELDS.items():
-        if key not in navigation:
-            continue
-        if factor is None:
-            settings.navigation.enabled = int(bool(navigation[key]))
-        else:
-            setattr(settings.navigation, _NAVIGATION_MEMBERS[key], navigation[key] * factor)
-    # Raw sensors go through the run loop's filter (auvmpc_sim_run_world): the autopilot's own
-    # filter is turned off so that nothing is filtered twice.
-    if mission.world is not None and mission.world.navigation_filter == "builtin":
-        settings.navigation.enabled = 0
-    settings.acceptance_radius = mission.acceptance_radius
-    return settings
-
-
-def _check_settings(native: Native, mission: Mission, settings: Any) -> None:
-    """The C validators of each settings group, so a rejection names its group, then the field
-    and rule the library refused (auvmpc_status_detail)."""
-    checks = (("auvmpc_guidance_settings_validate", "guidance"),
-              ("auvmpc_schedule_settings_validate", "schedule"),
-              ("auvmpc_cgmres_settings_validate", "solver"),
-              ("auvmpc_estimator_settings_validate", "estimator"),
-              ("auvmpc_navigation_settings_validate", "navigation"))
-    for function, group in checks:
-        try:
-            native.validate(function, native.ffi.addressof(settings, group))
-        except ValidationError as exc:
-            raise MissionError(mission.file, "controller", f"{group} settings rejected by the "
-                               f"{native.real} library ({function}: {exc.status_name})"
-                               + (f": {exc.detail}" if exc.detail else "")) from None
-    try:
-        native.validate("auvmpc_autopilot_settings_validate", settings)
-    except ValidationError as exc:
-        raise MissionError(mission.file, "controller", "settings rejected by the "
-                           f"{native.real} library (auvmpc_autopilot_settings_validate: "
-                           f"{exc.status_name})"
-                           + (f": {exc.detail}" if exc.detail else "")) from None
-
-
 def _sim_settings(native: Native, mission: Mission) -> Any:
     sim_settings = native.ffi.new("auvmpc_sim_settings *")
     native.call("auvmpc_sim_settings_default", sim_settings)
@@ -302,8 +210,10 @@ def prepare(mission: Mission, guidance: str, preset: str, real: str = "double") 
                            f"waypoints fit the {real} library (AUVMPC_WAYPOINTS_MAX), got "
                            f"{len(mission.waypoints)}")
     model = _model(native, mission)
-    settings = _settings(native, mission, guidance, preset)
-    _check_settings(native, mission, settings)
+    builtin = mission.world is not None and mission.world.navigation_filter == "builtin"
+    settings = autopilot_settings.build(native, mission.controller, guidance, preset,
+                                        mission.acceptance_radius, builtin)
+    autopilot_settings.check(native, mission.file, mission.controller, settings)
     waypoints = native.ffi.new("auvmpc_guidance_waypoint[]", [
         {"x": w.x, "y": w.y, "t": w.t} for w in mission.waypoints])
     sim_settings = _sim_settings(native, mission)

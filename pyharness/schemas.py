@@ -25,7 +25,10 @@ than the default ``AUVMPC_*_MAX``; ``uniform`` bounds in order; a campaign's mis
 distinct names; and that raw sensors and ``navigation.filter: "builtin"`` go together (a
 rule between two top-level fields).
 
-Regenerate after changing a rule: ``python -m pyharness.schemas docs/schemas``.
+The controller keys come from :data:`pyharness.fields.CONTROLLER` and their ranges from the C
+validators themselves (:func:`_library_range`), for the schema and for the table of
+docs/MISSION_FORMAT.md (:func:`controller_table`) alike. Regenerate after changing a rule or a
+key: ``python -m pyharness.schemas docs/schemas docs/MISSION_FORMAT.md``.
 """
 
 from __future__ import annotations
@@ -35,7 +38,7 @@ import sys
 from pathlib import Path
 from typing import Any
 
-from pyharness import campaign_file, constants, mission, native, params, paths, world
+from pyharness import campaign_file, constants, fields, mission, native, params, paths, settings, world
 
 DRAFT = "https://json-schema.org/draft/2020-12/schema"
 BASE_ID = "https://auvmpc.example/schemas/"
@@ -48,6 +51,7 @@ HARNESS_ONLY: dict[str, str] = {
     "consecutive waypoints must be farther apart": "waypoints apart by the radius",
     "field given twice": "a key given twice",
     "must be a finite": "NaN and infinities",
+    "must be finite": "a value beyond the library's real type (AUVMPC_BIG)",
     "must be an integer, not a number": "an integer written as a float (3.0)",
     "unknown model": "the named model file exists",
     "fit the library (AUVMPC_WAYPOINTS_MAX)": "a build's own waypoint count",
@@ -123,10 +127,7 @@ def _head(name: str, title: str, description: str) -> dict[str, Any]:
 def _limits() -> dict[str, float]:
     c = constants.load("double")
     return {"waypoints_max": c.integer("AUVMPC_WAYPOINTS_MAX"),
-            "n_max": c.integer("AUVMPC_N_MAX"), "kmax_max": c.integer("AUVMPC_KMAX_MAX"),
-            "radius": c.real("AUVMPC_GUIDANCE_ACCEPTANCE_RADIUS_DEFAULT"),
-            "span_max": c.real("AUVMPC_SCHEDULE_SPAN_MAX"),
-            "speed_max": c.real("AUVMPC_SCHEDULE_SPEED_MAX")}
+            "radius": c.real("AUVMPC_GUIDANCE_ACCEPTANCE_RADIUS_DEFAULT")}
 
 
 def _coefficients() -> tuple[list[str], list[str]]:
@@ -158,78 +159,7 @@ def initial_state_schema() -> dict[str, Any]:
 
 def mission_schema() -> dict[str, Any]:
     lim = _limits()
-    weights = {
-        "terminal": _vector("terminal weights S_f on [u - u_d, v, psi - psi_d], >= 0", 3,
-                            _non_negative("weight")),
-        "stage": _vector("stage weights Q on [u - u_d, v, psi - psi_d], >= 0", 3,
-                         _non_negative("weight")),
-        "thrust": _non_negative("R_FT, weight on (F_T - F_Tn)^2, 1/N^2"),
-        "rudder": _vector("R on [delta2, delta4], 1/rad^2, >= 0", 2, _non_negative("weight")),
-        "dummy": _vector("dummy-input penalties r, > 0", 3, _positive("penalty")),
-        "rudder_rate": _vector("R_rate on the rudder rates [d delta2/dt, d delta4/dt], "
-                               "1/(rad/s)^2, >= 0", 2, _non_negative("weight")),
-    }
-    navigation = {
-        "enabled": {"type": "boolean",
-                    "description": "the autopilot's navigation filter on (default preset) or "
-                                   "off (paper preset; a vehicle with its own INS)"},
-        "sigma_position_m": _positive("m, position sigma the filter assumes"),
-        "sigma_heading_deg": _positive("deg, heading sigma the filter assumes"),
-        "sigma_velocity_m_s": _positive("m/s, velocity sigma the filter assumes"),
-        "sigma_yaw_rate_deg_s": _positive("deg/s, yaw-rate sigma the filter assumes"),
-    }
-    controller = {
-        "preset": _enum("controller preset: this project's tuning or the paper's scheme",
-                        mission.PRESETS),
-        "guidance": _enum("guidance law: line of sight or pure pursuit", mission.GUIDANCE_LAWS),
-        "lookahead": _positive("m, LOS lookahead Delta (guidance.lookahead)"),
-        "horizon": _positive("s, prediction horizon T_f (solver.horizon)"),
-        "horizon_steps": _integer(f"N, horizon steps (solver.horizon_steps), at most "
-                                  f"AUVMPC_N_MAX ({lim['n_max']} in a default build)",
-                                  1, int(lim["n_max"])),
-        "kmax": _integer(f"GMRES iterations per update (solver.kmax), at most AUVMPC_KMAX_MAX "
-                         f"({lim['kmax_max']} in a default build)", 1, int(lim["kmax_max"])),
-        "weights": _object("NMPC weights (solver.weights), in raw units; any of them",
-                           weights, tuple(mission.WEIGHT_SIZES)),
-        "schedule_period": _positive("s between scheduler plans (schedule.period)",
-                                     maximum=_clean(lim["span_max"])),
-        "min_surge_speed": _non_negative("m/s, floor on u_d (schedule.min_surge_speed)",
-                                         maximum=_clean(lim["speed_max"])),
-        "schedule_distance": _enum("distance the scheduler plans with: along the path or "
-                                   "straight to the waypoint", mission.SCHEDULE_DISTANCES),
-        "replan_at_switch": {"type": "boolean",
-                             "description": "plan at each waypoint switch"},
-        "use_current": {"type": "boolean",
-                        "description": "add the estimated current to the scheduler's plans"},
-        "water_relative": {"type": "boolean",
-                           "description": "NMPC fed the velocities through the water "
-                                          "(autopilot.water_relative)"},
-        "crab_from_current": {"type": "boolean",
-                              "description": "psi_d holds the estimated current's crab angle "
-                                             "at the planned speed, not the measured sideslip "
-                                             "(autopilot.crab_from_current)"},
-        "lookahead_far_ratio": _positive("f: the LOS lookahead falls from Delta on the path "
-                                         "to f Delta beyond |e| = f Delta "
-                                         "(guidance.lookahead_far_ratio)", maximum=1),
-        "turning_radius_max": _non_negative("m; > 0: the floor on u_d is the slowest speed "
-                                            "whose full-rudder turning radius is this "
-                                            "(autopilot.turning_radius_max)"),
-        "rudder_weight_speed": _non_negative("m/s at which the rudder weights apply as given; "
-                                             "they scale with (U / this)^2; 0: fixed "
-                                             "(autopilot.rudder_weight_speed)"),
-        "lookahead_turning_radii": _non_negative("LOS lookahead in full-rudder turning radii "
-                                                 "at the planned speed; 0: the lookahead as "
-                                                 "given (autopilot.lookahead_turning_radii)"),
-        "extension_angle_max_deg": _non_negative("deg, largest S-curve angle that burns "
-                                                 "surplus time; 0: none "
-                                                 "(autopilot.extension_angle_max)",
-                                                 maximum=85),
-        "schedule_feedback_period": _non_negative("s of straight running per thrust-factor "
-                                                  "block; 0: no feedback "
-                                                  "(schedule.feedback_period)"),
-        "navigation": _object("the autopilot's navigation filter (navigation.h); any of",
-                              navigation, tuple(mission.NAVIGATION_FIELDS)),
-    }
+    controller = _controller_schema()
     waypoint = _object("A waypoint and its scheduled arrival time",
                        {"x": _number("m, north (NED)"), "y": _number("m, east (NED)"),
                         "t": _number("s, scheduled arrival time; the first waypoint's is the "
@@ -253,8 +183,7 @@ def mission_schema() -> dict[str, Any]:
         "duration": _positive("s simulated from the first waypoint's time (default: the last "
                               f"scheduled time plus {_clean(mission.DURATION_MARGIN)} s)"),
         "model": model_schema("the controller's vehicle"),
-        "controller": _object("overrides of controller settings; unknown keys are an error",
-                              controller, mission.CONTROLLER_FIELDS),
+        "controller": controller,
         **world_ref,
     }
     out = _head("mission", "auvmpc mission file",
@@ -264,6 +193,63 @@ def mission_schema() -> dict[str, Any]:
     out.update(_object(out["description"], props, mission.TOP_LEVEL_FIELDS,
                        mission.TOP_LEVEL_REQUIRED))
     return out
+
+
+_RANGES = {"must be > 0": {"exclusiveMinimum": "0"}, "must be >= 0": {"minimum": "0"},
+           "must be in [low, high]": {"minimum": "low", "maximum": "high"},
+           "must be in (low, high]": {"exclusiveMinimum": "low", "maximum": "high"},
+           "must be in (low, high)": {"exclusiveMinimum": "low", "exclusiveMaximum": "high"}}
+"""The C rules (``auvmpc_status_rule_text``) a range of the schema can state, as its keywords."""
+
+
+def _library_range(row: fields.Setting) -> dict[str, Any]:
+    """The range the library's validator gives the controller key of @p row, as schema
+    keywords in the file's unit: learnt by offering it a value far below and far above (the
+    double build, the default preset), so the schema states the C rule and not a copy."""
+    lib = native.load("double")
+    rules: dict[str, Any] = {}
+    probes: tuple[float, float] = ((-2 ** 31, 2 ** 31 - 1) if row.kind == "integer"
+                                   else (-1e30, 1e30))
+    for probe in probes:
+        flat = {row.key: [probe] * (row.size or 0) if row.kind == "vector" else probe}
+        controller: dict[str, Any] = {}
+        for key, value in flat.items():
+            parent, _, child = key.rpartition(".")
+            (controller.setdefault(parent, {}) if parent else controller)[child or key] = value
+        refusal = lib.refusal("auvmpc_autopilot_settings_validate",
+                              settings.build(lib, controller, "los", "default", 25.0))
+        if refusal is None or refusal.field != row.field or refusal.template not in _RANGES:
+            continue
+        bounds = {"0": 0.0, "low": refusal.low / row.factor, "high": refusal.high / row.factor}
+        rules.update({k: _clean(bounds[v]) for k, v in _RANGES[refusal.template].items()})
+    if row.kind == "integer":
+        rules = {k: int(v) for k, v in rules.items()}
+    return rules
+
+
+def _setting_schema(row: fields.Setting) -> dict[str, Any]:
+    """The schema of one controller key, from its row of the key table."""
+    description = (f"{row.unit}, " if row.unit else "") + row.meaning + (
+        f" ({row.member if row.member.count('.') else 'autopilot.' + row.member})"
+        if row.member else "")
+    if row.kind == "choice":
+        return _enum(description, row.choices)
+    if row.kind == "boolean":
+        return {"type": "boolean", "description": description}
+    if row.kind == "object":
+        children = {key: _setting_schema(fields.setting(f"{row.key}.{key}"))
+                    for key in fields.keys(row.key)}
+        return _object(description, children, fields.keys(row.key))
+    number = {"type": "integer" if row.kind == "integer" else "number", **_library_range(row)}
+    if row.kind == "vector":
+        return _vector(description, row.size or 0, number)
+    return {**number, "description": description}
+
+
+def _controller_schema() -> dict[str, Any]:
+    return _object("overrides of controller settings; unknown keys are an error",
+                   {key: _setting_schema(fields.setting(key)) for key in fields.keys()},
+                   fields.keys())
 
 
 def model_schema(what: str) -> dict[str, Any]:
@@ -497,6 +483,45 @@ def campaign_schema() -> dict[str, Any]:
     return out
 
 
+DOC_BEGIN = "<!-- controller keys: generated by python -m pyharness.schemas, do not edit -->"
+DOC_END = "<!-- end of the controller keys -->"
+
+
+def _range_text(rules: dict[str, Any]) -> str:
+    """A range of schema keywords as the format document writes it."""
+    low = ("(" + str(rules["exclusiveMinimum"]) if "exclusiveMinimum" in rules
+           else "[" + str(rules["minimum"]) if "minimum" in rules else "")
+    high = (str(rules["maximum"]) + "]" if "maximum" in rules
+            else str(rules["exclusiveMaximum"]) + ")" if "exclusiveMaximum" in rules else "")
+    if low and high:
+        return f"in {low}, {high}"
+    if low:
+        return ("> " if low[0] == "(" else ">= ") + low[1:]
+    return ""
+
+
+def controller_table() -> str:
+    """The table of controller keys of docs/MISSION_FORMAT.md, from the key table and the
+    library's ranges (the same as the schema's), between :data:`DOC_BEGIN` and :data:`DOC_END`."""
+    lines = [DOC_BEGIN, "", "| controller key | kind | unit | rule (the library's) | C field | "
+             "meaning |", "|---|---|---|---|---|---|"]
+    for row in fields.CONTROLLER:
+        kind = (f"{row.size} numbers" if row.kind == "vector" else
+                " or ".join(f'"{c}"' for c in row.choices) if row.kind == "choice" else row.kind)
+        rule = _range_text(_library_range(row)) if row.field and row.kind in (
+            "number", "integer", "vector") else ""
+        lines.append(f"| `{row.key}` | {kind} | {row.unit} | {rule} | "
+                     f"{'`' + row.field + '`' if row.field else ''} | {row.meaning} |")
+    return "\n".join([*lines, "", DOC_END])
+
+
+def with_controller_table(document: str) -> str:
+    """@p document (docs/MISSION_FORMAT.md) with its generated table replaced by today's."""
+    head, _, rest = document.partition(DOC_BEGIN)
+    _, _, tail = rest.partition(DOC_END)
+    return head + controller_table() + tail
+
+
 def build() -> dict[str, dict[str, Any]]:
     """Every schema by name (:data:`NAMES`)."""
     return {"mission": mission_schema(), "world": world_schema(), "vehicle": vehicle_schema(),
@@ -528,10 +553,14 @@ def validator(name: str) -> Any:
 
 
 def main(argv: list[str]) -> int:
-    """``python -m pyharness.schemas DIR``: writes every schema into DIR."""
-    if len(argv) != 1:
-        print("usage: python -m pyharness.schemas DIR", file=sys.stderr)
+    """``python -m pyharness.schemas DIR [MISSION_FORMAT.md]``: writes every schema into DIR,
+    and the controller keys' table into the format document when one is given."""
+    if len(argv) not in (1, 2):
+        print("usage: python -m pyharness.schemas DIR [MISSION_FORMAT.md]", file=sys.stderr)
         return 2
+    if len(argv) == 2:
+        doc = Path(argv[1])
+        doc.write_text(with_controller_table(doc.read_text()))
     folder = Path(argv[0])
     folder.mkdir(parents=True, exist_ok=True)
     for name, schema in build().items():

@@ -97,8 +97,7 @@ def test_module_attributes_are_the_double_build_s(lib: Native) -> None:
     assert guidance.SPAN_MAX == double.real("AUVMPC_SCHEDULE_SPAN_MAX")
     assert guidance.SPEED_MAX == double.real("AUVMPC_SCHEDULE_SPEED_MAX")
     assert guidance.LOOKAHEAD_DEFAULT == double.real("AUVMPC_GUIDANCE_LOOKAHEAD_DEFAULT")
-    assert mission.SCHEDULE_SPAN_MAX == guidance.SPAN_MAX
-    assert mission.DEFAULT_ACCEPTANCE_RADIUS == double.real(
+    assert mission.default_acceptance_radius() == double.real(
         "AUVMPC_GUIDANCE_ACCEPTANCE_RADIUS_DEFAULT")
     assert solver.SATURATED_BITS == tuple(double.integer(f"AUVMPC_CGMRES_SATURATED_{name}")
                                           for name in ("FT", "D2", "D4"))
@@ -107,10 +106,13 @@ def test_module_attributes_are_the_double_build_s(lib: Native) -> None:
 
 
 def test_mission_weight_shapes_equal_the_c_struct(lib: Native) -> None:
-    """mission.WEIGHT_SIZES is the file format's shape of controller.weights (not a macro): it
-    must stay the shape of auvmpc_cgmres_weights."""
+    """The key table's controller.weights (the file format's shape, not a macro) must stay
+    the shape of auvmpc_cgmres_weights."""
+    from pyharness import fields as key_table
+    rows = {row.key.split(".")[1]: row.size for row in key_table.CONTROLLER
+            if row.key.startswith("weights.")}
     fields = dict(lib.ffi.typeof("auvmpc_cgmres_weights").fields)
-    assert set(fields) == set(mission.WEIGHT_SIZES)
-    for name, size in mission.WEIGHT_SIZES.items():
+    assert set(fields) == set(rows)
+    for name, size in rows.items():
         ctype = fields[name].type
         assert (ctype.length if ctype.kind == "array" else None) == size

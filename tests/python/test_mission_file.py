@@ -241,23 +241,24 @@ def test_named_and_inline_models(tmp_path: Path, table2: dict, lib: Native) -> N
     ({"preset": "fast"}, "controller.preset", ("must be one of", "'default'", "'paper'")),
     ({"lookahead": 0.0}, "controller.lookahead", ("> 0",)),
     ({"horizon": -2.5}, "controller.horizon", ("> 0",)),
-    ({"horizon_steps": 0}, "controller.horizon_steps", ("1..", "AUVMPC_N_MAX")),
-    ({"horizon_steps": 1000}, "controller.horizon_steps", ("AUVMPC_N_MAX", "got 1000")),
+    ({"horizon_steps": 0}, "controller.horizon_steps", ("must be in [1, ", "cgmres.horizon_steps")),
+    ({"horizon_steps": 1000}, "controller.horizon_steps", ("must be in [1, ", "got 1000")),
     ({"horizon_steps": 25.5}, "controller.horizon_steps", ("must be an integer",)),
-    ({"kmax": 0}, "controller.kmax", ("AUVMPC_KMAX_MAX",)),
+    ({"kmax": 0}, "controller.kmax", ("must be in [1, ", "cgmres.kmax")),
     ({"kmax": True}, "controller.kmax", ("must be an integer",)),
-    ({"schedule_period": 0}, "controller.schedule_period", ("> 0",)),
-    ({"schedule_period": 1e8}, "controller.schedule_period", ("AUVMPC_SCHEDULE_SPAN_MAX",)),
-    ({"min_surge_speed": -1.0}, "controller.min_surge_speed", (">= 0",)),
-    ({"min_surge_speed": 150.0}, "controller.min_surge_speed", ("at most 100",)),
+    ({"schedule_period": 0}, "controller.schedule_period", ("(0, 10000000]", "got 0")),
+    ({"schedule_period": 1e8}, "controller.schedule_period", ("(0, 10000000]", "got 100000000")),
+    ({"min_surge_speed": -1.0}, "controller.min_surge_speed", ("[0, 100]", "got -1")),
+    ({"min_surge_speed": 150.0}, "controller.min_surge_speed", ("[0, 100]", "got 150")),
     ({"schedule_distance": "curvy"}, "controller.schedule_distance", ("'path'", "'straight'")),
     ({"replan_at_switch": 1}, "controller.replan_at_switch", ("true or false",)),
     ({"water_relative": "yes"}, "controller.water_relative", ("true or false",)),
     ({"turning_radius_max": -5.0}, "controller.turning_radius_max", (">= 0",)),
-    ({"rudder_weight_speed": -1.0}, "controller.rudder_weight_speed", (">= 0",)),
+    ({"rudder_weight_speed": -1.0}, "controller.rudder_weight_speed", ("[0, 100]", "got -1")),
     ({"lookahead_turning_radii": -1.5}, "controller.lookahead_turning_radii", (">= 0",)),
-    ({"extension_angle_max_deg": 90.0}, "controller.extension_angle_max_deg", ("at most 85",)),
-    ({"lookahead_far_ratio": 0.0}, "controller.lookahead_far_ratio", ("> 0",)),
+    ({"extension_angle_max_deg": 90.0}, "controller.extension_angle_max_deg",
+     ("[0, 85.94366927]", "got 90")),
+    ({"lookahead_far_ratio": 0.0}, "controller.lookahead_far_ratio", ("(0, 1]", "got 0")),
     ({"lookahead_far_ratio": 1.5}, "controller.lookahead_far_ratio", ("(0, 1]", "got 1.5")),
     ({"crab_from_current": 1}, "controller.crab_from_current", ("true or false",)),
     ({"weights": [1, 2]}, "controller.weights", ("must be an object",)),
@@ -331,15 +332,33 @@ def test_robustness_overrides_reach_the_settings(tmp_path: Path, table2: dict, l
 
 
 def test_settings_the_library_rejects(tmp_path: Path, table2: dict, lib: Native) -> None:
-    # finite in Python, too large for the library (AUVMPC_BIG of double, FLT_MAX of float):
-    # the C validator's rejection names the controller, before any run
+    # finite in Python, too large for the library (AUVMPC_BIG: 1e150 double, 1e30 float): the
+    # C validator's refusal names the key. 1e200 is refused when the file is loaded (the double
+    # library's check); 1e40 passes it and only the float library refuses it, at prepare.
+    with pytest.raises(MissionError) as info:
+        load_mission(write(tmp_path, variant(table2, lambda d: d.update(
+            controller={"weights": {"thrust": 1e200}}))))
+    assert info.value.field == "controller.weights.thrust", str(info.value)
+    assert "must be finite" in info.value.rule and "double library" in info.value.rule
     mission = load_mission(write(tmp_path, variant(table2, lambda d: d.update(
-        controller={"weights": {"thrust": 1e200}}))))
+        controller={"weights": {"thrust": 1e40}})), "f.json"))
+    if lib.real == "double":
+        prepare(mission, "los", "default", lib.real)
+        return
     with pytest.raises(MissionError) as info:
         prepare(mission, "los", "default", lib.real)
-    assert info.value.field == "controller", str(info.value)
-    assert "solver settings rejected by the" in info.value.rule
-    assert "auvmpc_cgmres_settings_validate" in info.value.rule
+    assert info.value.field == "controller.weights.thrust", str(info.value)
+    assert "got 1e+40" in info.value.rule and "float library" in info.value.rule
+
+
+def test_the_controller_keys_table_is_generated(tmp_path: Path) -> None:
+    """docs/MISSION_FORMAT.md's table of controller keys is the key table's, with the
+    library's ranges: the same source as the schema (python -m pyharness.schemas)."""
+    from pyharness import fields, schemas
+    doc = (paths.REPO_ROOT / "docs" / "MISSION_FORMAT.md").read_text()
+    assert schemas.controller_table() in doc
+    for row in fields.CONTROLLER:
+        assert f"| `{row.key}` |" in doc
 
 
 # ---- defaults ----------------------------------------------------------------------------------

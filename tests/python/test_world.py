@@ -291,7 +291,7 @@ BAD_WORLDS = [
     ({"sensors": {"dvl": {"sigma_m_s": 0.02}}}, "sensors.dvl", "need navigation.filter"),
     ({"navigation": {"filter": "builtin"}}, "navigation.filter", "has none"),
     ({"controller": {"navigation": {"sigma_position_m": 0}}},
-     "controller.navigation.sigma_position_m", "> 0"),
+     "controller.navigation.sigma_position_m", "(0, 1e+12]"),
     ({"controller": {"navigation": {"enabled": 1}}}, "controller.navigation.enabled",
      "true or false"),
     ({"controller": {"navigation": {"gate": 3}}}, "controller.navigation.gate",
