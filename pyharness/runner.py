@@ -35,7 +35,7 @@ from typing import Any, Optional
 
 import numpy as np
 
-from pyharness import world_build
+from pyharness import fields, world_build
 from pyharness import params as params_module
 from pyharness import settings as autopilot_settings
 from pyharness.mission import Mission, MissionError, library_limits
@@ -221,9 +221,9 @@ def prepare(mission: Mission, guidance: str, preset: str, real: str = "double") 
         native.validate("auvmpc_guidance_mission_validate", waypoints, len(mission.waypoints),
                         settings.acceptance_radius)
         native.validate("auvmpc_sim_settings_validate", sim_settings)
-    except ValidationError as exc:
-        raise MissionError(mission.file, "waypoints", "mission rejected by the library "
-                           f"({exc.function}: {exc.status_name}): {exc.detail}") from None
+    except ValidationError as exc:  # named in the file's words by the field table
+        raise fields.refusal_error(mission.file, exc.refusal, None, native.real,
+                                   "waypoints") from None
     _check_against_the_model(native, mission, model, settings)
     plant, world_settings = _world(native, mission)
     probe = native.ffi.new("auvmpc_autopilot *")
@@ -278,10 +278,9 @@ def _world(native: Native, mission: Mission) -> tuple[Any, Any]:
     settings = world_build.world_settings(native, world)
     try:
         native.validate("auvmpc_sim_world_settings_validate", settings)
-    except ValidationError as exc:
-        raise MissionError(mission.file, "sensors", "world rejected by the library "
-                           f"(auvmpc_sim_world_settings_validate: {exc.status_name}): "
-                           f"{exc.detail}") from None
+    except ValidationError as exc:  # named in the file's words by the field table
+        raise fields.refusal_error(mission.file, exc.refusal, None, native.real,
+                                   "sensors") from None
     return plant, settings
 
 
