@@ -15,7 +15,7 @@ from __future__ import annotations
 
 from collections.abc import Mapping, Sequence
 from dataclasses import dataclass
-from typing import Any, Union
+from typing import Any, Optional, Union
 
 import numpy as np
 
@@ -340,15 +340,16 @@ def schedule_compute(model: Model, settings: ScheduleSettings, distance: float,
 
 
 def schedule_request(native: Native, settings: ScheduleSettings, manager: WaypointManager,
-                     t: float, state: Any, estimator: Any = None) -> dict[str, Any]:
+                     t: float, state: Any,
+                     current: Optional[Sequence[float]] = None) -> dict[str, Any]:
     """``auvmpc_schedule_request_build`` for the manager's active waypoint. Raises
-    AuvmpcError ("mission_complete" included) when no request can be built. @p estimator is
-    an ``auvmpc_estimator *`` or None."""
+    AuvmpcError ("mission_complete" included) when no request can be built. @p current is the
+    estimated current (north, east, m/s), or None when none is known."""
     ffi = native.ffi
     out = ffi.new("auvmpc_schedule_request *")
     native.call("auvmpc_schedule_request_build", schedule_settings(native, settings),
                 manager.ptr, t, native.reals(state, NX),
-                ffi.NULL if estimator is None else estimator, out)
+                ffi.NULL if current is None else native.reals(current, 2), out)
     return {"distance": float(out.distance), "time_left": float(out.time_left),
             "surge_speed": float(out.surge_speed), "current_along": float(out.current_along),
             "current_cross": float(out.current_cross),
