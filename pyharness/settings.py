@@ -55,8 +55,8 @@ def _flat(controller: Mapping[str, Any]) -> dict[str, Any]:
 def build(native: Native, controller: Mapping[str, Any], guidance: str, preset: str,
           acceptance_radius: float, builtin_filter: bool = False) -> Any:
     """The ``auvmpc_autopilot_settings *`` of @p preset and @p guidance with the checked
-    @p controller overrides; @p builtin_filter turns the autopilot's navigation filter off (the
-    run loop filters the raw sensors, and nothing is filtered twice)."""
+    @p controller overrides; @p builtin_filter turns the autopilot's navigation filter on (the
+    run hands it the raw sensors)."""
     lib, ffi = native.lib, native.ffi
     settings = ffi.new("auvmpc_autopilot_settings *")
     native.call("auvmpc_autopilot_settings_default",
@@ -74,7 +74,7 @@ def build(native: Native, controller: Mapping[str, Any], guidance: str, preset: 
     if "min_surge_speed" in controller and "turning_radius_max" not in controller:
         settings.turning_radius_max = 0.0  # a floor given by the mission is the floor flown
     if builtin_filter:
-        settings.navigation.enabled = 0
+        settings.navigation.enabled = 1  # the raw sensors go to the autopilot's own filter
     settings.acceptance_radius = acceptance_radius
     return settings
 

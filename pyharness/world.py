@@ -23,9 +23,8 @@ through ``auvmpc_sim_run``):
 ``navigation``
     ``filter``: "none" (the autopilot receives the (noisy) state, and filters it itself when
     its preset's navigation filter is on: ``controller.navigation.enabled``) or "builtin" (the
-    raw sensors go through the library's navigation filter in the run loop and the autopilot
-    receives its estimate, with the autopilot's own filter turned off so that nothing is
-    filtered twice). Raw sensors need "builtin", and "builtin" needs raw sensors.
+    autopilot receives the raw sensors and fuses them with its own navigation filter, which is
+    turned on for the run). Raw sensors need "builtin", and "builtin" needs raw sensors.
 
 Choice: the state noise's ``velocity_m_s`` also applies, drawn independently, to the DVL water
 track the autopilot's current estimator receives (a noisy velocity sensor is noisy through the
@@ -225,12 +224,11 @@ def check_world(checker: Checker, doc: Mapping[str, Any], mission_model: ModelSo
     if nav_filter == "builtin" and not raw:
         raise checker.fail("navigation.filter", "\"builtin\" filters the raw sensors "
                            "(sensors.position_fix, heading, yaw_rate, dvl), and the mission has "
-                           "none; with state noise the autopilot's own filter "
-                           "(controller.navigation) does the filtering")
+                           "none; with state noise the autopilot's filter, when "
+                           "controller.navigation.enabled, smooths the noisy state")
     if raw and nav_filter != "builtin":
         raise checker.fail(f"sensors.{next(iter(raw))}", "raw sensors need navigation.filter "
-                           "\"builtin\" (the autopilot takes a navigation state, not raw "
-                           "readings)")
+                           "\"builtin\" (the autopilot's navigation filter fuses them)")
     return World(plant_model=plant_model, scale=scale, thrust_gain=gain,
                  rudder_rate_deg_s=rate, rudder_tau_s=taus["rudder_tau_s"],
                  thrust_tau_s=taus["thrust_tau_s"], seed=seed, state_noise=noise, raw=raw,

@@ -179,23 +179,26 @@ auvmpc_status auvmpc_autopilot_update_settings(auvmpc_autopilot *autopilot,
 
 /* ---- the door: the measurement, checked once --------------------------------------------- */
 
-/* The arguments of start and step, and the measurement: INVALID_ARGUMENT, NOT_INITIALIZED,
- * NON_FINITE (time or state), OUT_OF_DOMAIN (time going back; a state beyond the navigation
- * filter's limits with the filter on, beyond the guidance's domain with it off). Past it the
- * step cannot be refused: the filter's estimate stays inside its limits, which lie inside the
+/* The arguments of start and step, and the measurement @p m or the raw readings @p sensors
+ * (the other NULL): INVALID_ARGUMENT (also raw sensors with the filter off), NOT_INITIALIZED, NON_FINITE (time, state or a valid reading),
+ * OUT_OF_DOMAIN (time going back; a state or a reading beyond the navigation filter's limits
+ * with the filter on, a state beyond the guidance's domain with it off). Past it the step
+ * cannot be refused: the filter's estimate stays inside its limits, which lie inside the
  * guidance's domain. Out of line: one copy for start and step. */
 static AUVMPC_NOINLINE auvmpc_status door(const auvmpc_autopilot *ap, auvmpc_real t,
-                                          const auvmpc_autopilot_measurement *m)
+                                          const auvmpc_autopilot_measurement *m,
+                                          const auvmpc_navigation_sensors *sensors)
 {
     auvmpc_status status;
-    if (m == NULL) {
+    if (m == NULL && sensors == NULL) {
         return AUVMPC_STATUS_INVALID_ARGUMENT;
     }
     status = auvmpc_autopilot_check(ap);
     if (status != AUVMPC_STATUS_OK) {
         return status;
     }
-    if (m->has_water_velocity != 0 && m->has_water_velocity != 1) {
+    if ((m != NULL && m->has_water_velocity != 0 && m->has_water_velocity != 1) ||
+        (sensors != NULL && !ap->settings.navigation.enabled)) {
         return AUVMPC_STATUS_INVALID_ARGUMENT;
     }
     if (!AUVMPC_ISFINITE(t)) {
@@ -203,6 +206,9 @@ static AUVMPC_NOINLINE auvmpc_status door(const auvmpc_autopilot *ap, auvmpc_rea
     }
     if (ap->steps > 0 && t < ap->last_time) {
         return AUVMPC_STATUS_OUT_OF_DOMAIN;
+    }
+    if (m == NULL) {
+        return auvmpc_navigation_sensors_status(sensors);
     }
     if (!auvmpc_all_finite(m->state, AUVMPC_NX)) {
         return AUVMPC_STATUS_NON_FINITE;
@@ -264,6 +270,55 @@ static AUVMPC_NOINLINE void navigate(auvmpc_autopilot *ap, auvmpc_real t,
     ap->step.has_current = 1;
 }
 
+/* The filter's state at a start from raw readings: the fix, else the position the filter
+ * holds, else (the first step) the mission's first waypoint, the launch point, within the
+ * filter's limits; the compass, the bottom track (else at rest), the gyro. */
+static void sensors_start_state(const auvmpc_autopilot *ap, const auvmpc_navigation_sensors *s,
+                                auvmpc_real x0[AUVMPC_NX])
+{
+    const auvmpc_real limit = AUVMPC_NAVIGATION_POSITION_MAX;
+    const auvmpc_guidance_waypoint *launch = &ap->manager.waypoints[0];
+    if (s->position_valid) {
+        x0[AUVMPC_X] = s->position[0];
+        x0[AUVMPC_Y] = s->position[1];
+    } else if (ap->navigation.started) {
+        x0[AUVMPC_X] = ap->navigation.s[AUVMPC_NAV_X];
+        x0[AUVMPC_Y] = ap->navigation.s[AUVMPC_NAV_Y];
+    } else {
+        x0[AUVMPC_X] = auvmpc_clamp(launch->x, -limit, limit);
+        x0[AUVMPC_Y] = auvmpc_clamp(launch->y, -limit, limit);
+    }
+    x0[AUVMPC_PSI] = s->heading;
+    x0[AUVMPC_U] = s->bottom_valid ? s->bottom_velocity[0] : AUVMPC_R(0.0);
+    x0[AUVMPC_V] = s->bottom_valid ? s->bottom_velocity[1] : AUVMPC_R(0.0);
+    x0[AUVMPC_R] = s->yaw_rate;
+}
+
+/* The navigation filter on raw readings, into ap->estimate: started from them at the first
+ * step (or after a gap), else predicted with the previous command and corrected with every
+ * valid reading. Preconditions as navigate(); the readings passed the door. */
+static AUVMPC_NOINLINE void navigate_sensors(auvmpc_autopilot *ap, auvmpc_real t,
+                                             const auvmpc_navigation_sensors *s)
+{
+    auvmpc_navigation *f = &ap->navigation;
+    const auvmpc_real dt = t - ap->last_time;
+    const auvmpc_real *water = s->water_valid ? s->water_velocity : NULL;
+    int start = ap->steps == 0 || !f->started || !(dt <= AUVMPC_NAVIGATION_DT_MAX);
+    if (!start && dt > AUVMPC_R(0.0)) {
+        start = auvmpc_navigation_predict_core(f, &ap->solver.model, ap->solver_output.inputs,
+                                               dt) != AUVMPC_STATUS_OK;
+    }
+    if (start) {
+        auvmpc_real x0[AUVMPC_NX];
+        sensors_start_state(ap, s, x0);
+        auvmpc_navigation_start_core(f, x0, water);
+    } else {
+        auvmpc_navigation_correct_sensors_core(f, s);
+    }
+    auvmpc_navigation_estimate_core(f, ap->estimate, ap->step.current);
+    ap->step.has_current = 1;
+}
+
 /* Without the filter: the measurement is the state, and the DVL's water track (if any; a
  * non-finite one is skipped by the estimator) feeds the current's low-pass. */
 static void measure(auvmpc_autopilot *ap, auvmpc_real t, const auvmpc_autopilot_measurement *m)
@@ -286,10 +341,14 @@ static void measure(auvmpc_autopilot *ap, auvmpc_real t, const auvmpc_autopilot_
     ap->step.has_current = ap->estimator.samples > 0u;
 }
 
-/* The state the step works with (ap->estimate) and the current (ap->step). */
-static void estimate(auvmpc_autopilot *ap, auvmpc_real t, const auvmpc_autopilot_measurement *m)
+/* The state the step works with (ap->estimate) and the current (ap->step), from the
+ * measurement @p m or the raw readings @p sensors (the other NULL). */
+static void estimate(auvmpc_autopilot *ap, auvmpc_real t, const auvmpc_autopilot_measurement *m,
+                     const auvmpc_navigation_sensors *sensors)
 {
-    if (ap->settings.navigation.enabled) {
+    if (m == NULL) {
+        navigate_sensors(ap, t, sensors);
+    } else if (ap->settings.navigation.enabled) {
         navigate(ap, t, m);
     } else {
         measure(ap, t, m);
@@ -444,11 +503,14 @@ auvmpc_status auvmpc_autopilot_start(auvmpc_autopilot *autopilot, auvmpc_real t,
 {
     auvmpc_autopilot *ap = autopilot;
     auvmpc_guidance_ref g;
-    auvmpc_status status = door(ap, t, measurement);
+    const auvmpc_real *x;
+    auvmpc_status status = measurement != NULL ? door(ap, t, measurement, NULL)
+                                               : AUVMPC_STATUS_INVALID_ARGUMENT;
     int updated = 0;
     if (status != AUVMPC_STATUS_OK || ap->started || ap->manager.complete) {
         return status; /* refused, or nothing left to do ahead of the loop */
     }
+    x = measurement->state;
     /* No estimate yet: the measurement is the state, and no current is known. */
     ap->step.current[0] = AUVMPC_R(0.0);
     ap->step.current[1] = AUVMPC_R(0.0);
@@ -457,11 +519,11 @@ auvmpc_status auvmpc_autopilot_start(auvmpc_autopilot *autopilot, auvmpc_real t,
     status = auvmpc_guidance_compute_core(&ap->adapted.guidance,
                                           &ap->manager.waypoints[ap->manager.active - 1],
                                           &ap->manager.waypoints[ap->manager.active],
-                                          measurement->state, &g);
+                                          x, &g);
     if (status != AUVMPC_STATUS_OK) {
         return status;
     }
-    status = schedule(ap, t, measurement->state, &updated);
+    status = schedule(ap, t, x, &updated);
     if (status != AUVMPC_STATUS_OK && status != AUVMPC_STATUS_SCHEDULE_INFEASIBLE) {
         return status;
     }
@@ -469,51 +531,67 @@ auvmpc_status auvmpc_autopilot_start(auvmpc_autopilot *autopilot, auvmpc_real t,
     ap->step.reference.surge_speed = ap->scheduler.plan.surge_speed;
     ap->step.reference.thrust = ap->scheduler.plan.thrust;
     ap->step.reference.heading =
-        auvmpc_autopilot_crab_heading(ap, measurement->state, g.chi_d, g.psi_d);
-    auvmpc_autopilot_solver_state(ap, measurement->state, ap->step.solver_state);
+        auvmpc_autopilot_crab_heading(ap, x, g.chi_d, g.psi_d);
+    auvmpc_autopilot_solver_state(ap, x, ap->step.solver_state);
     auvmpc_autopilot_rudder_weights(ap, ap->step.solver_state);
     (void)auvmpc_cgmres_start(&ap->solver, t, ap->step.solver_state, &ap->step.reference, NULL);
     ap->started = 1;
     return status;
 }
 
-auvmpc_status auvmpc_autopilot_step(auvmpc_autopilot *autopilot, auvmpc_real t,
-                                    const auvmpc_autopilot_measurement *measurement,
-                                    auvmpc_autopilot_output *output)
+/* The step of auvmpc_autopilot_step (@p m) and auvmpc_autopilot_step_sensors (@p sensors). */
+static auvmpc_status step(auvmpc_autopilot *ap, auvmpc_real t,
+                          const auvmpc_autopilot_measurement *m,
+                          const auvmpc_navigation_sensors *sensors, auvmpc_autopilot_output *out)
 {
     /* The output is written in place once the call can no longer be refused: a copy staged
      * on the stack would cost a microcontroller 100 bytes of its budget. */
-    auvmpc_autopilot *ap = autopilot;
-    auvmpc_status status = door(ap, t, measurement);
-    if (status == AUVMPC_STATUS_OK && output == NULL) {
+    auvmpc_status status = door(ap, t, m, sensors);
+    if (status == AUVMPC_STATUS_OK && out == NULL) {
         status = AUVMPC_STATUS_INVALID_ARGUMENT;
     }
-    if (status == AUVMPC_STATUS_NON_FINITE && output != NULL) {
+    if (status == AUVMPC_STATUS_NON_FINITE && out != NULL) {
         /* the safe command, and no state changes */
-        clear_output(output);
-        safe_command(ap, 1, output->inputs);
-        output->active_waypoint = ap->manager.active;
-        output->complete = ap->manager.complete;
-        output->thrust_nominal = output->inputs[AUVMPC_FT];
+        clear_output(out);
+        safe_command(ap, 1, out->inputs);
+        out->active_waypoint = ap->manager.active;
+        out->complete = ap->manager.complete;
+        out->thrust_nominal = out->inputs[AUVMPC_FT];
         return AUVMPC_STATUS_NON_FINITE;
     }
     if (status != AUVMPC_STATUS_OK) {
         return status;
     }
-    estimate(ap, t, measurement);
-    status = guide(ap, t, output);
+    estimate(ap, t, m, sensors);
+    status = guide(ap, t, out);
     if (status != AUVMPC_STATUS_OK && status != AUVMPC_STATUS_MISSION_COMPLETE) {
         return status;
     }
     if (status == AUVMPC_STATUS_MISSION_COMPLETE) {
-        safe_command(ap, 0, output->inputs);
-        output->psi_d = ap->step.psi_d;
-        output->chi_d = ap->step.chi_d;
-        output->surge_speed_d = ap->scheduler.plan.surge_speed;
+        safe_command(ap, 0, out->inputs);
+        out->psi_d = ap->step.psi_d;
+        out->chi_d = ap->step.chi_d;
+        out->surge_speed_d = ap->scheduler.plan.surge_speed;
         return AUVMPC_STATUS_MISSION_COMPLETE;
     }
     plan(ap, t);
     shape_reference(ap, ap->estimate);
     status = solve(ap, t);
-    return report(ap, t, status, output);
+    return report(ap, t, status, out);
+}
+
+auvmpc_status auvmpc_autopilot_step(auvmpc_autopilot *autopilot, auvmpc_real t,
+                                    const auvmpc_autopilot_measurement *measurement,
+                                    auvmpc_autopilot_output *output)
+{
+    return measurement != NULL ? step(autopilot, t, measurement, NULL, output)
+                               : AUVMPC_STATUS_INVALID_ARGUMENT;
+}
+
+auvmpc_status auvmpc_autopilot_step_sensors(auvmpc_autopilot *autopilot, auvmpc_real t,
+                                            const auvmpc_navigation_sensors *sensors,
+                                            auvmpc_autopilot_output *output)
+{
+    return sensors != NULL ? step(autopilot, t, NULL, sensors, output)
+                           : AUVMPC_STATUS_INVALID_ARGUMENT;
 }

@@ -241,7 +241,7 @@ auvmpc_status auvmpc_navigation_correct_state(auvmpc_navigation *filter,
 }
 
 /* Flags 0/1, then each valid reading finite, then within the limits. */
-static auvmpc_status sensors_status(const auvmpc_navigation_sensors *m)
+auvmpc_status auvmpc_navigation_sensors_status(const auvmpc_navigation_sensors *m)
 {
     int finite, in_range;
     if ((m->position_valid != 0 && m->position_valid != 1) ||
@@ -272,7 +272,7 @@ auvmpc_status auvmpc_navigation_correct_sensors(auvmpc_navigation *filter,
     }
     status = filter_status(filter, 1);
     if (status == AUVMPC_STATUS_OK) {
-        status = sensors_status(sensors);
+        status = auvmpc_navigation_sensors_status(sensors);
     }
     if (status != AUVMPC_STATUS_OK) {
         return status;

@@ -17,6 +17,11 @@ int auvmpc_navigation_state_ok(const auvmpc_real x[AUVMPC_NX]);
 /* 1 if a velocity pair is finite and within AUVMPC_NAVIGATION_SPEED_MAX (navigation.c). */
 int auvmpc_navigation_velocity_ok(const auvmpc_real v[2]);
 
+/* The readings' flags (0 or 1: INVALID_ARGUMENT), the finiteness of the heading, the yaw rate
+ * and each valid reading (NON_FINITE), and their limits (OUT_OF_DOMAIN), as
+ * auvmpc_navigation_correct_sensors checks them. */
+auvmpc_status auvmpc_navigation_sensors_status(const auvmpc_navigation_sensors *sensors);
+
 /* auvmpc_navigation_start past its checks: @p filter initialised, @p x0 passes
  * auvmpc_navigation_state_ok, @p water_velocity NULL or passes auvmpc_navigation_velocity_ok. */
 void auvmpc_navigation_start_core(auvmpc_navigation *filter, const auvmpc_real x0[AUVMPC_NX],

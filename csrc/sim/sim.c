@@ -195,72 +195,34 @@ static auvmpc_status advance_plant(const auvmpc_model *model, const auvmpc_sim_s
     return AUVMPC_STATUS_OK;
 }
 
-/* The raw sensors of a period as the navigation filter's readings (the DVL's bottom track
- * always, its water track when the run measures it). */
-static void raw_readings(const auvmpc_sim_raw *raw, int water, auvmpc_navigation_sensors *m)
-{
-    memset(m, 0, sizeof *m);
-    m->position[0] = raw->position[0];
-    m->position[1] = raw->position[1];
-    m->heading = raw->heading;
-    m->yaw_rate = raw->yaw_rate;
-    m->bottom_velocity[0] = raw->bottom_velocity[0];
-    m->bottom_velocity[1] = raw->bottom_velocity[1];
-    m->water_velocity[0] = raw->water_velocity[0];
-    m->water_velocity[1] = raw->water_velocity[1];
-    m->position_valid = raw->position_valid;
-    m->bottom_valid = 1;
-    m->water_valid = water;
-}
-
-/* Raw sensors through the library's navigation filter (docs/WORLD_AND_CAMPAIGN.md,
- * navigation.filter "builtin"): the measurement the autopilot receives is the filter's estimate,
- * with the water track the estimate implies (ground velocity minus the estimated current). At
- * the first step the filter starts from the readings (the launch position when the first fix
- * is lost); later it predicts with the controller's model and the previous command. */
-static auvmpc_status navigate_raw(const auvmpc_sim_settings *c,
-                                  const auvmpc_sim_world_settings *world,
-                                  auvmpc_sim_world_state *world_state,
-                                  const auvmpc_model *controller, auvmpc_navigation *filter,
-                                  const auvmpc_real command[AUVMPC_NU], int first,
-                                  auvmpc_real dt, const auvmpc_real x[AUVMPC_NX],
-                                  auvmpc_autopilot_measurement *m)
+/* The raw sensors of a period as the autopilot's readings (docs/WORLD_AND_CAMPAIGN.md,
+ * navigation.filter "builtin"), for its own navigation filter: the DVL's bottom track always,
+ * its water track when the run measures it. */
+static auvmpc_status sense_raw(const auvmpc_sim_settings *c,
+                               const auvmpc_sim_world_settings *world,
+                               auvmpc_sim_world_state *world_state, auvmpc_real dt,
+                               const auvmpc_real x[AUVMPC_NX],
+                               const auvmpc_autopilot_measurement *m,
+                               auvmpc_navigation_sensors *r)
 {
     auvmpc_sim_raw raw;
-    auvmpc_navigation_sensors readings;
-    auvmpc_real current[2], cp, sp;
-    auvmpc_status status = auvmpc_sim_world_sense(world, world_state, x, m->water_velocity, dt,
-                                                  &raw);
+    const auvmpc_status status = auvmpc_sim_world_sense(world, world_state, x,
+                                                        m->water_velocity, dt, &raw);
     if (status != AUVMPC_STATUS_OK) {
         return status;
     }
-    raw_readings(&raw, c->water_velocity, &readings);
-    if (first) {
-        auvmpc_real x0[AUVMPC_NX];
-        x0[AUVMPC_X] = raw.position_valid ? raw.position[0] : c->initial_state[AUVMPC_X];
-        x0[AUVMPC_Y] = raw.position_valid ? raw.position[1] : c->initial_state[AUVMPC_Y];
-        x0[AUVMPC_PSI] = raw.heading;
-        x0[AUVMPC_U] = raw.bottom_velocity[0];
-        x0[AUVMPC_V] = raw.bottom_velocity[1];
-        x0[AUVMPC_R] = raw.yaw_rate;
-        status = auvmpc_navigation_start(filter, x0, c->water_velocity ? raw.water_velocity
-                                                                        : NULL);
-    } else {
-        status = auvmpc_navigation_predict(filter, controller, command, dt);
-        if (status == AUVMPC_STATUS_OK) {
-            status = auvmpc_navigation_correct_sensors(filter, &readings);
-        }
-    }
-    if (status == AUVMPC_STATUS_OK) {
-        status = auvmpc_navigation_estimate(filter, m->state, current);
-    }
-    if (status != AUVMPC_STATUS_OK) {
-        return status;
-    }
-    cp = AUVMPC_COS(m->state[AUVMPC_PSI]);
-    sp = AUVMPC_SIN(m->state[AUVMPC_PSI]);
-    m->water_velocity[0] = m->state[AUVMPC_U] - (current[0] * cp + current[1] * sp);
-    m->water_velocity[1] = m->state[AUVMPC_V] - (-current[0] * sp + current[1] * cp);
+    memset(r, 0, sizeof *r);
+    r->position[0] = raw.position[0];
+    r->position[1] = raw.position[1];
+    r->heading = raw.heading;
+    r->yaw_rate = raw.yaw_rate;
+    r->bottom_velocity[0] = raw.bottom_velocity[0];
+    r->bottom_velocity[1] = raw.bottom_velocity[1];
+    r->water_velocity[0] = raw.water_velocity[0];
+    r->water_velocity[1] = raw.water_velocity[1];
+    r->position_valid = raw.position_valid;
+    r->bottom_valid = 1;
+    r->water_valid = c->water_velocity;
     return AUVMPC_STATUS_OK;
 }
 
@@ -272,8 +234,7 @@ static auvmpc_status run(auvmpc_autopilot *autopilot, const auvmpc_model *model,
 {
     auvmpc_sim_result res;
     auvmpc_sim_world_state world_state;
-    auvmpc_navigation filter;
-    auvmpc_real x[AUVMPC_NX], command[AUVMPC_NU] = {0};
+    auvmpc_real x[AUVMPC_NX];
     auvmpc_real dt;
     auvmpc_status status;
     int steps, k, i;
@@ -294,14 +255,9 @@ static auvmpc_status run(auvmpc_autopilot *autopilot, const auvmpc_model *model,
         if (status != AUVMPC_STATUS_OK) {
             return status;
         }
-        /* Raw sensors go through the run's own filter, with the autopilot's filter settings;
-         * an autopilot filtering its measurements itself would filter them twice. */
-        if (world->raw_sensors && autopilot->settings.navigation.enabled) {
+        /* Raw sensors are fused by the autopilot's own navigation filter. */
+        if (world->raw_sensors && !autopilot->settings.navigation.enabled) {
             return AUVMPC_STATUS_OUT_OF_DOMAIN;
-        }
-        status = auvmpc_navigation_init(&filter, &autopilot->settings.navigation);
-        if (status != AUVMPC_STATUS_OK) {
-            return status;
         }
     }
     if (samples != NULL && capacity < steps) {
@@ -315,14 +271,15 @@ static auvmpc_status run(auvmpc_autopilot *autopilot, const auvmpc_model *model,
     res.plant_status = (int)AUVMPC_STATUS_OK;
     for (k = 0; k < steps; ++k) {
         const auvmpc_real t = settings->start_time + (auvmpc_real)k * dt;
+        const int raw = world != NULL && world->raw_sensors;
         auvmpc_autopilot_measurement m;
+        auvmpc_navigation_sensors readings;
         auvmpc_autopilot_output out;
         double t0, t1;
         int code;
         measure(settings, x, &m);
-        if (world != NULL && world->raw_sensors) {
-            status = navigate_raw(settings, world, &world_state, &autopilot->solver.model,
-                                  &filter, command, k == 0, dt, x, &m);
+        if (raw) {
+            status = sense_raw(settings, world, &world_state, dt, x, &m, &readings);
             if (status != AUVMPC_STATUS_OK) {
                 return status;
             }
@@ -330,7 +287,8 @@ static auvmpc_status run(auvmpc_autopilot *autopilot, const auvmpc_model *model,
             (void)auvmpc_sim_world_measure(world, &world_state, &m);
         }
         t0 = wall_time_us();
-        status = auvmpc_autopilot_step(autopilot, t, &m, &out);
+        status = raw ? auvmpc_autopilot_step_sensors(autopilot, t, &readings, &out)
+                     : auvmpc_autopilot_step(autopilot, t, &m, &out);
         t1 = wall_time_us();
         code = (int)status;
         if (code < 0 || code >= (int)AUVMPC_STATUS_COUNT ||
@@ -346,9 +304,6 @@ static auvmpc_status run(auvmpc_autopilot *autopilot, const auvmpc_model *model,
         if (samples != NULL) {
             record(x, t, &out, status, t1 - t0, &samples[k]);
             res.samples = k + 1;
-        }
-        for (i = 0; i < AUVMPC_NU; ++i) {
-            command[i] = out.inputs[i];
         }
         res.plant_status = (int)advance_plant(model, settings, world, &world_state, out.inputs,
                                               dt, x);

@@ -99,8 +99,9 @@ typedef struct auvmpc_autopilot_settings {
     int crab_from_current;
 } auvmpc_autopilot_settings;
 
-/** One measurement: the navigation state and, when the DVL has water track, the velocity
- *  through the water. */
+/** One measurement from a navigation system: the navigation state and, when the DVL has
+ *  water track, the velocity through the water. (Raw sensors go to
+ *  auvmpc_autopilot_step_sensors() instead.) */
 typedef struct auvmpc_autopilot_measurement {
     auvmpc_real state[AUVMPC_NX]; /**< x, y (NED, m), psi (rad), u, v over ground (m/s), r */
     auvmpc_real water_velocity[2]; /**< u_r, v_r through the water, m/s (if has_water_velocity) */
@@ -250,6 +251,21 @@ auvmpc_status auvmpc_autopilot_start(auvmpc_autopilot *autopilot, auvmpc_real t,
 auvmpc_status auvmpc_autopilot_step(auvmpc_autopilot *autopilot, auvmpc_real t,
                                     const auvmpc_autopilot_measurement *measurement,
                                     auvmpc_autopilot_output *output);
+
+/** One control step at time @p t from raw sensors (position fix, compass, gyro, DVL bottom and
+ *  water track) instead of a navigation state: the autopilot's navigation filter fuses them
+ *  (settings.navigation.enabled must be 1: INVALID_ARGUMENT otherwise), then the step goes on
+ *  as auvmpc_autopilot_step(). The filter starts from the readings at the first step (or after
+ *  a gap beyond AUVMPC_NAVIGATION_DT_MAX): at the fix, else at the position it holds, else at
+ *  the mission's first waypoint (the launch point); later it predicts with the previous
+ *  command and corrects with every valid reading (navigation.h).
+ * @return as auvmpc_autopilot_step(); the readings are checked as
+ *         auvmpc_navigation_correct_sensors() checks them (INVALID_ARGUMENT for a flag other
+ *         than 0 or 1, NON_FINITE with the safe command for a non-finite heading, yaw rate or
+ *         valid reading, OUT_OF_DOMAIN beyond the filter's limits) */
+auvmpc_status auvmpc_autopilot_step_sensors(auvmpc_autopilot *autopilot, auvmpc_real t,
+                                            const auvmpc_navigation_sensors *sensors,
+                                            auvmpc_autopilot_output *output);
 
 #ifdef __cplusplus
 }

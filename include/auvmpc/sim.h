@@ -128,11 +128,10 @@ auvmpc_status auvmpc_sim_steps(const auvmpc_autopilot *autopilot,
  * auvmpc_real, so the same seed gives the same run, bit for bit, in each real type.
  * A world with every field at its default (auvmpc_sim_world_settings_default) flies exactly as
  * auvmpc_sim_run. With raw_sensors = 1 the run senses the plant every period
- * (auvmpc_sim_world_sense), feeds the readings to a navigation filter of its own (navigation.h,
- * with the autopilot's settings.navigation; started from the first readings, then predicted
- * with the controller's model and the previous command) and hands the autopilot the filter's
- * estimate. The autopilot's own filter must then be off (settings.navigation.enabled = 0:
- * OUT_OF_DOMAIN otherwise), so that nothing is filtered twice. */
+ * (auvmpc_sim_world_sense) and hands the autopilot the raw readings
+ * (auvmpc_autopilot_step_sensors): the autopilot's navigation filter fuses them, so it must be on
+ * (settings.navigation.enabled = 1: OUT_OF_DOMAIN otherwise). The simulator never drives a
+ * filter itself. */
 
 /** A small seeded generator: splitmix64 (Steele, Lea and Flood 2014) on a 64-bit state. */
 typedef struct auvmpc_sim_rng {

@@ -492,9 +492,9 @@ static void test_ideal_world_and_seed(void)
     }
     CHECK(differ > 4000);
 
-    /* raw sensors go through the run's own navigation filter: an autopilot filtering its
-     * measurements itself (the default preset) would filter them twice, refused; with its
-     * filter off the run flies, and the estimate it hands over stays near the truth */
+    /* raw sensors go to the autopilot's own navigation filter: with its filter off the run is
+     * refused; with it on (the default preset) the run flies, and the estimate stays near the
+     * truth */
     (void)auvmpc_sim_world_settings_default(&w);
     w.raw_sensors = 1;
     w.fix_period = AUVMPC_R(1.0);
@@ -502,11 +502,11 @@ static void test_ideal_world_and_seed(void)
     w.heading_sigma = AUVMPC_DEG2RAD(AUVMPC_R(0.5));
     w.gyro_sigma = AUVMPC_DEG2RAD(AUVMPC_R(0.2));
     w.dvl_sigma = AUVMPC_R(0.02);
+    fly_filter_off = 1;
     CHECK_STATUS(fly(&model, &plant, &w, samples_b, AUVMPC_R(10.0), &rb),
                  AUVMPC_STATUS_OUT_OF_DOMAIN);
-    fly_filter_off = 1;
-    CHECK_STATUS(fly(&model, &plant, &w, samples_b, AUVMPC_R(300.0), &rb), AUVMPC_STATUS_OK);
     fly_filter_off = 0;
+    CHECK_STATUS(fly(&model, &plant, &w, samples_b, AUVMPC_R(300.0), &rb), AUVMPC_STATUS_OK);
     CHECK(rb.samples == 3000 && rb.out_of_bounds == 0 && rb.non_finite == 0);
     for (k = 0; k < rb.samples; ++k) {
         const double ex = (double)samples_b[k].state_estimate[AUVMPC_X] -
