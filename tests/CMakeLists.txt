@@ -1,21 +1,28 @@
 # Every C test (tests/c/test_*.c) and every pytest file (tests/python/test_*.py) is registered
 # once per real type, so a single `ctest` runs the whole matrix. New test files need no edit here.
+# The shared fixture (tests/c/fixture.c: the shipped vehicle, Table 2, the helpers several test
+# files use) is no test: it is built once per real type and linked into every test program.
 
 file(GLOB AUVMPC_C_TESTS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/c/test_*.c)
 foreach(real ${AUVMPC_REALS})
   set(core auvmpc_${real})
   set(sim auvmpc_sim_${real})
+  if(TARGET ${sim})
+    set(lib ${sim})
+  else()
+    set(lib ${core})
+  endif()
+  set(fixture auvmpc_test_fixture_${real})
+  add_library(${fixture} STATIC ${CMAKE_CURRENT_SOURCE_DIR}/c/fixture.c)
+  auvmpc_apply_c_settings(${fixture})
+  target_include_directories(${fixture} PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/c)
+  target_link_libraries(${fixture} PUBLIC ${lib} auvmpc_data)
   foreach(src ${AUVMPC_C_TESTS})
     get_filename_component(name ${src} NAME_WE)
     set(exe ${name}_${real})
     add_executable(${exe} ${src})
     auvmpc_apply_c_settings(${exe})
-    target_include_directories(${exe} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/c)
-    if(TARGET ${sim})
-      target_link_libraries(${exe} PRIVATE ${sim} auvmpc_data)
-    else()
-      target_link_libraries(${exe} PRIVATE ${core} auvmpc_data)
-    endif()
+    target_link_libraries(${exe} PRIVATE ${fixture})
     target_compile_definitions(${exe} PRIVATE
       AUVMPC_DATA_DIR="${PROJECT_SOURCE_DIR}/data")
     add_test(NAME c.${name}.${real} COMMAND ${exe})

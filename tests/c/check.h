@@ -7,7 +7,10 @@
 
 #include "auvmpc/config.h"
 
+/* Per translation unit: each test file counts its own failures. The shared fixture
+ * (fixture.c) has its own counter, which check_report() adds through fixture_failures(). */
 static int check_failures = 0;
+int fixture_failures(void);
 
 #define CHECK(cond)                                                                     \
     do {                                                                                \
@@ -38,13 +41,16 @@ static int check_failures = 0;
         }                                                                               \
     } while (0)
 
-static int check_report(const char *name)
+/* static inline: fixture.c includes this header without reporting, and an unused inline
+ * function is no warning. */
+static inline int check_report(const char *name)
 {
-    if (check_failures == 0) {
+    const int failures = check_failures + fixture_failures();
+    if (failures == 0) {
         printf("%s [%s]: all checks passed\n", name, AUVMPC_REAL_NAME);
         return 0;
     }
-    printf("%s [%s]: %d checks failed\n", name, AUVMPC_REAL_NAME, check_failures);
+    printf("%s [%s]: %d checks failed\n", name, AUVMPC_REAL_NAME, failures);
     return 1;
 }
 

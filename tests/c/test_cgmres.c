@@ -3,26 +3,12 @@
  * (gradient against finite differences, the previous command at the first stage). */
 #include <string.h>
 
-#include "auvmpc/c_auv4_surrogate.h"
 #include "auvmpc/cgmres.h"
 #include "check.h"
-
-static auvmpc_model make_model(void)
-{
-    auvmpc_model_params p = AUVMPC_C_AUV4_SURROGATE_PARAMS;
-    auvmpc_model model;
-    CHECK_STATUS(auvmpc_model_init(&model, &p), AUVMPC_STATUS_OK);
-    return model;
-}
+#include "fixture.h"
 
 /* The solver workspace is large: keep it out of the stack of main. */
 static auvmpc_cgmres solver_storage;
-
-static int inside_bounds(const auvmpc_model *m, const auvmpc_real in[3])
-{
-    return in[0] >= m->p.F_T_min && in[0] <= m->p.F_T_max && in[1] >= m->p.delta2_min &&
-           in[1] <= m->p.delta2_max && in[2] >= m->p.delta4_min && in[2] <= m->p.delta4_max;
-}
 
 /* 90 deg heading step at cruise speed: short way, little overshoot, small residual. */
 static void test_heading_step(const auvmpc_model *model, double target_deg)
@@ -50,7 +36,7 @@ static void test_heading_step(const auvmpc_model *model, double target_deg)
         if (st != AUVMPC_STATUS_OK && st != AUVMPC_STATUS_SATURATED) {
             ++bad_status;
         }
-        if (!inside_bounds(model, out.inputs)) {
+        if (!fixture_in_bounds(model, out.inputs)) {
             ++out_of_bounds;
         }
         CHECK_STATUS(auvmpc_model_plant_rk4_step(model, x, out.inputs, NULL, set.sampling_time, x),
@@ -457,7 +443,7 @@ static void test_rate_term_closed_loop(const auvmpc_model *model)
 
 int main(void)
 {
-    auvmpc_model model = make_model();
+    auvmpc_model model = fixture_model();
     test_heading_step(&model, 90.0);
     test_heading_step(&model, -90.0);
     test_heading_step(&model, 179.0);

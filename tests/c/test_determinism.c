@@ -7,10 +7,9 @@
  *     (no pointers into itself). */
 #include <string.h>
 
-#include "auvmpc/c_auv4_surrogate.h"
-#include "auvmpc/c_auv4_table2.h"
 #include "auvmpc/sim.h"
 #include "check.h"
+#include "fixture.h"
 
 #define MAX_SAMPLES 30000
 #define MAX_STEPS 27000
@@ -19,29 +18,19 @@ static auvmpc_sim_sample samples_a[MAX_SAMPLES], samples_b[MAX_SAMPLES];
 static auvmpc_autopilot ap_a, ap_b, ap_c;
 static auvmpc_autopilot_output trace[4][MAX_STEPS];
 
-static auvmpc_model make_model(void)
-{
-    const auvmpc_model_params p = AUVMPC_C_AUV4_SURROGATE_PARAMS;
-    auvmpc_model m;
-    CHECK_STATUS(auvmpc_model_init(&m, &p), AUVMPC_STATUS_OK);
-    return m;
-}
-
 /* Settings are made once per kind and shared: a settings struct built on the stack carries
  * indeterminate padding bytes, which the autopilot copies (its values are all set). */
 static void init_table2(auvmpc_autopilot *ap, const auvmpc_model *m, auvmpc_preset preset,
                         auvmpc_guidance_law law)
 {
-    static const auvmpc_guidance_waypoint wp[] = AUVMPC_C_AUV4_TABLE2_WAYPOINTS;
     static auvmpc_autopilot_settings made[2][2];
     static int ready[2][2];
     auvmpc_autopilot_settings *s = &made[preset == AUVMPC_PRESET_PAPER][law != 0];
     if (!ready[preset == AUVMPC_PRESET_PAPER][law != 0]) {
-        CHECK_STATUS(auvmpc_autopilot_settings_default(preset, law, s), AUVMPC_STATUS_OK);
-        s->acceptance_radius = AUVMPC_C_AUV4_TABLE2_ACCEPTANCE_RADIUS;
+        fixture_table2_settings(preset, law, s);
         ready[preset == AUVMPC_PRESET_PAPER][law != 0] = 1;
     }
-    CHECK_STATUS(auvmpc_autopilot_init(ap, m, s, wp, AUVMPC_C_AUV4_TABLE2_WAYPOINT_COUNT),
+    CHECK_STATUS(auvmpc_autopilot_init(ap, m, s, fixture_table2, FIXTURE_TABLE2_COUNT),
                  AUVMPC_STATUS_OK);
 }
 
@@ -61,22 +50,12 @@ static void init_box(auvmpc_autopilot *ap, const auvmpc_model *m)
                  AUVMPC_STATUS_OK);
 }
 
-static void sim_config(auvmpc_sim_settings *c)
-{
-    const auvmpc_real x0[AUVMPC_NX] = AUVMPC_C_AUV4_TABLE2_INITIAL_STATE;
-    CHECK_STATUS(auvmpc_sim_settings_default(c), AUVMPC_STATUS_OK);
-    c->current.speed = AUVMPC_C_AUV4_TABLE2_CURRENT_SPEED;
-    c->current.direction = AUVMPC_C_AUV4_TABLE2_CURRENT_DIRECTION;
-    memcpy(c->initial_state, x0, sizeof x0);
-    c->duration = AUVMPC_R(2700.0);
-}
-
 static void two_runs_identical(const auvmpc_model *m)
 {
     auvmpc_sim_settings c;
     auvmpc_sim_result ra, rb;
     int i, first_difference = -1;
-    sim_config(&c);
+    fixture_table2_sim(AUVMPC_R(2700.0), &c);
     init_table2(&ap_a, m, AUVMPC_PRESET_DEFAULT, AUVMPC_GUIDANCE_LOS);
     init_table2(&ap_b, m, AUVMPC_PRESET_DEFAULT, AUVMPC_GUIDANCE_LOS);
     CHECK_STATUS(auvmpc_sim_run(&ap_a, m, &c, samples_a, MAX_SAMPLES, &ra), AUVMPC_STATUS_OK);
@@ -125,11 +104,7 @@ static void vehicle_step(vehicle *v, auvmpc_autopilot_output *out)
 {
     const auvmpc_real dt = v->ap->settings.solver.sampling_time;
     auvmpc_autopilot_measurement m;
-    const auvmpc_real rel = v->current.direction - v->x[AUVMPC_PSI];
-    memcpy(m.state, v->x, sizeof v->x);
-    m.has_water_velocity = 1;
-    m.water_velocity[0] = v->x[AUVMPC_U] - v->current.speed * AUVMPC_COS(rel);
-    m.water_velocity[1] = v->x[AUVMPC_V] - v->current.speed * AUVMPC_SIN(rel);
+    fixture_measure(v->x, &v->current, &m);
     memset(out, 0, sizeof *out);
     (void)auvmpc_autopilot_step(v->ap, (auvmpc_real)v->k * dt, &m, out);
     CHECK_STATUS(auvmpc_model_plant_rk4_step(v->model, v->x, out->inputs, &v->current, dt, v->x),
@@ -217,7 +192,7 @@ static void copy_continues(const auvmpc_model *m)
 
 int main(void)
 {
-    const auvmpc_model m = make_model();
+    const auvmpc_model m = fixture_model();
     two_runs_identical(&m);
     interleaved_equals_alone(&m);
     copy_continues(&m);

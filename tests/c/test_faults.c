@@ -16,9 +16,8 @@
 #include <string.h>
 
 #include "auvmpc/autopilot.h"
-#include "auvmpc/c_auv4_surrogate.h"
-#include "auvmpc/c_auv4_table2.h"
 #include "check.h"
+#include "fixture.h"
 
 #define DEG (57.29577951308232)
 
@@ -52,12 +51,6 @@ struct flight {
 static flight F; /* large (the autopilot): static */
 static auvmpc_autopilot snapshot;
 
-static int in_bounds(const auvmpc_model *m, const auvmpc_real in[AUVMPC_NU])
-{
-    return in[0] >= m->p.F_T_min && in[0] <= m->p.F_T_max && in[1] >= m->p.delta2_min &&
-           in[1] <= m->p.delta2_max && in[2] >= m->p.delta4_min && in[2] <= m->p.delta4_max;
-}
-
 static int finite3(const auvmpc_real in[AUVMPC_NU])
 {
     return isfinite(in[0]) && isfinite(in[1]) && isfinite(in[2]);
@@ -66,15 +59,13 @@ static int finite3(const auvmpc_real in[AUVMPC_NU])
 /* Table 2 with the surrogate vehicle and the default preset (LOS); no current unless set. */
 static void prepare(const char *name, fault_hook hook)
 {
-    static const auvmpc_guidance_waypoint table2[] = AUVMPC_C_AUV4_TABLE2_WAYPOINTS;
     const auvmpc_real x0[AUVMPC_NX] = AUVMPC_C_AUV4_TABLE2_INITIAL_STATE;
-    const auvmpc_model_params p = AUVMPC_C_AUV4_SURROGATE_PARAMS;
     memset(&F, 0, sizeof F);
     F.name = name;
     F.hook = hook;
-    CHECK_STATUS(auvmpc_model_init(&F.model, &p), AUVMPC_STATUS_OK);
-    F.count = AUVMPC_C_AUV4_TABLE2_WAYPOINT_COUNT;
-    memcpy(F.wp, table2, sizeof table2);
+    F.model = fixture_model();
+    F.count = FIXTURE_TABLE2_COUNT;
+    memcpy(F.wp, fixture_table2, sizeof fixture_table2);
     memcpy(F.x, x0, sizeof x0);
     F.current.speed = AUVMPC_C_AUV4_TABLE2_CURRENT_SPEED;
     F.current.direction = AUVMPC_C_AUV4_TABLE2_CURRENT_DIRECTION;
@@ -90,20 +81,14 @@ static void start(const auvmpc_autopilot_settings *settings)
 static void start_default(void)
 {
     auvmpc_autopilot_settings s;
-    CHECK_STATUS(auvmpc_autopilot_settings_default(AUVMPC_PRESET_DEFAULT, AUVMPC_GUIDANCE_LOS, &s),
-                 AUVMPC_STATUS_OK);
-    s.acceptance_radius = AUVMPC_C_AUV4_TABLE2_ACCEPTANCE_RADIUS;
+    fixture_table2_settings(AUVMPC_PRESET_DEFAULT, AUVMPC_GUIDANCE_LOS, &s);
     start(&s);
 }
 
 /* The navigation solution and the DVL water track of the plant state. */
 static void measure(auvmpc_autopilot_measurement *m)
 {
-    const auvmpc_real rel = F.current.direction - F.x[AUVMPC_PSI];
-    memcpy(m->state, F.x, sizeof F.x);
-    m->has_water_velocity = 1;
-    m->water_velocity[0] = F.x[AUVMPC_U] - F.current.speed * AUVMPC_COS(rel);
-    m->water_velocity[1] = F.x[AUVMPC_V] - F.current.speed * AUVMPC_SIN(rel);
+    fixture_measure(F.x, &F.current, m);
 }
 
 /* One control step at step k: measure (through the hook), step the autopilot, record, fly
@@ -134,7 +119,7 @@ static auvmpc_status step_once(int k, auvmpc_autopilot_output *out, int *stop)
     if (!finite3(out->inputs)) {
         ++F.non_finite_commands;
     }
-    if (!in_bounds(&F.model, out->inputs)) {
+    if (!fixture_in_bounds(&F.model, out->inputs)) {
         ++F.out_of_bounds;
     }
     if (out->inputs[AUVMPC_FT] >= AUVMPC_R(0.95) * F.model.p.F_T_max) {
@@ -265,7 +250,7 @@ static void case_nonfinite(void)
         nan_time_ok = auvmpc_autopilot_step(&F.ap, (auvmpc_real)NAN, &m, &out) ==
                           AUVMPC_STATUS_NON_FINITE &&
                       memcmp(&snapshot, &F.ap, sizeof snapshot) == 0 &&
-                      in_bounds(&F.model, out.inputs);
+                      fixture_in_bounds(&F.model, out.inputs);
         CHECK(nan_time_ok);
     }
     /* then the rest of the mission */
@@ -401,9 +386,7 @@ static void case_strict(void)
     auvmpc_autopilot_settings s;
     double lag;
     prepare("strict", NULL);
-    CHECK_STATUS(auvmpc_autopilot_settings_default(AUVMPC_PRESET_DEFAULT, AUVMPC_GUIDANCE_LOS, &s),
-                 AUVMPC_STATUS_OK);
-    s.acceptance_radius = AUVMPC_C_AUV4_TABLE2_ACCEPTANCE_RADIUS;
+    fixture_table2_settings(AUVMPC_PRESET_DEFAULT, AUVMPC_GUIDANCE_LOS, &s);
     /* flight residuals are 1e-3 to 1 with the navigation filter (0.01 to 1 without) */
     s.solver.divergence_residual = AUVMPC_R(1.0e-4);
     s.solver.divergence_updates = 50;

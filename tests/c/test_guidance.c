@@ -3,10 +3,10 @@
  * and mirroring, switching (circle, pass-by, completion) and argument validation. */
 #include <string.h>
 
-#include "auvmpc/c_auv4_surrogate.h"
 #include "auvmpc/guidance.h"
 #include "auvmpc/model.h"
 #include "check.h"
+#include "fixture.h"
 
 /* Angles computed in closed form: a few ulps of the real type times the angle's magnitude
  * (float carries ~7 digits, so 1e-5 rad is well above its rounding of a 3 rad angle). */
@@ -23,24 +23,6 @@ static auvmpc_guidance_settings los_settings(void)
     return s;
 }
 
-static double wrapd(double a)
-{
-    auvmpc_real w = 0;
-    CHECK_STATUS(auvmpc_guidance_wrap_angle((auvmpc_real)a, &w), AUVMPC_STATUS_OK);
-    return (double)w;
-}
-
-static void set_state(auvmpc_real x[AUVMPC_NX], double px, double py, double psi, double u,
-                      double v)
-{
-    x[AUVMPC_X] = (auvmpc_real)px;
-    x[AUVMPC_Y] = (auvmpc_real)py;
-    x[AUVMPC_PSI] = (auvmpc_real)psi;
-    x[AUVMPC_U] = (auvmpc_real)u;
-    x[AUVMPC_V] = (auvmpc_real)v;
-    x[AUVMPC_R] = 0;
-}
-
 static void test_wrap(void)
 {
     static const double angles[] = {0.0, 1.0, -1.0, 3.0, -3.0, 3.2, -3.2, 7.0, -7.0,
@@ -50,18 +32,18 @@ static void test_wrap(void)
     int i;
     for (i = 0; i < (int)(sizeof angles / sizeof angles[0]); ++i) {
         const double a = (double)(auvmpc_real)angles[i];
-        const double got = wrapd(a);
+        const double got = fixture_wrap(a);
         /* The same angle up to whole turns, and inside (-pi, pi]. */
         CHECK(got > -(double)AUVMPC_PI && got <= (double)AUVMPC_PI);
         CHECK_CLOSE(sin(got), sin(a), ANGLE_TOL * (1.0 + fabs(a)));
         CHECK_CLOSE(cos(got), cos(a), ANGLE_TOL * (1.0 + fabs(a)));
     }
     /* The boundary: pi stays, -pi maps to pi, 3 pi to pi. */
-    CHECK_CLOSE(wrapd((double)AUVMPC_PI), (double)AUVMPC_PI, 0.0);
-    CHECK_CLOSE(wrapd(-(double)AUVMPC_PI), (double)AUVMPC_PI, 0.0);
-    CHECK(wrapd(3.0 * (double)AUVMPC_PI) > 0.0);
+    CHECK_CLOSE(fixture_wrap((double)AUVMPC_PI), (double)AUVMPC_PI, 0.0);
+    CHECK_CLOSE(fixture_wrap(-(double)AUVMPC_PI), (double)AUVMPC_PI, 0.0);
+    CHECK(fixture_wrap(3.0 * (double)AUVMPC_PI) > 0.0);
     /* Huge angles are still reduced into range (meaningless, but bounded and finite). */
-    CHECK(fabs(wrapd(AUVMPC_USE_FLOAT ? 1e29 : 1e140)) <= (double)AUVMPC_PI);
+    CHECK(fabs(fixture_wrap(AUVMPC_USE_FLOAT ? 1e29 : 1e140)) <= (double)AUVMPC_PI);
     CHECK_STATUS(auvmpc_guidance_wrap_angle(zero / zero, &w), AUVMPC_STATUS_NON_FINITE);
     CHECK_STATUS(auvmpc_guidance_wrap_angle(AUVMPC_R(1.0) / zero, &w), AUVMPC_STATUS_NON_FINITE);
     CHECK_STATUS(auvmpc_guidance_wrap_angle(AUVMPC_R(1.0), NULL), AUVMPC_STATUS_INVALID_ARGUMENT);
@@ -108,31 +90,31 @@ static void test_los_and_sideslip_formulas(void)
     auvmpc_guidance_ref ref;
     double beta;
     /* Northbound leg, vehicle 5 m east (starboard): LOS asks for -45 deg. */
-    set_state(x, 50.0, 5.0, 0.0, 1.8, 0.0);
+    fixture_set_state(x, 50.0, 5.0, 0.0, 1.8, 0.0);
     CHECK_STATUS(auvmpc_guidance_compute(&s, &a, &b, x, &ref), AUVMPC_STATUS_OK);
     CHECK_CLOSE(ref.chi_d, -0.25 * (double)AUVMPC_PI, ANGLE_TOL);
     CHECK_CLOSE(ref.psi_d, ref.chi_d, ANGLE_TOL);
     CHECK_CLOSE(ref.beta, 0.0, 0.0);
     /* Crabbing to starboard (v > 0): the heading is turned to port by beta = asin(v / U). */
-    set_state(x, 50.0, 0.0, 0.0, 1.8, 0.3);
+    fixture_set_state(x, 50.0, 0.0, 0.0, 1.8, 0.3);
     CHECK_STATUS(auvmpc_guidance_compute(&s, &a, &b, x, &ref), AUVMPC_STATUS_OK);
     beta = asin(0.3 / sqrt(1.8 * 1.8 + 0.09));
     CHECK_CLOSE(ref.beta, beta, ANGLE_TOL);
     CHECK_CLOSE(ref.psi_d, -beta, ANGLE_TOL);
     /* Pure sideways motion: beta = 90 deg exactly, the ratio clamped to 1. */
-    set_state(x, 50.0, 0.0, 0.0, 0.0, 1.0);
+    fixture_set_state(x, 50.0, 0.0, 0.0, 0.0, 1.0);
     CHECK_STATUS(auvmpc_guidance_compute(&s, &a, &b, x, &ref), AUVMPC_STATUS_OK);
     CHECK_CLOSE(ref.beta, 0.5 * (double)AUVMPC_PI, ANGLE_TOL);
     /* At rest beta is 0, and below U_min it fades continuously: v / U_min. */
-    set_state(x, 50.0, 0.0, 0.0, 0.0, 0.0);
+    fixture_set_state(x, 50.0, 0.0, 0.0, 0.0, 0.0);
     CHECK_STATUS(auvmpc_guidance_compute(&s, &a, &b, x, &ref), AUVMPC_STATUS_OK);
     CHECK_CLOSE(ref.beta, 0.0, 0.0);
-    set_state(x, 50.0, 0.0, 0.0, 0.0, 0.01);
+    fixture_set_state(x, 50.0, 0.0, 0.0, 0.0, 0.01);
     CHECK_STATUS(auvmpc_guidance_compute(&s, &a, &b, x, &ref), AUVMPC_STATUS_OK);
     CHECK_CLOSE(ref.beta, asin(0.01 / (double)s.min_speed), ANGLE_TOL);
     /* Heading wraps: on a southbound leg psi_d is near +-pi, and wrapped. */
     b.x = AUVMPC_R(-300.0);
-    set_state(x, -50.0, -1.0, 3.1, 1.8, -0.2);
+    fixture_set_state(x, -50.0, -1.0, 3.1, 1.8, -0.2);
     CHECK_STATUS(auvmpc_guidance_compute(&s, &a, &b, x, &ref), AUVMPC_STATUS_OK);
     CHECK(ref.psi_d > -AUVMPC_PI && ref.psi_d <= AUVMPC_PI);
     CHECK(ref.chi_d > -AUVMPC_PI && ref.chi_d <= AUVMPC_PI);
@@ -148,15 +130,15 @@ static void test_pure_pursuit(void)
     int i;
     s.law = AUVMPC_GUIDANCE_PURE_PURSUIT;
     for (i = 0; i < 5; ++i) {
-        set_state(x, pos[i][0], pos[i][1], 0.3, 1.8, 0.0);
+        fixture_set_state(x, pos[i][0], pos[i][1], 0.3, 1.8, 0.0);
         CHECK_STATUS(auvmpc_guidance_compute(&s, &a, &b, x, &ref), AUVMPC_STATUS_OK);
         CHECK_CLOSE(ref.chi_d, atan2(150.0 - pos[i][1], 200.0 - pos[i][0]), ANGLE_TOL);
         CHECK_CLOSE(ref.psi_d, ref.chi_d, ANGLE_TOL);
     }
     /* The crab angle is removed the same way as for LOS. */
-    set_state(x, 0.0, 0.0, 0.3, 1.5, -0.2);
+    fixture_set_state(x, 0.0, 0.0, 0.3, 1.5, -0.2);
     CHECK_STATUS(auvmpc_guidance_compute(&s, &a, &b, x, &ref), AUVMPC_STATUS_OK);
-    CHECK_CLOSE(ref.psi_d, wrapd(atan2(150.0, 200.0) + asin(0.2 / sqrt(2.25 + 0.04))),
+    CHECK_CLOSE(ref.psi_d, fixture_wrap(atan2(150.0, 200.0) + asin(0.2 / sqrt(2.25 + 0.04))),
                 ANGLE_TOL);
 }
 
@@ -180,27 +162,27 @@ static void test_los_varying_lookahead(void)
     s.lookahead_far_ratio = (auvmpc_real)f;
     for (k = 0; k <= 40; ++k) {
         const double e = 0.5 * k, d = f * delta + (1.0 - f) * delta * exp(-pow(e / (f * delta), 2));
-        set_state(x, 50.0, e, 0.0, 1.8, 0.0);
+        fixture_set_state(x, 50.0, e, 0.0, 1.8, 0.0);
         CHECK_STATUS(auvmpc_guidance_compute(&s, &a, &b, x, &ref), AUVMPC_STATUS_OK);
         CHECK_CLOSE(ref.chi_d, atan(-e / d), ANGLE_TOL);
         CHECK(k == 0 || (double)ref.chi_d < previous); /* monotone toward the path */
         previous = (double)ref.chi_d;
-        set_state(x, 50.0, -e, 0.0, 1.8, 0.0); /* mirrored: the opposite course */
+        fixture_set_state(x, 50.0, -e, 0.0, 1.8, 0.0); /* mirrored: the opposite course */
         CHECK_STATUS(auvmpc_guidance_compute(&s, &a, &b, x, &ref_constant), AUVMPC_STATUS_OK);
         CHECK_CLOSE(ref_constant.chi_d, -ref.chi_d, ANGLE_TOL);
     }
     /* Far off (beyond 9 f Delta, no exp evaluated) the lookahead is f Delta. */
-    set_state(x, 50.0, 100.0, 0.0, 1.8, 0.0);
+    fixture_set_state(x, 50.0, 100.0, 0.0, 1.8, 0.0);
     CHECK_STATUS(auvmpc_guidance_compute(&s, &a, &b, x, &ref), AUVMPC_STATUS_OK);
     CHECK_CLOSE(ref.chi_d, atan(-100.0 / (f * delta)), ANGLE_TOL);
     /* Near the path it is Delta: the course of the constant law to second order in e. */
-    set_state(x, 50.0, 0.01, 0.0, 1.8, 0.0);
+    fixture_set_state(x, 50.0, 0.01, 0.0, 1.8, 0.0);
     CHECK_STATUS(auvmpc_guidance_compute(&s, &a, &b, x, &ref), AUVMPC_STATUS_OK);
     CHECK_STATUS(auvmpc_guidance_compute(&constant, &a, &b, x, &ref_constant), AUVMPC_STATUS_OK);
     CHECK_CLOSE(ref.chi_d, ref_constant.chi_d, AUVMPC_USE_FLOAT ? 1e-6 : 1e-9);
     /* f = 1 is the constant law, bit for bit. */
     s.lookahead_far_ratio = AUVMPC_R(1.0);
-    set_state(x, 50.0, 7.0, 0.0, 1.8, 0.0);
+    fixture_set_state(x, 50.0, 7.0, 0.0, 1.8, 0.0);
     CHECK_STATUS(auvmpc_guidance_compute(&s, &a, &b, x, &ref), AUVMPC_STATUS_OK);
     CHECK_STATUS(auvmpc_guidance_compute(&constant, &a, &b, x, &ref_constant), AUVMPC_STATUS_OK);
     CHECK(memcmp(&ref.chi_d, &ref_constant.chi_d, sizeof ref.chi_d) == 0);
@@ -222,7 +204,7 @@ static void test_los_converges_unicycle(void)
     int k;
     for (k = 0; k < 3000; ++k) { /* 300 s */
         double err, rate;
-        set_state(x, px, py, psi, 1.8, 0.0);
+        fixture_set_state(x, px, py, psi, 1.8, 0.0);
         CHECK_STATUS(auvmpc_guidance_compute(&s, &a, &b, x, &ref), AUVMPC_STATUS_OK);
         if (k == 0) {
             e_first = fabs((double)ref.leg.cross);
@@ -233,10 +215,10 @@ static void test_los_converges_unicycle(void)
         if (k >= 2000 && fabs((double)ref.leg.cross) > e_max_late) {
             e_max_late = fabs((double)ref.leg.cross);
         }
-        err = wrapd((double)ref.psi_d - psi);
+        err = fixture_wrap((double)ref.psi_d - psi);
         rate = 0.5 * err;
         rate = rate > 0.18 ? 0.18 : (rate < -0.18 ? -0.18 : rate);
-        psi = wrapd(psi + rate * dt);
+        psi = fixture_wrap(psi + rate * dt);
         px += 1.8 * cos(psi) * dt;
         py += 1.8 * sin(psi) * dt;
     }
@@ -267,9 +249,9 @@ static double plant_run(const auvmpc_model *model, int compensate, double *beta_
     for (k = 0; k < 4000; ++k) { /* 400 s at 0.1 s */
         double err, d;
         CHECK_STATUS(auvmpc_guidance_compute(&s, &a, &b, x, &ref), AUVMPC_STATUS_OK);
-        err = wrapd((double)(ref.psi_d - x[AUVMPC_PSI]) + (compensate ? 0.0 : (double)ref.beta));
-        d = 1.0 * err - 1.5 * (double)x[AUVMPC_R]; /* d2 - d4 > 0 turns to starboard */
-        d = d > 0.2618 ? 0.2618 : (d < -0.2618 ? -0.2618 : d);
+        err = fixture_wrap((double)(ref.psi_d - x[AUVMPC_PSI]) +
+                           (compensate ? 0.0 : (double)ref.beta));
+        d = fixture_pd_rudder(err, (double)x[AUVMPC_R]); /* d2 - d4 > 0 turns to starboard */
         in[AUVMPC_D2] = (auvmpc_real)d;
         in[AUVMPC_D4] = (auvmpc_real)(-d);
         CHECK_STATUS(auvmpc_model_plant_rk4_step(model, x, in, &current, AUVMPC_R(0.1), x),
@@ -284,10 +266,8 @@ static double plant_run(const auvmpc_model *model, int compensate, double *beta_
 
 static void test_los_converges_plant_with_current(void)
 {
-    auvmpc_model_params p = AUVMPC_C_AUV4_SURROGATE_PARAMS;
-    auvmpc_model model;
+    const auvmpc_model model = fixture_model();
     double beta = 0.0, beta_off = 0.0, e, e_off;
-    CHECK_STATUS(auvmpc_model_init(&model, &p), AUVMPC_STATUS_OK);
     e = plant_run(&model, 1, &beta);
     e_off = plant_run(&model, 0, &beta_off);
     printf("LOS plant, 0.3 m/s cross current: max |e| %.2e m over the last 100 s, crab %.2f deg;"
@@ -323,7 +303,7 @@ static void test_invariance(void)
             b.x = (auvmpc_real)(100.0 * r[0] + 150.0 + 50.0 * r[2]);
             b.y = (auvmpc_real)(100.0 * r[1] + 100.0 * r[3]);
             b.t = AUVMPC_R(100.0);
-            set_state(x, 80.0 * r[4], 60.0 * r[5], 3.0 * r[6], 1.8, 0.3 * r[7]);
+            fixture_set_state(x, 80.0 * r[4], 60.0 * r[5], 3.0 * r[6], 1.8, 0.3 * r[7]);
             th = 3.1 * r[8];
             c = cos(th);
             sn = sin(th);
@@ -341,7 +321,8 @@ static void test_invariance(void)
             x2[AUVMPC_PSI] = (auvmpc_real)((double)x[AUVMPC_PSI] + th);
             CHECK_STATUS(auvmpc_guidance_compute(&s, &a, &b, x, &ref), AUVMPC_STATUS_OK);
             CHECK_STATUS(auvmpc_guidance_compute(&s, &a2, &b2, x2, &ref2), AUVMPC_STATUS_OK);
-            CHECK_CLOSE(wrapd((double)ref2.psi_d - (double)ref.psi_d - th), 0.0, INVARIANCE_TOL);
+            CHECK_CLOSE(fixture_wrap((double)ref2.psi_d - (double)ref.psi_d - th), 0.0,
+                        INVARIANCE_TOL);
             CHECK_CLOSE(ref2.leg.cross, ref.leg.cross, 1e3 * INVARIANCE_TOL);
             CHECK_CLOSE(ref2.leg.along, ref.leg.along, 1e3 * INVARIANCE_TOL);
             /* Mirror y -> -y: starboard becomes port, v and every angle change sign. */
@@ -354,7 +335,8 @@ static void test_invariance(void)
             x2[AUVMPC_V] = -x[AUVMPC_V];
             x2[AUVMPC_PSI] = -x[AUVMPC_PSI];
             CHECK_STATUS(auvmpc_guidance_compute(&s, &a2, &b2, x2, &ref2), AUVMPC_STATUS_OK);
-            CHECK_CLOSE(wrapd((double)ref2.psi_d + (double)ref.psi_d), 0.0, ANGLE_TOL * 10.0);
+            CHECK_CLOSE(fixture_wrap((double)ref2.psi_d + (double)ref.psi_d), 0.0,
+                        ANGLE_TOL * 10.0);
             CHECK_CLOSE(ref2.leg.cross, -ref.leg.cross, 0.0);
         }
     }
@@ -387,14 +369,14 @@ static void test_switching(void)
     CHECK(reached == 1 && missed == 0);
     CHECK_CLOSE(t, 0.0, 0.0);
     /* 26 m short of wp1: no switch. */
-    set_state(x, 174.0, 0.0, 0.0, 1.8, 0.0);
+    fixture_set_state(x, 174.0, 0.0, 0.0, 1.8, 0.0);
     CHECK_STATUS(auvmpc_guidance_manager_step(&m, &s, AUVMPC_R(96.0), x, &out), AUVMPC_STATUS_OK);
     CHECK(out.active == 1 && !out.switched && !out.complete);
     CHECK_CLOSE(out.ref.leg.distance, 26.0, 1e-4);
     CHECK_STATUS(auvmpc_guidance_manager_arrival(&m, 1, &reached, &t, &missed), AUVMPC_STATUS_OK);
     CHECK(reached == 0);
     /* 24 m short: switch, arrival recorded, the reference is already on the next leg. */
-    set_state(x, 176.0, 0.0, 0.0, 1.8, 0.0);
+    fixture_set_state(x, 176.0, 0.0, 0.0, 1.8, 0.0);
     CHECK_STATUS(auvmpc_guidance_manager_step(&m, &s, AUVMPC_R(97.5), x, &out), AUVMPC_STATUS_OK);
     CHECK(out.active == 2 && out.switched && !out.missed && !out.complete);
     CHECK_CLOSE(out.ref.leg.course, 0.5 * (double)AUVMPC_PI, ANGLE_TOL);
@@ -402,7 +384,7 @@ static void test_switching(void)
     CHECK(reached == 1 && missed == 0);
     CHECK_CLOSE(t, 97.5, 0.0);
     /* The next step does not switch again. */
-    set_state(x, 177.0, 0.0, 0.5, 1.8, 0.0);
+    fixture_set_state(x, 177.0, 0.0, 0.5, 1.8, 0.0);
     CHECK_STATUS(auvmpc_guidance_manager_step(&m, &s, AUVMPC_R(97.6), x, &out), AUVMPC_STATUS_OK);
     CHECK(out.active == 2 && !out.switched);
     CHECK(m.misses == 0);
@@ -417,7 +399,7 @@ static void test_pass_by_and_completion(void)
     auvmpc_real t;
     int reached, missed, k;
     /* Past wp1 along the leg but 30 m off to port (outside the circle): a miss. */
-    set_state(x, 200.5, -30.0, 0.0, 1.8, 0.0);
+    fixture_set_state(x, 200.5, -30.0, 0.0, 1.8, 0.0);
     CHECK_STATUS(auvmpc_guidance_manager_step(&m, &s, AUVMPC_R(101.0), x, &out), AUVMPC_STATUS_OK);
     CHECK(out.switched && out.missed && out.active == 2);
     CHECK(m.misses == 1);
@@ -425,16 +407,16 @@ static void test_pass_by_and_completion(void)
     CHECK(reached == 1 && missed == 1);
     CHECK_CLOSE(t, 101.0, 0.0);
     /* wp2 through its circle. */
-    set_state(x, 210.0, 190.0, 1.5, 1.8, 0.0);
+    fixture_set_state(x, 210.0, 190.0, 1.5, 1.8, 0.0);
     CHECK_STATUS(auvmpc_guidance_manager_step(&m, &s, AUVMPC_R(205.0), x, &out), AUVMPC_STATUS_OK);
     CHECK(out.switched && !out.missed && out.active == 3);
     /* The last waypoint: completion, reported from now on; its arrival is not overwritten. */
-    set_state(x, 20.0, 200.0, 3.1, 1.8, 0.0);
+    fixture_set_state(x, 20.0, 200.0, 3.1, 1.8, 0.0);
     CHECK_STATUS(auvmpc_guidance_manager_step(&m, &s, AUVMPC_R(299.0), x, &out),
                  AUVMPC_STATUS_MISSION_COMPLETE);
     CHECK(out.switched && out.complete && out.active == 3);
     for (k = 0; k < 5; ++k) {
-        set_state(x, 10.0 - 5.0 * k, 203.0, 3.1, 1.8, 0.0);
+        fixture_set_state(x, 10.0 - 5.0 * k, 203.0, 3.1, 1.8, 0.0);
         CHECK_STATUS(auvmpc_guidance_manager_step(&m, &s, (auvmpc_real)(300.0 + k), x, &out),
                      AUVMPC_STATUS_MISSION_COMPLETE);
         CHECK(!out.switched && out.complete);
@@ -451,39 +433,26 @@ static void test_pass_by_and_completion(void)
 /* The Table 2 mission flown by the unicycle with LOS: every waypoint through its circle. */
 static void test_mission_unicycle(void)
 {
-    static const double wp[17][3] = {
-        {0.0, 0.0, 0.0},       {336.6, 0.0, 187.0},   {792.2, 80.3, 444.0},
-        {792.2, 170.3, 494.0}, {302.1, 170.3, 766.3}, {-34.2, 111.0, 956.0},
-        {-34.2, 223.5, 1018.5}, {322.7, 223.5, 1216.8}, {778.6, 303.9, 1474.0},
-        {778.6, 398.4, 1526.5}, {278.6, 398.4, 1804.3}, {-47.0, 341.0, 1988.0},
-        {-47.0, 549.8, 2104.0}, {21.4, 549.8, 2142.0}, {257.9, 786.3, 2327.8},
-        {71.8, 972.4, 2474.0}, {32.3, 932.9, 2505.0}};
-    auvmpc_guidance_waypoint w[17];
     auvmpc_guidance_manager m;
     auvmpc_guidance_settings s = los_settings();
     auvmpc_guidance_output out;
     auvmpc_real x[AUVMPC_NX];
     double px = 0.0, py = 0.0, psi = 0.0;
-    int k, i, law, switches;
-    for (i = 0; i < 17; ++i) {
-        w[i].x = (auvmpc_real)wp[i][0];
-        w[i].y = (auvmpc_real)wp[i][1];
-        w[i].t = (auvmpc_real)wp[i][2];
-    }
+    int k, law, switches;
     for (law = 0; law < 2; ++law) {
         auvmpc_status st = AUVMPC_STATUS_OK;
         s.law = law == 0 ? AUVMPC_GUIDANCE_LOS : AUVMPC_GUIDANCE_PURE_PURSUIT;
-        m = make_manager(w, 17);
+        m = make_manager(fixture_table2, FIXTURE_TABLE2_COUNT);
         px = py = psi = 0.0;
         switches = 0;
         for (k = 0; k < 30000 && st == AUVMPC_STATUS_OK; ++k) {
             double rate;
-            set_state(x, px, py, psi, 1.8, 0.0);
+            fixture_set_state(x, px, py, psi, 1.8, 0.0);
             st = auvmpc_guidance_manager_step(&m, &s, (auvmpc_real)(0.1 * k), x, &out);
             switches += out.switched;
-            rate = 0.5 * wrapd((double)out.ref.psi_d - psi);
+            rate = 0.5 * fixture_wrap((double)out.ref.psi_d - psi);
             rate = rate > 0.18 ? 0.18 : (rate < -0.18 ? -0.18 : rate);
-            psi = wrapd(psi + rate * 0.1);
+            psi = fixture_wrap(psi + rate * 0.1);
             px += 1.8 * cos(psi) * 0.1;
             py += 1.8 * sin(psi) * 0.1;
         }
@@ -556,7 +525,7 @@ static void test_update_validation(void)
     before = m;
     memset(&stray, 0, sizeof stray);
     /* A position inside wp1's circle: any accepted call would switch. */
-    set_state(x, 190.0, 0.0, 0.0, 1.8, 0.0);
+    fixture_set_state(x, 190.0, 0.0, 0.0, 1.8, 0.0);
     CHECK_STATUS(auvmpc_guidance_manager_step(&stray, &s, 0, x, &out), AUVMPC_STATUS_NOT_INITIALIZED);
     CHECK_STATUS(auvmpc_guidance_manager_step(NULL, &s, 0, x, &out), AUVMPC_STATUS_INVALID_ARGUMENT);
     CHECK_STATUS(auvmpc_guidance_manager_step(&m, NULL, 0, x, &out), AUVMPC_STATUS_INVALID_ARGUMENT);
@@ -621,7 +590,7 @@ static void test_extremes_stay_finite(void)
     s.lookahead = AUVMPC_R(1.0e-6);
     for (law = 0; law < 2; ++law) {
         s.law = law == 0 ? AUVMPC_GUIDANCE_LOS : AUVMPC_GUIDANCE_PURE_PURSUIT;
-        set_state(x, -big, big, 1.0e6, 1.0e5, -1.0e5);
+        fixture_set_state(x, -big, big, 1.0e6, 1.0e5, -1.0e5);
         CHECK_STATUS(auvmpc_guidance_compute(&s, &a, &b, x, &ref), AUVMPC_STATUS_OK);
         CHECK(AUVMPC_ISFINITE(ref.leg.along) && AUVMPC_ISFINITE(ref.leg.cross) &&
               AUVMPC_ISFINITE(ref.leg.distance));

@@ -18,13 +18,11 @@
  * The windows compared are min(1 h, duration / 4) long. */
 #define _POSIX_C_SOURCE 199309L
 #include <stdlib.h>
-#include <string.h>
 #include <time.h>
 
 #include "auvmpc/autopilot.h"
-#include "auvmpc/c_auv4_surrogate.h"
-#include "auvmpc/c_auv4_table2.h"
 #include "check.h"
+#include "fixture.h"
 
 /* AddressSanitizer grows the resident set by itself (shadow pages, fake stacks). */
 #if defined(__SANITIZE_ADDRESS__)
@@ -136,12 +134,11 @@ int main(int argc, char **argv)
 {
     static window_stats win[WINDOWS_MAX];
     static auvmpc_guidance_waypoint wp[AUVMPC_WAYPOINTS_MAX];
-    const auvmpc_model_params p = AUVMPC_C_AUV4_SURROGATE_PARAMS;
     const char *env = getenv("AUVMPC_LONG_MISSION_HOURS");
     const double hours = argc > 1 ? atof(argv[1]) : (env != NULL ? atof(env) : 10.0);
     const double duration = hours * 3600.0;
     const double window = duration / 4.0 < 3600.0 ? duration / 4.0 : 3600.0;
-    auvmpc_model model;
+    const auvmpc_model model = fixture_model();
     auvmpc_autopilot_settings settings;
     auvmpc_model_current current;
     auvmpc_real x[AUVMPC_NX] = {0, 0, 0, AUVMPC_R(1.8), 0, 0};
@@ -159,7 +156,6 @@ int main(int argc, char **argv)
     if (windows > WINDOWS_MAX) {
         windows = WINDOWS_MAX;
     }
-    CHECK_STATUS(auvmpc_model_init(&model, &p), AUVMPC_STATUS_OK);
     CHECK_STATUS(auvmpc_autopilot_settings_default(AUVMPC_PRESET_DEFAULT, AUVMPC_GUIDANCE_LOS,
                                                   &settings),
                  AUVMPC_STATUS_OK);
@@ -182,13 +178,9 @@ int main(int argc, char **argv)
         auvmpc_autopilot_measurement m;
         auvmpc_autopilot_output out;
         auvmpc_status status;
-        const auvmpc_real rel = current.direction - x[AUVMPC_PSI];
         w = (int)(td / window);
         s = &win[w < windows ? w : windows - 1];
-        memcpy(m.state, x, sizeof x);
-        m.has_water_velocity = 1;
-        m.water_velocity[0] = x[AUVMPC_U] - current.speed * AUVMPC_COS(rel);
-        m.water_velocity[1] = x[AUVMPC_V] - current.speed * AUVMPC_SIN(rel);
+        fixture_measure(x, &current, &m);
         status = auvmpc_autopilot_step(&ap, t, &m, &out);
         if (status == AUVMPC_STATUS_INVALID_ARGUMENT || status == AUVMPC_STATUS_OUT_OF_DOMAIN ||
             status == AUVMPC_STATUS_NOT_INITIALIZED || status == AUVMPC_STATUS_NON_FINITE) {
@@ -205,9 +197,7 @@ int main(int argc, char **argv)
             !isfinite(out.cross_track) || !isfinite(out.psi_d)) {
             ++non_finite;
         }
-        if (!(out.inputs[0] >= model.p.F_T_min && out.inputs[0] <= model.p.F_T_max &&
-              out.inputs[1] >= model.p.delta2_min && out.inputs[1] <= model.p.delta2_max &&
-              out.inputs[2] >= model.p.delta4_min && out.inputs[2] <= model.p.delta4_max)) {
+        if (!fixture_in_bounds(&model, out.inputs)) {
             ++out_of_bounds;
         }
         diverged += status == AUVMPC_STATUS_DIVERGED;

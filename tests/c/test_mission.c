@@ -1,10 +1,7 @@
 /* The Table 2 mission flown in C: completes, arrives close to schedule, commands in bounds. */
-#include <string.h>
-
-#include "auvmpc/c_auv4_surrogate.h"
-#include "auvmpc/c_auv4_table2.h"
 #include "auvmpc/sim.h"
 #include "check.h"
+#include "fixture.h"
 
 #define MAX_SAMPLES 30000
 
@@ -13,26 +10,18 @@ static auvmpc_sim_sample samples[MAX_SAMPLES];
 
 static void fly(auvmpc_preset preset, auvmpc_guidance_law law, double max_lag_allowed)
 {
-    static const auvmpc_guidance_waypoint waypoints[] = AUVMPC_C_AUV4_TABLE2_WAYPOINTS;
-    const int count = AUVMPC_C_AUV4_TABLE2_WAYPOINT_COUNT;
-    auvmpc_model_params p = AUVMPC_C_AUV4_SURROGATE_PARAMS;
-    auvmpc_model model;
+    const auvmpc_guidance_waypoint *waypoints = fixture_table2;
+    const int count = FIXTURE_TABLE2_COUNT;
+    const auvmpc_model model = fixture_model();
     auvmpc_autopilot_settings settings;
     auvmpc_sim_settings config;
     auvmpc_sim_result result;
-    const auvmpc_real x0[AUVMPC_NX] = AUVMPC_C_AUV4_TABLE2_INITIAL_STATE;
     double max_lag = 0.0, sum_sq = 0.0;
     int i, reached = 0;
-    CHECK_STATUS(auvmpc_model_init(&model, &p), AUVMPC_STATUS_OK);
-    CHECK_STATUS(auvmpc_autopilot_settings_default(preset, law, &settings), AUVMPC_STATUS_OK);
-    settings.acceptance_radius = AUVMPC_C_AUV4_TABLE2_ACCEPTANCE_RADIUS;
+    fixture_table2_settings(preset, law, &settings);
     CHECK_STATUS(auvmpc_autopilot_init(&autopilot, &model, &settings, waypoints, count),
                  AUVMPC_STATUS_OK);
-    CHECK_STATUS(auvmpc_sim_settings_default(&config), AUVMPC_STATUS_OK);
-    config.current.speed = AUVMPC_C_AUV4_TABLE2_CURRENT_SPEED;
-    config.current.direction = AUVMPC_C_AUV4_TABLE2_CURRENT_DIRECTION;
-    memcpy(config.initial_state, x0, sizeof x0);
-    config.duration = waypoints[count - 1].t + AUVMPC_R(120.0);
+    fixture_table2_sim(waypoints[count - 1].t + AUVMPC_R(120.0), &config);
     CHECK_STATUS(auvmpc_sim_run(&autopilot, &model, &config, samples, MAX_SAMPLES, &result),
                  AUVMPC_STATUS_OK);
     for (i = 1; i < count; ++i) {

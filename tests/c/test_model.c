@@ -2,21 +2,12 @@
  * and argument validation. */
 #include <string.h>
 
-#include "auvmpc/c_auv4_surrogate.h"
 #include "auvmpc/model.h"
 #include "check.h"
+#include "fixture.h"
 
 /* Tolerance for quantities computed in closed form, scaled to the real type. */
 #define CLOSE_REL (AUVMPC_USE_FLOAT ? 1e-4 : 1e-10)
-
-static auvmpc_model make_model(void)
-{
-    auvmpc_model_params p = AUVMPC_C_AUV4_SURROGATE_PARAMS;
-    auvmpc_model model;
-    memset(&model, 0, sizeof model);
-    CHECK_STATUS(auvmpc_model_init(&model, &p), AUVMPC_STATUS_OK);
-    return model;
-}
 
 static void test_steady_speeds(const auvmpc_model *model)
 {
@@ -214,7 +205,7 @@ static void test_propeller(const auvmpc_model *model)
 
 int main(void)
 {
-    auvmpc_model model = make_model();
+    auvmpc_model model = fixture_model();
     test_steady_speeds(&model);
     test_turning_circle(&model);
     test_turning_radius(&model);

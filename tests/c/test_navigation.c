@@ -6,10 +6,10 @@
  * estimated; an outlier gated; raw sensors; the autopilot's presets. */
 #include <string.h>
 
-#include "auvmpc/c_auv4_surrogate.h"
 #include "auvmpc/navigation.h"
 #include "auvmpc/sim.h"
 #include "check.h"
+#include "fixture.h"
 
 #define DT AUVMPC_R(0.1)
 
@@ -44,9 +44,10 @@ typedef struct vehicle {
 
 static void water_track(const vehicle *v, auvmpc_real w[2])
 {
-    const auvmpc_real rel = v->current.direction - v->x[AUVMPC_PSI];
-    w[0] = v->x[AUVMPC_U] - v->current.speed * AUVMPC_COS(rel);
-    w[1] = v->x[AUVMPC_V] - v->current.speed * AUVMPC_SIN(rel);
+    auvmpc_autopilot_measurement m;
+    fixture_measure(v->x, &v->current, &m);
+    w[0] = m.water_velocity[0];
+    w[1] = m.water_velocity[1];
 }
 
 static void noisy_state(const vehicle *v, auvmpc_real z[AUVMPC_NX], auvmpc_real w[2])
@@ -480,8 +481,7 @@ static void test_presets(void)
 
 int main(void)
 {
-    const auvmpc_model_params p = AUVMPC_C_AUV4_SURROGATE_PARAMS;
-    CHECK_STATUS(auvmpc_model_init(&model, &p), AUVMPC_STATUS_OK);
+    model = fixture_model();
     printf("sizeof(auvmpc_navigation) = %u bytes\n", (unsigned)sizeof(auvmpc_navigation));
     test_settings();
     test_arguments();

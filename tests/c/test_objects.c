@@ -9,8 +9,8 @@
 #include <string.h>
 
 #include "auvmpc/auvmpc.h"
-#include "auvmpc/c_auv4_surrogate.h"
 #include "check.h"
+#include "fixture.h"
 
 /* A short mission consistent with the vehicle (about 1.8 m/s). */
 static const auvmpc_guidance_waypoint mission[3] = {
@@ -52,8 +52,7 @@ static auvmpc_sim_sample samples[16], samples_copy[16];
 
 static void make_genuine_objects(void)
 {
-    const auvmpc_model_params p = AUVMPC_C_AUV4_SURROGATE_PARAMS;
-    CHECK_STATUS(auvmpc_model_init(&model, &p), AUVMPC_STATUS_OK);
+    model = fixture_model();
     CHECK_STATUS(auvmpc_autopilot_settings_default(AUVMPC_PRESET_DEFAULT, AUVMPC_GUIDANCE_LOS,
                                                    &settings),
                  AUVMPC_STATUS_OK);

@@ -5,16 +5,14 @@
 #include <string.h>
 #include <time.h>
 
-#include "auvmpc/c_auv4_surrogate.h"
 #include "auvmpc/guidance.h"
 #include "auvmpc/model.h"
 #include "auvmpc/schedule.h"
 #include "check.h"
+#include "fixture.h"
 
 /* What the last validate call refused. */
 static auvmpc_status_detail detail;
-/* The estimator's default time constant. */
-static const auvmpc_estimator_settings tau30 = {AUVMPC_R(30.0)};
 
 /* Covered distance of the plan against its target: 24 bisections bracket the thrust to
  * 190 N / 2^24 = 1.1e-5 N and the distance moves by at most ~5 m per N (700 s horizon), so
@@ -25,49 +23,11 @@ static const auvmpc_estimator_settings tau30 = {AUVMPC_R(30.0)};
  * settled speed) against the plant at 0.05 s: the truncation error of the transient, measured
  * at 3.4 mm in double; float's plant steps add ~1e-7 relative per step over up to 14 000 steps. */
 #define SIM_TOL (AUVMPC_USE_FLOAT ? 0.05 : 0.02)
-/* Current estimate: exact arithmetic on 0.2 m/s components. */
-#define EST_TOL (AUVMPC_USE_FLOAT ? 1e-5 : 1e-12)
-
-static auvmpc_model make_model(void)
-{
-    auvmpc_model_params p = AUVMPC_C_AUV4_SURROGATE_PARAMS;
-    auvmpc_model model;
-    memset(&model, 0, sizeof model);
-    CHECK_STATUS(auvmpc_model_init(&model, &p), AUVMPC_STATUS_OK);
-    return model;
-}
-
-static double wrapd_local(double a)
-{
-    auvmpc_real w = 0;
-    CHECK_STATUS(auvmpc_guidance_wrap_angle((auvmpc_real)a, &w), AUVMPC_STATUS_OK);
-    return (double)w;
-}
-
-static auvmpc_schedule_settings preset(auvmpc_preset which)
-{
-    auvmpc_schedule_settings s;
-    CHECK_STATUS(auvmpc_schedule_settings_default(which, &s), AUVMPC_STATUS_OK);
-    CHECK_STATUS(auvmpc_schedule_settings_validate(&s, &detail), AUVMPC_STATUS_OK);
-    return s;
-}
-
-static auvmpc_schedule_request request(double distance, double time_left, double u0, double c)
-{
-    auvmpc_schedule_request r;
-    r.distance = (auvmpc_real)distance;
-    r.time_left = (auvmpc_real)time_left;
-    r.surge_speed = (auvmpc_real)u0;
-    r.current_along = (auvmpc_real)c;
-    r.current_cross = AUVMPC_R(0.0);
-    r.target = 1;
-    return r;
-}
 
 static void test_presets(void)
 {
-    auvmpc_schedule_settings paper = preset(AUVMPC_PRESET_PAPER);
-    auvmpc_schedule_settings def = preset(AUVMPC_PRESET_DEFAULT);
+    auvmpc_schedule_settings paper = fixture_schedule_preset(AUVMPC_PRESET_PAPER);
+    auvmpc_schedule_settings def = fixture_schedule_preset(AUVMPC_PRESET_DEFAULT);
     CHECK_CLOSE(paper.period, 20.0, 0.0);
     CHECK_CLOSE(def.period, 20.0, 0.0);
     CHECK(paper.distance == AUVMPC_SCHEDULE_DISTANCE_STRAIGHT && paper.use_current == 0 &&
@@ -124,11 +84,12 @@ static void test_plan_covers_distance(const auvmpc_model *model)
         {311.6, 187.0, 1.8, 0.0},   {311.6, 187.0, 0.0, 0.0},  {430.0, 257.0, 1.8, -0.18},
         {65.0, 50.0, 1.8, 0.0},     {65.0, 30.0, 2.5, 0.1},    {465.0, 272.3, 1.2, 0.18},
         {1200.0, 700.0, 1.8, -0.1}, {2.0, 1.5, 1.2, 0.0},      {500.0, 200.0, 2.4, 0.0}};
-    auvmpc_schedule_settings s = preset(AUVMPC_PRESET_DEFAULT);
+    auvmpc_schedule_settings s = fixture_schedule_preset(AUVMPC_PRESET_DEFAULT);
     double worst_plan = 0.0, worst_sim = 0.0;
     int i;
     for (i = 0; i < (int)(sizeof cases / sizeof cases[0]); ++i) {
-        auvmpc_schedule_request r = request(cases[i][0], cases[i][1], cases[i][2], cases[i][3]);
+        auvmpc_schedule_request r =
+            fixture_request(cases[i][0], cases[i][1], cases[i][2], cases[i][3]);
         auvmpc_schedule_plan plan;
         double d;
         CHECK_STATUS(auvmpc_schedule_compute(model, &s, &r, &plan), AUVMPC_STATUS_OK);
@@ -160,14 +121,14 @@ static void test_plan_covers_distance(const auvmpc_model *model)
 /* A later deadline never asks for more speed; more distance never for less. */
 static void test_monotone(const auvmpc_model *model)
 {
-    auvmpc_schedule_settings s = preset(AUVMPC_PRESET_DEFAULT);
+    auvmpc_schedule_settings s = fixture_schedule_preset(AUVMPC_PRESET_DEFAULT);
     auvmpc_schedule_plan prev, plan;
     int k, strict = 0, violations = 0, feasible = 0;
     memset(&prev, 0, sizeof prev);
     memset(&plan, 0, sizeof plan);
     for (k = 0; k <= 1200; ++k) {
         const double T = 100.0 + 0.5 * k; /* 100 .. 700 s for 400 m: late, on time, early */
-        auvmpc_schedule_request r = request(400.0, T, 1.8, -0.1);
+        auvmpc_schedule_request r = fixture_request(400.0, T, 1.8, -0.1);
         auvmpc_status st = auvmpc_schedule_compute(model, &s, &r, &plan);
         CHECK(st == AUVMPC_STATUS_OK || st == AUVMPC_STATUS_SCHEDULE_INFEASIBLE);
         feasible += plan.feasible;
@@ -182,7 +143,7 @@ static void test_monotone(const auvmpc_model *model)
     CHECK(strict == feasible - 1); /* strictly decreasing wherever the schedule can be met */
     violations = 0;
     for (k = 0; k <= 400; ++k) {
-        auvmpc_schedule_request r = request(100.0 + 1.0 * k, 200.0, 1.5, 0.05);
+        auvmpc_schedule_request r = fixture_request(100.0 + 1.0 * k, 200.0, 1.5, 0.05);
         (void)auvmpc_schedule_compute(model, &s, &r, &plan);
         if (k > 0) {
             violations += plan.surge_speed < prev.surge_speed;
@@ -194,7 +155,7 @@ static void test_monotone(const auvmpc_model *model)
 
 static void test_infeasible(const auvmpc_model *model)
 {
-    auvmpc_schedule_settings s = preset(AUVMPC_PRESET_DEFAULT);
+    auvmpc_schedule_settings s = fixture_schedule_preset(AUVMPC_PRESET_DEFAULT);
     auvmpc_schedule_request r;
     auvmpc_schedule_plan plan;
     auvmpc_real u_max, f_floor;
@@ -203,7 +164,7 @@ static void test_infeasible(const auvmpc_model *model)
     CHECK_STATUS(auvmpc_model_thrust_for_surge_speed(model, s.min_surge_speed, &f_floor),
                  AUVMPC_STATUS_OK);
     /* Too late: 1000 m in 100 s needs 10 m/s. Full thrust, flagged. */
-    r = request(1000.0, 100.0, 1.8, 0.0);
+    r = fixture_request(1000.0, 100.0, 1.8, 0.0);
     CHECK_STATUS(auvmpc_schedule_compute(model, &s, &r, &plan),
                  AUVMPC_STATUS_SCHEDULE_INFEASIBLE);
     CHECK(!plan.feasible && plan.reason == AUVMPC_SCHEDULE_TOO_LATE);
@@ -211,35 +172,35 @@ static void test_infeasible(const auvmpc_model *model)
     CHECK_CLOSE(plan.surge_speed, u_max, 1e-4);
     CHECK(plan.covered < AUVMPC_R(300.0) && plan.simulations == 1);
     /* Past due. */
-    r = request(100.0, -5.0, 1.8, 0.0);
+    r = fixture_request(100.0, -5.0, 1.8, 0.0);
     CHECK_STATUS(auvmpc_schedule_compute(model, &s, &r, &plan),
                  AUVMPC_STATUS_SCHEDULE_INFEASIBLE);
     CHECK(plan.reason == AUVMPC_SCHEDULE_PAST_DUE && plan.simulations == 0);
     CHECK_CLOSE(plan.thrust, model->p.F_T_max, 0.0);
-    r = request(100.0, 0.0, 1.8, 0.0); /* exactly due is past due too */
+    r = fixture_request(100.0, 0.0, 1.8, 0.0); /* exactly due is past due too */
     CHECK_STATUS(auvmpc_schedule_compute(model, &s, &r, &plan),
                  AUVMPC_STATUS_SCHEDULE_INFEASIBLE);
     CHECK(plan.reason == AUVMPC_SCHEDULE_PAST_DUE);
     /* Too early: 50 m in 300 s would need 0.17 m/s; the floor holds 1.2 m/s. */
-    r = request(50.0, 300.0, 1.8, 0.0);
+    r = fixture_request(50.0, 300.0, 1.8, 0.0);
     CHECK_STATUS(auvmpc_schedule_compute(model, &s, &r, &plan),
                  AUVMPC_STATUS_SCHEDULE_INFEASIBLE);
     CHECK(plan.reason == AUVMPC_SCHEDULE_TOO_EARLY && plan.simulations == 2);
     CHECK_CLOSE(plan.surge_speed, s.min_surge_speed, 1e-6);
     CHECK_CLOSE(plan.thrust, f_floor, 1e-3);
     /* Already at the circle (negative distance) with time to spare: early. */
-    r = request(-3.0, 10.0, 1.8, 0.0);
+    r = fixture_request(-3.0, 10.0, 1.8, 0.0);
     CHECK_STATUS(auvmpc_schedule_compute(model, &s, &r, &plan),
                  AUVMPC_STATUS_SCHEDULE_INFEASIBLE);
     CHECK(plan.reason == AUVMPC_SCHEDULE_TOO_EARLY);
     /* Without a floor the same slow schedule is feasible at a low speed. */
     s.min_surge_speed = 0;
-    r = request(50.0, 300.0, 0.2, 0.0);
+    r = fixture_request(50.0, 300.0, 0.2, 0.0);
     CHECK_STATUS(auvmpc_schedule_compute(model, &s, &r, &plan), AUVMPC_STATUS_OK);
     CHECK(plan.surge_speed < AUVMPC_R(0.3));
     /* A floor above the top speed: everything at full thrust, nothing non-finite. */
     s.min_surge_speed = AUVMPC_R(5.0);
-    r = request(300.0, 200.0, 1.8, 0.0);
+    r = fixture_request(300.0, 200.0, 1.8, 0.0);
     CHECK_STATUS(auvmpc_schedule_compute(model, &s, &r, &plan),
                  AUVMPC_STATUS_SCHEDULE_INFEASIBLE);
     CHECK(plan.reason == AUVMPC_SCHEDULE_TOO_EARLY);
@@ -250,7 +211,7 @@ static void test_infeasible(const auvmpc_model *model)
 /* Any request inside the documented domain gives a finite plan within the bounds. */
 static void test_domain_sweep(const auvmpc_model *model)
 {
-    auvmpc_schedule_settings s = preset(AUVMPC_PRESET_DEFAULT);
+    auvmpc_schedule_settings s = fixture_schedule_preset(AUVMPC_PRESET_DEFAULT);
     auvmpc_real u_max;
     unsigned long seed = 987654321u;
     int k, bad = 0;
@@ -267,7 +228,7 @@ static void test_domain_sweep(const auvmpc_model *model)
             r[i] = (double)((seed >> 8) & 0xFFFFu) / 32768.0 - 1.0;
             r[i] = r[i] * r[i] * r[i];
         }
-        req = request(1e7 * r[0], 1e7 * r[1], 100.0 * r[2], 100.0 * r[3]);
+        req = fixture_request(1e7 * r[0], 1e7 * r[1], 100.0 * r[2], 100.0 * r[3]);
         st = auvmpc_schedule_compute(model, &s, &req, &plan);
         bad += !(st == AUVMPC_STATUS_OK || st == AUVMPC_STATUS_SCHEDULE_INFEASIBLE);
         bad += !(AUVMPC_ISFINITE(plan.thrust) && AUVMPC_ISFINITE(plan.surge_speed) &&
@@ -285,8 +246,8 @@ static void test_domain_sweep(const auvmpc_model *model)
 /* Worst-case cost: the largest settings, on a long horizon. */
 static void test_cost(const auvmpc_model *model)
 {
-    auvmpc_schedule_settings s = preset(AUVMPC_PRESET_DEFAULT);
-    auvmpc_schedule_request r = request(1500.0, 900.0, 1.0, 0.1);
+    auvmpc_schedule_settings s = fixture_schedule_preset(AUVMPC_PRESET_DEFAULT);
+    auvmpc_schedule_request r = fixture_request(1500.0, 900.0, 1.0, 0.1);
     auvmpc_schedule_plan plan;
     clock_t c0;
     double us_default, us_max;
@@ -309,9 +270,9 @@ static void test_cost(const auvmpc_model *model)
     us_max = 1e6 * (double)(clock() - c0) / CLOCKS_PER_SEC / reps;
     CHECK(plan.simulations == 3 + AUVMPC_SCHEDULE_BISECTIONS_MAX);
     printf("plan cost: default %d simulations x %d RK4 steps, %.1f us; maxima %d x %d, %.1f us\n",
-           3 + preset(AUVMPC_PRESET_DEFAULT).bisection_iterations,
-           preset(AUVMPC_PRESET_DEFAULT).rk4_steps, us_default, plan.simulations, s.rk4_steps,
-           us_max);
+           3 + fixture_schedule_preset(AUVMPC_PRESET_DEFAULT).bisection_iterations,
+           fixture_schedule_preset(AUVMPC_PRESET_DEFAULT).rk4_steps, us_default,
+           plan.simulations, s.rk4_steps, us_max);
     /* Fewer steps still plan, less accurately. */
     s.rk4_steps = 4;
     s.bisection_iterations = 8;
@@ -319,42 +280,26 @@ static void test_cost(const auvmpc_model *model)
     CHECK(plan.simulations == 11);
 }
 
-static const auvmpc_guidance_waypoint leg_mission[3] = {
-    {0, 0, 0},
-    {AUVMPC_R(400.0), 0, AUVMPC_R(250.0)},
-    {AUVMPC_R(400.0), AUVMPC_R(300.0), AUVMPC_R(435.0)}};
-
-static void set_state(auvmpc_real x[AUVMPC_NX], double px, double py, double psi, double u,
-                      double v)
-{
-    x[AUVMPC_X] = (auvmpc_real)px;
-    x[AUVMPC_Y] = (auvmpc_real)py;
-    x[AUVMPC_PSI] = (auvmpc_real)psi;
-    x[AUVMPC_U] = (auvmpc_real)u;
-    x[AUVMPC_V] = (auvmpc_real)v;
-    x[AUVMPC_R] = 0;
-}
-
 static void test_request_build(void)
 {
-    auvmpc_schedule_settings paper = preset(AUVMPC_PRESET_PAPER);
-    auvmpc_schedule_settings def = preset(AUVMPC_PRESET_DEFAULT);
+    auvmpc_schedule_settings paper = fixture_schedule_preset(AUVMPC_PRESET_PAPER);
+    auvmpc_schedule_settings def = fixture_schedule_preset(AUVMPC_PRESET_DEFAULT);
     auvmpc_guidance_manager m;
     auvmpc_estimator est;
     auvmpc_schedule_request r;
     auvmpc_real x[AUVMPC_NX];
     const auvmpc_real ground[2] = {AUVMPC_R(1.8), AUVMPC_R(0.1)};
     const auvmpc_real water[2] = {AUVMPC_R(2.0), AUVMPC_R(0.1)};
-    CHECK_STATUS(auvmpc_guidance_manager_init(&m, leg_mission, 3, AUVMPC_R(25.0)),
+    CHECK_STATUS(auvmpc_guidance_manager_init(&m, fixture_leg_mission, 3, AUVMPC_R(25.0)),
                  AUVMPC_STATUS_OK);
-    CHECK_STATUS(auvmpc_estimator_init(&est, &tau30), AUVMPC_STATUS_OK);
+    CHECK_STATUS(auvmpc_estimator_init(&est, &fixture_tau30), AUVMPC_STATUS_OK);
     /* Heading north: ground - water = -0.2 m/s surge, a 0.2 m/s current toward the south. */
     CHECK_STATUS(auvmpc_estimator_update(&est, AUVMPC_R(0.1), 0, ground, water),
                  AUVMPC_STATUS_OK);
-    CHECK_CLOSE(est.north, -0.2, EST_TOL);
-    CHECK_CLOSE(est.east, 0.0, EST_TOL);
+    CHECK_CLOSE(est.north, -0.2, FIXTURE_EST_TOL);
+    CHECK_CLOSE(est.east, 0.0, FIXTURE_EST_TOL);
     /* 100 m along the first leg, 30 m to starboard, heading 30 deg. */
-    set_state(x, 100.0, 30.0, 0.5235988, 1.8, 0.1);
+    fixture_set_state(x, 100.0, 30.0, 0.5235988, 1.8, 0.1);
     CHECK_STATUS(auvmpc_schedule_request_build(&paper, &m, AUVMPC_R(50.0), x, &est, &r),
                  AUVMPC_STATUS_OK);
     CHECK_CLOSE(r.distance, sqrt(300.0 * 300.0 + 900.0) - 25.0, 1e-3);
@@ -367,8 +312,8 @@ static void test_request_build(void)
     CHECK_CLOSE(r.distance, 400.0 - 25.0 - 100.0 + 30.0, 1e-3);
     /* the current along the displacement to the circle's crossing of the leg (275 m north,
      * 30 m west), over the distance flown: -0.2 m/s x 275 m / 305 m */
-    CHECK_CLOSE(r.current_along, -0.2 * 275.0 / 305.0, EST_TOL);
-    CHECK_CLOSE(r.current_cross, 0.0, EST_TOL);
+    CHECK_CLOSE(r.current_along, -0.2 * 275.0 / 305.0, FIXTURE_EST_TOL);
+    CHECK_CLOSE(r.current_cross, 0.0, FIXTURE_EST_TOL);
     CHECK_CLOSE(r.surge_speed, 1.8 + 0.2 * cos(0.5235988), 1e-5); /* u_r = u - u_c */
     /* A current across the leg (0.3 m/s east, the vehicle 30 m east of it): it works against
      * the approach, -0.3 x 30 m over 305 m; to the waypoint (PP) its component along the
@@ -379,32 +324,32 @@ static void test_request_build(void)
         auvmpc_schedule_settings pp = def;
         const double line = sqrt(300.0 * 300.0 + 900.0);
         pp.distance = AUVMPC_SCHEDULE_DISTANCE_STRAIGHT;
-        CHECK_STATUS(auvmpc_estimator_init(&cross_est, &tau30), AUVMPC_STATUS_OK);
-        set_state(x, 0.0, 0.0, 0.0, 1.8, 0.1);
+        CHECK_STATUS(auvmpc_estimator_init(&cross_est, &fixture_tau30), AUVMPC_STATUS_OK);
+        fixture_set_state(x, 0.0, 0.0, 0.0, 1.8, 0.1);
         CHECK_STATUS(auvmpc_estimator_update(&cross_est, AUVMPC_R(0.1), 0, g2, water),
                      AUVMPC_STATUS_OK);
-        CHECK_CLOSE(cross_est.east, 0.3, EST_TOL);
-        set_state(x, 100.0, 30.0, 0.5235988, 1.8, 0.1);
+        CHECK_CLOSE(cross_est.east, 0.3, FIXTURE_EST_TOL);
+        fixture_set_state(x, 100.0, 30.0, 0.5235988, 1.8, 0.1);
         CHECK_STATUS(auvmpc_schedule_request_build(&def, &m, AUVMPC_R(50.0), x, &cross_est, &r),
                      AUVMPC_STATUS_OK);
-        CHECK_CLOSE(r.current_cross, 0.3, EST_TOL);
-        CHECK_CLOSE(r.current_along, -0.3 * 30.0 / 305.0, EST_TOL);
+        CHECK_CLOSE(r.current_cross, 0.3, FIXTURE_EST_TOL);
+        CHECK_CLOSE(r.current_along, -0.3 * 30.0 / 305.0, FIXTURE_EST_TOL);
         CHECK_STATUS(auvmpc_schedule_request_build(&pp, &m, AUVMPC_R(50.0), x, &cross_est, &r),
                      AUVMPC_STATUS_OK);
         CHECK_CLOSE(r.distance, line - 25.0, 1e-3);
-        CHECK_CLOSE(r.current_along, 0.3 * -30.0 / line, EST_TOL);
+        CHECK_CLOSE(r.current_along, 0.3 * -30.0 / line, FIXTURE_EST_TOL);
         /* 5 m before the circle's crossing, 24 m off with a 20 m lookahead: the approach
          * length (6.3 m) is shorter than the displacement across (24 m), whose current
          * component would be 0.64 m/s of a 0.3 m/s current; held at the current's speed */
         {
             auvmpc_schedule_settings los = def;
             los.path_lookahead = AUVMPC_R(20.0);
-            set_state(x, 370.0, 24.0, 0.0, 1.8, 0.1);
+            fixture_set_state(x, 370.0, 24.0, 0.0, 1.8, 0.1);
             CHECK_STATUS(auvmpc_schedule_request_build(&los, &m, AUVMPC_R(50.0), x, &cross_est,
                                                        &r),
                          AUVMPC_STATUS_OK);
             CHECK(r.distance < AUVMPC_R(12.0));
-            CHECK_CLOSE(r.current_along, -0.3, EST_TOL);
+            CHECK_CLOSE(r.current_along, -0.3, FIXTURE_EST_TOL);
         }
     }
     /* No estimator, or one without samples: no current. */
@@ -412,7 +357,7 @@ static void test_request_build(void)
                  AUVMPC_STATUS_OK);
     CHECK_CLOSE(r.current_along, 0.0, 0.0);
     /* Past the circle's crossing of the leg, the path distance is the cross-track part. */
-    set_state(x, 390.0, 30.0, 0.0, 1.8, 0.0);
+    fixture_set_state(x, 390.0, 30.0, 0.0, 1.8, 0.0);
     CHECK_STATUS(auvmpc_schedule_request_build(&def, &m, AUVMPC_R(50.0), x, NULL, &r),
                  AUVMPC_STATUS_OK);
     CHECK_CLOSE(r.distance, 30.0, 1e-4);
@@ -441,14 +386,14 @@ static double approach_reference(double cross, double delta, double f)
  * the varying lookahead, within 0.03 m (schedule.h) from 1 m to 300 m off the path. */
 static void test_path_lookahead(void)
 {
-    auvmpc_schedule_settings def = preset(AUVMPC_PRESET_DEFAULT);
+    auvmpc_schedule_settings def = fixture_schedule_preset(AUVMPC_PRESET_DEFAULT);
     auvmpc_guidance_manager m;
     auvmpc_schedule_request r;
     auvmpc_real x[AUVMPC_NX];
     const double a = 30.0 / 12.0, root = sqrt(1.0 + a * a);
-    CHECK_STATUS(auvmpc_guidance_manager_init(&m, leg_mission, 3, AUVMPC_R(25.0)),
+    CHECK_STATUS(auvmpc_guidance_manager_init(&m, fixture_leg_mission, 3, AUVMPC_R(25.0)),
                  AUVMPC_STATUS_OK);
-    set_state(x, 100.0, 30.0, 0.0, 1.8, 0.0);
+    fixture_set_state(x, 100.0, 30.0, 0.0, 1.8, 0.0);
     def.path_lookahead = AUVMPC_R(12.0);
     CHECK_STATUS(auvmpc_schedule_settings_validate(&def, &detail), AUVMPC_STATUS_OK);
     CHECK_STATUS(auvmpc_schedule_request_build(&def, &m, AUVMPC_R(50.0), x, NULL, &r),
@@ -468,7 +413,7 @@ static void test_path_lookahead(void)
             def.path_lookahead_far_ratio = (auvmpc_real)ratios[j];
             CHECK_STATUS(auvmpc_schedule_settings_validate(&def, &detail), AUVMPC_STATUS_OK);
             for (i = 0; i < 6; ++i) {
-                set_state(x, 100.0, offsets[i], 0.0, 1.8, 0.0);
+                fixture_set_state(x, 100.0, offsets[i], 0.0, 1.8, 0.0);
                 CHECK_STATUS(auvmpc_schedule_request_build(&def, &m, AUVMPC_R(50.0), x, NULL, &r),
                              AUVMPC_STATUS_OK);
                 CHECK_CLOSE(r.distance, 275.0 + approach_reference(offsets[i], 12.0, ratios[j]),
@@ -477,7 +422,7 @@ static void test_path_lookahead(void)
         }
         /* a ratio of 1 is the constant formula */
         def.path_lookahead_far_ratio = AUVMPC_R(1.0);
-        set_state(x, 100.0, 30.0, 0.0, 1.8, 0.0);
+        fixture_set_state(x, 100.0, 30.0, 0.0, 1.8, 0.0);
         CHECK_STATUS(auvmpc_schedule_request_build(&def, &m, AUVMPC_R(50.0), x, NULL, &r),
                      AUVMPC_STATUS_OK);
         CHECK_CLOSE(r.distance, 275.0 + 12.0 * (root - 1.0 - log(0.5 * (1.0 + root))), 1e-3);
@@ -497,9 +442,9 @@ static void test_path_lookahead(void)
  * through the water; started at that speed, the plan holds it (no transient to speak of). */
 static void test_cross_current(const auvmpc_model *model)
 {
-    const auvmpc_schedule_settings def = preset(AUVMPC_PRESET_DEFAULT);
+    const auvmpc_schedule_settings def = fixture_schedule_preset(AUVMPC_PRESET_DEFAULT);
     const double need = sqrt(1.8 * 1.8 + 0.25);
-    auvmpc_schedule_request r = request(360.0, 200.0, need, 0.0);
+    auvmpc_schedule_request r = fixture_request(360.0, 200.0, need, 0.0);
     auvmpc_schedule_plan plain, crabbed;
     CHECK_STATUS(auvmpc_schedule_compute(model, &def, &r, &plain), AUVMPC_STATUS_OK);
     r.current_cross = AUVMPC_R(-0.5); /* either side: the same */
@@ -537,8 +482,8 @@ static double fly_surge(auvmpc_schedule *s, const auvmpc_model *model,
  * and a plan made after it asks for the thrust the water needs. */
 static void test_feedback(const auvmpc_model *model)
 {
-    auvmpc_schedule_settings def = preset(AUVMPC_PRESET_DEFAULT);
-    const auvmpc_schedule_settings paper = preset(AUVMPC_PRESET_PAPER);
+    auvmpc_schedule_settings def = fixture_schedule_preset(AUVMPC_PRESET_DEFAULT);
+    const auvmpc_schedule_settings paper = fixture_schedule_preset(AUVMPC_PRESET_PAPER);
     auvmpc_schedule s, untouched;
     double t = 0.0, u = 1.5;
     int n;
@@ -574,9 +519,9 @@ static void test_feedback(const auvmpc_model *model)
         auvmpc_schedule planner = s;
         auvmpc_real x[AUVMPC_NX];
         int updated = 0;
-        CHECK_STATUS(auvmpc_guidance_manager_init(&m, leg_mission, 3, AUVMPC_R(25.0)),
+        CHECK_STATUS(auvmpc_guidance_manager_init(&m, fixture_leg_mission, 3, AUVMPC_R(25.0)),
                      AUVMPC_STATUS_OK);
-        set_state(x, 100.0, 0.0, 0.0, 1.6, 0.0);
+        fixture_set_state(x, 100.0, 0.0, 0.0, 1.6, 0.0);
         planner.has_plan = 0;
         planner.job_active = 0;
         CHECK_STATUS(auvmpc_schedule_step(&planner, model, &def, &m, AUVMPC_R(50.0), x, NULL,
@@ -613,8 +558,8 @@ static void test_feedback(const auvmpc_model *model)
  * and the replanning at switches are checked in test_request_build and test_period_clock.) */
 static void test_presets_plan_differently(const auvmpc_model *model)
 {
-    auvmpc_schedule_settings paper = preset(AUVMPC_PRESET_PAPER);
-    auvmpc_schedule_settings def = preset(AUVMPC_PRESET_DEFAULT);
+    auvmpc_schedule_settings paper = fixture_schedule_preset(AUVMPC_PRESET_PAPER);
+    auvmpc_schedule_settings def = fixture_schedule_preset(AUVMPC_PRESET_DEFAULT);
     auvmpc_guidance_manager m;
     auvmpc_estimator est;
     auvmpc_schedule_request rp, rd;
@@ -622,12 +567,12 @@ static void test_presets_plan_differently(const auvmpc_model *model)
     auvmpc_real x[AUVMPC_NX];
     const auvmpc_real ground[2] = {AUVMPC_R(1.6), 0};
     const auvmpc_real water[2] = {AUVMPC_R(1.8), 0};
-    CHECK_STATUS(auvmpc_guidance_manager_init(&m, leg_mission, 3, AUVMPC_R(25.0)),
+    CHECK_STATUS(auvmpc_guidance_manager_init(&m, fixture_leg_mission, 3, AUVMPC_R(25.0)),
                  AUVMPC_STATUS_OK);
-    CHECK_STATUS(auvmpc_estimator_init(&est, &tau30), AUVMPC_STATUS_OK);
+    CHECK_STATUS(auvmpc_estimator_init(&est, &fixture_tau30), AUVMPC_STATUS_OK);
     CHECK_STATUS(auvmpc_estimator_update(&est, AUVMPC_R(0.1), 0, ground, water),
                  AUVMPC_STATUS_OK);
-    set_state(x, 0.0, 0.0, 0.0, 1.6, 0.0);
+    fixture_set_state(x, 0.0, 0.0, 0.0, 1.6, 0.0);
     CHECK_STATUS(auvmpc_schedule_request_build(&paper, &m, 0, x, &est, &rp), AUVMPC_STATUS_OK);
     CHECK_STATUS(auvmpc_schedule_request_build(&def, &m, 0, x, &est, &rd), AUVMPC_STATUS_OK);
     CHECK_CLOSE(rp.distance, rd.distance, 1e-3); /* on the path both distances agree */
@@ -643,7 +588,7 @@ static void test_period_clock(const auvmpc_model *model)
     int preset_index;
     for (preset_index = 0; preset_index < 2; ++preset_index) {
         const auvmpc_preset which = preset_index == 0 ? AUVMPC_PRESET_PAPER : AUVMPC_PRESET_DEFAULT;
-        auvmpc_schedule_settings s = preset(which);
+        auvmpc_schedule_settings s = fixture_schedule_preset(which);
         auvmpc_guidance_settings gs;
         auvmpc_guidance_manager m;
         auvmpc_schedule sch;
@@ -654,14 +599,14 @@ static void test_period_clock(const auvmpc_model *model)
         int n_plans = 0, k, updated;
         s.simulations_per_step = 0; /* whole plans: the clock itself (test_spread_plan) */
         CHECK_STATUS(auvmpc_guidance_settings_default(&gs), AUVMPC_STATUS_OK);
-        CHECK_STATUS(auvmpc_guidance_manager_init(&m, leg_mission, 3, AUVMPC_R(25.0)),
+        CHECK_STATUS(auvmpc_guidance_manager_init(&m, fixture_leg_mission, 3, AUVMPC_R(25.0)),
                      AUVMPC_STATUS_OK);
         CHECK_STATUS(auvmpc_schedule_init(&sch), AUVMPC_STATUS_OK);
         /* Drive the legs at 1.5 m/s (on schedule), the time accumulated step by step as a
          * caller would. */
         for (k = 0; k < 4000; ++k) {
             auvmpc_status st;
-            set_state(x, px, py, t_switch < 0.0 ? 0.0 : 1.5707963, 1.5, 0.0);
+            fixture_set_state(x, px, py, t_switch < 0.0 ? 0.0 : 1.5707963, 1.5, 0.0);
             st = auvmpc_guidance_manager_step(&m, &gs, t, x, &out);
             CHECK(st == AUVMPC_STATUS_OK);
             if (out.switched) {
@@ -707,7 +652,7 @@ static void test_estimator(void)
     auvmpc_real g[2], w[2];
     double psi = 0.0, e10 = 0.0;
     int k;
-    CHECK_STATUS(auvmpc_estimator_init(&est, &tau30), AUVMPC_STATUS_OK);
+    CHECK_STATUS(auvmpc_estimator_init(&est, &fixture_tau30), AUVMPC_STATUS_OK);
     CHECK(est.samples == 0u);
     /* A biased first sample (+0.1 m/s north), then true samples while the vehicle turns: the
      * estimate decays to the truth with the time constant. */
@@ -722,7 +667,7 @@ static void test_estimator(void)
         CHECK_STATUS(auvmpc_estimator_update(&est, AUVMPC_R(0.1), (auvmpc_real)psi, g, w),
                      AUVMPC_STATUS_OK);
         if (k == 0) {
-            CHECK_CLOSE(est.north, cn + 0.1, EST_TOL * 10.0); /* first sample taken as is */
+            CHECK_CLOSE(est.north, cn + 0.1, FIXTURE_EST_TOL * 10.0); /* first sample taken as is */
         }
         if (k == 300) { /* 30 s = one time constant after the first sample */
             e10 = (double)est.north - cn;
@@ -767,7 +712,7 @@ static void test_estimator(void)
         CHECK_STATUS(auvmpc_estimator_init(&est, &tau), AUVMPC_STATUS_OUT_OF_DOMAIN);
         tau.time_constant = zero / zero;
         CHECK_STATUS(auvmpc_estimator_init(&est, &tau), AUVMPC_STATUS_NON_FINITE);
-        CHECK_STATUS(auvmpc_estimator_init(NULL, &tau30), AUVMPC_STATUS_INVALID_ARGUMENT);
+        CHECK_STATUS(auvmpc_estimator_init(NULL, &fixture_tau30), AUVMPC_STATUS_INVALID_ARGUMENT);
         CHECK_STATUS(auvmpc_estimator_init(&est, NULL), AUVMPC_STATUS_INVALID_ARGUMENT);
     }
     memset(&before, 0, sizeof before);
@@ -778,13 +723,13 @@ static void test_estimator(void)
     /* A gap of hours: the gain saturates at 1 instead of evaluating exp of a huge number. */
     CHECK_STATUS(auvmpc_estimator_update(&est, AUVMPC_R(1.0e6), 0, g, w),
                  AUVMPC_STATUS_OK);
-    CHECK_CLOSE(est.north, (double)(g[0] - w[0]), EST_TOL);
+    CHECK_CLOSE(est.north, (double)(g[0] - w[0]), FIXTURE_EST_TOL);
 }
 
 static void test_bad_arguments(const auvmpc_model *model)
 {
-    auvmpc_schedule_settings s = preset(AUVMPC_PRESET_DEFAULT), bad;
-    auvmpc_schedule_request r = request(300.0, 200.0, 1.8, 0.0), rb;
+    auvmpc_schedule_settings s = fixture_schedule_preset(AUVMPC_PRESET_DEFAULT), bad;
+    auvmpc_schedule_request r = fixture_request(300.0, 200.0, 1.8, 0.0), rb;
     auvmpc_schedule_plan plan, before;
     auvmpc_model stray;
     auvmpc_schedule sch, sch_before;
@@ -854,7 +799,7 @@ static void test_bad_arguments(const auvmpc_model *model)
     CHECK(memcmp(&plan, &before, sizeof plan) == 0);
 
     /* The scheduler: a rejected step changes nothing. */
-    CHECK_STATUS(auvmpc_guidance_manager_init(&m, leg_mission, 3, AUVMPC_R(25.0)),
+    CHECK_STATUS(auvmpc_guidance_manager_init(&m, fixture_leg_mission, 3, AUVMPC_R(25.0)),
                  AUVMPC_STATUS_OK);
     CHECK_STATUS(auvmpc_schedule_init(&sch), AUVMPC_STATUS_OK);
     sch_before = sch;
@@ -891,7 +836,7 @@ static void test_bad_arguments(const auvmpc_model *model)
  * plan computed at once, anchored at the time it was requested. */
 static void test_spread_plan(const auvmpc_model *model)
 {
-    auvmpc_schedule_settings s = preset(AUVMPC_PRESET_DEFAULT);
+    auvmpc_schedule_settings s = fixture_schedule_preset(AUVMPC_PRESET_DEFAULT);
     auvmpc_guidance_settings gs;
     auvmpc_guidance_manager m;
     auvmpc_schedule sch;
@@ -903,17 +848,17 @@ static void test_spread_plan(const auvmpc_model *model)
     const int expected_steps = (3 + s.bisection_iterations + s.simulations_per_step - 1) /
                                s.simulations_per_step;
     CHECK_STATUS(auvmpc_guidance_settings_default(&gs), AUVMPC_STATUS_OK);
-    CHECK_STATUS(auvmpc_guidance_manager_init(&m, leg_mission, 3, AUVMPC_R(25.0)),
+    CHECK_STATUS(auvmpc_guidance_manager_init(&m, fixture_leg_mission, 3, AUVMPC_R(25.0)),
                  AUVMPC_STATUS_OK);
     CHECK_STATUS(auvmpc_schedule_init(&sch), AUVMPC_STATUS_OK);
-    set_state(x, 0.0, 0.0, 0.0, 1.5, 0.0);
+    fixture_set_state(x, 0.0, 0.0, 0.0, 1.5, 0.0);
     CHECK_STATUS(auvmpc_guidance_manager_step(&m, &gs, 0, x, &out), AUVMPC_STATUS_OK);
     /* The first plan is made whole: there is nothing to hold meanwhile. */
     CHECK_STATUS(auvmpc_schedule_step(&sch, model, &s, &m, 0, x, NULL, &updated),
                  AUVMPC_STATUS_OK);
     CHECK(updated == 1 && sch.has_plan);
     /* The next one, due at 20 s, is spread; the state is held at the request's. */
-    set_state(x, 30.0, 0.0, 0.0, 1.5, 0.0);
+    fixture_set_state(x, 30.0, 0.0, 0.0, 1.5, 0.0);
     CHECK_STATUS(auvmpc_schedule_request_build(&s, &m, AUVMPC_R(20.0), x, NULL, &req),
                  AUVMPC_STATUS_OK);
     CHECK_STATUS(auvmpc_schedule_compute(model, &s, &req, &whole), AUVMPC_STATUS_OK);
@@ -966,7 +911,7 @@ static void test_mission_on_time(const auvmpc_model *model)
     const auvmpc_model_current current = {AUVMPC_R(0.194), AUVMPC_R(-2.740167)};
     int which;
     for (which = 0; which < 2; ++which) {
-        auvmpc_schedule_settings s = preset(which == 0 ? AUVMPC_PRESET_PAPER
+        auvmpc_schedule_settings s = fixture_schedule_preset(which == 0 ? AUVMPC_PRESET_PAPER
                                                        : AUVMPC_PRESET_DEFAULT);
         auvmpc_guidance_settings gs;
         auvmpc_guidance_manager m;
@@ -981,17 +926,15 @@ static void test_mission_on_time(const auvmpc_model *model)
         CHECK_STATUS(auvmpc_guidance_settings_default(&gs), AUVMPC_STATUS_OK);
         CHECK_STATUS(auvmpc_guidance_manager_init(&m, w, 3, AUVMPC_R(25.0)), AUVMPC_STATUS_OK);
         CHECK_STATUS(auvmpc_schedule_init(&sch), AUVMPC_STATUS_OK);
-        CHECK_STATUS(auvmpc_estimator_init(&est, &tau30), AUVMPC_STATUS_OK);
+        CHECK_STATUS(auvmpc_estimator_init(&est, &fixture_tau30), AUVMPC_STATUS_OK);
         for (k = 0; k < 6000 && st != AUVMPC_STATUS_MISSION_COMPLETE; ++k) {
             const auvmpc_real t = (auvmpc_real)(0.1 * k);
-            auvmpc_real water[2];
-            const auvmpc_real rel = current.direction - x[AUVMPC_PSI];
+            auvmpc_autopilot_measurement dvl;
             double err, d;
             /* The DVL: ground velocity and velocity through the water. */
-            water[0] = x[AUVMPC_U] - current.speed * AUVMPC_COS(rel);
-            water[1] = x[AUVMPC_V] - current.speed * AUVMPC_SIN(rel);
+            fixture_measure(x, &current, &dvl);
             CHECK_STATUS(auvmpc_estimator_update(&est, AUVMPC_R(0.1), x[AUVMPC_PSI],
-                                                         &x[AUVMPC_U], water),
+                                                         &x[AUVMPC_U], dvl.water_velocity),
                          AUVMPC_STATUS_OK);
             st = auvmpc_guidance_manager_step(&m, &gs, t, x, &out);
             if (st == AUVMPC_STATUS_MISSION_COMPLETE) {
@@ -1000,9 +943,8 @@ static void test_mission_on_time(const auvmpc_model *model)
             CHECK(st == AUVMPC_STATUS_OK);
             (void)auvmpc_schedule_step(&sch, model, &s, &m, t, x, &est, &updated);
             in[AUVMPC_FT] = sch.plan.thrust;
-            err = wrapd_local((double)(out.ref.psi_d - x[AUVMPC_PSI]));
-            d = 1.0 * err - 1.5 * (double)x[AUVMPC_R];
-            d = d > 0.2618 ? 0.2618 : (d < -0.2618 ? -0.2618 : d);
+            err = fixture_wrap((double)(out.ref.psi_d - x[AUVMPC_PSI]));
+            d = fixture_pd_rudder(err, (double)x[AUVMPC_R]);
             in[AUVMPC_D2] = (auvmpc_real)d;
             in[AUVMPC_D4] = (auvmpc_real)(-d);
             CHECK_STATUS(auvmpc_model_plant_rk4_step(model, x, in, &current, AUVMPC_R(0.1), x),
@@ -1063,8 +1005,8 @@ static double pursuit_by_construction(double r, double d, double b)
  * that course; validated like the other distances. */
 static void test_turn_allowance(void)
 {
-    auvmpc_schedule_settings def = preset(AUVMPC_PRESET_DEFAULT);
-    auvmpc_schedule_settings straight = preset(AUVMPC_PRESET_DEFAULT);
+    auvmpc_schedule_settings def = fixture_schedule_preset(AUVMPC_PRESET_DEFAULT);
+    auvmpc_schedule_settings straight = fixture_schedule_preset(AUVMPC_PRESET_DEFAULT);
     auvmpc_guidance_manager m;
     auvmpc_schedule_request plain, turned;
     auvmpc_real x[AUVMPC_NX];
@@ -1072,10 +1014,10 @@ static void test_turn_allowance(void)
     const double tol = AUVMPC_USE_FLOAT ? 1e-3 : 1e-9;
     CHECK(!(def.turn_radius_speed > AUVMPC_R(0.0))); /* off unless the autopilot sets it */
     straight.distance = AUVMPC_SCHEDULE_DISTANCE_STRAIGHT;
-    CHECK_STATUS(auvmpc_guidance_manager_init(&m, leg_mission, 3, AUVMPC_R(25.0)),
+    CHECK_STATUS(auvmpc_guidance_manager_init(&m, fixture_leg_mission, 3, AUVMPC_R(25.0)),
                  AUVMPC_STATUS_OK);
     /* on the first leg (course 0), heading north-east... */
-    set_state(x, 100.0, 0.0, 0.5 * half_pi, u, 0.0);
+    fixture_set_state(x, 100.0, 0.0, 0.5 * half_pi, u, 0.0);
     CHECK_STATUS(auvmpc_schedule_request_build(&def, &m, AUVMPC_R(50.0), x, NULL, &plain),
                  AUVMPC_STATUS_OK);
     def.turn_radius_speed = (auvmpc_real)trs;
@@ -1085,23 +1027,23 @@ static void test_turn_allowance(void)
     CHECK_CLOSE(turned.distance - plain.distance,
                 trs / u * (0.5 * half_pi - sin(0.5 * half_pi)), tol);
     /* ...a crab angle counts: the course over ground is psi + atan2(v, u) */
-    set_state(x, 100.0, 0.0, 0.5 * half_pi, u, -u);
+    fixture_set_state(x, 100.0, 0.0, 0.5 * half_pi, u, -u);
     CHECK_STATUS(auvmpc_schedule_request_build(&def, &m, AUVMPC_R(50.0), x, NULL, &turned),
                  AUVMPC_STATUS_OK);
     CHECK_CLOSE(turned.distance, plain.distance, tol);
     /* along the leg: nothing to add; the slowest speed counted is the floor */
-    set_state(x, 100.0, 0.0, 0.0, 0.05, 0.0);
+    fixture_set_state(x, 100.0, 0.0, 0.0, 0.05, 0.0);
     CHECK_STATUS(auvmpc_schedule_request_build(&def, &m, AUVMPC_R(50.0), x, NULL, &turned),
                  AUVMPC_STATUS_OK);
     CHECK_CLOSE(turned.distance, 275.0, 1e-3);
-    set_state(x, 100.0, 0.0, half_pi, 0.05, 0.0);
+    fixture_set_state(x, 100.0, 0.0, half_pi, 0.05, 0.0);
     CHECK_STATUS(auvmpc_schedule_request_build(&def, &m, AUVMPC_R(50.0), x, NULL, &turned),
                  AUVMPC_STATUS_OK);
     CHECK_CLOSE((double)turned.distance - 275.0, trs / (double)def.min_surge_speed * (half_pi - 1.0),
                 AUVMPC_USE_FLOAT ? 1e-3 : 1e-6);
     /* STRAIGHT: to the bearing of the waypoint, here 45 deg off a vehicle heading east */
     straight.turn_radius_speed = (auvmpc_real)trs;
-    set_state(x, 100.0, -300.0, 0.0, u, 0.0);
+    fixture_set_state(x, 100.0, -300.0, 0.0, u, 0.0);
     CHECK_STATUS(auvmpc_schedule_request_build(&straight, &m, AUVMPC_R(50.0), x, NULL,
                                                &turned),
                  AUVMPC_STATUS_OK);
@@ -1116,14 +1058,14 @@ static void test_turn_allowance(void)
     straight.min_surge_speed = AUVMPC_R(0.5);
     CHECK_STATUS(auvmpc_schedule_settings_validate(&straight, &detail), AUVMPC_STATUS_OK);
     /* behind it: heading away, the turn through more than pi */
-    set_state(x, 400.0, -60.0, -half_pi, 0.64, 0.0);
+    fixture_set_state(x, 400.0, -60.0, -half_pi, 0.64, 0.0);
     CHECK_STATUS(auvmpc_schedule_request_build(&straight, &m, AUVMPC_R(50.0), x, NULL,
                                                &turned),
                  AUVMPC_STATUS_OK);
     CHECK((double)turned.distance - 35.0 > (trs / 0.64) * 3.141592653589793);
     /* near it, where the turn moves the bearing: 60 m off, 90 deg to starboard, R = 25 m
      * (1.6 times the course formula's 14.3 m) */
-    set_state(x, 400.0, -60.0, 0.0, 0.64, 0.0);
+    fixture_set_state(x, 400.0, -60.0, 0.0, 0.64, 0.0);
     CHECK_STATUS(auvmpc_schedule_request_build(&straight, &m, AUVMPC_R(50.0), x, NULL,
                                                &turned),
                  AUVMPC_STATUS_OK);
@@ -1134,7 +1076,7 @@ static void test_turn_allowance(void)
     /* PATH off the leg: to the LOS approach course, 10 m to starboard with Delta = 20 m,
      * heading along the leg: atan(10 / 20) to turn */
     def.path_lookahead = AUVMPC_R(20.0);
-    set_state(x, 100.0, 10.0, 0.0, u, 0.0);
+    fixture_set_state(x, 100.0, 10.0, 0.0, u, 0.0);
     CHECK_STATUS(auvmpc_schedule_request_build(&def, &m, AUVMPC_R(50.0), x, NULL, &turned),
                  AUVMPC_STATUS_OK);
     def.turn_radius_speed = AUVMPC_R(0.0);
@@ -1169,10 +1111,10 @@ static void start_leg_mission(const auvmpc_model *model, const auvmpc_schedule_s
     auvmpc_real x[AUVMPC_NX];
     int updated = 0;
     CHECK_STATUS(auvmpc_guidance_settings_default(&gs), AUVMPC_STATUS_OK);
-    CHECK_STATUS(auvmpc_guidance_manager_init(m, leg_mission, 3, AUVMPC_R(25.0)),
+    CHECK_STATUS(auvmpc_guidance_manager_init(m, fixture_leg_mission, 3, AUVMPC_R(25.0)),
                  AUVMPC_STATUS_OK);
     CHECK_STATUS(auvmpc_schedule_init(sch), AUVMPC_STATUS_OK);
-    set_state(x, 0.0, 0.0, 0.0, 1.5, 0.0);
+    fixture_set_state(x, 0.0, 0.0, 0.0, 1.5, 0.0);
     CHECK_STATUS(auvmpc_guidance_manager_step(m, &gs, 0, x, &out), AUVMPC_STATUS_OK);
     CHECK_STATUS(auvmpc_schedule_step(sch, model, s, m, 0, x, NULL, &updated), AUVMPC_STATUS_OK);
     CHECK(updated == 1);
@@ -1202,7 +1144,7 @@ static int steps_until_plan(const auvmpc_model *model, const auvmpc_schedule_set
  * circle within twice that lead at its present speed. */
 static void test_lead_and_hold(const auvmpc_model *model)
 {
-    auvmpc_schedule_settings s = preset(AUVMPC_PRESET_DEFAULT);
+    auvmpc_schedule_settings s = fixture_schedule_preset(AUVMPC_PRESET_DEFAULT);
     auvmpc_schedule_settings eager;
     auvmpc_guidance_manager m;
     auvmpc_schedule sch;
@@ -1212,9 +1154,9 @@ static void test_lead_and_hold(const auvmpc_model *model)
     s.step_period = AUVMPC_R(0.1);
     eager = s;
     eager.wait_for_lead = 0;
-    CHECK(preset(AUVMPC_PRESET_PAPER).wait_for_lead == 0 && s.wait_for_lead == 1);
+    CHECK(fixture_schedule_preset(AUVMPC_PRESET_PAPER).wait_for_lead == 0 && s.wait_for_lead == 1);
     /* at 20 s, 300 m along (75 m left, 230 s to go): far too early, found in 2 simulations */
-    set_state(x, 300.0, 0.0, 0.0, 1.5, 0.0);
+    fixture_set_state(x, 300.0, 0.0, 0.0, 1.5, 0.0);
     start_leg_mission(model, &s, &m, &sch);
     CHECK(steps_until_plan(model, &s, &m, &sch, 20.0, x, expected_steps + 5) == expected_steps);
     CHECK(sch.plan.reason == AUVMPC_SCHEDULE_TOO_EARLY && sch.plan.simulations == 2);
@@ -1224,11 +1166,11 @@ static void test_lead_and_hold(const auvmpc_model *model)
         CHECK(steps_until_plan(model, &eager, &m, &quick, 20.0, x, expected_steps + 5) == 2);
     }
     /* 5 m from the circle at 1.5 m/s: 3.3 s, inside twice the 2.6 s lead: no periodic plan */
-    set_state(x, 370.0, 0.0, 0.0, 1.5, 0.0);
+    fixture_set_state(x, 370.0, 0.0, 0.0, 1.5, 0.0);
     CHECK(steps_until_plan(model, &s, &m, &sch, 40.0, x, 60) == 0);
     CHECK(sch.job_active == 0);
     /* 20 m from it (13 s): planned as usual */
-    set_state(x, 355.0, 0.0, 0.0, 1.5, 0.0);
+    fixture_set_state(x, 355.0, 0.0, 0.0, 1.5, 0.0);
     CHECK(steps_until_plan(model, &s, &m, &sch, 46.0, x, expected_steps + 5) == expected_steps);
     eager.wait_for_lead = 2;
     CHECK_STATUS(auvmpc_schedule_settings_validate(&eager, &detail),
@@ -1238,7 +1180,7 @@ static void test_lead_and_hold(const auvmpc_model *model)
 
 int main(void)
 {
-    auvmpc_model model = make_model();
+    auvmpc_model model = fixture_model();
     test_presets();
     test_plan_covers_distance(&model);
     test_monotone(&model);

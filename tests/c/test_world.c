@@ -5,10 +5,9 @@
  * speed of the quadratic resistance; an ideal world against auvmpc_sim_run, sample for sample. */
 #include <string.h>
 
-#include "auvmpc/c_auv4_surrogate.h"
-#include "auvmpc/c_auv4_table2.h"
 #include "auvmpc/sim.h"
 #include "check.h"
+#include "fixture.h"
 
 #define MAX_SAMPLES 30000
 #define DRAWS 40000
@@ -411,23 +410,16 @@ static int fly(const auvmpc_model *model, const auvmpc_model *plant,
                const auvmpc_sim_world_settings *world, auvmpc_sim_sample *samples,
                auvmpc_real duration, auvmpc_sim_result *result)
 {
-    static const auvmpc_guidance_waypoint waypoints[] = AUVMPC_C_AUV4_TABLE2_WAYPOINTS;
-    const int count = AUVMPC_C_AUV4_TABLE2_WAYPOINT_COUNT;
-    const auvmpc_real x0[AUVMPC_NX] = AUVMPC_C_AUV4_TABLE2_INITIAL_STATE;
     auvmpc_autopilot_settings settings;
     auvmpc_sim_settings config;
-    (void)auvmpc_autopilot_settings_default(AUVMPC_PRESET_DEFAULT, AUVMPC_GUIDANCE_LOS, &settings);
-    settings.acceptance_radius = AUVMPC_C_AUV4_TABLE2_ACCEPTANCE_RADIUS;
+    fixture_table2_settings(AUVMPC_PRESET_DEFAULT, AUVMPC_GUIDANCE_LOS, &settings);
     if (fly_filter_off) {
         settings.navigation.enabled = 0;
     }
-    CHECK_STATUS(auvmpc_autopilot_init(&autopilot, model, &settings, waypoints, count),
+    CHECK_STATUS(auvmpc_autopilot_init(&autopilot, model, &settings, fixture_table2,
+                                       FIXTURE_TABLE2_COUNT),
                  AUVMPC_STATUS_OK);
-    (void)auvmpc_sim_settings_default(&config);
-    config.current.speed = AUVMPC_C_AUV4_TABLE2_CURRENT_SPEED;
-    config.current.direction = AUVMPC_C_AUV4_TABLE2_CURRENT_DIRECTION;
-    memcpy(config.initial_state, x0, sizeof x0);
-    config.duration = duration;
+    fixture_table2_sim(duration, &config);
     if (world == NULL) {
         return (int)auvmpc_sim_run(&autopilot, plant, &config, samples, MAX_SAMPLES, result);
     }
@@ -435,29 +427,13 @@ static int fly(const auvmpc_model *model, const auvmpc_model *plant,
                                      result);
 }
 
-/* Samples equal but for the wall time of the step. */
-static int same_samples(const auvmpc_sim_sample *a, const auvmpc_sim_sample *b, int n)
-{
-    int k;
-    for (k = 0; k < n; ++k) {
-        auvmpc_sim_sample x = a[k], y = b[k];
-        x.step_time_us = y.step_time_us = AUVMPC_R(0.0);
-        if (memcmp(&x, &y, sizeof x) != 0) {
-            return 0;
-        }
-    }
-    return 1;
-}
-
 static void test_ideal_world_and_seed(void)
 {
-    auvmpc_model_params p = AUVMPC_C_AUV4_SURROGATE_PARAMS;
-    auvmpc_model model, plant;
+    const auvmpc_model model = fixture_model();
+    auvmpc_model plant = model;
     auvmpc_sim_world_settings w;
     auvmpc_sim_result ra, rb;
     int k, differ = 0;
-    CHECK_STATUS(auvmpc_model_init(&model, &p), AUVMPC_STATUS_OK);
-    plant = model;
     (void)auvmpc_sim_world_settings_default(&w);
     w.seed = 99ULL; /* a seed without noise changes nothing */
     /* the whole Table 2 mission: bit for bit the ideal run */
@@ -466,7 +442,7 @@ static void test_ideal_world_and_seed(void)
     CHECK(ra.completed == 1 && rb.completed == 1);
     CHECK(ra.samples == rb.samples && ra.steps == rb.steps);
     CHECK(memcmp(ra.status_counts, rb.status_counts, sizeof ra.status_counts) == 0);
-    CHECK(same_samples(samples_a, samples_b, ra.samples));
+    CHECK(fixture_same_samples(samples_a, samples_b, ra.samples));
 
     /* a noisy world with actuators: twice with the same seed, the same run; another seed,
      * another run */
@@ -482,7 +458,7 @@ static void test_ideal_world_and_seed(void)
     CHECK_STATUS(fly(&model, &plant, &w, samples_a, AUVMPC_R(500.0), &ra), AUVMPC_STATUS_OK);
     CHECK_STATUS(fly(&model, &plant, &w, samples_b, AUVMPC_R(500.0), &rb), AUVMPC_STATUS_OK);
     CHECK(ra.samples == rb.samples && ra.samples == 5000);
-    CHECK(same_samples(samples_a, samples_b, ra.samples));
+    CHECK(fixture_same_samples(samples_a, samples_b, ra.samples));
     CHECK(ra.out_of_bounds == 0 && ra.non_finite == 0);
     w.seed = 6ULL;
     CHECK_STATUS(fly(&model, &plant, &w, samples_b, AUVMPC_R(500.0), &rb), AUVMPC_STATUS_OK);
