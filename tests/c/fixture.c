@@ -93,6 +93,20 @@ int fixture_same_samples(const auvmpc_sim_sample *a, const auvmpc_sim_sample *b,
     return 1;
 }
 
+const auvmpc_guidance_waypoint fixture_square[4] = {
+    {0, 0, 0},
+    {AUVMPC_R(200.0), 0, AUVMPC_R(100.0)},
+    {AUVMPC_R(200.0), AUVMPC_R(200.0), AUVMPC_R(200.0)},
+    {0, AUVMPC_R(200.0), AUVMPC_R(300.0)}};
+
+auvmpc_guidance_manager fixture_manager(const auvmpc_guidance_waypoint *w, int count)
+{
+    auvmpc_guidance_manager m;
+    memset(&m, 0, sizeof m);
+    CHECK_STATUS(auvmpc_guidance_manager_init(&m, w, count, AUVMPC_R(25.0)), AUVMPC_STATUS_OK);
+    return m;
+}
+
 /* ---- the scheduler's tests -------------------------------------------------------------- */
 
 const auvmpc_estimator_settings fixture_tau30 = {AUVMPC_R(30.0)};

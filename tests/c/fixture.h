@@ -54,6 +54,12 @@ double fixture_pd_rudder(double heading_error, double yaw_rate);
 /* 1 when @p n samples are equal but for the wall time of the step. */
 int fixture_same_samples(const auvmpc_sim_sample *a, const auvmpc_sim_sample *b, int n);
 
+/* A 200 m square flown counter-clockwise from the origin, 100 s a side. */
+extern const auvmpc_guidance_waypoint fixture_square[4];
+
+/* A manager of @p count waypoints (zeroed first), acceptance radius 25 m. */
+auvmpc_guidance_manager fixture_manager(const auvmpc_guidance_waypoint *w, int count);
+
 /* ---- the scheduler's tests (test_schedule_*.c, test_estimator.c) ------------------------ */
 
 /* The estimator's default time constant. */

@@ -1,6 +1,7 @@
-/* C/GMRES solver: start-up, closed-loop heading step, bounds, bad input, the settings rules,
- * unchecked models, inspection that leaves the solver as it was, and the rudder rate term
- * (gradient against finite differences, the previous command at the first stage). */
+/* C/GMRES solver: start-up, closed-loop heading step, bounds, the settings rules, inspection
+ * that leaves the solver as it was, and the rudder rate term (gradient against finite
+ * differences, the previous command at the first stage). (Bad input, unchecked models and the
+ * other argument refusals: test_arguments_control.c.) */
 #include <string.h>
 
 #include "auvmpc/cgmres.h"
@@ -70,43 +71,6 @@ static void test_heading_step(const auvmpc_model *model, double target_deg)
     CHECK_CLOSE(psi_deg, target_deg, 1.0);
     CHECK(max_overshoot < 5.0);
     CHECK(min_heading > -1.0); /* never turned the long way */
-}
-
-static void test_rejects_bad_input(const auvmpc_model *model)
-{
-    auvmpc_cgmres *s = &solver_storage;
-    auvmpc_cgmres_settings set;
-    auvmpc_cgmres_output out, before;
-    auvmpc_cgmres_reference ref = {AUVMPC_R(1.8), AUVMPC_R(0.5), AUVMPC_R(127.0)};
-    auvmpc_real x[AUVMPC_NX] = {0, 0, 0, AUVMPC_R(1.8), 0, 0};
-    auvmpc_real u_before[3 * AUVMPC_N_MAX], u_after[3 * AUVMPC_N_MAX];
-    volatile auvmpc_real zero = 0;
-    CHECK_STATUS(auvmpc_cgmres_settings_default(AUVMPC_PRESET_PAPER, &set), AUVMPC_STATUS_OK);
-    set.zeta = AUVMPC_R(2.0) / set.sampling_time;
-    CHECK_STATUS(auvmpc_cgmres_settings_validate(&set, NULL), AUVMPC_STATUS_OUT_OF_DOMAIN);
-    set.zeta = AUVMPC_R(10.0);
-    set.horizon_steps = AUVMPC_N_MAX + 1;
-    CHECK_STATUS(auvmpc_cgmres_settings_validate(&set, NULL), AUVMPC_STATUS_OUT_OF_DOMAIN);
-    set.horizon_steps = 25;
-    set.weights.dummy[1] = AUVMPC_R(0.0);
-    CHECK_STATUS(auvmpc_cgmres_settings_validate(&set, NULL), AUVMPC_STATUS_OUT_OF_DOMAIN);
-    set.weights.dummy[1] = AUVMPC_R(10.0);
-    CHECK_STATUS(auvmpc_cgmres_init(s, model, &set), AUVMPC_STATUS_OK);
-    /* Set up but without a solution yet: an update has nothing to continue from. */
-    CHECK_STATUS(auvmpc_cgmres_update(s, 0, x, &ref, &out), AUVMPC_STATUS_NOT_INITIALIZED);
-    CHECK_STATUS(auvmpc_cgmres_start(s, 0, x, &ref, &out), AUVMPC_STATUS_OK);
-    CHECK_STATUS(auvmpc_cgmres_get_solution(s, u_before, NULL, NULL), AUVMPC_STATUS_OK);
-    memset(&before, 0x5a, sizeof before);
-    out = before;
-    x[AUVMPC_R] = zero / zero;
-    CHECK_STATUS(auvmpc_cgmres_update(s, AUVMPC_R(0.1), x, &ref, &out), AUVMPC_STATUS_NON_FINITE);
-    CHECK(memcmp(&out, &before, sizeof out) == 0);
-    x[AUVMPC_R] = 0;
-    ref.heading = AUVMPC_R(1.0) / zero;
-    CHECK_STATUS(auvmpc_cgmres_update(s, AUVMPC_R(0.1), x, &ref, &out), AUVMPC_STATUS_NON_FINITE);
-    CHECK_STATUS(auvmpc_cgmres_get_solution(s, u_after, NULL, NULL), AUVMPC_STATUS_OK);
-    CHECK(memcmp(u_before, u_after, sizeof(auvmpc_real) * 75) == 0);
-    CHECK_STATUS(auvmpc_cgmres_update(NULL, 0, x, &ref, &out), AUVMPC_STATUS_INVALID_ARGUMENT);
 }
 
 /* One broken setting per case (plus one with two): the status and the detail validate reports. */
@@ -195,7 +159,6 @@ static void test_settings_rules(void)
     memset(&d, 0x5a, sizeof d);
     CHECK_STATUS(auvmpc_cgmres_settings_validate(&good, &d), AUVMPC_STATUS_OK);
     CHECK(d.field == AUVMPC_FIELD_NONE && d.rule == AUVMPC_RULE_NONE && d.index == -1);
-    CHECK_STATUS(auvmpc_cgmres_settings_validate(NULL, &d), AUVMPC_STATUS_INVALID_ARGUMENT);
     for (i = 0; i < (int)(sizeof cases / sizeof cases[0]); ++i) {
         const rule_case *c = &cases[i];
         bad = good;
@@ -213,29 +176,6 @@ static void test_settings_rules(void)
         CHECK_CLOSE(d.low, c->low, 1.0e-4);
         CHECK_CLOSE(d.high, c->high, 1.0e-4);
     }
-}
-
-/* auvmpc_cgmres_init refuses a model that never went through auvmpc_model_init, even with
- * valid parameters copied in, and leaves the solver as it was. */
-static void test_unchecked_model(const auvmpc_model *model)
-{
-    auvmpc_cgmres *s = &solver_storage;
-    static auvmpc_cgmres before;
-    auvmpc_cgmres_settings set;
-    auvmpc_model fake;
-    CHECK_STATUS(auvmpc_cgmres_settings_default(AUVMPC_PRESET_PAPER, &set), AUVMPC_STATUS_OK);
-    memset(s, 0x5a, sizeof *s);
-    memcpy(&before, s, sizeof before);
-    memset(&fake, 0, sizeof fake);
-    CHECK_STATUS(auvmpc_model_check(&fake), AUVMPC_STATUS_NOT_INITIALIZED);
-    CHECK_STATUS(auvmpc_cgmres_init(s, &fake, &set), AUVMPC_STATUS_NOT_INITIALIZED);
-    CHECK(memcmp(s, &before, sizeof before) == 0);
-    fake.p = model->p; /* valid parameters, but no derived gains and no magic */
-    CHECK_STATUS(auvmpc_cgmres_init(s, &fake, &set), AUVMPC_STATUS_NOT_INITIALIZED);
-    CHECK(memcmp(s, &before, sizeof before) == 0);
-    CHECK_STATUS(auvmpc_model_check(NULL), AUVMPC_STATUS_INVALID_ARGUMENT);
-    CHECK_STATUS(auvmpc_model_check(model), AUVMPC_STATUS_OK);
-    CHECK_STATUS(auvmpc_cgmres_init(s, model, &set), AUVMPC_STATUS_OK);
 }
 
 /* optimality, cost and product read the solver and write only the caller's work. */
@@ -268,12 +208,6 @@ static void test_inspection_is_const(const auvmpc_model *model)
                  AUVMPC_STATUS_OK);
     CHECK(memcmp(s, &before, sizeof before) == 0);
     CHECK(norm > AUVMPC_R(0.0) && AUVMPC_ISFINITE(cost)); /* the dummy terms may make J < 0 */
-    CHECK_STATUS(auvmpc_cgmres_optimality(s, NULL, AUVMPC_R(0.2), x, &ref, values, &norm),
-                 AUVMPC_STATUS_INVALID_ARGUMENT);
-    CHECK_STATUS(auvmpc_cgmres_cost(s, NULL, AUVMPC_R(0.2), x, &ref, &cost),
-                 AUVMPC_STATUS_INVALID_ARGUMENT);
-    CHECK_STATUS(auvmpc_cgmres_product(s, NULL, AUVMPC_R(0.2), x, &ref, v, av),
-                 AUVMPC_STATUS_INVALID_ARGUMENT);
 }
 
 /* The gradient rows G of the stationarity (F_u minus its constraint term 2 a mu~ uh) are
@@ -447,9 +381,7 @@ int main(void)
     test_heading_step(&model, 90.0);
     test_heading_step(&model, -90.0);
     test_heading_step(&model, 179.0);
-    test_rejects_bad_input(&model);
     test_settings_rules();
-    test_unchecked_model(&model);
     test_inspection_is_const(&model);
     test_rate_term_gradient(&model);
     test_rate_term_closed_loop(&model);

@@ -78,14 +78,7 @@ static void test_estimator(void)
         CHECK_STATUS(auvmpc_estimator_init(&est, &tau), AUVMPC_STATUS_OUT_OF_DOMAIN);
         tau.time_constant = zero / zero;
         CHECK_STATUS(auvmpc_estimator_init(&est, &tau), AUVMPC_STATUS_NON_FINITE);
-        CHECK_STATUS(auvmpc_estimator_init(NULL, &fixture_tau30), AUVMPC_STATUS_INVALID_ARGUMENT);
-        CHECK_STATUS(auvmpc_estimator_init(&est, NULL), AUVMPC_STATUS_INVALID_ARGUMENT);
     }
-    memset(&before, 0, sizeof before);
-    CHECK_STATUS(auvmpc_estimator_update(&before, AUVMPC_R(0.1), 0, g, w),
-                 AUVMPC_STATUS_NOT_INITIALIZED);
-    CHECK_STATUS(auvmpc_estimator_update(&est, AUVMPC_R(0.1), 0, NULL, w),
-                 AUVMPC_STATUS_INVALID_ARGUMENT);
     /* A gap of hours: the gain saturates at 1 instead of evaluating exp of a huge number. */
     CHECK_STATUS(auvmpc_estimator_update(&est, AUVMPC_R(1.0e6), 0, g, w),
                  AUVMPC_STATUS_OK);

@@ -1,6 +1,7 @@
 /* Unit tests of the guidance laws and the waypoint manager: angle wrap, leg geometry and its
  * sign convention, closed-loop convergence of LOS, pure pursuit, invariance under rigid motions
- * and mirroring, switching (circle, pass-by, completion) and argument validation. */
+ * and mirroring, switching (circle, pass-by, completion), extremes. (Argument refusals of the
+ * laws and the manager: test_arguments_control.c.) */
 #include <string.h>
 
 #include "auvmpc/guidance.h"
@@ -27,8 +28,6 @@ static void test_wrap(void)
 {
     static const double angles[] = {0.0, 1.0, -1.0, 3.0, -3.0, 3.2, -3.2, 7.0, -7.0,
                                     100.0, -100.0, 12345.678, -98765.4321, 1.0e6};
-    auvmpc_real w = AUVMPC_R(9.0);
-    volatile auvmpc_real zero = 0;
     int i;
     for (i = 0; i < (int)(sizeof angles / sizeof angles[0]); ++i) {
         const double a = (double)(auvmpc_real)angles[i];
@@ -44,10 +43,6 @@ static void test_wrap(void)
     CHECK(fixture_wrap(3.0 * (double)AUVMPC_PI) > 0.0);
     /* Huge angles are still reduced into range (meaningless, but bounded and finite). */
     CHECK(fabs(fixture_wrap(AUVMPC_USE_FLOAT ? 1e29 : 1e140)) <= (double)AUVMPC_PI);
-    CHECK_STATUS(auvmpc_guidance_wrap_angle(zero / zero, &w), AUVMPC_STATUS_NON_FINITE);
-    CHECK_STATUS(auvmpc_guidance_wrap_angle(AUVMPC_R(1.0) / zero, &w), AUVMPC_STATUS_NON_FINITE);
-    CHECK_STATUS(auvmpc_guidance_wrap_angle(AUVMPC_R(1.0), NULL), AUVMPC_STATUS_INVALID_ARGUMENT);
-    CHECK(w > AUVMPC_R(8.9)); /* nothing written */
 }
 
 static void test_leg_geometry(void)
@@ -342,24 +337,10 @@ static void test_invariance(void)
     }
 }
 
-static auvmpc_guidance_manager make_manager(const auvmpc_guidance_waypoint *w, int count)
-{
-    auvmpc_guidance_manager m;
-    memset(&m, 0, sizeof m);
-    CHECK_STATUS(auvmpc_guidance_manager_init(&m, w, count, AUVMPC_R(25.0)), AUVMPC_STATUS_OK);
-    return m;
-}
-
-static const auvmpc_guidance_waypoint square[4] = {
-    {0, 0, 0},
-    {AUVMPC_R(200.0), 0, AUVMPC_R(100.0)},
-    {AUVMPC_R(200.0), AUVMPC_R(200.0), AUVMPC_R(200.0)},
-    {0, AUVMPC_R(200.0), AUVMPC_R(300.0)}};
-
 static void test_switching(void)
 {
     auvmpc_guidance_settings s = los_settings();
-    auvmpc_guidance_manager m = make_manager(square, 4);
+    auvmpc_guidance_manager m = fixture_manager(fixture_square, 4);
     auvmpc_guidance_output out;
     auvmpc_real x[AUVMPC_NX];
     auvmpc_real t;
@@ -393,7 +374,7 @@ static void test_switching(void)
 static void test_pass_by_and_completion(void)
 {
     auvmpc_guidance_settings s = los_settings();
-    auvmpc_guidance_manager m = make_manager(square, 4);
+    auvmpc_guidance_manager m = fixture_manager(fixture_square, 4);
     auvmpc_guidance_output out;
     auvmpc_real x[AUVMPC_NX];
     auvmpc_real t;
@@ -442,7 +423,7 @@ static void test_mission_unicycle(void)
     for (law = 0; law < 2; ++law) {
         auvmpc_status st = AUVMPC_STATUS_OK;
         s.law = law == 0 ? AUVMPC_GUIDANCE_LOS : AUVMPC_GUIDANCE_PURE_PURSUIT;
-        m = make_manager(fixture_table2, FIXTURE_TABLE2_COUNT);
+        m = fixture_manager(fixture_table2, FIXTURE_TABLE2_COUNT);
         px = py = psi = 0.0;
         switches = 0;
         for (k = 0; k < 30000 && st == AUVMPC_STATUS_OK; ++k) {
@@ -462,118 +443,6 @@ static void test_mission_unicycle(void)
         CHECK(switches == 16);
         CHECK(m.misses == 0);
     }
-}
-
-static void test_init_validation(void)
-{
-    auvmpc_guidance_waypoint w[AUVMPC_WAYPOINTS_MAX + 1];
-    auvmpc_guidance_manager m, before;
-    volatile auvmpc_real zero = 0;
-    int i;
-    for (i = 0; i <= AUVMPC_WAYPOINTS_MAX; ++i) {
-        w[i].x = (auvmpc_real)(100.0 * i);
-        w[i].y = 0;
-        w[i].t = (auvmpc_real)(60.0 * i);
-    }
-    memset(&m, 0xA5, sizeof m);
-    before = m;
-    CHECK_STATUS(auvmpc_guidance_manager_init(&m, w, 1, AUVMPC_R(25.0)),
-                 AUVMPC_STATUS_INVALID_ARGUMENT);
-    CHECK_STATUS(auvmpc_guidance_manager_init(&m, w, AUVMPC_WAYPOINTS_MAX + 1, AUVMPC_R(25.0)),
-                 AUVMPC_STATUS_INVALID_ARGUMENT);
-    CHECK_STATUS(auvmpc_guidance_manager_init(&m, NULL, 3, AUVMPC_R(25.0)),
-                 AUVMPC_STATUS_INVALID_ARGUMENT);
-    CHECK_STATUS(auvmpc_guidance_manager_init(NULL, w, 3, AUVMPC_R(25.0)),
-                 AUVMPC_STATUS_INVALID_ARGUMENT);
-    CHECK_STATUS(auvmpc_guidance_manager_init(&m, w, 3, AUVMPC_R(0.0)),
-                 AUVMPC_STATUS_OUT_OF_DOMAIN);
-    CHECK_STATUS(auvmpc_guidance_manager_init(&m, w, 3, zero / zero), AUVMPC_STATUS_NON_FINITE);
-    CHECK_STATUS(auvmpc_guidance_manager_init(&m, w, 3, AUVMPC_R(100.0)), /* spacing = radius */
-                 AUVMPC_STATUS_OUT_OF_DOMAIN);
-    w[2].t = w[1].t; /* times must increase strictly */
-    CHECK_STATUS(auvmpc_guidance_manager_init(&m, w, 3, AUVMPC_R(25.0)),
-                 AUVMPC_STATUS_OUT_OF_DOMAIN);
-    w[2].t = AUVMPC_R(120.0);
-    w[1].y = AUVMPC_R(1.0) / zero;
-    CHECK_STATUS(auvmpc_guidance_manager_init(&m, w, 3, AUVMPC_R(25.0)),
-                 AUVMPC_STATUS_NON_FINITE);
-    w[1].y = 0;
-    w[2].x = AUVMPC_R(110.0); /* 10 m from wp1 */
-    CHECK_STATUS(auvmpc_guidance_manager_init(&m, w, 3, AUVMPC_R(25.0)),
-                 AUVMPC_STATUS_OUT_OF_DOMAIN);
-    CHECK(memcmp(&m, &before, sizeof m) == 0); /* nothing written by any rejected call */
-    w[2].x = AUVMPC_R(200.0);
-    CHECK_STATUS(auvmpc_guidance_manager_init(&m, w, AUVMPC_WAYPOINTS_MAX, AUVMPC_R(25.0)),
-                 AUVMPC_STATUS_OK);
-    CHECK(m.count == AUVMPC_WAYPOINTS_MAX);
-}
-
-static void test_update_validation(void)
-{
-    auvmpc_guidance_settings s = los_settings(), bad;
-    auvmpc_guidance_manager m = make_manager(square, 4), before, stray;
-    auvmpc_guidance_output out, out_before;
-    auvmpc_guidance_ref ref, ref_before;
-    auvmpc_real x[AUVMPC_NX];
-    volatile auvmpc_real zero = 0;
-    int reached, missed;
-    auvmpc_real t;
-    memset(&out, 0x5A, sizeof out);
-    memset(&ref, 0x5A, sizeof ref);
-    out_before = out;
-    ref_before = ref;
-    before = m;
-    memset(&stray, 0, sizeof stray);
-    /* A position inside wp1's circle: any accepted call would switch. */
-    fixture_set_state(x, 190.0, 0.0, 0.0, 1.8, 0.0);
-    CHECK_STATUS(auvmpc_guidance_manager_step(&stray, &s, 0, x, &out), AUVMPC_STATUS_NOT_INITIALIZED);
-    CHECK_STATUS(auvmpc_guidance_manager_step(NULL, &s, 0, x, &out), AUVMPC_STATUS_INVALID_ARGUMENT);
-    CHECK_STATUS(auvmpc_guidance_manager_step(&m, NULL, 0, x, &out), AUVMPC_STATUS_INVALID_ARGUMENT);
-    CHECK_STATUS(auvmpc_guidance_manager_step(&m, &s, 0, NULL, &out), AUVMPC_STATUS_INVALID_ARGUMENT);
-    CHECK_STATUS(auvmpc_guidance_manager_step(&m, &s, 0, x, NULL), AUVMPC_STATUS_INVALID_ARGUMENT);
-    CHECK_STATUS(auvmpc_guidance_manager_step(&m, &s, zero / zero, x, &out), AUVMPC_STATUS_NON_FINITE);
-    x[AUVMPC_V] = zero / zero;
-    CHECK_STATUS(auvmpc_guidance_manager_step(&m, &s, 0, x, &out), AUVMPC_STATUS_NON_FINITE);
-    CHECK_STATUS(auvmpc_guidance_compute(&s, &square[0], &square[1], x, &ref),
-                 AUVMPC_STATUS_NON_FINITE);
-    x[AUVMPC_V] = 0;
-    x[AUVMPC_PSI] = AUVMPC_R(1.0) / zero;
-    CHECK_STATUS(auvmpc_guidance_manager_step(&m, &s, 0, x, &out), AUVMPC_STATUS_NON_FINITE);
-    x[AUVMPC_PSI] = 0;
-    x[AUVMPC_X] = AUVMPC_R(1.0e20); /* finite but absurd */
-    CHECK_STATUS(auvmpc_guidance_manager_step(&m, &s, 0, x, &out), AUVMPC_STATUS_OUT_OF_DOMAIN);
-    x[AUVMPC_X] = AUVMPC_R(190.0);
-    bad = s;
-    bad.lookahead = 0;
-    CHECK_STATUS(auvmpc_guidance_manager_step(&m, &bad, 0, x, &out), AUVMPC_STATUS_OUT_OF_DOMAIN);
-    bad.lookahead = zero / zero;
-    CHECK_STATUS(auvmpc_guidance_compute(&bad, &square[0], &square[1], x, &ref),
-                 AUVMPC_STATUS_NON_FINITE);
-    bad = s;
-    bad.min_speed = AUVMPC_R(-1.0);
-    CHECK_STATUS(auvmpc_guidance_manager_step(&m, &bad, 0, x, &out), AUVMPC_STATUS_OUT_OF_DOMAIN);
-    bad = s;
-    bad.law = (auvmpc_guidance_law)7;
-    CHECK_STATUS(auvmpc_guidance_manager_step(&m, &bad, 0, x, &out), AUVMPC_STATUS_INVALID_ARGUMENT);
-    CHECK_STATUS(auvmpc_guidance_compute(&s, &square[0], &square[0], x, &ref),
-                 AUVMPC_STATUS_OUT_OF_DOMAIN);
-    CHECK_STATUS(auvmpc_guidance_compute(&s, NULL, &square[0], x, &ref),
-                 AUVMPC_STATUS_INVALID_ARGUMENT);
-    CHECK(memcmp(&m, &before, sizeof m) == 0);
-    CHECK(memcmp(&out, &out_before, sizeof out) == 0);
-    CHECK(memcmp(&ref, &ref_before, sizeof ref) == 0);
-    CHECK_STATUS(auvmpc_guidance_manager_arrival(&m, 4, &reached, &t, &missed),
-                 AUVMPC_STATUS_OUT_OF_DOMAIN);
-    CHECK_STATUS(auvmpc_guidance_manager_arrival(&m, -1, &reached, &t, &missed),
-                 AUVMPC_STATUS_OUT_OF_DOMAIN);
-    CHECK_STATUS(auvmpc_guidance_manager_arrival(&stray, 0, &reached, &t, &missed),
-                 AUVMPC_STATUS_NOT_INITIALIZED);
-    CHECK_STATUS(auvmpc_guidance_manager_check(&m), AUVMPC_STATUS_OK);
-    CHECK_STATUS(auvmpc_guidance_manager_check(&stray), AUVMPC_STATUS_NOT_INITIALIZED);
-    CHECK_STATUS(auvmpc_guidance_settings_default(NULL), AUVMPC_STATUS_INVALID_ARGUMENT);
-    /* The valid call after all that switches as it should. */
-    CHECK_STATUS(auvmpc_guidance_manager_step(&m, &s, AUVMPC_R(95.0), x, &out), AUVMPC_STATUS_OK);
-    CHECK(out.switched && out.active == 2);
 }
 
 /* Extreme but valid inputs give finite, in-range outputs. */
@@ -612,8 +481,6 @@ int main(void)
     test_switching();
     test_pass_by_and_completion();
     test_mission_unicycle();
-    test_init_validation();
-    test_update_validation();
     test_extremes_stay_finite();
     return check_report("test_guidance");
 }

@@ -1,5 +1,5 @@
 /* Unit tests of the vehicle model: the checks listed in data/c_auv4_surrogate.json, symmetry,
- * and argument validation. */
+ * and the parameter sets init refuses. (Argument refusals: test_arguments_control.c.) */
 #include <string.h>
 
 #include "auvmpc/model.h"
@@ -100,22 +100,6 @@ static void test_turning_radius(const auvmpc_model *model)
     CHECK_STATUS(auvmpc_model_min_steering_speed(model, AUVMPC_R(1.0), &again),
                  AUVMPC_STATUS_NO_SOLUTION);
     CHECK_CLOSE(again, -7.0, 0.0);
-    /* argument errors, the output untouched */
-    CHECK_STATUS(auvmpc_model_turning_radius(model, AUVMPC_R(0.0), &again),
-                 AUVMPC_STATUS_OUT_OF_DOMAIN);
-    CHECK_STATUS(auvmpc_model_turning_radius(model, AUVMPC_R(200.0), &again),
-                 AUVMPC_STATUS_OUT_OF_DOMAIN);
-    CHECK_STATUS(auvmpc_model_turning_radius(model, (auvmpc_real)NAN, &again),
-                 AUVMPC_STATUS_NON_FINITE);
-    CHECK_STATUS(auvmpc_model_turning_radius(model, AUVMPC_R(1.0), NULL),
-                 AUVMPC_STATUS_INVALID_ARGUMENT);
-    CHECK_STATUS(auvmpc_model_min_steering_speed(model, AUVMPC_R(-1.0), &again),
-                 AUVMPC_STATUS_OUT_OF_DOMAIN);
-    CHECK_STATUS(auvmpc_model_min_steering_speed(model, (auvmpc_real)INFINITY, &again),
-                 AUVMPC_STATUS_NON_FINITE);
-    CHECK_STATUS(auvmpc_model_min_steering_speed(NULL, AUVMPC_R(25.0), &again),
-                 AUVMPC_STATUS_INVALID_ARGUMENT);
-    CHECK_CLOSE(again, -7.0, 0.0);
 }
 
 static void test_equal_rudders_do_not_steer(const auvmpc_model *model)
@@ -150,35 +134,13 @@ static void test_current_is_relative(const auvmpc_model *model)
     CHECK_CLOSE(xd[AUVMPC_R], 0.0, 1e-5);
 }
 
-static void test_bad_arguments(const auvmpc_model *model)
+/* Parameter sets refused by auvmpc_model_init, rule by rule, the model left unmarked. */
+static void test_params_refused(void)
 {
     auvmpc_model_params p = AUVMPC_C_AUV4_SURROGATE_PARAMS;
     auvmpc_model other;
-    auvmpc_real x[AUVMPC_NX] = {0, 0, 0, AUVMPC_R(1.8), 0, 0};
-    auvmpc_real in[AUVMPC_NU] = {AUVMPC_R(100.0), 0, 0};
-    auvmpc_real out[AUVMPC_NX] = {AUVMPC_R(7.0), AUVMPC_R(7.0), AUVMPC_R(7.0),
-                                  AUVMPC_R(7.0), AUVMPC_R(7.0), AUVMPC_R(7.0)};
     volatile auvmpc_real zero = 0;
-    int i;
     memset(&other, 0, sizeof other);
-    CHECK_STATUS(auvmpc_model_plant_derivative(&other, x, in, NULL, out),
-                 AUVMPC_STATUS_NOT_INITIALIZED);
-    CHECK_STATUS(auvmpc_model_plant_derivative(NULL, x, in, NULL, out),
-                 AUVMPC_STATUS_INVALID_ARGUMENT);
-    CHECK_STATUS(auvmpc_model_plant_derivative(model, NULL, in, NULL, out),
-                 AUVMPC_STATUS_INVALID_ARGUMENT);
-    x[AUVMPC_V] = zero / zero;
-    CHECK_STATUS(auvmpc_model_plant_derivative(model, x, in, NULL, out), AUVMPC_STATUS_NON_FINITE);
-    x[AUVMPC_V] = 0;
-    in[AUVMPC_FT] = AUVMPC_R(1.0) / zero;
-    CHECK_STATUS(auvmpc_model_plant_rk4_step(model, x, in, NULL, AUVMPC_R(0.1), out),
-                 AUVMPC_STATUS_NON_FINITE);
-    in[AUVMPC_FT] = AUVMPC_R(100.0);
-    CHECK_STATUS(auvmpc_model_plant_rk4_step(model, x, in, NULL, AUVMPC_R(-0.1), out),
-                 AUVMPC_STATUS_OUT_OF_DOMAIN);
-    for (i = 0; i < AUVMPC_NX; ++i) {
-        CHECK(out[i] > AUVMPC_R(6.9) && out[i] < AUVMPC_R(7.1)); /* nothing written */
-    }
     p.m = AUVMPC_R(-1.0);
     CHECK_STATUS(auvmpc_model_init(&other, &p), AUVMPC_STATUS_OUT_OF_DOMAIN);
     CHECK(other.magic == 0u);
@@ -211,7 +173,7 @@ int main(void)
     test_turning_radius(&model);
     test_equal_rudders_do_not_steer(&model);
     test_current_is_relative(&model);
-    test_bad_arguments(&model);
+    test_params_refused();
     test_propeller(&model);
     (void)CLOSE_REL;
     return check_report("test_model");

@@ -1,9 +1,9 @@
 /* The navigation filter (navigation.h) against a simulated vehicle: the plant with a constant
  * current (auvmpc_model_plant_rk4_step), the same model as the filter's, measured with seeded
- * white noise of the sensor class the defaults are tuned for. Checks: settings and arguments
- * refused field by field and without a change; convergence from a wrong start; the noise of a
- * noisy state reduced by a measured factor on a straight leg and in a turn; a constant current
- * estimated; an outlier gated; raw sensors; the autopilot's presets. */
+ * white noise of the sensor class the defaults are tuned for. Checks: settings refused field by
+ * field; convergence from a wrong start; the noise of a noisy state reduced by a measured
+ * factor on a straight leg and in a turn; a constant current estimated; an outlier gated; raw
+ * sensors. (Argument refusals: test_arguments_mission.c; the presets: test_autopilot.c.) */
 #include <string.h>
 
 #include "auvmpc/navigation.h"
@@ -101,12 +101,10 @@ static void test_settings(void)
 {
     auvmpc_navigation_settings s, bad;
     auvmpc_status_detail d;
-    CHECK_STATUS(auvmpc_navigation_settings_default(NULL), AUVMPC_STATUS_INVALID_ARGUMENT);
     CHECK_STATUS(auvmpc_navigation_settings_default(&s), AUVMPC_STATUS_OK);
     CHECK_STATUS(auvmpc_navigation_settings_validate(&s, &d), AUVMPC_STATUS_OK);
     CHECK(d.field == AUVMPC_FIELD_NONE);
     CHECK(s.enabled == 1);
-    CHECK_STATUS(auvmpc_navigation_settings_validate(NULL, &d), AUVMPC_STATUS_INVALID_ARGUMENT);
     bad = s;
     bad.enabled = 2;
     refused(&bad, AUVMPC_STATUS_INVALID_ARGUMENT, AUVMPC_FIELD_NAVIGATION_ENABLED);
@@ -131,97 +129,6 @@ static void test_settings(void)
     /* the first refused field in declaration order */
     bad.sigma_velocity = AUVMPC_R(-1.0);
     refused(&bad, AUVMPC_STATUS_OUT_OF_DOMAIN, AUVMPC_FIELD_NAVIGATION_SIGMA_VELOCITY);
-}
-
-/* ---- arguments --------------------------------------------------------------------------- */
-
-#define UNCHANGED(f, copy) CHECK(memcmp(&(f), &(copy), sizeof(f)) == 0)
-
-static void test_arguments(void)
-{
-    auvmpc_navigation f, copy;
-    auvmpc_navigation_sensors m;
-    const auvmpc_real in[AUVMPC_NU] = {AUVMPC_R(127.7), AUVMPC_R(0.0), AUVMPC_R(0.0)};
-    auvmpc_real x[AUVMPC_NX] = {AUVMPC_R(10.0), AUVMPC_R(-5.0), AUVMPC_R(0.3), AUVMPC_R(1.8),
-                                AUVMPC_R(0.0), AUVMPC_R(0.0)};
-    auvmpc_real w[2] = {AUVMPC_R(1.7), AUVMPC_R(0.05)};
-    auvmpc_real out[AUVMPC_NX], c[2];
-    new_filter(&f);
-    /* not started: everything but start is refused */
-    copy = f;
-    CHECK_STATUS(auvmpc_navigation_predict(&f, &model, in, DT), AUVMPC_STATUS_INVALID_ARGUMENT);
-    CHECK_STATUS(auvmpc_navigation_correct_state(&f, x, w), AUVMPC_STATUS_INVALID_ARGUMENT);
-    CHECK_STATUS(auvmpc_navigation_estimate(&f, out, c), AUVMPC_STATUS_INVALID_ARGUMENT);
-    UNCHANGED(f, copy);
-    CHECK_STATUS(auvmpc_navigation_start(&f, NULL, w), AUVMPC_STATUS_INVALID_ARGUMENT);
-    CHECK_STATUS(auvmpc_navigation_start(NULL, x, w), AUVMPC_STATUS_INVALID_ARGUMENT);
-    x[AUVMPC_U] = AUVMPC_R(200.0);
-    CHECK_STATUS(auvmpc_navigation_start(&f, x, w), AUVMPC_STATUS_OUT_OF_DOMAIN);
-    x[AUVMPC_U] = AUVMPC_R(1.8);
-    UNCHANGED(f, copy);
-    CHECK_STATUS(auvmpc_navigation_start(&f, x, w), AUVMPC_STATUS_OK);
-    CHECK_STATUS(auvmpc_navigation_estimate(&f, out, c), AUVMPC_STATUS_OK);
-    CHECK_CLOSE(out[AUVMPC_U], 1.8, 8.0 * (double)AUVMPC_EPS);
-    /* ground minus water [0.1, -0.05], rotated to NED */
-    CHECK_CLOSE(c[0], 0.1 * cos(0.3) + 0.05 * sin(0.3), 64.0 * (double)AUVMPC_EPS);
-    CHECK_CLOSE(c[1], 0.1 * sin(0.3) - 0.05 * cos(0.3), 64.0 * (double)AUVMPC_EPS);
-    CHECK_STATUS(auvmpc_navigation_estimate(&f, out, NULL), AUVMPC_STATUS_OK);
-    CHECK_STATUS(auvmpc_navigation_estimate(&f, NULL, c), AUVMPC_STATUS_INVALID_ARGUMENT);
-
-    /* each refused call leaves the filter as it was */
-    copy = f;
-    CHECK_STATUS(auvmpc_navigation_predict(&f, NULL, in, DT), AUVMPC_STATUS_INVALID_ARGUMENT);
-    CHECK_STATUS(auvmpc_navigation_predict(&f, &model, NULL, DT), AUVMPC_STATUS_INVALID_ARGUMENT);
-    CHECK_STATUS(auvmpc_navigation_predict(&f, &model, in, AUVMPC_R(-0.1)),
-                 AUVMPC_STATUS_OUT_OF_DOMAIN);
-    CHECK_STATUS(auvmpc_navigation_predict(&f, &model, in, AUVMPC_NAVIGATION_DT_MAX * 2),
-                 AUVMPC_STATUS_OUT_OF_DOMAIN);
-    CHECK_STATUS(auvmpc_navigation_predict(&f, &model, in, AUVMPC_BIG * 2),
-                 AUVMPC_STATUS_NON_FINITE);
-    CHECK_STATUS(auvmpc_navigation_predict(&f, &model, in, AUVMPC_R(0.0)), AUVMPC_STATUS_OK);
-    UNCHANGED(f, copy);
-    {
-        auvmpc_real bad_in[AUVMPC_NU] = {AUVMPC_R(127.7), AUVMPC_R(0.0), AUVMPC_R(0.0)};
-        bad_in[1] = AUVMPC_BIG * 2;
-        CHECK_STATUS(auvmpc_navigation_predict(&f, &model, bad_in, DT), AUVMPC_STATUS_NON_FINITE);
-    }
-    CHECK_STATUS(auvmpc_navigation_correct_state(&f, NULL, w), AUVMPC_STATUS_INVALID_ARGUMENT);
-    x[AUVMPC_PSI] = AUVMPC_BIG * 2; /* non-finite by the library's test */
-    CHECK_STATUS(auvmpc_navigation_correct_state(&f, x, w), AUVMPC_STATUS_NON_FINITE);
-    x[AUVMPC_PSI] = AUVMPC_R(0.3);
-    w[1] = -AUVMPC_BIG * 2;
-    CHECK_STATUS(auvmpc_navigation_correct_state(&f, x, w), AUVMPC_STATUS_NON_FINITE);
-    w[1] = AUVMPC_R(150.0);
-    CHECK_STATUS(auvmpc_navigation_correct_state(&f, x, w), AUVMPC_STATUS_OUT_OF_DOMAIN);
-    w[1] = AUVMPC_R(0.05);
-    x[AUVMPC_X] = AUVMPC_NAVIGATION_POSITION_MAX * 2;
-    CHECK_STATUS(auvmpc_navigation_correct_state(&f, x, w), AUVMPC_STATUS_OUT_OF_DOMAIN);
-    x[AUVMPC_X] = AUVMPC_R(10.0);
-    x[AUVMPC_R] = AUVMPC_R(1000.0);
-    CHECK_STATUS(auvmpc_navigation_correct_state(&f, x, NULL), AUVMPC_STATUS_OUT_OF_DOMAIN);
-    x[AUVMPC_R] = AUVMPC_R(0.0);
-    UNCHANGED(f, copy);
-
-    memset(&m, 0, sizeof m);
-    m.heading = AUVMPC_R(0.3);
-    m.position_valid = 2;
-    CHECK_STATUS(auvmpc_navigation_correct_sensors(&f, &m), AUVMPC_STATUS_INVALID_ARGUMENT);
-    m.position_valid = 1;
-    m.position[0] = AUVMPC_BIG * 2;
-    CHECK_STATUS(auvmpc_navigation_correct_sensors(&f, &m), AUVMPC_STATUS_NON_FINITE);
-    m.position_valid = 0; /* an invalid reading's values are ignored, finite or not */
-    m.yaw_rate = -AUVMPC_BIG * 2;
-    CHECK_STATUS(auvmpc_navigation_correct_sensors(&f, &m), AUVMPC_STATUS_NON_FINITE);
-    m.yaw_rate = AUVMPC_R(0.0);
-    m.water_valid = 1;
-    m.water_velocity[0] = AUVMPC_R(101.0);
-    CHECK_STATUS(auvmpc_navigation_correct_sensors(&f, &m), AUVMPC_STATUS_OUT_OF_DOMAIN);
-    CHECK_STATUS(auvmpc_navigation_correct_sensors(&f, NULL), AUVMPC_STATUS_INVALID_ARGUMENT);
-    UNCHANGED(f, copy);
-    m.water_valid = 0;
-    CHECK_STATUS(auvmpc_navigation_correct_sensors(&f, &m), AUVMPC_STATUS_OK);
-    CHECK_STATUS(auvmpc_navigation_estimate(&f, out, c), AUVMPC_STATUS_OK);
-    CHECK(auvmpc_sim_rng_seed(&rng, 0ULL) == AUVMPC_STATUS_OK);
 }
 
 /* ---- convergence, noise, current ---------------------------------------------------------- */
@@ -461,35 +368,15 @@ static void test_sensors(void)
     CHECK(sqrt(sq / n) < 1.0);
 }
 
-/* The presets: the default filters, the paper does not. */
-static void test_presets(void)
-{
-    auvmpc_autopilot_settings s;
-    CHECK_STATUS(auvmpc_autopilot_settings_default(AUVMPC_PRESET_DEFAULT, AUVMPC_GUIDANCE_LOS, &s),
-                 AUVMPC_STATUS_OK);
-    CHECK(s.navigation.enabled == 1);
-    CHECK_STATUS(auvmpc_autopilot_settings_default(AUVMPC_PRESET_PAPER, AUVMPC_GUIDANCE_LOS, &s),
-                 AUVMPC_STATUS_OK);
-    CHECK(s.navigation.enabled == 0);
-    s.navigation.sigma_heading = AUVMPC_R(-1.0);
-    {
-        auvmpc_status_detail d;
-        CHECK_STATUS(auvmpc_autopilot_settings_validate(&s, &d), AUVMPC_STATUS_OUT_OF_DOMAIN);
-        CHECK(d.field == AUVMPC_FIELD_NAVIGATION_SIGMA_HEADING);
-    }
-}
-
 int main(void)
 {
     model = fixture_model();
     printf("sizeof(auvmpc_navigation) = %u bytes\n", (unsigned)sizeof(auvmpc_navigation));
     test_settings();
-    test_arguments();
     test_wrong_start();
     test_noise_reduction();
     test_current();
     test_gate();
     test_sensors();
-    test_presets();
     return check_report("test_navigation");
 }

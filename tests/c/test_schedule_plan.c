@@ -1,7 +1,8 @@
 /* The scheduler's arrival-time plan (auvmpc_schedule_compute): the presets, the plan covers its
  * distance (checked against the model's own plant), monotonicity in the deadline, infeasible
- * schedules, a sweep of the domain, the cost, the crab angle in a cross current, and how the
- * presets plan. */
+ * schedules, a sweep of the domain, the cost, the crab angle in a cross current, how the
+ * presets plan, and the settings validate refuses. (Argument refusals of compute and the
+ * scheduler: test_arguments_mission.c.) */
 #include <string.h>
 #include <time.h>
 
@@ -37,10 +38,6 @@ static void test_presets(void)
     CHECK(def.rk4_steps >= 1 && def.rk4_steps <= AUVMPC_SCHEDULE_RK4_STEPS_MAX);
     CHECK(def.bisection_iterations >= 1 &&
           def.bisection_iterations <= AUVMPC_SCHEDULE_BISECTIONS_MAX);
-    CHECK_STATUS(auvmpc_schedule_settings_default((auvmpc_preset)5, &def),
-                 AUVMPC_STATUS_INVALID_ARGUMENT);
-    CHECK_STATUS(auvmpc_schedule_settings_default(AUVMPC_PRESET_PAPER, NULL),
-                 AUVMPC_STATUS_INVALID_ARGUMENT);
 }
 
 /* Distance covered by the model's plant (RK4 at 0.05 s, zero rudders, current along the
@@ -328,40 +325,12 @@ static void test_presets_plan_differently(const auvmpc_model *model)
     CHECK(pd.thrust > pp.thrust);
 }
 
-static void test_bad_arguments(const auvmpc_model *model)
+/* Schedule settings refused by validate, with the field, the rule and the bounds. */
+static void test_settings_refused(void)
 {
     auvmpc_schedule_settings s = fixture_schedule_preset(AUVMPC_PRESET_DEFAULT), bad;
-    auvmpc_schedule_request r = fixture_request(300.0, 200.0, 1.8, 0.0), rb;
-    auvmpc_schedule_plan plan, before;
-    auvmpc_model stray;
-    auvmpc_schedule sch, sch_before;
-    auvmpc_guidance_manager m;
-    auvmpc_real x[AUVMPC_NX] = {0, 0, 0, AUVMPC_R(1.8), 0, 0};
     volatile auvmpc_real zero = 0;
-    int updated = 7, due = 7;
-    memset(&plan, 0x5A, sizeof plan);
-    before = plan;
-    memset(&stray, 0, sizeof stray);
-    CHECK_STATUS(auvmpc_schedule_compute(NULL, &s, &r, &plan), AUVMPC_STATUS_INVALID_ARGUMENT);
-    CHECK_STATUS(auvmpc_schedule_compute(&stray, &s, &r, &plan), AUVMPC_STATUS_NOT_INITIALIZED);
-    CHECK_STATUS(auvmpc_schedule_compute(model, NULL, &r, &plan), AUVMPC_STATUS_INVALID_ARGUMENT);
-    CHECK_STATUS(auvmpc_schedule_compute(model, &s, NULL, &plan), AUVMPC_STATUS_INVALID_ARGUMENT);
-    CHECK_STATUS(auvmpc_schedule_compute(model, &s, &r, NULL), AUVMPC_STATUS_INVALID_ARGUMENT);
-    rb = r;
-    rb.distance = zero / zero;
-    CHECK_STATUS(auvmpc_schedule_compute(model, &s, &rb, &plan), AUVMPC_STATUS_NON_FINITE);
-    rb = r;
-    rb.time_left = AUVMPC_R(-1.0) / zero;
-    CHECK_STATUS(auvmpc_schedule_compute(model, &s, &rb, &plan), AUVMPC_STATUS_NON_FINITE);
-    rb = r;
-    rb.surge_speed = AUVMPC_R(150.0);
-    CHECK_STATUS(auvmpc_schedule_compute(model, &s, &rb, &plan), AUVMPC_STATUS_OUT_OF_DOMAIN);
-    rb = r;
-    rb.time_left = AUVMPC_R(2.0e7);
-    CHECK_STATUS(auvmpc_schedule_compute(model, &s, &rb, &plan), AUVMPC_STATUS_OUT_OF_DOMAIN);
     bad = s;
-    bad.rk4_steps = 0;
-    CHECK_STATUS(auvmpc_schedule_compute(model, &bad, &r, &plan), AUVMPC_STATUS_INVALID_ARGUMENT);
     bad.rk4_steps = AUVMPC_SCHEDULE_RK4_STEPS_MAX + 1;
     CHECK_STATUS(auvmpc_schedule_settings_validate(&bad, &detail), AUVMPC_STATUS_INVALID_ARGUMENT);
     CHECK(detail.field == AUVMPC_FIELD_SCHEDULE_RK4_STEPS &&
@@ -371,9 +340,6 @@ static void test_bad_arguments(const auvmpc_model *model)
     bad = s;
     bad.bisection_iterations = AUVMPC_SCHEDULE_BISECTIONS_MAX + 1;
     CHECK_STATUS(auvmpc_schedule_settings_validate(&bad, &detail), AUVMPC_STATUS_INVALID_ARGUMENT);
-    bad = s;
-    bad.period = 0;
-    CHECK_STATUS(auvmpc_schedule_compute(model, &bad, &r, &plan), AUVMPC_STATUS_OUT_OF_DOMAIN);
     bad = s;
     bad.min_surge_speed = AUVMPC_R(-0.1);
     CHECK_STATUS(auvmpc_schedule_settings_validate(&bad, &detail), AUVMPC_STATUS_OUT_OF_DOMAIN);
@@ -398,40 +364,6 @@ static void test_bad_arguments(const auvmpc_model *model)
     CHECK_CLOSE(detail.high, bad.period, 0.0);
     CHECK_STATUS(auvmpc_schedule_settings_validate(&s, &detail), AUVMPC_STATUS_OK);
     CHECK(detail.field == AUVMPC_FIELD_NONE && detail.rule == AUVMPC_RULE_NONE);
-    CHECK(memcmp(&plan, &before, sizeof plan) == 0);
-
-    /* The scheduler: a rejected step changes nothing. */
-    CHECK_STATUS(auvmpc_guidance_manager_init(&m, fixture_leg_mission, 3, AUVMPC_R(25.0)),
-                 AUVMPC_STATUS_OK);
-    CHECK_STATUS(auvmpc_schedule_init(&sch), AUVMPC_STATUS_OK);
-    sch_before = sch;
-    x[AUVMPC_U] = zero / zero;
-    CHECK_STATUS(auvmpc_schedule_step(&sch, model, &s, &m, 0, x, NULL, &updated),
-                 AUVMPC_STATUS_NON_FINITE);
-    x[AUVMPC_U] = AUVMPC_R(1.8);
-    CHECK_STATUS(auvmpc_schedule_step(&sch, &stray, &s, &m, 0, x, NULL, &updated),
-                 AUVMPC_STATUS_NOT_INITIALIZED);
-    CHECK_STATUS(auvmpc_schedule_step(&sch, model, &s, &m, zero / zero, x, NULL, &updated),
-                 AUVMPC_STATUS_NON_FINITE);
-    CHECK_STATUS(auvmpc_schedule_step(&sch, model, &s, &m, 0, x, NULL, NULL),
-                 AUVMPC_STATUS_INVALID_ARGUMENT);
-    {
-        auvmpc_estimator stray_est;
-        memset(&stray_est, 0, sizeof stray_est);
-        CHECK_STATUS(auvmpc_schedule_step(&sch, model, &s, &m, 0, x, &stray_est, &updated),
-                     AUVMPC_STATUS_NOT_INITIALIZED);
-    }
-    CHECK(memcmp(&sch, &sch_before, sizeof sch) == 0);
-    CHECK(updated == 7);
-    memset(&sch_before, 0, sizeof sch_before);
-    CHECK_STATUS(auvmpc_schedule_is_due(&sch_before, &s, &m, 0, &due),
-                 AUVMPC_STATUS_NOT_INITIALIZED);
-    CHECK(due == 7);
-    CHECK_STATUS(auvmpc_schedule_accept(&sch, &s, 0, NULL), AUVMPC_STATUS_INVALID_ARGUMENT);
-    /* A good step plans. */
-    CHECK_STATUS(auvmpc_schedule_step(&sch, model, &s, &m, 0, x, NULL, &updated),
-                 AUVMPC_STATUS_OK);
-    CHECK(updated == 1 && sch.has_plan && sch.updates == 1u);
 }
 
 int main(void)
@@ -445,6 +377,6 @@ int main(void)
     test_cost(&model);
     test_cross_current(&model);
     test_presets_plan_differently(&model);
-    test_bad_arguments(&model);
+    test_settings_refused();
     return check_report("test_schedule_plan");
 }

@@ -2,7 +2,8 @@
  * an independent computation. The generator against splitmix64's published outputs; the noise
  * against its stated sigma (within sampling error) and its seed; the actuators against the
  * closed-form lag and ramp; a plant scale factor and the thrust gain against the steady surge
- * speed of the quadratic resistance; an ideal world against auvmpc_sim_run, sample for sample. */
+ * speed of the quadratic resistance; an ideal world against auvmpc_sim_run, sample for sample.
+ * (Argument refusals: test_arguments_mission.c.) */
 #include <string.h>
 
 #include "auvmpc/sim.h"
@@ -33,9 +34,6 @@ static void test_rng(void)
         CHECK_STATUS(auvmpc_sim_rng_next(&rng, &v), AUVMPC_STATUS_OK);
         CHECK(v == expected[i]);
     }
-    CHECK_STATUS(auvmpc_sim_rng_seed(NULL, 1ULL), AUVMPC_STATUS_INVALID_ARGUMENT);
-    CHECK_STATUS(auvmpc_sim_rng_next(&rng, NULL), AUVMPC_STATUS_INVALID_ARGUMENT);
-    CHECK_STATUS(auvmpc_sim_rng_normal(NULL, NULL), AUVMPC_STATUS_INVALID_ARGUMENT);
 
     /* the same seed, the same stream; another seed, another stream */
     (void)auvmpc_sim_rng_seed(&rng, 12345ULL);
@@ -138,11 +136,8 @@ static void test_validate_detail(void)
 static void test_validate(void)
 {
     auvmpc_sim_world_settings w;
-    auvmpc_sim_world_state s;
-    CHECK_STATUS(auvmpc_sim_world_settings_default(NULL), AUVMPC_STATUS_INVALID_ARGUMENT);
     CHECK_STATUS(auvmpc_sim_world_settings_default(&w), AUVMPC_STATUS_OK);
     CHECK_STATUS(auvmpc_sim_world_settings_validate(&w, NULL), AUVMPC_STATUS_OK);
-    CHECK_STATUS(auvmpc_sim_world_settings_validate(NULL, NULL), AUVMPC_STATUS_INVALID_ARGUMENT);
     w.noise_position = AUVMPC_R(-0.1);
     CHECK_STATUS(auvmpc_sim_world_settings_validate(&w, NULL), AUVMPC_STATUS_OUT_OF_DOMAIN);
     (void)auvmpc_sim_world_settings_default(&w);
@@ -168,8 +163,6 @@ static void test_validate(void)
     CHECK_STATUS(auvmpc_sim_world_settings_validate(&w, NULL), AUVMPC_STATUS_OUT_OF_DOMAIN);
     w.raw_sensors = 2;
     CHECK_STATUS(auvmpc_sim_world_settings_validate(&w, NULL), AUVMPC_STATUS_INVALID_ARGUMENT);
-    CHECK_STATUS(auvmpc_sim_world_start(&w, &s), AUVMPC_STATUS_INVALID_ARGUMENT);
-    CHECK_STATUS(auvmpc_sim_world_start(NULL, &s), AUVMPC_STATUS_INVALID_ARGUMENT);
 }
 
 /* The delivered rudder never moves faster than its limit and follows its lag. */
@@ -231,10 +224,6 @@ static void test_actuators(void)
             prev[j] = (double)in[j];
         }
     }
-    CHECK_STATUS(auvmpc_sim_world_actuate(&w, &s, cmd, AUVMPC_R(0.0), in),
-                 AUVMPC_STATUS_OUT_OF_DOMAIN);
-    CHECK_STATUS(auvmpc_sim_world_actuate(&w, NULL, cmd, (auvmpc_real)h, in),
-                 AUVMPC_STATUS_INVALID_ARGUMENT);
 }
 
 /* State noise: the stated sigma per axis (within sampling error), reproducible from the seed. */
@@ -361,8 +350,6 @@ static void test_raw_sensors(void)
     CHECK_CLOSE(sqrt(fix_sq / valid), 2.0, 5.0 * 2.0 / sqrt(2.0 * valid));
     CHECK_CLOSE(head / steps, 0.02, 5.0 * 0.01 / sqrt((double)steps));
     CHECK_CLOSE(sqrt(head_sq / steps), 0.01, 5.0 * 0.01 / sqrt(2.0 * steps));
-    CHECK_STATUS(auvmpc_sim_world_sense(&w, &s, x, water, AUVMPC_R(0.0), &raw),
-                 AUVMPC_STATUS_OUT_OF_DOMAIN);
 }
 
 /* A plant scale factor and a thrust gain change the steady speed as the model predicts:
