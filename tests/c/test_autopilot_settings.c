@@ -5,27 +5,16 @@
 #include <string.h>
 
 #include "auvmpc/auvmpc.h"
-#include "auvmpc/c_auv4_surrogate.h"
-#include "auvmpc/c_auv4_table2.h"
 #include "check.h"
+#include "fixture.h"
 
-static const auvmpc_guidance_waypoint waypoints[] = AUVMPC_C_AUV4_TABLE2_WAYPOINTS;
 static auvmpc_autopilot autopilot, twin, before;
-
-static auvmpc_model vehicle(void)
-{
-    auvmpc_model_params p = AUVMPC_C_AUV4_SURROGATE_PARAMS;
-    auvmpc_model model;
-    CHECK_STATUS(auvmpc_model_init(&model, &p), AUVMPC_STATUS_OK);
-    return model;
-}
 
 static auvmpc_autopilot_settings preset(auvmpc_preset which, auvmpc_guidance_law law)
 {
     auvmpc_autopilot_settings s;
     memset(&s, 0, sizeof s); /* defined padding, so that memcmp compares the values */
-    CHECK_STATUS(auvmpc_autopilot_settings_default(which, law, &s), AUVMPC_STATUS_OK);
-    s.acceptance_radius = AUVMPC_C_AUV4_TABLE2_ACCEPTANCE_RADIUS;
+    fixture_table2_settings(which, law, &s);
     return s;
 }
 
@@ -54,15 +43,15 @@ static void fly(auvmpc_preset which, auvmpc_guidance_law law, int every)
 {
     const auvmpc_autopilot_settings given = preset(which, law);
     const auvmpc_autopilot_settings copy = given;
-    const auvmpc_model model = vehicle();
+    const auvmpc_model model = fixture_model();
     const auvmpc_real x0[AUVMPC_NX] = AUVMPC_C_AUV4_TABLE2_INITIAL_STATE;
-    const int count = AUVMPC_C_AUV4_TABLE2_WAYPOINT_COUNT;
-    const int steps = (int)(waypoints[count - 1].t / AUVMPC_R(0.1)) + 1200;
+    const int count = FIXTURE_TABLE2_COUNT;
+    const int steps = (int)(fixture_table2[count - 1].t / AUVMPC_R(0.1)) + 1200;
     auvmpc_real x[AUVMPC_NX], y[AUVMPC_NX];
     int k, same = 1, complete = 0;
-    CHECK_STATUS(auvmpc_autopilot_init(&autopilot, &model, &given, waypoints, count),
+    CHECK_STATUS(auvmpc_autopilot_init(&autopilot, &model, &given, fixture_table2, count),
                  AUVMPC_STATUS_OK);
-    CHECK_STATUS(auvmpc_autopilot_init(&twin, &model, &given, waypoints, count),
+    CHECK_STATUS(auvmpc_autopilot_init(&twin, &model, &given, fixture_table2, count),
                  AUVMPC_STATUS_OK);
     memcpy(x, x0, sizeof x);
     memcpy(y, x0, sizeof y);
@@ -116,7 +105,7 @@ static void refuse(const auvmpc_autopilot_settings *next, auvmpc_status expected
 
 static void test_update_settings(void)
 {
-    const auvmpc_model model = vehicle();
+    const auvmpc_model model = fixture_model();
     auvmpc_autopilot_settings s = preset(AUVMPC_PRESET_DEFAULT, AUVMPC_GUIDANCE_LOS);
     auvmpc_autopilot_settings next;
     auvmpc_status_detail detail;
@@ -125,8 +114,8 @@ static void test_update_settings(void)
     memset(&twin, 0, sizeof twin);
     CHECK_STATUS(auvmpc_autopilot_update_settings(&twin, &s, NULL),
                  AUVMPC_STATUS_NOT_INITIALIZED);
-    CHECK_STATUS(auvmpc_autopilot_init(&autopilot, &model, &s, waypoints,
-                                       AUVMPC_C_AUV4_TABLE2_WAYPOINT_COUNT),
+    CHECK_STATUS(auvmpc_autopilot_init(&autopilot, &model, &s, fixture_table2,
+                                       FIXTURE_TABLE2_COUNT),
                  AUVMPC_STATUS_OK);
     CHECK_STATUS(auvmpc_autopilot_update_settings(&autopilot, NULL, NULL),
                  AUVMPC_STATUS_INVALID_ARGUMENT);
