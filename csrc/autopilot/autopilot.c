@@ -438,11 +438,17 @@ static void shape_reference(auvmpc_autopilot *ap, const auvmpc_real x[AUVMPC_NX]
 
 /* The NMPC update, with its start-up at the first step. Out of line (as guide()), so that
  * its frame is on the stack only during the solver's own call chain. */
+/* The state the NMPC predicts from and its rudder weights for that state's speed. */
+static void prepare_solver(auvmpc_autopilot *ap, const auvmpc_real x[AUVMPC_NX])
+{
+    auvmpc_autopilot_solver_state(ap, x, ap->step.solver_state);
+    auvmpc_autopilot_rudder_weights(ap, ap->step.solver_state);
+}
+
 static AUVMPC_NOINLINE auvmpc_status solve(auvmpc_autopilot *ap, auvmpc_real t)
 {
     auvmpc_autopilot_step_context *c = &ap->step;
-    auvmpc_autopilot_solver_state(ap, ap->estimate, c->solver_state);
-    auvmpc_autopilot_rudder_weights(ap, c->solver_state);
+    prepare_solver(ap, ap->estimate);
     if (!ap->started) {
         (void)auvmpc_cgmres_start(&ap->solver, t, c->solver_state, &c->reference,
                                   &ap->solver_output);
@@ -528,12 +534,12 @@ auvmpc_status auvmpc_autopilot_start(auvmpc_autopilot *autopilot, auvmpc_real t,
         return status;
     }
     auvmpc_autopilot_adapt_lookahead(ap);
-    ap->step.reference.surge_speed = ap->scheduler.plan.surge_speed;
-    ap->step.reference.thrust = ap->scheduler.plan.thrust;
-    ap->step.reference.heading =
-        auvmpc_autopilot_crab_heading(ap, x, g.chi_d, g.psi_d);
-    auvmpc_autopilot_solver_state(ap, x, ap->step.solver_state);
-    auvmpc_autopilot_rudder_weights(ap, ap->step.solver_state);
+    /* the reference as a step shapes it (no S-curve yet: its angle comes with the step's plan) */
+    ap->step.chi_d = g.chi_d;
+    ap->step.psi_d = g.psi_d;
+    ap->step.cross_track = g.leg.cross;
+    shape_reference(ap, x);
+    prepare_solver(ap, x);
     (void)auvmpc_cgmres_start(&ap->solver, t, ap->step.solver_state, &ap->step.reference, NULL);
     ap->started = 1;
     return status;

@@ -224,17 +224,17 @@ RAW_SENSORS = {"position_fix": {"sigma_m": 2.0, "period_s": 1.0, "dropout": 0.1}
                "dvl": {"sigma_m_s": 0.02}}
 
 
-def test_builtin_filter_flies_raw_sensors_through_the_library_filter(
+def test_builtin_filter_flies_raw_sensors_through_the_autopilots_filter(
         lib: Native, tmp_path: Path, table2: dict) -> None:
-    """navigation.filter "builtin": the raw sensors go through the library's filter in the run
-    loop, the autopilot's own filter is off (nothing filtered twice), and the estimate the
-    autopilot steers by stays within the fixes' noise of the truth (fixes 2 m per axis at 1 Hz
+    """navigation.filter "builtin": the raw sensors go to the autopilot's own navigation filter
+    (turned on for the run; the simulator runs none), and the estimate the autopilot steers by
+    stays within the fixes' noise of the truth (fixes 2 m per axis at 1 Hz
     with 10 % lost: the estimate's position error below a fix's sigma, its heading error below
     the compass's 0.5 deg rms)."""
     doc = _with(table2, duration=600.0, sensors={"seed": 3, **RAW_SENSORS},
                 navigation={"filter": "builtin"})
     prepared = runner.prepare(_mission(tmp_path, doc, "s1.json"), "los", "default", lib.real)
-    assert prepared.settings.navigation.enabled == 0
+    assert prepared.settings.navigation.enabled == 1
     assert prepared.world_settings.raw_sensors == 1
     assert math.isclose(prepared.world_settings.fix_sigma, 2.0)
     run = runner.execute(prepared, rpm=False)
