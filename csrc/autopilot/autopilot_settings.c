@@ -6,6 +6,39 @@
 
 #include "../core/core_internal.h"
 
+/* The autopilot's own settings the presets set differently, by preset and, where the law
+ * matters, by guidance law (docs/PRESETS.md, "Autopilot": each value's reason and
+ * measurement). */
+static const struct {
+    int navigation_enabled[AUVMPC_PRESET_COUNT];
+    int water_relative[AUVMPC_PRESET_COUNT];
+    auvmpc_real turning_radius_max[AUVMPC_PRESET_COUNT];  /* m */
+    auvmpc_real rudder_weight_speed[AUVMPC_PRESET_COUNT]; /* m/s */
+    auvmpc_real extension_angle_max[AUVMPC_PRESET_COUNT]; /* rad */
+    int crab_from_current[AUVMPC_PRESET_COUNT];
+    auvmpc_real lookahead_turning_radii[AUVMPC_GUIDANCE_LAW_COUNT][AUVMPC_PRESET_COUNT];
+} presets = {
+    /*                                               paper          default */
+    /* navigation.enabled */        AUVMPC_BY_PRESET(0, 1),
+    /* water_relative */            AUVMPC_BY_PRESET(0, 1),
+    /* turning_radius_max */        AUVMPC_BY_PRESET(AUVMPC_R(0.0),
+                                                     AUVMPC_GUIDANCE_ACCEPTANCE_RADIUS_DEFAULT),
+    /* rudder_weight_speed */       AUVMPC_BY_PRESET(AUVMPC_R(0.0), AUVMPC_R(1.8)),
+    /* extension_angle_max */       AUVMPC_BY_PRESET(AUVMPC_R(0.0), AUVMPC_PI / AUVMPC_R(3.0)),
+    /* crab_from_current */         AUVMPC_BY_PRESET(0, 1),
+    /* lookahead_turning_radii */  {[AUVMPC_GUIDANCE_LOS] =
+                                        AUVMPC_BY_PRESET(AUVMPC_R(0.0), AUVMPC_R(1.5)),
+                                    [AUVMPC_GUIDANCE_PURE_PURSUIT] =
+                                        AUVMPC_BY_PRESET(AUVMPC_R(0.0), AUVMPC_R(0.0))}};
+
+/* What the default preset changes in its parts' presets (docs/PRESETS.md); the paper preset
+ * keeps the parts' paper presets as they are. */
+static const struct {
+    auvmpc_real heading_weight;     /* S_f and Q on psi - psi_d, both laws */
+    int pure_pursuit_distance;      /* schedule.distance for pure pursuit (LOS: the path) */
+    auvmpc_real los_far_ratio;      /* guidance.lookahead_far_ratio for LOS (PP: constant) */
+} default_changes = {AUVMPC_R(80.0), AUVMPC_SCHEDULE_DISTANCE_STRAIGHT, AUVMPC_R(0.5)};
+
 auvmpc_status auvmpc_autopilot_settings_default(auvmpc_preset preset, auvmpc_guidance_law law,
                                                auvmpc_autopilot_settings *settings)
 {
@@ -15,6 +48,7 @@ auvmpc_status auvmpc_autopilot_settings_default(auvmpc_preset preset, auvmpc_gui
         return AUVMPC_STATUS_INVALID_ARGUMENT;
     }
     memset(&s, 0, sizeof s); /* defined padding (see auvmpc_model_init) */
+    /* The parts' presets (the solver's refuses an unknown preset). */
     if (auvmpc_cgmres_settings_default(preset, &s.solver) != AUVMPC_STATUS_OK ||
         auvmpc_schedule_settings_default(preset, &s.schedule) != AUVMPC_STATUS_OK ||
         auvmpc_guidance_settings_default(&s.guidance) != AUVMPC_STATUS_OK ||
@@ -23,49 +57,26 @@ auvmpc_status auvmpc_autopilot_settings_default(auvmpc_preset preset, auvmpc_gui
         return AUVMPC_STATUS_INVALID_ARGUMENT;
     }
     s.guidance.law = (int)law;
-    /* Measured on Table 2 (README): LOS flies the leg, so the path distance suits it; pure
-     * pursuit flies straight at the waypoint, cutting the corner the path distance assumes,
-     * so the straight-line distance suits it (max lags 6.0 s for LOS and 4.4 s for PP with
-     * the distances swapped). */
-    if (preset == AUVMPC_PRESET_DEFAULT && law == AUVMPC_GUIDANCE_PURE_PURSUIT) {
-        s.schedule.distance = AUVMPC_SCHEDULE_DISTANCE_STRAIGHT;
-    }
-    /* LOS with the paper's 5 m lookahead (1.3 vehicle lengths) is a fast outer loop: with the
-     * heading weight 10 the vehicle weaved about every leg after a switch (rudder still
-     * +-1 deg 120 s later). A heading weight of 80 damps it (0.0 deg after 120 s) and brings
-     * the Table 2 lags to 0.9 s max, 0.23 s rms; 70 to 100 behave alike. Pure pursuit needs
-     * it too once the scheduler may slow below 1.2 m/s (turning_radius_max): the rudder moment
-     * falls with U^2, and with the weight 10 the NMPC turned a 68 deg heading error with
-     * 1.4 deg of rudder at 0.9 m/s (Table 2, WP 17: 3.7 s late; 0.8 s with 80). */
     if (preset == AUVMPC_PRESET_DEFAULT) {
-        s.solver.weights.stage[2] = AUVMPC_R(80.0);
-        s.solver.weights.terminal[2] = AUVMPC_R(80.0);
+        s.solver.weights.stage[2] = default_changes.heading_weight;
+        s.solver.weights.terminal[2] = default_changes.heading_weight;
+        if (law == AUVMPC_GUIDANCE_PURE_PURSUIT) {
+            s.schedule.distance = default_changes.pure_pursuit_distance;
+        } else {
+            /* The scheduler's path distance counts the approach of the LOS it flies. */
+            s.guidance.lookahead_far_ratio = default_changes.los_far_ratio;
+            s.schedule.path_lookahead = s.guidance.lookahead;
+            s.schedule.path_lookahead_far_ratio = s.guidance.lookahead_far_ratio;
+        }
     }
-    /* LOS demands a course rate of about U / Delta near the path; with the paper's 5 m that
-     * is 20 deg/s at 1.8 m/s, twice what the C-AUV#4 turns at full rudder (10.5 deg/s: a
-     * turning radius of 8 m), and it overshot the heading by 13-21 deg after each turn of 60
-     * deg or more. 1.5 turning radii at the planned speed brings it to 0-4 deg; the scheduler
-     * counts the gentler approach to the path it flies (path_lookahead). That lookahead closes
-     * an offset at U / Delta only: 23 m off the next leg after a switch, the vehicle was still
-     * closing it at the next switch of a 38 s leg (heading 5.4 deg past the leg's mean
-     * reference); halving the lookahead beyond |e| = Delta / 2 makes for the leg more
-     * directly and keeps Delta on it (README, "Presets"). */
-    if (preset == AUVMPC_PRESET_DEFAULT && law == AUVMPC_GUIDANCE_LOS) {
-        s.lookahead_turning_radii = AUVMPC_R(1.5);
-        s.schedule.path_lookahead = s.guidance.lookahead;
-        s.guidance.lookahead_far_ratio = AUVMPC_R(0.5);
-        s.schedule.path_lookahead_far_ratio = s.guidance.lookahead_far_ratio;
-    }
-    /* The paper's controller sees the measured state (its Table 2 results stay bit-identical);
-     * the default filters it (README, "The navigation filter"). */
-    s.navigation.enabled = preset == AUVMPC_PRESET_DEFAULT ? 1 : 0;
+    s.lookahead_turning_radii = presets.lookahead_turning_radii[law][preset];
+    s.navigation.enabled = presets.navigation_enabled[preset];
     s.acceptance_radius = AUVMPC_GUIDANCE_ACCEPTANCE_RADIUS_DEFAULT;
-    s.water_relative = preset == AUVMPC_PRESET_DEFAULT;
-    s.turning_radius_max = preset == AUVMPC_PRESET_DEFAULT ? s.acceptance_radius : AUVMPC_R(0.0);
-    s.rudder_weight_speed = preset == AUVMPC_PRESET_DEFAULT ? AUVMPC_R(1.8) : AUVMPC_R(0.0);
-    s.extension_angle_max =
-        preset == AUVMPC_PRESET_DEFAULT ? AUVMPC_PI / AUVMPC_R(3.0) : AUVMPC_R(0.0);
-    s.crab_from_current = preset == AUVMPC_PRESET_DEFAULT;
+    s.water_relative = presets.water_relative[preset];
+    s.turning_radius_max = presets.turning_radius_max[preset];
+    s.rudder_weight_speed = presets.rudder_weight_speed[preset];
+    s.extension_angle_max = presets.extension_angle_max[preset];
+    s.crab_from_current = presets.crab_from_current[preset];
     *settings = s;
     return AUVMPC_STATUS_OK;
 }

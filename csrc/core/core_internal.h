@@ -20,6 +20,14 @@
 #define AUVMPC_NOINLINE
 #endif
 
+/* ---- presets ---------------------------------------------------------------------------
+ * Each module's *_settings_default() reads the values its presets set differently from one
+ * table of rows AUVMPC_BY_PRESET(paper, default), the two presets side by side (each value's
+ * reason and measurement: docs/PRESETS.md). A row is an array indexed by auvmpc_preset. */
+#define AUVMPC_PRESET_COUNT 2
+#define AUVMPC_BY_PRESET(paper, deflt) \
+    {[AUVMPC_PRESET_PAPER] = (paper), [AUVMPC_PRESET_DEFAULT] = (deflt)}
+
 /* 1 if every one of the @p count values passes AUVMPC_ISFINITE (status_check.c: one copy for the
  * whole library, as every module checks its input vectors). */
 int auvmpc_all_finite(const auvmpc_real *values, int count);

@@ -7,6 +7,29 @@
 #include "schedule_internal.h"
 #include "../core/core_internal.h"
 
+/* The settings the presets set differently (docs/PRESETS.md, "Scheduler": each value's
+ * reason and measurement); auvmpc_schedule_settings_default() sets the others alike for both.
+ * The paper preset is Sec. 2.2 as written: "updated every 20 s by using straight-ahead
+ * simulation". */
+static const struct {
+    int distance[AUVMPC_PRESET_COUNT]; /* auvmpc_schedule_distance */
+    int use_current[AUVMPC_PRESET_COUNT];
+    int replan_at_switch[AUVMPC_PRESET_COUNT];
+    int simulations_per_step[AUVMPC_PRESET_COUNT];
+    auvmpc_real feedback_period[AUVMPC_PRESET_COUNT]; /* s */
+    auvmpc_real feedback_gain[AUVMPC_PRESET_COUNT];
+    int wait_for_lead[AUVMPC_PRESET_COUNT];
+} presets = {
+    /*                                          paper          default */
+    /* distance */             AUVMPC_BY_PRESET(AUVMPC_SCHEDULE_DISTANCE_STRAIGHT,
+                                                AUVMPC_SCHEDULE_DISTANCE_PATH),
+    /* use_current */          AUVMPC_BY_PRESET(0, 1),
+    /* replan_at_switch */     AUVMPC_BY_PRESET(0, 1),
+    /* simulations_per_step */ AUVMPC_BY_PRESET(3, 1),
+    /* feedback_period */      AUVMPC_BY_PRESET(AUVMPC_R(0.0), AUVMPC_SCHEDULE_PERIOD_DEFAULT),
+    /* feedback_gain */        AUVMPC_BY_PRESET(AUVMPC_R(0.0), AUVMPC_R(0.5)),
+    /* wait_for_lead */        AUVMPC_BY_PRESET(0, 1)};
+
 auvmpc_status auvmpc_schedule_settings_default(auvmpc_preset preset,
                                               auvmpc_schedule_settings *settings)
 {
@@ -16,43 +39,24 @@ auvmpc_status auvmpc_schedule_settings_default(auvmpc_preset preset,
     }
     memset(&s, 0, sizeof s); /* defined padding (see auvmpc_model_init) */
     s.period = AUVMPC_SCHEDULE_PERIOD_DEFAULT;
+    s.distance = presets.distance[preset];
+    s.use_current = presets.use_current[preset];
+    s.replan_at_switch = presets.replan_at_switch[preset];
     s.min_surge_speed = AUVMPC_SCHEDULE_MIN_SPEED_DEFAULT;
-    /* 32 steps: within 14 mm of the plant from rest to full thrust, the worst case (16 steps
-     * left 5.5 cm, see STEP_PER_TAU). 24 halvings of the ~190 N thrust bracket: 1e-5 N, a few
-     * hundredths of a millimetre of distance. */
+    /* 32 RK4 steps and 24 bisections (docs/PRESETS.md), within the compile-time maxima. */
     s.rk4_steps = AUVMPC_SCHEDULE_RK4_STEPS_MAX < 32 ? AUVMPC_SCHEDULE_RK4_STEPS_MAX : 32;
     s.bisection_iterations =
         AUVMPC_SCHEDULE_BISECTIONS_MAX < 24 ? AUVMPC_SCHEDULE_BISECTIONS_MAX : 24;
-    /* A plan of 27 simulations spread over control steps (and led by their duration) instead
-     * of made in one, so that no step costs much more than another (README, embedded
-     * budget): the default preset runs one per step (27 steps, 2.6 s: a plan step costs at
-     * most 1.2 times a plain one on the M4, issue 12), the paper preset three (9 steps). */
-    s.simulations_per_step = preset == AUVMPC_PRESET_PAPER ? 3 : 1;
+    s.simulations_per_step = presets.simulations_per_step[preset];
     s.step_period = AUVMPC_R(0.0);
+    s.feedback_period = presets.feedback_period[preset];
+    s.feedback_gain = presets.feedback_gain[preset];
+    s.path_lookahead = AUVMPC_R(0.0);
     s.path_lookahead_far_ratio = AUVMPC_R(1.0);
-    if (preset == AUVMPC_PRESET_PAPER) {
-        /* Sec. 2.2 as written: "updated every 20 s by using straight-ahead simulation". */
-        s.distance = AUVMPC_SCHEDULE_DISTANCE_STRAIGHT;
-        s.use_current = 0;
-        s.replan_at_switch = 0;
-        s.feedback_period = AUVMPC_R(0.0);
-        s.feedback_gain = AUVMPC_R(0.0);
-    } else {
-        /* A plan made up to 20 s before a switch aims at the old waypoint for the first part
-         * of the new leg; replanning at the switch removes that lag, the path distance is
-         * what LOS actually flies, and the along-track current changes the ground speed. */
-        s.distance = AUVMPC_SCHEDULE_DISTANCE_PATH;
-        s.use_current = 1;
-        s.replan_at_switch = 1;
-        /* The plan trusts the surge model; 20 % more drag or 15 % less thrust made every
-         * arrival 2-5 s late. Blocks of one plan period, each weighted by half: a thrust
-         * factor learnt within a minute of straight running. */
-        s.feedback_period = AUVMPC_SCHEDULE_PERIOD_DEFAULT;
-        s.feedback_gain = AUVMPC_R(0.5);
-        s.wait_for_lead = 1;
-    }
-    /* turn_radius_speed 0 in both: the vehicle's turn is the model's, which these settings do
-     * not know; the autopilot derives it (auvmpc_autopilot_settings.turning_radius_max). */
+    /* 0 in both: the vehicle's turn is the model's, which these settings do not know; the
+     * autopilot derives it (auvmpc_autopilot_settings.turning_radius_max). */
+    s.turn_radius_speed = AUVMPC_R(0.0);
+    s.wait_for_lead = presets.wait_for_lead[preset];
     *settings = s;
     return AUVMPC_STATUS_OK;
 }

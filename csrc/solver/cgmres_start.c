@@ -18,14 +18,20 @@
 #define NEWTON_BACKTRACKS 8
 /* Bound of the Newton iteration and restart counts. */
 #define NEWTON_COUNT_MAX 100
-/* The default preset's rudder rate weight R_rate, 1/(rad/s)^2, measured (README, "Presets"):
- * the largest that leaves the Table 2 max lags as they were (LOS 0.9 s, PP 0.5 s; 2 made PP
- * 0.9 s late, 3 1.5 s). It lowers the commanded rudder rate rms by a half under state noise
- * (n1 LOS 56.8 -> 27.1 deg/s, PP 3.05 -> 1.71 deg/s; 40 draws) and by a quarter to a half in the
- * ideal world (Table 2 LOS 3.07 -> 2.35, PP 2.66 -> 1.54 deg/s). */
-#define RUDDER_RATE_DEFAULT AUVMPC_R(1.0)
 
 /* ---- settings --------------------------------------------------------------------------- */
+
+/* The settings the presets set differently (docs/PRESETS.md, "Solver": each value's reason
+ * and measurement); auvmpc_cgmres_settings_default() sets the others alike for both. */
+static const struct {
+    auvmpc_real rudder[AUVMPC_PRESET_COUNT];      /* R on each rudder, 1/rad^2 */
+    auvmpc_real rudder_rate[AUVMPC_PRESET_COUNT]; /* R_rate on each rudder, 1/(rad/s)^2 */
+    int kmax[AUVMPC_PRESET_COUNT];                /* GMRES iterations per update */
+} presets = {
+    /*                                 paper           default */
+    /* rudder */      AUVMPC_BY_PRESET(AUVMPC_R(50.0), AUVMPC_R(30.0)),
+    /* rudder_rate */ AUVMPC_BY_PRESET(AUVMPC_R(0.0), AUVMPC_R(1.0)), /* paper: no rate term */
+    /* kmax */        AUVMPC_BY_PRESET(2, 3)};
 
 auvmpc_status auvmpc_cgmres_settings_default(auvmpc_preset preset,
                                             auvmpc_cgmres_settings *settings)
@@ -44,28 +50,16 @@ auvmpc_status auvmpc_cgmres_settings_default(auvmpc_preset preset,
         s.weights.dummy[j] = AUVMPC_R(10.0);
     }
     s.weights.thrust = AUVMPC_R(50.0);
-    /* The paper's R = 50 per rad^2 on each rudder; the default preset uses 30: the rudder
-     * force scales with U^2, and with 50 a vehicle slowed by its schedule at the start of a
-     * short leg turned too little to arrive on time (Table 2 pure pursuit, wp 17: 6.2 s
-     * late). Lags stay within 1 s (LOS) and 2 s (PP) for R from 25 to 35 (README). */
-    s.weights.rudder[0] = preset == AUVMPC_PRESET_PAPER ? AUVMPC_R(50.0) : AUVMPC_R(30.0);
+    s.weights.rudder[0] = presets.rudder[preset];
     s.weights.rudder[1] = s.weights.rudder[0];
-    /* The paper has no rudder rate term; the default preset's weight: RUDDER_RATE_DEFAULT. */
-    s.weights.rudder_rate[0] = AUVMPC_R(0.0);
-    if (preset == AUVMPC_PRESET_DEFAULT) {
-        s.weights.rudder_rate[0] = RUDDER_RATE_DEFAULT;
-    }
+    s.weights.rudder_rate[0] = presets.rudder_rate[preset];
     s.weights.rudder_rate[1] = s.weights.rudder_rate[0];
     s.horizon = AUVMPC_R(2.5);
     s.horizon_steps = 25;
     s.sampling_time = AUVMPC_R(0.1);
     s.zeta = AUVMPC_R(1.0) / s.sampling_time; /* deadbeat Euler on dF/dt = -zeta F */
     s.horizon_growth = AUVMPC_R(0.0);
-    /* Krylov iterations, measured in the benchmark loop (README, "Choosing kmax and N"): the
-     * paper's problem reaches its residuals at 2 (p99 7.9e-3; 7.7e-3 at 3, 4 and 5), the
-     * default preset's, with the rudder rate term and the heavier heading weight, at 3 (p99
-     * 2.9e-2; 0.15 at 2, 2.0e-2 at 4). */
-    s.kmax = preset == AUVMPC_PRESET_PAPER ? 2 : 3;
+    s.kmax = presets.kmax[preset];
     s.gmres_tolerance = AUVMPC_R(0.0);
     s.newton_iterations = 30;
     s.newton_restarts = 10;
