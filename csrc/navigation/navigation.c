@@ -12,17 +12,10 @@
 /* Marks an initialised filter; a zeroed or garbage struct is refused. */
 #define NAVIGATION_MAGIC 0x4e415646u
 
-/* Default tuning (README, "The navigation filter"). Sensor class: DVL 0.01-0.03 m/s, compass
- * 0.5 deg, gyro 0.2 deg/s, position fixes 1-3 m (the larger end: a fix's sigma set too small
- * lets its noise through, one set too large only smooths more, as the DVL carries the
- * position between fixes). Process noise, from the physics it must absorb, as white noise of
- * the same variance over the error's correlation time T: +-20 % on the coefficients in a turn
- * is about 0.014 rad/s^2 of yaw acceleration (0.07 at full rudder), a 0.2 s rudder lag at
- * 3 deg/s 0.003, held some 2 s: 0.014 sqrt(2) = 0.02 rad/s^2/sqrt(Hz); +-15 % thrust is
- * 0.03 m/s^2 of surge acceleration, the velocities are measured at every step, so 0.05 on surge
- * and sway. Measured (r1, 8 draws): 0.005 rad/s^2/sqrt(Hz) on yaw let the filter lag the
- * rate-limited, lagged rudder in one LOS draw that then fell 380 s behind; 0.02 flies it
- * 0.4 s late, at 10 % more rudder rate in the noise campaigns (n2 LOS 3.4 -> 3.7 deg/s). */
+/* Default tuning: the sigmas of the sensor class the filter is for (DVL, compass, gyro, 1-3 m
+ * position fixes), the process noise from the accelerations that +-20 % coefficient errors,
+ * +-15 % thrust and the actuator lags leave unmodelled; the derivation and the measurements
+ * behind it are in docs/PRESETS.md ("Shared by both presets"). */
 auvmpc_status auvmpc_navigation_settings_default(auvmpc_navigation_settings *settings)
 {
     auvmpc_navigation_settings s;

@@ -34,7 +34,8 @@ extern "C" {
 /** Largest S-curve angle the settings accept, rad (about 86 deg: progress must not stop). */
 #define AUVMPC_AUTOPILOT_EXTENSION_ANGLE_LIMIT AUVMPC_R(1.5)
 
-/** Everything an autopilot can be tuned with. Fill with auvmpc_autopilot_settings_default(). */
+/** Everything an autopilot can be tuned with. Fill with auvmpc_autopilot_settings_default();
+ *  the presets' values, and why, in docs/PRESETS.md. */
 typedef struct auvmpc_autopilot_settings {
     auvmpc_cgmres_settings solver;
     auvmpc_guidance_settings guidance;
@@ -44,37 +45,31 @@ typedef struct auvmpc_autopilot_settings {
     auvmpc_navigation_settings navigation; /**< the navigation filter; enabled 0: bypassed */
     /** 1: the NMPC predicts from the velocities through the water, nu_r = nu - R(psi)^T c
      *  with c the estimated current, for which its model (Eq. 7, the plant's Eqs. 2-6 in
-     *  nu_r for an irrotational constant current) is exact, so a steady current leaves no
-     *  steady heading error; its references u_d (the scheduler's steady water-relative speed)
-     *  and v = 0 are then water-relative too. 0: the velocities over ground, as the paper
-     *  (a model without current fed ground velocities). Default preset 1, paper 0. */
+     *  nu_r for an irrotational constant current) is exact; its references u_d (the
+     *  scheduler's steady water-relative speed) and v = 0 are then water-relative too.
+     *  0: the velocities over ground, as the paper (a model without current). Why: a
+     *  steady current then leaves no steady heading error. */
     int water_relative;
     /** Largest full-rudder turning radius the scheduler may slow down to, m (>= 0). > 0: at
      *  init the scheduler's floor on u_d (schedule.min_surge_speed) is replaced by the slowest
      *  speed whose turning radius is this (auvmpc_model_min_steering_speed); where the vehicle
      *  cannot turn that tightly at all, the floor stays. 0: keep schedule.min_surge_speed.
-     *  Default preset: the acceptance radius (a slower vehicle could not turn onto the next leg
-     *  within the circle it switches at; C-AUV#4: 0.67 m/s instead of 1.2); paper: 0. */
+     *  Why: a slower vehicle could not turn onto the next leg within a circle this size. */
     auvmpc_real turning_radius_max;
     /** LOS lookahead in turning radii at the planned speed (>= 0; 0: guidance.lookahead as
      *  given). LOS asks for a course rate of about U / Delta near the path, and the vehicle
      *  turns at U / R(U) at most, with a turning radius R that grows like 1 / U at low speed
-     *  (model.h). > 0 (needs turning_radius_max > 0): after each plan the autopilot sets
-     *  guidance.lookahead = max(Delta_0, k R(u_d)) and schedule.path_lookahead to the same,
-     *  with Delta_0 the guidance.lookahead given at init and R(u_d) = R_max U_floor / u_d
-     *  from the floor's speed and radius. Default preset, LOS: 1.5 (13.8 m at 1.8 m/s, 37 m
-     *  at the 0.66 m/s floor for the C-AUV#4); otherwise 0. */
+     *  (model.h). > 0 (needs turning_radius_max > 0): after each plan the autopilot's
+     *  guidance uses lookahead = max(Delta_0, k R(u_d)) and its scheduler, when its
+     *  path_lookahead is > 0, the same, with Delta_0 the guidance.lookahead given and R(u_d) =
+     *  R_max U_floor / u_d from the floor's speed and radius. */
     auvmpc_real lookahead_turning_radii;
-    /** Speed at which the rudder weights apply as given, m/s (>= 0; 0: always as given). The
-     *  rudders' moment grows with U^2 (Eq. 5), so with fixed weights the NMPC's heading gain
-     *  falls with U^2: at 0.9 m/s it held a 28 deg heading error with 5 deg of rudder. > 0:
-     *  before each update the NMPC's rudder weights and the rudders' dummy penalties are
-     *  solver.weights.rudder and .dummy[1..2] times (U / U_ref)^2, with U the water-relative
-     *  surge speed (at least a tenth of U_ref), so that the heading loop keeps about the same
-     *  bandwidth at every speed (the penalty that keeps a rudder off its bound counts too: with
-     *  the weights alone scaled it held the rudder at 9 deg of 15 through a 90 deg turn at
-     *  0.85 m/s). The rate weights, a property of the servo, stay. Default preset 1.8 (the
-     *  C-AUV#4's cruise, where the weights were tuned); paper 0. */
+    /** Speed U_ref at which the rudder weights apply as given, m/s, in
+     *  [0, AUVMPC_SCHEDULE_SPEED_MAX] (0: always as given). > 0: before each update the
+     *  NMPC's rudder weights and the rudders' dummy penalties are solver.weights.rudder and
+     *  .dummy[1..2] times (U / U_ref)^2, with U the water-relative surge speed (at least a
+     *  tenth of U_ref); the rate weights, a property of the servo, stay. Why: the rudders'
+     *  moment grows with U^2 (Eq. 5), so the heading loop keeps its bandwidth at every speed. */
     auvmpc_real rudder_weight_speed;
     /** Largest angle of the S-curve that burns surplus time, rad, in
      *  [0, AUVMPC_AUTOPILOT_EXTENSION_ANGLE_LIMIT] (0: none).
@@ -83,19 +78,15 @@ typedef struct auvmpc_autopilot_settings {
      *  and chi_d - theta, switching side when the cross-track error reaches half the
      *  acceptance radius, with cos(theta) = distance / covered (at most this angle): the
      *  progress along the leg slows by cos(theta), the path grows by 1 / cos(theta). Each plan
-     *  sets theta anew (0 once the floor speed is slow enough). Default preset 60 deg (half
-     *  the progress of the floor speed), paper 0. */
+     *  sets theta anew (0 once the floor speed is slow enough). */
     auvmpc_real extension_angle_max;
     /** 1: the heading reference holds the crab angle of the estimated current,
      *  psi_d = chi_d - asin(c_perp / U) with c_perp the current's component to starboard of
      *  the course chi_d (after the S-curve's turn) and U the latest plan's surge speed (the
      *  measured speed before the first plan), at least guidance.min_speed; the ratio clamped
-     *  to [-1, 1]. 0: the guidance's measured sideslip, asin(v / U) over ground (the paper).
-     *  The measured sideslip also holds the sway of the turn itself, which swings through
-     *  the turn (C-AUV#4, 80 deg turn in Table 2's current: beta from -6.5 to +7 deg), so
-     *  that psi_d moved under the NMPC and it overshot the final heading by 5 deg; the crab
-     *  of the current is the steady heading offset the course needs, known before the turn.
-     *  Default preset 1, paper 0. */
+     *  to [-1, 1]. 0: the guidance's measured sideslip, asin(v / U) over ground (Eq. 10, the
+     *  paper). Why: the measured sideslip also holds the sway of the turn, which swings
+     *  through it; the current's crab is the steady offset the course needs. */
     int crab_from_current;
 } auvmpc_autopilot_settings;
 
@@ -189,8 +180,10 @@ typedef struct auvmpc_autopilot {
     unsigned int magic;
 } auvmpc_autopilot;
 
-/** Settings of a preset for a guidance law: the solver's, the scheduler's and the guidance
- *  defaults (see the README for what differs between AUVMPC_PRESET_PAPER and _DEFAULT). */
+/** Settings of a preset for a guidance law: the solver's and the scheduler's presets, the
+ *  guidance, estimator and navigation defaults, and the autopilot's own (what differs between
+ *  AUVMPC_PRESET_PAPER and _DEFAULT, and why: docs/PRESETS.md).
+ * @return OK; INVALID_ARGUMENT for NULL settings, an unknown preset or law */
 auvmpc_status auvmpc_autopilot_settings_default(auvmpc_preset preset, auvmpc_guidance_law law,
                                                auvmpc_autopilot_settings *settings);
 

@@ -179,10 +179,11 @@ typedef struct auvmpc_cgmres {
     unsigned int magic;
 } auvmpc_cgmres;
 
-/** Fills @p settings with a preset. AUVMPC_PRESET_PAPER: S_f = Q = diag(20, 10, 10),
- *  R = diag(50, 50), R_FT = 50, r = 10 on every dummy, R_rate = 0 (no rate term), T = 2.5 s,
- *  dt = 0.1 s, N = 25.
- *  AUVMPC_PRESET_DEFAULT: the same weights with the choices documented in the README. */
+/** Fills @p settings with a preset. AUVMPC_PRESET_PAPER: the seed paper's S_f = Q =
+ *  diag(20, 10, 10), R = diag(50, 50), R_FT = 50, r = 10 on every dummy, no rate term,
+ *  T = 2.5 s, dt = 0.1 s, N = 25. AUVMPC_PRESET_DEFAULT: its rudder, rudder-rate and kmax
+ *  values side by side with the paper's in docs/PRESETS.md ("Solver"), with why.
+ * @return OK; INVALID_ARGUMENT for NULL settings or an unknown preset */
 auvmpc_status auvmpc_cgmres_settings_default(auvmpc_preset preset,
                                             auvmpc_cgmres_settings *settings);
 

@@ -144,7 +144,7 @@ typedef double auvmpc_real;
 /* ---- presets ------------------------------------------------------------------------------ */
 /** Named settings shared by every module that has them (solver weights, scheduler scheme):
  *  AUVMPC_PRESET_PAPER is the seed paper's scheme as written, AUVMPC_PRESET_DEFAULT the best
- *  scheme measured by this project (see README). */
+ *  scheme measured by this project (the values side by side, and why: docs/PRESETS.md). */
 typedef enum auvmpc_preset {
     AUVMPC_PRESET_DEFAULT = 0,
     AUVMPC_PRESET_PAPER = 1

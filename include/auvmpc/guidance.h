@@ -65,10 +65,11 @@ typedef struct auvmpc_guidance_waypoint {
 typedef struct auvmpc_guidance_settings {
     int law;                  /**< auvmpc_guidance_law: LOS (default) or pure pursuit (an int:
                                    enum sizes vary with -fshort-enums) */
-    auvmpc_real lookahead;    /**< Delta, m (> 0); default 5 */
+    auvmpc_real lookahead;    /**< Delta (Eq. 10), m (> 0); default 5 */
     auvmpc_real min_speed;    /**< U_min of the sideslip, m/s (> 0); default 0.05 */
     auvmpc_real lookahead_far_ratio; /**< f of Delta(e) (file comment), (0, 1]; default 1
-                                          (constant); the autopilot's default preset 0.5 */
+                                          (constant; the autopilot's presets:
+                                          docs/PRESETS.md) */
 } auvmpc_guidance_settings;
 
 /** Geometry of the vehicle relative to one leg (see the file comment for the formulas). */

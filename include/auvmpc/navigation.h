@@ -113,8 +113,8 @@ typedef struct auvmpc_navigation {
 
 /** Defaults for a DVL-aided AUV: sigmas position 2 m, heading 0.5 deg, velocity 0.02 m/s, yaw
  *  rate 0.2 deg/s; process noise for +-20 % coefficient mismatch, +-15 % thrust and actuator
- *  lags (README, "The navigation filter"); gate 5 sigmas, reset after 20 rejections;
- *  enabled 1. */
+ *  lags (derived, with the measurements behind them, in docs/PRESETS.md); gate 5 sigmas,
+ *  reset after 20 rejections; enabled 1 (the autopilot's paper preset sets 0). */
 auvmpc_status auvmpc_navigation_settings_default(auvmpc_navigation_settings *settings);
 
 /** Checks settings field by field in declaration order: enabled a flag (INVALID_ARGUMENT);

@@ -20,9 +20,8 @@
  *   PATH      max(0, L - R - s) + |e|               (along the leg to where the circle crosses
  *                                                    it, plus the cross-track offset LOS flies)
  * with L the leg length, s the along-track and e the cross-track distance, R the acceptance
- * radius. Aiming at the circle rather than at the waypoint matters: the switch (the recorded
- * arrival) happens R earlier, and aiming at the waypoint arrived 9-21 s early in a reference
- * study of the Table 2 mission.
+ * radius. Both aim at the circle rather than at the waypoint: the switch (the recorded
+ * arrival) happens R earlier (docs/PRESETS.md has the measurement).
  *
  * A schedule that cannot be met is reported, never hidden: the call returns
  * AUVMPC_STATUS_SCHEDULE_INFEASIBLE and still writes the best plan (full thrust when late,
@@ -81,7 +80,8 @@ typedef enum auvmpc_schedule_reason {
     AUVMPC_SCHEDULE_TOO_EARLY = 3  /**< even the floor speed arrives before the scheduled time */
 } auvmpc_schedule_reason;
 
-/** Scheduler settings. Fill with auvmpc_schedule_settings_default() and adjust. */
+/** Scheduler settings. Fill with auvmpc_schedule_settings_default() and adjust (the presets'
+ *  values, and why: docs/PRESETS.md). */
 typedef struct auvmpc_schedule_settings {
     auvmpc_real period;               /**< s between periodic plans (> 0) */
     int distance;                     /**< auvmpc_schedule_distance: distance left to plan for
@@ -108,9 +108,9 @@ typedef struct auvmpc_schedule_settings {
      *  straight (|r| below AUVMPC_SCHEDULE_FEEDBACK_YAW_RATE) measures the thrust factor
      *  kappa = (M_11 (u_end - u_start) + int R(u_r) dt) / int F_T dt, what the water takes per
      *  newton commanded relative to the model (a thrust-coefficient or drag error), and plans
-     *  with the filtered kappa (auvmpc_schedule_observe). Default preset 20, paper 0. */
+     *  with the filtered kappa (auvmpc_schedule_observe). */
     auvmpc_real feedback_period;
-    /** Weight of each new block in the filtered factor, (0, 1] (0: off); default 0.5. */
+    /** Weight of each new block in the filtered factor, [0, 1] (0: off). */
     auvmpc_real feedback_gain;
     /** Lookahead of the LOS the PATH distance assumes, m (>= 0). 0: the cross-track offset
      *  counts whole, |e| (a law that turns straight onto the path). > 0: the length of the
@@ -126,28 +126,24 @@ typedef struct auvmpc_schedule_settings {
      *  f Delta to within 1e-4, and by the constant formula beyond (within 0.03 m of the
      *  exact integral for f = 0.3 to 1). The autopilot sets it to its guidance's. */
     auvmpc_real path_lookahead_far_ratio;
-    /** Turn allowance, m^2/s (0 .. AUVMPC_SCHEDULE_SPAN_MAX; 0: straight-line plans, the
-     *  paper preset): the vehicle's turning radius times its speed, R(U) U, which the radius's
-     *  1/U growth at low speed keeps about constant (C-AUV#4 at full rudder: 16.6 at 0.66 m/s,
-     *  14.4 at 2.2 m/s). The request's distance gains R (dpsi - sin dpsi), the excess of an arc
-     *  of radius R through dpsi over the straight line it replaces, for the heading change
-     *  dpsi still to make from the course over ground: to the course of the LOS approach,
-     *  chi_p + atan(-e / path_lookahead) (PATH; the leg's course without a lookahead; the
-     *  approach's own length counts the rest of the turn onto the leg), or, for STRAIGHT, the
-     *  exact turn-then-tangent (Dubins) path toward the waypoint, R phi + L - D, which is
-     *  R (dpsi - sin dpsi) to the waypoint's bearing far from it and more when R nears the
-     *  distance D (the bearing moves while the vehicle turns); R = turn_radius_speed / U at
-     *  the present water speed U, at least min_surge_speed. The autopilot, when it derives the floor speed from
-     *  turning_radius_max (default preset), sets a 0 here to turning_radius_max times that
-     *  speed; a plan then counts the slow, wide turns of a slow schedule instead of arriving
-     *  late after them. */
+    /** Turn allowance, m^2/s (0 .. AUVMPC_SCHEDULE_SPAN_MAX; 0: straight-line plans): the vehicle's
+     *  turning radius times its speed, R(U) U, which the radius's 1/U growth at low speed keeps
+     *  about constant. The request's distance gains R (dpsi - sin dpsi), the excess of an arc of
+     *  radius R through dpsi over the straight line it replaces, for the heading change dpsi still
+     *  to make from the course over ground: to the course of the LOS approach, chi_p +
+     *  atan(-e / path_lookahead) (PATH; the leg's course without a lookahead; the approach's own
+     *  length counts the rest of the turn onto the leg), or, for STRAIGHT, the exact
+     *  turn-then-tangent (Dubins) path toward the waypoint, R phi + L - D, which is R (dpsi - sin
+     *  dpsi) to the waypoint's bearing far from it and more when R nears the distance D (the
+     *  bearing moves while the vehicle turns); R = turn_radius_speed / U at the present water speed
+     *  U, at least min_surge_speed. The autopilot, when it derives the floor speed from
+     *  turning_radius_max, uses turning_radius_max times that speed for a 0 here. Why: a plan then
+     *  counts the slow, wide turns of a slow schedule instead of arriving late after them. */
     auvmpc_real turn_radius_speed;
     /** 1: a spread plan takes effect when its led request was made for (step_period), even
-     *  when its bisection stops sooner: a schedule found too early or too late in a
-     *  simulation or two would otherwise act a lead early on a distance that already counts
-     *  the lead as flown (measured: a floor-speed plan 2.6 s early, 3.1 s late at the last
-     *  waypoint of c1 in a 0.39 m/s head current). 0: as soon as it is done (the paper
-     *  preset, whose Table 2 results predate it). */
+     *  when its bisection stops sooner. 0: as soon as it is done. Why: a schedule found too
+     *  early or too late in a simulation or two would otherwise act a lead early on a
+     *  distance that already counts the lead as flown. */
     int wait_for_lead;
 } auvmpc_schedule_settings;
 
@@ -234,11 +230,9 @@ typedef struct auvmpc_schedule {
     unsigned int magic;        /**< set by auvmpc_schedule_init */
 } auvmpc_schedule;
 
-/** Settings of a preset.
- *  AUVMPC_PRESET_PAPER: 20 s fixed grid, no replanning at switches, straight-line distance to
- *  the circle, no current. AUVMPC_PRESET_DEFAULT: 20 s period restarted at each switch with a
- *  plan there, path distance, along-track current. Both: floor 1.2 m/s, 32 RK4 steps, 24
- *  bisection iterations.
+/** Settings of a preset. AUVMPC_PRESET_PAPER: Sec. 2.2 as written (a fixed 20 s grid of
+ *  straight-line plans without the current); AUVMPC_PRESET_DEFAULT: this project's. Both
+ *  presets' values side by side, and why: docs/PRESETS.md ("Scheduler").
  * @param[in]  preset   which preset
  * @param[out] settings filled on success */
 auvmpc_status auvmpc_schedule_settings_default(auvmpc_preset preset,
