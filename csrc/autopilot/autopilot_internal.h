@@ -1,6 +1,7 @@
 /* Private to the autopilot's sources (not installed, not part of the API):
  *   autopilot_settings.c  start-up: the presets and the settings' validation
- *   autopilot.c           init, update_settings, start, and the step as its phases
+ *   autopilot_init.c      start-up: init, check, update_settings, what the settings derive
+ *   autopilot.c           real time: the step as its phases, and start
  *   autopilot_adapt.c     real time: what the default preset adds to the paper's step
  * The functions below are called by the step on its own, initialised autopilot, with a finite
  * state (the step's checks): they check nothing. */
@@ -10,6 +11,9 @@
 #include "auvmpc/autopilot.h"
 
 #include "../core/core_internal.h"
+
+/* Marks an initialised autopilot (autopilot_init.c); a zeroed or garbage struct is refused. */
+#define AUTOPILOT_MAGIC 0x4155544fu
 
 /* The state the NMPC predicts from (water_relative): @p x with the body velocities through the
  * water (the step's current), into @p z. */

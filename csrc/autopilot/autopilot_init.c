@@ -1,0 +1,165 @@
+/* The autopilot object's lifecycle: init, check and update_settings, and what the autopilot
+ * derives from its settings (auvmpc_autopilot_adapted). */
+#include "auvmpc/autopilot.h"
+
+#include <stddef.h>
+#include <string.h>
+
+#include "autopilot_internal.h"
+
+/* The slowest speed that still turns on turning_radius_max, or 0 (when that is 0, or when the
+ * vehicle cannot turn that tightly): the scheduler's floor on u_d in place of its own. */
+static auvmpc_real steering_speed(const auvmpc_model *model, const auvmpc_autopilot_settings *s)
+{
+    auvmpc_real speed = AUVMPC_R(0.0);
+    if (s->turning_radius_max > AUVMPC_R(0.0) &&
+        auvmpc_model_min_steering_speed(model, s->turning_radius_max, &speed) ==
+            AUVMPC_STATUS_OK &&
+        speed > AUVMPC_R(0.0) && speed <= AUVMPC_SCHEDULE_SPEED_MAX) {
+        return speed;
+    }
+    return AUVMPC_R(0.0);
+}
+
+/* The guidance's and the scheduler's settings in use, from the caller's (auvmpc_autopilot_adapted);
+ * the lookahead for the latest plan's speed follows (a plan may already exist). */
+static void derive(auvmpc_autopilot *ap, const auvmpc_model *model)
+{
+    const auvmpc_autopilot_settings *s = &ap->settings;
+    auvmpc_autopilot_adapted *a = &ap->adapted;
+    a->guidance = s->guidance;
+    a->schedule = s->schedule;
+    /* The scheduler is called once per control period (schedule.h, step_period). */
+    a->schedule.step_period = s->solver.sampling_time;
+    a->steering_speed = steering_speed(model, s);
+    if (a->steering_speed > AUVMPC_R(0.0)) {
+        a->schedule.min_surge_speed = a->steering_speed;
+        /* R U at the floor, where R is turning_radius_max by the floor's definition (a value
+         * of the caller's own is kept) */
+        if (!(s->schedule.turn_radius_speed > AUVMPC_R(0.0))) {
+            a->schedule.turn_radius_speed = s->turning_radius_max * a->steering_speed;
+        }
+    }
+    /* the LOS the plans' path distance assumes is the guidance's */
+    if (s->schedule.path_lookahead > AUVMPC_R(0.0)) {
+        a->schedule.path_lookahead_far_ratio = s->guidance.lookahead_far_ratio;
+    }
+    auvmpc_autopilot_adapt_lookahead(ap);
+}
+
+auvmpc_status auvmpc_autopilot_init(auvmpc_autopilot *autopilot, const auvmpc_model *model,
+                                    const auvmpc_autopilot_settings *settings,
+                                    const auvmpc_guidance_waypoint waypoints[], int count)
+{
+    /* Built in the caller's object only once everything validated: a failed init must leave
+     * it untouched, and the struct is too large to stage on a microcontroller's stack. */
+    auvmpc_guidance_manager manager;
+    auvmpc_schedule scheduler;
+    auvmpc_estimator estimator;
+    auvmpc_status status;
+    if (autopilot == NULL || settings == NULL) {
+        return AUVMPC_STATUS_INVALID_ARGUMENT;
+    }
+    /* A model that auvmpc_model_init never made (e.g. parameters copied into a zeroed struct)
+     * is refused before anything else. */
+    status = auvmpc_model_check(model);
+    if (status != AUVMPC_STATUS_OK) {
+        return status;
+    }
+    /* defined padding (see auvmpc_model_init) */
+    memset(&manager, 0, sizeof manager);
+    memset(&scheduler, 0, sizeof scheduler);
+    memset(&estimator, 0, sizeof estimator);
+    status = auvmpc_autopilot_settings_validate(settings, NULL);
+    if (status == AUVMPC_STATUS_OK) {
+        status = auvmpc_model_params_validate(&model->p, NULL);
+    }
+    if (status == AUVMPC_STATUS_OK) {
+        status = auvmpc_guidance_manager_init(&manager, waypoints, count,
+                                              settings->acceptance_radius);
+    }
+    if (status == AUVMPC_STATUS_OK) {
+        status = auvmpc_estimator_init(&estimator, &settings->estimator);
+    }
+    if (status == AUVMPC_STATUS_OK) {
+        status = auvmpc_schedule_init(&scheduler);
+    }
+    if (status != AUVMPC_STATUS_OK) {
+        return status;
+    }
+    status = auvmpc_cgmres_init(&autopilot->solver, model, &settings->solver);
+    if (status != AUVMPC_STATUS_OK) {
+        return status;
+    }
+    /* the model: auvmpc_cgmres_init copied it into autopilot->solver.model */
+    autopilot->settings = *settings;
+    autopilot->manager = manager;
+    autopilot->scheduler = scheduler;
+    autopilot->estimator = estimator;
+    /* validated with the settings above: cannot fail */
+    (void)auvmpc_navigation_init(&autopilot->navigation, &settings->navigation);
+    memset(&autopilot->adapted, 0, sizeof autopilot->adapted);
+    autopilot->adapted.extension_side = 1;
+    derive(autopilot, model);
+    memset(&autopilot->step, 0, sizeof autopilot->step);
+    memset(&autopilot->solver_output, 0, sizeof autopilot->solver_output);
+    memset(autopilot->estimate, 0, sizeof autopilot->estimate);
+    autopilot->last_time = AUVMPC_R(0.0);
+    autopilot->steps = 0;
+    autopilot->started = 0;
+    autopilot->magic = AUTOPILOT_MAGIC;
+    return AUVMPC_STATUS_OK;
+}
+
+auvmpc_status auvmpc_autopilot_check(const auvmpc_autopilot *autopilot)
+{
+    if (autopilot == NULL) {
+        return AUVMPC_STATUS_INVALID_ARGUMENT;
+    }
+    return autopilot->magic == AUTOPILOT_MAGIC ? AUVMPC_STATUS_OK
+                                               : AUVMPC_STATUS_NOT_INITIALIZED;
+}
+
+/* The first autopilot-level field that cannot change in flight and that @p next changes. */
+static int fixed_field_changed(const auvmpc_autopilot_settings *now,
+                               const auvmpc_autopilot_settings *next)
+{
+    if (!(next->acceptance_radius <= now->acceptance_radius &&
+          next->acceptance_radius >= now->acceptance_radius)) {
+        return AUVMPC_FIELD_GUIDANCE_ACCEPTANCE_RADIUS;
+    }
+    if (next->navigation.enabled != now->navigation.enabled) {
+        return AUVMPC_FIELD_NAVIGATION_ENABLED;
+    }
+    return AUVMPC_FIELD_NONE;
+}
+
+auvmpc_status auvmpc_autopilot_update_settings(auvmpc_autopilot *autopilot,
+                                               const auvmpc_autopilot_settings *settings,
+                                               auvmpc_status_detail *detail)
+{
+    auvmpc_status status = auvmpc_autopilot_check(autopilot);
+    int fixed;
+    if (status != AUVMPC_STATUS_OK) {
+        return status;
+    }
+    status = auvmpc_autopilot_settings_validate(settings, detail);
+    if (status != AUVMPC_STATUS_OK) {
+        return status;
+    }
+    fixed = fixed_field_changed(&autopilot->settings, settings);
+    if (fixed != AUVMPC_FIELD_NONE) {
+        return auvmpc_refuse(detail, AUVMPC_STATUS_OUT_OF_DOMAIN, fixed,
+                             AUVMPC_RULE_FIXED_AFTER_INIT, -1, AUVMPC_R(0.0), AUVMPC_R(0.0));
+    }
+    /* the last check that can refuse (the solver's time grid); nothing changed before it */
+    status = auvmpc_cgmres_update_settings(&autopilot->solver, &settings->solver, detail);
+    if (status != AUVMPC_STATUS_OK) {
+        return status;
+    }
+    autopilot->settings = *settings;
+    autopilot->navigation.settings = settings->navigation;
+    autopilot->estimator.time_constant = settings->estimator.time_constant;
+    derive(autopilot, &autopilot->solver.model);
+    return auvmpc_accept(detail);
+}
