@@ -16,6 +16,16 @@
 #include "../schedule/schedule_internal.h"
 #include "../solver/cgmres_internal.h"
 
+/* Every call of the step and of update_settings starts here. */
+auvmpc_status auvmpc_autopilot_check(const auvmpc_autopilot *autopilot)
+{
+    if (autopilot == NULL) {
+        return AUVMPC_STATUS_INVALID_ARGUMENT;
+    }
+    return autopilot->magic == AUTOPILOT_MAGIC ? AUVMPC_STATUS_OK
+                                               : AUVMPC_STATUS_NOT_INITIALIZED;
+}
+
 /* ---- the door: the measurement, checked once --------------------------------------------- */
 
 /* The arguments of start and step, and the measurement @p m or the raw readings @p sensors

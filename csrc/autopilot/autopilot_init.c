@@ -1,4 +1,4 @@
-/* The autopilot object's lifecycle: init, check and update_settings, and what the autopilot
+/* The autopilot object's lifecycle: init and update_settings, and what the autopilot
  * derives from its settings (auvmpc_autopilot_adapted). */
 #include "auvmpc/autopilot.h"
 
@@ -109,15 +109,6 @@ auvmpc_status auvmpc_autopilot_init(auvmpc_autopilot *autopilot, const auvmpc_mo
     autopilot->started = 0;
     autopilot->magic = AUTOPILOT_MAGIC;
     return AUVMPC_STATUS_OK;
-}
-
-auvmpc_status auvmpc_autopilot_check(const auvmpc_autopilot *autopilot)
-{
-    if (autopilot == NULL) {
-        return AUVMPC_STATUS_INVALID_ARGUMENT;
-    }
-    return autopilot->magic == AUTOPILOT_MAGIC ? AUVMPC_STATUS_OK
-                                               : AUVMPC_STATUS_NOT_INITIALIZED;
 }
 
 /* The first autopilot-level field that cannot change in flight and that @p next changes. */

@@ -1,7 +1,7 @@
 /* Private to the autopilot's sources (not installed, not part of the API):
  *   autopilot_settings.c  start-up: the presets and the settings' validation
- *   autopilot_init.c      start-up: init, check, update_settings, what the settings derive
- *   autopilot.c           real time: the step as its phases, and start
+ *   autopilot_init.c      start-up: init, update_settings, what the settings derive
+ *   autopilot.c           real time: check, the step as its phases, and start
  *   autopilot_adapt.c     real time: what the default preset adds to the paper's step
  * The functions below are called by the step on its own, initialised autopilot, with a finite
  * state (the step's checks): they check nothing. */
