@@ -69,6 +69,23 @@ endforeach()
 if(AUVMPC_WAYPOINTS_MAX LESS 2)
   message(FATAL_ERROR "AUVMPC_WAYPOINTS_MAX must be >= 2, not ${AUVMPC_WAYPOINTS_MAX}")
 endif()
+# The sine and cosine hooks of config.h: the library's own auvmpc_sin/auvmpc_cos
+# (csrc/core/trig.c: within 1 ulp of float, a few dozen bytes of stack) or libm's. ON for a
+# cross build: newlib's sinf/cosf reach 480 B of stack through their large-argument reduction,
+# most of the step's stack bound on a Cortex-M4F. OFF on a host, where glibc's are as good and
+# the goldens and sample hashes are pinned to them. Recorded in auvmpc/build_config.h.
+if(CMAKE_CROSSCOMPILING)
+  set(AUVMPC_BOUNDED_TRIG_DEFAULT ON)
+else()
+  set(AUVMPC_BOUNDED_TRIG_DEFAULT OFF)
+endif()
+option(AUVMPC_BOUNDED_TRIG "Sine and cosine hooks: the library's bounded-stack auvmpc_sin/cos"
+       ${AUVMPC_BOUNDED_TRIG_DEFAULT})
+if(AUVMPC_BOUNDED_TRIG)
+  set(AUVMPC_BOUNDED_TRIG_VALUE 1)
+else()
+  set(AUVMPC_BOUNDED_TRIG_VALUE 0)
+endif()
 configure_file(${PROJECT_SOURCE_DIR}/cmake/build_config.h.in
                ${PROJECT_BINARY_DIR}/generated/auvmpc/build_config.h @ONLY)
 

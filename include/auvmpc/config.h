@@ -17,6 +17,20 @@
 #define AUVMPC_USE_FLOAT 0
 #endif
 
+/* What this CMake build recorded (sizes, AUVMPC_BOUNDED_TRIG): first, as the math hooks below
+ * depend on it. */
+#if defined(AUVMPC_HAVE_BUILD_CONFIG) && AUVMPC_HAVE_BUILD_CONFIG
+#include "auvmpc/build_config.h"
+#endif
+
+/* AUVMPC_BOUNDED_TRIG=1 makes the sine and cosine hooks the library's own auvmpc_sin and
+ * auvmpc_cos (below) instead of libm's. CMake sets it from the option of the same name (ON for
+ * a cross build such as the Cortex-M4F image, OFF on a host) and records it in
+ * auvmpc/build_config.h, so a consumer sees the library's hooks. */
+#ifndef AUVMPC_BOUNDED_TRIG
+#define AUVMPC_BOUNDED_TRIG 0
+#endif
+
 #if AUVMPC_USE_FLOAT
 typedef float auvmpc_real;
 /** A literal of type auvmpc_real, so float builds carry no double constants. */
@@ -30,6 +44,16 @@ typedef float auvmpc_real;
 #define AUVMPC_FD_STEP AUVMPC_R(1.0e-3)
 /** Default relative tolerance of iterative routines (bisection, Newton). */
 #define AUVMPC_TOL AUVMPC_R(1.0e-5)
+/** Largest |x| that auvmpc_sin and auvmpc_cos reduce without first taking it modulo 2 pi. */
+#define AUVMPC_TRIG_EXACT_MAX AUVMPC_R(4096.0)
+#if AUVMPC_BOUNDED_TRIG
+#ifndef AUVMPC_SIN
+#define AUVMPC_SIN auvmpc_sin
+#endif
+#ifndef AUVMPC_COS
+#define AUVMPC_COS auvmpc_cos
+#endif
+#endif
 #ifndef AUVMPC_SIN
 #define AUVMPC_SIN sinf
 #endif
@@ -68,6 +92,15 @@ typedef double auvmpc_real;
 #define AUVMPC_BIG AUVMPC_R(1.0e150)
 #define AUVMPC_FD_STEP AUVMPC_R(1.0e-7)
 #define AUVMPC_TOL AUVMPC_R(1.0e-12)
+#define AUVMPC_TRIG_EXACT_MAX AUVMPC_R(1048576.0)
+#if AUVMPC_BOUNDED_TRIG
+#ifndef AUVMPC_SIN
+#define AUVMPC_SIN auvmpc_sin
+#endif
+#ifndef AUVMPC_COS
+#define AUVMPC_COS auvmpc_cos
+#endif
+#endif
 #ifndef AUVMPC_SIN
 #define AUVMPC_SIN sin
 #endif
@@ -111,17 +144,23 @@ typedef double auvmpc_real;
 #define AUVMPC_ISFINITE(x) (AUVMPC_FABS(x) < AUVMPC_BIG)
 #endif
 
+/** Sine and cosine of auvmpc_real with a bounded stack (csrc/core/trig.c): no table, loop or
+ *  recursion, a few dozen bytes of stack. Within 1 ulp of float (a few ulps of double) for
+ *  |x| <= AUVMPC_TRIG_EXACT_MAX; beyond, x is first reduced by AUVMPC_FMOD modulo 2 pi as a
+ *  real, as the library's angle wrap does (the sine of an argument within about an ulp of x).
+ *  An x failing AUVMPC_ISFINITE returns x - x (NaN for NaN and infinities). Always built; the
+ *  sine and cosine hooks use them when AUVMPC_BOUNDED_TRIG is 1. */
+auvmpc_real auvmpc_sin(auvmpc_real x);
+auvmpc_real auvmpc_cos(auvmpc_real x);
+
 #define AUVMPC_PI AUVMPC_R(3.14159265358979323846)
 #define AUVMPC_DEG2RAD(d) ((d) * (AUVMPC_PI / AUVMPC_R(180.0)))
 
 /* ---- compile-time sizes (override with -D) ------------------------------------------------ */
 /* A CMake build records its sizes (cache options AUVMPC_N_MAX, ...) in the generated
- * auvmpc/build_config.h and exports AUVMPC_HAVE_BUILD_CONFIG=1 with its targets: the sizes come
- * from there, and a conflicting -D is an #error. Sources compiled without CMake (vendored) use
- * the defaults below, or the -D values given. */
-#if defined(AUVMPC_HAVE_BUILD_CONFIG) && AUVMPC_HAVE_BUILD_CONFIG
-#include "auvmpc/build_config.h"
-#endif
+ * auvmpc/build_config.h (included at the top) and exports AUVMPC_HAVE_BUILD_CONFIG=1 with its
+ * targets: the sizes come from there, and a conflicting -D is an #error. Sources compiled
+ * without CMake (vendored) use the defaults below, or the -D values given. */
 /** Largest number of horizon steps N a solver workspace holds. */
 #ifndef AUVMPC_N_MAX
 #define AUVMPC_N_MAX 32
