@@ -31,6 +31,11 @@ if(AUVMPC_IMAGE_PARITY_MATH)
   add_compile_options(-include ${CMAKE_CURRENT_SOURCE_DIR}/parity_math.h)
 endif()
 
+# The firmware's sine and cosine: the library's bounded-stack ones (csrc/core/trig.c), also
+# when this project is configured for the host. parity_math.h still replaces them (it defines
+# the hooks before config.h does).
+set(AUVMPC_BOUNDED_TRIG ON CACHE BOOL "Sine and cosine hooks: the library's auvmpc_sin/cos")
+
 # Our own image: keep the project's -Werror (auvmpc turns it off by default when it is a
 # subdirectory, so as not to force it on a firmware project).
 set(AUVMPC_WERROR ON CACHE BOOL "Treat warnings as errors")
