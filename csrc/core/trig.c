@@ -53,6 +53,8 @@
 #define TRIG_P4 AUVMPC_R(8.478427660368899643958701469386701877e-32)
 #endif
 #define TRIG_TWO_OVER_PI AUVMPC_R(0.636619772367581343075535053490057448)
+/* Below pi/4 (here rounded down): n = 0. */
+#define TRIG_PI_OVER_4 AUVMPC_R(0.785)
 
 /* 1/k! */
 #define TRIG_F3 AUVMPC_R(0.166666666666666666666666666666666667)
@@ -111,27 +113,32 @@ static auvmpc_real trig_cos_poly(auvmpc_real r, auvmpc_real z, auvmpc_real c)
     return w + (((AUVMPC_R(1.0) - w) - h) + (z * z * p - c * r));
 }
 
-/* sin(x + shift pi/2), shift 0 (sine) or 1 (cosine). */
+/* sin(x + shift pi/2), shift 0 (sine) or 1 (cosine). Below pi/4 the reduction would give n = 0,
+ * r = x, c = 0 exactly: skipped, with the same result. One comparison lets through only
+ * |x| <= pi/4, so NaN takes the long way, to the AUVMPC_ISFINITE test. */
 static auvmpc_real trig_sin_shifted(auvmpc_real x, unsigned long shift)
 {
-    auvmpc_real y, nr, r, c, z, v;
-    long n;
-    unsigned long q;
-    if (!AUVMPC_ISFINITE(x)) {
-        return x - x;
+    auvmpc_real r = x, c = AUVMPC_R(0.0), z, v;
+    unsigned long q = shift;
+    if (!(AUVMPC_FABS(x) <= TRIG_PI_OVER_4)) {
+        auvmpc_real y, nr;
+        long n;
+        if (!(AUVMPC_FABS(x) <= AUVMPC_TRIG_EXACT_MAX)) {
+            if (!AUVMPC_ISFINITE(x)) {
+                return x - x;
+            }
+            x = AUVMPC_FMOD(x, AUVMPC_R(2.0) * AUVMPC_PI); /* now |x| < 2 pi */
+        }
+        y = x * TRIG_TWO_OVER_PI;
+        n = (long)(y < AUVMPC_R(0.0) ? y - AUVMPC_R(0.5) : y + AUVMPC_R(0.5));
+        nr = (auvmpc_real)n;
+        r = x - nr * TRIG_P1;
+        r = r - nr * TRIG_P2;
+        r = r - nr * TRIG_P3;
+        c = -nr * TRIG_P4; /* x - n pi/2 = r + c, c kept apart: one rounding fewer */
+        q = ((unsigned long)n + shift) & 3ul; /* n mod 4, also for n < 0 */
     }
-    if (!(AUVMPC_FABS(x) <= AUVMPC_TRIG_EXACT_MAX)) {
-        x = AUVMPC_FMOD(x, AUVMPC_R(2.0) * AUVMPC_PI); /* now |x| < 2 pi */
-    }
-    y = x * TRIG_TWO_OVER_PI;
-    n = (long)(y < AUVMPC_R(0.0) ? y - AUVMPC_R(0.5) : y + AUVMPC_R(0.5));
-    nr = (auvmpc_real)n;
-    r = x - nr * TRIG_P1;
-    r = r - nr * TRIG_P2;
-    r = r - nr * TRIG_P3;
-    c = -nr * TRIG_P4; /* x - n pi/2 = r + c, c kept apart: one rounding fewer */
     z = r * r;
-    q = ((unsigned long)n + shift) & 3ul; /* n mod 4, also for n < 0 */
     v = (q & 1ul) ? trig_cos_poly(r, z, c) : trig_sin_poly(r, z, c);
     return (q & 2ul) ? -v : v;
 }
