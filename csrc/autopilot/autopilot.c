@@ -28,36 +28,33 @@ auvmpc_status auvmpc_autopilot_check(const auvmpc_autopilot *autopilot)
 
 /* ---- the door: the measurement, checked once --------------------------------------------- */
 
-/* The arguments of start and step, and the measurement @p m or the raw readings @p sensors
- * (the other NULL): INVALID_ARGUMENT (also raw sensors with the filter off), NOT_INITIALIZED, NON_FINITE (time, state or a valid reading),
- * OUT_OF_DOMAIN (time going back; a state or a reading beyond the navigation filter's limits
- * with the filter on, a state beyond the guidance's domain with it off). Past it the step
- * cannot be refused: the filter's estimate stays inside its limits, which lie inside the
- * guidance's domain. Out of line: one copy for start and step. */
-static AUVMPC_NOINLINE auvmpc_status door(const auvmpc_autopilot *ap, auvmpc_real t,
-                                          const auvmpc_autopilot_measurement *m,
-                                          const auvmpc_navigation_sensors *sensors)
+/* The time of a step, on a checked autopilot: NON_FINITE (not finite), OUT_OF_DOMAIN (going
+ * back). */
+static auvmpc_status door_time(const auvmpc_autopilot *ap, auvmpc_real t)
 {
-    auvmpc_status status;
-    if (m == NULL && sensors == NULL) {
-        return AUVMPC_STATUS_INVALID_ARGUMENT;
-    }
-    status = auvmpc_autopilot_check(ap);
-    if (status != AUVMPC_STATUS_OK) {
-        return status;
-    }
-    if ((m != NULL && m->has_water_velocity != 0 && m->has_water_velocity != 1) ||
-        (sensors != NULL && !ap->settings.navigation.enabled)) {
-        return AUVMPC_STATUS_INVALID_ARGUMENT;
-    }
     if (!AUVMPC_ISFINITE(t)) {
         return AUVMPC_STATUS_NON_FINITE;
     }
-    if (ap->steps > 0 && t < ap->last_time) {
-        return AUVMPC_STATUS_OUT_OF_DOMAIN;
+    return ap->steps > 0 && t < ap->last_time ? AUVMPC_STATUS_OUT_OF_DOMAIN : AUVMPC_STATUS_OK;
+}
+
+/* The arguments of start and step and the measurement: INVALID_ARGUMENT, NOT_INITIALIZED,
+ * NON_FINITE (time or state), OUT_OF_DOMAIN (time going back; a state beyond the navigation
+ * filter's limits with the filter on, beyond the guidance's domain with it off). Past it the
+ * step cannot be refused: the filter's estimate stays inside its limits, which lie inside the
+ * guidance's domain. Out of line: one copy for start and step. */
+static AUVMPC_NOINLINE auvmpc_status door(const auvmpc_autopilot *ap, auvmpc_real t,
+                                          const auvmpc_autopilot_measurement *m)
+{
+    auvmpc_status status = m == NULL ? AUVMPC_STATUS_INVALID_ARGUMENT : auvmpc_autopilot_check(ap);
+    if (status == AUVMPC_STATUS_OK && m->has_water_velocity != 0 && m->has_water_velocity != 1) {
+        status = AUVMPC_STATUS_INVALID_ARGUMENT;
     }
-    if (m == NULL) {
-        return auvmpc_navigation_sensors_status(sensors);
+    if (status == AUVMPC_STATUS_OK) {
+        status = door_time(ap, t);
+    }
+    if (status != AUVMPC_STATUS_OK) {
+        return status;
     }
     if (!auvmpc_all_finite(m->state, AUVMPC_NX)) {
         return AUVMPC_STATUS_NON_FINITE;
@@ -67,6 +64,22 @@ static AUVMPC_NOINLINE auvmpc_status door(const auvmpc_autopilot *ap, auvmpc_rea
         return AUVMPC_STATUS_OUT_OF_DOMAIN;
     }
     return AUVMPC_STATUS_OK;
+}
+
+/* The door of raw readings (auvmpc_autopilot_step_sensors): the filter must be on, and the
+ * readings pass the checks of auvmpc_navigation_correct_sensors. */
+static auvmpc_status door_sensors(const auvmpc_autopilot *ap, auvmpc_real t,
+                                  const auvmpc_navigation_sensors *sensors)
+{
+    auvmpc_status status = sensors == NULL ? AUVMPC_STATUS_INVALID_ARGUMENT
+                                           : auvmpc_autopilot_check(ap);
+    if (status == AUVMPC_STATUS_OK && !ap->settings.navigation.enabled) {
+        status = AUVMPC_STATUS_INVALID_ARGUMENT;
+    }
+    if (status == AUVMPC_STATUS_OK) {
+        status = door_time(ap, t);
+    }
+    return status == AUVMPC_STATUS_OK ? auvmpc_navigation_sensors_status(sensors) : status;
 }
 
 /* Latest nominal thrust (zero before the first plan) with the rudders centred. Out of line:
@@ -191,13 +204,10 @@ static void measure(auvmpc_autopilot *ap, auvmpc_real t, const auvmpc_autopilot_
 }
 
 /* The state the step works with (ap->estimate) and the current (ap->step), from the
- * measurement @p m or the raw readings @p sensors (the other NULL). */
-static void estimate(auvmpc_autopilot *ap, auvmpc_real t, const auvmpc_autopilot_measurement *m,
-                     const auvmpc_navigation_sensors *sensors)
+ * measurement (raw readings: navigate_sensors). */
+static void estimate(auvmpc_autopilot *ap, auvmpc_real t, const auvmpc_autopilot_measurement *m)
 {
-    if (m == NULL) {
-        navigate_sensors(ap, t, sensors);
-    } else if (ap->settings.navigation.enabled) {
+    if (ap->settings.navigation.enabled) {
         navigate(ap, t, m);
     } else {
         measure(ap, t, m);
@@ -285,8 +295,6 @@ static void shape_reference(auvmpc_autopilot *ap, const auvmpc_real x[AUVMPC_NX]
 
 /* ---- phase 5: solve ------------------------------------------------------------------------ */
 
-/* The NMPC update, with its start-up at the first step. Out of line (as guide()), so that
- * its frame is on the stack only during the solver's own call chain. */
 /* The state the NMPC predicts from and its rudder weights for that state's speed. */
 static void prepare_solver(auvmpc_autopilot *ap, const auvmpc_real x[AUVMPC_NX])
 {
@@ -294,7 +302,9 @@ static void prepare_solver(auvmpc_autopilot *ap, const auvmpc_real x[AUVMPC_NX])
     auvmpc_autopilot_rudder_weights(ap, ap->step.solver_state);
 }
 
-static AUVMPC_NOINLINE auvmpc_status solve(auvmpc_autopilot *ap, auvmpc_real t)
+/* The NMPC update, with its start-up at the first step. Inlined: a frame of its own would sit
+ * on the step's deepest chain, the solver's. */
+static AUVMPC_INLINE_ALWAYS auvmpc_status solve(auvmpc_autopilot *ap, auvmpc_real t)
 {
     auvmpc_autopilot_step_context *c = &ap->step;
     prepare_solver(ap, ap->estimate);
@@ -359,8 +369,7 @@ auvmpc_status auvmpc_autopilot_start(auvmpc_autopilot *autopilot, auvmpc_real t,
     auvmpc_autopilot *ap = autopilot;
     auvmpc_guidance_ref g;
     const auvmpc_real *x;
-    auvmpc_status status = measurement != NULL ? door(ap, t, measurement, NULL)
-                                               : AUVMPC_STATUS_INVALID_ARGUMENT;
+    auvmpc_status status = door(ap, t, measurement);
     int updated = 0;
     if (status != AUVMPC_STATUS_OK || ap->started || ap->manager.complete) {
         return status; /* refused, or nothing left to do ahead of the loop */
@@ -394,31 +403,31 @@ auvmpc_status auvmpc_autopilot_start(auvmpc_autopilot *autopilot, auvmpc_real t,
     return status;
 }
 
-/* The step of auvmpc_autopilot_step (@p m) and auvmpc_autopilot_step_sensors (@p sensors). */
-static auvmpc_status step(auvmpc_autopilot *ap, auvmpc_real t,
-                          const auvmpc_autopilot_measurement *m,
-                          const auvmpc_navigation_sensors *sensors, auvmpc_autopilot_output *out)
+/* The door's status as the step returns it: a refusal as it is, a missing output
+ * INVALID_ARGUMENT, and for NON_FINITE the safe command (no state changes); OK when the step
+ * goes on. Out of line: one copy for both steps. */
+static AUVMPC_NOINLINE auvmpc_status admit(const auvmpc_autopilot *ap, auvmpc_status status,
+                                           auvmpc_autopilot_output *out)
 {
-    /* The output is written in place once the call can no longer be refused: a copy staged
-     * on the stack would cost a microcontroller 100 bytes of its budget. */
-    auvmpc_status status = door(ap, t, m, sensors);
     if (status == AUVMPC_STATUS_OK && out == NULL) {
-        status = AUVMPC_STATUS_INVALID_ARGUMENT;
+        return AUVMPC_STATUS_INVALID_ARGUMENT;
     }
     if (status == AUVMPC_STATUS_NON_FINITE && out != NULL) {
-        /* the safe command, and no state changes */
         clear_output(out);
         safe_command(ap, 1, out->inputs);
         out->active_waypoint = ap->manager.active;
         out->complete = ap->manager.complete;
         out->thrust_nominal = out->inputs[AUVMPC_FT];
-        return AUVMPC_STATUS_NON_FINITE;
     }
-    if (status != AUVMPC_STATUS_OK) {
-        return status;
-    }
-    estimate(ap, t, m, sensors);
-    status = guide(ap, t, out);
+    return status;
+}
+
+/* The phases past the estimate. Inlined into each entry: a firmware that calls one of them
+ * links one copy, and the step's chain carries no frame of its own for it. */
+static AUVMPC_INLINE_ALWAYS auvmpc_status run_phases(auvmpc_autopilot *ap, auvmpc_real t,
+                                                     auvmpc_autopilot_output *out)
+{
+    auvmpc_status status = guide(ap, t, out);
     if (status != AUVMPC_STATUS_OK && status != AUVMPC_STATUS_MISSION_COMPLETE) {
         return status;
     }
@@ -435,18 +444,30 @@ static auvmpc_status step(auvmpc_autopilot *ap, auvmpc_real t,
     return report(ap, t, status, out);
 }
 
+/* The output is written in place once the call can no longer be refused: a copy staged on the
+ * stack would cost a microcontroller 100 bytes of its budget. */
 auvmpc_status auvmpc_autopilot_step(auvmpc_autopilot *autopilot, auvmpc_real t,
                                     const auvmpc_autopilot_measurement *measurement,
                                     auvmpc_autopilot_output *output)
 {
-    return measurement != NULL ? step(autopilot, t, measurement, NULL, output)
-                               : AUVMPC_STATUS_INVALID_ARGUMENT;
+    const auvmpc_status status = admit(autopilot, door(autopilot, t, measurement), output);
+    if (status != AUVMPC_STATUS_OK) {
+        return status;
+    }
+    estimate(autopilot, t, measurement);
+    return run_phases(autopilot, t, output);
 }
 
+/* Its own entry, so that a firmware that never calls it links none of the raw-sensor path. */
 auvmpc_status auvmpc_autopilot_step_sensors(auvmpc_autopilot *autopilot, auvmpc_real t,
                                             const auvmpc_navigation_sensors *sensors,
                                             auvmpc_autopilot_output *output)
 {
-    return sensors != NULL ? step(autopilot, t, NULL, sensors, output)
-                           : AUVMPC_STATUS_INVALID_ARGUMENT;
+    const auvmpc_status status =
+        admit(autopilot, door_sensors(autopilot, t, sensors), output);
+    if (status != AUVMPC_STATUS_OK) {
+        return status;
+    }
+    navigate_sensors(autopilot, t, sensors);
+    return run_phases(autopilot, t, output);
 }

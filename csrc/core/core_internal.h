@@ -20,6 +20,14 @@
 #define AUVMPC_NOINLINE
 #endif
 
+/* Inlines a function into each caller where a call would put one more frame on the step's
+ * deepest chain (same results; a copy per caller). */
+#if defined(__GNUC__)
+#define AUVMPC_INLINE_ALWAYS inline __attribute__((always_inline))
+#else
+#define AUVMPC_INLINE_ALWAYS inline
+#endif
+
 /* ---- presets ---------------------------------------------------------------------------
  * Each module's *_settings_default() reads the values its presets set differently from one
  * table of rows AUVMPC_BY_PRESET(paper, default), the two presets side by side (each value's

@@ -223,21 +223,21 @@ auvmpc_status auvmpc_cgmres_update(auvmpc_cgmres *solver, auvmpc_real t,
     return auvmpc_cgmres_update_core(solver, t, x, reference, output);
 }
 
-/* Preconditions: cgmres_internal.h. */
-auvmpc_status auvmpc_cgmres_update_core(auvmpc_cgmres *solver, auvmpc_real t,
-                                        const auvmpc_real x[AUVMPC_NX],
-                                        const auvmpc_cgmres_reference *reference,
-                                        auvmpc_cgmres_output *output)
+/* The continuation update up to its health check: the command, the residual, and when healthy
+ * the rates solved and the solution advanced, with the status in @p status; 0 when the update
+ * must recover. @p out->f_evaluations counts its evaluations. Out of line, as recover_update:
+ * the two frames are never on the stack together (the recovery's Newton-GMRES is the deepest
+ * chain of a step). */
+static AUVMPC_NOINLINE int continue_update(auvmpc_cgmres *solver, auvmpc_real t,
+                                           const auvmpc_real x[AUVMPC_NX],
+                                           const auvmpc_cgmres_reference *reference,
+                                           auvmpc_cgmres_output *out, auvmpc_status *status)
 {
-    /* Past the argument checks every path writes the output, so it is filled in place. */
-    auvmpc_cgmres_output *out = output;
-    auvmpc_status status;
     auvmpc_gmres_report rep;
     auvmpc_real z0[NZ];
     cgmres_eval ev;
-    int j, healthy;
+    int healthy;
     ev = cgmres_eval_make(solver, &solver->work, reference);
-    auvmpc_cgmres_clear_output(out);
     auvmpc_cgmres_ocp_reduced_state(x, reference, z0);
     auvmpc_cgmres_ocp_evaluate(&ev, solver->solution.u, z0, t, solver->work.g_base);
     out->saturated = auvmpc_cgmres_first_command(solver, out->inputs);
@@ -264,16 +264,46 @@ auvmpc_status auvmpc_cgmres_update_core(auvmpc_cgmres *solver, auvmpc_real t,
                                        : 0;
         healthy = AUVMPC_ISFINITE(out->residual_after) &&
                   solver->info.bad_updates < solver->settings.divergence_updates;
-        status = out->saturated != 0 ? AUVMPC_STATUS_SATURATED : AUVMPC_STATUS_OK;
+        *status = out->saturated != 0 ? AUVMPC_STATUS_SATURATED : AUVMPC_STATUS_OK;
     }
-    if (!healthy) {
-        status = recover(solver, &ev, z0, t, out);
+    out->f_evaluations = ev.evaluations;
+    return healthy;
+}
+
+/* Diverged: re-initialise by Newton at the measured state, in an evaluation context of its own
+ * (the update's context holds nothing the recovery reads: Newton sets its product's point). */
+static AUVMPC_NOINLINE auvmpc_status recover_update(auvmpc_cgmres *solver, auvmpc_real t,
+                                                    const auvmpc_real x[AUVMPC_NX],
+                                                    const auvmpc_cgmres_reference *reference,
+                                                    auvmpc_cgmres_output *out)
+{
+    auvmpc_real z0[NZ];
+    cgmres_eval ev = cgmres_eval_make(solver, &solver->work, reference);
+    auvmpc_status status;
+    auvmpc_cgmres_ocp_reduced_state(x, reference, z0);
+    status = recover(solver, &ev, z0, t, out);
+    out->f_evaluations += ev.evaluations;
+    return status;
+}
+
+/* Preconditions: cgmres_internal.h. */
+auvmpc_status auvmpc_cgmres_update_core(auvmpc_cgmres *solver, auvmpc_real t,
+                                        const auvmpc_real x[AUVMPC_NX],
+                                        const auvmpc_cgmres_reference *reference,
+                                        auvmpc_cgmres_output *output)
+{
+    /* Past the argument checks every path writes the output, so it is filled in place. */
+    auvmpc_cgmres_output *out = output;
+    auvmpc_status status = AUVMPC_STATUS_OK;
+    int j;
+    auvmpc_cgmres_clear_output(out);
+    if (!continue_update(solver, t, x, reference, out, &status)) {
+        status = recover_update(solver, t, x, reference, out);
     }
     for (j = 0; j < AUVMPC_NU; ++j) {
         solver->solution.last_inputs[j] = out->inputs[j];
     }
-    solver->info.f_evaluations += ev.evaluations;
-    out->f_evaluations = ev.evaluations;
+    solver->info.f_evaluations += out->f_evaluations;
     out->status = (int)status;
     return status;
 }
