@@ -159,12 +159,23 @@ def run(args: argparse.Namespace) -> int:
         print(f"error: {exc}", file=sys.stderr)
         return EXIT_BAD_MISSION
 
+    from pyharness import preflight
+    checked = preflight.texts([p.preflight for p in prepared if p.preflight is not None])
+    if not args.quiet:  # before flying: what the vehicle can make of each leg
+        print(checked, end="", flush=True)
+    for p in prepared:
+        if p.preflight is not None and p.preflight.warnings() and args.quiet:
+            print(f"warning: pre-flight: {'; '.join(p.preflight.warnings())}", file=sys.stderr)
+            break
     try:
         runs = runner.run_all(prepared)
     except AuvmpcError as exc:
         print(f"error: run failed: {exc}", file=sys.stderr)
         return EXIT_RUN_FAILED
     results = [report.result(r) for r in runs]
+    for res, p in zip(results, prepared):  # the table each run was checked with
+        if p.preflight is not None:
+            res["preflight"] = p.preflight.to_json()
     text = report.text_report(runs, results)
     if not args.quiet:
         print(text, end="")
@@ -181,7 +192,7 @@ def run(args: argparse.Namespace) -> int:
         from pyharness import plots
         out: Path = args.out
         out.mkdir(parents=True, exist_ok=True)
-        (out / "report.txt").write_text(text)
+        (out / "report.txt").write_text(checked + text)
         _write_json(out / "results.json", payload)
         for run_, res in zip(runs, results):
             _write_json(out / f"result_{run_.guidance}_{run_.preset}_{run_.real}.json", res)

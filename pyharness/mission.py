@@ -50,7 +50,7 @@ from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any, Optional, Union
 
-from pyharness import constants, fields, settings
+from pyharness import constants, fields, preflight, settings
 from pyharness.checker import Checker, fmt, kind, object_pairs
 from pyharness.checker import MissionError as MissionError
 from pyharness.mission_files import known_models as known_models
@@ -249,11 +249,13 @@ class _Checker(Checker):
         controller = (self.controller(doc["controller"], radius) if "controller" in doc
                       else {})
         flown = check_world(self, doc, model)
-        return Mission(file=self.file, name=name, description=description,
+        mission = Mission(file=self.file, name=name, description=description,
                        acceptance_radius=radius, current_speed=speed,
                        current_direction_deg=direction, has_current=has_current,
                        initial_state=state, waypoints=waypoints, duration=duration,
                        model=model, controller=controller, world=flown)
+        preflight.check(mission, load("double"))  # what the vehicle cannot fly at all
+        return mission
 
 
 # ---- entry points ------------------------------------------------------------------------------

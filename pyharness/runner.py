@@ -37,6 +37,7 @@ import numpy as np
 
 from pyharness import fields, world_build
 from pyharness import params as params_module
+from pyharness import preflight as preflight_module
 from pyharness import settings as autopilot_settings
 from pyharness.mission import Mission, MissionError, library_limits
 from pyharness.native import AuvmpcError, Native, ValidationError, load
@@ -93,6 +94,7 @@ class Prepared:
     steps: int        # samples the run needs at most
     plant: Any = None           # auvmpc_model * of the plant when the world has its own
     world_settings: Any = None  # auvmpc_sim_world_settings * when the mission gives a world
+    preflight: Optional[preflight_module.Feasibility] = None  # the legs against the vehicle
 
     @property
     def real(self) -> str:
@@ -225,6 +227,7 @@ def prepare(mission: Mission, guidance: str, preset: str, real: str = "double") 
         raise fields.refusal_error(mission.file, exc.refusal, None, native.real,
                                    "waypoints") from None
     _check_against_the_model(native, mission, model, settings)
+    preflight_module.refuse(mission, native, model)  # this build's positions, this vehicle
     plant, world_settings = _world(native, mission)
     probe = native.ffi.new("auvmpc_autopilot *")
     status = native.status("auvmpc_autopilot_init", probe, model, settings, waypoints,
@@ -237,9 +240,12 @@ def prepare(mission: Mission, guidance: str, preset: str, real: str = "double") 
     if status != native.lib.AUVMPC_STATUS_OK:
         raise MissionError(mission.file, "duration", "run rejected by the library "
                            f"(auvmpc_sim_steps: {native.status_name(status)})")
+    feasibility = preflight_module.table(mission, native, model,
+                                         float(probe.adapted.schedule.min_surge_speed), preset)
     return Prepared(mission=mission, guidance=guidance, preset=preset, native=native,
                     model=model, settings=settings, waypoints=waypoints, sim_settings=sim_settings,
-                    steps=int(steps[0]), plant=plant, world_settings=world_settings)
+                    steps=int(steps[0]), plant=plant, world_settings=world_settings,
+                    preflight=feasibility)
 
 
 INITIAL_SPEED_MARGIN = 1.5
