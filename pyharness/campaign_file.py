@@ -30,9 +30,10 @@ from typing import Any, Optional
 
 import numpy as np
 
-from pyharness import paths, world
+from pyharness import paths, preflight, world
 from pyharness.mission import (GUIDANCE_LAWS, PRESETS, MissionError, model_file, parse_mission,
                                resolve_file)
+from pyharness.native import load
 
 CAMPAIGN_FIELDS = ("name", "description", "missions", "guidance", "preset", "real", "draws",
                    "seed", "base", "vary")
@@ -304,8 +305,11 @@ def check_mission(campaign: Campaign, entry: MissionEntry, draw: int) -> None:
     drawn = draw_world(campaign, entry, draw)
     doc = mission_document(campaign, entry, drawn)
     try:
-        parse_mission(json.dumps(doc), f"{entry.file} (draw {draw})",
-                      base_dir=Path(entry.file).resolve().parent)
+        mission = parse_mission(json.dumps(doc), f"{entry.file} (draw {draw})",
+                                base_dir=Path(entry.file).resolve().parent)
+        for real in campaign.real:  # the double library judged it; a float build's grid too
+            if real != "double":
+                preflight.check(mission, load(real))
     except MissionError as exc:
         top = exc.field.split(".")[0].split("[")[0]
         if any(exc.field == p or exc.field.startswith(p + ".") for p in drawn):

@@ -352,6 +352,50 @@ def vehicle_schema() -> dict[str, Any]:
     return out
 
 
+def _preflight_schema() -> dict[str, Any]:
+    """The feasibility table of :mod:`pyharness.preflight`, as ``mission`` keeps it."""
+    nullable = {"type": ["number", "null"]}
+    leg = {"type": "object", "description": "one leg, from waypoint start to end",
+           "required": ["start", "end", "length_m", "time_s", "ground_m_s", "water_m_s",
+                        "speed", "turn"], "properties": {
+               "start": {"type": "integer", "minimum": 1, "description": "waypoint number"},
+               "end": {"type": "integer", "minimum": 2, "description": "waypoint number"},
+               "length_m": _non_negative("m, between the waypoints"),
+               "time_s": _positive("s, scheduled for the leg"),
+               "ground_m_s": _non_negative("m/s, length / time"),
+               "current_along_m_s": _number("m/s, the current along the leg"),
+               "current_cross_m_s": _number("m/s, the current across the leg (to starboard)"),
+               "water_m_s": _non_negative("m/s, speed through the water that makes the ground "
+                                          "speed on the leg"),
+               "speed": _enum("ok inside [floor, top speed], late above, early below",
+                              ("ok", "late", "early")),
+               "turn_deg": {**nullable, "description": "deg, course change at the start "
+                            "waypoint (null: the first leg)"},
+               "radius_m": {**nullable, "description": "m, full-rudder turning radius at the "
+                            "arrival speed (null: first leg, or no steady turn)"},
+               "allowed_m": {**nullable, "description": "m, acceptance radius / tan(turn / 2) "
+                             "(null: first leg or a straight)"},
+               "turn": {"enum": ["fits", "wide", None], "description": "radius <= allowed "
+                        "(fits) or not (wide: overshoots the next leg); null: the first leg"}}}
+    return {"type": "object", "description": "pre-flight feasibility table "
+            "(pyharness.preflight): each leg against the vehicle's speed range and turning "
+            "circle", "required": ["top_speed_m_s", "floor_speed_m_s", "legs", "warnings"],
+            "properties": {
+                "real": _enum("real type of the library", ("double", "float")),
+                "preset": _enum("controller preset", mission.PRESETS),
+                "top_speed_m_s": _positive("m/s, steady surge speed at full thrust"),
+                "floor_speed_m_s": _non_negative("m/s, the scheduler's floor speed"),
+                "full_thrust_n": _number("N, F_T_max"),
+                "acceptance_radius_m": _positive("m"),
+                "current_m_s": _non_negative("m/s"),
+                "current_direction_deg": _number("deg, toward which the water flows"),
+                "legs": {"type": "array", "items": leg},
+                "warnings": {"type": "array", "items": {"type": "string"},
+                             "description": "legs that cannot be made as scheduled"},
+                "wide_turns": {"type": "array", "items": {"type": "integer"},
+                               "description": "waypoints whose turn is wide"}}}
+
+
 def result_schema() -> dict[str, Any]:
     nullable = {"type": ["number", "null"]}
     stat = {"type": "object", "additionalProperties": {"type": ["number", "null"]}}
@@ -415,6 +459,7 @@ def result_schema() -> dict[str, Any]:
                                       "per_turn": {"type": "array", "description": "each turn",
                                                    "items": {"type": "object"}}}},
         "world": {"type": "object", "description": "the world the run flew"},
+        "preflight": _preflight_schema(),
     }
     one = {"type": "object", "description": "The result of one run (extra fields allowed)",
            "required": ["mission", "guidance", "preset", "real", "completed", "arrivals", "lag",
