@@ -116,14 +116,15 @@ def _positions(mission: Mission) -> list[tuple[str, float]]:
 
 
 def position_limit(native: Native, acceptance_radius: float) -> tuple[float, float]:
-    """(the filter's range, the largest |position| whose ``auvmpc_real`` spacing is at most
-    :data:`POSITION_SPACING_FRACTION` of @p acceptance_radius), both m."""
+    """(the filter's range, the first |position| whose ``auvmpc_real`` spacing exceeds
+    :data:`POSITION_SPACING_FRACTION` of @p acceptance_radius), both m: 65536 m in float at a
+    25 m radius, 2^45 m in double (beyond the filter's range)."""
     filter_max = constants.load(native.real).real("AUVMPC_NAVIGATION_POSITION_MAX")
     finfo = np.finfo(native.np_dtype)
     spacing = acceptance_radius * POSITION_SPACING_FRACTION
     # spacing(x) = 2^(e - mantissa bits) for x in [2^e, 2^(e+1)): the first e that breaks it
     exponent = math.floor(math.log2(spacing)) + int(finfo.nmant)
-    return filter_max, min(filter_max, math.ldexp(1.0, exponent + 1))
+    return filter_max, math.ldexp(1.0, exponent + 1)
 
 
 def refuse(mission: Mission, native: Native, model: Any) -> None:
@@ -135,19 +136,19 @@ def refuse(mission: Mission, native: Native, model: Any) -> None:
     if mission.current_speed >= top:
         raise MissionError(mission.file, "current.speed", f"must be below {where_top}: the "
                            f"vehicle could not make way against it, got {mission.current_speed:g}")
-    filter_max, limit = position_limit(native, mission.acceptance_radius)
+    filter_max, grid = position_limit(native, mission.acceptance_radius)
     for where, value in _positions(mission):
         if abs(value) > filter_max:
             raise MissionError(mission.file, where, f"must be within +-{filter_max:g} m (the "
                                f"navigation filter's range, AUVMPC_NAVIGATION_POSITION_MAX), got "
                                f"{value:g}")
-        if abs(value) >= limit:
+        if abs(value) >= grid:
             spacing = float(np.spacing(native.np_dtype(abs(value))))
             raise MissionError(mission.file, where, f"the {native.real} build resolves "
                                f"{value:g} m only to {spacing:.3g} m, more than 1/"
                                f"{1 / POSITION_SPACING_FRACTION:g} of the acceptance radius "
                                f"({mission.acceptance_radius:g} m): positions must be below "
-                               f"{limit:g} m in magnitude (move the mission's origin nearer"
+                               f"{grid:g} m in magnitude (move the mission's origin nearer"
                                + (", or fly it with --real double)" if native.real == "float"
                                   else ")"))
     floor = mission.controller.get("min_surge_speed")
