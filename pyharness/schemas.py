@@ -389,7 +389,7 @@ def _preflight_schema() -> dict[str, Any]:
                 "acceptance_radius_m": _positive("m"),
                 "current_m_s": _non_negative("m/s"),
                 "current_direction_deg": _number("deg, toward which the water flows"),
-                "legs": {"type": "array", "items": leg},
+                "legs": {"type": "array", "items": leg, "description": "one per leg"},
                 "warnings": {"type": "array", "items": {"type": "string"},
                              "description": "legs that cannot be made as scheduled"},
                 "wide_turns": {"type": "array", "items": {"type": "integer"},

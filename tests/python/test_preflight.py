@@ -188,6 +188,7 @@ def test_a_u_turn_tighter_than_the_circle_is_wide_and_flies(lib: Native) -> None
     table = prepared.preflight
     assert table is not None and table.warnings() == []
     turn = table.legs[1]
+    assert turn.turn_deg is not None
     assert turn.turn_deg == pytest.approx(180.0 - math.degrees(math.atan2(30, 300)))
     assert turn.allowed_m == pytest.approx(25.0 / math.tan(math.radians(turn.turn_deg) / 2))
     assert turn.turn == "wide" and table.wide_turns() == [2]
