@@ -240,6 +240,6 @@ def test_cli_writes_results_csv_and_plots(tmp_path: Path, lib: Native,
         names = sorted(p.name for p in plots.glob("*.png"))
         assert names == sorted(f"{stem}.png" for stem in (
             "fig04_10_trajectory", "fig05_12_arrival_lags", "fig06_propeller_rpm",
-            "fig07_surge_speed", "fig08_heading_wp3_wp4", "fig09_rudders",
-            "fig11_rudders_wp6_wp7", "fig13_step_time"))
+            "fig07_surge_speed", "fig08_heading_lag", "fig09_rudders",
+            "fig11_rudders_turn", "fig13_step_time"))
         assert all((plots / n).stat().st_size > 10_000 for n in names)
