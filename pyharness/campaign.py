@@ -33,13 +33,16 @@ from pyharness import campaign_plots
 from pyharness.campaign_file import Campaign, run_specs
 from pyharness.campaign_runs import execute
 from pyharness.campaign_summary import progress_bar, read_records, summarise, text_report
+from pyharness.plots import PlotsUnavailable
 
 def run_campaign(campaign: Campaign, out: Path, scheduler: Optional[str] = None,
                  workers: Optional[int] = None, resume: bool = False, plots: bool = True,
-                 log: Callable[[str], None] = lambda s: print(s, file=sys.stderr)
-                 ) -> dict[str, Any]:
+                 log: Callable[[str], None] = lambda s: print(s, file=sys.stderr),
+                 figures: Optional[list[Path]] = None) -> dict[str, Any]:
     """Runs (the rest of) @p campaign into @p out and writes every output; returns the
-    summary."""
+    summary. The plots are drawn last, from the results already written: without matplotlib,
+    or when they cannot be drawn, one line to @p log says so; @p figures, when given,
+    receives the files written."""
     out.mkdir(parents=True, exist_ok=True)
     runs_path = out / "runs.jsonl"
     specs = run_specs(campaign)
@@ -78,7 +81,13 @@ def run_campaign(campaign: Campaign, out: Path, scheduler: Optional[str] = None,
                                                 wall, where))
     if plots:
         try:  # matplotlib is optional: campaign_plots imports it only when it draws
-            campaign_plots.write(campaign, summary, records, {s["key"]: s for s in specs}, out)
-        except ImportError as exc:
+            written = campaign_plots.write(campaign, summary, records,
+                                           {s["key"]: s for s in specs}, out)
+        except PlotsUnavailable as exc:
             log(f"no plots: {exc}")
+        except Exception as exc:  # noqa: BLE001  the results are written: never lose them
+            log(f"no plots: {type(exc).__name__}: {exc}")
+        else:
+            if figures is not None:
+                figures.extend(written)
     return summary

@@ -19,16 +19,10 @@ import numpy as np
 from pyharness.campaign_file import Campaign
 from pyharness.campaign_runs import fly_spec
 from pyharness.campaign_summary import metric
+from pyharness.plots import pyplot
 
 COLORS = {"los": "tab:blue", "pp": "tab:orange"}
 WORST_PER_LAW = 2
-
-
-def _pyplot() -> Any:
-    import matplotlib
-    matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
-    return plt
 
 
 def _label(group: Mapping[str, Any]) -> str:
@@ -37,7 +31,7 @@ def _label(group: Mapping[str, Any]) -> str:
 
 def write(campaign: Campaign, summary: Mapping[str, Any], records: Sequence[Mapping[str, Any]],
           specs: Mapping[str, Mapping[str, Any]], out: Path) -> list[Path]:
-    plt = _pyplot()
+    plt = pyplot()  # PlotsUnavailable without matplotlib
     written = []
     groups: dict[tuple[str, str, str], list[Mapping[str, Any]]] = {}
     for r in sorted(records, key=lambda r: r["key"]):

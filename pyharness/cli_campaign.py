@@ -4,7 +4,9 @@ mission x guidance x preset x real type, locally on every core or on a Dask clus
 The campaign and every run's mission are checked before anything runs: a breach exits with
 status 2 and one message "FILE: FIELD: RULE" on stderr. Outputs in --out (default
 out/<campaign name>): runs.jsonl (one line per run, appended as runs finish), summary.json,
-report.txt and the plots (lag_max_distribution.png, lag_vs_<field>.png, worst_trajectories.png).
+report.txt and the plots (lag_max_distribution.png, lag_vs_parameters.png,
+worst_trajectories.png; they need matplotlib, pip install 'pyharness[plots]': without it, or
+with --no-plots, the results are written all the same and the last line says what was).
 A draw depends on (seed, draw) only, so the results are the same locally and on a cluster,
 whatever the number of workers or the order the runs finish in.
 
@@ -74,13 +76,15 @@ def run(args: argparse.Namespace) -> int:
         print(f"error: {exc}", file=sys.stderr)
         return EXIT_BAD_CAMPAIGN
     out = args.out if args.out is not None else Path("out") / campaign.name
+    figures: list[Path] = []
     try:
         summary = campaign_module.run_campaign(campaign, out, scheduler=args.scheduler,
                                                workers=args.workers, resume=args.resume,
-                                               plots=not args.no_plots)
+                                               plots=not args.no_plots, figures=figures)
     except AuvmpcError as exc:
         print(f"error: run failed: {exc}", file=sys.stderr)
         return EXIT_RUN_FAILED
     print("\n".join(campaign_summary.summary_table(summary)))
-    print(f"wrote {out}/: runs.jsonl, summary.json, report.txt, plots", file=sys.stderr)
+    plots = f", {', '.join(p.name for p in figures)}" if figures else ""
+    print(f"wrote {out}/: runs.jsonl, summary.json, report.txt{plots}", file=sys.stderr)
     return 0

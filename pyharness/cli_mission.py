@@ -26,8 +26,12 @@ Outputs:
                (units in the column names; angles in rad; wp numbered from 1).
   --plots DIR  PNG figures of the paper's Sec. 3 (see pyharness.plots): fig04_10_trajectory,
                fig05_12_arrival_lags, fig06_propeller_rpm, fig07_surge_speed,
-               fig08_heading_wp3_wp4, fig09_rudders, fig11_rudders_wp6_wp7, fig13_step_time;
+               fig08_heading_lag, fig09_rudders, fig11_rudders_turn, fig13_step_time;
                with several presets or real types a _<preset> / _<real> suffix per group.
+               The zoom windows come from the mission: its sharpest turn, its largest lag.
+               Needs matplotlib (pip install 'pyharness[plots]'): without it the results are
+               still written and one line says so; a figure that cannot be drawn is one line
+               on stderr. Neither changes the exit status.
   --out DIR    all of it into DIR: report.txt, results.json (as --json), one
                result_<guidance>_<preset>_<real>.json per run (a single result object each),
                samples.csv and the figures.
@@ -142,6 +146,24 @@ def _write_json(path: Path, payload: Any) -> None:
     path.write_text(json.dumps(payload, indent=1, allow_nan=False) + "\n")
 
 
+def _write_figures(runs: Sequence[Any], directories: Sequence[Path]) -> list[str]:
+    """Draws the figures into each of @p directories (pyharness.plots); what was written, for
+    the "wrote" line. Without matplotlib none, and one line says how to install it."""
+    from pyharness import plots
+    wrote: list[str] = []
+    expected = len(plots.FIGURES) * len({(r.preset, r.real) for r in runs})
+    for directory in directories:
+        try:
+            figures = plots.write_plots(runs, directory)
+        except plots.PlotsUnavailable as exc:
+            print(f"no figures: {exc}", file=sys.stderr)
+            return wrote
+        count = f"{len(figures)}" if len(figures) == expected else \
+            f"{len(figures)} of {expected}"
+        wrote.append(f"{count} figures in {directory}/")
+    return wrote
+
+
 def run(args: argparse.Namespace) -> int:
     """Validates, prepares every run, flies them, then prints and writes the outputs."""
     from pyharness import report, runner
@@ -169,16 +191,14 @@ def run(args: argparse.Namespace) -> int:
     if not args.quiet:
         print(text, end="")
     payload: Any = results[0] if len(results) == 1 else results
+    wrote: list[str] = []
     if args.json is not None:
         _write_json(args.json, payload)
+        wrote.append(str(args.json))
     if args.csv is not None:
         write_csv(runs, args.csv)
-    written = []
-    if args.plots is not None:
-        from pyharness import plots
-        written += plots.write_plots(runs, args.plots)
+        wrote.append(str(args.csv))
     if args.out is not None:
-        from pyharness import plots
         out: Path = args.out
         out.mkdir(parents=True, exist_ok=True)
         (out / "report.txt").write_text(text)
@@ -186,11 +206,13 @@ def run(args: argparse.Namespace) -> int:
         for run_, res in zip(runs, results):
             _write_json(out / f"result_{run_.guidance}_{run_.preset}_{run_.real}.json", res)
         write_csv(runs, out / "samples.csv")
-        written += plots.write_plots(runs, out)
-        print(f"wrote {out}/: report.txt, results.json, {len(runs)} result files, samples.csv, "
-              f"{len(written)} figures", file=sys.stderr)
-    elif written:
-        print(f"wrote {len(written)} figures into {args.plots}", file=sys.stderr)
+        wrote.append(f"{out}/ (report.txt, results.json, {len(runs)} result file"
+                     f"{'s' if len(runs) != 1 else ''}, samples.csv)")
+    # the figures last, from the results already written: a figure that cannot be drawn is
+    # one line on stderr, and changes neither the results nor the exit status
+    wrote += _write_figures(runs, [d for d in (args.plots, args.out) if d is not None])
+    if wrote:
+        print(f"wrote {'; '.join(wrote)}", file=sys.stderr)
     incomplete = [f"{r['guidance']} {r['preset']} {r['real']}" for r in results
                   if not r["completed"]]
     if incomplete:
