@@ -5,9 +5,12 @@ Each command is a module with ``HELP`` (one line), ``add_arguments(parser)`` and
 ``run(args) -> int``, whose docstring (with its examples) is the command's ``--help``; adding a
 command means adding its module to COMMANDS, nothing else.
 
-Exit status, every command: 0 done; 1 not done (a mission flown but not completed, a run that
+Exit status, every command (EXIT_CODES, the epilog of every --help): 0 done (a campaign whose
+runs were all flown, also when some did not complete their mission: those are results its
+summary counts); 1 not done (the mission command's mission flown but not completed, a run that
 failed in the library, the C libraries missing or failing to build); 2 bad input (command
 line, mission, campaign or parameter file), with one message "FILE: FIELD: RULE" on stderr.
+Missing figures (no matplotlib, a figure that cannot be drawn) never change it.
 """
 
 from __future__ import annotations
@@ -33,10 +36,12 @@ EXIT_NOT_DONE = 1
 EXIT_BAD_INPUT = 2
 
 EXIT_CODES = """exit status:
-  0  done
-  1  not done: a mission flown but not completed, a run failed in the library, or the
-     C libraries are missing or failed to build
-  2  bad input: command line, mission, campaign or parameter file ("FILE: FIELD: RULE")"""
+  0  done (campaign: every run flown; runs that did not complete their mission are
+     results, counted in the summary, not a failure)
+  1  not done: the mission command's mission not completed, a run failed in the
+     library, or the C libraries are missing or failed to build
+  2  bad input: command line, mission, campaign or parameter file ("FILE: FIELD: RULE")
+  missing figures (no matplotlib, a figure that cannot be drawn) never change the status"""
 
 
 def _prog() -> str:

@@ -11,9 +11,9 @@ A draw depends on (seed, draw) only, so the results are the same locally and on 
 whatever the number of workers or the order the runs finish in.
 
 FILE is a path or the name of a shipped campaign (data/campaigns/m1_model_mismatch.json and
-m1_model_mismatch find it from any directory). Exit status 0 when every run was flown (runs
-that did not complete the mission are results: the summary counts them), 1 when a run failed in
-the library, 2 for a bad campaign or mission.
+m1_model_mismatch find it from any directory). Exit status (below): 0 when every run was
+flown, also when some did not complete their mission (those are results: the summary counts
+them); 1 when a run failed in the library; 2 for a bad campaign or mission.
 
 Examples:
   python -m pyharness campaign data/campaigns/m1_model_mismatch.json --out out/m1

@@ -50,6 +50,18 @@ def test_every_subcommand_help_has_an_example_and_the_exit_codes(
         assert line in text
 
 
+def test_campaign_help_gives_one_status_for_a_run_that_does_not_complete(
+        capsys: pytest.CaptureFixture[str]) -> None:
+    """Its description and the shared epilog agree: such runs are results, exit 0."""
+    with pytest.raises(SystemExit):
+        main(["campaign", "--help"])
+    text = " ".join(capsys.readouterr().out.split())
+    assert "0 when every run was flown, also when some did not complete their mission" in text
+    assert "0 done (campaign: every run flown; runs that did not complete their mission are " \
+        "results" in text
+    assert "1 not done: the mission command's mission not completed" in text
+
+
 def test_top_level_help_lists_examples_and_exit_codes() -> None:
     text = build_parser().format_help()
     assert "examples:" in text and "exit status:" in text and "--version" in text
