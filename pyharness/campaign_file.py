@@ -33,6 +33,7 @@ import numpy as np
 from pyharness import paths, world
 from pyharness.mission import (GUIDANCE_LAWS, PRESETS, MissionError, model_file, parse_mission,
                                resolve_file)
+from pyharness.mission_files import known_campaigns, not_found
 
 CAMPAIGN_FIELDS = ("name", "description", "missions", "guidance", "preset", "real", "draws",
                    "seed", "base", "vary")
@@ -214,7 +215,7 @@ def load_campaign(path: str | Path, check_runs: bool = True) -> Campaign:
     try:
         document = json.loads(Path(path).read_text())
     except FileNotFoundError:
-        raise CampaignError(file, "(file)", "file not found") from None
+        raise CampaignError(file, "(file)", not_found("campaigns", known_campaigns())) from None
     except (OSError, ValueError) as exc:
         raise CampaignError(file, "(file)", f"cannot be read as JSON: {exc}") from None
     campaign = parse_campaign(document, file, Path(path).resolve().parent)

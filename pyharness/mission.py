@@ -53,7 +53,9 @@ from typing import Any, Optional, Union
 from pyharness import constants, fields, settings
 from pyharness.checker import Checker, fmt, kind, object_pairs
 from pyharness.checker import MissionError as MissionError
+from pyharness.mission_files import known_missions as known_missions
 from pyharness.mission_files import known_models as known_models
+from pyharness.mission_files import not_found as not_found
 from pyharness.mission_files import model_file as model_file
 from pyharness.mission_files import resolve_file as resolve_file
 from pyharness.mission_files import shipped_file as shipped_file
@@ -281,7 +283,7 @@ def load_mission(path: Union[str, Path], limits: Optional[Limits] = None) -> Mis
     try:
         text = Path(path).read_text(encoding="utf-8")
     except FileNotFoundError:
-        raise MissionError(file, "(file)", "file not found") from None
+        raise MissionError(file, "(file)", not_found("missions", known_missions())) from None
     except (OSError, UnicodeDecodeError) as exc:
         raise MissionError(file, "(file)", f"cannot be read: {exc}") from None
     return parse_mission(text, file, limits, Path(path).resolve().parent)

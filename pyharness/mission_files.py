@@ -54,6 +54,41 @@ def known_models() -> list[str]:
     return names
 
 
+def _is_document_with(path: Path, key: str) -> bool:
+    try:
+        document = json.loads(path.read_text())
+    except (OSError, ValueError):
+        return False
+    return isinstance(document, dict) and key in document
+
+
+def _known(folder: str, key: str) -> list[str]:
+    names: list[str] = []
+    for directory in paths.data_dirs():
+        for path in sorted((directory / folder).glob("*.json")):
+            if path.stem not in names and _is_document_with(path, key):
+                names.append(path.stem)
+    return names
+
+
+def known_missions() -> list[str]:
+    """Names of the mission files in the data directories (files with "waypoints"), the names
+    a missing mission file can be replaced with."""
+    return _known("", "waypoints")
+
+
+def known_campaigns() -> list[str]:
+    """Names of the campaign files in the data directories' ``campaigns/`` (with
+    "missions")."""
+    return _known("campaigns", "missions")
+
+
+def not_found(kind: str, names: list[str]) -> str:
+    """The rule of a file that is neither a path nor a shipped name: "file not found" and the
+    shipped names of that @p kind ("missions", "campaigns")."""
+    return f"file not found (shipped {kind}: {', '.join(names) if names else 'none'})"
+
+
 def shipped_file(given: Union[str, Path], folder: str = "") -> Optional[Path]:
     """A mission (or, with @p folder "campaigns", a campaign) file that does not exist as
     given, looked up in the data directories by its name: ``data/c_auv4_table2.json``,

@@ -154,3 +154,16 @@ def test_model_demo_derives_its_numbers_from_the_vehicle(tmp_path: Path, lib: Na
     proc = harness("model-demo", "--params", str(small), "--real", lib.real, cwd=tmp_path)
     assert proc.returncode == 0, proc.stderr
     assert "turning circle at +-20 deg" in proc.stdout and "100.0" in proc.stdout
+
+
+def test_a_missing_file_lists_the_shipped_names(tmp_path: Path,
+                                                capsys: pytest.CaptureFixture[str]) -> None:
+    """One line naming what can be flown instead (from the data directories)."""
+    from pyharness.mission_files import known_campaigns, known_missions
+    assert "c_auv4_table2" in known_missions() and "m1_model_mismatch" in known_campaigns()
+    assert "c_auv4_surrogate" not in known_missions()  # a vehicle, not a mission
+    for command, kind, names in (("mission", "missions", known_missions()),
+                                 ("campaign", "campaigns", known_campaigns())):
+        assert main([command, "nonexist"]) == 2
+        assert capsys.readouterr().err == (f"error: nonexist: (file): file not found "
+                                           f"(shipped {kind}: {', '.join(names)})\n")
