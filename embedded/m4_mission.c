@@ -11,11 +11,12 @@
  *   H auvmpc-mission v1 real=<float|double> steps=<n> dt=<hex>
  *   S <k> <wp> <switched> <planned> <planning> <status> <F_T> <d2> <d4> <x> <y> <psi> <u> <v> <r>
  *   E steps=<n> switches=<n> plans=<n> nonfinite=<n> outofbounds=<n> stack=<bytes|-1>
- * <wp> is the active waypoint (0-based), <planned> 1 when a scheduler plan completed in the
- * step, <planning> 1 when a plan spread over several steps is still in progress after it
- * (auvmpc_schedule.job_active), so a step did scheduler work when either is 1; x..r is the
- * measured state of step k. On the M4 the stack below the call of auvmpc_autopilot_step is painted before every
- * step and scanned after it: `stack` is the deepest use of one step (with the markers).
+ * <wp> is the active waypoint numbered from 1 (as in Table 2 and the harness), <planned> 1
+ * when a scheduler plan completed in the step, <planning> 1 when a plan spread over several
+ * steps is still in progress after it (auvmpc_schedule.job_active), so a step did scheduler
+ * work when either is 1; x..r is the measured state of step k. On the M4 the stack below the
+ * call of auvmpc_autopilot_step is painted before every step and scanned after it: `stack`
+ * is the deepest use of one step (with the markers).
  *
  * marker_begin() / marker_end() bracket every auvmpc_autopilot_step call; the QEMU plugin
  * qemu_insn_plugin.c counts the instructions executed between them. Exit status 0 when every
@@ -235,7 +236,7 @@ int main(void)
         p = put_text(line, "S ");
         p = put_long(p, k);
         *p++ = ' ';
-        p = put_long(p, out.active_waypoint);
+        p = put_long(p, (long)out.active_waypoint + 1); /* numbered from 1 */
         *p++ = ' ';
         p = put_long(p, out.switched);
         *p++ = ' ';

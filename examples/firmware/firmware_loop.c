@@ -11,7 +11,9 @@
  *                       10 bad navigation solutions in a row (1 s): abort
  *   MISSION_COMPLETE    apply the command (zero thrust, rudders centred) and stop stepping
  *   anything else       nothing was written: zero thrust, rudders centred, abort
- * Abort means zero thrust and rudders centred for good (a vehicle would then surface). */
+ * Abort means zero thrust and rudders centred for good (a vehicle would then surface).
+ * Waypoints in the telemetry are numbered from 1, as in the paper's Table 2 and every output
+ * of the harness (WP1 is the start); output.active_waypoint is the 0-based index. */
 #include "auvmpc/autopilot.h"
 #include "auvmpc/c_auv4_surrogate.h"
 #include "auvmpc/c_auv4_table2.h"
@@ -19,6 +21,7 @@
 
 #define DIVERGED_LIMIT 50
 #define NON_FINITE_LIMIT 10
+#define WP_NUMBER(index) ((int)(index) + 1) /* the telemetry's waypoint number (from 1) */
 
 typedef enum { APP_RUNNING, APP_COMPLETE, APP_ABORTED } app_state;
 
@@ -72,12 +75,12 @@ static void on_navigation(const board_navigation *sample)
         if (status == AUVMPC_STATUS_RECOVERED) {
             board_log("solver recovered", status);
         } else if (status == AUVMPC_STATUS_SCHEDULE_INFEASIBLE) {
-            board_log("schedule cannot be met", output.active_waypoint);
+            board_log("schedule cannot be met, steering to WP", WP_NUMBER(output.active_waypoint));
         } else if (status == AUVMPC_STATUS_SATURATED) {
             board_log("command saturated", output.saturated);
         }
         if (output.switched) {
-            board_log("waypoint switch, now steering to", output.active_waypoint);
+            board_log("waypoint switch, now steering to WP", WP_NUMBER(output.active_waypoint));
         }
         break;
     case AUVMPC_STATUS_DIVERGED:
@@ -95,7 +98,7 @@ static void on_navigation(const board_navigation *sample)
         break;
     case AUVMPC_STATUS_MISSION_COMPLETE:
         board_set_actuators(output.inputs[0], output.inputs[1], output.inputs[2]);
-        board_log("mission complete", output.active_waypoint);
+        board_log("mission complete at WP", WP_NUMBER(output.active_waypoint));
         state = APP_COMPLETE;
         break;
     case AUVMPC_STATUS_INVALID_ARGUMENT:    /* t went backwards, or a wrong pointer */
