@@ -10,8 +10,8 @@
 #   auvmpc_py_double/_float       shared libraries loaded by the Python harness (pyharness), with
 #                                 their cffi declarations and auvmpc_constants_<real>.json
 #
-# Compile-time sizes (AUVMPC_N_MAX, ...) are cache options recorded in the generated header
-# <build>/generated/auvmpc/build_config.h, installed with the headers.
+# The real type and the compile-time sizes (AUVMPC_N_MAX, ...) are recorded in the generated
+# header <build>/generated/config-<real>/auvmpc/build_config.h, installed with the headers.
 cmake_minimum_required(VERSION 3.19) # string(JSON) for the generated parameter header
 project(auvmpc VERSION 0.1.0 LANGUAGES C)
 
@@ -50,8 +50,8 @@ option(AUVMPC_WERROR "Treat warnings as errors" ${AUVMPC_TOP_LEVEL})
 
 # ---- compile-time sizes -----------------------------------------------------------------------
 # They set the sizes of the workspace structs, so the library and everything compiled against
-# it must agree: CMake writes them into auvmpc/build_config.h, which config.h includes when the
-# target exports AUVMPC_HAVE_BUILD_CONFIG=1, and which refuses a conflicting -D with #error.
+# it must agree: CMake writes them into auvmpc/build_config.h, which config.h always includes,
+# and which refuses a conflicting -D with #error.
 set(AUVMPC_N_MAX 32 CACHE STRING "Largest number of horizon steps N a solver workspace holds")
 set(AUVMPC_KMAX_MAX 8 CACHE STRING "Largest number of GMRES iterations kmax per update")
 set(AUVMPC_WAYPOINTS_MAX 64 CACHE STRING "Largest number of waypoints an autopilot holds")
@@ -69,8 +69,24 @@ endforeach()
 if(AUVMPC_WAYPOINTS_MAX LESS 2)
   message(FATAL_ERROR "AUVMPC_WAYPOINTS_MAX must be >= 2, not ${AUVMPC_WAYPOINTS_MAX}")
 endif()
-configure_file(${PROJECT_SOURCE_DIR}/cmake/build_config.h.in
-               ${PROJECT_BINARY_DIR}/generated/auvmpc/build_config.h @ONLY)
+# One build_config.h per real type (both: the Python harness builds both), which also records
+# the real type and the version: <build>/generated/config-<real>/auvmpc/build_config.h, first on
+# the include path of that real type's targets (auvmpc_use_headers), installed next to config.h
+# for AUVMPC_REAL. A file of the former single location would be installed with the data
+# headers and shadow nothing but confuse: removed.
+file(REMOVE ${PROJECT_BINARY_DIR}/generated/auvmpc/build_config.h)
+foreach(real double float)
+  set(AUVMPC_BUILD_REAL ${real})
+  if(real STREQUAL "float")
+    set(AUVMPC_BUILD_USE_FLOAT 1)
+    set(AUVMPC_OTHER_REAL double)
+  else()
+    set(AUVMPC_BUILD_USE_FLOAT 0)
+    set(AUVMPC_OTHER_REAL float)
+  endif()
+  configure_file(${PROJECT_SOURCE_DIR}/cmake/build_config.h.in
+                 ${PROJECT_BINARY_DIR}/generated/config-${real}/auvmpc/build_config.h @ONLY)
+endforeach()
 
 include(cmake/auvmpc_variants.cmake)
 include(cmake/auvmpc_robustness.cmake)

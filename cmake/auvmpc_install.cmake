@@ -5,14 +5,17 @@
 #   find_package(auvmpc 0.1 CONFIG REQUIRED)      # after `cmake --install <build> --prefix <p>`
 # and then links auvmpc::auvmpc (plus auvmpc::data for the shipped vehicle's parameter header,
 # auvmpc::sim for the host-side simulator). The library's include directory, its
-# AUVMPC_USE_FLOAT definition and AUVMPC_HAVE_BUILD_CONFIG=1 (config.h then reads the sizes from
-# the generated auvmpc/build_config.h) travel with the target either way, so a consumer always
-# compiles against the real type and the sizes the library was built with.
+# AUVMPC_USE_FLOAT definition and AUVMPC_HAVE_BUILD_CONFIG=1 travel with the target either way,
+# and the generated auvmpc/build_config.h (which config.h always includes) records the real
+# type and the sizes, so a consumer always compiles against the real type and the sizes the
+# library was built with, and one that compiles against the installed headers without CMake
+# (a Makefile, an IDE: examples/README.md) gets them from the headers alone.
 #
 # Installed: the firmware library of AUVMPC_REAL (auvmpc_<real>, lib/libauvmpc_<real>.a, as
 # auvmpc::auvmpc_<real>) and the INTERFACE target auvmpc::auvmpc that links it; the simulator
 # (auvmpc_sim_<real> as auvmpc::sim_<real>, and auvmpc::sim) if it is built; the public headers,
-# the generated parameter headers and build_config.h into <prefix>/include/auvmpc/; the package
+# the generated parameter headers and AUVMPC_REAL's build_config.h into <prefix>/include/auvmpc/
+# (not the source tree's stand-in of that name); the package
 # files into <prefix>/<libdir>/cmake/auvmpc/. The other real type's library and the Python
 # harness's shared libraries are build-tree artefacts and are not installed.
 
@@ -44,10 +47,16 @@ if(AUVMPC_INSTALL)
     LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}
     RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
   # The directories are copied at install time, so a new header needs no edit here.
+  # build_config.h: the generated one of AUVMPC_REAL (the real type, the sizes, the version),
+  # never the source tree's stand-in. config.h includes it always, so the installed headers
+  # alone give a consumer the library's real type and sizes, with or without CMake.
   install(DIRECTORY ${PROJECT_SOURCE_DIR}/include/auvmpc
-    DESTINATION ${CMAKE_INSTALL_INCLUDEDIR} FILES_MATCHING PATTERN "*.h")
+    DESTINATION ${CMAKE_INSTALL_INCLUDEDIR} FILES_MATCHING PATTERN "*.h"
+    PATTERN "build_config.h" EXCLUDE)
   install(DIRECTORY ${PROJECT_BINARY_DIR}/generated/auvmpc
     DESTINATION ${CMAKE_INSTALL_INCLUDEDIR} FILES_MATCHING PATTERN "*.h")
+  install(FILES ${PROJECT_BINARY_DIR}/generated/config-${AUVMPC_REAL}/auvmpc/build_config.h
+    DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/auvmpc)
 
   install(EXPORT auvmpcTargets NAMESPACE auvmpc:: FILE auvmpcTargets.cmake
     DESTINATION ${AUVMPC_INSTALL_CMAKEDIR})
@@ -98,7 +107,7 @@ if(AUVMPC_BUILD_TESTS AND AUVMPC_TOP_LEVEL)
   if(AUVMPC_INSTALL)
     add_test(NAME consumer.install
       COMMAND ${AUVMPC_CONSUMER_DRIVER} -DMODE=install -DBINARY_DIR=${PROJECT_BINARY_DIR}
-              -DPREFIX=${AUVMPC_CONSUMER_ROOT}/prefix -DN_MAX=${AUVMPC_N_MAX}
+              -DPREFIX=${AUVMPC_CONSUMER_ROOT}/prefix -DN_MAX=${AUVMPC_N_MAX} -DREAL=${AUVMPC_REAL}
               -P ${PROJECT_SOURCE_DIR}/cmake/run_consumer_test.cmake)
     set_tests_properties(consumer.install PROPERTIES
       LABELS "consumer" TIMEOUT 60 FIXTURES_SETUP auvmpc_installed)
@@ -119,5 +128,23 @@ if(AUVMPC_BUILD_TESTS AND AUVMPC_TOP_LEVEL)
               -P ${PROJECT_SOURCE_DIR}/cmake/run_consumer_test.cmake)
     set_tests_properties(consumer.size_mismatch PROPERTIES
       LABELS "consumer" TIMEOUT 120 FIXTURES_REQUIRED auvmpc_installed)
+
+    # An installed float library, what a firmware team links (the Makefile tests of
+    # examples/CMakeLists.txt use it): the install above when AUVMPC_REAL is float, else a
+    # build of its own by the README's recipe (consumer.install_float).
+    if(AUVMPC_REAL STREQUAL "float")
+      set(AUVMPC_FLOAT_PREFIX ${AUVMPC_CONSUMER_ROOT}/prefix)
+      set(AUVMPC_FLOAT_FIXTURE auvmpc_installed)
+    else()
+      set(AUVMPC_FLOAT_PREFIX ${AUVMPC_CONSUMER_ROOT}/prefix-float)
+      set(AUVMPC_FLOAT_FIXTURE auvmpc_installed_float)
+      add_test(NAME consumer.install_float
+        COMMAND ${AUVMPC_CONSUMER_DRIVER} -DMODE=install_build -DREAL=float
+                -DN_MAX=${AUVMPC_N_MAX} -DWORK_DIR=${AUVMPC_CONSUMER_ROOT}/build-float
+                -DPREFIX=${AUVMPC_FLOAT_PREFIX}
+                -P ${PROJECT_SOURCE_DIR}/cmake/run_consumer_test.cmake)
+      set_tests_properties(consumer.install_float PROPERTIES
+        LABELS "consumer;float" TIMEOUT 600 FIXTURES_SETUP auvmpc_installed_float)
+    endif()
   endif()
 endif()

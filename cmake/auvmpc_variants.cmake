@@ -18,10 +18,14 @@ endfunction()
 
 # The usage requirements of the library headers for one real type, with @p scope (PUBLIC for a
 # library, PRIVATE for a program compiled against the headers only): the include directories
-# (sources and generated headers), AUVMPC_USE_FLOAT, and AUVMPC_HAVE_BUILD_CONFIG=1 so that
-# config.h takes the compile-time sizes from the generated auvmpc/build_config.h.
+# (that real type's generated auvmpc/build_config.h first, so that it and not the source tree's
+# stand-in is the one config.h includes; then the sources and the generated data headers),
+# AUVMPC_USE_FLOAT (the value build_config.h records; said again for code that reads it before
+# any auvmpc header), and AUVMPC_HAVE_BUILD_CONFIG=1, with which the stand-in is an #error, so
+# an include path that lost the generated header cannot go unnoticed.
 function(auvmpc_use_headers target scope real)
   target_include_directories(${target} ${scope}
+    $<BUILD_INTERFACE:${PROJECT_BINARY_DIR}/generated/config-${real}>
     $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/include>
     $<BUILD_INTERFACE:${PROJECT_BINARY_DIR}/generated> $<INSTALL_INTERFACE:include>)
   if(real STREQUAL "float")
@@ -76,11 +80,12 @@ function(auvmpc_add_python_library real sources)
     set(flag 0)
   endif()
   file(GLOB headers CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/include/auvmpc/*.h)
-  set(build_config ${PROJECT_BINARY_DIR}/generated/auvmpc/build_config.h)
+  set(build_config ${PROJECT_BINARY_DIR}/generated/config-${real}/auvmpc/build_config.h)
   set(cdef ${outdir}/auvmpc_cdef_${real}.h)
   add_custom_command(OUTPUT ${cdef}
     COMMAND ${CMAKE_C_COMPILER} -E -P -std=c99 -DAUVMPC_USE_FLOAT=${flag}
-            -DAUVMPC_HAVE_BUILD_CONFIG=1 -I${PROJECT_SOURCE_DIR}/include
+            -DAUVMPC_HAVE_BUILD_CONFIG=1 -I${PROJECT_BINARY_DIR}/generated/config-${real}
+            -I${PROJECT_SOURCE_DIR}/include
             -I${PROJECT_BINARY_DIR}/generated -include auvmpc/auvmpc.h
             ${PROJECT_SOURCE_DIR}/include/auvmpc/sim.h -o ${cdef}
     DEPENDS ${headers} ${build_config}

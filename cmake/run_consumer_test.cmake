@@ -1,7 +1,12 @@
 # ctest driver of the consumer tests (registered by cmake/auvmpc_install.cmake): one step of
 # building tests/consumer against auvmpc, run as `cmake -D... -P run_consumer_test.cmake`.
 #
-# MODE=install           cmake --install BINARY_DIR into a fresh PREFIX, then check its files.
+# MODE=install           cmake --install BINARY_DIR into a fresh PREFIX, then check its files
+#                        (build_config.h records REAL and N_MAX, the stand-in is not there).
+# MODE=install_build     configure SOURCE_DIR in WORK_DIR as a firmware team would (the README's
+#                        recipe: AUVMPC_REAL=REAL, AUVMPC_N_MAX=N_MAX, tests, Python and
+#                        benchmarks off), build it, install it into a fresh PREFIX and check
+#                        that as MODE=install does: the installed library of the other real type.
 # MODE=add_subdirectory  configure, build and run the consumer with add_subdirectory(SOURCE_DIR),
 #                        auvmpc built with AUVMPC_REAL=REAL.
 # MODE=find_package      the same with find_package(auvmpc VERSION CONFIG) from PREFIX; checks
@@ -25,6 +30,21 @@ if(CONFIG)
   set(config_args --config ${CONFIG})
 endif()
 
+if(MODE STREQUAL "install_build")
+  file(REMOVE_RECURSE ${WORK_DIR})
+  set(build_type_args "")
+  if(CONFIG)
+    set(build_type_args -DCMAKE_BUILD_TYPE=${CONFIG})
+  endif()
+  run_step("configure" ${CMAKE_COMMAND} -S ${SOURCE_DIR} -B ${WORK_DIR} -G ${GENERATOR}
+           -DCMAKE_C_COMPILER=${C_COMPILER} ${build_type_args} -DAUVMPC_REAL=${REAL}
+           -DAUVMPC_N_MAX=${N_MAX} -DAUVMPC_ALL_REAL_TYPES=OFF -DAUVMPC_BUILD_TESTS=OFF
+           -DAUVMPC_BUILD_PYTHON=OFF -DAUVMPC_BUILD_BENCH=OFF)
+  run_step("build" ${CMAKE_COMMAND} --build ${WORK_DIR} --parallel 2 ${config_args})
+  set(BINARY_DIR ${WORK_DIR})
+  set(MODE install)
+endif()
+
 if(MODE STREQUAL "install")
   file(REMOVE_RECURSE ${PREFIX})
   run_step("install" ${CMAKE_COMMAND} --install ${BINARY_DIR} --prefix ${PREFIX} ${config_args})
@@ -44,7 +64,19 @@ if(MODE STREQUAL "install")
   if(NOT recorded STREQUAL "#define AUVMPC_BUILD_N_MAX ${N_MAX}")
     message(FATAL_ERROR "installed build_config.h records '${recorded}', expected N_MAX ${N_MAX}")
   endif()
-  message(STATUS "installed into ${PREFIX} (${recorded})")
+  # ... and its real type, in the one build_config.h there is (never the source tree's stand-in).
+  if(REAL STREQUAL "float")
+    set(flag 1)
+  else()
+    set(flag 0)
+  endif()
+  file(STRINGS ${PREFIX}/include/auvmpc/build_config.h recorded_real
+       REGEX "^#define AUVMPC_BUILD_(USE_FLOAT|CONFIG_GENERATED) ")
+  if(NOT recorded_real STREQUAL "#define AUVMPC_BUILD_CONFIG_GENERATED 1;#define AUVMPC_BUILD_USE_FLOAT ${flag}")
+    message(FATAL_ERROR "installed build_config.h records '${recorded_real}', expected the "
+                        "generated header of the ${REAL} library (AUVMPC_BUILD_USE_FLOAT ${flag})")
+  endif()
+  message(STATUS "installed into ${PREFIX} (${recorded}; ${recorded_real})")
   return()
 endif()
 

@@ -10,11 +10,21 @@
 #ifndef AUVMPC_CONFIG_H
 #define AUVMPC_CONFIG_H
 
+/* ---- the build's configuration ------------------------------------------------------------ */
+/* Always included. The one CMake generates (cmake/build_config.h.in; installed next to this
+ * header, and first on the include path of every CMake target of auvmpc) records the real type,
+ * the compile-time sizes and the version the library was built with: a consumer gets them from
+ * the headers alone, and a -D that contradicts them is an #error. The source tree's stand-in of
+ * the same name (sources compiled without CMake) requires -DAUVMPC_USE_FLOAT and leaves the
+ * sizes to the defaults below or your -D values. */
+#include "auvmpc/build_config.h"
+
 /* ---- real type --------------------------------------------------------------------------- */
-/* AUVMPC_USE_FLOAT=1 selects single precision. CMake sets it from the option AUVMPC_REAL and
- * exports it with the target, so that a consumer always sees the library's own type. */
+/* AUVMPC_USE_FLOAT=1 selects single precision, 0 double: set by auvmpc/build_config.h from the
+ * option AUVMPC_REAL of a CMake build (and exported with its targets), or given with -D to a
+ * build of the sources without CMake. */
 #ifndef AUVMPC_USE_FLOAT
-#define AUVMPC_USE_FLOAT 0
+#error "auvmpc: AUVMPC_USE_FLOAT is not set (auvmpc/build_config.h should have set it or stopped)"
 #endif
 
 #if AUVMPC_USE_FLOAT
@@ -116,12 +126,9 @@ typedef double auvmpc_real;
 
 /* ---- compile-time sizes (override with -D) ------------------------------------------------ */
 /* A CMake build records its sizes (cache options AUVMPC_N_MAX, ...) in the generated
- * auvmpc/build_config.h and exports AUVMPC_HAVE_BUILD_CONFIG=1 with its targets: the sizes come
- * from there, and a conflicting -D is an #error. Sources compiled without CMake (vendored) use
- * the defaults below, or the -D values given. */
-#if defined(AUVMPC_HAVE_BUILD_CONFIG) && AUVMPC_HAVE_BUILD_CONFIG
-#include "auvmpc/build_config.h"
-#endif
+ * auvmpc/build_config.h, included above: the sizes come from there, and a conflicting -D is an
+ * #error. Sources compiled without CMake (vendored) use the defaults below, or the -D values
+ * given. */
 /** Largest number of horizon steps N a solver workspace holds. */
 #ifndef AUVMPC_N_MAX
 #define AUVMPC_N_MAX 32
