@@ -13,7 +13,11 @@
 # The real type and the compile-time sizes (AUVMPC_N_MAX, ...) are recorded in the generated
 # header <build>/generated/config-<real>/auvmpc/build_config.h, installed with the headers.
 cmake_minimum_required(VERSION 3.19) # string(JSON) for the generated parameter header
-project(auvmpc VERSION 0.1.0 LANGUAGES C)
+# The one source of the version: pyproject.toml reads it from here (scikit-build-core's regex
+# provider), pyharness --version too in a checkout, build_config.h records it as
+# AUVMPC_BUILD_VERSION, and ctest build.version checks that CHANGELOG.md's newest release
+# heading carries it.
+project(auvmpc VERSION 0.4.0 LANGUAGES C)
 
 if(CMAKE_SOURCE_DIR STREQUAL PROJECT_SOURCE_DIR)
   set(AUVMPC_TOP_LEVEL ON)

@@ -2,7 +2,7 @@
 #
 # A firmware project uses the library in one of two ways:
 #   add_subdirectory(path/to/auvmpc)              # the aliases below
-#   find_package(auvmpc 0.1 CONFIG REQUIRED)      # after `cmake --install <build> --prefix <p>`
+#   find_package(auvmpc 0.4 CONFIG REQUIRED)      # after `cmake --install <build> --prefix <p>`
 # and then links auvmpc::auvmpc (plus auvmpc::data for the shipped vehicle's parameter header,
 # auvmpc::sim for the host-side simulator). The library's include directory, its
 # AUVMPC_USE_FLOAT definition and AUVMPC_HAVE_BUILD_CONFIG=1 travel with the target either way,

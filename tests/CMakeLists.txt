@@ -116,3 +116,16 @@ else()
     SKIP_REGULAR_EXPRESSION "SKIPPED: " LABELS "build;embedded")
   message(STATUS "auvmpc: build.arm_toolchain skipped: ${why}")
 endif()
+
+# One version number from one source: CMakeLists.txt's project(auvmpc VERSION ...), checked
+# against CHANGELOG.md's newest heading, pyproject.toml's regex, the generated build_config.h
+# and the Python package's --version (cmake/check_version.cmake).
+set(version_python "")
+if(Python3_Interpreter_FOUND)
+  set(version_python -DPYTHON=${Python3_EXECUTABLE})
+endif()
+add_test(NAME build.version
+  COMMAND ${CMAKE_COMMAND} -DSOURCE_DIR=${PROJECT_SOURCE_DIR} -DVERSION=${PROJECT_VERSION}
+          -DBUILD_CONFIG=${PROJECT_BINARY_DIR}/generated/config-${AUVMPC_REAL}/auvmpc/build_config.h
+          ${version_python} -P ${PROJECT_SOURCE_DIR}/cmake/check_version.cmake)
+set_tests_properties(build.version PROPERTIES LABELS "build" TIMEOUT 60)

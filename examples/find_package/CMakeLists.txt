@@ -10,7 +10,7 @@
 cmake_minimum_required(VERSION 3.19)
 project(auvmpc_example LANGUAGES C)
 
-find_package(auvmpc 0.1 CONFIG REQUIRED)
+find_package(auvmpc 0.4 CONFIG REQUIRED)
 message(STATUS "auvmpc ${auvmpc_VERSION}, real type ${auvmpc_REAL}, from ${auvmpc_DIR}")
 
 add_executable(auvmpc_example main.c)
