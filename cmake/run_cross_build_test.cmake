@@ -1,6 +1,6 @@
 # ctest driver of build.arm_toolchain (registered by tests/CMakeLists.txt): configures the
 # top-level project in a fresh WORK_DIR with the bundled Arm toolchain file and default options,
-# as README "On a Cortex-M4F" says (plus CMAKE_EXPORT_COMPILE_COMMANDS for the -fPIC check),
+# as docs/EMBEDDED.md, "On a Cortex-M4F", says (plus CMAKE_EXPORT_COMPILE_COMMANDS for the -fPIC check),
 # builds it, and checks the result:
 #   - the firmware library libauvmpc_float.a was built (float is the cross build's default);
 #   - the host-only parts were off by themselves (no Python libraries, tests, benchmarks or

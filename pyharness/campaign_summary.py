@@ -1,5 +1,5 @@
 """The outputs of a campaign (docs/WORLD_AND_CAMPAIGN.md): summary.json's object from the
-records, the tables of the report and the README, runs.jsonl read back, the timing split
+records, the tables of the report and of docs/RESULTS.md, runs.jsonl read back, the timing split
 between the C loop and the rest, and report.txt. Used by :func:`pyharness.campaign.run_campaign`
 and the campaign plots."""
 
@@ -74,7 +74,7 @@ def summarise(campaign: Campaign, records: Iterable[Mapping[str, Any]]) -> dict[
 
 
 def summary_table(summary: Mapping[str, Any]) -> list[str]:
-    """The per-group table of report.txt and the README."""
+    """The per-group table of report.txt and of docs/RESULTS.md."""
     head = (f"{'group':<28} {'runs':>4} {'done':>4} {'weave':>5} {'rec/div':>7} "
             f"{'max|lag| s med/p90/max':>23} {'lag rms p90':>11} {'xtrack rms p90':>14} "
             f"{'rate rms p90':>12} {'straight p90':>12} {'overshoot max':>13}")
