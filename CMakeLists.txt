@@ -113,7 +113,7 @@ include(cmake/auvmpc_variants.cmake)
 include(cmake/auvmpc_robustness.cmake)
 
 # The firmware library: everything but the simulator.
-# One folder per module (csrc/<module>/, README "Layout"); sim/ is the host-side simulator.
+# One folder per module (csrc/<module>/, docs/LAYOUT.md); sim/ is the host-side simulator.
 set(AUVMPC_FIRMWARE_MODULES core model solver guidance navigation schedule autopilot)
 set(AUVMPC_CORE_SOURCES "")
 foreach(module ${AUVMPC_FIRMWARE_MODULES})

@@ -1,4 +1,4 @@
-# The examples (README "Examples"), built with the tests and run by ctest:
+# The examples (examples/README.md), built with the tests and run by ctest:
 #   example.firmware_loop   firmware/: a bare-metal control loop (static autopilot, started
 #                           before the loop, stepped at 10 Hz from the navigation callback,
 #                           every status handled) on a simulated board, flying Table 2

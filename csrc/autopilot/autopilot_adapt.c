@@ -1,4 +1,4 @@
-/* What the default preset adds to the paper's step (real time; README, "Presets"): the state
+/* What the default preset adds to the paper's step (real time; docs/PRESETS.md): the state
  * the NMPC predicts from (through the water), its rudder weights for the speed flown, the LOS
  * lookahead for the planned speed, the S-curve that burns surplus time, and the scheduler's
  * observation of the surge. Each does nothing while its setting is 0, so the paper preset's

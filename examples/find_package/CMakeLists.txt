@@ -1,4 +1,4 @@
-# A firmware project of your own that uses an installed auvmpc (README "With find_package"):
+# A firmware project of your own that uses an installed auvmpc (docs/EMBEDDED.md, "With find_package"):
 #
 #   cmake -S . -B build-fw -DCMAKE_BUILD_TYPE=Release -DAUVMPC_REAL=float \
 #         -DAUVMPC_BUILD_TESTS=OFF -DAUVMPC_BUILD_PYTHON=OFF -DAUVMPC_BUILD_BENCH=OFF

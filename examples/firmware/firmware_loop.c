@@ -1,4 +1,4 @@
-/* A bare-metal control loop around auvmpc (README "Linking into firmware"): the autopilot is
+/* A bare-metal control loop around auvmpc (README "Linking into firmware", docs/EMBEDDED.md): the autopilot is
  * owned statically (no heap, no large stack object), started before the loop, and stepped at
  * 10 Hz from the navigation driver's callback; every status the step can return is handled.
  * The board functions (board.h) are the image's own; board_host.c simulates them for ctest.

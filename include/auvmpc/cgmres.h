@@ -25,7 +25,7 @@
  * dummy condition 2 mt wh = 1. The stationarity row of input j is divided by
  * s_j = (R_j + 2 R_rate,j / dt_p^2) h_j^2 + r_j h_j (R_rate = 0 for the thrust). These are
  * changes of variables and equation scalings only: the optimum is the one of the raw problem
- * with the caller's raw weights (see README).
+ * with the caller's raw weights (docs/DESIGN.md).
  *
  * The dummies and multipliers are condensed out of the linear system exactly (their rows are
  * local and linear in their own rates), so GMRES runs over the 3N input rates alone.
