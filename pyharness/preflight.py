@@ -228,7 +228,7 @@ class Feasibility:
         items = ", ".join(
             f"wp {leg.start} ({leg.turn_deg:.0f} deg: "
             + ("no steady turn" if leg.radius_m is None else f"radius {leg.radius_m:.3g} m")
-            + f" > {leg.allowed_m:.3g} m)" for leg in wide)
+            + f" > {leg.allowed_m:.2f} m)" for leg in wide)
         return (f"note: {len(wide)} turn(s) wider than the {self.acceptance_radius_m:g} m "
                 f"acceptance circle allows (the vehicle overshoots the next leg): {items}")
 
