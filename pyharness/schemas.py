@@ -302,16 +302,15 @@ def world_schema() -> dict[str, Any]:
         "yaw_rate_deg_s": _non_negative("deg/s, r")}, world.STATE_NOISE_FIELDS)
     sensors = _object(
         "Measurement error: state_noise, or the raw sensors (not both). Raw sensors need "
-        "navigation.filter \"builtin\"; the harness refuses both until the navigation filter "
-        "exists", {
+        "navigation.filter \"builtin\": the autopilot's own filter fuses them "
+        "(auvmpc_autopilot_step_sensors)", {
             "seed": _integer("seed of every random draw of the run", 0, world.SEED_MAX),
             "state_noise": noise, **raw}, world.SENSOR_FIELDS,
         **{"not": {"required": ["state_noise"],
                    "anyOf": [{"required": [key]} for key in world.RAW_SENSOR_FIELDS]}})
     navigation = _object("Navigation", {
         "filter": _enum("\"none\": the autopilot receives the (noisy) state; \"builtin\": the "
-                        "raw sensors go through the library's navigation filter (refused by "
-                        "the harness until it exists)", world.FILTERS)},
+                        "raw sensors go through the autopilot's navigation filter", world.FILTERS)},
         world.NAVIGATION_FIELDS)
     out = _head("world", "auvmpc simulated world",
                 "The world fields of a mission file (docs/WORLD_AND_CAMPAIGN.md), all "
