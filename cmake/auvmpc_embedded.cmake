@@ -34,13 +34,15 @@ set(AUVMPC_M4_TIMEOUT 300 CACHE STRING "Seconds one QEMU run of the M4 image may
 # The size report covers AUVMPC_M4_BUILD_TYPE and these (each in <build>/embedded/m4-<type>),
 # with these budgets (bytes; 0: none): library code as linked (.text + .rodata, libm and libc
 # excluded) at -O2 and -Os, the stack of one step (call graph and measured), and
-# sizeof(auvmpc_autopilot) with N_MAX 25, KMAX_MAX 3, WAYPOINTS_MAX 17.
+# sizeof(auvmpc_autopilot) with N_MAX 25, KMAX_MAX 3, WAYPOINTS_MAX 17. The values are issue
+# 23's: no more code than before the house (27,741 / 31,731 B of firmware library code at -Os /
+# -O2), a step within 640 B of stack with the math library counted, 7.5 KiB of state.
 set(AUVMPC_M4_SIZE_BUILD_TYPES "RelWithDebInfo;MinSizeRel" CACHE STRING
     "Further build types of the size report (RelWithDebInfo: -O2, MinSizeRel: -Os)")
-set(AUVMPC_M4_FLASH_BUDGET_O2 16384 CACHE STRING "Linked library code at -O2, bytes")
-set(AUVMPC_M4_FLASH_BUDGET_OS 14336 CACHE STRING "Linked library code at -Os, bytes")
+set(AUVMPC_M4_FLASH_BUDGET_O2 31731 CACHE STRING "Linked library code at -O2, bytes")
+set(AUVMPC_M4_FLASH_BUDGET_OS 27741 CACHE STRING "Linked library code at -Os, bytes")
 set(AUVMPC_M4_STACK_BUDGET 640 CACHE STRING "Stack of one auvmpc_autopilot_step, bytes")
-set(AUVMPC_M4_RAM_BUDGET 6860 CACHE STRING
+set(AUVMPC_M4_RAM_BUDGET 7680 CACHE STRING
     "sizeof(auvmpc_autopilot) with N_MAX 25, KMAX_MAX 3, WAYPOINTS_MAX 17, bytes")
 set(AUVMPC_M4_DRIVER ${PROJECT_SOURCE_DIR}/embedded/run_m4.cmake)
 

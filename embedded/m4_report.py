@@ -393,9 +393,7 @@ def cmd_linked(a) -> int:
     ro = sum(v[1] for v in per_member.values())
     total = text + ro
     print(f"library code linked into the image (map, libauvmpc_<real>.a members only): .text {text} + "
-          f".rodata {ro} = {total} bytes = {total / 1024:.2f} KiB"
-          + (f"; budget {a.budget} bytes: {'ok' if total <= a.budget else 'EXCEEDED'}"
-             if a.budget else ""))
+          f".rodata {ro} = {total} bytes = {total / 1024:.2f} KiB")
     print(f"  {'object':24s} {'.text':>7s} {'.rodata':>8s}")
     for member in sorted(per_member, key=lambda k: -sum(per_member[k])):
         t, r = per_member[member]
@@ -446,8 +444,11 @@ def cmd_linked(a) -> int:
         for g, n in sorted(groups.items(), key=lambda kv: -kv[1]):
             print(f"    {n:6d}  {g}")
         plant = sum(n for g, n in groups.items() if g.startswith("test plant"))
-        print(f"firmware library code (linked, without the test plant): {total - plant} bytes "
-              f"= {(total - plant) / 1024:.2f} KiB")
+        firmware = total - plant
+        print(f"firmware library code (linked, without the test plant): {firmware} bytes "
+              f"= {firmware / 1024:.2f} KiB"
+              + (f"; budget {a.budget} bytes: {'ok' if firmware <= a.budget else 'EXCEEDED'}"
+                 if a.budget else ""))
     return 0
 
 

@@ -117,11 +117,12 @@ fi
 echo "call graph $(verdict "$stack_cg" "$stack_budget"); measured $(verdict "$measured" "$stack_budget")"
 echo
 if [ -n "${SUMMARY_FILE:-}" ]; then
-  [ -s "$SUMMARY_FILE" ] || printf '%-15s %-4s %-26s %-10s %-24s %-24s %-24s %s\n' "build type" opt \
+  # the code budget is the firmware's: the library as linked less the test plant of the image
+  [ -s "$SUMMARY_FILE" ] || printf '%-15s %-4s %-20s %-18s %-24s %-24s %-24s %s\n' "build type" opt \
     "linked library code" "firmware" "stack: call graph" "without recovery" "measured (QEMU)" \
     "sizeof(autopilot) 25/3/17" >> "$SUMMARY_FILE"
-  printf '%-15s %-4s %-26s %-10s %-24s %-24s %-24s %s\n' "$build_type" "${opt:-?}" \
-    "$linked $(verdict "$linked" "$flash_budget" | cut -d' ' -f1)" "$firmware" \
+  printf '%-15s %-4s %-20s %-18s %-24s %-24s %-24s %s\n' "$build_type" "${opt:-?}" \
+    "$linked" "$firmware $(verdict "$firmware" "$flash_budget" | cut -d' ' -f1)" \
     "$stack_cg $(verdict "$stack_cg" "$stack_budget" | cut -d' ' -f1)" "$stack_plain" \
     "$measured $(verdict "$measured" "$stack_budget" | cut -d' ' -f1)" \
     "$app $(verdict "$app" "$ram_budget" | cut -d' ' -f1)" >> "$SUMMARY_FILE"
