@@ -99,6 +99,11 @@ CONTROLLER: tuple[Setting, ...] = (
     Setting("extension_angle_max_deg", "number", "extension_angle_max",
             "autopilot.extension_angle_max", "largest S-curve angle that burns surplus time; "
             "0: none (at most AUVMPC_AUTOPILOT_EXTENSION_ANGLE_LIMIT)", "deg", DEG),
+    Setting("approach_angle_max_deg", "number", "approach_angle_max",
+            "autopilot.approach_angle_max", "largest LOS approach angle back across a leg "
+            "the vehicle overshot in its turn, until the return is done; the heading passes "
+            "the leg's course by about this; 0: none (at most "
+            "AUVMPC_AUTOPILOT_APPROACH_ANGLE_LIMIT)", "deg", DEG),
     Setting("navigation", "object", "", "", "the autopilot's navigation filter "
             "(navigation.h), any of the five below"),
     Setting("navigation.enabled", "boolean", "navigation.enabled", "navigation.enabled",

@@ -47,7 +47,8 @@
     X(AUVMPC_NAVIGATION_POSITION_MAX)                                                          \
     X(AUVMPC_NAVIGATION_SPEED_MAX)                                                             \
     X(AUVMPC_NAVIGATION_YAW_RATE_MAX)                                                          \
-    X(AUVMPC_AUTOPILOT_EXTENSION_ANGLE_LIMIT)
+    X(AUVMPC_AUTOPILOT_EXTENSION_ANGLE_LIMIT)                                                  \
+    X(AUVMPC_AUTOPILOT_APPROACH_ANGLE_LIMIT)
 
 #define PRINT_INT(name) fprintf(out, ",\n  \"%s\": %ld", #name, (long)(name));
 /* The value as auvmpc_real first (a float build rounds the literal), then widened exactly. */

@@ -235,6 +235,7 @@ static AUVMPC_NOINLINE auvmpc_status guide(auvmpc_autopilot *ap, auvmpc_real t,
     ap->step.chi_d = g.ref.chi_d;
     ap->step.psi_d = g.ref.psi_d;
     ap->step.cross_track = g.ref.leg.cross;
+    auvmpc_autopilot_limit_approach(ap, &g.ref.leg, g.switched);
     out->cross_track = g.ref.leg.cross;
     out->along_track = g.ref.leg.along;
     out->active_waypoint = g.active;

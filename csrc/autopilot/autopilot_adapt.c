@@ -100,6 +100,56 @@ auvmpc_real auvmpc_autopilot_crab_heading(const auvmpc_autopilot *ap,
                           AUVMPC_ASIN(auvmpc_clamp(across / speed, AUVMPC_R(-1.0), AUVMPC_R(1.0))));
 }
 
+/* The turn onto the active leg, rad (positive: to starboard); 0 on the first leg. */
+static auvmpc_real turn_onto_leg(const auvmpc_guidance_manager *m, const auvmpc_guidance_leg *leg)
+{
+    const auvmpc_guidance_waypoint *a, *b;
+    if (m->active < 2) {
+        return AUVMPC_R(0.0);
+    }
+    a = &m->waypoints[m->active - 2];
+    b = &m->waypoints[m->active - 1];
+    return auvmpc_wrap_pi(leg->course - AUVMPC_ATAN2(b->y - a->y, b->x - a->x));
+}
+
+/* The approach limit (approach_angle_max) on this step's course and heading. The far side of
+ * a leg is the one away from its turn (a starboard turn leaves a vehicle that turns too wide
+ * to port of the new leg, e < 0). From the switch on, there the LOS angle chi_d - chi_p is
+ * held within the limit; the limit ends, on either side, once the vehicle runs along the leg
+ * within it: its course over ground psi + beta and the LOS angle both within the limit of
+ * the leg's course (the return is done, or there was none). The course and the heading turn
+ * by the same angle, as for the S-curve. */
+void auvmpc_autopilot_limit_approach(auvmpc_autopilot *ap, const auvmpc_guidance_leg *leg,
+                                     int switched)
+{
+    auvmpc_autopilot_step_context *c = &ap->step;
+    const auvmpc_real limit = ap->settings.approach_angle_max;
+    auvmpc_real turn, angle, along, limited;
+    if (!(limit > AUVMPC_R(0.0)) || ap->settings.guidance.law != AUVMPC_GUIDANCE_LOS ||
+        ap->manager.complete) {
+        return;
+    }
+    if (switched) {
+        ap->adapted.approach_limited = 1;
+    }
+    turn = turn_onto_leg(&ap->manager, leg);
+    if (!ap->adapted.approach_limited || !(AUVMPC_FABS(turn) > AUVMPC_R(0.0))) {
+        return;
+    }
+    angle = auvmpc_wrap_pi(c->chi_d - leg->course);
+    along = auvmpc_wrap_pi(ap->estimate[AUVMPC_PSI] + (c->chi_d - c->psi_d) - leg->course);
+    if (AUVMPC_FABS(angle) <= limit && AUVMPC_FABS(along) <= limit) {
+        ap->adapted.approach_limited = 0;
+        return;
+    }
+    if ((turn > AUVMPC_R(0.0)) == (leg->cross > AUVMPC_R(0.0)) || AUVMPC_FABS(angle) <= limit) {
+        return; /* the near side, or within the limit */
+    }
+    limited = angle > AUVMPC_R(0.0) ? limit : -limit;
+    c->chi_d = auvmpc_wrap_pi(c->chi_d + (limited - angle));
+    c->psi_d = auvmpc_wrap_pi(c->psi_d + (limited - angle));
+}
+
 /* Half-width of the S-curve, m: half the acceptance radius, so that a vehicle arriving on
  * either side of the path still enters the circle. */
 static auvmpc_real extension_half_width(const auvmpc_autopilot *ap)

@@ -41,4 +41,10 @@ auvmpc_real auvmpc_autopilot_crab_heading(const auvmpc_autopilot *ap,
 /* This step's command and speed into the scheduler's surge feedback (schedule.feedback_period). */
 void auvmpc_autopilot_observe_surge(auvmpc_autopilot *ap, auvmpc_real t);
 
+/* The approach limit of the LOS course on the far side of a leg after its turn
+ * (approach_angle_max) on the step context's course and heading; @p switched: this step
+ * switched onto the leg. */
+void auvmpc_autopilot_limit_approach(auvmpc_autopilot *ap, const auvmpc_guidance_leg *leg,
+                                     int switched);
+
 #endif /* AUVMPC_AUTOPILOT_INTERNAL_H */

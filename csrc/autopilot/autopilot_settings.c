@@ -16,6 +16,7 @@ static const struct {
     auvmpc_real rudder_weight_speed[AUVMPC_PRESET_COUNT]; /* m/s */
     auvmpc_real extension_angle_max[AUVMPC_PRESET_COUNT]; /* rad */
     int crab_from_current[AUVMPC_PRESET_COUNT];
+    auvmpc_real approach_angle_max[AUVMPC_PRESET_COUNT]; /* rad */
     auvmpc_real lookahead_turning_radii[AUVMPC_GUIDANCE_LAW_COUNT][AUVMPC_PRESET_COUNT];
 } presets = {
     /*                                               paper          default */
@@ -26,6 +27,7 @@ static const struct {
     /* rudder_weight_speed */       AUVMPC_BY_PRESET(AUVMPC_R(0.0), AUVMPC_R(1.8)),
     /* extension_angle_max */       AUVMPC_BY_PRESET(AUVMPC_R(0.0), AUVMPC_PI / AUVMPC_R(3.0)),
     /* crab_from_current */         AUVMPC_BY_PRESET(0, 1),
+    /* approach_angle_max */        AUVMPC_BY_PRESET(AUVMPC_R(0.0), AUVMPC_PI / AUVMPC_R(30.0)),
     /* lookahead_turning_radii */  {[AUVMPC_GUIDANCE_LOS] =
                                         AUVMPC_BY_PRESET(AUVMPC_R(0.0), AUVMPC_R(1.5)),
                                     [AUVMPC_GUIDANCE_PURE_PURSUIT] =
@@ -77,6 +79,7 @@ auvmpc_status auvmpc_autopilot_settings_default(auvmpc_preset preset, auvmpc_gui
     s.rudder_weight_speed = presets.rudder_weight_speed[preset];
     s.extension_angle_max = presets.extension_angle_max[preset];
     s.crab_from_current = presets.crab_from_current[preset];
+    s.approach_angle_max = presets.approach_angle_max[preset];
     *settings = s;
     return AUVMPC_STATUS_OK;
 }
@@ -147,6 +150,12 @@ auvmpc_status auvmpc_autopilot_settings_validate(const auvmpc_autopilot_settings
     }
     status = auvmpc_check_flag(detail, AUVMPC_FIELD_AUTOPILOT_CRAB_FROM_CURRENT,
                                settings->crab_from_current);
+    if (status != AUVMPC_STATUS_OK) {
+        return status;
+    }
+    status = auvmpc_check_real(detail, AUVMPC_FIELD_AUTOPILOT_APPROACH_ANGLE_MAX, -1,
+                               settings->approach_angle_max, AUVMPC_RULE_CLOSED_RANGE,
+                               AUVMPC_R(0.0), AUVMPC_AUTOPILOT_APPROACH_ANGLE_LIMIT);
     if (status != AUVMPC_STATUS_OK) {
         return status;
     }

@@ -33,6 +33,9 @@ extern "C" {
 
 /** Largest S-curve angle the settings accept, rad (about 86 deg: progress must not stop). */
 #define AUVMPC_AUTOPILOT_EXTENSION_ANGLE_LIMIT AUVMPC_R(1.5)
+/** Largest approach angle the settings accept, rad (about 86 deg: a limit at 90 deg binds
+ *  nowhere). */
+#define AUVMPC_AUTOPILOT_APPROACH_ANGLE_LIMIT AUVMPC_R(1.5)
 
 /** Everything an autopilot can be tuned with. Fill with auvmpc_autopilot_settings_default();
  *  the presets' values, and why, in docs/PRESETS.md. */
@@ -88,6 +91,16 @@ typedef struct auvmpc_autopilot_settings {
      *  paper). Why: the measured sideslip also holds the sway of the turn, which swings
      *  through it; the current's crab is the steady offset the course needs. */
     int crab_from_current;
+    /** Largest LOS approach angle on the far side of a leg after its turn, rad, in
+     *  [0, AUVMPC_AUTOPILOT_APPROACH_ANGLE_LIMIT] (0: none). A turn wider than the acceptance circle allows leaves the vehicle
+     *  beyond the new leg (on the side away from the turn); LOS then asks for a course back
+     *  across it of atan(e / Delta), which the heading passes the new leg's course by
+     *  (Fossen 2011, Sec. 10.3.2, the approach angle). > 0: from the switch until the limit no
+     *  longer binds, on that far side, chi_d is held within this angle of the leg's course
+     *  (the heading with it): the vehicle returns at this approach angle, and its heading
+     *  passes the leg's by about this much. The angle is the overshoot the mission accepts,
+     *  not a property of the vehicle. LOS only (pure pursuit aims at the waypoint). */
+    auvmpc_real approach_angle_max;
 } auvmpc_autopilot_settings;
 
 /** One measurement from a navigation system: the navigation state and, when the DVL has
@@ -144,6 +157,8 @@ typedef struct auvmpc_autopilot_adapted {
                                      derived (then the schedule's own floor holds) */
     auvmpc_real extension_angle; /**< S-curve angle of the latest plan, rad (0: none) */
     int extension_side;       /**< +1: S-curve steering to starboard of the path, -1: port */
+    int approach_limited;     /**< 1 from a switch until the approach limit no longer binds
+                                   (approach_angle_max) */
 } auvmpc_autopilot_adapted;
 
 /** What one step's phases hand each other (scratch: nothing in it survives a step). Kept in

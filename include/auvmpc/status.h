@@ -128,6 +128,7 @@ const char *auvmpc_status_name(auvmpc_status status);
     X(AUTOPILOT_RUDDER_WEIGHT_SPEED, "autopilot.rudder_weight_speed")                         \
     X(AUTOPILOT_EXTENSION_ANGLE_MAX, "autopilot.extension_angle_max")                         \
     X(AUTOPILOT_CRAB_FROM_CURRENT, "autopilot.crab_from_current")                             \
+    X(AUTOPILOT_APPROACH_ANGLE_MAX, "autopilot.approach_angle_max")                           \
     /* navigation.h: auvmpc_navigation_settings */                                        \
     X(NAVIGATION_ENABLED, "navigation.enabled")                                           \
     X(NAVIGATION_SIGMA_POSITION, "navigation.sigma_position")                             \

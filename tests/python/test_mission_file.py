@@ -258,6 +258,8 @@ def test_named_and_inline_models(tmp_path: Path, table2: dict, lib: Native) -> N
     ({"lookahead_turning_radii": -1.5}, "controller.lookahead_turning_radii", (">= 0",)),
     ({"extension_angle_max_deg": 90.0}, "controller.extension_angle_max_deg",
      ("[0, 85.94366927]", "got 90")),
+    ({"approach_angle_max_deg": -1.0}, "controller.approach_angle_max_deg",
+     ("[0, 85.94366927]", "got -1")),
     ({"lookahead_far_ratio": 0.0}, "controller.lookahead_far_ratio", ("(0, 1]", "got 0")),
     ({"lookahead_far_ratio": 1.5}, "controller.lookahead_far_ratio", ("(0, 1]", "got 1.5")),
     ({"crab_from_current": 1}, "controller.crab_from_current", ("true or false",)),
@@ -304,7 +306,8 @@ def test_robustness_overrides_reach_the_settings(tmp_path: Path, table2: dict, l
     controller = {"water_relative": False, "turning_radius_max": 30.0,
                   "rudder_weight_speed": 1.5, "lookahead_turning_radii": 2.0,
                   "extension_angle_max_deg": 45.0, "lookahead": 6.0,
-                  "lookahead_far_ratio": 0.75, "crab_from_current": False}
+                  "lookahead_far_ratio": 0.75, "crab_from_current": False,
+                  "approach_angle_max_deg": 10.0}
     mission = load_mission(write(tmp_path, variant(table2, lambda d: d.update(
         controller=controller))), limits)
     s = prepare(mission, "los", "default", lib.real).settings
@@ -313,6 +316,7 @@ def test_robustness_overrides_reach_the_settings(tmp_path: Path, table2: dict, l
     assert (s.lookahead_turning_radii, s.guidance.lookahead) == (2.0, 6.0)
     assert s.schedule.path_lookahead == 6.0  # the LOS the plan assumes follows the lookahead
     assert math.isclose(s.extension_angle_max, math.radians(45.0), rel_tol=1e-6)
+    assert math.isclose(s.approach_angle_max, math.radians(10.0), rel_tol=1e-6)
     # a floor given alone is the floor flown: no floor from the turning radius
     mission = load_mission(write(tmp_path, variant(table2, lambda d: d.update(
         controller={"min_surge_speed": 1.0}))), limits)
@@ -321,8 +325,8 @@ def test_robustness_overrides_reach_the_settings(tmp_path: Path, table2: dict, l
     # the paper preset has none of them
     s = prepare(load_mission(write(tmp_path, table2), limits), "los", "paper", lib.real).settings
     assert (s.water_relative, s.turning_radius_max, s.rudder_weight_speed,
-            s.lookahead_turning_radii, s.extension_angle_max,
-            s.schedule.feedback_period, s.schedule.path_lookahead) == (0, 0, 0, 0, 0, 0, 0)
+            s.lookahead_turning_radii, s.extension_angle_max, s.approach_angle_max,
+            s.schedule.feedback_period, s.schedule.path_lookahead) == (0, 0, 0, 0, 0, 0, 0, 0)
     assert (s.crab_from_current, s.guidance.lookahead_far_ratio,
             s.schedule.path_lookahead_far_ratio) == (0, 1, 1)
     # the default preset's LOS: the crab, and the far lookahead in guidance and plans alike
