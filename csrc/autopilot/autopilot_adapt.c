@@ -112,10 +112,26 @@ static auvmpc_real turn_onto_leg(const auvmpc_guidance_manager *m, const auvmpc_
     return auvmpc_wrap_pi(leg->course - AUVMPC_ATAN2(b->y - a->y, b->x - a->x));
 }
 
+/* The approach angle allowed back across the leg: the limit, or the angle that still brings
+ * the vehicle onto the leg by its acceptance circle when the leg left is too short for the
+ * limit (a survey's cross leg: 5 m beyond it, 25 m of leg); no limit past that point. */
+static auvmpc_real return_angle(const auvmpc_autopilot *ap, const auvmpc_guidance_leg *leg,
+                                auvmpc_real limit)
+{
+    const auvmpc_real left = leg->length - ap->manager.acceptance_radius - leg->along;
+    auvmpc_real needed;
+    if (!(left > AUVMPC_R(0.0))) {
+        return AUVMPC_PI;
+    }
+    needed = AUVMPC_ATAN2(AUVMPC_FABS(leg->cross), left);
+    return needed > limit ? needed : limit;
+}
+
 /* The approach limit (approach_angle_max) on this step's course and heading. The far side of
  * a leg is the one away from its turn (a starboard turn leaves a vehicle that turns too wide
  * to port of the new leg, e < 0). From the switch on, there the LOS angle chi_d - chi_p is
- * held within the limit; the limit ends, on either side, once the vehicle runs along the leg
+ * held within the limit (or the angle that returns it by the circle, return_angle); the
+ * limit ends, on either side, once the vehicle runs along the leg
  * within it: its course over ground psi + beta and the LOS angle both within the limit of
  * the leg's course (the return is done, or there was none). The course and the heading turn
  * by the same angle, as for the S-curve. */
@@ -124,7 +140,7 @@ void auvmpc_autopilot_limit_approach(auvmpc_autopilot *ap, const auvmpc_guidance
 {
     auvmpc_autopilot_step_context *c = &ap->step;
     const auvmpc_real limit = ap->settings.approach_angle_max;
-    auvmpc_real turn, angle, along, limited;
+    auvmpc_real turn, angle, along, bound, limited;
     if (!(limit > AUVMPC_R(0.0)) || ap->settings.guidance.law != AUVMPC_GUIDANCE_LOS ||
         ap->manager.complete) {
         return;
@@ -142,10 +158,14 @@ void auvmpc_autopilot_limit_approach(auvmpc_autopilot *ap, const auvmpc_guidance
         ap->adapted.approach_limited = 0;
         return;
     }
-    if ((turn > AUVMPC_R(0.0)) == (leg->cross > AUVMPC_R(0.0)) || AUVMPC_FABS(angle) <= limit) {
-        return; /* the near side, or within the limit */
+    if ((turn > AUVMPC_R(0.0)) == (leg->cross > AUVMPC_R(0.0))) {
+        return; /* the near side */
     }
-    limited = angle > AUVMPC_R(0.0) ? limit : -limit;
+    bound = return_angle(ap, leg, limit);
+    if (AUVMPC_FABS(angle) <= bound) {
+        return;
+    }
+    limited = angle > AUVMPC_R(0.0) ? bound : -bound;
     c->chi_d = auvmpc_wrap_pi(c->chi_d + (limited - angle));
     c->psi_d = auvmpc_wrap_pi(c->psi_d + (limited - angle));
 }
