@@ -76,4 +76,9 @@ auvmpc_status auvmpc_schedule_step_core(auvmpc_schedule *scheduler, const auvmpc
                                         const auvmpc_real x[AUVMPC_NX],
                                         const auvmpc_real *current, int *updated);
 
+/* The length the turn @p turn adds to the leg left at the water speed @p speed (the radius
+ * turn->radius_speed / speed): what auvmpc_schedule_request_core counted as turn->counted at
+ * the present speed. 0 for mode 0. */
+auvmpc_real auvmpc_schedule_turn_length(const auvmpc_schedule_turn *turn, auvmpc_real speed);
+
 #endif /* AUVMPC_SCHEDULE_INTERNAL_H */

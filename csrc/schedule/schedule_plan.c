@@ -199,6 +199,22 @@ static auvmpc_status finish_job(const auvmpc_model *model, auvmpc_schedule_job *
     return plan->feasible ? AUVMPC_STATUS_OK : AUVMPC_STATUS_SCHEDULE_INFEASIBLE;
 }
 
+/* The distance a simulation that covers @p covered must cover: the request's, with its turn
+ * counted at the simulation's own mean speed through the water (covered / time_left less the
+ * current) instead of the present speed. A slower plan turns wider (turn_radius_speed / U), so
+ * the distance it must cover grows as the thrust falls and covered - required stays monotone
+ * in the thrust: the bisection still brackets one crossing. */
+static auvmpc_real required_distance(const auvmpc_schedule_job *job, auvmpc_real covered)
+{
+    const auvmpc_schedule_request *r = &job->request;
+    auvmpc_real speed;
+    if (r->turn.mode == 0 || !(r->time_left > AUVMPC_R(0.0))) {
+        return r->distance;
+    }
+    speed = covered / r->time_left - r->current_along;
+    return r->distance - r->turn.counted + auvmpc_schedule_turn_length(&r->turn, speed);
+}
+
 /* One simulation's worth of work; returns 1 when the thrust is final. */
 static int job_advance(const auvmpc_model *model, auvmpc_schedule_job *job)
 {
@@ -210,9 +226,10 @@ static int job_advance(const auvmpc_model *model, auvmpc_schedule_job *job)
     switch (job->stage) {
     case JOB_CHECK_TOP:
         d = simulate(&sim, job->f_hi);
-        if (d < job->request.distance) {
+        if (d < required_distance(job, d)) {
             plan->thrust = job->f_hi;
             plan->covered = d;
+            plan->distance = required_distance(job, d);
             plan->reason = AUVMPC_SCHEDULE_TOO_LATE;
             return 1;
         }
@@ -220,9 +237,10 @@ static int job_advance(const auvmpc_model *model, auvmpc_schedule_job *job)
         return 0;
     case JOB_CHECK_FLOOR:
         d = simulate(&sim, job->f_lo);
-        if (d > job->request.distance) {
+        if (d > required_distance(job, d)) {
             plan->thrust = job->f_lo;
             plan->covered = d;
+            plan->distance = required_distance(job, d);
             plan->reason = AUVMPC_SCHEDULE_TOO_EARLY;
             return 1;
         }
@@ -232,7 +250,8 @@ static int job_advance(const auvmpc_model *model, auvmpc_schedule_job *job)
         return 0;
     case JOB_BISECT: {
         const auvmpc_real mid = AUVMPC_R(0.5) * (job->lo + job->hi);
-        if (simulate(&sim, mid) < job->request.distance) {
+        d = simulate(&sim, mid);
+        if (d < required_distance(job, d)) {
             job->lo = mid;
         } else {
             job->hi = mid;
@@ -245,6 +264,7 @@ static int job_advance(const auvmpc_model *model, auvmpc_schedule_job *job)
     default:
         plan->thrust = AUVMPC_R(0.5) * (job->lo + job->hi);
         plan->covered = simulate(&sim, plan->thrust);
+        plan->distance = required_distance(job, plan->covered);
         plan->reason = AUVMPC_SCHEDULE_ON_TIME;
         return 1;
     }

@@ -57,16 +57,16 @@ static auvmpc_real varying_approach(auvmpc_real cross, auvmpc_real lookahead,
 
 /* What the approach to the path adds to the along-track distance: |e| without a lookahead,
  * else the kinematic LOS approach's excess. */
-static auvmpc_real approach_length(auvmpc_real cross, const auvmpc_schedule_settings *settings)
+static auvmpc_real approach_length(auvmpc_real cross, auvmpc_real lookahead,
+                                   auvmpc_real far_ratio)
 {
-    if (!(settings->path_lookahead > AUVMPC_R(0.0))) {
+    if (!(lookahead > AUVMPC_R(0.0))) {
         return AUVMPC_FABS(cross);
     }
-    if (settings->path_lookahead_far_ratio < AUVMPC_R(1.0)) {
-        return varying_approach(cross, settings->path_lookahead,
-                                settings->path_lookahead_far_ratio);
+    if (far_ratio < AUVMPC_R(1.0)) {
+        return varying_approach(cross, lookahead, far_ratio);
     }
-    return constant_approach(cross, settings->path_lookahead);
+    return constant_approach(cross, lookahead);
 }
 
 static auvmpc_real path_distance(const auvmpc_guidance_leg *leg, auvmpc_real radius,
@@ -74,7 +74,8 @@ static auvmpc_real path_distance(const auvmpc_guidance_leg *leg, auvmpc_real rad
 {
     const auvmpc_real along_left = leg->length - radius - leg->along;
     return (along_left > AUVMPC_R(0.0) ? along_left : AUVMPC_R(0.0)) +
-           approach_length(leg->cross, settings);
+           approach_length(leg->cross, settings->path_lookahead,
+                           settings->path_lookahead_far_ratio);
 }
 
 /* Slowest speed the turn allowance evaluates the radius at, m/s: a vehicle nearly at rest
@@ -107,42 +108,88 @@ static auvmpc_real pursuit_allowance(auvmpc_real radius, auvmpc_real distance,
     return radius * turn + tangent - distance;
 }
 
-/* What the turn still to make adds to the distance (schedule.h, turn_radius_speed), with
- * R = turn_radius_speed / U. For the path distance (LOS) the arc through dpsi to the course of
- * the LOS approach, chi_p + atan(-e / Delta) with the path lookahead Delta (the leg's course
- * without one), less the straight line it replaces (R dpsi of arc for R sin dpsi of progress
- * along that course): from there on the approach's own length (approach_length) counts the
- * rest of the turn onto the leg, which a lookahead of more than a turning radius lets the
- * vehicle follow. Counting the turn to the leg's course counted that part twice (c1, WP 17
- * after a 90 deg turn: up to 2.4 s early). For the straight distance (PP) the turn toward the
- * waypoint itself. */
-static auvmpc_real turn_allowance(const auvmpc_schedule_settings *settings,
-                                  const auvmpc_guidance_manager *manager,
-                                  const auvmpc_guidance_leg *leg, const auvmpc_real x[],
-                                  auvmpc_real water_speed)
+/* The path's turn at radius R (LOS): the arc through dpsi to the course of the LOS approach,
+ * chi_p + atan(-e / Delta) with the path lookahead Delta (the leg's course without one), less
+ * the straight line it replaces (R dpsi of arc for R sin dpsi of progress along that course):
+ * from there on the approach's own length counts the rest of the turn onto the leg. Counting
+ * the turn to the leg's course instead counted that part twice (c1, WP 17 after a 90 deg turn:
+ * up to 2.4 s early). Unless the turn carries the vehicle across the leg: a vehicle at e whose
+ * course is h off the leg's ends its turn parallel to the leg at e' = e + sgn(h) R (1 - cos h),
+ * R sin|h| further along, after R |h| of arc, and comes back from e' beyond the leg (a survey's
+ * cross leg at 1.0 m/s: R = 16.6 m from a 10 m circle, 6 m beyond). The path is then the
+ * larger of the two: R |h| + (left - R sin|h|) + approach(e') against left + approach(e). */
+static auvmpc_real path_turn_length(const auvmpc_schedule_turn *turn, auvmpc_real radius)
 {
-    const auvmpc_guidance_waypoint *wp = &manager->waypoints[manager->active];
-    auvmpc_real target, course, dpsi, speed, radius;
-    if (!(settings->turn_radius_speed > AUVMPC_R(0.0))) {
+    const auvmpc_real h = turn->heading, e = turn->cross;
+    const auvmpc_real arc = radius * AUVMPC_FABS(h);
+    const auvmpc_real shift = radius * (AUVMPC_R(1.0) - AUVMPC_COS(h));
+    const auvmpc_real end = h > AUVMPC_R(0.0) ? e + shift : e - shift;
+    const auvmpc_real lead = radius * (turn->dpsi - AUVMPC_SIN(turn->dpsi));
+    auvmpc_real rest, beyond;
+    if (!((e > AUVMPC_R(0.0) && end < AUVMPC_R(0.0)) ||
+          (e < AUVMPC_R(0.0) && end > AUVMPC_R(0.0)))) {
+        return lead;
+    }
+    rest = turn->left - radius * AUVMPC_SIN(AUVMPC_FABS(h));
+    beyond = arc + (rest > AUVMPC_R(0.0) ? rest : AUVMPC_R(0.0)) +
+             approach_length(end, turn->lookahead, turn->far_ratio) -
+             (turn->left + approach_length(e, turn->lookahead, turn->far_ratio));
+    return beyond > lead ? beyond : lead;
+}
+
+auvmpc_real auvmpc_schedule_turn_length(const auvmpc_schedule_turn *turn, auvmpc_real speed)
+{
+    auvmpc_real u, radius;
+    if (turn->mode == 0) {
         return AUVMPC_R(0.0);
     }
+    u = speed > turn->min_speed ? speed : turn->min_speed;
+    u = u > TURN_SPEED_MIN ? u : TURN_SPEED_MIN;
+    radius = turn->radius_speed / u;
+    if (turn->mode == 2) {
+        return pursuit_allowance(radius, turn->left, turn->heading);
+    }
+    return path_turn_length(turn, radius);
+}
+
+/* The turn still to make (schedule.h, turn_radius_speed), with R = turn_radius_speed / U: its
+ * geometry, kept in the request for the plan to count at each speed it tries, and its length
+ * at the present water speed. For the path distance (LOS) path_turn_length; for the straight
+ * distance (PP) the turn toward the waypoint itself. */
+static void turn_geometry(const auvmpc_schedule_settings *settings,
+                          const auvmpc_guidance_manager *manager, const auvmpc_guidance_leg *leg,
+                          const auvmpc_real x[], auvmpc_real water_speed,
+                          auvmpc_schedule_turn *turn)
+{
+    const auvmpc_guidance_waypoint *wp = &manager->waypoints[manager->active];
+    const auvmpc_real course = x[AUVMPC_PSI] + AUVMPC_ATAN2(x[AUVMPC_V], x[AUVMPC_U]); /* over ground */
+    auvmpc_real target, left;
+    memset(turn, 0, sizeof *turn);
+    if (!(settings->turn_radius_speed > AUVMPC_R(0.0))) {
+        return;
+    }
+    turn->radius_speed = settings->turn_radius_speed;
+    turn->min_speed = settings->min_surge_speed;
     if (settings->distance != AUVMPC_SCHEDULE_DISTANCE_PATH) {
         target = auvmpc_guidance_pursuit_course(leg, wp, x[AUVMPC_X], x[AUVMPC_Y]);
-    } else if (settings->path_lookahead > AUVMPC_R(0.0)) {
-        target = auvmpc_guidance_los_course(leg, settings->path_lookahead,
-                                            settings->path_lookahead_far_ratio);
+        turn->mode = 2;
+        turn->heading = AUVMPC_FABS(auvmpc_wrap_pi(target - course));
+        turn->left = leg->distance;
     } else {
-        target = leg->course;
+        target = settings->path_lookahead > AUVMPC_R(0.0)
+                     ? auvmpc_guidance_los_course(leg, settings->path_lookahead,
+                                                  settings->path_lookahead_far_ratio)
+                     : leg->course;
+        left = leg->length - manager->acceptance_radius - leg->along;
+        turn->mode = 1;
+        turn->heading = auvmpc_wrap_pi(course - leg->course);
+        turn->dpsi = AUVMPC_FABS(auvmpc_wrap_pi(target - course));
+        turn->cross = leg->cross;
+        turn->left = left > AUVMPC_R(0.0) ? left : AUVMPC_R(0.0);
+        turn->lookahead = settings->path_lookahead;
+        turn->far_ratio = settings->path_lookahead_far_ratio;
     }
-    course = x[AUVMPC_PSI] + AUVMPC_ATAN2(x[AUVMPC_V], x[AUVMPC_U]); /* over ground */
-    dpsi = AUVMPC_FABS(auvmpc_wrap_pi(target - course));
-    speed = water_speed > settings->min_surge_speed ? water_speed : settings->min_surge_speed;
-    speed = speed > TURN_SPEED_MIN ? speed : TURN_SPEED_MIN;
-    radius = settings->turn_radius_speed / speed;
-    if (settings->distance != AUVMPC_SCHEDULE_DISTANCE_PATH) {
-        return pursuit_allowance(radius, leg->distance, dpsi);
-    }
-    return radius * (dpsi - AUVMPC_SIN(dpsi));
+    turn->counted = auvmpc_schedule_turn_length(turn, water_speed);
 }
 
 /* Below this distance to go, m, the request keeps the leg's component of the current. */
@@ -267,7 +314,8 @@ auvmpc_status auvmpc_schedule_request_core(const auvmpc_schedule_settings *setti
     }
     current_terms(settings, current, &leg, x, &req);
     if (with_turn) {
-        req.distance += turn_allowance(settings, manager, &leg, x, req.surge_speed);
+        turn_geometry(settings, manager, &leg, x, req.surge_speed, &req.turn);
+        req.distance += req.turn.counted;
     }
     if (uses_current(settings, current)) {
         req.current_along = current_along_path(settings, manager, &leg, x, current, &req);

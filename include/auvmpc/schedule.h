@@ -147,6 +147,25 @@ typedef struct auvmpc_schedule_settings {
     int wait_for_lead;
 } auvmpc_schedule_settings;
 
+/** The turn still to make, as a request carries it so that a plan can count it at the speed
+ *  it plans rather than the present one (the full-rudder radius R = radius_speed / U grows as
+ *  U falls: a plan that slows into a turn makes it wider). mode 0: none (the request's
+ *  distance is final). */
+typedef struct auvmpc_schedule_turn {
+    int mode;                /**< 0 none, 1 the path (LOS), 2 straight to the waypoint (PP) */
+    auvmpc_real radius_speed; /**< R U of the full-rudder turn, m^2/s (turn_radius_speed) */
+    auvmpc_real min_speed;   /**< slowest U the radius is evaluated at, m/s */
+    auvmpc_real heading;     /**< path: course over ground less the leg's, rad, (-pi, pi];
+                                  pursuit: |bearing of the waypoint off the course|, [0, pi] */
+    auvmpc_real dpsi;        /**< path: |turn to the LOS approach's course|, rad */
+    auvmpc_real cross;       /**< path: cross-track error e, m */
+    auvmpc_real left;        /**< path: along-track distance left to the circle, m (>= 0);
+                                  pursuit: distance to the waypoint, m */
+    auvmpc_real lookahead;   /**< path: the plans' LOS lookahead, m (0: none) */
+    auvmpc_real far_ratio;   /**< path: its far ratio, (0, 1] */
+    auvmpc_real counted;     /**< the turn's length the distance holds (at the present speed), m */
+} auvmpc_schedule_turn;
+
 /** What one plan is asked to do: plain numbers, so it can be computed anywhere. */
 typedef struct auvmpc_schedule_request {
     auvmpc_real distance;      /**< ground distance left, m (<= 0: already there) */
@@ -159,6 +178,8 @@ typedef struct auvmpc_schedule_request {
                                     and only sqrt(u^2 - c_x^2) of its speed u through the
                                     water goes along the track (0: none) */
     int target;                /**< waypoint index the plan is for (bookkeeping only) */
+    auvmpc_schedule_turn turn; /**< the turn the distance counts, re-evaluated by the plan at
+                                    each speed it tries (mode 0: the distance as it is) */
 } auvmpc_schedule_request;
 
 /** A plan. */
