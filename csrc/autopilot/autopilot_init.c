@@ -21,6 +21,26 @@ static auvmpc_real steering_speed(const auvmpc_model *model, const auvmpc_autopi
     return AUVMPC_R(0.0);
 }
 
+/* The scheduler's turn_speed_loss k from the model's steady full-rudder turn: 1 - ratio = k U^2
+ * at U the geometric mean of the floor @p floor and the steady speed of full thrust (the range
+ * the plans fly in); @p given (the caller's value) when the caller set one or the model's turn
+ * does not settle there. */
+static auvmpc_real turn_speed_loss(const auvmpc_model *model, auvmpc_real floor, auvmpc_real given)
+{
+    auvmpc_real top, speed, radius, ratio;
+    if (given > AUVMPC_R(0.0) ||
+        auvmpc_model_steady_surge_speed(model, model->p.F_T_max, &top) != AUVMPC_STATUS_OK) {
+        return given;
+    }
+    speed = AUVMPC_SQRT(floor * top);
+    if (!(speed > AUVMPC_R(0.0)) || speed > AUVMPC_MODEL_TURN_SPEED_MAX ||
+        auvmpc_model_turning_circle(model, speed, &radius, &ratio) != AUVMPC_STATUS_OK ||
+        !(ratio > AUVMPC_R(0.0)) || !(ratio < AUVMPC_R(1.0))) {
+        return given;
+    }
+    return auvmpc_clamp((AUVMPC_R(1.0) - ratio) / (speed * speed), AUVMPC_R(0.0), AUVMPC_R(1.0));
+}
+
 /* The guidance's and the scheduler's settings in use, from the caller's (auvmpc_autopilot_adapted);
  * the lookahead for the latest plan's speed follows (a plan may already exist). */
 static void derive(auvmpc_autopilot *ap, const auvmpc_model *model)
@@ -38,6 +58,8 @@ static void derive(auvmpc_autopilot *ap, const auvmpc_model *model)
          * of the caller's own is kept) */
         if (!(s->schedule.turn_radius_speed > AUVMPC_R(0.0))) {
             a->schedule.turn_radius_speed = s->turning_radius_max * a->steering_speed;
+            a->schedule.turn_speed_loss = turn_speed_loss(model, a->steering_speed,
+                                                          s->schedule.turn_speed_loss);
         }
     }
     /* the LOS the plans' path distance assumes is the guidance's */

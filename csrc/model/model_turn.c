@@ -92,11 +92,12 @@ static int steady_turn(const auvmpc_model *m, const auvmpc_real inputs[AUVMPC_NU
 }
 
 /* Radius U / |r| of the steady full-rudder turn entered at the straight-ahead speed @p speed
- * (> 0), the wider of the two turning directions; 0 if a turn does not settle. */
-static auvmpc_real turn_radius(const auvmpc_model *m, auvmpc_real speed)
+ * (> 0), the wider of the two turning directions, and in @p ratio (may be NULL) the speed of
+ * that turn over @p speed; 0 if a turn does not settle. */
+static auvmpc_real turn_circle(const auvmpc_model *m, auvmpc_real speed, auvmpc_real *ratio)
 {
     const auvmpc_model_params *p = &m->p;
-    auvmpc_real widest = AUVMPC_R(0.0);
+    auvmpc_real widest = AUVMPC_R(0.0), widest_speed = AUVMPC_R(0.0);
     int side;
     for (side = 0; side < 2; ++side) {
         auvmpc_real inputs[AUVMPC_NU], nu[3], turn_speed, radius;
@@ -111,7 +112,13 @@ static auvmpc_real turn_radius(const auvmpc_model *m, auvmpc_real speed)
             return AUVMPC_R(0.0); /* no yaw rate: the rudders do not turn it */
         }
         radius = turn_speed / AUVMPC_FABS(nu[2]);
-        widest = radius > widest ? radius : widest;
+        if (radius > widest) {
+            widest = radius;
+            widest_speed = turn_speed;
+        }
+    }
+    if (ratio != NULL) {
+        *ratio = widest_speed / speed;
     }
     return widest;
 }
@@ -119,12 +126,19 @@ static auvmpc_real turn_radius(const auvmpc_model *m, auvmpc_real speed)
 auvmpc_status auvmpc_model_turning_radius(const auvmpc_model *model, auvmpc_real surge_speed,
                                           auvmpc_real *radius)
 {
-    auvmpc_real r;
+    auvmpc_real ratio;
+    return auvmpc_model_turning_circle(model, surge_speed, radius, &ratio);
+}
+
+auvmpc_status auvmpc_model_turning_circle(const auvmpc_model *model, auvmpc_real surge_speed,
+                                          auvmpc_real *radius, auvmpc_real *speed_ratio)
+{
+    auvmpc_real r, ratio = AUVMPC_R(0.0);
     auvmpc_status status = auvmpc_model_check(model);
     if (status != AUVMPC_STATUS_OK) {
         return status;
     }
-    if (radius == NULL) {
+    if (radius == NULL || speed_ratio == NULL) {
         return AUVMPC_STATUS_INVALID_ARGUMENT;
     }
     if (!AUVMPC_ISFINITE(surge_speed)) {
@@ -133,11 +147,12 @@ auvmpc_status auvmpc_model_turning_radius(const auvmpc_model *model, auvmpc_real
     if (!(surge_speed > AUVMPC_R(0.0)) || surge_speed > AUVMPC_MODEL_TURN_SPEED_MAX) {
         return AUVMPC_STATUS_OUT_OF_DOMAIN;
     }
-    r = turn_radius(model, surge_speed);
+    r = turn_circle(model, surge_speed, &ratio);
     if (!(r > AUVMPC_R(0.0))) {
         return AUVMPC_STATUS_NO_SOLUTION;
     }
     *radius = r;
+    *speed_ratio = ratio;
     return AUVMPC_STATUS_OK;
 }
 
@@ -165,7 +180,7 @@ auvmpc_status auvmpc_model_min_steering_speed(const auvmpc_model *model, auvmpc_
         return AUVMPC_STATUS_NO_SOLUTION;
     }
     for (i = 0; i < TURN_DOUBLINGS; ++i) {
-        const auvmpc_real r = turn_radius(model, hi < top_speed ? hi : top_speed);
+        const auvmpc_real r = turn_circle(model, hi < top_speed ? hi : top_speed, NULL);
         if ((r > AUVMPC_R(0.0) && r <= radius) || !(hi < top_speed)) {
             break;
         }
@@ -174,7 +189,7 @@ auvmpc_status auvmpc_model_min_steering_speed(const auvmpc_model *model, auvmpc_
     }
     hi = hi < top_speed ? hi : top_speed;
     {
-        const auvmpc_real r = turn_radius(model, hi);
+        const auvmpc_real r = turn_circle(model, hi, NULL);
         if (!(r > AUVMPC_R(0.0) && r <= radius)) {
             return AUVMPC_STATUS_NO_SOLUTION; /* even the fastest turn is wider */
         }
@@ -182,7 +197,7 @@ auvmpc_status auvmpc_model_min_steering_speed(const auvmpc_model *model, auvmpc_
     /* The radius falls with speed: keep hi turning within it, lo not (or not settling). */
     for (i = 0; i < TURN_BISECTIONS && hi - lo > AUVMPC_TOL * hi; ++i) {
         const auvmpc_real mid = AUVMPC_R(0.5) * (lo + hi);
-        const auvmpc_real r = turn_radius(model, mid);
+        const auvmpc_real r = turn_circle(model, mid, NULL);
         if (r > AUVMPC_R(0.0) && r <= radius) {
             hi = mid;
         } else {

@@ -118,7 +118,25 @@ static auvmpc_real pursuit_allowance(auvmpc_real radius, auvmpc_real distance,
  * R sin|h| further along, after R |h| of arc, and comes back from e' beyond the leg (a survey's
  * cross leg at 1.0 m/s: R = 16.6 m from a 10 m circle, 6 m beyond). The path is then the
  * larger of the two: R |h| + (left - R sin|h|) + approach(e') against left + approach(e). */
-static auvmpc_real path_turn_length(const auvmpc_schedule_turn *turn, auvmpc_real radius)
+/* Slowest fraction of the entry speed a turn is taken to keep (turn_speed_loss). */
+#define TURN_SPEED_RATIO_MIN AUVMPC_R(0.1)
+
+/* What the turn's lower speed adds to an arc of length @p arc entered at @p speed:
+ * arc (1 / ratio - 1) with ratio = 1 - k U^2, the distance the straight speed covers in the
+ * extra time (turn_speed_loss). */
+static auvmpc_real slow_arc(const auvmpc_schedule_turn *turn, auvmpc_real arc, auvmpc_real speed)
+{
+    auvmpc_real ratio;
+    if (!(turn->speed_loss > AUVMPC_R(0.0))) {
+        return AUVMPC_R(0.0);
+    }
+    ratio = AUVMPC_R(1.0) - turn->speed_loss * speed * speed;
+    ratio = ratio > TURN_SPEED_RATIO_MIN ? ratio : TURN_SPEED_RATIO_MIN;
+    return arc * (AUVMPC_R(1.0) / ratio - AUVMPC_R(1.0));
+}
+
+static auvmpc_real path_turn_length(const auvmpc_schedule_turn *turn, auvmpc_real radius,
+                                    auvmpc_real speed)
 {
     const auvmpc_real h = turn->heading, e = turn->cross;
     const auvmpc_real arc = radius * AUVMPC_FABS(h);
@@ -128,13 +146,13 @@ static auvmpc_real path_turn_length(const auvmpc_schedule_turn *turn, auvmpc_rea
     auvmpc_real rest, beyond;
     if (!((e > AUVMPC_R(0.0) && end < AUVMPC_R(0.0)) ||
           (e < AUVMPC_R(0.0) && end > AUVMPC_R(0.0)))) {
-        return lead;
+        return lead + slow_arc(turn, radius * turn->dpsi, speed);
     }
     rest = turn->left - radius * AUVMPC_SIN(AUVMPC_FABS(h));
     beyond = arc + (rest > AUVMPC_R(0.0) ? rest : AUVMPC_R(0.0)) +
              approach_length(end, turn->lookahead, turn->far_ratio) -
              (turn->left + approach_length(e, turn->lookahead, turn->far_ratio));
-    return beyond > lead ? beyond : lead;
+    return (beyond > lead ? beyond : lead) + slow_arc(turn, arc, speed);
 }
 
 auvmpc_real auvmpc_schedule_turn_length(const auvmpc_schedule_turn *turn, auvmpc_real speed)
@@ -147,9 +165,10 @@ auvmpc_real auvmpc_schedule_turn_length(const auvmpc_schedule_turn *turn, auvmpc
     u = u > TURN_SPEED_MIN ? u : TURN_SPEED_MIN;
     radius = turn->radius_speed / u;
     if (turn->mode == 2) {
-        return pursuit_allowance(radius, turn->left, turn->heading);
+        return pursuit_allowance(radius, turn->left, turn->heading) +
+               slow_arc(turn, radius * turn->heading, u);
     }
-    return path_turn_length(turn, radius);
+    return path_turn_length(turn, radius, u);
 }
 
 /* The turn still to make (schedule.h, turn_radius_speed), with R = turn_radius_speed / U: its
@@ -170,6 +189,7 @@ static void turn_geometry(const auvmpc_schedule_settings *settings,
     }
     turn->radius_speed = settings->turn_radius_speed;
     turn->min_speed = settings->min_surge_speed;
+    turn->speed_loss = settings->turn_speed_loss;
     if (settings->distance != AUVMPC_SCHEDULE_DISTANCE_PATH) {
         target = auvmpc_guidance_pursuit_course(leg, wp, x[AUVMPC_X], x[AUVMPC_Y]);
         turn->mode = 2;

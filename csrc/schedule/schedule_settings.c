@@ -56,6 +56,7 @@ auvmpc_status auvmpc_schedule_settings_default(auvmpc_preset preset,
     /* 0 in both: the vehicle's turn is the model's, which these settings do not know; the
      * autopilot derives it (auvmpc_autopilot_settings.turning_radius_max). */
     s.turn_radius_speed = AUVMPC_R(0.0);
+    s.turn_speed_loss = AUVMPC_R(0.0);
     s.wait_for_lead = presets.wait_for_lead[preset];
     *settings = s;
     return AUVMPC_STATUS_OK;
@@ -141,6 +142,12 @@ auvmpc_status auvmpc_schedule_settings_validate(const auvmpc_schedule_settings *
     status = auvmpc_check_real(detail, AUVMPC_FIELD_SCHEDULE_TURN_RADIUS_SPEED, -1,
                                s->turn_radius_speed, AUVMPC_RULE_CLOSED_RANGE, AUVMPC_R(0.0),
                                AUVMPC_SCHEDULE_SPAN_MAX);
+    if (status != AUVMPC_STATUS_OK) {
+        return status;
+    }
+    status = auvmpc_check_real(detail, AUVMPC_FIELD_SCHEDULE_TURN_SPEED_LOSS, -1,
+                               s->turn_speed_loss, AUVMPC_RULE_CLOSED_RANGE, AUVMPC_R(0.0),
+                               AUVMPC_R(1.0));
     if (status != AUVMPC_STATUS_OK) {
         return status;
     }

@@ -175,6 +175,15 @@ auvmpc_status auvmpc_model_steady_surge_speed(const auvmpc_model *model, auvmpc_
 auvmpc_status auvmpc_model_turning_radius(const auvmpc_model *model, auvmpc_real surge_speed,
                                           auvmpc_real *radius);
 
+/** auvmpc_model_turning_radius() and, in @p speed_ratio, the speed of that steady turn over
+ *  @p surge_speed (in (0, 1] for a vehicle whose turn costs speed: the rudders' drag and the
+ *  drift of the turn, at the thrust that held the straight speed).
+ * @param[out] radius      m; written only on success
+ * @param[out] speed_ratio written only on success
+ * @return as auvmpc_model_turning_radius() */
+auvmpc_status auvmpc_model_turning_circle(const auvmpc_model *model, auvmpc_real surge_speed,
+                                          auvmpc_real *radius, auvmpc_real *speed_ratio);
+
 /** The slowest straight-ahead speed whose full-rudder turning radius
  *  (auvmpc_model_turning_radius) is at most @p radius: below it the vehicle can no longer turn
  *  on that radius. Bounded bisection over speeds the propeller can hold.

@@ -140,6 +140,15 @@ typedef struct auvmpc_schedule_settings {
      *  turning_radius_max, uses turning_radius_max times that speed for a 0 here. Why: a plan then
      *  counts the slow, wide turns of a slow schedule instead of arriving late after them. */
     auvmpc_real turn_radius_speed;
+    /** Speed lost in a full-rudder turn, s^2/m^2, in [0, 1] (0: none; both presets): a turn
+     *  entered at U runs at U (1 - k U^2), at least a tenth of U, and with
+     *  turn_radius_speed > 0 the arc of the turn still to make counts 1 / (1 - k U^2) times, the
+     *  time it takes at that speed. The autopilot derives k from the model's steady full-rudder
+     *  turn (auvmpc_model_turning_circle) at the geometric mean of its floor speed and the
+     *  steady speed of full thrust, when it derives turn_radius_speed. Why: the loss grows with
+     *  U^2 (the rudders' drag and the turn's drift; C-AUV#4: 2 % at 0.66 m/s, 13 % at 1.5, 22 %
+     *  at 2.0), and a survey's cross leg is two 90 deg turns at full rudder in 20-30 s. */
+    auvmpc_real turn_speed_loss;
     /** 1: a spread plan takes effect when its led request was made for (step_period), even
      *  when its bisection stops sooner. 0: as soon as it is done. Why: a schedule found too
      *  early or too late in a simulation or two would otherwise act a lead early on a
@@ -162,6 +171,7 @@ typedef struct auvmpc_schedule_turn {
     auvmpc_real left;        /**< path: along-track distance left to the circle, m (>= 0);
                                   pursuit: distance to the waypoint, m */
     auvmpc_real lookahead;   /**< path: the plans' LOS lookahead, m (0: none) */
+    auvmpc_real speed_loss;  /**< the turn's speed loss k (turn_speed_loss), s^2/m^2 */
     auvmpc_real far_ratio;   /**< path: its far ratio, (0, 1] */
     auvmpc_real counted;     /**< the turn's length the distance holds (at the present speed), m */
 } auvmpc_schedule_turn;

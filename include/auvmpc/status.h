@@ -118,6 +118,7 @@ const char *auvmpc_status_name(auvmpc_status status);
     X(SCHEDULE_PATH_LOOKAHEAD, "schedule.path_lookahead")                                     \
     X(SCHEDULE_PATH_LOOKAHEAD_FAR_RATIO, "schedule.path_lookahead_far_ratio")                 \
     X(SCHEDULE_TURN_RADIUS_SPEED, "schedule.turn_radius_speed")                               \
+    X(SCHEDULE_TURN_SPEED_LOSS, "schedule.turn_speed_loss")                                   \
     X(SCHEDULE_WAIT_FOR_LEAD, "schedule.wait_for_lead")                                       \
     /* estimator.h: auvmpc_estimator_settings */                                              \
     X(ESTIMATOR_TIME_CONSTANT, "estimator.time_constant")                                     \
