@@ -182,7 +182,7 @@ static void turn_geometry(const auvmpc_schedule_settings *settings,
 {
     const auvmpc_guidance_waypoint *wp = &manager->waypoints[manager->active];
     const auvmpc_real course = x[AUVMPC_PSI] + AUVMPC_ATAN2(x[AUVMPC_V], x[AUVMPC_U]); /* over ground */
-    auvmpc_real target, left;
+    auvmpc_real target;
     memset(turn, 0, sizeof *turn);
     if (!(settings->turn_radius_speed > AUVMPC_R(0.0))) {
         return;
@@ -196,11 +196,11 @@ static void turn_geometry(const auvmpc_schedule_settings *settings,
         turn->heading = AUVMPC_FABS(auvmpc_wrap_pi(target - course));
         turn->left = leg->distance;
     } else {
+        const auvmpc_real left = leg->length - manager->acceptance_radius - leg->along;
         target = settings->path_lookahead > AUVMPC_R(0.0)
                      ? auvmpc_guidance_los_course(leg, settings->path_lookahead,
                                                   settings->path_lookahead_far_ratio)
                      : leg->course;
-        left = leg->length - manager->acceptance_radius - leg->along;
         turn->mode = 1;
         turn->heading = auvmpc_wrap_pi(course - leg->course);
         turn->dpsi = AUVMPC_FABS(auvmpc_wrap_pi(target - course));

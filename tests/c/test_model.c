@@ -86,6 +86,17 @@ static void test_turning_radius(const auvmpc_model *model)
                (double)radius, flown);
         /* the settled RK4 flight against the Newton fixed point: float's 6000 steps round */
         CHECK_CLOSE(radius, flown, (AUVMPC_USE_FLOAT ? 1e-3 : 1e-6) * flown);
+        /* the turning circle's speed ratio is the settled flight's, and the same radius */
+        {
+            auvmpc_real circle = 0, ratio = 0;
+            CHECK_STATUS(auvmpc_model_turning_circle(model, (auvmpc_real)speeds[k], &circle,
+                                                     &ratio),
+                         AUVMPC_STATUS_OK);
+            CHECK(!(circle < radius) && !(circle > radius));
+            CHECK_CLOSE(ratio, turn_speed / speeds[k],
+                        (AUVMPC_USE_FLOAT ? 1e-3 : 1e-6) * turn_speed / speeds[k]);
+            CHECK(ratio > AUVMPC_R(0.5) && ratio < AUVMPC_R(1.0)); /* a turn costs speed */
+        }
         CHECK((double)radius < previous);
         previous = (double)radius;
     }

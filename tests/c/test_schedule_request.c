@@ -5,6 +5,7 @@
 
 #include "auvmpc/guidance.h"
 #include "auvmpc/schedule.h"
+#include "../../csrc/schedule/schedule_internal.h" /* auvmpc_schedule_turn_length */
 #include "check.h"
 #include "fixture.h"
 
@@ -300,10 +301,104 @@ static void test_turn_allowance(void)
     CHECK(detail.field == AUVMPC_FIELD_SCHEDULE_TURN_RADIUS_SPEED);
 }
 
+/* Constant-lookahead LOS approach excess (schedule_request.c), by its closed form. */
+static double approach_by_formula(double e, double delta)
+{
+    const double a = fabs(e) / delta, root = sqrt(1.0 + a * a);
+    return delta * (root - 1.0 - log(0.5 * (1.0 + root)));
+}
+
+/* A turn that carries the vehicle across the leg (PATH): 10 m to starboard of a leg running
+ * north, heading west at U, R = turn_radius_speed / U. At 1.6 m/s (R = 10 m) the turn ends on
+ * the leg: the LOS lead as before. At 1.0 m/s (R = 16 m) it ends 6 m beyond, after 16 m of the
+ * leg and a quarter circle: R pi/2 + (left - R) + approach(6) against left + approach(10). The
+ * speed lost in the turn (turn_speed_loss k) adds arc (1 / (1 - k U^2) - 1). The turn is kept
+ * in the request (request.turn) and auvmpc_schedule_turn_length's value at the present speed
+ * is what the distance counts. */
+static void test_turn_across_the_leg(void)
+{
+    auvmpc_schedule_settings s = fixture_schedule_preset(AUVMPC_PRESET_DEFAULT);
+    auvmpc_guidance_manager m;
+    auvmpc_schedule_request plain, turned;
+    auvmpc_real x[AUVMPC_NX];
+    const double trs = 16.0, delta = 20.0, half_pi = 1.5707963267948966, k = 0.05;
+    const double tol = AUVMPC_USE_FLOAT ? 2e-3 : 1e-9;
+    const double lead_angle = half_pi - atan(0.5); /* from west to the LOS course, -atan(1/2) */
+    double r, lead, beyond, arc;
+    CHECK_STATUS(auvmpc_guidance_manager_init(&m, fixture_leg_mission, 3, AUVMPC_R(25.0)),
+                 AUVMPC_STATUS_OK);
+    s.path_lookahead = (auvmpc_real)delta;
+    s.min_surge_speed = AUVMPC_R(0.5); /* below the speeds counted here */
+    fixture_set_state(x, 100.0, 10.0, -half_pi, 1.0, 0.0);
+    CHECK_STATUS(auvmpc_schedule_request_build(&s, &m, AUVMPC_R(50.0), x, NULL, &plain),
+                 AUVMPC_STATUS_OK);
+    CHECK(plain.turn.mode == 0); /* no turn_radius_speed: nothing kept */
+    s.turn_radius_speed = (auvmpc_real)trs;
+    CHECK_STATUS(auvmpc_schedule_request_build(&s, &m, AUVMPC_R(50.0), x, NULL, &turned),
+                 AUVMPC_STATUS_OK);
+    CHECK(turned.turn.mode == 1);
+    r = trs / 1.0;
+    lead = r * (lead_angle - sin(lead_angle));
+    beyond = r * half_pi - r + approach_by_formula(6.0, delta) - approach_by_formula(10.0, delta);
+    CHECK(beyond > lead);
+    CHECK_CLOSE((double)turned.distance - (double)plain.distance, beyond, tol);
+    CHECK_CLOSE(turned.turn.counted, beyond, tol);
+    /* the same turn counted at 1.6 m/s ends on the leg: the lead */
+    r = trs / 1.6;
+    CHECK_CLOSE(auvmpc_schedule_turn_length(&turned.turn, AUVMPC_R(1.6)),
+                r * (lead_angle - sin(lead_angle)), tol);
+    /* the speed lost in the turn, at 1.0 m/s on the quarter circle it flies */
+    s.turn_speed_loss = (auvmpc_real)k;
+    CHECK_STATUS(auvmpc_schedule_settings_validate(&s, &detail), AUVMPC_STATUS_OK);
+    CHECK_STATUS(auvmpc_schedule_request_build(&s, &m, AUVMPC_R(50.0), x, NULL, &turned),
+                 AUVMPC_STATUS_OK);
+    arc = 16.0 * half_pi;
+    CHECK_CLOSE((double)turned.distance - (double)plain.distance,
+                beyond + arc * (1.0 / (1.0 - k) - 1.0), tol);
+    s.turn_speed_loss = AUVMPC_R(-0.1);
+    CHECK_STATUS(auvmpc_schedule_settings_validate(&s, &detail), AUVMPC_STATUS_OUT_OF_DOMAIN);
+    CHECK(detail.field == AUVMPC_FIELD_SCHEDULE_TURN_SPEED_LOSS);
+}
+
+/* A plan counts the turn at the speed it plans: slowing into the turn above makes the turn
+ * wider and the distance longer, so the plan it makes is faster than one that kept the turn
+ * at the present speed, and its distance is the one at its own mean speed. */
+static void test_plan_counts_the_turn_at_its_speed(const auvmpc_model *model)
+{
+    auvmpc_schedule_settings s = fixture_schedule_preset(AUVMPC_PRESET_DEFAULT);
+    auvmpc_guidance_manager m;
+    auvmpc_schedule_request req, fixed;
+    auvmpc_schedule_plan plan, kept;
+    auvmpc_real x[AUVMPC_NX];
+    const double half_pi = 1.5707963267948966;
+    CHECK_STATUS(auvmpc_guidance_manager_init(&m, fixture_leg_mission, 3, AUVMPC_R(25.0)),
+                 AUVMPC_STATUS_OK);
+    s.path_lookahead = AUVMPC_R(20.0);
+    s.turn_radius_speed = AUVMPC_R(16.0);
+    s.min_surge_speed = AUVMPC_R(0.5);
+    fixture_set_state(x, 100.0, 10.0, -half_pi, 1.6, 0.0);
+    /* 275 m to go on the leg in 250 s: a plan slower than 1.6 m/s */
+    CHECK_STATUS(auvmpc_schedule_request_build(&s, &m, AUVMPC_R(0.0), x, NULL, &req),
+                 AUVMPC_STATUS_OK);
+    fixed = req;
+    fixed.turn.mode = 0;
+    CHECK_STATUS(auvmpc_schedule_compute(model, &s, &req, &plan), AUVMPC_STATUS_OK);
+    CHECK_STATUS(auvmpc_schedule_compute(model, &s, &fixed, &kept), AUVMPC_STATUS_OK);
+    CHECK(plan.surge_speed < AUVMPC_R(1.6));
+    CHECK(plan.distance > req.distance);   /* the wider turn of the slower plan */
+    CHECK(plan.surge_speed > kept.surge_speed);
+    CHECK_CLOSE(kept.distance, req.distance, 1e-9);
+}
+
 int main(void)
 {
     test_request_build();
     test_path_lookahead();
     test_turn_allowance();
+    test_turn_across_the_leg();
+    {
+        const auvmpc_model model = fixture_model();
+        test_plan_counts_the_turn_at_its_speed(&model);
+    }
     return check_report("test_schedule_request");
 }
