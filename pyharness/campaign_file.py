@@ -21,16 +21,18 @@ from __future__ import annotations
 
 import copy
 import json
-import math
-import zlib
 from collections.abc import Callable, Mapping, Sequence
 from dataclasses import dataclass
 from pathlib import Path
 from typing import Any, Optional
 
-import numpy as np
-
 from pyharness import paths, preflight, world
+from pyharness.campaign_draws import DISTRIBUTIONS as DISTRIBUTIONS
+from pyharness.campaign_draws import CampaignError as CampaignError
+from pyharness.campaign_draws import distribution as _distribution
+from pyharness.campaign_draws import field_stream as field_stream
+from pyharness.campaign_draws import sample as _sample
+from pyharness.campaign_draws import sensor_seed as sensor_seed
 from pyharness.mission import (GUIDANCE_LAWS, PRESETS, MissionError, model_file, parse_mission,
                                resolve_file)
 from pyharness.mission_files import known_campaigns, not_found
@@ -40,22 +42,11 @@ CAMPAIGN_FIELDS = ("name", "description", "missions", "guidance", "preset", "rea
                    "seed", "base", "vary")
 CAMPAIGN_REQUIRED = ("name", "missions", "draws", "seed")
 REAL_TYPES = ("double", "float")
-DISTRIBUTIONS = ("uniform", "normal", "choice")
 VARY_ROOTS = ("plant", "actuators", "sensors", "navigation", "current", "initial_state")
 """First component of a vary path: the world fields and the mission's current and initial
 state."""
 DRAWS_MAX = 1_000_000
 SCALE_ALL = "plant.scale.*"
-
-
-class CampaignError(ValueError):
-    """A campaign file breaks a rule; ``str()`` is ``"<file>: <field>: <rule>"``."""
-
-    def __init__(self, file: str, field_path: str, rule: str) -> None:
-        super().__init__(f"{file}: {field_path}: {rule}")
-        self.file = file
-        self.field = field_path
-        self.rule = rule
 
 
 @dataclass(frozen=True)
@@ -106,38 +97,6 @@ def _strings(fail: Callable[[str, str], CampaignError], where: str, value: Any,
     if len(set(value)) != len(value):
         raise fail(where, "an entry is given twice")
     return tuple(value)
-
-
-def _number(fail: Callable[[str, str], CampaignError], where: str, value: Any) -> float:
-    if isinstance(value, bool) or not isinstance(value, (int, float)) or \
-            not math.isfinite(float(value)):
-        raise fail(where, f"must be a finite number, not {value!r}")
-    return float(value)
-
-
-def _distribution(fail: Callable[[str, str], CampaignError], where: str,
-                  value: Any) -> tuple[str, tuple[Any, ...]]:
-    if not isinstance(value, Mapping) or len(value) != 1:
-        raise fail(where, "must be an object with exactly one of "
-                   f"{', '.join(DISTRIBUTIONS)}, e.g. {{\"uniform\": [0.8, 1.2]}}")
-    (kind, params), = value.items()
-    at = f"{where}.{kind}"
-    if kind not in DISTRIBUTIONS:
-        raise fail(at, f"unknown distribution (known: {', '.join(DISTRIBUTIONS)})")
-    if not isinstance(params, list):
-        raise fail(at, "must be an array")
-    if kind == "choice":
-        if not params:
-            raise fail(at, "must list at least one value")
-        return kind, tuple(params)
-    if len(params) != 2:
-        raise fail(at, "must be [lo, hi]" if kind == "uniform" else "must be [mean, sigma]")
-    a, b = (_number(fail, f"{at}[{i}]", v) for i, v in enumerate(params))
-    if kind == "uniform" and not a <= b:
-        raise fail(at, f"lo must be <= hi (got [{a:g}, {b:g}])")
-    if kind == "normal" and b < 0.0:
-        raise fail(f"{at}[1]", f"sigma must be >= 0 (got {b:g})")
-    return kind, (a, b)
 
 
 def parse_campaign(document: Any, file: str, campaign_dir: Path) -> Campaign:
@@ -228,26 +187,6 @@ def load_campaign(path: str | Path, check_runs: bool = True) -> Campaign:
 
 
 # ---- drawing -----------------------------------------------------------------------------------
-def field_stream(seed: int, draw: int, field_path: str) -> np.random.Generator:
-    """The generator of one vary field of one draw: (seed, draw, field) and nothing else."""
-    return np.random.default_rng(np.random.SeedSequence(
-        [seed, draw, zlib.crc32(field_path.encode("utf-8"))]))
-
-
-def sensor_seed(seed: int, draw: int) -> int:
-    """The 64-bit sensors.seed of draw @p draw."""
-    words = np.random.SeedSequence([seed, draw]).generate_state(2, np.uint32)
-    return int(words[0]) | (int(words[1]) << 32)
-
-
-def _sample(rng: np.random.Generator, kind: str, params: tuple[Any, ...]) -> Any:
-    if kind == "uniform":
-        return float(rng.uniform(params[0], params[1]))
-    if kind == "normal":
-        return float(rng.normal(params[0], params[1]))
-    return copy.deepcopy(params[int(rng.integers(len(params)))])
-
-
 def scale_names(entry: MissionEntry, base: Mapping[str, Any]) -> list[str]:
     """The coefficients plant.scale.* draws: those of the plant's parameter file."""
     plant = base.get("plant", {}) if isinstance(base.get("plant"), Mapping) else {}
