@@ -13,22 +13,33 @@ flies the runs, :mod:`pyharness.campaign` writes a campaign's outputs.
     ``SeedSequence([seed, draw])`` unless ``base`` sets it. A draw depends on (seed, draw) and the
     field only: not on the order of the runs, the other draws, the other fields, the machine or
     the process.
+``draw_mission(campaign, entry, draw)``
+    the mission of one draw: a file's, or the one its generator entry lays out from the
+    parameters drawn for it (:mod:`pyharness.campaign_generators`, seeded per draw like a vary
+    field), then ``base`` and the draw's ``vary`` values written into it.
 ``run_specs(campaign)``
-    one plain dict per run (mission document, guidance, preset, real, draw, the world drawn).
+    one plain dict per run (mission document, guidance, preset, real, draw, the world drawn,
+    and for a generated mission the generator's record).
+
+``missions`` holds mission files (strings) and generator entries (objects, checked by
+:func:`pyharness.campaign_generators.parse_entry`); a generated mission is checked by the
+same mission checker as a file, every draw, before anything runs.
 """
 
 from __future__ import annotations
 
 import copy
 import json
-from collections.abc import Callable, Mapping, Sequence
+from collections.abc import Mapping, Sequence
 from dataclasses import dataclass
 from pathlib import Path
 from typing import Any, Optional
 
+from pyharness import campaign_generators as generators
 from pyharness import paths, preflight, world
 from pyharness.campaign_draws import DISTRIBUTIONS as DISTRIBUTIONS
 from pyharness.campaign_draws import CampaignError as CampaignError
+from pyharness.campaign_draws import Fail
 from pyharness.campaign_draws import distribution as _distribution
 from pyharness.campaign_draws import field_stream as field_stream
 from pyharness.campaign_draws import sample as _sample
@@ -51,9 +62,16 @@ SCALE_ALL = "plant.scale.*"
 
 @dataclass(frozen=True)
 class MissionEntry:
-    name: str                 # the mission's name (its "name" field)
-    file: str                 # the file it was read from
-    document: dict[str, Any]  # the parsed mission file
+    name: str                 # the mission's name (its "name" field), or the generator entry's
+    file: str                 # the file it was read from (generated: the campaign file)
+    document: dict[str, Any]  # the parsed mission file ({} for a generator entry)
+    where: str = "missions"   # its field of the campaign file, "missions[1]"
+    generator: Optional[generators.GeneratorEntry] = None  # None: a mission file
+
+    @property
+    def mission_class(self) -> str:
+        """"file", or the generator's name: what the report groups missions by."""
+        return "file" if self.generator is None else self.generator.generator
 
 
 @dataclass(frozen=True)
@@ -84,7 +102,7 @@ def resolve_mission(entry: str, campaign_dir: Path) -> Optional[Path]:
     return None
 
 
-def _strings(fail: Callable[[str, str], CampaignError], where: str, value: Any,
+def _strings(fail: Fail, where: str, value: Any,
              choices: Optional[Sequence[str]] = None) -> tuple[str, ...]:
     if not isinstance(value, list) or not value:
         raise fail(where, "must be a non-empty array of strings")
@@ -97,6 +115,48 @@ def _strings(fail: Callable[[str, str], CampaignError], where: str, value: Any,
     if len(set(value)) != len(value):
         raise fail(where, "an entry is given twice")
     return tuple(value)
+
+
+def _mission_file(fail: Fail, where: str, entry: str, campaign_dir: Path) -> MissionEntry:
+    path = resolve_mission(entry, campaign_dir)
+    if path is None:
+        raise fail(where, f"no mission file {entry!r} relative to {campaign_dir} "
+                   f"and no shipped mission of that name in {paths.data_dir()}")
+    try:
+        doc = json.loads(path.read_text())
+    except (OSError, ValueError) as exc:
+        raise fail(where, f"cannot read {path}: {exc}") from None
+    if not isinstance(doc, dict) or "waypoints" not in doc:
+        raise fail(where, f"{path} is not a mission file (no waypoints)")
+    return MissionEntry(name=str(doc.get("name", path.stem)), file=str(path), document=doc,
+                        where=where)
+
+
+def _missions(fail: Fail, value: Any, file: str, campaign_dir: Path) -> tuple[MissionEntry, ...]:
+    """The missions: each a file (a string) or a generator entry (an object)."""
+    if not isinstance(value, list) or not value:
+        raise fail("missions", "must be a non-empty array of mission files (strings) or "
+                   "generator entries (objects)")
+    texts = [item for item in value if isinstance(item, str)]
+    if len(set(texts)) != len(texts):
+        raise fail("missions", "an entry is given twice")
+    missions = []
+    for i, item in enumerate(value):
+        where = f"missions[{i}]"
+        if isinstance(item, str):
+            missions.append(_mission_file(fail, where, item, campaign_dir))
+        elif isinstance(item, Mapping):
+            entry = generators.parse_entry(fail, where, item)
+            # no file of its own: a relative path it may hold starts from the campaign's folder
+            missions.append(MissionEntry(name=entry.name, file=str(campaign_dir / Path(file).name),
+                                         document={}, where=where, generator=entry))
+        else:
+            raise fail(where, "must be a mission file (a string) or a generator entry (an "
+                       f"object such as {{\"generator\": \"survey\"}}), not {item!r}")
+    if len({m.name for m in missions}) != len(missions):
+        raise fail("missions", "two missions have the same name (give a generator entry a "
+                   "\"name\" of its own)")
+    return tuple(missions)
 
 
 def parse_campaign(document: Any, file: str, campaign_dir: Path) -> Campaign:
@@ -118,23 +178,7 @@ def parse_campaign(document: Any, file: str, campaign_dir: Path) -> Campaign:
     description = document.get("description", "")
     if not isinstance(description, str):
         raise fail("description", "must be a string")
-    entries = _strings(fail, "missions", document["missions"])
-    missions = []
-    for i, entry in enumerate(entries):
-        path = resolve_mission(entry, campaign_dir)
-        if path is None:
-            raise fail(f"missions[{i}]", f"no mission file {entry!r} relative to {campaign_dir} "
-                       f"and no shipped mission of that name in {paths.data_dir()}")
-        try:
-            doc = json.loads(path.read_text())
-        except (OSError, ValueError) as exc:
-            raise fail(f"missions[{i}]", f"cannot read {path}: {exc}") from None
-        if not isinstance(doc, dict) or "waypoints" not in doc:
-            raise fail(f"missions[{i}]", f"{path} is not a mission file (no waypoints)")
-        missions.append(MissionEntry(name=str(doc.get("name", path.stem)), file=str(path),
-                                     document=doc))
-    if len({m.name for m in missions}) != len(missions):
-        raise fail("missions", "two missions have the same name")
+    missions = _missions(fail, document["missions"], file, campaign_dir)
     guidance = _strings(fail, "guidance", document.get("guidance", ["los"]), GUIDANCE_LAWS)
     preset = _strings(fail, "preset", document.get("preset", ["default"]), PRESETS)
     real = _strings(fail, "real", document.get("real", ["double"]), REAL_TYPES)
@@ -221,10 +265,11 @@ def _merge(target: dict[str, Any], source: Mapping[str, Any]) -> None:
             target[key] = copy.deepcopy(value)
 
 
-def mission_document(campaign: Campaign, entry: MissionEntry,
-                     drawn: Mapping[str, Any]) -> dict[str, Any]:
-    """The mission file of one run: the mission, then base, then the drawn values."""
-    doc = copy.deepcopy(entry.document)
+def mission_document(campaign: Campaign, entry: MissionEntry, drawn: Mapping[str, Any],
+                     mission: Optional[Mapping[str, Any]] = None) -> dict[str, Any]:
+    """The mission file of one run: the mission (@p mission, else the entry's file), then base,
+    then the drawn values."""
+    doc = copy.deepcopy(dict(entry.document if mission is None else mission))
     _merge(doc, campaign.base)
     for path, value in drawn.items():
         node = doc
@@ -239,27 +284,59 @@ def mission_document(campaign: Campaign, entry: MissionEntry,
     return doc
 
 
+@dataclass(frozen=True)
+class Draw:
+    """The mission of one draw of one entry, as every run of that draw flies it."""
+
+    document: dict[str, Any]             # the complete mission file
+    world: dict[str, Any]                # the vary values drawn (sensors.seed included)
+    generator: Optional[dict[str, Any]]  # a generated mission's record (None: a file)
+
+
+def draw_mission(campaign: Campaign, entry: MissionEntry, draw: int) -> Draw:
+    """Draw @p draw of @p entry: its mission (generated, or the file), base and vary on it. A
+    generator's draw it cannot lay out is a CampaignError naming its parameter."""
+    drawn = draw_world(campaign, entry, draw)
+    if entry.generator is None:
+        return Draw(mission_document(campaign, entry, drawn), drawn, None)
+
+    def fail(where: str, rule: str) -> CampaignError:
+        return CampaignError(campaign.file, where, rule)
+
+    made = generators.generate(entry.generator, campaign.seed, draw, fail)
+    return Draw(mission_document(campaign, entry, drawn, made.document), drawn,
+                made.record(entry.generator))
+
+
+def _origin(campaign: Campaign, entry: MissionEntry, drawn: Mapping[str, Any],
+            field_path: str) -> str:
+    """The campaign field a refusal of the mission field @p field_path comes from."""
+    top = field_path.split(".")[0].split("[")[0]
+    if any(field_path == p or field_path.startswith(p + ".") for p in drawn):
+        return "vary." + field_path
+    if top in campaign.base:
+        return "base." + field_path
+    if entry.generator is not None:
+        param = generators.param_of(field_path)
+        return entry.where + (f".params.{param}" if param else "")
+    return f"missions ({entry.file}): {field_path}"
+
+
 def check_mission(campaign: Campaign, entry: MissionEntry, draw: int) -> None:
     """The mission checker on draw @p draw's mission; a breach is a CampaignError naming the
-    campaign file and the mission."""
-    drawn = draw_world(campaign, entry, draw)
-    doc = mission_document(campaign, entry, drawn)
+    campaign file and the mission (a generated one: its entry and the parameter)."""
+    made = draw_mission(campaign, entry, draw)
     try:
-        mission = parse_mission(json.dumps(doc), f"{entry.file} (draw {draw})",
+        mission = parse_mission(json.dumps(made.document), f"{entry.file} (draw {draw})",
                                 base_dir=Path(entry.file).resolve().parent)
         for real in campaign.real:  # the double library judged it; a float build's grid too
             if real != "double":
                 preflight.check(mission, load(real))
     except MissionError as exc:
-        top = exc.field.split(".")[0].split("[")[0]
-        if any(exc.field == p or exc.field.startswith(p + ".") for p in drawn):
-            origin = "vary." + exc.field
-        elif top in campaign.base:
-            origin = "base." + exc.field
-        else:
-            origin = f"missions ({entry.file}): {exc.field}"
-        raise CampaignError(campaign.file, origin, f"mission {entry.name}, draw {draw}: "
-                            f"{exc.field}: {exc.rule}") from None
+        what = "generated mission" if entry.generator is not None else "mission"
+        raise CampaignError(campaign.file, _origin(campaign, entry, made.world, exc.field),
+                            f"{what} {entry.name}, draw {draw}: {exc.field}: {exc.rule}") \
+            from None
 
 
 # ---- runs --------------------------------------------------------------------------------------
@@ -268,18 +345,21 @@ def run_key(mission: str, guidance: str, preset: str, real: str, draw: int) -> s
 
 
 def run_specs(campaign: Campaign) -> list[dict[str, Any]]:
-    """Every run of the campaign, as plain (picklable, JSON-able) dicts, sorted by key."""
+    """Every run of the campaign, as plain (picklable, JSON-able) dicts, sorted by key; a
+    generated mission's spec also holds its generator record."""
     specs: list[dict[str, Any]] = []
     for entry in campaign.missions:
         for draw in range(campaign.draws):
-            drawn = draw_world(campaign, entry, draw)
-            doc = mission_document(campaign, entry, drawn)
+            made = draw_mission(campaign, entry, draw)
             for real in campaign.real:
                 for preset in campaign.preset:
                     for law in campaign.guidance:
-                        specs.append({"key": run_key(entry.name, law, preset, real, draw),
-                                      "mission": entry.name, "file": entry.file,
-                                      "document": doc, "guidance": law, "preset": preset,
-                                      "real": real, "draw": draw, "world": drawn})
+                        spec = {"key": run_key(entry.name, law, preset, real, draw),
+                                "mission": entry.name, "file": entry.file,
+                                "document": made.document, "guidance": law, "preset": preset,
+                                "real": real, "draw": draw, "world": made.world}
+                        if made.generator is not None:
+                            spec["generator"] = made.generator
+                        specs.append(spec)
     specs.sort(key=lambda s: str(s["key"]))
     return specs

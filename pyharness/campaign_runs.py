@@ -4,7 +4,9 @@ records either way.
 
 ``run_one(spec)``
     validates, flies the run in C and returns its record (``runs.jsonl`` line: key, mission,
-    guidance, preset, real, draw, world, result, timing);
+    guidance, preset, real, draw, world, result, timing, the mission file it was read from or
+    generated for (``file``), the mission it flew, complete (``mission_document``), and for a
+    generated mission its ``generator`` record: the parameters drawn);
 ``execute(specs, ...)``
     runs the specs in a local process pool (every core by default) or through
     ``distributed.Client(scheduler)``, calling back as runs finish.
@@ -38,10 +40,16 @@ def run_one(spec: Mapping[str, Any]) -> dict[str, Any]:
     run = fly_spec(spec)
     result = report.result(run)
     total = time.perf_counter() - start
-    return {"key": spec["key"], "mission": spec["mission"], "guidance": spec["guidance"],
-            "preset": spec["preset"], "real": spec["real"], "draw": spec["draw"],
-            "world": spec["world"], "result": result,
-            "timing": {"total_s": total, "c_s": run.wall_s, "pid": os.getpid()}}
+    record = {"key": spec["key"], "mission": spec["mission"], "guidance": spec["guidance"],
+              "preset": spec["preset"], "real": spec["real"], "draw": spec["draw"],
+              "world": spec["world"], "result": result,
+              "timing": {"total_s": total, "c_s": run.wall_s, "pid": os.getpid()},
+              # what it flew, complete: a run replays as a plain mission file
+              # (pyharness campaign-replay), generated or not
+              "file": spec["file"], "mission_document": spec["document"]}
+    if "generator" in spec:
+        record["generator"] = spec["generator"]
+    return record
 
 
 def comparable(record: Mapping[str, Any]) -> dict[str, Any]:
