@@ -28,6 +28,7 @@ COMMANDS: dict[str, str] = {
     "model-demo": "pyharness.cli_model_demo",
     "mission": "pyharness.cli_mission",
     "campaign": "pyharness.cli_campaign",
+    "campaign-replay": "pyharness.cli_campaign_replay",
 }
 """Command name -> module implementing it (imported when the parser is built)."""
 
@@ -60,6 +61,7 @@ def build_parser() -> argparse.ArgumentParser:
         "  pyharness mission data/c_auv4_table2.json --guidance both --preset both "
         "--out out/table2\n"
         "  pyharness campaign data/campaigns/m1_model_mismatch.json --draws 20\n"
+        "  pyharness campaign-replay out/m1_model_mismatch/runs.jsonl --run KEY --out m.json\n"
         "  pyharness model-demo --params my_vehicle.json\n"
         "(`python -m pyharness` is the same program; COMMAND --help for each command)\n\n"
         + EXIT_CODES,
