@@ -45,58 +45,83 @@ def _troubled(result: Mapping[str, Any]) -> bool:
     return any(counts.get(name, 0) > 0 for name in ("recovered", "diverged"))
 
 
+def group_stats(members: Sequence[Mapping[str, Any]]) -> dict[str, Any]:
+    """The counts and metrics of a group of records (a summary.json group without its names)."""
+    results = [m["result"] for m in members]
+    return {
+        "runs": len(members),
+        "completed": sum(1 for r in results if r.get("completed")),
+        "weaves": sum(1 for r in results if r.get("weave")),
+        "recovered_or_diverged": sum(1 for r in results if _troubled(r)),
+        "metrics": {name: _stats([v for v in (metric(r, name) for r in results)
+                                  if v is not None]) for name in METRICS},
+    }
+
+
 def summarise(campaign: Campaign, records: Iterable[Mapping[str, Any]]) -> dict[str, Any]:
-    """summary.json's object (groups sorted by mission, guidance, preset, real)."""
+    """summary.json's object (groups sorted by mission, guidance, preset, real), with the results
+    per mission class and against each drawn generator parameter
+    (:mod:`pyharness.campaign_breakdown`)."""
+    from pyharness import campaign_breakdown  # built on this module's statistics
     ordered = sorted(records, key=lambda r: r["key"])
+    classes = {entry.name: entry.mission_class for entry in campaign.missions}
     groups: dict[tuple[str, str, str, str], list[Mapping[str, Any]]] = {}
     for record in ordered:
         group = (record["mission"], record["guidance"], record["preset"], record["real"])
         groups.setdefault(group, []).append(record)
     out = []
     for (mission, law, preset, real), members in sorted(groups.items()):
-        results = [m["result"] for m in members]
         out.append({
             "mission": mission, "guidance": law, "preset": preset, "real": real,
-            "runs": len(members),
-            "completed": sum(1 for r in results if r.get("completed")),
-            "weaves": sum(1 for r in results if r.get("weave")),
-            "recovered_or_diverged": sum(1 for r in results if _troubled(r)),
-            "metrics": {name: _stats([v for v in (metric(r, name) for r in results)
-                                      if v is not None]) for name in METRICS},
+            **group_stats(members),
             "worst": [{"draw": m["draw"], "lag.max_abs": metric(m["result"], "lag.max_abs")}
                       for m in sorted(members, key=lambda m: (
                           -(metric(m["result"], "lag.max_abs") or math.inf), m["draw"]))[:3]],
+            "class": classes.get(mission, "file"),
         })
     return {"campaign": campaign.name, "draws": campaign.draws, "seed": campaign.seed,
             "file": campaign.file, "description": campaign.description,
             "vary": {k: {kind: list(p)} for k, (kind, p) in campaign.vary.items()},
-            "base": campaign.base, "groups": out}
+            "base": campaign.base, "groups": out,
+            **campaign_breakdown.breakdown(campaign, ordered)}
 
 
-def summary_table(summary: Mapping[str, Any]) -> list[str]:
-    """The per-group table of report.txt and of docs/RESULTS.md."""
+def _value(value: Optional[float], fmt: str = ".2f") -> str:
+    return "-" if value is None else format(value, fmt)
+
+
+def trio(stats: Mapping[str, Optional[float]]) -> str:
+    """median / p90 / max, as the tables write them."""
+    return f"{_value(stats['median'])} / {_value(stats['p90'])} / {_value(stats['max'])}"
+
+
+def group_table(rows: Sequence[tuple[str, Mapping[str, Any]]]) -> list[str]:
+    """The table of report.txt: one row per (label, group stats)."""
     head = (f"{'group':<28} {'runs':>4} {'done':>4} {'weave':>5} {'rec/div':>7} "
             f"{'max|lag| s med/p90/max':>23} {'lag rms p90':>11} {'xtrack rms p90':>14} "
             f"{'rate rms p90':>12} {'straight p90':>12} {'overshoot max':>13}")
     lines = [head, f"{'':<28} {'':>4} {'':>4} {'':>5} {'':>7} {'':>23} {'s':>11} {'m':>14} "
                    f"{'deg/s':>12} {'deg':>12} {'deg':>13}", "-" * len(head)]
-
-    def f(value: Optional[float], fmt: str = ".2f") -> str:
-        return "-" if value is None else format(value, fmt)
-
-    for g in summary["groups"]:
+    for label, g in rows:
         m = g["metrics"]
-        lag = m["lag.max_abs"]
-        label = f"{g['mission']} {g['guidance'].upper()} {g['preset']} {g['real']}"
         lines.append(
             f"{label:<28} {g['runs']:>4} {g['completed']:>4} {g['weaves']:>5} "
-            f"{g['recovered_or_diverged']:>7} "
-            f"{f(lag['median']) + ' / ' + f(lag['p90']) + ' / ' + f(lag['max']):>23} "
-            f"{f(m['lag.rms']['p90']):>11} {f(m['cross_track.rms']['p90']):>14} "
-            f"{f(m['rudder.rate_rms_deg_s']['p90']):>12} "
-            f"{f(m['rudder.straight_rms_deg']['p90']):>12} "
-            f"{f(m['heading_overshoot_deg.max']['max'], '.1f'):>13}")
+            f"{g['recovered_or_diverged']:>7} {trio(m['lag.max_abs']):>23} "
+            f"{_value(m['lag.rms']['p90']):>11} {_value(m['cross_track.rms']['p90']):>14} "
+            f"{_value(m['rudder.rate_rms_deg_s']['p90']):>12} "
+            f"{_value(m['rudder.straight_rms_deg']['p90']):>12} "
+            f"{_value(m['heading_overshoot_deg.max']['max'], '.1f'):>13}")
     return lines
+
+
+def label(group: Mapping[str, Any]) -> str:
+    """"LOS default double": a group's guidance, preset and real type."""
+    return f"{group['guidance'].upper()} {group['preset']} {group['real']}"
+
+
+def summary_table(summary: Mapping[str, Any]) -> list[str]:
+    """The per-group table of report.txt and of docs/RESULTS.md."""
+    return group_table([(f"{g['mission']} {label(g)}", g) for g in summary["groups"]])
 
 
 def markdown_table(summary: Mapping[str, Any]) -> list[str]:
@@ -170,8 +195,10 @@ def text_report(summary: Mapping[str, Any], records: Sequence[Mapping[str, Any]]
         worst = ", ".join(f"draw {w['draw']} ({w['lag.max_abs']:.1f} s)"
                           if w["lag.max_abs"] is not None else f"draw {w['draw']} (no arrival)"
                           for w in g["worst"])
-        lines.append(f"worst {g['guidance'].upper()} {g['preset']} {g['real']}: {worst}")
-    lines += ["", f"{t['runs']} runs in this summary; this invocation {wall_s:.1f} s wall on "
+        lines.append(f"worst {g['mission']} {label(g)}: {worst}")
+    from pyharness import campaign_breakdown  # built on this module's tables
+    lines += ["", *campaign_breakdown.report_lines(summary)]
+    lines += [f"{t['runs']} runs in this summary; this invocation {wall_s:.1f} s wall on "
               f"{workers}; inside the C loop (auvmpc_sim_run, timed by the run function around "
               f"the call) {t['c_loop_s']:.1f} s of {t['run_function_s']:.1f} s in the run "
               f"function ({100.0 * t['c_fraction']:.1f} %)"]
