@@ -14,7 +14,9 @@ and the harness give the same verdict on every valid and invalid example the tes
 ``vehicle.schema.json``     a vehicle parameter file (data/c_auv4_surrogate.json), also an
                             inline ``model``
 ``result.schema.json``      a result file (one run), and a list of them
-``campaign.schema.json``    a campaign file
+``campaign.schema.json``    a campaign file, its generator entries included (each
+                            generator's parameters from
+                            :func:`pyharness.campaign_generators.generators`)
 =========================== ======================================================
 
 What a JSON Schema cannot say, and only the harness checks (:data:`HARNESS_ONLY`): waypoint
@@ -39,6 +41,7 @@ from pathlib import Path
 from typing import Any
 
 from pyharness import campaign_file, constants, fields, mission, native, params, paths, settings, world
+from pyharness import campaign_generators as generators
 
 DRAFT = "https://json-schema.org/draft/2020-12/schema"
 BASE_ID = "https://auvmpc.example/schemas/"
@@ -474,6 +477,56 @@ def result_schema() -> dict[str, Any]:
     return out
 
 
+def _param_value(param: generators.Param) -> dict[str, Any]:
+    """The schema of one constant value of a generator parameter (its kind and range)."""
+    if param.kind == "choice":
+        return {"enum": list(param.choices)}
+    out: dict[str, Any] = {"type": param.kind}
+    if param.low is not None:
+        out["exclusiveMinimum" if param.low_open else "minimum"] = _clean(param.low)
+    if param.high is not None:
+        out["maximum"] = _clean(param.high)
+    return out
+
+
+def _param_schema(param: generators.Param) -> dict[str, Any]:
+    """A parameter: a constant, or a distribution whose bounds (a normal's mean) are values of
+    it; a choice parameter draws from a choice only."""
+    value = _param_value(param)
+    pair = {"type": "array", "minItems": 2, "maxItems": 2}
+    dists: dict[str, Any] = {"choice": {"type": "array", "description": "values to choose "
+                                        "from, each drawn with equal odds", "items": value,
+                                        "minItems": 1}}
+    if param.kind != "choice":
+        dists = {"uniform": {**pair, "description": "[lo, hi], lo <= hi (a count: every "
+                             "integer of [lo, hi] alike)", "prefixItems": [value, value]},
+                 "normal": {**pair, "description": "[mean, sigma], sigma >= 0 (a count: "
+                            "rounded; a draw outside the range is refused)",
+                            "prefixItems": [value, {"type": "number", "minimum": 0}]},
+                 **dists}
+    unit = f"{param.unit}, " if param.unit else ""
+    per = {"leg": " (one value per leg)", "turn": " (one value per turn)"}.get(param.per, "")
+    default = param.default if not isinstance(param.default, float) else _clean(param.default)
+    return {"description": f"{unit}{param.meaning}{per}; default {json.dumps(default)}",
+            "anyOf": [value, {"type": "object", "description": "a distribution",
+                              "minProperties": 1, "maxProperties": 1,
+                              "additionalProperties": False, "properties": dists}]}
+
+
+def generator_schema(gen: generators.Generator) -> dict[str, Any]:
+    """A generator entry of a campaign's missions (pyharness.campaign_generators)."""
+    names = [p.name for p in gen.params]
+    params = _object(f"the {gen.name} generator's parameters, each a constant or a "
+                     "distribution drawn every draw; a missing one takes its default",
+                     {p.name: _param_schema(p) for p in gen.params}, names)
+    return _object(f"a mission generator: {gen.meaning}", {
+        "generator": {"const": gen.name, "description": "the generator"},
+        "name": {"type": "string", "pattern": "\\S", "description": "the missions' name in "
+                 f"runs and summary groups (default \"{gen.name}\"); distinct in the campaign"},
+        "description": {"type": "string", "description": "free text"},
+        "params": params}, generators.ENTRY_FIELDS, generators.ENTRY_REQUIRED)
+
+
 def campaign_schema() -> dict[str, Any]:
     roots = "|".join(campaign_file.VARY_ROOTS)
     distribution = {"description": "a distribution: uniform [lo, hi], normal [mean, sigma] or "
@@ -505,8 +558,12 @@ def campaign_schema() -> dict[str, Any]:
         "name": {"type": "string", "description": "the campaign's name (default output "
                  "folder out/<name>)", "pattern": "\\S"},
         "description": {"type": "string", "description": "free text"},
-        "missions": strings("mission files (relative to the campaign file) or names of "
-                            "missions shipped with the project"),
+        "missions": {"type": "array", "description": "mission files (relative to the "
+                     "campaign file), names of missions shipped with the project, or generator "
+                     "entries (missions drawn from a distribution every draw)",
+                     "items": {"anyOf": [{"type": "string"}, *(
+                         generator_schema(g) for g in generators.generators().values())]},
+                     "minItems": 1, "uniqueItems": True},
         "guidance": strings("guidance laws, each flown for every draw", mission.GUIDANCE_LAWS),
         "preset": strings("presets, each flown for every draw", mission.PRESETS),
         "real": strings("real types, each flown for every draw", campaign_file.REAL_TYPES),
