@@ -155,11 +155,14 @@ def test_bad_campaigns_are_refused_before_anything_runs(tmp_path: Path, edit: An
 
 def test_the_shipped_campaigns_load() -> None:
     files = sorted(SHIPPED.glob("*.json"))
-    assert [f.stem for f in files] == ["c1_currents", "m1_model_mismatch", "n1_state_noise",
+    assert [f.stem for f in files] == ["c1_currents", "g3_generated_surveys",
+                                       "m1_model_mismatch", "n1_state_noise",
                                        "n2_state_noise_2m", "r1_realistic", "s1_raw_sensors"]
     for path in files:
         c = cf.load_campaign(path)
-        assert c.missions[0].name == "c_auv4_table2" and c.guidance == ("los", "pp")
+        first = c.missions[0]
+        assert first.name == ("survey" if first.generator is not None else "c_auv4_table2")
+        assert c.guidance == ("los", "pp")
         assert len(cf.run_specs(c)) == 2 * c.draws
 
 
