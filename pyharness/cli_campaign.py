@@ -1,12 +1,17 @@
 """Runs a campaign file (docs/WORLD_AND_CAMPAIGN.md): every draw of the world for every
-mission x guidance x preset x real type, locally on every core or on a Dask cluster.
+mission x guidance x preset x real type, locally on every core or on a Dask cluster. A mission
+is a file, or a generator entry ({"generator": "survey", "params": {...}}) that lays out a new
+mission every draw from parameters drawn like the world's.
 
-The campaign and every run's mission are checked before anything runs: a breach exits with
-status 2 and one message "FILE: FIELD: RULE" on stderr. Outputs in --out (default
-out/<campaign name>): runs.jsonl (one line per run, appended as runs finish), summary.json,
-report.txt and the plots (lag_max_distribution.png, lag_vs_parameters.png,
-worst_trajectories.png; they need matplotlib, pip install 'pyharness[plots]': without it, or
-with --no-plots, the results are written all the same and the last line says what was).
+The campaign and every run's mission (every draw of a generated one) are checked before
+anything runs: a breach exits with status 2 and one message "FILE: FIELD: RULE" on stderr.
+Outputs in --out (default out/<campaign name>): runs.jsonl (one line per run, appended as runs
+finish, each with the mission it flew: campaign-replay writes one as a mission file),
+summary.json, report.txt (per group, per mission class, and binned against each drawn
+generator parameter) and the plots (lag_max_distribution.png, lag_vs_parameters.png,
+lag_by_mission_class.png, lag_vs_generated_parameters.png, worst_trajectories.png; they need
+matplotlib, pip install 'pyharness[plots]': without it, or with --no-plots, the results are
+written all the same and the last line says what was).
 A draw depends on (seed, draw) only, so the results are the same locally and on a cluster,
 whatever the number of workers or the order the runs finish in.
 
@@ -18,6 +23,7 @@ them); 1 when a run failed in the library; 2 for a bad campaign or mission.
 Examples:
   python -m pyharness campaign data/campaigns/m1_model_mismatch.json --out out/m1
   python -m pyharness campaign data/campaigns/r1_realistic.json --draws 20 --resume
+  python -m pyharness campaign data/campaigns/g3_generated_surveys.json --draws 10
   python -m pyharness campaign data/campaigns/n1_state_noise.json --scheduler tcp://10.0.0.5:8786
 """
 
