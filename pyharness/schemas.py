@@ -24,7 +24,8 @@ times strictly increasing and waypoints farther apart than the acceptance radius
 twice; NaN and infinities (not JSON, but Python's parser reads them); an integer written as
 ``3.0``; that a named model or mission file exists; the sizes of a library built with other
 than the default ``AUVMPC_*_MAX``; ``uniform`` bounds in order; a campaign's missions with
-distinct names; and that raw sensors and ``navigation.filter: "builtin"`` go together (a
+distinct names; a current below the vehicle's top speed (a generated mission's parameters
+can ask for more); and that raw sensors and ``navigation.filter: "builtin"`` go together (a
 rule between two top-level fields).
 
 The controller keys come from :data:`pyharness.fields.CONTROLLER` and their ranges from the C
@@ -68,6 +69,8 @@ HARNESS_ONLY: dict[str, str] = {
     "raw sensors need navigation.filter": "raw sensors fly through the builtin filter",
     "\"builtin\" filters the raw sensors": "the builtin filter needs raw sensors",
     "bad parameters": "the plant's parameter file is valid",
+    "must be below the vehicle's top speed": "a current the vehicle can make way against "
+                                             "(pre-flight: the vehicle's top speed)",
 }
 """Harness rules (a part of their message) that no schema expresses, and what they check."""
 

@@ -22,7 +22,8 @@ from pyharness import Native, paths, schemas  # noqa: E402
 from pyharness import campaign_file as cf  # noqa: E402
 from pyharness.mission import MissionError, parse_mission  # noqa: E402
 
-SUITES = ("test_mission_file.py", "test_world.py", "test_campaign.py", "test_cli.py")
+SUITES = ("test_mission_file.py", "test_world.py", "test_campaign.py", "test_cli.py",
+          "test_campaign_generators.py")
 
 
 def test_committed_schemas_are_the_generated_ones() -> None:
