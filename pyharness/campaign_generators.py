@@ -46,6 +46,7 @@ the mission file would be refused). Turn angles, spacings and speeds fly as draw
 from __future__ import annotations
 
 import copy
+import dataclasses
 import functools
 import math
 from collections.abc import Mapping, Sequence
@@ -98,8 +99,9 @@ class Param:
         if isinstance(value, bool) or not isinstance(value, (int, float)) or \
                 not math.isfinite(float(value)):
             return f"must be {self.rule()}, not {value!r}"
-        if self.kind == "integer" and not (isinstance(value, int) or float(value).is_integer()):
-            return f"must be {self.rule()}, not {value!r}"
+        if self.kind == "integer" and not isinstance(value, int):  # 3.0 too, as everywhere
+            return (f"must be an integer, not a number {value!r} ({self.rule()})"
+                    if float(value).is_integer() else f"must be {self.rule()}, not {value!r}")
         x = float(value)
         below = self.low is not None and (x <= self.low if self.low_open else x < self.low)
         above = self.high is not None and x > self.high
@@ -366,9 +368,12 @@ def _value_spec(fail: Fail, where: str, param: Param, value: Any) -> tuple[str, 
             if problem is not None:
                 raise fail(f"{at}[{i}]", problem)
         return kind, args
-    bounds = (0, 1) if kind == "uniform" else (0,)  # a normal's mean; its draws are checked
+    # a uniform's bounds are values; a normal's mean is in range (a count's need not be a
+    # whole number: its draws are rounded), and its draws are checked one by one
+    bounds = (0, 1) if kind == "uniform" else (0,)
+    judge = param if kind == "uniform" else dataclasses.replace(param, kind="number")
     for i in bounds:
-        problem = param.problem(args[i])
+        problem = judge.problem(value[kind][i])  # as written: a count's 2.0 is not 2
         if problem is not None:
             raise fail(f"{at}[{i}]", problem)
     return kind, args

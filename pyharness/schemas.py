@@ -505,7 +505,8 @@ def _param_schema(param: generators.Param) -> dict[str, Any]:
                              "integer of [lo, hi] alike)", "prefixItems": [value, value]},
                  "normal": {**pair, "description": "[mean, sigma], sigma >= 0 (a count: "
                             "rounded; a draw outside the range is refused)",
-                            "prefixItems": [value, {"type": "number", "minimum": 0}]},
+                            "prefixItems": [{**value, "type": "number"},
+                                            {"type": "number", "minimum": 0}]},
                  **dists}
     unit = f"{param.unit}, " if param.unit else ""
     per = {"leg": " (one value per leg)", "turn": " (one value per turn)"}.get(param.per, "")

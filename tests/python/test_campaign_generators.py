@@ -105,6 +105,23 @@ def test_more_legs_keep_the_first_legs_and_names_separate_streams() -> None:
     assert o["params"]["turn_deg"] != a["params"]["turn_deg"]  # its own streams, by name
 
 
+def test_counts_are_integers_whatever_the_distribution() -> None:
+    entry = {"generator": "survey", "params": {"lines": {"normal": [4.5, 1.0]}}}
+    c = _campaign([entry, {"generator": "polygon", "params": {"legs": {"uniform": [2, 4]}}}],
+                  3, 30)
+    seen = {"survey": set(), "polygon": set()}
+    for draw in range(30):
+        for name, count in (("survey", "lines"), ("polygon", "legs")):
+            made = _mission(c, name, draw)
+            assert made.generator is not None
+            value = made.generator["params"][count]
+            assert isinstance(value, int)
+            seen[name].add(value)
+            points = len(made.document["waypoints"])
+            assert points == (2 * value if name == "survey" else value + 1)
+    assert seen["polygon"] == {2, 3, 4} and len(seen["survey"]) >= 3
+
+
 # ---- valid missions, laid out as documented ----------------------------------------------------
 def _legs(doc: dict[str, Any]) -> list[tuple[float, float, float]]:
     """(length, course deg, time) of each leg."""
@@ -239,6 +256,10 @@ BAD = [
      "unknown parameter of survey"),
     ({"generator": "survey", "params": {"lines": 2.5}}, "missions[0].params.lines",
      "an integer in [1, 32]"),
+    ({"generator": "survey", "params": {"lines": 3.0}}, "missions[0].params.lines",
+     "must be an integer, not a number 3.0"),
+    ({"generator": "survey", "params": {"lines": {"normal": [40.5, 1]}}},
+     "missions[0].params.lines.normal[0]", "a number in [1, 32]"),
     ({"generator": "survey", "params": {"lines": {"uniform": [1, 40]}}},
      "missions[0].params.lines.uniform[1]", "an integer in [1, 32]"),
     ({"generator": "survey", "params": {"spacing_m": 0}}, "missions[0].params.spacing_m",
