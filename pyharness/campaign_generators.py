@@ -438,9 +438,8 @@ def _draw(entry: GeneratorEntry, param: Param, seed: int, draw: int, count: int,
     for i, value in enumerate(values):
         problem = param.problem(value)
         if problem is not None:  # a normal's tail: named with the draw, before anything flies
-            at = f"[{i}]" if param.per else ""
-            raise fail(f"{entry.where}.params.{param.name}",
-                       f"draw {draw}: drew {value!r}{at}: {problem}")
+            at = f", {param.per} {i + 1}" if param.per else ""
+            raise fail(f"{entry.where}.params.{param.name}", f"draw {draw}{at}: {problem}")
     if param.kind == "integer":
         values = [int(v) for v in values]
     elif param.kind == "number":
