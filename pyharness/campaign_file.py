@@ -13,24 +13,37 @@ flies the runs, :mod:`pyharness.campaign` writes a campaign's outputs.
     ``SeedSequence([seed, draw])`` unless ``base`` sets it. A draw depends on (seed, draw) and the
     field only: not on the order of the runs, the other draws, the other fields, the machine or
     the process.
+``draw_mission(campaign, entry, draw)``
+    the mission of one draw: a file's, or the one its generator entry lays out from the
+    parameters drawn for it (:mod:`pyharness.campaign_generators`, seeded per draw like a vary
+    field), then ``base`` and the draw's ``vary`` values written into it.
 ``run_specs(campaign)``
-    one plain dict per run (mission document, guidance, preset, real, draw, the world drawn).
+    one plain dict per run (mission document, guidance, preset, real, draw, the world drawn,
+    and for a generated mission the generator's record).
+
+``missions`` holds mission files (strings) and generator entries (objects, checked by
+:func:`pyharness.campaign_generators.parse_entry`); a generated mission is checked by the
+same mission checker as a file, every draw, before anything runs.
 """
 
 from __future__ import annotations
 
 import copy
 import json
-import math
-import zlib
-from collections.abc import Callable, Mapping, Sequence
+from collections.abc import Mapping, Sequence
 from dataclasses import dataclass
 from pathlib import Path
 from typing import Any, Optional
 
-import numpy as np
-
+from pyharness import campaign_generators as generators
 from pyharness import paths, preflight, world
+from pyharness.campaign_draws import DISTRIBUTIONS as DISTRIBUTIONS
+from pyharness.campaign_draws import CampaignError as CampaignError
+from pyharness.campaign_draws import Fail
+from pyharness.campaign_draws import distribution as _distribution
+from pyharness.campaign_draws import field_stream as field_stream
+from pyharness.campaign_draws import sample as _sample
+from pyharness.campaign_draws import sensor_seed as sensor_seed
 from pyharness.mission import (GUIDANCE_LAWS, PRESETS, MissionError, model_file, parse_mission,
                                resolve_file)
 from pyharness.mission_files import known_campaigns, not_found
@@ -40,7 +53,6 @@ CAMPAIGN_FIELDS = ("name", "description", "missions", "guidance", "preset", "rea
                    "seed", "base", "vary")
 CAMPAIGN_REQUIRED = ("name", "missions", "draws", "seed")
 REAL_TYPES = ("double", "float")
-DISTRIBUTIONS = ("uniform", "normal", "choice")
 VARY_ROOTS = ("plant", "actuators", "sensors", "navigation", "current", "initial_state")
 """First component of a vary path: the world fields and the mission's current and initial
 state."""
@@ -48,21 +60,18 @@ DRAWS_MAX = 1_000_000
 SCALE_ALL = "plant.scale.*"
 
 
-class CampaignError(ValueError):
-    """A campaign file breaks a rule; ``str()`` is ``"<file>: <field>: <rule>"``."""
-
-    def __init__(self, file: str, field_path: str, rule: str) -> None:
-        super().__init__(f"{file}: {field_path}: {rule}")
-        self.file = file
-        self.field = field_path
-        self.rule = rule
-
-
 @dataclass(frozen=True)
 class MissionEntry:
-    name: str                 # the mission's name (its "name" field)
-    file: str                 # the file it was read from
-    document: dict[str, Any]  # the parsed mission file
+    name: str                 # the mission's name (its "name" field), or the generator entry's
+    file: str                 # the file it was read from (generated: the campaign file)
+    document: dict[str, Any]  # the parsed mission file ({} for a generator entry)
+    where: str = "missions"   # its field of the campaign file, "missions[1]"
+    generator: Optional[generators.GeneratorEntry] = None  # None: a mission file
+
+    @property
+    def mission_class(self) -> str:
+        """"file", or the generator's name: what the report groups missions by."""
+        return "file" if self.generator is None else self.generator.generator
 
 
 @dataclass(frozen=True)
@@ -93,7 +102,7 @@ def resolve_mission(entry: str, campaign_dir: Path) -> Optional[Path]:
     return None
 
 
-def _strings(fail: Callable[[str, str], CampaignError], where: str, value: Any,
+def _strings(fail: Fail, where: str, value: Any,
              choices: Optional[Sequence[str]] = None) -> tuple[str, ...]:
     if not isinstance(value, list) or not value:
         raise fail(where, "must be a non-empty array of strings")
@@ -108,36 +117,46 @@ def _strings(fail: Callable[[str, str], CampaignError], where: str, value: Any,
     return tuple(value)
 
 
-def _number(fail: Callable[[str, str], CampaignError], where: str, value: Any) -> float:
-    if isinstance(value, bool) or not isinstance(value, (int, float)) or \
-            not math.isfinite(float(value)):
-        raise fail(where, f"must be a finite number, not {value!r}")
-    return float(value)
+def _mission_file(fail: Fail, where: str, entry: str, campaign_dir: Path) -> MissionEntry:
+    path = resolve_mission(entry, campaign_dir)
+    if path is None:
+        raise fail(where, f"no mission file {entry!r} relative to {campaign_dir} "
+                   f"and no shipped mission of that name in {paths.data_dir()}")
+    try:
+        doc = json.loads(path.read_text())
+    except (OSError, ValueError) as exc:
+        raise fail(where, f"cannot read {path}: {exc}") from None
+    if not isinstance(doc, dict) or "waypoints" not in doc:
+        raise fail(where, f"{path} is not a mission file (no waypoints)")
+    return MissionEntry(name=str(doc.get("name", path.stem)), file=str(path), document=doc,
+                        where=where)
 
 
-def _distribution(fail: Callable[[str, str], CampaignError], where: str,
-                  value: Any) -> tuple[str, tuple[Any, ...]]:
-    if not isinstance(value, Mapping) or len(value) != 1:
-        raise fail(where, "must be an object with exactly one of "
-                   f"{', '.join(DISTRIBUTIONS)}, e.g. {{\"uniform\": [0.8, 1.2]}}")
-    (kind, params), = value.items()
-    at = f"{where}.{kind}"
-    if kind not in DISTRIBUTIONS:
-        raise fail(at, f"unknown distribution (known: {', '.join(DISTRIBUTIONS)})")
-    if not isinstance(params, list):
-        raise fail(at, "must be an array")
-    if kind == "choice":
-        if not params:
-            raise fail(at, "must list at least one value")
-        return kind, tuple(params)
-    if len(params) != 2:
-        raise fail(at, "must be [lo, hi]" if kind == "uniform" else "must be [mean, sigma]")
-    a, b = (_number(fail, f"{at}[{i}]", v) for i, v in enumerate(params))
-    if kind == "uniform" and not a <= b:
-        raise fail(at, f"lo must be <= hi (got [{a:g}, {b:g}])")
-    if kind == "normal" and b < 0.0:
-        raise fail(f"{at}[1]", f"sigma must be >= 0 (got {b:g})")
-    return kind, (a, b)
+def _missions(fail: Fail, value: Any, file: str, campaign_dir: Path) -> tuple[MissionEntry, ...]:
+    """The missions: each a file (a string) or a generator entry (an object)."""
+    if not isinstance(value, list) or not value:
+        raise fail("missions", "must be a non-empty array of mission files (strings) or "
+                   "generator entries (objects)")
+    texts = [item for item in value if isinstance(item, str)]
+    if len(set(texts)) != len(texts):
+        raise fail("missions", "an entry is given twice")
+    missions = []
+    for i, item in enumerate(value):
+        where = f"missions[{i}]"
+        if isinstance(item, str):
+            missions.append(_mission_file(fail, where, item, campaign_dir))
+        elif isinstance(item, Mapping):
+            entry = generators.parse_entry(fail, where, item)
+            # no file of its own: a relative path it may hold starts from the campaign's folder
+            missions.append(MissionEntry(name=entry.name, file=str(campaign_dir / Path(file).name),
+                                         document={}, where=where, generator=entry))
+        else:
+            raise fail(where, "must be a mission file (a string) or a generator entry (an "
+                       f"object such as {{\"generator\": \"survey\"}}), not {item!r}")
+    if len({m.name for m in missions}) != len(missions):
+        raise fail("missions", "two missions have the same name (give a generator entry a "
+                   "\"name\" of its own)")
+    return tuple(missions)
 
 
 def parse_campaign(document: Any, file: str, campaign_dir: Path) -> Campaign:
@@ -159,23 +178,7 @@ def parse_campaign(document: Any, file: str, campaign_dir: Path) -> Campaign:
     description = document.get("description", "")
     if not isinstance(description, str):
         raise fail("description", "must be a string")
-    entries = _strings(fail, "missions", document["missions"])
-    missions = []
-    for i, entry in enumerate(entries):
-        path = resolve_mission(entry, campaign_dir)
-        if path is None:
-            raise fail(f"missions[{i}]", f"no mission file {entry!r} relative to {campaign_dir} "
-                       f"and no shipped mission of that name in {paths.data_dir()}")
-        try:
-            doc = json.loads(path.read_text())
-        except (OSError, ValueError) as exc:
-            raise fail(f"missions[{i}]", f"cannot read {path}: {exc}") from None
-        if not isinstance(doc, dict) or "waypoints" not in doc:
-            raise fail(f"missions[{i}]", f"{path} is not a mission file (no waypoints)")
-        missions.append(MissionEntry(name=str(doc.get("name", path.stem)), file=str(path),
-                                     document=doc))
-    if len({m.name for m in missions}) != len(missions):
-        raise fail("missions", "two missions have the same name")
+    missions = _missions(fail, document["missions"], file, campaign_dir)
     guidance = _strings(fail, "guidance", document.get("guidance", ["los"]), GUIDANCE_LAWS)
     preset = _strings(fail, "preset", document.get("preset", ["default"]), PRESETS)
     real = _strings(fail, "real", document.get("real", ["double"]), REAL_TYPES)
@@ -228,26 +231,6 @@ def load_campaign(path: str | Path, check_runs: bool = True) -> Campaign:
 
 
 # ---- drawing -----------------------------------------------------------------------------------
-def field_stream(seed: int, draw: int, field_path: str) -> np.random.Generator:
-    """The generator of one vary field of one draw: (seed, draw, field) and nothing else."""
-    return np.random.default_rng(np.random.SeedSequence(
-        [seed, draw, zlib.crc32(field_path.encode("utf-8"))]))
-
-
-def sensor_seed(seed: int, draw: int) -> int:
-    """The 64-bit sensors.seed of draw @p draw."""
-    words = np.random.SeedSequence([seed, draw]).generate_state(2, np.uint32)
-    return int(words[0]) | (int(words[1]) << 32)
-
-
-def _sample(rng: np.random.Generator, kind: str, params: tuple[Any, ...]) -> Any:
-    if kind == "uniform":
-        return float(rng.uniform(params[0], params[1]))
-    if kind == "normal":
-        return float(rng.normal(params[0], params[1]))
-    return copy.deepcopy(params[int(rng.integers(len(params)))])
-
-
 def scale_names(entry: MissionEntry, base: Mapping[str, Any]) -> list[str]:
     """The coefficients plant.scale.* draws: those of the plant's parameter file."""
     plant = base.get("plant", {}) if isinstance(base.get("plant"), Mapping) else {}
@@ -282,10 +265,11 @@ def _merge(target: dict[str, Any], source: Mapping[str, Any]) -> None:
             target[key] = copy.deepcopy(value)
 
 
-def mission_document(campaign: Campaign, entry: MissionEntry,
-                     drawn: Mapping[str, Any]) -> dict[str, Any]:
-    """The mission file of one run: the mission, then base, then the drawn values."""
-    doc = copy.deepcopy(entry.document)
+def mission_document(campaign: Campaign, entry: MissionEntry, drawn: Mapping[str, Any],
+                     mission: Optional[Mapping[str, Any]] = None) -> dict[str, Any]:
+    """The mission file of one run: the mission (@p mission, else the entry's file), then base,
+    then the drawn values."""
+    doc = copy.deepcopy(dict(entry.document if mission is None else mission))
     _merge(doc, campaign.base)
     for path, value in drawn.items():
         node = doc
@@ -300,27 +284,59 @@ def mission_document(campaign: Campaign, entry: MissionEntry,
     return doc
 
 
+@dataclass(frozen=True)
+class Draw:
+    """The mission of one draw of one entry, as every run of that draw flies it."""
+
+    document: dict[str, Any]             # the complete mission file
+    world: dict[str, Any]                # the vary values drawn (sensors.seed included)
+    generator: Optional[dict[str, Any]]  # a generated mission's record (None: a file)
+
+
+def draw_mission(campaign: Campaign, entry: MissionEntry, draw: int) -> Draw:
+    """Draw @p draw of @p entry: its mission (generated, or the file), base and vary on it. A
+    generator's draw it cannot lay out is a CampaignError naming its parameter."""
+    drawn = draw_world(campaign, entry, draw)
+    if entry.generator is None:
+        return Draw(mission_document(campaign, entry, drawn), drawn, None)
+
+    def fail(where: str, rule: str) -> CampaignError:
+        return CampaignError(campaign.file, where, rule)
+
+    made = generators.generate(entry.generator, campaign.seed, draw, fail)
+    return Draw(mission_document(campaign, entry, drawn, made.document), drawn,
+                made.record(entry.generator))
+
+
+def _origin(campaign: Campaign, entry: MissionEntry, drawn: Mapping[str, Any],
+            field_path: str) -> str:
+    """The campaign field a refusal of the mission field @p field_path comes from."""
+    top = field_path.split(".")[0].split("[")[0]
+    if any(field_path == p or field_path.startswith(p + ".") for p in drawn):
+        return "vary." + field_path
+    if top in campaign.base:
+        return "base." + field_path
+    if entry.generator is not None:
+        param = generators.param_of(field_path)
+        return entry.where + (f".params.{param}" if param else "")
+    return f"missions ({entry.file}): {field_path}"
+
+
 def check_mission(campaign: Campaign, entry: MissionEntry, draw: int) -> None:
     """The mission checker on draw @p draw's mission; a breach is a CampaignError naming the
-    campaign file and the mission."""
-    drawn = draw_world(campaign, entry, draw)
-    doc = mission_document(campaign, entry, drawn)
+    campaign file and the mission (a generated one: its entry and the parameter)."""
+    made = draw_mission(campaign, entry, draw)
     try:
-        mission = parse_mission(json.dumps(doc), f"{entry.file} (draw {draw})",
+        mission = parse_mission(json.dumps(made.document), f"{entry.file} (draw {draw})",
                                 base_dir=Path(entry.file).resolve().parent)
         for real in campaign.real:  # the double library judged it; a float build's grid too
             if real != "double":
                 preflight.check(mission, load(real))
     except MissionError as exc:
-        top = exc.field.split(".")[0].split("[")[0]
-        if any(exc.field == p or exc.field.startswith(p + ".") for p in drawn):
-            origin = "vary." + exc.field
-        elif top in campaign.base:
-            origin = "base." + exc.field
-        else:
-            origin = f"missions ({entry.file}): {exc.field}"
-        raise CampaignError(campaign.file, origin, f"mission {entry.name}, draw {draw}: "
-                            f"{exc.field}: {exc.rule}") from None
+        what = "generated mission" if entry.generator is not None else "mission"
+        raise CampaignError(campaign.file, _origin(campaign, entry, made.world, exc.field),
+                            f"{what} {entry.name}, draw {draw}: {exc.field}: {exc.rule}") \
+            from None
 
 
 # ---- runs --------------------------------------------------------------------------------------
@@ -329,18 +345,21 @@ def run_key(mission: str, guidance: str, preset: str, real: str, draw: int) -> s
 
 
 def run_specs(campaign: Campaign) -> list[dict[str, Any]]:
-    """Every run of the campaign, as plain (picklable, JSON-able) dicts, sorted by key."""
+    """Every run of the campaign, as plain (picklable, JSON-able) dicts, sorted by key; a
+    generated mission's spec also holds its generator record."""
     specs: list[dict[str, Any]] = []
     for entry in campaign.missions:
         for draw in range(campaign.draws):
-            drawn = draw_world(campaign, entry, draw)
-            doc = mission_document(campaign, entry, drawn)
+            made = draw_mission(campaign, entry, draw)
             for real in campaign.real:
                 for preset in campaign.preset:
                     for law in campaign.guidance:
-                        specs.append({"key": run_key(entry.name, law, preset, real, draw),
-                                      "mission": entry.name, "file": entry.file,
-                                      "document": doc, "guidance": law, "preset": preset,
-                                      "real": real, "draw": draw, "world": drawn})
+                        spec = {"key": run_key(entry.name, law, preset, real, draw),
+                                "mission": entry.name, "file": entry.file,
+                                "document": made.document, "guidance": law, "preset": preset,
+                                "real": real, "draw": draw, "world": made.world}
+                        if made.generator is not None:
+                            spec["generator"] = made.generator
+                        specs.append(spec)
     specs.sort(key=lambda s: str(s["key"]))
     return specs
