@@ -136,7 +136,12 @@ typedef struct auvmpc_schedule_settings {
      *  turn-then-tangent (Dubins) path toward the waypoint, R phi + L - D, which is R (dpsi - sin
      *  dpsi) to the waypoint's bearing far from it and more when R nears the distance D (the
      *  bearing moves while the vehicle turns); R = turn_radius_speed / U at the present water speed
-     *  U, at least min_surge_speed. The autopilot, when it derives the floor speed from
+     *  U, at least min_surge_speed. A turn that carries the vehicle across the leg (PATH: from
+     *  e with the course h off the leg's, it ends at e + sgn(h) R (1 - cos h), beyond the leg)
+     *  counts R |h| of arc, R sin|h| of progress and the approach back from beyond, when that
+     *  is more. The request keeps the turn (auvmpc_schedule_request.turn), and the plan counts
+     *  it again at the mean speed of every thrust it tries: a slower plan turns wider. The
+     *  autopilot, when it derives the floor speed from
      *  turning_radius_max, uses turning_radius_max times that speed for a 0 here. Why: a plan then
      *  counts the slow, wide turns of a slow schedule instead of arriving late after them. */
     auvmpc_real turn_radius_speed;
