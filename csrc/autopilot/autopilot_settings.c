@@ -27,7 +27,7 @@ static const struct {
     /* rudder_weight_speed */       AUVMPC_BY_PRESET(AUVMPC_R(0.0), AUVMPC_R(1.8)),
     /* extension_angle_max */       AUVMPC_BY_PRESET(AUVMPC_R(0.0), AUVMPC_PI / AUVMPC_R(3.0)),
     /* crab_from_current */         AUVMPC_BY_PRESET(0, 1),
-    /* approach_angle_max */        AUVMPC_BY_PRESET(AUVMPC_R(0.0), AUVMPC_PI / AUVMPC_R(30.0)),
+    /* approach_angle_max */        AUVMPC_BY_PRESET(AUVMPC_R(0.0), AUVMPC_PI / AUVMPC_R(45.0)),
     /* lookahead_turning_radii */  {[AUVMPC_GUIDANCE_LOS] =
                                         AUVMPC_BY_PRESET(AUVMPC_R(0.0), AUVMPC_R(1.5)),
                                     [AUVMPC_GUIDANCE_PURE_PURSUIT] =
