@@ -1280,6 +1280,22 @@ static void rd_request(reader *r, auvmpc_schedule_request *q)
     q->current_along = rd_real(r, AUVMPC_R(0.1));
     q->target = rd_int(r, 0, 8);
     q->current_cross = rd_real(r, AUVMPC_R(0.1));
+    /* the turn a plan re-counts at its own speed (schedule.h): none, or a path or pursuit turn
+     * of fuzzed geometry (unknown modes and out-of-range values included, refused) */
+    memset(&q->turn, 0, sizeof q->turn);
+    q->turn.mode = rd_int(r, 0, 3);
+    if (q->turn.mode != 0) {
+        q->turn.radius_speed = rd_real(r, AUVMPC_R(20.0));
+        q->turn.min_speed = rd_real(r, AUVMPC_R(1.0));
+        q->turn.heading = rd_real(r, AUVMPC_R(3.5));
+        q->turn.dpsi = rd_real(r, AUVMPC_R(3.5));
+        q->turn.cross = rd_real(r, AUVMPC_R(30.0));
+        q->turn.left = rd_real(r, AUVMPC_R(60.0));
+        q->turn.lookahead = rd_real(r, AUVMPC_R(20.0));
+        q->turn.far_ratio = rd_real(r, AUVMPC_R(1.0));
+        q->turn.speed_loss = rd_real(r, AUVMPC_R(0.1));
+        q->turn.counted = rd_real(r, AUVMPC_R(20.0));
+    }
 }
 
 static void op_schedule(reader *r)
@@ -1308,7 +1324,10 @@ static void op_schedule(reader *r)
         CHECK(SAME(plan, plan_copy));
     } else {
         check_plan(&plan, &m->p, s);
-        CHECK(SAME(plan.distance, q.distance) && SAME(plan.time_left, q.time_left));
+        /* the request's distance, or with a turn the one at the plan's own speed */
+        CHECK(q.turn.mode != 0 ? AUVMPC_ISFINITE(plan.distance)
+                               : SAME(plan.distance, q.distance));
+        CHECK(SAME(plan.time_left, q.time_left));
         CHECK(plan.target == q.target);
     }
     /* The same plan spread over calls of the job: byte-identical to the whole plan. */

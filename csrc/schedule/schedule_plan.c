@@ -135,6 +135,37 @@ static void setup_sim(const auvmpc_model *model, const auvmpc_schedule_settings 
 
 /* ---- plan --------------------------------------------------------------------------------- */
 
+/* The request's turn (auvmpc_schedule_turn): a known mode, and for a turn every value finite
+ * and in the domain its geometry can have. */
+static auvmpc_status check_turn(const auvmpc_schedule_turn *turn)
+{
+    const auvmpc_real values[] = {turn->radius_speed, turn->min_speed, turn->heading,
+                                  turn->dpsi, turn->cross, turn->left, turn->lookahead,
+                                  turn->far_ratio, turn->speed_loss, turn->counted};
+    if (turn->mode == 0) {
+        return AUVMPC_STATUS_OK;
+    }
+    if (turn->mode != 1 && turn->mode != 2) {
+        return AUVMPC_STATUS_INVALID_ARGUMENT;
+    }
+    if (!auvmpc_all_finite(values, (int)(sizeof values / sizeof values[0]))) {
+        return AUVMPC_STATUS_NON_FINITE;
+    }
+    if (!(turn->radius_speed >= AUVMPC_R(0.0)) || turn->radius_speed > AUVMPC_SCHEDULE_SPAN_MAX ||
+        !(turn->min_speed >= AUVMPC_R(0.0)) || turn->min_speed > AUVMPC_SCHEDULE_SPEED_MAX ||
+        AUVMPC_FABS(turn->heading) > AUVMPC_PI || !(turn->dpsi >= AUVMPC_R(0.0)) ||
+        turn->dpsi > AUVMPC_PI || AUVMPC_FABS(turn->cross) > AUVMPC_SCHEDULE_SPAN_MAX ||
+        !(turn->left >= AUVMPC_R(0.0)) || turn->left > AUVMPC_SCHEDULE_SPAN_MAX ||
+        !(turn->lookahead >= AUVMPC_R(0.0)) || turn->lookahead > AUVMPC_SCHEDULE_SPAN_MAX ||
+        (turn->mode == 1 && !(turn->far_ratio > AUVMPC_R(0.0))) ||
+        !(turn->far_ratio >= AUVMPC_R(0.0)) || turn->far_ratio > AUVMPC_R(1.0) ||
+        !(turn->speed_loss >= AUVMPC_R(0.0)) || turn->speed_loss > AUVMPC_R(1.0) ||
+        AUVMPC_FABS(turn->counted) > AUVMPC_SCHEDULE_SPAN_MAX) {
+        return AUVMPC_STATUS_OUT_OF_DOMAIN;
+    }
+    return AUVMPC_STATUS_OK;
+}
+
 static auvmpc_status check_request(const auvmpc_schedule_request *r)
 {
     if (!AUVMPC_ISFINITE(r->distance) || !AUVMPC_ISFINITE(r->time_left) ||
@@ -149,7 +180,7 @@ static auvmpc_status check_request(const auvmpc_schedule_request *r)
         AUVMPC_FABS(r->current_cross) > AUVMPC_SCHEDULE_SPEED_MAX) {
         return AUVMPC_STATUS_OUT_OF_DOMAIN;
     }
-    return AUVMPC_STATUS_OK;
+    return check_turn(&r->turn);
 }
 
 static auvmpc_status check_compute_args(const auvmpc_model *model,

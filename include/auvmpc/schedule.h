@@ -177,7 +177,7 @@ typedef struct auvmpc_schedule_turn {
                                   pursuit: distance to the waypoint, m */
     auvmpc_real lookahead;   /**< path: the plans' LOS lookahead, m (0: none) */
     auvmpc_real speed_loss;  /**< the turn's speed loss k (turn_speed_loss), s^2/m^2 */
-    auvmpc_real far_ratio;   /**< path: its far ratio, (0, 1] */
+    auvmpc_real far_ratio;   /**< path: its far ratio, (0, 1] (pursuit: unused, [0, 1]) */
     auvmpc_real counted;     /**< the turn's length the distance holds (at the present speed), m */
 } auvmpc_schedule_turn;
 
@@ -202,7 +202,8 @@ typedef struct auvmpc_schedule_plan {
     auvmpc_real thrust;       /**< nominal thrust F_Tn, N, within the model's bounds */
     auvmpc_real surge_speed;  /**< u_d: steady water-relative surge speed held by F_Tn, m/s */
     auvmpc_real covered;      /**< ground distance the simulation covers in time_left, m */
-    auvmpc_real distance;     /**< the request's distance, m */
+    auvmpc_real distance;     /**< the distance the plan is for, m: the request's, with its
+                                   turn (request.turn) counted at the plan's own mean speed */
     auvmpc_real time_left;    /**< the request's time left, s */
     int reason;               /**< auvmpc_schedule_reason: ON_TIME when feasible (an int:
                                    enum sizes vary with -fshort-enums) */

@@ -128,6 +128,7 @@ auvmpc_schedule_settings fixture_schedule_preset(auvmpc_preset which)
 auvmpc_schedule_request fixture_request(double distance, double time_left, double u0, double c)
 {
     auvmpc_schedule_request r;
+    memset(&r, 0, sizeof r); /* no turn (turn.mode 0) */
     r.distance = (auvmpc_real)distance;
     r.time_left = (auvmpc_real)time_left;
     r.surge_speed = (auvmpc_real)u0;
