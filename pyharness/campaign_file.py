@@ -221,10 +221,15 @@ def load_campaign(path: str | Path, check_runs: bool = True) -> Campaign:
         raise CampaignError(file, "(file)", f"cannot be read as JSON: {exc}") from None
     campaign = parse_campaign(document, file, Path(path).resolve().parent)
     if check_runs:
-        for entry in campaign.missions:
-            for draw in range(campaign.draws):
-                check_mission(campaign, entry, draw)
+        check_draws(campaign)
     return campaign
+
+
+def check_draws(campaign: Campaign) -> None:
+    """:func:`check_mission` of every mission and draw of @p campaign."""
+    for entry in campaign.missions:
+        for draw in range(campaign.draws):
+            check_mission(campaign, entry, draw)
 
 
 # ---- drawing -----------------------------------------------------------------------------------

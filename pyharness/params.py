@@ -117,3 +117,8 @@ def build_model(native: Native, source: ParamsSource = None) -> Any:
     model = native.ffi.new("auvmpc_model *")
     native.call("auvmpc_model_init", model, params)
     return model
+
+
+def read_vehicle(native: Native, source: ParamsSource = None) -> Any:
+    """The vehicle reader (model-demo's ``--params``): :func:`build_model`."""
+    return build_model(native, source)

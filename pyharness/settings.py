@@ -18,7 +18,7 @@ from pyharness.checker import MissionError
 from pyharness.native import Native, ValidationError
 
 
-def _owner(settings: Any, member: str) -> tuple[Any, str]:
+def member_owner(settings: Any, member: str) -> tuple[Any, str]:
     """The struct holding dotted @p member of @p settings, and the member's last name."""
     *groups, name = member.split(".")
     owner = settings
@@ -28,7 +28,7 @@ def _owner(settings: Any, member: str) -> tuple[Any, str]:
 
 
 def _write(settings: Any, row: fields.Setting, value: Any) -> None:
-    owner, name = _owner(settings, row.member)
+    owner, name = member_owner(settings, row.member)
     if row.kind == "vector":
         array = getattr(owner, name)
         for i, item in enumerate(value):
@@ -65,7 +65,7 @@ def build(native: Native, controller: Mapping[str, Any], guidance: str, preset: 
     for key, value in _flat(controller).items():
         row = fields.setting(key)
         if row.kind == "choice" and row.member:
-            owner, name = _owner(settings, row.member)
+            owner, name = member_owner(settings, row.member)
             setattr(owner, name, getattr(lib, constants.SCHEDULE_DISTANCE_CONSTANTS[value]))
         elif row.member:
             _write(settings, row, value)
