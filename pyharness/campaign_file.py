@@ -30,7 +30,8 @@ from typing import Any, Optional
 
 import numpy as np
 
-from pyharness import paths, preflight, world
+from pyharness import json_files, paths, preflight, world
+from pyharness.json_files import key_path, number_text, one_line
 from pyharness.mission import (GUIDANCE_LAWS, PRESETS, MissionError, model_file, parse_mission,
                                resolve_file)
 from pyharness.mission_files import known_campaigns, not_found
@@ -52,6 +53,8 @@ class CampaignError(ValueError):
     """A campaign file breaks a rule; ``str()`` is ``"<file>: <field>: <rule>"``."""
 
     def __init__(self, file: str, field_path: str, rule: str) -> None:
+        # one line whatever the file held: a key or value may carry a line break
+        file, field_path, rule = one_line(file), one_line(field_path), one_line(rule)
         super().__init__(f"{file}: {field_path}: {rule}")
         self.file = file
         self.field = field_path
@@ -149,7 +152,7 @@ def parse_campaign(document: Any, file: str, campaign_dir: Path) -> Campaign:
         raise fail("(top level)", "must be an object")
     for key in document:
         if key not in CAMPAIGN_FIELDS:
-            raise fail(key, f"unknown field (known: {', '.join(CAMPAIGN_FIELDS)})")
+            raise fail(key_path("", key), f"unknown field (known: {', '.join(CAMPAIGN_FIELDS)})")
     for key in CAMPAIGN_REQUIRED:
         if key not in document:
             raise fail(key, "missing required field")
@@ -167,8 +170,8 @@ def parse_campaign(document: Any, file: str, campaign_dir: Path) -> Campaign:
             raise fail(f"missions[{i}]", f"no mission file {entry!r} relative to {campaign_dir} "
                        f"and no shipped mission of that name in {paths.data_dir()}")
         try:
-            doc = json.loads(path.read_text())
-        except (OSError, ValueError) as exc:
+            doc = json_files.read(path)
+        except (OSError, json_files.Unreadable) as exc:
             raise fail(f"missions[{i}]", f"cannot read {path}: {exc}") from None
         if not isinstance(doc, dict) or "waypoints" not in doc:
             raise fail(f"missions[{i}]", f"{path} is not a mission file (no waypoints)")
@@ -181,16 +184,17 @@ def parse_campaign(document: Any, file: str, campaign_dir: Path) -> Campaign:
     real = _strings(fail, "real", document.get("real", ["double"]), REAL_TYPES)
     draws = document["draws"]
     if isinstance(draws, bool) or not isinstance(draws, int) or not 1 <= draws <= DRAWS_MAX:
-        raise fail("draws", f"must be an integer in 1..{DRAWS_MAX}, not {draws!r}")
+        raise fail("draws", f"must be an integer in 1..{DRAWS_MAX}, not {number_text(draws)}")
     seed = document["seed"]
     if isinstance(seed, bool) or not isinstance(seed, int) or not 0 <= seed < 2 ** 63:
-        raise fail("seed", f"must be an integer in 0..2^63-1, not {seed!r}")
+        raise fail("seed", f"must be an integer in 0..2^63-1, not {number_text(seed)}")
     base = document.get("base", {})
     if not isinstance(base, Mapping):
         raise fail("base", "must be an object of mission-file world fields")
     for key in base:
         if key not in VARY_ROOTS:
-            raise fail(f"base.{key}", f"not a world field (known: {', '.join(VARY_ROOTS)})")
+            raise fail(key_path("base", key), f"not a world field (known: "
+                       f"{', '.join(VARY_ROOTS)})")
     vary_doc = document.get("vary", {})
     if not isinstance(vary_doc, Mapping):
         raise fail("vary", "must be an object of dotted field paths")
@@ -198,7 +202,7 @@ def parse_campaign(document: Any, file: str, campaign_dir: Path) -> Campaign:
     for key, value in vary_doc.items():
         parts = key.split(".")
         if parts[0] not in VARY_ROOTS or len(parts) < 2 or not all(parts):
-            raise fail(f"vary.{key}", f"must be a dotted path into one of "
+            raise fail(f"vary.{key or json.dumps(key)}", f"must be a dotted path into one of "
                        f"{', '.join(VARY_ROOTS)} (e.g. plant.scale.D_quad)")
         if "*" in key and key != SCALE_ALL:
             raise fail(f"vary.{key}", f"only {SCALE_ALL} may use '*'")
@@ -214,11 +218,11 @@ def load_campaign(path: str | Path, check_runs: bool = True) -> Campaign:
     file = str(path)
     path = resolve_file(path, "campaigns")  # a shipped campaign by name, from any directory
     try:
-        document = json.loads(Path(path).read_text())
+        document = json_files.read(path)
     except FileNotFoundError:
         raise CampaignError(file, "(file)", not_found("campaigns", known_campaigns())) from None
-    except (OSError, ValueError) as exc:
-        raise CampaignError(file, "(file)", f"cannot be read as JSON: {exc}") from None
+    except json_files.Unreadable as exc:
+        raise CampaignError(file, exc.field, exc.rule) from None
     campaign = parse_campaign(document, file, Path(path).resolve().parent)
     if check_runs:
         check_draws(campaign)

@@ -1,5 +1,5 @@
 """The checks a mission file is made of (docs/MISSION_FORMAT.md): the error every breach raises
-("FILE: FIELD: RULE"), JSON objects that remember a key given twice, and :class:`Checker`, the
+("FILE: FIELD: RULE", one line), and :class:`Checker`, the
 shape and kind checks (object, number, integer, string, choice, boolean, vector, model). The
 lowest layer of the file checkers: :mod:`pyharness.world` and :mod:`pyharness.mission` build
 their sections of it, and neither needs the other to do so.
@@ -13,6 +13,9 @@ from pathlib import Path
 from typing import Any, Optional, Union
 
 from pyharness import paths
+from pyharness.json_files import Object as Object
+from pyharness.json_files import key_path, kind, number_text, one_line
+from pyharness.json_files import object_pairs as object_pairs
 from pyharness.mission_files import _is_name, _model_path, known_models, model_file
 
 INT_MAX = 2 ** 31 - 1
@@ -24,47 +27,12 @@ class MissionError(ValueError):
     ``"<file>: <field>: <rule>"``; the parts are kept as attributes."""
 
     def __init__(self, file: str, field_path: str, rule: str) -> None:
+        # one line whatever the file held: a key or value may carry a line break
+        file, field_path, rule = one_line(file), one_line(field_path), one_line(rule)
         super().__init__(f"{file}: {field_path}: {rule}")
         self.file = file
         self.field = field_path
         self.rule = rule
-
-
-# ---- JSON with duplicate-key detection ---------------------------------------------------------
-class _Object(dict[str, Any]):
-    """A JSON object that remembers keys given twice (json keeps the last silently)."""
-
-    duplicates: tuple[str, ...] = ()
-
-
-def object_pairs(pairs: list[tuple[str, Any]]) -> _Object:
-    """``json.loads(..., object_pairs_hook=object_pairs)``: objects that know their repeats."""
-    obj = _Object()
-    seen: list[str] = []
-    for key, value in pairs:
-        if key in obj:
-            seen.append(key)
-        obj[key] = value
-    obj.duplicates = tuple(seen)
-    return obj
-
-
-# ---- the checks --------------------------------------------------------------------------------
-def kind(value: Any) -> str:
-    """What a JSON value is, for "must be X, not Y" messages."""
-    if value is None:
-        return "null"
-    if isinstance(value, bool):
-        return "a boolean"
-    if isinstance(value, (int, float)):
-        return "a number"
-    if isinstance(value, str):
-        return f"a string ({value!r})" if len(value) <= 40 else "a string"
-    if isinstance(value, Mapping):
-        return "an object"
-    if isinstance(value, (list, tuple)):
-        return "an array"
-    return type(value).__name__
 
 
 def fmt(value: float) -> str:
@@ -90,15 +58,15 @@ class Checker:
             required: Sequence[str] = ()) -> Mapping[str, Any]:
         if not isinstance(value, Mapping):
             raise self.fail(where, f"must be an object, not {kind(value)}")
-        prefix = f"{where}." if where else ""
         for key in getattr(value, "duplicates", ()):
-            raise self.fail(prefix + key, "field given twice")
+            raise self.fail(key_path(where, key), "field given twice")
         for key in value:
             if key not in known:
-                raise self.fail(prefix + key, f"unknown field (known: {', '.join(known)})")
+                raise self.fail(key_path(where, key),
+                                f"unknown field (known: {', '.join(known)})")
         for key in required:
             if key not in value:
-                raise self.fail(prefix + key, "missing required field")
+                raise self.fail(key_path(where, key), "missing required field")
         return value
 
     def number(self, where: str, value: Any) -> float:

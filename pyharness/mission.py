@@ -8,7 +8,9 @@ raises :class:`MissionError`, whose message names the file, the field (a JSON pa
 
 Rules checked here, before anything runs:
 
-* the file exists and is JSON whose top level is an object; no key appears twice in an object;
+* the file exists and is JSON whose top level is an object (read by
+  :func:`pyharness.json_files.read`: UTF-8, no key twice in an object, no lone surrogate,
+  nested at most 64 deep);
 * missing required field (``name``, ``waypoints``, ``waypoints[i].x/.y/.t``, and
   ``current.speed`` / ``current.direction_deg`` once ``current`` is given);
 * unknown field, at every level;
@@ -43,15 +45,14 @@ run: an inline model's keys and ranges (field ``model``), and the C validators o
 
 from __future__ import annotations
 
-import json
 import math
 from collections.abc import Mapping
 from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any, Optional, Union
 
-from pyharness import constants, fields, preflight, settings
-from pyharness.checker import Checker, fmt, kind, object_pairs
+from pyharness import constants, fields, json_files, preflight, settings
+from pyharness.checker import Checker, fmt
 from pyharness.checker import MissionError as MissionError
 from pyharness.mission_files import known_missions as known_missions
 from pyharness.mission_files import known_models as known_models
@@ -59,6 +60,7 @@ from pyharness.mission_files import not_found as not_found
 from pyharness.mission_files import model_file as model_file
 from pyharness.mission_files import resolve_file as resolve_file
 from pyharness.mission_files import shipped_file as shipped_file
+from pyharness.json_files import kind
 from pyharness.native import load
 from pyharness.world import World, check_world
 
@@ -266,12 +268,9 @@ def parse_mission(text: str, file: str = "<mission>", limits: Optional[Limits] =
     """Validates the JSON text of a mission; @p file names it in messages, @p base_dir is the
     folder a relative ``model`` path starts from (default: the current directory)."""
     try:
-        document = json.loads(text, object_pairs_hook=object_pairs)
-    except json.JSONDecodeError as exc:
-        raise MissionError(file, f"line {exc.lineno} column {exc.colno}",
-                           f"not valid JSON: {exc.msg}") from None
-    except RecursionError:
-        raise MissionError(file, "(top level)", "not valid JSON: nested too deeply") from None
+        document = json_files.parse(text)
+    except json_files.Unreadable as exc:
+        raise MissionError(file, exc.field, exc.rule) from None
     return _Checker(file, limits or Limits(), base_dir).mission(document)
 
 
@@ -283,9 +282,10 @@ def load_mission(path: Union[str, Path], limits: Optional[Limits] = None) -> Mis
     file = str(path)
     path = resolve_file(path)
     try:
-        text = Path(path).read_text(encoding="utf-8")
+        document = json_files.read(path)
     except FileNotFoundError:
         raise MissionError(file, "(file)", not_found("missions", known_missions())) from None
-    except (OSError, UnicodeDecodeError) as exc:
-        raise MissionError(file, "(file)", f"cannot be read: {exc}") from None
-    return parse_mission(text, file, limits, Path(path).resolve().parent)
+    except json_files.Unreadable as exc:
+        raise MissionError(file, exc.field, exc.rule) from None
+    checker = _Checker(file, limits or Limits(), Path(path).resolve().parent)
+    return checker.mission(document)

@@ -5,11 +5,10 @@ so that the mission checker holds the rules and this module the look-ups."""
 
 from __future__ import annotations
 
-import json
 from pathlib import Path
-from typing import Optional, Union
+from typing import Any, Optional, Union
 
-from pyharness import paths
+from pyharness import json_files, paths
 
 
 def _is_name(name: str) -> bool:
@@ -17,11 +16,16 @@ def _is_name(name: str) -> bool:
     return bool(stem) and "/" not in stem and "\\" not in stem and not stem.startswith(".")
 
 
-def _is_parameter_file(path: Path) -> bool:
+def _document(path: Path) -> Any:
+    """The document in @p path, None when there is none (unreadable, not JSON)."""
     try:
-        document = json.loads(path.read_text())
-    except (OSError, ValueError):
-        return False
+        return json_files.read(path)
+    except (OSError, ValueError):  # Unreadable is a ValueError
+        return None
+
+
+def _is_parameter_file(path: Path) -> bool:
+    document = _document(path)
     return isinstance(document, dict) and isinstance(document.get("bounds"), dict)
 
 
@@ -55,10 +59,7 @@ def known_models() -> list[str]:
 
 
 def _is_document_with(path: Path, key: str) -> bool:
-    try:
-        document = json.loads(path.read_text())
-    except (OSError, ValueError):
-        return False
+    document = _document(path)
     return isinstance(document, dict) and key in document
 
 

@@ -1,0 +1,146 @@
+"""No traceback for any file (issue 25, item 3): each finding of the readers' fuzz
+(tools/fuzz_readers.py) with the smallest document that showed it. The mission, campaign and
+vehicle readers refuse it with their own error, one line "FILE: FIELD: RULE" naming the file, and
+the command line with exit status 2 and that line on stderr.
+"""
+
+from __future__ import annotations
+
+import contextlib
+import io
+import json
+import signal
+from collections.abc import Iterator
+from pathlib import Path
+from typing import Any, Optional
+
+import pytest
+
+from pyharness import Native, paths, reader_fuzz
+from pyharness.__main__ import main
+from pyharness.reader_fuzz import dump
+
+TIME_LIMIT_S = 20.0
+"""A document that takes longer is a hang (the longest here, 2.6 MB, take about 0.5 s)."""
+
+
+class Hang(Exception):
+    """The watchdog's alarm: a document took longer than TIME_LIMIT_S."""
+
+
+@contextlib.contextmanager
+def watchdog(seconds: float) -> Iterator[None]:
+    """Raises Hang in the main thread after @p seconds (SIGALRM, POSIX): the reader is
+    interrupted where it loops, and judge() reports the Hang as a finding."""
+    def alarm(signum: int, frame: Any) -> None:
+        raise Hang(f"no answer within {seconds:g} s")
+
+    previous = signal.signal(signal.SIGALRM, alarm)
+    signal.setitimer(signal.ITIMER_REAL, seconds)
+    try:
+        yield
+    finally:
+        signal.setitimer(signal.ITIMER_REAL, 0.0)
+        signal.signal(signal.SIGALRM, previous)
+
+
+def command(argv: list[str]) -> tuple[int, str, str]:
+    """(exit status, stdout, stderr) of the harness's main() in this process, its streams
+    encoded as a terminal's: stdout strict UTF-8, stderr with backslash escapes (Python's)."""
+    out = io.TextIOWrapper(io.BytesIO(), encoding="utf-8")
+    err = io.TextIOWrapper(io.BytesIO(), encoding="utf-8", errors="backslashreplace")
+    with contextlib.redirect_stdout(out), contextlib.redirect_stderr(err):
+        status = main(argv)
+    texts = []
+    for stream in (out, err):
+        stream.flush()
+        texts.append(stream.buffer.getvalue().decode("utf-8"))  # type: ignore[attr-defined]
+    return status, texts[0], texts[1]
+
+
+def refused_by_the_command(argv: list[str], message: str) -> None:
+    status, _, err = command(argv)
+    assert (status, err) == (2, f"error: {message}\n"), err
+
+
+# ---- the findings, each with its smallest document ---------------------------------------------
+TWO = [{"x": 0, "y": 0, "t": 0}, {"x": 100, "y": 0, "t": 100}]
+CAMPAIGN = {"name": "c", "missions": ["c_auv4_table2"], "draws": 1, "seed": 0}
+
+
+def vehicle(**changes: Any) -> dict[str, Any]:
+    """The shipped vehicle with @p changes."""
+    document = json.loads((paths.data_dir() / "c_auv4_surrogate.json").read_text())
+    return {**document, **changes}
+
+
+def nested(depth: int) -> str:
+    return "[" * depth + "]" * depth
+
+
+# (name, reader, document text, a file next to it, field, words of the rule); the comment
+# says what the reader did before
+FINDINGS: list[tuple[str, str, str, Optional[tuple[str, str]], str, str]] = [
+    # ValueError from json: Exceeds the limit (4300 digits) for integer string conversion
+    ("integer of 5000 digits", "mission",
+     '{"name": "m", "waypoints": ' + dump(TWO) + ', "duration": ' + "9" * 5000 + "}", None,
+     "duration", "must be a finite number, not an integer of 5000 digits"),
+    # UnicodeEncodeError: surrogates not allowed (the model looked up as a path)
+    ("model name with a lone surrogate", "mission",
+     dump({"name": "m", "waypoints": TWO, "model": "\ud800"}), None, "model",
+     "not valid Unicode: a lone surrogate"),
+    # accepted, then the report's print raised UnicodeEncodeError (exit 1, a traceback)
+    ("mission name with a lone surrogate", "mission",
+     dump({"name": "\ud800", "waypoints": TWO}), None, "name",
+     "not valid Unicode: a lone surrogate"),
+    # "FILE: a<newline>b: unknown field": two lines
+    ("key with a line break", "mission", dump({"a\nb": 1}), None, '"a\\nb"', "unknown field"),
+    # "FILE: : unknown field": no FIELD
+    ("empty key", "mission", dump({"": 1}), None, '""', "unknown field"),
+    # RecursionError (the named vehicle file read to see whether it is one)
+    ("vehicle file nested 5000 deep", "mission",
+     dump({"name": "m", "waypoints": TWO, "model": "vehicle.json"}),
+     ("vehicle.json", nested(5000)), "model", "unknown model"),
+    # RecursionError from json
+    ("campaign nested 100000 deep", "campaign", nested(100_000), None, "(top level)",
+     "nested more than 64 levels deep"),
+    # RecursionError in copy.deepcopy of base (json had read it)
+    ("campaign base nested 500 deep", "campaign",
+     dump(CAMPAIGN)[:-1] + ', "base": {"plant": {"model": ' + nested(500) + "}}}", None,
+     "base.plant.model" + "[0]" * 61, "nested more than 64 levels deep"),
+    # accepted, with the first name dropped silently
+    ("campaign key given twice", "campaign",
+     '{"name": "a", "name": "b", "missions": ["c_auv4_table2"], "draws": 1, "seed": 0}', None,
+     "name", "field given twice"),
+    # "FILE: <U+0085>: unknown field": a line separator in the message
+    ("campaign key with a line separator", "campaign", dump({**CAMPAIGN, "\x85": 1}), None,
+     '"\\x85"', "unknown field"),
+    # RecursionError (the mission file it names)
+    ("campaign's mission nested 5000 deep", "campaign",
+     dump({**CAMPAIGN, "missions": ["mission.json"]}), ("mission.json", nested(5000)),
+     "missions[0]", "nested more than 64 levels deep"),
+]
+
+
+@pytest.mark.parametrize("name, reader, text, sibling, field, words", FINDINGS,
+                         ids=[finding[0] for finding in FINDINGS])
+def test_finding_is_refused_with_file_field_and_rule(
+        name: str, reader: str, text: str, sibling: Optional[tuple[str, str]], field: str,
+        words: str, lib: Native, tmp_path: Path) -> None:
+    siblings = [(sibling[0], sibling[1].encode())] if sibling else []
+    outcome = reader_fuzz.replay(text.encode("utf-8", "surrogateescape"), reader, tmp_path,
+                                 lib.real, siblings)
+    path = tmp_path / reader_fuzz.MAIN_FILE[reader]
+    assert outcome.verdict == "refused", outcome.message
+    assert outcome.message.startswith(f"{path}: {field}: "), outcome.message
+    assert words in outcome.message, outcome.message
+
+
+def test_a_mission_name_no_terminal_prints_exits_2(lib: Native, tmp_path: Path) -> None:
+    """It was accepted, and printing the report raised UnicodeEncodeError: a traceback."""
+    path = tmp_path / "m.json"
+    path.write_text(dump({"name": "\ud800", "waypoints": TWO}))
+    refused_by_the_command(["mission", str(path), "--real", lib.real],
+                           f"{path}: name: not valid Unicode: a lone surrogate (\\ud800-\\udfff)"
+                           " in the string")
+
