@@ -34,7 +34,7 @@ from pyharness import json_files, paths, preflight, world
 from pyharness.json_files import key_path, number_text, one_line
 from pyharness.mission import (GUIDANCE_LAWS, PRESETS, MissionError, model_file, parse_mission,
                                resolve_file)
-from pyharness.mission_files import known_campaigns, not_found
+from pyharness.mission_files import is_file, known_campaigns, not_found
 from pyharness.native import load
 
 CAMPAIGN_FIELDS = ("name", "description", "missions", "guidance", "preset", "real", "draws",
@@ -88,7 +88,7 @@ def resolve_mission(entry: str, campaign_dir: Path) -> Optional[Path]:
     """A mission file relative to the campaign file, else a mission shipped with the project
     (``<data dir>/<name>.json``, ``$AUVMPC_DATA_DIR`` first)."""
     candidate = (campaign_dir / entry)
-    if candidate.is_file():
+    if is_file(candidate):
         return candidate
     stem = entry[:-5] if entry.endswith(".json") else entry
     if stem and "/" not in stem and "\\" not in stem and not stem.startswith("."):

@@ -24,6 +24,15 @@ def _document(path: Path) -> Any:
         return None
 
 
+def is_file(path: Path) -> bool:
+    """@p path is a file; False also for a name no file can have (a NUL, a lone surrogate,
+    longer than the system allows): a name from a document is not yet a path."""
+    try:
+        return path.is_file()
+    except (OSError, ValueError):
+        return False
+
+
 def _is_parameter_file(path: Path) -> bool:
     document = _document(path)
     return isinstance(document, dict) and isinstance(document.get("bounds"), dict)
@@ -33,8 +42,11 @@ def _model_path(name: str, base_dir: Path) -> Optional[Path]:
     """The parameter file at path @p name (relative to @p base_dir), None if there is none."""
     if not name:
         return None
-    path = (base_dir / Path(name).expanduser()).resolve()
-    return path if path.is_file() and _is_parameter_file(path) else None
+    try:
+        path = (base_dir / Path(name).expanduser()).resolve()
+    except (OSError, ValueError, RuntimeError):  # RuntimeError: "~nosuchuser" has no home
+        return None
+    return path if is_file(path) and _is_parameter_file(path) else None
 
 
 def model_file(name: str) -> Optional[Path]:
@@ -43,7 +55,7 @@ def model_file(name: str) -> Optional[Path]:
     the absolute path of a file (what the checker makes of a path in a mission)."""
     if not _is_name(name):
         path = Path(name)
-        return path if path.is_absolute() and path.is_file() else None
+        return path if path.is_absolute() and is_file(path) else None
     stem = name[:-5] if name.endswith(".json") else name
     return paths.find_data_file(f"{stem}.json")
 
@@ -113,7 +125,7 @@ def resolve_file(given: Union[str, Path], folder: str = "") -> Path:
     """@p given if it exists, else the shipped file of that name (:func:`shipped_file`), else
     @p given unchanged (so that reading it reports "file not found")."""
     path = Path(given)
-    if path.is_file():
+    if is_file(path):
         return path
     return shipped_file(given, folder) or path
 

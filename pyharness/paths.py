@@ -95,8 +95,11 @@ def find_data_file(file_name: str) -> Path | None:
     """The first ``<dir>/<file_name>`` of :func:`data_dirs` that exists."""
     for directory in data_dirs():
         candidate = directory / file_name
-        if candidate.is_file():
-            return candidate
+        try:
+            if candidate.is_file():
+                return candidate
+        except (OSError, ValueError):  # a name no file can have (too long, a NUL): none
+            continue
     return None
 
 

@@ -85,6 +85,16 @@ FINDINGS: list[tuple[str, str, str, Optional[tuple[str, str]], str, str]] = [
     ("integer of 5000 digits", "mission",
      '{"name": "m", "waypoints": ' + dump(TWO) + ', "duration": ' + "9" * 5000 + "}", None,
      "duration", "must be a finite number, not an integer of 5000 digits"),
+    # ValueError: embedded null byte (the model looked up as a path)
+    ("model name with a NUL", "mission",
+     dump({"name": "m", "waypoints": TWO, "model": "a\x00b"}), None, "model", "unknown model"),
+    # RuntimeError: Could not determine home directory
+    ("model path of an unknown user's home", "mission",
+     dump({"name": "m", "waypoints": TWO, "model": "~nosuchuser/v.json"}), None, "model",
+     "unknown model"),
+    # OSError: [Errno 36] File name too long
+    ("model name too long for a file", "mission",
+     dump({"name": "m", "waypoints": TWO, "model": "a" * 5000}), None, "model", "unknown model"),
     # UnicodeEncodeError: surrogates not allowed (the model looked up as a path)
     ("model name with a lone surrogate", "mission",
      dump({"name": "m", "waypoints": TWO, "model": "\ud800"}), None, "model",
