@@ -112,10 +112,15 @@ def _strings(fail: Callable[[str, str], CampaignError], where: str, value: Any,
 
 
 def _number(fail: Callable[[str, str], CampaignError], where: str, value: Any) -> float:
-    if isinstance(value, bool) or not isinstance(value, (int, float)) or \
-            not math.isfinite(float(value)):
+    if isinstance(value, bool) or not isinstance(value, (int, float)):
         raise fail(where, f"must be a finite number, not {value!r}")
-    return float(value)
+    try:
+        number = float(value)
+    except OverflowError:  # an integer beyond the largest double
+        number = math.inf
+    if not math.isfinite(number):
+        raise fail(where, f"must be a finite number, not {number_text(value)}")
+    return number
 
 
 def _distribution(fail: Callable[[str, str], CampaignError], where: str,
@@ -138,6 +143,8 @@ def _distribution(fail: Callable[[str, str], CampaignError], where: str,
     a, b = (_number(fail, f"{at}[{i}]", v) for i, v in enumerate(params))
     if kind == "uniform" and not a <= b:
         raise fail(at, f"lo must be <= hi (got [{a:g}, {b:g}])")
+    if kind == "uniform" and not math.isfinite(b - a):  # numpy draws nothing wider
+        raise fail(at, f"hi - lo must be a finite number (got [{a:g}, {b:g}])")
     if kind == "normal" and b < 0.0:
         raise fail(f"{at}[1]", f"sigma must be >= 0 (got {b:g})")
     return kind, (a, b)

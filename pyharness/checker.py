@@ -72,7 +72,10 @@ class Checker:
     def number(self, where: str, value: Any) -> float:
         if isinstance(value, bool) or not isinstance(value, (int, float)):
             raise self.fail(where, f"must be a number, not {kind(value)}")
-        number = float(value)
+        try:
+            number = float(value)
+        except OverflowError:  # an integer beyond the largest double
+            raise self.fail(where, f"must be a finite number, not {number_text(value)}") from None
         if not math.isfinite(number):
             raise self.fail(where, f"must be a finite number, not {value!r}")
         return number
@@ -97,7 +100,7 @@ class Checker:
             raise self.fail(where, f"must be an integer, not {kind(value)}"
                             + (f" {value!r}" if isinstance(value, float) else ""))
         if not -INT_MAX - 1 <= value <= INT_MAX:
-            raise self.fail(where, f"must fit a C int, got {value}")
+            raise self.fail(where, f"must fit a C int, got {number_text(value)}")
         return int(value)
 
     def string(self, where: str, value: Any) -> str:

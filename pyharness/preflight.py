@@ -121,10 +121,12 @@ def position_limit(native: Native, acceptance_radius: float) -> tuple[float, flo
     25 m radius, 2^45 m in double (beyond the filter's range)."""
     filter_max = constants.load(native.real).real("AUVMPC_NAVIGATION_POSITION_MAX")
     finfo = np.finfo(native.np_dtype)
-    spacing = acceptance_radius * POSITION_SPACING_FRACTION
+    # a radius near the ends of the doubles: no spacing is finer than the smallest subnormal
+    # (a radius of 1e-320 m underflows to 0 here), no grid wider than the largest power of 2
+    spacing = max(acceptance_radius * POSITION_SPACING_FRACTION, math.ldexp(1.0, -1074))
     # spacing(x) = 2^(e - mantissa bits) for x in [2^e, 2^(e+1)): the first e that breaks it
     exponent = math.floor(math.log2(spacing)) + int(finfo.nmant)
-    return filter_max, math.ldexp(1.0, exponent + 1)
+    return filter_max, math.ldexp(1.0, min(exponent + 1, 1023))
 
 
 def refuse(mission: Mission, native: Native, model: Any) -> None:

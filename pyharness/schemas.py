@@ -65,6 +65,7 @@ HARNESS_ONLY: dict[str, str] = {
     "raw sensors need navigation.filter": "raw sensors fly through the builtin filter",
     "\"builtin\" filters the raw sensors": "the builtin filter needs raw sensors",
     "bad parameters": "the plant's parameter file is valid",
+    "hi - lo must be a finite number": "uniform bounds a double can span",
     "not valid Unicode": "no lone surrogate in a string (pyharness.json_files)",
     "levels deep": "nesting depth (pyharness.json_files)",
 }

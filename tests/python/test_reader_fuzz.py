@@ -81,10 +81,23 @@ def nested(depth: int) -> str:
 # (name, reader, document text, a file next to it, field, words of the rule); the comment
 # says what the reader did before
 FINDINGS: list[tuple[str, str, str, Optional[tuple[str, str]], str, str]] = [
+    # OverflowError: int too large to convert to float
+    ("integer beyond a double", "mission",
+     dump({"name": "m", "waypoints": TWO, "duration": 10 ** 400}), None,
+     "duration", "must be a finite number, not an integer of 401 digits"),
     # ValueError from json: Exceeds the limit (4300 digits) for integer string conversion
     ("integer of 5000 digits", "mission",
      '{"name": "m", "waypoints": ' + dump(TWO) + ', "duration": ' + "9" * 5000 + "}", None,
      "duration", "must be a finite number, not an integer of 5000 digits"),
+    # ValueError: math domain error (the pre-flight position grid of a subnormal radius)
+    ("subnormal acceptance radius", "mission",
+     dump({"name": "m", "acceptance_radius": 5e-324, "waypoints": TWO}), None,
+     "waypoints[1].x", "resolves 100 m only to"),
+    # OverflowError: math range error (the pre-flight grid of a radius near the largest double)
+    ("acceptance radius near the largest double", "mission",
+     dump({"name": "m", "acceptance_radius": 1e300,
+           "waypoints": [{"x": 0, "y": 0, "t": 0}, {"x": 1.7e308, "y": 0, "t": 1}]}), None,
+     "waypoints[1].x", "the navigation filter's range"),
     # ValueError: embedded null byte (the model looked up as a path)
     ("model name with a NUL", "mission",
      dump({"name": "m", "waypoints": TWO, "model": "a\x00b"}), None, "model", "unknown model"),
@@ -122,6 +135,14 @@ FINDINGS: list[tuple[str, str, str, Optional[tuple[str, str]], str, str]] = [
     ("campaign key given twice", "campaign",
      '{"name": "a", "name": "b", "missions": ["c_auv4_table2"], "draws": 1, "seed": 0}', None,
      "name", "field given twice"),
+    # OverflowError: int too large to convert to float
+    ("campaign uniform bound beyond a double", "campaign",
+     dump({**CAMPAIGN, "vary": {"current.speed": {"uniform": [0, 10 ** 400]}}}), None,
+     "vary.current.speed.uniform[1]", "must be a finite number, not an integer of 401"),
+    # OverflowError from numpy: high - low range exceeds valid bounds
+    ("campaign uniform range beyond a double", "campaign",
+     dump({**CAMPAIGN, "vary": {"current.speed": {"uniform": [-1e308, 1e308]}}}), None,
+     "vary.current.speed.uniform", "hi - lo must be a finite number"),
     # "FILE: <U+0085>: unknown field": a line separator in the message
     ("campaign key with a line separator", "campaign", dump({**CAMPAIGN, "\x85": 1}), None,
      '"\\x85"', "unknown field"),
