@@ -22,6 +22,7 @@ import subprocess
 import sys
 from collections.abc import Sequence
 
+from pyharness.native import AuvmpcError
 from pyharness.params import ParameterError
 
 COMMANDS: dict[str, str] = {
@@ -87,7 +88,8 @@ def main(argv: Sequence[str] | None = None) -> int:
     except ParameterError as error:
         print(f"error: {error}", file=sys.stderr)
         return EXIT_BAD_INPUT
-    except (FileNotFoundError, subprocess.CalledProcessError) as error:
+    except (FileNotFoundError, subprocess.CalledProcessError, AuvmpcError) as error:
+        # AuvmpcError: a library call a command did not expect to fail (one line, not done)
         print(f"error: {error}", file=sys.stderr)
         return EXIT_NOT_DONE
 

@@ -22,15 +22,18 @@ from __future__ import annotations
 
 import argparse
 import math
+import sys
 from dataclasses import dataclass
 from pathlib import Path
 
 from pyharness import maneuvers
 from pyharness.model import Model
-from pyharness.native import REAL_TYPES, load
+from pyharness.native import REAL_TYPES, AuvmpcError, load
+from pyharness.params import read_vehicle
 
 HELP = "speed, turning circle and time constants of a vehicle model"
 THRUST_STEPS = 5
+EXIT_NOT_MEASURED = 1
 
 
 def add_arguments(parser: argparse.ArgumentParser) -> None:
@@ -127,6 +130,14 @@ def run(args: argparse.Namespace) -> int:
     reals = REAL_TYPES if args.real == "both" else (args.real,)
     for real in reals:
         native = load(real)
+        read_vehicle(native, args.params)  # a refusal is "FILE: FIELD: RULE", exit 2
         print(f"== real type {real} ({native.path.name}) ==")
-        print("\n".join(report(Model(native, args.params), args)))
+        try:
+            lines = report(Model(native, args.params), args)
+        except (ArithmeticError, ValueError, AuvmpcError) as exc:  # a vehicle the demo
+            # cannot measure (it diverges, never rises to a speed): not done, one line
+            print(f"error: {args.params or 'the vehicle'}: cannot be measured in {real}: "
+                  f"{exc}", file=sys.stderr)
+            return EXIT_NOT_MEASURED
+        print("\n".join(lines))
     return 0

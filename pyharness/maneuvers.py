@@ -15,6 +15,10 @@ from pyharness.model import R, U, V, Model
 
 RISE_FRACTION = 1.0 - math.exp(-1.0)
 """A first-order response covers this fraction of a step in one time constant."""
+LAP_MAX_S = 3600.0
+"""Longest lap :func:`turning_circle` simulates: a vehicle whose rudders turn it slower (a
+valid file with a rudder lift of 1e-6 m^2 takes 13 days a lap, 22 million steps) gets the
+steady radius U / r instead of a fit."""
 
 
 @dataclass(frozen=True)
@@ -60,11 +64,15 @@ def turning_circle(model: Model, rudder: float, thrust: float, dt: float = 0.05,
     inputs = [thrust, rudder, -rudder]
     start = cruise_state(model.steady_surge_speed(thrust))
     settled = model.simulate(start, inputs, dt, round(settle / dt))[-1]
-    period = 2.0 * math.pi / abs(float(settled[R]))
-    lap = model.simulate(settled, inputs, dt, math.ceil(period / dt))
-    _, radius = fit_circle(lap[:, :2])
     u, v, r = (float(settled[i]) for i in (U, V, R))
-    return TurningCircle(diameter=2.0 * radius, yaw_rate=r, speed=math.hypot(u, v),
+    speed = math.hypot(u, v)
+    period = 2.0 * math.pi / abs(r) if r != 0.0 else math.inf
+    if not period <= LAP_MAX_S:  # a vehicle that hardly turns: its steady radius, U / r
+        diameter = 2.0 * speed / abs(r) if r != 0.0 else math.inf
+    else:
+        lap = model.simulate(settled, inputs, dt, math.ceil(period / dt))
+        diameter = 2.0 * fit_circle(lap[:, :2])[1]
+    return TurningCircle(diameter=diameter, yaw_rate=r, speed=speed,
                          drift_angle=math.atan2(v, u))
 
 

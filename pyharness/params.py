@@ -11,14 +11,14 @@ library's (``auvmpc_model_params_validate``); this module only checks the file's
 
 from __future__ import annotations
 
-import json
 import math
-from collections.abc import Mapping
+from collections.abc import Mapping, Sequence
 from pathlib import Path
 from typing import AbstractSet, Any, Union
 
-from pyharness import paths
-from pyharness.native import Native
+from pyharness import json_files, paths
+from pyharness.json_files import key_path, kind, number_text, one_line
+from pyharness.native import AuvmpcError, Native, ValidationError
 
 ParamsSource = Union[str, Path, Mapping[str, Any], None]
 """A parameter file, an already parsed mapping, or None for the shipped vehicle."""
@@ -29,7 +29,35 @@ _DEGREES = "_deg"
 
 
 class ParameterError(ValueError):
-    """A parameter file has the wrong shape (unknown or missing keys, a non-number...)."""
+    """A parameter file has the wrong shape (unknown or missing keys, a non-number...), or the
+    library refuses its numbers (:func:`read_vehicle`). ``str()`` is ``"FILE: FIELD: RULE"``
+    (one line), FILE :data:`INLINE` for a vehicle given as an object; the parts are kept as
+    attributes."""
+
+    def __init__(self, file: str, field: str, rule: str) -> None:
+        # one line whatever the file held: a key may carry a line break
+        file, field, rule = one_line(file), one_line(field), one_line(rule)
+        super().__init__(f"{file}: {field}: {rule}")
+        self.file = file
+        self.field = field
+        self.rule = rule
+
+    def in_mission(self, where: str) -> tuple[str, str]:
+        """(field, rule) of this error in a mission whose @p where ("model", "plant.model")
+        gives the vehicle: an inline vehicle's field is inside @p where, a file's is its own."""
+        if self.file == INLINE:
+            return f"{where}.{self.field}", self.rule
+        return where, f"bad parameters: {self}"
+
+
+INLINE = "(inline)"
+"""The FILE of a ParameterError about a vehicle given as an object, not a file."""
+
+
+def _label(source: ParamsSource) -> str:
+    if isinstance(source, Mapping):
+        return INLINE
+    return str(source if source is not None else paths.default_params_file())
 
 
 def read_document(source: ParamsSource = None) -> dict[str, Any]:
@@ -38,14 +66,15 @@ def read_document(source: ParamsSource = None) -> dict[str, Any]:
         return dict(source)
     path = Path(source) if source is not None else paths.default_params_file()
     try:
-        document = json.loads(path.read_text())
+        document = json_files.read(path)
     except FileNotFoundError:
         hint = f" (set {paths.DATA_DIR_ENV} to the data directory)" if source is None else ""
-        raise ParameterError(f"parameter file not found: {path}{hint}") from None
-    except json.JSONDecodeError as error:
-        raise ParameterError(f"{path} is not valid JSON: {error}") from None
+        raise ParameterError(str(path), "(file)", f"parameter file not found{hint}") from None
+    except json_files.Unreadable as error:
+        raise ParameterError(str(path), error.field, error.rule) from None
     if not isinstance(document, dict):
-        raise ParameterError(f"{path} must hold a JSON object")
+        raise ParameterError(str(path), "(top level)",
+                             f"must be a JSON object, not {kind(document)}")
     return document
 
 
@@ -57,37 +86,49 @@ def _field_names(native: Native) -> tuple[list[str], list[str]]:
     return coefficients, bounded
 
 
-def _number(where: str, value: Any) -> float:
+def _number(file: str, where: str, value: Any) -> float:
     if isinstance(value, bool) or not isinstance(value, (int, float)):
-        raise ParameterError(f"{where} must be a number, not {value!r}")
-    return float(value)
+        raise ParameterError(file, where, f"must be a number, not {kind(value)}")
+    try:
+        return float(value)
+    except OverflowError:  # an integer beyond the largest double
+        raise ParameterError(file, where, f"must be a finite number, not "
+                             f"{number_text(value)}") from None
 
 
-def _check_keys(where: str, present: AbstractSet[str], required: AbstractSet[str],
+def _check_keys(file: str, prefix: str, present: Sequence[str], required: AbstractSet[str],
                 optional: AbstractSet[str]) -> None:
-    missing, unknown = required - present, present - required - optional
-    if missing or unknown:
-        parts = [f"missing {sorted(missing)}" if missing else "",
-                 f"unknown {sorted(unknown)}" if unknown else ""]
-        raise ParameterError(f"{where}: " + ", ".join(p for p in parts if p) +
-                             f"; expected {sorted(required)}")
+    """The first unknown key of @p present (in its order), else the first missing one."""
+    for key in present:
+        if key not in required and key not in optional:
+            raise ParameterError(file, key_path(prefix, key), "unknown field (known: "
+                                 f"{', '.join(sorted(required | optional))})")
+    missing = sorted(required - set(present))
+    if missing:
+        also = f" (also missing: {', '.join(missing[1:])})" if missing[1:] else ""
+        raise ParameterError(file, key_path(prefix, missing[0]), f"missing required field{also}")
 
 
-def _bounds(document: Mapping[str, Any], bounded: list[str]) -> dict[str, float]:
+def _bounds(file: str, document: Mapping[str, Any], bounded: list[str]) -> dict[str, float]:
     bounds = document["bounds"]
     if not isinstance(bounds, Mapping):
-        raise ParameterError("'bounds' must be an object")
-    keys = {key: (key.removesuffix(_DEGREES), key.endswith(_DEGREES)) for key in bounds}
-    _check_keys("bounds (a _deg suffix means degrees)", {base for base, _ in keys.values()},
-                set(bounded), set())
-    if len(keys) != len(bounded):
-        raise ParameterError(f"bounds: each of {bounded} must appear once")
+        raise ParameterError(file, "bounds", f"must be an object, not {kind(bounds)}")
+    known = {*bounded, *(name + _DEGREES for name in bounded)}
+    _check_keys(file, "bounds", list(bounds), set(), known)
+    for name in bounded:  # each input once: in its unit or in degrees
+        given = [key for key in (name, name + _DEGREES) if key in bounds]
+        if len(given) != 1:
+            rule = ("missing required field (give it in SI units or with _deg in degrees)"
+                    if not given else f"given twice, as {given[0]} and {given[1]}")
+            raise ParameterError(file, f"bounds.{name}", rule)
     fields: dict[str, float] = {}
-    for key, (base, in_degrees) in keys.items():
-        pair = bounds[key]
+    for key, pair in bounds.items():
+        base, in_degrees = key.removesuffix(_DEGREES), key.endswith(_DEGREES)
+        where = f"bounds.{key}"
         if not isinstance(pair, (list, tuple)) or len(pair) != 2:
-            raise ParameterError(f"bounds.{key} must be [lo, hi], not {pair!r}")
-        lo, hi = (_number(f"bounds.{key}", v) for v in pair)
+            raise ParameterError(file, where, f"must be [lo, hi], not {kind(pair)}"
+                                 + (f" of {len(pair)}" if isinstance(pair, list) else ""))
+        lo, hi = (_number(file, f"{where}[{i}]", v) for i, v in enumerate(pair))
         scale = math.pi / 180.0 if in_degrees else 1.0
         fields[base + "_min"], fields[base + "_max"] = lo * scale, hi * scale
     return fields
@@ -96,10 +137,11 @@ def _bounds(document: Mapping[str, Any], bounded: list[str]) -> dict[str, float]
 def struct_fields(native: Native, source: ParamsSource = None) -> dict[str, float]:
     """Every field of ``auvmpc_model_params`` by name, in SI units (rudder bounds in rad)."""
     document = read_document(source)
+    file = _label(source)
     coefficients, bounded = _field_names(native)
-    _check_keys("parameters", set(document), set(coefficients) | {"bounds"}, INFORMATIONAL_KEYS)
-    fields = {name: _number(name, document[name]) for name in coefficients}
-    fields.update(_bounds(document, bounded))
+    _check_keys(file, "", list(document), set(coefficients) | {"bounds"}, INFORMATIONAL_KEYS)
+    fields = {name: _number(file, name, document[name]) for name in coefficients}
+    fields.update(_bounds(file, document, bounded))
     return fields
 
 
@@ -120,5 +162,18 @@ def build_model(native: Native, source: ParamsSource = None) -> Any:
 
 
 def read_vehicle(native: Native, source: ParamsSource = None) -> Any:
-    """The vehicle reader (model-demo's ``--params``): :func:`build_model`."""
-    return build_model(native, source)
+    """The vehicle reader (model-demo's ``--params``): :func:`build_model`, with the library's
+    refusal of a number a ParameterError too, at the file's key ("m", "bounds.F_T")."""
+    try:
+        return build_model(native, source)
+    except ValidationError as error:
+        refusal = error.refusal
+        member = refusal.field.removeprefix("model.")
+        base = member.removesuffix("_min").removesuffix("_max")
+        field = f"bounds.{base}" if base != member else (member or "(parameters)")
+        rule = error.detail.removeprefix(refusal.field).strip() or refusal.rule
+        raise ParameterError(_label(source), field, f"{rule} ({refusal.field} of the "
+                             f"{native.real} library)") from None
+    except AuvmpcError as error:
+        raise ParameterError(_label(source), "(parameters)", f"rejected by the {native.real} "
+                             f"library ({error.function}: {error.status_name})") from None

@@ -177,7 +177,7 @@ def _model(native: Native, mission: Mission) -> Any:
     try:
         return params_module.build_model(native, source)
     except params_module.ParameterError as exc:
-        raise MissionError(mission.file, "model", f"bad parameters: {exc}") from None
+        raise MissionError(mission.file, *exc.in_mission("model")) from None
     except ValidationError as exc:
         raise MissionError(mission.file, "model", f"rejected by the library "
                            f"({exc.status_name}): {exc.detail}") from None

@@ -111,7 +111,8 @@ def coefficient_names(source: ModelSource) -> list[str]:
     if isinstance(source, str):
         path = model_file(source)
         if path is None:
-            raise params.ParameterError(f"no parameter file {source!r}")
+            raise params.ParameterError(source, "(file)", "no parameter file of that name "
+                                        "or path")
         document = params.read_document(path)
     else:
         document = params.read_document(source)

@@ -31,7 +31,7 @@ def plant_model(native: Native, mission: Mission) -> Any:
         model = native.ffi.new("auvmpc_model *")
         native.call("auvmpc_model_init", model, native.ffi.new("auvmpc_model_params *", fields))
     except params.ParameterError as exc:
-        raise MissionError(mission.file, where, f"bad parameters: {exc}") from None
+        raise MissionError(mission.file, *exc.in_mission(where)) from None
     except AuvmpcError as exc:
         raise MissionError(mission.file, "plant.scale" if world.scale else where,
                            f"plant rejected by the library ({exc.status_name})") from None

@@ -175,15 +175,16 @@ def _edited(edit: dict) -> dict:
 
 
 @pytest.mark.parametrize("edit, message", [
-    ({"X_uu": 1.0}, r"unknown \['X_uu'\]"),
-    ({"N_r": None}, r"missing \['N_r'\]"),
-    ({"bounds": None}, r"missing \['bounds'\]"),
-    ({"bounds": {"F_T": [0, 1], "delta2_deg": [-1, 1]}}, r"bounds .*: missing \['delta4'\]"),
+    ({"X_uu": 1.0}, r"^\(inline\): X_uu: unknown field \(known: C_L, "),
+    ({"N_r": None}, r"^\(inline\): N_r: missing required field$"),
+    ({"bounds": None}, r": bounds: missing required field$"),
+    ({"bounds": {"F_T": [0, 1], "delta2_deg": [-1, 1]}}, r": bounds\.delta4: missing required"),
     ({"bounds": {"F_T": [0, 1], "delta2_deg": [-1, 1], "delta4_deg": [-1, 1], "rpm": [0, 1]}},
-     r"unknown \['rpm'\]"),
-    ({"bounds": {"F_T": [0], "delta2_deg": [-1, 1], "delta4_deg": [-1, 1]}}, r"\[lo, hi\]"),
-    ({"m": "545"}, "m must be a number"),
-    ({"m": True}, "m must be a number"),
+     r": bounds\.rpm: unknown field"),
+    ({"bounds": {"F_T": [0], "delta2_deg": [-1, 1], "delta4_deg": [-1, 1]}},
+     r": bounds\.F_T: must be \[lo, hi\]"),
+    ({"m": "545"}, ": m: must be a number, not a string"),
+    ({"m": True}, ": m: must be a number, not a boolean"),
 ])
 def test_malformed_parameters_are_refused_clearly(lib: Native, edit: dict, message: str) -> None:
     with pytest.raises(ParameterError, match=message):

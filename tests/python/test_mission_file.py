@@ -224,13 +224,14 @@ def test_named_and_inline_models(tmp_path: Path, table2: dict, lib: Native) -> N
     run = prepare(inline, "los", "default", lib.real)
     assert float(run.model.p.m) == vehicle["m"]
     # an inline model is checked by the library when the run is prepared, before any run
-    for bad, words in (({**vehicle, "mass": 545.0}, ("unknown",)),
-                       ({**vehicle, "m": -545.0}, ("rejected by the library",))):
+    # (a key of the inline vehicle is named inside "model")
+    for bad, field, words in (({**vehicle, "mass": 545.0}, "model.mass", ("unknown",)),
+                              ({**vehicle, "m": -545.0}, "model", ("rejected by the library",))):
         mission = load_mission(write(tmp_path, variant(table2, lambda d: d.update(model=bad)),
                                      "b.json"))
         with pytest.raises(MissionError) as info:
             prepare(mission, "los", "default", lib.real)
-        assert info.value.field == "model" and str(info.value).startswith(f"{mission.file}: ")
+        assert info.value.field == field and str(info.value).startswith(f"{mission.file}: ")
         assert all(w in info.value.rule for w in words), str(info.value)
 
 

@@ -120,6 +120,14 @@ FINDINGS: list[tuple[str, str, str, Optional[tuple[str, str]], str, str]] = [
     ("key with a line break", "mission", dump({"a\nb": 1}), None, '"a\\nb"', "unknown field"),
     # "FILE: : unknown field": no FIELD
     ("empty key", "mission", dump({"": 1}), None, '""', "unknown field"),
+    # OverflowError in the pre-flight check (the inline vehicle's model built)
+    ("inline vehicle with an integer beyond a double", "mission",
+     dump({"name": "m", "waypoints": TWO, "model": vehicle(m=10 ** 400)}), None, "model.m",
+     "must be a finite number, not an integer of 401 digits"),
+    # OverflowError when the run was prepared (the plant's model built)
+    ("plant vehicle with an integer beyond a double", "mission",
+     dump({"name": "m", "waypoints": TWO, "plant": {"model": vehicle(m=10 ** 400)}}), None,
+     "plant.model.m", "must be a finite number, not an integer of 401 digits"),
     # RecursionError (the named vehicle file read to see whether it is one)
     ("vehicle file nested 5000 deep", "mission",
      dump({"name": "m", "waypoints": TWO, "model": "vehicle.json"}),
@@ -150,6 +158,28 @@ FINDINGS: list[tuple[str, str, str, Optional[tuple[str, str]], str, str]] = [
     ("campaign's mission nested 5000 deep", "campaign",
      dump({**CAMPAIGN, "missions": ["mission.json"]}), ("mission.json", nested(5000)),
      "missions[0]", "nested more than 64 levels deep"),
+    # "FILE is not valid JSON: ..." (not FILE: FIELD: RULE)
+    ("vehicle not JSON", "vehicle", "{", None, "line 1 column 2", "not valid JSON"),
+    # RecursionError from json
+    ("vehicle nested 5000 deep", "vehicle", nested(5000), None, "(top level)",
+     "nested more than 64 levels deep"),
+    # UnicodeDecodeError
+    ("vehicle not UTF-8", "vehicle", "\udcff", None, "(file)", "can't decode byte 0xff"),
+    # OverflowError: int too large to convert to float
+    ("vehicle integer beyond a double", "vehicle", dump(vehicle(m=10 ** 400)), None, "m",
+     "must be a finite number, not an integer of 401 digits"),
+    # ValidationError (model-demo: a traceback, exit 1)
+    ("vehicle the library refuses", "vehicle", dump(vehicle(m=-1)), None, "m",
+     "must be > 0 (got -1) (model.m of the"),
+    # "parameters: missing ['D_quad']; expected [...]" (no file)
+    ("vehicle without a coefficient", "vehicle",
+     dump({k: v for k, v in vehicle().items() if k != "D_quad"}), None, "D_quad",
+     "missing required field"),
+    # "FILE must hold a JSON object" (no field)
+    ("vehicle an array", "vehicle", "[]", None, "(top level)", "must be a JSON object"),
+    # "m must be a number, not '545'" (no file)
+    ("vehicle number as a string", "vehicle", dump(vehicle(m="545")), None, "m",
+     "must be a number, not a string ('545')"),
 ]
 
 
@@ -165,6 +195,34 @@ def test_finding_is_refused_with_file_field_and_rule(
     assert outcome.verdict == "refused", outcome.message
     assert outcome.message.startswith(f"{path}: {field}: "), outcome.message
     assert words in outcome.message, outcome.message
+
+
+def test_a_vehicle_the_library_refuses_exits_2_from_model_demo(lib: Native,
+                                                              tmp_path: Path) -> None:
+    """It was a ValidationError's traceback, exit 1."""
+    path = tmp_path / "v.json"
+    path.write_text(dump(vehicle(m=-1)))
+    refused_by_the_command(["model-demo", "--params", str(path), "--real", lib.real],
+                           f"{path}: m: must be > 0 (got -1) (model.m of the {lib.real} library)")
+
+
+@pytest.mark.parametrize("changes, status, words", [
+    # AuvmpcError: auvmpc_model_plant_rk4_step returned non_finite, a traceback
+    ({"rho": 1e16}, 1, "cannot be measured in"),
+    # ValueError: the surge speed did not rise through its target, a traceback
+    ({"D_quad": 1e-320}, 1, "the surge speed did not rise"),
+    # a hang: the turning circle's lap of 1.1e6 s, 22 million steps of 0.05 s
+    ({"C_L": 1e-6}, 0, ""),
+])
+def test_a_vehicle_the_demo_cannot_measure_ends_in_one_line(
+        changes: dict[str, float], status: int, words: str, lib: Native,
+        tmp_path: Path) -> None:
+    path = tmp_path / "v.json"
+    path.write_text(dump(vehicle(**changes)))
+    with watchdog(TIME_LIMIT_S):
+        got, _, err = command(["model-demo", "--params", str(path), "--real", lib.real])
+    assert got == status and err.count("\n") == (1 if words else 0), err
+    assert words in err and "Traceback" not in err, err
 
 
 def test_a_mission_name_no_terminal_prints_exits_2(lib: Native, tmp_path: Path) -> None:
