@@ -5,8 +5,10 @@ flies the runs, :mod:`pyharness.campaign` writes a campaign's outputs.
 ``load_campaign(path)``
     parses and checks the campaign file; a breach raises :class:`CampaignError`
     ("FILE: FIELD: RULE"), and every run's mission (the mission file with ``base`` and the
-    draw's ``vary`` values written into it) is checked by the mission checker before anything
-    runs (a bad world field names the campaign, the field and the rule).
+    draw's ``vary`` values written into it) is checked by the mission checker and each of its
+    runs prepared before anything runs (a bad world field names the campaign, the field and
+    the rule). The file is read by :func:`pyharness.json_files.read` (UTF-8, no key twice, no
+    lone surrogate, nested at most 64 deep); ``name`` is one folder name (out/<name>).
 ``draw_world(campaign, mission, draw)``
     the values of draw ``draw``: each vary field from its own generator seeded by
     ``SeedSequence([seed, draw, crc32(field)])``, the sensors' seed from
@@ -22,6 +24,7 @@ from __future__ import annotations
 import copy
 import json
 import math
+import re
 import zlib
 from collections.abc import Callable, Mapping, Sequence
 from dataclasses import dataclass
@@ -30,12 +33,11 @@ from typing import Any, Optional
 
 import numpy as np
 
-from pyharness import json_files, paths, preflight, world
+from pyharness import json_files, paths, runner, world
 from pyharness.json_files import key_path, number_text, one_line
 from pyharness.mission import (GUIDANCE_LAWS, PRESETS, MissionError, model_file, parse_mission,
                                resolve_file)
 from pyharness.mission_files import is_file, known_campaigns, not_found
-from pyharness.native import load
 
 CAMPAIGN_FIELDS = ("name", "description", "missions", "guidance", "preset", "real", "draws",
                    "seed", "base", "vary")
@@ -47,6 +49,9 @@ VARY_ROOTS = ("plant", "actuators", "sensors", "navigation", "current", "initial
 state."""
 DRAWS_MAX = 1_000_000
 SCALE_ALL = "plant.scale.*"
+NAME_PATTERN = r"(?!\.\.?$)[^/\\\x00]*[^/\\\x00\s][^/\\\x00]*"
+"""A campaign's name: the default output folder out/<name>, so one folder name (no '/', '\\'
+or NUL, not '.' or '..'), not blank."""
 
 
 class CampaignError(ValueError):
@@ -166,6 +171,9 @@ def parse_campaign(document: Any, file: str, campaign_dir: Path) -> Campaign:
     name = document["name"]
     if not isinstance(name, str) or not name.strip():
         raise fail("name", "must be a non-empty string")
+    if not re.fullmatch(NAME_PATTERN, name):  # out/<name>: never outside out/, never a NUL
+        raise fail("name", f"must be a folder name (the default output folder out/<name>): "
+                   f"no '/', '\\' or NUL, not '.' or '..', not {name!r}")
     description = document.get("description", "")
     if not isinstance(description, str):
         raise fail("description", "must be a string")
@@ -265,12 +273,18 @@ def _sample(rng: np.random.Generator, kind: str, params: tuple[Any, ...]) -> Any
 
 
 def scale_names(entry: MissionEntry, base: Mapping[str, Any]) -> list[str]:
-    """The coefficients plant.scale.* draws: those of the plant's parameter file."""
+    """The coefficients plant.scale.* draws: those of the plant's parameter file; none when
+    there is no such file (the mission checker then refuses the model, naming it)."""
     plant = base.get("plant", {}) if isinstance(base.get("plant"), Mapping) else {}
     source = plant.get("model", entry.document.get("model", "c_auv4_surrogate"))
-    if isinstance(source, str) and model_file(source) is None:  # a path, from the mission's folder
-        source = str((Path(entry.file).resolve().parent / source).resolve())
-    return world.coefficient_names(source)
+    if not isinstance(source, (str, Mapping)):
+        return []
+    try:
+        if isinstance(source, str) and model_file(source) is None:  # a path, from its folder
+            source = str((Path(entry.file).resolve().parent / source).resolve())
+        return world.coefficient_names(source if isinstance(source, str) else dict(source))
+    except (OSError, ValueError, RuntimeError):  # ParameterError is a ValueError
+        return []
 
 
 def draw_world(campaign: Campaign, entry: MissionEntry, draw: int) -> dict[str, Any]:
@@ -300,7 +314,9 @@ def _merge(target: dict[str, Any], source: Mapping[str, Any]) -> None:
 
 def mission_document(campaign: Campaign, entry: MissionEntry,
                      drawn: Mapping[str, Any]) -> dict[str, Any]:
-    """The mission file of one run: the mission, then base, then the drawn values."""
+    """The mission file of one run: the mission, then base, then the drawn values. A drawn
+    value under a field the mission or base gives as no object is not written: the mission
+    checker refuses that field (replacing it would accept a base of "sensors": [5])."""
     doc = copy.deepcopy(entry.document)
     _merge(doc, campaign.base)
     for path, value in drawn.items():
@@ -308,25 +324,30 @@ def mission_document(campaign: Campaign, entry: MissionEntry,
         parts = path.split(".")
         for part in parts[:-1]:
             child = node.get(part)
+            if child is None:
+                child = node[part] = {}
             if not isinstance(child, dict):
-                child = {}
-                node[part] = child
+                break
             node = child
-        node[parts[-1]] = value
+        else:
+            node[parts[-1]] = value
     return doc
 
 
 def check_mission(campaign: Campaign, entry: MissionEntry, draw: int) -> None:
-    """The mission checker on draw @p draw's mission; a breach is a CampaignError naming the
-    campaign file and the mission."""
+    """The mission checker on draw @p draw's mission, and each of its runs prepared as the
+    mission command prepares them (every real type, preset and guidance law: the library's
+    validators and the pre-flight check of that build), so that a campaign the check passes
+    flies; a breach is a CampaignError naming the campaign file and the mission."""
     drawn = draw_world(campaign, entry, draw)
     doc = mission_document(campaign, entry, drawn)
     try:
         mission = parse_mission(json.dumps(doc), f"{entry.file} (draw {draw})",
                                 base_dir=Path(entry.file).resolve().parent)
-        for real in campaign.real:  # the double library judged it; a float build's grid too
-            if real != "double":
-                preflight.check(mission, load(real))
+        for real in campaign.real:
+            for preset in campaign.preset:
+                for law in campaign.guidance:
+                    runner.prepare(mission, law, preset, real)
     except MissionError as exc:
         top = exc.field.split(".")[0].split("[")[0]
         if any(exc.field == p or exc.field.startswith(p + ".") for p in drawn):

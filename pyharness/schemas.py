@@ -506,7 +506,8 @@ def campaign_schema() -> dict[str, Any]:
         "initial_state": initial_state_schema()}, campaign_file.VARY_ROOTS)
     props = {
         "name": {"type": "string", "description": "the campaign's name (default output "
-                 "folder out/<name>)", "pattern": "\\S"},
+                 "folder out/<name>): one folder name, not blank",
+                 "pattern": f"^{campaign_file.NAME_PATTERN}$"},
         "description": {"type": "string", "description": "free text"},
         "missions": strings("mission files (relative to the campaign file) or names of "
                             "missions shipped with the project"),

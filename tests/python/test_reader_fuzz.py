@@ -151,6 +151,16 @@ FINDINGS: list[tuple[str, str, str, Optional[tuple[str, str]], str, str]] = [
     ("campaign uniform range beyond a double", "campaign",
      dump({**CAMPAIGN, "vary": {"current.speed": {"uniform": [-1e308, 1e308]}}}), None,
      "vary.current.speed.uniform", "hi - lo must be a finite number"),
+    # accepted; its run raised MissionError in the flight (exit 1, a traceback)
+    ("campaign whose run the library refuses", "campaign",
+     dump({**CAMPAIGN, "base": {"initial_state": {"u": 3.9}}}), None, "base.initial_state.u",
+     "|u| must be at most"),
+    # accepted; its output folder out/<name> raised ValueError: embedded null byte
+    ("campaign name with a NUL", "campaign", dump({**CAMPAIGN, "name": "a\x00"}), None, "name",
+     "must be a folder name"),
+    # accepted; its output folder out/../x was outside out/
+    ("campaign name out of its folder", "campaign", dump({**CAMPAIGN, "name": "../x"}), None,
+     "name", "must be a folder name"),
     # "FILE: <U+0085>: unknown field": a line separator in the message
     ("campaign key with a line separator", "campaign", dump({**CAMPAIGN, "\x85": 1}), None,
      '"\\x85"', "unknown field"),
@@ -158,6 +168,16 @@ FINDINGS: list[tuple[str, str, str, Optional[tuple[str, str]], str, str]] = [
     ("campaign's mission nested 5000 deep", "campaign",
      dump({**CAMPAIGN, "missions": ["mission.json"]}), ("mission.json", nested(5000)),
      "missions[0]", "nested more than 64 levels deep"),
+    # TypeError: expected str, bytes or os.PathLike object, not int (plant.scale.*'s names)
+    ("campaign scaling every coefficient of a plant model 5", "campaign",
+     dump({**CAMPAIGN, "base": {"plant": {"model": 5}},
+           "vary": {"plant.scale.*": {"uniform": [0.9, 1.1]}}}), None, "base.plant.model",
+     "must be a string, not a number"),
+    # ParameterError "no parameter file '...'" (no campaign file, no field)
+    ("campaign scaling every coefficient of an unknown plant model", "campaign",
+     dump({**CAMPAIGN, "base": {"plant": {"model": "nope"}},
+           "vary": {"plant.scale.*": {"uniform": [0.9, 1.1]}}}), None, "base.plant.model",
+     "unknown model 'nope'"),
     # "FILE is not valid JSON: ..." (not FILE: FIELD: RULE)
     ("vehicle not JSON", "vehicle", "{", None, "line 1 column 2", "not valid JSON"),
     # RecursionError from json
@@ -175,6 +195,10 @@ FINDINGS: list[tuple[str, str, str, Optional[tuple[str, str]], str, str]] = [
     ("vehicle without a coefficient", "vehicle",
      dump({k: v for k, v in vehicle().items() if k != "D_quad"}), None, "D_quad",
      "missing required field"),
+    # accepted, with the base's sensors replaced silently by the drawn seed's object
+    ("campaign base of sensors no object", "campaign",
+     dump({**CAMPAIGN, "base": {"sensors": [5]}}), None, "base.sensors",
+     "must be an object, not an array"),
     # "FILE must hold a JSON object" (no field)
     ("vehicle an array", "vehicle", "[]", None, "(top level)", "must be a JSON object"),
     # "m must be a number, not '545'" (no file)
@@ -223,6 +247,16 @@ def test_a_vehicle_the_demo_cannot_measure_ends_in_one_line(
         got, _, err = command(["model-demo", "--params", str(path), "--real", lib.real])
     assert got == status and err.count("\n") == (1 if words else 0), err
     assert words in err and "Traceback" not in err, err
+
+
+def test_a_campaign_whose_run_the_library_refuses_exits_2(lib: Native, tmp_path: Path) -> None:
+    """It was checked, then its run raised MissionError: a traceback, exit 1."""
+    path = tmp_path / "c.json"
+    path.write_text(dump({**CAMPAIGN, "base": {"initial_state": {"u": 3.9}}}))
+    status, _, err = command(["campaign", str(path), "--workers", "1", "--no-plots",
+                              "--out", str(tmp_path / "out")])
+    assert status == 2 and err.startswith(f"error: {path}: base.initial_state.u: ") \
+        and err.count("\n") == 1, err
 
 
 def test_a_mission_name_no_terminal_prints_exits_2(lib: Native, tmp_path: Path) -> None:
