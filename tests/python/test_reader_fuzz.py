@@ -1,7 +1,15 @@
-"""No traceback for any file (issue 25, item 3): each finding of the readers' fuzz
-(tools/fuzz_readers.py) with the smallest document that showed it. The mission, campaign and
-vehicle readers refuse it with their own error, one line "FILE: FIELD: RULE" naming the file, and
-the command line with exit status 2 and that line on stderr.
+"""No traceback for any file (issue 25, item 3): the mission, campaign and vehicle readers answer
+every document by accepting it or by refusing it with their own error, one line
+"FILE: FIELD: RULE", within a time limit; never another exception, a warning or a hang.
+
+The documents are pyharness.reader_fuzz's: random JSON and mutations of every valid example the
+project ships (tools/fuzz_readers.py runs the same for 100,000+ documents, docs/ROBUSTNESS.md).
+The readers are called directly; a few mutated documents also go through the command line in
+this process (the accepted ones flown), for its exit status and its stderr. Then one test per
+finding of the fuzz, with the smallest document that showed it.
+
+AUVMPC_FUZZ_EXAMPLES (default 300) is the number of documents per reader for the readers,
+AUVMPC_FUZZ_FLIGHTS (default 2) the accepted documents per reader flown by the command line.
 """
 
 from __future__ import annotations
@@ -9,19 +17,35 @@ from __future__ import annotations
 import contextlib
 import io
 import json
+import os
 import signal
 from collections.abc import Iterator
 from pathlib import Path
 from typing import Any, Optional
 
 import pytest
+from hypothesis import HealthCheck, given, settings
+from hypothesis import strategies as st
 
-from pyharness import Native, paths, reader_fuzz
+from pyharness import Native, paths, reader_fuzz, runner
 from pyharness.__main__ import main
-from pyharness.reader_fuzz import dump
+from pyharness.mission import library_limits, load_mission
+from pyharness.native import load
+from pyharness.reader_fuzz import Document, Outcome, dump, seeds
 
+EXAMPLES = int(os.environ.get("AUVMPC_FUZZ_EXAMPLES", "300"))
+FLIGHTS = int(os.environ.get("AUVMPC_FUZZ_FLIGHTS", "2"))
+COMMANDS = 20 + 5 * FLIGHTS
+"""Documents per reader given to the command line (one mutation each: often accepted)."""
 TIME_LIMIT_S = 20.0
 """A document that takes longer is a hang (the longest here, 2.6 MB, take about 0.5 s)."""
+LONGEST = 100_000
+"""Items of the longest array here (2.6 MB, 0.5 s; the tool's reach 26 MB, a few s)."""
+STEPS_FLOWN_MAX = 30_000
+"""Accepted missions flown by the command line: at most Table 2's length (26,000 steps)."""
+
+SUPPRESSED = [HealthCheck.too_slow, HealthCheck.data_too_large,
+              HealthCheck.function_scoped_fixture]
 
 
 class Hang(Exception):
@@ -44,6 +68,39 @@ def watchdog(seconds: float) -> Iterator[None]:
         signal.signal(signal.SIGALRM, previous)
 
 
+@pytest.fixture(scope="module")
+def folder(tmp_path_factory: pytest.TempPathFactory) -> Path:
+    return tmp_path_factory.mktemp("reader_fuzz")
+
+
+def judged(document: Document, lib: Native, folder: Path) -> Outcome:
+    """The reader's outcome of @p document, which must not be a finding."""
+    with watchdog(TIME_LIMIT_S):
+        outcome = reader_fuzz.judge(document, lib.real, folder)
+    assert outcome.verdict != "finding", f"{outcome.message}\n  document: {document.origin}"
+    return outcome
+
+
+# ---- the examples and the fuzz -----------------------------------------------------------------
+@pytest.mark.parametrize("reader", reader_fuzz.READERS)
+def test_every_shipped_example_is_accepted(reader: str, lib: Native, folder: Path) -> None:
+    """The mutations start from valid documents (the documentation's examples among them)."""
+    assert len(seeds()[reader]) >= 2
+    for name, document in seeds()[reader]:
+        outcome = judged(Document(reader, dump(document).encode()), lib, folder)
+        assert outcome.verdict == "accepted", f"{name}: {outcome.message}"
+
+
+@pytest.mark.parametrize("reader", reader_fuzz.READERS)
+@settings(max_examples=EXAMPLES, suppress_health_check=SUPPRESSED)
+@given(data=st.data())
+def test_a_reader_answers_every_document(reader: str, data: st.DataObject, lib: Native,
+                                         folder: Path) -> None:
+    document = data.draw(reader_fuzz.documents(reader, LONGEST), label="document")
+    judged(document, lib, folder)
+
+
+# ---- through the command line ------------------------------------------------------------------
 def command(argv: list[str]) -> tuple[int, str, str]:
     """(exit status, stdout, stderr) of the harness's main() in this process, its streams
     encoded as a terminal's: stdout strict UTF-8, stderr with backslash escapes (Python's)."""
@@ -61,6 +118,67 @@ def command(argv: list[str]) -> tuple[int, str, str]:
 def refused_by_the_command(argv: list[str], message: str) -> None:
     status, _, err = command(argv)
     assert (status, err) == (2, f"error: {message}\n"), err
+
+
+def flown_by_the_command(argv: list[str]) -> None:
+    status, _, err = command(argv)
+    assert status in (0, 1) and "Traceback" not in err, err
+
+
+def mission_steps(path: Path, real: str) -> int:
+    mission = load_mission(path, library_limits(load(real)))
+    return runner.prepare(mission, mission.controller.get("guidance", "los"),
+                          mission.controller.get("preset", "default"), real).steps
+
+
+def campaign_runs(path: Path) -> int:
+    document = json.loads(path.read_text())
+    return len(document["missions"]) * len(document.get("guidance", ["los"])) * len(
+        document.get("preset", ["default"])) * len(document.get("real", ["double"]))
+
+
+def argv_of(reader: str, path: Path, real: str, out: Path) -> Optional[list[str]]:
+    """The command line that flies an accepted document, None when it would fly too long."""
+    if reader == "mission":
+        if mission_steps(path, real) > STEPS_FLOWN_MAX:
+            return None
+        return ["mission", str(path), "--real", real, "--json", str(out / "r.json"),
+                "--csv", str(out / "s.csv")]
+    if reader == "campaign":
+        if campaign_runs(path) > 2:
+            return None
+        return ["campaign", str(path), "--draws", "1", "--workers", "1", "--no-plots",
+                "--out", str(out)]
+    return ["model-demo", "--params", str(path), "--real", real]
+
+
+@pytest.mark.parametrize("reader", reader_fuzz.READERS)
+@settings(max_examples=COMMANDS, suppress_health_check=SUPPRESSED)
+@given(data=st.data())
+def test_the_command_line_answers_with_its_status_and_one_line(
+        reader: str, data: st.DataObject, lib: Native, folder: Path,
+        tmp_path_factory: pytest.TempPathFactory) -> None:
+    """A refused document: exit 2 and its one line on stderr; an accepted one (the first
+    FLIGHTS short enough): flown, exit 0 or 1, no traceback."""
+    document = data.draw(reader_fuzz.mutated_documents(reader, at_most=1), label="document")
+    outcome = judged(document, lib, folder)
+    path = folder / reader_fuzz.MAIN_FILE[reader]
+    if outcome.verdict == "refused":
+        real = ["--real", lib.real] if reader != "campaign" else []
+        argv = [reader if reader != "vehicle" else "model-demo"]
+        argv += [str(path)] if reader != "vehicle" else ["--params", str(path)]
+        refused_by_the_command(argv + real, outcome.message)
+        return
+    flown = _FLOWN.setdefault((reader, lib.real), [])
+    if len(flown) < FLIGHTS:
+        argv = argv_of(reader, path, lib.real, tmp_path_factory.mktemp("flight"))
+        if argv is not None:
+            flown_by_the_command(argv)
+            flown.append(document.origin)
+
+
+_FLOWN: dict[tuple[str, str], list[str]] = {}
+"""The accepted documents flown so far, per reader and real type."""
 
 
 # ---- the findings, each with its smallest document ---------------------------------------------
