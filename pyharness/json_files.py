@@ -4,6 +4,8 @@
 
 Rules on top of JSON (RFC 8259), each because a document breaking it broke a reader:
 
+* at most :data:`SIZE_MAX` bytes (the formats need a few kB; a 645 MB mission of 17 million
+  waypoints, made by the fuzz, took the reader minutes and gigabytes before its first rule);
 * UTF-8 only (a BOM is JSON's "unexpected" error);
 * no key given twice in an object (json keeps the last silently, and the first was meant);
 * no lone surrogate in a string or key (``"\\ud800"`` is valid JSON text but no Unicode: the
@@ -29,6 +31,9 @@ from typing import Any, Optional, Union
 
 DEPTH_MAX = 64
 """Deepest nesting of arrays and objects a document may have."""
+SIZE_MAX = 16 * 1024 * 1024
+"""Largest document, bytes of the file (characters of a text): reading it takes a few
+seconds at most."""
 DIGITS_MAX = 4300
 """Longest integer read as an int: Python's default limit on int-from-text (3.11+), applied
 on every version, since the conversion's time grows with the square of the digits."""
@@ -213,10 +218,16 @@ def _deeper_than(text: str, levels: int) -> bool:
     return bool(brackets)
 
 
+_too_large = (f"larger than {SIZE_MAX // (1024 * 1024)} MiB (a mission, campaign or vehicle "
+              "file needs a few kB)")
+
+
 def parse(text: str) -> Any:
     """The document of JSON @p text (objects as :class:`Object`); :class:`Unreadable` if it is
     not JSON or breaks a rule of the module doc. The tree is walked (in Python) only when the
     text can break one: a key given twice, a surrogate escape, deep brackets."""
+    if len(text) > SIZE_MAX:
+        raise Unreadable("(top level)", _too_large)
     twice: list[bool] = []
 
     def hook(pairs: list[tuple[str, Any]]) -> Object:
@@ -250,11 +261,14 @@ def read(path: Union[str, Path]) -> Any:
     what it looked for); one that cannot be read, is not UTF-8 or not a document raises
     :class:`Unreadable`."""
     try:
-        data = Path(path).read_bytes()
+        with Path(path).open("rb") as stream:
+            data = stream.read(SIZE_MAX + 1)  # no more: a huge file is refused unread
     except FileNotFoundError:
         raise
     except (OSError, ValueError) as exc:  # a folder, no permission, a NUL in the name
         raise Unreadable("(file)", f"cannot be read: {exc}") from None
+    if len(data) > SIZE_MAX:
+        raise Unreadable("(file)", _too_large)
     try:
         text = data.decode("utf-8")
     except UnicodeDecodeError as exc:

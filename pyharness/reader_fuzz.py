@@ -261,6 +261,11 @@ values = st.recursive(scalars, lambda children: st.one_of(
 """Any JSON value, objects with a key given twice among them."""
 
 
+LONGEST = 1_000_000
+"""Items of the longest array of :func:`random_documents` and of a perturbation (of scalars;
+of objects a hundredth): 26 MB of waypoints, over the readers' 16 MiB, refused unread."""
+
+
 # ---- mutations of a parsed document ------------------------------------------------------------
 JsonPath = tuple[Union[str, int], ...]
 
@@ -320,8 +325,12 @@ def _perturbed(value: Any) -> st.SearchStrategy[Any]:
                                           value + "\ud800", " " + value, value + ".json"]),
                          st.sampled_from(EDGE_STRINGS))
     if isinstance(value, list) and not isinstance(value, Pairs):
-        return st.sampled_from([[], value + value, value * 1000, value[:1], value[1:],
-                                value[::-1], [value], value[:1] * 100_000])
+        # longer, but never past LONGEST items: two perturbations of Table 2's waypoints
+        # multiplied them to 17 million (645 MB, minutes to write and to read)
+        most = LONGEST // 100 if any(isinstance(v, (dict, list)) for v in value) else LONGEST
+        times = max(1, most // max(1, len(value)))
+        return st.sampled_from([[], value + value, value * min(1000, times), value[:1],
+                                value[1:], value[::-1], [value], value[:1] * min(LONGEST, times)])
     if isinstance(value, dict):
         return st.sampled_from([{}, [value], list(value.values()), Pairs(value.items()),
                                 Pairs([*value.items(), *list(value.items())[:1]])])
@@ -410,10 +419,6 @@ def _damaged(draw: st.DrawFn, text: bytes) -> tuple[bytes, str]:
 
 # ---- the strategies ----------------------------------------------------------------------------
 DEEP = (2, 100, 990, 1000, 1100, 5000, 100_000)
-
-
-LONGEST = 1_000_000
-"""Items of the longest array of :func:`random_documents` (26 MB of waypoints: a few s)."""
 
 
 @st.composite

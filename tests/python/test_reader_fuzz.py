@@ -250,6 +250,10 @@ FINDINGS: list[tuple[str, str, str, Optional[tuple[str, str]], str, str]] = [
     ("vehicle file nested 5000 deep", "mission",
      dump({"name": "m", "waypoints": TWO, "model": "vehicle.json"}),
      ("vehicle.json", nested(5000)), "model", "unknown model"),
+    # minutes and gigabytes before the first rule (a mutation of Table 2, 645 MB: a hang)
+    ("mission larger than 16 MiB", "mission",
+     '{"name": "m", "waypoints": [' + '{"x": 0, "y": 0, "t": 0}, ' * 700_000 + "0]}", None,
+     "(file)", "larger than 16 MiB"),
     # RecursionError from json
     ("campaign nested 100000 deep", "campaign", nested(100_000), None, "(top level)",
      "nested more than 64 levels deep"),
