@@ -24,6 +24,8 @@ from typing import Any
 
 import numpy as np
 
+from pyharness.json_files import number_text, one_line
+
 DISTRIBUTIONS = ("uniform", "normal", "choice")
 
 
@@ -31,6 +33,8 @@ class CampaignError(ValueError):
     """A campaign file breaks a rule; ``str()`` is ``"<file>: <field>: <rule>"``."""
 
     def __init__(self, file: str, field_path: str, rule: str) -> None:
+        # one line whatever the file held: a key or value may carry a line break
+        file, field_path, rule = one_line(file), one_line(field_path), one_line(rule)
         super().__init__(f"{file}: {field_path}: {rule}")
         self.file = file
         self.field = field_path
@@ -42,11 +46,16 @@ Fail = Callable[[str, str], CampaignError]
 
 
 def number(fail: Fail, where: str, value: Any) -> float:
-    """A finite JSON number (not a boolean)."""
-    if isinstance(value, bool) or not isinstance(value, (int, float)) or \
-            not math.isfinite(float(value)):
+    """A finite JSON number (not a boolean; an integer beyond the largest double is not)."""
+    if isinstance(value, bool) or not isinstance(value, (int, float)):
         raise fail(where, f"must be a finite number, not {value!r}")
-    return float(value)
+    try:
+        result = float(value)
+    except OverflowError:  # an integer beyond the largest double
+        result = math.inf
+    if not math.isfinite(result):
+        raise fail(where, f"must be a finite number, not {number_text(value)}")
+    return result
 
 
 def distribution(fail: Fail, where: str, value: Any) -> tuple[str, tuple[Any, ...]]:
@@ -69,6 +78,8 @@ def distribution(fail: Fail, where: str, value: Any) -> tuple[str, tuple[Any, ..
     a, b = (number(fail, f"{at}[{i}]", v) for i, v in enumerate(params))
     if kind == "uniform" and not a <= b:
         raise fail(at, f"lo must be <= hi (got [{a:g}, {b:g}])")
+    if kind == "uniform" and not math.isfinite(b - a):  # numpy draws nothing wider
+        raise fail(at, f"hi - lo must be a finite number (got [{a:g}, {b:g}])")
     if kind == "normal" and b < 0.0:
         raise fail(f"{at}[1]", f"sigma must be >= 0 (got {b:g})")
     return kind, (a, b)

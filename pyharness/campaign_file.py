@@ -5,8 +5,10 @@ flies the runs, :mod:`pyharness.campaign` writes a campaign's outputs.
 ``load_campaign(path)``
     parses and checks the campaign file; a breach raises :class:`CampaignError`
     ("FILE: FIELD: RULE"), and every run's mission (the mission file with ``base`` and the
-    draw's ``vary`` values written into it) is checked by the mission checker before anything
-    runs (a bad world field names the campaign, the field and the rule).
+    draw's ``vary`` values written into it) is checked by the mission checker and each of its
+    runs prepared before anything runs (a bad world field names the campaign, the field and
+    the rule). The file is read by :func:`pyharness.json_files.read` (UTF-8, no key twice, no
+    lone surrogate, nested at most 64 deep); ``name`` is one folder name (out/<name>).
 ``draw_world(campaign, mission, draw)``
     the values of draw ``draw``: each vary field from its own generator seeded by
     ``SeedSequence([seed, draw, crc32(field)])``, the sensors' seed from
@@ -30,13 +32,14 @@ from __future__ import annotations
 
 import copy
 import json
+import re
 from collections.abc import Mapping, Sequence
 from dataclasses import dataclass
 from pathlib import Path
 from typing import Any, Optional
 
 from pyharness import campaign_generators as generators
-from pyharness import paths, preflight, world
+from pyharness import json_files, paths, runner, world
 from pyharness.campaign_draws import DISTRIBUTIONS as DISTRIBUTIONS
 from pyharness.campaign_draws import CampaignError as CampaignError
 from pyharness.campaign_draws import Fail
@@ -44,10 +47,10 @@ from pyharness.campaign_draws import distribution as _distribution
 from pyharness.campaign_draws import field_stream as field_stream
 from pyharness.campaign_draws import sample as _sample
 from pyharness.campaign_draws import sensor_seed as sensor_seed
+from pyharness.json_files import key_path, number_text
 from pyharness.mission import (GUIDANCE_LAWS, PRESETS, MissionError, model_file, parse_mission,
                                resolve_file)
-from pyharness.mission_files import known_campaigns, not_found
-from pyharness.native import load
+from pyharness.mission_files import is_file, known_campaigns, not_found
 
 CAMPAIGN_FIELDS = ("name", "description", "missions", "guidance", "preset", "real", "draws",
                    "seed", "base", "vary")
@@ -58,6 +61,9 @@ VARY_ROOTS = ("plant", "actuators", "sensors", "navigation", "current", "initial
 state."""
 DRAWS_MAX = 1_000_000
 SCALE_ALL = "plant.scale.*"
+NAME_PATTERN = r"(?!\.\.?$)[^/\\\x00]*[^/\\\x00\s][^/\\\x00]*"
+"""A campaign's name: the default output folder out/<name>, so one folder name (no '/', '\\'
+or NUL, not '.' or '..'), not blank."""
 
 
 @dataclass(frozen=True)
@@ -94,7 +100,7 @@ def resolve_mission(entry: str, campaign_dir: Path) -> Optional[Path]:
     """A mission file relative to the campaign file, else a mission shipped with the project
     (``<data dir>/<name>.json``, ``$AUVMPC_DATA_DIR`` first)."""
     candidate = (campaign_dir / entry)
-    if candidate.is_file():
+    if is_file(candidate):
         return candidate
     stem = entry[:-5] if entry.endswith(".json") else entry
     if stem and "/" not in stem and "\\" not in stem and not stem.startswith("."):
@@ -123,8 +129,8 @@ def _mission_file(fail: Fail, where: str, entry: str, campaign_dir: Path) -> Mis
         raise fail(where, f"no mission file {entry!r} relative to {campaign_dir} "
                    f"and no shipped mission of that name in {paths.data_dir()}")
     try:
-        doc = json.loads(path.read_text())
-    except (OSError, ValueError) as exc:
+        doc = json_files.read(path)
+    except (OSError, json_files.Unreadable) as exc:
         raise fail(where, f"cannot read {path}: {exc}") from None
     if not isinstance(doc, dict) or "waypoints" not in doc:
         raise fail(where, f"{path} is not a mission file (no waypoints)")
@@ -168,13 +174,16 @@ def parse_campaign(document: Any, file: str, campaign_dir: Path) -> Campaign:
         raise fail("(top level)", "must be an object")
     for key in document:
         if key not in CAMPAIGN_FIELDS:
-            raise fail(key, f"unknown field (known: {', '.join(CAMPAIGN_FIELDS)})")
+            raise fail(key_path("", key), f"unknown field (known: {', '.join(CAMPAIGN_FIELDS)})")
     for key in CAMPAIGN_REQUIRED:
         if key not in document:
             raise fail(key, "missing required field")
     name = document["name"]
     if not isinstance(name, str) or not name.strip():
         raise fail("name", "must be a non-empty string")
+    if not re.fullmatch(NAME_PATTERN, name):  # out/<name>: never outside out/, never a NUL
+        raise fail("name", f"must be a folder name (the default output folder out/<name>): "
+                   f"no '/', '\\' or NUL, not '.' or '..', not {name!r}")
     description = document.get("description", "")
     if not isinstance(description, str):
         raise fail("description", "must be a string")
@@ -184,16 +193,17 @@ def parse_campaign(document: Any, file: str, campaign_dir: Path) -> Campaign:
     real = _strings(fail, "real", document.get("real", ["double"]), REAL_TYPES)
     draws = document["draws"]
     if isinstance(draws, bool) or not isinstance(draws, int) or not 1 <= draws <= DRAWS_MAX:
-        raise fail("draws", f"must be an integer in 1..{DRAWS_MAX}, not {draws!r}")
+        raise fail("draws", f"must be an integer in 1..{DRAWS_MAX}, not {number_text(draws)}")
     seed = document["seed"]
     if isinstance(seed, bool) or not isinstance(seed, int) or not 0 <= seed < 2 ** 63:
-        raise fail("seed", f"must be an integer in 0..2^63-1, not {seed!r}")
+        raise fail("seed", f"must be an integer in 0..2^63-1, not {number_text(seed)}")
     base = document.get("base", {})
     if not isinstance(base, Mapping):
         raise fail("base", "must be an object of mission-file world fields")
     for key in base:
         if key not in VARY_ROOTS:
-            raise fail(f"base.{key}", f"not a world field (known: {', '.join(VARY_ROOTS)})")
+            raise fail(key_path("base", key), f"not a world field (known: "
+                       f"{', '.join(VARY_ROOTS)})")
     vary_doc = document.get("vary", {})
     if not isinstance(vary_doc, Mapping):
         raise fail("vary", "must be an object of dotted field paths")
@@ -201,7 +211,7 @@ def parse_campaign(document: Any, file: str, campaign_dir: Path) -> Campaign:
     for key, value in vary_doc.items():
         parts = key.split(".")
         if parts[0] not in VARY_ROOTS or len(parts) < 2 or not all(parts):
-            raise fail(f"vary.{key}", f"must be a dotted path into one of "
+            raise fail(f"vary.{key or json.dumps(key)}", f"must be a dotted path into one of "
                        f"{', '.join(VARY_ROOTS)} (e.g. plant.scale.D_quad)")
         if "*" in key and key != SCALE_ALL:
             raise fail(f"vary.{key}", f"only {SCALE_ALL} may use '*'")
@@ -217,27 +227,38 @@ def load_campaign(path: str | Path, check_runs: bool = True) -> Campaign:
     file = str(path)
     path = resolve_file(path, "campaigns")  # a shipped campaign by name, from any directory
     try:
-        document = json.loads(Path(path).read_text())
+        document = json_files.read(path)
     except FileNotFoundError:
         raise CampaignError(file, "(file)", not_found("campaigns", known_campaigns())) from None
-    except (OSError, ValueError) as exc:
-        raise CampaignError(file, "(file)", f"cannot be read as JSON: {exc}") from None
+    except json_files.Unreadable as exc:
+        raise CampaignError(file, exc.field, exc.rule) from None
     campaign = parse_campaign(document, file, Path(path).resolve().parent)
     if check_runs:
-        for entry in campaign.missions:
-            for draw in range(campaign.draws):
-                check_mission(campaign, entry, draw)
+        check_draws(campaign)
     return campaign
+
+
+def check_draws(campaign: Campaign) -> None:
+    """:func:`check_mission` of every mission and draw of @p campaign."""
+    for entry in campaign.missions:
+        for draw in range(campaign.draws):
+            check_mission(campaign, entry, draw)
 
 
 # ---- drawing -----------------------------------------------------------------------------------
 def scale_names(entry: MissionEntry, base: Mapping[str, Any]) -> list[str]:
-    """The coefficients plant.scale.* draws: those of the plant's parameter file."""
+    """The coefficients plant.scale.* draws: those of the plant's parameter file; none when
+    there is no such file (the mission checker then refuses the model, naming it)."""
     plant = base.get("plant", {}) if isinstance(base.get("plant"), Mapping) else {}
     source = plant.get("model", entry.document.get("model", "c_auv4_surrogate"))
-    if isinstance(source, str) and model_file(source) is None:  # a path, from the mission's folder
-        source = str((Path(entry.file).resolve().parent / source).resolve())
-    return world.coefficient_names(source)
+    if not isinstance(source, (str, Mapping)):
+        return []
+    try:
+        if isinstance(source, str) and model_file(source) is None:  # a path, from its folder
+            source = str((Path(entry.file).resolve().parent / source).resolve())
+        return world.coefficient_names(source if isinstance(source, str) else dict(source))
+    except (OSError, ValueError, RuntimeError):  # ParameterError is a ValueError
+        return []
 
 
 def draw_world(campaign: Campaign, entry: MissionEntry, draw: int) -> dict[str, Any]:
@@ -268,7 +289,9 @@ def _merge(target: dict[str, Any], source: Mapping[str, Any]) -> None:
 def mission_document(campaign: Campaign, entry: MissionEntry, drawn: Mapping[str, Any],
                      mission: Optional[Mapping[str, Any]] = None) -> dict[str, Any]:
     """The mission file of one run: the mission (@p mission, else the entry's file), then base,
-    then the drawn values."""
+    then the drawn values. A drawn value under a field the mission or base gives as no
+    object is not written: the mission checker refuses that field (replacing it would accept a
+    base of "sensors": [5])."""
     doc = copy.deepcopy(dict(entry.document if mission is None else mission))
     _merge(doc, campaign.base)
     for path, value in drawn.items():
@@ -276,11 +299,13 @@ def mission_document(campaign: Campaign, entry: MissionEntry, drawn: Mapping[str
         parts = path.split(".")
         for part in parts[:-1]:
             child = node.get(part)
+            if child is None:
+                child = node[part] = {}
             if not isinstance(child, dict):
-                child = {}
-                node[part] = child
+                break
             node = child
-        node[parts[-1]] = value
+        else:
+            node[parts[-1]] = value
     return doc
 
 
@@ -323,15 +348,19 @@ def _origin(campaign: Campaign, entry: MissionEntry, drawn: Mapping[str, Any],
 
 
 def check_mission(campaign: Campaign, entry: MissionEntry, draw: int) -> None:
-    """The mission checker on draw @p draw's mission; a breach is a CampaignError naming the
-    campaign file and the mission (a generated one: its entry and the parameter)."""
+    """The mission checker on draw @p draw's mission, and each of its runs prepared as the
+    mission command prepares them (every real type, preset and guidance law: the library's
+    validators and the pre-flight check of that build), so that a campaign the check passes
+    flies; a breach is a CampaignError naming the campaign file and the mission (a generated
+    one: its entry and the parameter)."""
     made = draw_mission(campaign, entry, draw)
     try:
         mission = parse_mission(json.dumps(made.document), f"{entry.file} (draw {draw})",
                                 base_dir=Path(entry.file).resolve().parent)
-        for real in campaign.real:  # the double library judged it; a float build's grid too
-            if real != "double":
-                preflight.check(mission, load(real))
+        for real in campaign.real:
+            for preset in campaign.preset:
+                for law in campaign.guidance:
+                    runner.prepare(mission, law, preset, real)
     except MissionError as exc:
         what = "generated mission" if entry.generator is not None else "mission"
         raise CampaignError(campaign.file, _origin(campaign, entry, made.world, exc.field),

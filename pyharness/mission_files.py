@@ -5,11 +5,10 @@ so that the mission checker holds the rules and this module the look-ups."""
 
 from __future__ import annotations
 
-import json
 from pathlib import Path
-from typing import Optional, Union
+from typing import Any, Optional, Union
 
-from pyharness import paths
+from pyharness import json_files, paths
 
 
 def _is_name(name: str) -> bool:
@@ -17,11 +16,25 @@ def _is_name(name: str) -> bool:
     return bool(stem) and "/" not in stem and "\\" not in stem and not stem.startswith(".")
 
 
-def _is_parameter_file(path: Path) -> bool:
+def _document(path: Path) -> Any:
+    """The document in @p path, None when there is none (unreadable, not JSON)."""
     try:
-        document = json.loads(path.read_text())
+        return json_files.read(path)
+    except (OSError, ValueError):  # Unreadable is a ValueError
+        return None
+
+
+def is_file(path: Path) -> bool:
+    """@p path is a file; False also for a name no file can have (a NUL, a lone surrogate,
+    longer than the system allows): a name from a document is not yet a path."""
+    try:
+        return path.is_file()
     except (OSError, ValueError):
         return False
+
+
+def _is_parameter_file(path: Path) -> bool:
+    document = _document(path)
     return isinstance(document, dict) and isinstance(document.get("bounds"), dict)
 
 
@@ -29,8 +42,11 @@ def _model_path(name: str, base_dir: Path) -> Optional[Path]:
     """The parameter file at path @p name (relative to @p base_dir), None if there is none."""
     if not name:
         return None
-    path = (base_dir / Path(name).expanduser()).resolve()
-    return path if path.is_file() and _is_parameter_file(path) else None
+    try:
+        path = (base_dir / Path(name).expanduser()).resolve()
+    except (OSError, ValueError, RuntimeError):  # RuntimeError: "~nosuchuser" has no home
+        return None
+    return path if is_file(path) and _is_parameter_file(path) else None
 
 
 def model_file(name: str) -> Optional[Path]:
@@ -39,7 +55,7 @@ def model_file(name: str) -> Optional[Path]:
     the absolute path of a file (what the checker makes of a path in a mission)."""
     if not _is_name(name):
         path = Path(name)
-        return path if path.is_absolute() and path.is_file() else None
+        return path if path.is_absolute() and is_file(path) else None
     stem = name[:-5] if name.endswith(".json") else name
     return paths.find_data_file(f"{stem}.json")
 
@@ -55,10 +71,7 @@ def known_models() -> list[str]:
 
 
 def _is_document_with(path: Path, key: str) -> bool:
-    try:
-        document = json.loads(path.read_text())
-    except (OSError, ValueError):
-        return False
+    document = _document(path)
     return isinstance(document, dict) and key in document
 
 
@@ -112,7 +125,7 @@ def resolve_file(given: Union[str, Path], folder: str = "") -> Path:
     """@p given if it exists, else the shipped file of that name (:func:`shipped_file`), else
     @p given unchanged (so that reading it reports "file not found")."""
     path = Path(given)
-    if path.is_file():
+    if is_file(path):
         return path
     return shipped_file(given, folder) or path
 

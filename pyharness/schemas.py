@@ -71,6 +71,9 @@ HARNESS_ONLY: dict[str, str] = {
     "bad parameters": "the plant's parameter file is valid",
     "must be below the vehicle's top speed": "a current the vehicle can make way against "
                                              "(pre-flight: the vehicle's top speed)",
+    "hi - lo must be a finite number": "uniform bounds a double can span",
+    "not valid Unicode": "no lone surrogate in a string (pyharness.json_files)",
+    "levels deep": "nesting depth (pyharness.json_files)",
 }
 """Harness rules (a part of their message) that no schema expresses, and what they check."""
 
@@ -560,7 +563,8 @@ def campaign_schema() -> dict[str, Any]:
         "initial_state": initial_state_schema()}, campaign_file.VARY_ROOTS)
     props = {
         "name": {"type": "string", "description": "the campaign's name (default output "
-                 "folder out/<name>)", "pattern": "\\S"},
+                 "folder out/<name>): one folder name, not blank",
+                 "pattern": f"^{campaign_file.NAME_PATTERN}$"},
         "description": {"type": "string", "description": "free text"},
         "missions": {"type": "array", "description": "mission files (relative to the "
                      "campaign file), names of missions shipped with the project, or generator "
