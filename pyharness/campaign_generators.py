@@ -390,7 +390,7 @@ def parse_entry(fail: Fail, where: str, value: Any) -> GeneratorEntry:
         raise fail(f"{where}.generator", "missing required field")
     known = generators()
     name = value["generator"]
-    if name not in known:
+    if not isinstance(name, str) or name not in known:
         raise fail(f"{where}.generator", f"unknown generator {name!r} (known: "
                    f"{', '.join(known)})")
     gen = known[name]

@@ -279,6 +279,9 @@ BAD = [
     ({"generator": "polygon", "params": {"speed_over": "air"}},
      "missions[0].params.speed_over", "one of 'ground', 'water'"),
     ({"generator": "survey", "name": " "}, "missions[0].name", "non-empty"),
+    # a generator named by no string (found by tools/fuzz_readers.py: a TypeError before)
+    ({"generator": {"survey": 1}}, "missions[0].generator", "unknown generator"),
+    ({"generator": ["survey"]}, "missions[0].generator", "unknown generator"),
     ({"generator": "polygon", "params": []}, "missions[0].params", "must be an object"),
     (3, "missions[0]", "a mission file (a string) or a generator entry"),
     # a draw's value outside the range: refused with the draw before anything flies
