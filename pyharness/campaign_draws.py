@@ -80,6 +80,8 @@ def distribution(fail: Fail, where: str, value: Any) -> tuple[str, tuple[Any, ..
         raise fail(at, f"lo must be <= hi (got [{a:g}, {b:g}])")
     if kind == "uniform" and not math.isfinite(b - a):  # numpy draws nothing wider
         raise fail(at, f"hi - lo must be a finite number (got [{a:g}, {b:g}])")
+    if kind == "uniform":  # -0.0 + 0.0 is 0.0: numpy refuses [0, -0] (high - low has a sign)
+        a, b = a + 0.0, b + 0.0
     if kind == "normal" and b < 0.0:
         raise fail(f"{at}[1]", f"sigma must be >= 0 (got {b:g})")
     return kind, (a, b)

@@ -196,9 +196,9 @@ def nested(depth: int) -> str:
     return "[" * depth + "]" * depth
 
 
-# (name, reader, document text, a file next to it, field, words of the rule); the comment
-# says what the reader did before
-FINDINGS: list[tuple[str, str, str, Optional[tuple[str, str]], str, str]] = [
+# (name, reader, document text, a file next to it, field and words of the rule, or None for a
+# document to accept); the comment says what the reader did before
+FINDINGS: list[tuple[str, str, str, Optional[tuple[str, str]], Optional[str], str]] = [
     # OverflowError: int too large to convert to float
     ("integer beyond a double", "mission",
      dump({"name": "m", "waypoints": TWO, "duration": 10 ** 400}), None,
@@ -273,6 +273,9 @@ FINDINGS: list[tuple[str, str, str, Optional[tuple[str, str]], str, str]] = [
     ("campaign uniform range beyond a double", "campaign",
      dump({**CAMPAIGN, "vary": {"current.speed": {"uniform": [-1e308, 1e308]}}}), None,
      "vary.current.speed.uniform", "hi - lo must be a finite number"),
+    # ValueError from numpy's draw: high - low < 0 (-0.0 - 0.0 has its sign bit)
+    ("campaign uniform range from 0 to -0", "campaign",
+     dump({**CAMPAIGN, "vary": {"current.speed": {"uniform": [0.0, -0.0]}}}), None, None, ""),
     # accepted; its run raised MissionError in the flight (exit 1, a traceback)
     ("campaign whose run the library refuses", "campaign",
      dump({**CAMPAIGN, "base": {"initial_state": {"u": 3.9}}}), None, "base.initial_state.u",
@@ -331,13 +334,16 @@ FINDINGS: list[tuple[str, str, str, Optional[tuple[str, str]], str, str]] = [
 
 @pytest.mark.parametrize("name, reader, text, sibling, field, words", FINDINGS,
                          ids=[finding[0] for finding in FINDINGS])
-def test_finding_is_refused_with_file_field_and_rule(
-        name: str, reader: str, text: str, sibling: Optional[tuple[str, str]], field: str,
-        words: str, lib: Native, tmp_path: Path) -> None:
+def test_each_finding_is_now_answered(
+        name: str, reader: str, text: str, sibling: Optional[tuple[str, str]],
+        field: Optional[str], words: str, lib: Native, tmp_path: Path) -> None:
     siblings = [(sibling[0], sibling[1].encode())] if sibling else []
     outcome = reader_fuzz.replay(text.encode("utf-8", "surrogateescape"), reader, tmp_path,
                                  lib.real, siblings)
     path = tmp_path / reader_fuzz.MAIN_FILE[reader]
+    if field is None:  # a valid document a reader failed on
+        assert outcome.verdict == "accepted", outcome.message
+        return
     assert outcome.verdict == "refused", outcome.message
     assert outcome.message.startswith(f"{path}: {field}: "), outcome.message
     assert words in outcome.message, outcome.message
