@@ -30,6 +30,7 @@ COMMANDS: dict[str, str] = {
     "mission": "pyharness.cli_mission",
     "campaign": "pyharness.cli_campaign",
     "campaign-replay": "pyharness.cli_campaign_replay",
+    "vehicle-header": "pyharness.cli_vehicle_header",
 }
 """Command name -> module implementing it (imported when the parser is built)."""
 
@@ -64,6 +65,7 @@ def build_parser() -> argparse.ArgumentParser:
         "  pyharness campaign data/campaigns/m1_model_mismatch.json --draws 20\n"
         "  pyharness campaign-replay out/m1_model_mismatch/runs.jsonl --run KEY --out m.json\n"
         "  pyharness model-demo --params my_vehicle.json\n"
+        "  pyharness vehicle-header my_vehicle.json --out my_vehicle.h\n"
         "(`python -m pyharness` is the same program; COMMAND --help for each command)\n\n"
         + EXIT_CODES,
         formatter_class=argparse.RawDescriptionHelpFormatter)

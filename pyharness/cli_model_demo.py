@@ -29,7 +29,7 @@ from pathlib import Path
 from pyharness import maneuvers
 from pyharness.model import Model
 from pyharness.native import REAL_TYPES, AuvmpcError, load
-from pyharness.params import read_vehicle
+from pyharness.params import read_document, read_vehicle
 
 HELP = "speed, turning circle and time constants of a vehicle model"
 THRUST_STEPS = 5
@@ -122,6 +122,16 @@ def report(model: Model, args: argparse.Namespace) -> list[str]:
     ]
 
 
+def file_checks(source: object) -> list[str]:
+    """The figures the vehicle file itself states (its informational ``checks``: for a mapped
+    vehicle the source's own equations, tools/vehicle_sources.py), to read beside the above."""
+    checks = read_document(source).get("checks")
+    if not isinstance(checks, dict) or not checks:
+        return []
+    return ["the file's own figures (checks), to compare:",
+            *(f"  {key}: {value}" for key, value in checks.items())]
+
+
 def run(args: argparse.Namespace) -> int:
     """Prints the report for each requested real type."""
     from pyharness.mission import model_file
@@ -140,4 +150,5 @@ def run(args: argparse.Namespace) -> int:
                   f"{exc}", file=sys.stderr)
             return EXIT_NOT_MEASURED
         print("\n".join(lines))
+    print("\n".join(file_checks(args.params)))
     return 0
