@@ -12,7 +12,7 @@ reader's own error whose message is one line ``FILE: FIELD: RULE``; anything els
 The documents (hypothesis strategies, :func:`documents`): random JSON of every type and nesting,
 numbers at the edges of what a float or an int holds, text that is not JSON, bytes that are not
 UTF-8, deep nesting, long arrays; and mutations of every valid example the project ships
-(:func:`seeds`: ``data/``, ``data/campaigns/``, the JSON examples of the README and ``docs/``,
+(:func:`pyharness.reader_fuzz_seeds.seeds`: ``data/``, ``data/campaigns/``, the JSON examples of the README and ``docs/``,
 and the shipped files combined as the tests combine them) with keys deleted, inserted, replaced,
 given twice, values of the wrong type and numbers set to edge values, sometimes with a second
 file next to it (a vehicle a mission names by path, a mission a campaign names).
@@ -26,26 +26,24 @@ from __future__ import annotations
 
 import copy
 import dataclasses
-import functools
 import json
 import math
-import re
 import time
 import traceback
 import warnings
-from collections.abc import Iterator, Mapping, Sequence
+from collections.abc import Mapping, Sequence
 from dataclasses import dataclass
 from pathlib import Path
-from typing import Any, Callable, Optional, Union
+from typing import Any, Callable, Union
 
 from hypothesis import strategies as st
 
-from pyharness import campaign_file, constants, fields, params, paths, runner, settings
+from pyharness import campaign_file, fields, params, runner
 from pyharness.checker import MissionError
 from pyharness.mission import library_limits, load_mission
 from pyharness.native import load
+from pyharness.reader_fuzz_seeds import READERS, seeds  # noqa: F401 (READERS: the API)
 
-READERS = ("mission", "campaign", "vehicle")
 MAIN_FILE = {"mission": "fuzz_mission.json", "campaign": "fuzz_campaign.json",
              "vehicle": "fuzz_vehicle.json"}
 """The file each reader is given (in a folder of its own)."""
@@ -101,104 +99,6 @@ def encode(text: str) -> bytes:
     """UTF-8 bytes of @p text; a lone surrogate written raw becomes bytes no UTF-8 decoder
     takes (what a broken editor writes)."""
     return text.encode("utf-8", "surrogatepass")
-
-
-# ---- the valid examples the project ships -------------------------------------------------------
-def _json_blocks(markdown: Path) -> Iterator[Any]:
-    for block in re.findall(r"```json\n(.*?)```", markdown.read_text(encoding="utf-8"), re.S):
-        try:
-            yield json.loads(block)
-        except ValueError:
-            continue  # an excerpt ("{...}"), not a document
-
-
-def _kind(document: Any) -> Optional[str]:
-    if not isinstance(document, dict):
-        return None
-    if "waypoints" in document:
-        return "mission"
-    if "missions" in document:
-        return "campaign"
-    return "vehicle" if "bounds" in document and "rho" in document else None
-
-
-def _controller_of_the_preset() -> dict[str, Any]:
-    """Every controller key at the default preset's value (read from the library), so that
-    every key of the table is in a valid example."""
-    native = load("double")
-    flown = settings.build(native, {}, "los", "default", 25.0)
-    out: dict[str, Any] = {"preset": "default", "guidance": "los"}
-    distances = {int(getattr(native.lib, c)): name
-                 for name, c in constants.SCHEDULE_DISTANCE_CONSTANTS.items()}
-    for row in fields.CONTROLLER:
-        if not row.member:
-            continue
-        owner, name = settings.member_owner(flown, row.member)
-        raw = getattr(owner, name)
-        value: Any
-        if row.kind == "vector":
-            value = [float(v) / row.factor for v in raw]
-        elif row.kind == "boolean":
-            value = bool(raw)
-        elif row.kind == "integer":
-            value = int(raw)
-        elif row.kind == "choice":
-            value = distances[int(raw)]
-        else:
-            value = float(raw) / row.factor
-        parent, _, key = row.key.rpartition(".")
-        (out.setdefault(parent, {}) if parent else out)[key] = value
-    return out
-
-
-@functools.lru_cache(maxsize=None)
-def seeds() -> dict[str, tuple[tuple[str, Any], ...]]:
-    """Every valid example per reader, by name: the shipped files, the JSON examples of the
-    documentation, and the shipped files combined (Table 2 in each campaign's world, with an
-    inline vehicle, with every controller key, a campaign of every distribution)."""
-    found: dict[str, list[tuple[str, Any]]] = {reader: [] for reader in READERS}
-    data = paths.data_dir()
-    for path in [*sorted(data.glob("*.json")), *sorted((data / "campaigns").glob("*.json"))]:
-        document = json.loads(path.read_text(encoding="utf-8"))
-        kind = _kind(document)
-        if kind is not None:
-            found[kind].append((path.name, document))
-    root = paths.REPO_ROOT
-    for markdown in [root / "README.md", *sorted((root / "docs").glob("*.md"))]:
-        if markdown.is_file():
-            for i, document in enumerate(_json_blocks(markdown)):
-                kind = _kind(document)
-                if kind is not None:
-                    found[kind].append((f"{markdown.name}#{i}", document))
-    table2 = json.loads((data / "c_auv4_table2.json").read_text(encoding="utf-8"))
-    vehicle = json.loads((data / "c_auv4_surrogate.json").read_text(encoding="utf-8"))
-    for path in sorted((data / "campaigns").glob("*.json")):
-        base = json.loads(path.read_text(encoding="utf-8"))["base"]
-        found["mission"].append((f"table2+{path.stem}", {**copy.deepcopy(table2), **base}))
-    found["mission"] += [
-        ("table2+inline", {**table2, "model": vehicle,
-                           "plant": {"model": vehicle, "scale": {"D_quad": 1.2},
-                                     "thrust_gain": 0.9}}),
-        ("table2+controller", {**table2, "controller": _controller_of_the_preset()}),
-        ("table2+world", {**table2, "plant": {"model": "c_auv4_surrogate",
-                                              "scale": {"C_L": 0.85}},
-                          "actuators": {"rudder_rate_deg_s": None, "rudder_tau_s": 0.2},
-                          "sensors": {"seed": 2 ** 64 - 1,
-                                      "state_noise": {"position_m": 0.5}},
-                          "navigation": {"filter": "none"}})]
-    found["campaign"].append(("distributions", {
-        "name": "distributions", "description": "every distribution", "missions": [
-            "c_auv4_table2"], "guidance": ["pp"], "preset": ["paper"], "real": ["float"],
-        "draws": 3, "seed": 2 ** 63 - 1, "base": {"sensors": {"seed": 5}}, "vary": {
-            "plant.scale.*": {"normal": [1.0, 0.05]}, "plant.scale.m": {"uniform": [1, 1]},
-            "actuators.rudder_tau_s": {"choice": [0.0, 0.2]},
-            "initial_state.u": {"uniform": [0.0, 1.0]}}}))
-    found["vehicle"].append(("radians", {**{k: v for k, v in vehicle.items()
-                                            if k not in ("name", "about", "checks")},
-                                         "bounds": {"F_T": [0.0, 200.0],
-                                                    "delta2": [-0.2, 0.2],
-                                                    "delta4": [-0.25, 0.25]}}))
-    return {reader: tuple(items) for reader, items in found.items()}
 
 
 # ---- values ------------------------------------------------------------------------------------

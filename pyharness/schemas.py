@@ -41,14 +41,12 @@ import sys
 from pathlib import Path
 from typing import Any
 
-from pyharness import campaign_file, constants, fields, mission, native, params, paths, settings, world
-from pyharness import campaign_generators as generators
-
-DRAFT = "https://json-schema.org/draft/2020-12/schema"
-BASE_ID = "https://auvmpc.example/schemas/"
-"""Where the schemas say they live ($id). A name, not a download address: validators resolve
-the references between the files by it (load them all, see :func:`registry`)."""
-NAMES = ("mission", "world", "vehicle", "result", "campaign")
+from pyharness import fields, mission, native, params, paths, settings, world
+from pyharness.schema_blocks import (  # noqa: F401 (DRAFT, BASE_ID: the API)
+    BASE_ID, DRAFT, NAMES, clean, current_schema, enum, file_name, head, initial_state_schema,
+    integer, limits, model_coefficients, non_negative, number, positive, record, schema_id,
+    vector)
+from pyharness.schemas_campaign import campaign_schema
 
 HARNESS_ONLY: dict[str, str] = {
     "times must be strictly increasing": "waypoint times in order",
@@ -78,110 +76,22 @@ HARNESS_ONLY: dict[str, str] = {
 """Harness rules (a part of their message) that no schema expresses, and what they check."""
 
 
-def file_name(name: str) -> str:
-    return f"{name}.schema.json"
-
-
-def schema_id(name: str) -> str:
-    return BASE_ID + file_name(name)
-
-
-# ---- building blocks ------------------------------------------------------------------------------
-def _number(description: str, **rules: Any) -> dict[str, Any]:
-    return {"type": "number", "description": description, **rules}
-
-
-def _positive(description: str, **rules: Any) -> dict[str, Any]:
-    return _number(description, exclusiveMinimum=0, **rules)
-
-
-def _non_negative(description: str, **rules: Any) -> dict[str, Any]:
-    return _number(description, minimum=0, **rules)
-
-
-def _integer(description: str, lo: int, hi: int) -> dict[str, Any]:
-    return {"type": "integer", "description": description, "minimum": lo, "maximum": hi}
-
-
-def _enum(description: str, choices: Any) -> dict[str, Any]:
-    return {"type": "string", "description": description, "enum": list(choices)}
-
-
-def _vector(description: str, size: int, item: dict[str, Any]) -> dict[str, Any]:
-    return {"type": "array", "description": description, "items": item, "minItems": size,
-            "maxItems": size}
-
-
-def _object(description: str, properties: dict[str, Any], order: Any,
-            required: Any = (), **extra: Any) -> dict[str, Any]:
-    """An object with exactly the fields @p order (the checker's own list), all described."""
-    missing = [key for key in order if key not in properties]
-    unknown = [key for key in properties if key not in order]
-    if missing or unknown:
-        raise AssertionError(f"schema and checker disagree on fields: {missing} {unknown}")
-    out: dict[str, Any] = {"type": "object", "description": description,
-                           "properties": {key: properties[key] for key in order},
-                           "additionalProperties": False}
-    if required:
-        out["required"] = list(required)
-    out.update(extra)
-    return out
-
-
-def _head(name: str, title: str, description: str) -> dict[str, Any]:
-    return {"$schema": DRAFT, "$id": schema_id(name), "title": title,
-            "description": description}
-
-
-def _limits() -> dict[str, float]:
-    c = constants.load("double")
-    return {"waypoints_max": c.integer("AUVMPC_WAYPOINTS_MAX"),
-            "radius": c.real("AUVMPC_GUIDANCE_ACCEPTANCE_RADIUS_DEFAULT")}
-
-
-def _coefficients() -> tuple[list[str], list[str]]:
-    """(coefficients, bounded inputs) of auvmpc_model_params, read from the C struct."""
-    return params._field_names(native.load("double"))
-
-
-def _clean(value: float) -> Any:
-    return int(value) if float(value).is_integer() else value
-
-
-# ---- the schemas ----------------------------------------------------------------------------------
-def current_schema(partial: bool = False) -> dict[str, Any]:
-    props = {"speed": _non_negative("m/s, speed of the irrotational constant current"),
-             "direction_deg": _number("deg, direction the water flows toward, NED, from north "
-                                      "clockwise")}
-    return _object("Ocean current (default: none)" + (", any of its fields" if partial else ""),
-                   props, mission.CURRENT_FIELDS, () if partial else mission.CURRENT_FIELDS)
-
-
-def initial_state_schema() -> dict[str, Any]:
-    props = {"x": _number("m, north"), "y": _number("m, east"),
-             "psi_deg": _number("deg, heading"), "u": _number("m/s, surge speed"),
-             "v": _number("m/s, sway speed"), "r": _number("rad/s, yaw rate")}
-    return _object("Initial state; a missing component takes the default: at the first "
-                   "waypoint, heading to the second, at rest", props,
-                   mission.INITIAL_STATE_FIELDS)
-
-
 def mission_schema() -> dict[str, Any]:
-    lim = _limits()
+    lim = limits()
     controller = _controller_schema()
-    waypoint = _object("A waypoint and its scheduled arrival time",
-                       {"x": _number("m, north (NED)"), "y": _number("m, east (NED)"),
-                        "t": _number("s, scheduled arrival time; the first waypoint's is the "
-                                     "start time; strictly increasing")},
-                       mission.WAYPOINT_FIELDS, mission.WAYPOINT_FIELDS)
+    waypoint = record("A waypoint and its scheduled arrival time",
+                      {"x": number("m, north (NED)"), "y": number("m, east (NED)"),
+                       "t": number("s, scheduled arrival time; the first waypoint's is the "
+                                   "start time; strictly increasing")},
+                      mission.WAYPOINT_FIELDS, mission.WAYPOINT_FIELDS)
     world_ref = {key: {"$ref": f"{file_name('world')}#/$defs/{key}"}
                  for key in world.WORLD_FIELDS}
     props = {
         "name": {"type": "string", "description": "identifier, used in reports",
                  "pattern": "\\S"},
         "description": {"type": "string", "description": "free text"},
-        "acceptance_radius": _positive(f"m, switch to the next waypoint inside this distance "
-                                       f"(default {_clean(lim['radius'])})"),
+        "acceptance_radius": positive(f"m, switch to the next waypoint inside this distance "
+                                      f"(default {clean(lim['radius'])})"),
         "current": current_schema(),
         "initial_state": initial_state_schema(),
         "waypoints": {"type": "array", "description": f"the waypoints, at least 2, at most "
@@ -189,18 +99,18 @@ def mission_schema() -> dict[str, Any]:
                       "times strictly increasing, consecutive waypoints farther apart than the "
                       "acceptance radius", "items": waypoint, "minItems": 2,
                       "maxItems": int(lim["waypoints_max"])},
-        "duration": _positive("s simulated from the first waypoint's time (default: the last "
-                              f"scheduled time plus {_clean(mission.DURATION_MARGIN)} s)"),
+        "duration": positive("s simulated from the first waypoint's time (default: the last "
+                             f"scheduled time plus {clean(mission.DURATION_MARGIN)} s)"),
         "model": model_schema("the controller's vehicle"),
         "controller": controller,
         **world_ref,
     }
-    out = _head("mission", "auvmpc mission file",
-                "A mission for the auvmpc autopilot (docs/MISSION_FORMAT.md): waypoints with "
-                "arrival times, current, vehicle, controller overrides and the simulated world "
-                "(docs/WORLD_AND_CAMPAIGN.md).")
-    out.update(_object(out["description"], props, mission.TOP_LEVEL_FIELDS,
-                       mission.TOP_LEVEL_REQUIRED))
+    out = head("mission", "auvmpc mission file",
+               "A mission for the auvmpc autopilot (docs/MISSION_FORMAT.md): waypoints with "
+               "arrival times, current, vehicle, controller overrides and the simulated world "
+               "(docs/WORLD_AND_CAMPAIGN.md).")
+    out.update(record(out["description"], props, mission.TOP_LEVEL_FIELDS,
+                      mission.TOP_LEVEL_REQUIRED))
     return out
 
 
@@ -230,7 +140,7 @@ def _library_range(row: fields.Setting) -> dict[str, Any]:
         if refusal is None or refusal.field != row.field or refusal.template not in _RANGES:
             continue
         bounds = {"0": 0.0, "low": refusal.low / row.factor, "high": refusal.high / row.factor}
-        rules.update({k: _clean(bounds[v]) for k, v in _RANGES[refusal.template].items()})
+        rules.update({k: clean(bounds[v]) for k, v in _RANGES[refusal.template].items()})
     if row.kind == "integer":
         rules = {k: int(v) for k, v in rules.items()}
     return rules
@@ -242,23 +152,23 @@ def _setting_schema(row: fields.Setting) -> dict[str, Any]:
         f" ({row.member if row.member.count('.') else 'autopilot.' + row.member})"
         if row.member else "")
     if row.kind == "choice":
-        return _enum(description, row.choices)
+        return enum(description, row.choices)
     if row.kind == "boolean":
         return {"type": "boolean", "description": description}
     if row.kind == "object":
         children = {key: _setting_schema(fields.setting(f"{row.key}.{key}"))
                     for key in fields.keys(row.key)}
-        return _object(description, children, fields.keys(row.key))
+        return record(description, children, fields.keys(row.key))
     number = {"type": "integer" if row.kind == "integer" else "number", **_library_range(row)}
     if row.kind == "vector":
-        return _vector(description, row.size or 0, number)
+        return vector(description, row.size or 0, number)
     return {**number, "description": description}
 
 
 def _controller_schema() -> dict[str, Any]:
-    return _object("overrides of controller settings; unknown keys are an error",
-                   {key: _setting_schema(fields.setting(key)) for key in fields.keys()},
-                   fields.keys())
+    return record("overrides of controller settings; unknown keys are an error",
+                  {key: _setting_schema(fields.setting(key)) for key in fields.keys()},
+                  fields.keys())
 
 
 def model_schema(what: str) -> dict[str, Any]:
@@ -270,17 +180,17 @@ def model_schema(what: str) -> dict[str, Any]:
 
 
 def world_schema() -> dict[str, Any]:
-    coefficients, _ = _coefficients()
-    plant = _object("The vehicle simulated, when it differs from the controller's model", {
+    coefficients, _ = model_coefficients()
+    plant = record("The vehicle simulated, when it differs from the controller's model", {
         "model": model_schema("the plant's vehicle (default: the controller's model)"),
         "scale": {"type": "object", "description": "factor (> 0) by coefficient name, applied "
                   "to the plant only", "propertyNames": {"enum": coefficients},
-                  "additionalProperties": _positive("factor")},
-        "thrust_gain": _positive("thrust the plant receives per newton commanded",
-                                 maximum=_clean(world.THRUST_GAIN_MAX)),
+                  "additionalProperties": positive("factor")},
+        "thrust_gain": positive("thrust the plant receives per newton commanded",
+                                maximum=clean(world.THRUST_GAIN_MAX)),
     }, world.PLANT_FIELDS)
-    tau = _non_negative("s, first-order lag; 0: none", maximum=_clean(world.TAU_MAX))
-    actuators = _object("Actuator dynamics (default: ideal)", {
+    tau = non_negative("s, first-order lag; 0: none", maximum=clean(world.TAU_MAX))
+    actuators = record("Actuator dynamics (default: ideal)", {
         "rudder_rate_deg_s": {"description": "deg/s, rate limit of each rudder; absent or "
                               "null: none", "anyOf": [
                                   {"type": "number", "minimum": world.RUDDER_RATE_MIN},
@@ -290,40 +200,40 @@ def world_schema() -> dict[str, Any]:
     }, world.ACTUATOR_FIELDS)
     sigma = "sigma >= 0"
     raw = {
-        "position_fix": _object("raw position fixes (USBL/GNSS-like)", {
-            "sigma_m": _non_negative(f"m per axis, {sigma}"),
-            "period_s": _positive("s between fixes"),
-            "dropout": _number("probability that a fix is lost", minimum=0, maximum=1)},
+        "position_fix": record("raw position fixes (USBL/GNSS-like)", {
+            "sigma_m": non_negative(f"m per axis, {sigma}"),
+            "period_s": positive("s between fixes"),
+            "dropout": number("probability that a fix is lost", minimum=0, maximum=1)},
             world.RAW_SENSOR_FIELDS["position_fix"]),
-        "heading": _object("raw compass", {"sigma_deg": _non_negative(f"deg, {sigma}"),
-                                           "bias_deg": _number("deg, constant bias")},
-                           world.RAW_SENSOR_FIELDS["heading"]),
-        "yaw_rate": _object("raw gyro", {"sigma_deg_s": _non_negative(f"deg/s, {sigma}")},
-                            world.RAW_SENSOR_FIELDS["yaw_rate"]),
-        "dvl": _object("raw DVL velocity (bottom and water track)",
-                       {"sigma_m_s": _non_negative(f"m/s per axis, {sigma}")},
-                       world.RAW_SENSOR_FIELDS["dvl"]),
+        "heading": record("raw compass", {"sigma_deg": non_negative(f"deg, {sigma}"),
+                                          "bias_deg": number("deg, constant bias")},
+                          world.RAW_SENSOR_FIELDS["heading"]),
+        "yaw_rate": record("raw gyro", {"sigma_deg_s": non_negative(f"deg/s, {sigma}")},
+                           world.RAW_SENSOR_FIELDS["yaw_rate"]),
+        "dvl": record("raw DVL velocity (bottom and water track)",
+                      {"sigma_m_s": non_negative(f"m/s per axis, {sigma}")},
+                      world.RAW_SENSOR_FIELDS["dvl"]),
     }
-    noise = _object("white Gaussian noise on the navigation state the autopilot receives", {
-        "position_m": _non_negative("m, x and y"),
-        "heading_deg": _non_negative("deg, psi"),
-        "velocity_m_s": _non_negative("m/s, u and v over ground (and the DVL water track)"),
-        "yaw_rate_deg_s": _non_negative("deg/s, r")}, world.STATE_NOISE_FIELDS)
-    sensors = _object(
+    noise = record("white Gaussian noise on the navigation state the autopilot receives", {
+        "position_m": non_negative("m, x and y"),
+        "heading_deg": non_negative("deg, psi"),
+        "velocity_m_s": non_negative("m/s, u and v over ground (and the DVL water track)"),
+        "yaw_rate_deg_s": non_negative("deg/s, r")}, world.STATE_NOISE_FIELDS)
+    sensors = record(
         "Measurement error: state_noise, or the raw sensors (not both). Raw sensors need "
         "navigation.filter \"builtin\": the autopilot's own filter fuses them "
         "(auvmpc_autopilot_step_sensors)", {
-            "seed": _integer("seed of every random draw of the run", 0, world.SEED_MAX),
+            "seed": integer("seed of every random draw of the run", 0, world.SEED_MAX),
             "state_noise": noise, **raw}, world.SENSOR_FIELDS,
         **{"not": {"required": ["state_noise"],
                    "anyOf": [{"required": [key]} for key in world.RAW_SENSOR_FIELDS]}})
-    navigation = _object("Navigation", {
-        "filter": _enum("\"none\": the autopilot receives the (noisy) state; \"builtin\": the "
-                        "raw sensors go through the autopilot's navigation filter", world.FILTERS)},
+    navigation = record("Navigation", {
+        "filter": enum("\"none\": the autopilot receives the (noisy) state; \"builtin\": the "
+                       "raw sensors go through the autopilot's navigation filter", world.FILTERS)},
         world.NAVIGATION_FIELDS)
-    out = _head("world", "auvmpc simulated world",
-                "The world fields of a mission file (docs/WORLD_AND_CAMPAIGN.md), all "
-                "optional: a mission without them flies the ideal world.")
+    out = head("world", "auvmpc simulated world",
+               "The world fields of a mission file (docs/WORLD_AND_CAMPAIGN.md), all "
+               "optional: a mission without them flies the ideal world.")
     defs = {"plant": plant, "actuators": actuators, "sensors": sensors,
             "navigation": navigation}
     out.update({"type": "object", "$defs": defs,
@@ -332,7 +242,7 @@ def world_schema() -> dict[str, Any]:
 
 
 def vehicle_schema() -> dict[str, Any]:
-    coefficients, bounded = _coefficients()
+    coefficients, bounded = model_coefficients()
     pair = {"type": "array", "description": "[lo, hi]", "items": {"type": "number"},
             "minItems": 2, "maxItems": 2}
     bound_props: dict[str, Any] = {}
@@ -348,13 +258,13 @@ def vehicle_schema() -> dict[str, Any]:
     props["name"] = {"type": "string", "description": "informational: the vehicle's name"}
     props["about"] = {"type": "string", "description": "informational: where it comes from"}
     for name in coefficients:
-        props[name] = _number(f"coefficient {name} of auvmpc_model_params, SI units "
-                              "(data/PARAMETERS.md)")
+        props[name] = number(f"coefficient {name} of auvmpc_model_params, SI units "
+                             "(data/PARAMETERS.md)")
     props["bounds"] = bounds
-    out = _head("vehicle", "auvmpc vehicle parameter file",
-                "Every coefficient of auvmpc_model_params and the input bounds "
-                "(data/c_auv4_surrogate.json, data/PARAMETERS.md); ranges are the C "
-                "library's (auvmpc_model_params_validate).")
+    out = head("vehicle", "auvmpc vehicle parameter file",
+               "Every coefficient of auvmpc_model_params and the input bounds "
+               "(data/c_auv4_surrogate.json, data/PARAMETERS.md); ranges are the C "
+               "library's (auvmpc_model_params_validate).")
     out.update({"type": "object", "properties": props, "additionalProperties": False,
                 "required": [*coefficients, "bounds"]})
     return out
@@ -368,15 +278,15 @@ def _preflight_schema() -> dict[str, Any]:
                         "speed", "turn"], "properties": {
                "start": {"type": "integer", "minimum": 1, "description": "waypoint number"},
                "end": {"type": "integer", "minimum": 2, "description": "waypoint number"},
-               "length_m": _non_negative("m, between the waypoints"),
-               "time_s": _positive("s, scheduled for the leg"),
-               "ground_m_s": _non_negative("m/s, length / time"),
-               "current_along_m_s": _number("m/s, the current along the leg"),
-               "current_cross_m_s": _number("m/s, the current across the leg (to starboard)"),
-               "water_m_s": _non_negative("m/s, speed through the water that makes the ground "
-                                          "speed on the leg"),
-               "speed": _enum("ok inside [floor, top speed], late above, early below",
-                              ("ok", "late", "early")),
+               "length_m": non_negative("m, between the waypoints"),
+               "time_s": positive("s, scheduled for the leg"),
+               "ground_m_s": non_negative("m/s, length / time"),
+               "current_along_m_s": number("m/s, the current along the leg"),
+               "current_cross_m_s": number("m/s, the current across the leg (to starboard)"),
+               "water_m_s": non_negative("m/s, speed through the water that makes the ground "
+                                         "speed on the leg"),
+               "speed": enum("ok inside [floor, top speed], late above, early below",
+                             ("ok", "late", "early")),
                "turn_deg": {**nullable, "description": "deg, course change at the start "
                             "waypoint (null: the first leg)"},
                "radius_m": {**nullable, "description": "m, full-rudder turning radius at the "
@@ -389,14 +299,14 @@ def _preflight_schema() -> dict[str, Any]:
             "(pyharness.preflight): each leg against the vehicle's speed range and turning "
             "circle", "required": ["top_speed_m_s", "floor_speed_m_s", "legs", "warnings"],
             "properties": {
-                "real": _enum("real type of the library", ("double", "float")),
-                "preset": _enum("controller preset", mission.PRESETS),
-                "top_speed_m_s": _positive("m/s, steady surge speed at full thrust"),
-                "floor_speed_m_s": _non_negative("m/s, the scheduler's floor speed"),
-                "full_thrust_n": _number("N, F_T_max"),
-                "acceptance_radius_m": _positive("m"),
-                "current_m_s": _non_negative("m/s"),
-                "current_direction_deg": _number("deg, toward which the water flows"),
+                "real": enum("real type of the library", ("double", "float")),
+                "preset": enum("controller preset", mission.PRESETS),
+                "top_speed_m_s": positive("m/s, steady surge speed at full thrust"),
+                "floor_speed_m_s": non_negative("m/s, the scheduler's floor speed"),
+                "full_thrust_n": number("N, F_T_max"),
+                "acceptance_radius_m": positive("m"),
+                "current_m_s": non_negative("m/s"),
+                "current_direction_deg": number("deg, toward which the water flows"),
                 "legs": {"type": "array", "items": leg, "description": "one per leg"},
                 "warnings": {"type": "array", "items": {"type": "string"},
                              "description": "legs that cannot be made as scheduled"},
@@ -411,7 +321,7 @@ def result_schema() -> dict[str, Any]:
                "required": ["wp", "scheduled", "actual", "lag"], "properties": {
                    "wp": {"type": "integer", "minimum": 2,
                           "description": "waypoint number (wp 1 is the start)"},
-                   "scheduled": _number("s, scheduled arrival time"),
+                   "scheduled": number("s, scheduled arrival time"),
                    "actual": {**nullable, "description": "s, time of switching to the next "
                               "waypoint (the last: of entering its circle); null if never"},
                    "lag": {**nullable, "description": "s, actual - scheduled; null if never"},
@@ -421,9 +331,9 @@ def result_schema() -> dict[str, Any]:
            "maxItems": 2}
     props = {
         "mission": {"type": "string", "description": "the mission's name"},
-        "guidance": _enum("guidance law flown", mission.GUIDANCE_LAWS),
-        "preset": _enum("controller preset flown", mission.PRESETS),
-        "real": _enum("real type of the library", ("double", "float")),
+        "guidance": enum("guidance law flown", mission.GUIDANCE_LAWS),
+        "preset": enum("controller preset flown", mission.PRESETS),
+        "real": enum("real type of the library", ("double", "float")),
         "completed": {"type": "boolean",
                       "description": "the last waypoint was reached within duration"},
         "arrivals": {"type": "array", "description": "one entry per waypoint after the first",
@@ -456,14 +366,14 @@ def result_schema() -> dict[str, Any]:
                                      "description": "plans made"},
                          "infeasible": {"type": "integer", "minimum": 0,
                                         "description": "plans whose schedule cannot be met"}}},
-        "wall_s": _non_negative("s, wall time of the run"),
+        "wall_s": non_negative("s, wall time of the run"),
         "rudder": {"type": "object", "description": "docs/WORLD_AND_CAMPAIGN.md", "properties": {
             "rate_rms_deg_s": {**nullable, "description": "deg/s, rms commanded rudder rate"},
             "straight_rms_deg": {**nullable, "description": "deg, rms rudder on straight legs"}}},
         "weave": {"type": "boolean", "description": "rudder.straight_rms_deg > 1 deg"},
         "heading_overshoot_deg": {"type": "object", "description": "deg, per turn of at least "
                                   "60 deg and the largest", "properties": {
-                                      "max": _number("deg, largest overshoot"),
+                                      "max": number("deg, largest overshoot"),
                                       "per_turn": {"type": "array", "description": "each turn",
                                                    "items": {"type": "object"}}}},
         "world": {"type": "object", "description": "the world the run flew"},
@@ -473,122 +383,13 @@ def result_schema() -> dict[str, Any]:
            "required": ["mission", "guidance", "preset", "real", "completed", "arrivals", "lag",
                         "cross_track", "inputs", "solver", "schedule", "wall_s"],
            "properties": props}
-    out = _head("result", "auvmpc mission result",
-                "A result file of `pyharness mission --json` (docs/MISSION_FORMAT.md, "
-                "docs/WORLD_AND_CAMPAIGN.md): one result object, or a list of them for "
-                "several runs. Adding fields is allowed.")
+    out = head("result", "auvmpc mission result",
+               "A result file of `pyharness mission --json` (docs/MISSION_FORMAT.md, "
+               "docs/WORLD_AND_CAMPAIGN.md): one result object, or a list of them for "
+               "several runs. Adding fields is allowed.")
     out.update({"$defs": {"run": one},
                 "oneOf": [{"$ref": "#/$defs/run"},
                           {"type": "array", "items": {"$ref": "#/$defs/run"}, "minItems": 1}]})
-    return out
-
-
-def _param_value(param: generators.Param) -> dict[str, Any]:
-    """The schema of one constant value of a generator parameter (its kind and range)."""
-    if param.kind == "choice":
-        return {"enum": list(param.choices)}
-    out: dict[str, Any] = {"type": param.kind}
-    if param.low is not None:
-        out["exclusiveMinimum" if param.low_open else "minimum"] = _clean(param.low)
-    if param.high is not None:
-        out["maximum"] = _clean(param.high)
-    return out
-
-
-def _param_schema(param: generators.Param) -> dict[str, Any]:
-    """A parameter: a constant, or a distribution whose bounds (a normal's mean) are values of
-    it; a choice parameter draws from a choice only."""
-    value = _param_value(param)
-    pair = {"type": "array", "minItems": 2, "maxItems": 2}
-    dists: dict[str, Any] = {"choice": {"type": "array", "description": "values to choose "
-                                        "from, each drawn with equal odds", "items": value,
-                                        "minItems": 1}}
-    if param.kind != "choice":
-        dists = {"uniform": {**pair, "description": "[lo, hi], lo <= hi (a count: every "
-                             "integer of [lo, hi] alike)", "prefixItems": [value, value]},
-                 "normal": {**pair, "description": "[mean, sigma], sigma >= 0 (a count: "
-                            "rounded; a draw outside the range is refused)",
-                            "prefixItems": [{**value, "type": "number"},
-                                            {"type": "number", "minimum": 0}]},
-                 **dists}
-    unit = f"{param.unit}, " if param.unit else ""
-    per = {"leg": " (one value per leg)", "turn": " (one value per turn)"}.get(param.per, "")
-    default = param.default if not isinstance(param.default, float) else _clean(param.default)
-    return {"description": f"{unit}{param.meaning}{per}; default {json.dumps(default)}",
-            "anyOf": [value, {"type": "object", "description": "a distribution",
-                              "minProperties": 1, "maxProperties": 1,
-                              "additionalProperties": False, "properties": dists}]}
-
-
-def generator_schema(gen: generators.Generator) -> dict[str, Any]:
-    """A generator entry of a campaign's missions (pyharness.campaign_generators)."""
-    names = [p.name for p in gen.params]
-    params = _object(f"the {gen.name} generator's parameters, each a constant or a "
-                     "distribution drawn every draw; a missing one takes its default",
-                     {p.name: _param_schema(p) for p in gen.params}, names)
-    return _object(f"a mission generator: {gen.meaning}", {
-        "generator": {"const": gen.name, "description": "the generator"},
-        "name": {"type": "string", "pattern": "\\S", "description": "the missions' name in "
-                 f"runs and summary groups (default \"{gen.name}\"); distinct in the campaign"},
-        "description": {"type": "string", "description": "free text"},
-        "params": params}, generators.ENTRY_FIELDS, generators.ENTRY_REQUIRED)
-
-
-def campaign_schema() -> dict[str, Any]:
-    roots = "|".join(campaign_file.VARY_ROOTS)
-    distribution = {"description": "a distribution: uniform [lo, hi], normal [mean, sigma] or "
-                    "choice [a, b, ...]", "type": "object", "minProperties": 1,
-                    "maxProperties": 1, "additionalProperties": False, "properties": {
-                        "uniform": {"type": "array", "description": "[lo, hi], lo <= hi",
-                                    "prefixItems": [{"type": "number"}, {"type": "number"}],
-                                    "minItems": 2, "maxItems": 2},
-                        "normal": {"type": "array", "description": "[mean, sigma], sigma >= 0",
-                                   "prefixItems": [{"type": "number"},
-                                                   {"type": "number", "minimum": 0}],
-                                   "minItems": 2, "maxItems": 2},
-                        "choice": {"type": "array", "description": "the values to choose from",
-                                   "minItems": 1}}}
-
-    def strings(description: str, choices: Any = None) -> dict[str, Any]:
-        item: dict[str, Any] = {"type": "string"}
-        if choices is not None:
-            item["enum"] = list(choices)
-        return {"type": "array", "description": description, "items": item, "minItems": 1,
-                "uniqueItems": True}
-
-    world_ref = {key: {"$ref": f"{file_name('world')}#/$defs/{key}"}
-                 for key in world.WORLD_FIELDS}
-    base = _object("world fields applied to every run (merged into each mission)", {
-        **world_ref, "current": current_schema(partial=True),
-        "initial_state": initial_state_schema()}, campaign_file.VARY_ROOTS)
-    props = {
-        "name": {"type": "string", "description": "the campaign's name (default output "
-                 "folder out/<name>): one folder name, not blank",
-                 "pattern": f"^{campaign_file.NAME_PATTERN}$"},
-        "description": {"type": "string", "description": "free text"},
-        "missions": {"type": "array", "description": "mission files (relative to the "
-                     "campaign file), names of missions shipped with the project, or generator "
-                     "entries (missions drawn from a distribution every draw)",
-                     "items": {"anyOf": [{"type": "string"}, *(
-                         generator_schema(g) for g in generators.generators().values())]},
-                     "minItems": 1, "uniqueItems": True},
-        "guidance": strings("guidance laws, each flown for every draw", mission.GUIDANCE_LAWS),
-        "preset": strings("presets, each flown for every draw", mission.PRESETS),
-        "real": strings("real types, each flown for every draw", campaign_file.REAL_TYPES),
-        "draws": _integer("number of random worlds", 1, campaign_file.DRAWS_MAX),
-        "seed": _integer("draw i uses a seed derived from (seed, i) only", 0, 2 ** 63 - 1),
-        "base": base,
-        "vary": {"type": "object", "description": "dotted field paths, each with a "
-                 f"distribution; {campaign_file.SCALE_ALL} draws every coefficient",
-                 "propertyNames": {"pattern": f"^(?:plant\\.scale\\.\\*|(?:{roots})"
-                                   "(?:\\.[^.*]+)+)$"},
-                 "additionalProperties": distribution},
-    }
-    out = _head("campaign", "auvmpc Monte-Carlo campaign file",
-                "Many missions in many worlds (docs/WORLD_AND_CAMPAIGN.md, \"Campaign file\"): "
-                "every draw for every mission x guidance x preset x real type.")
-    out.update(_object(out["description"], props, campaign_file.CAMPAIGN_FIELDS,
-                       campaign_file.CAMPAIGN_REQUIRED))
     return out
 
 
