@@ -16,6 +16,9 @@ STRAIGHT_AFTER_S = 60.0
 """s after a switch before a leg counts as straight (the turn is over)."""
 STRAIGHT_MIN_LEG_S = 90.0
 """s: a shorter leg has no straight part."""
+STRAIGHT_AFTER_EXTENSION_S = STRAIGHT_AFTER_S
+"""s after the path extension's S-curve ends before the leg counts as straight again (the
+vehicle turns back onto the leg like after a switch)."""
 TURN_MIN_DEG = 60.0
 """deg: a smaller course change is not a turn whose overshoot is measured."""
 
@@ -31,12 +34,26 @@ def _rms(values: np.ndarray) -> Optional[float]:
     return float(np.sqrt(np.mean(values ** 2))) if values.size else None
 
 
+def _near_extension(t: np.ndarray, extension_angle: np.ndarray) -> np.ndarray:
+    """Samples on the path extension's S-curve (autopilot.h, extension_angle_max: the course
+    alternates on purpose to burn a schedule's surplus time) or within
+    STRAIGHT_AFTER_EXTENSION_S after it: a commanded zig-zag, not a weave about the leg."""
+    active = np.flatnonzero(extension_angle != 0.0)
+    if active.size == 0:
+        return np.zeros(t.shape, dtype=bool)
+    last = np.full(t.shape, -np.inf)
+    last[active] = t[active]
+    last = np.maximum.accumulate(last)  # time of the latest extension sample so far
+    return t < last + STRAIGHT_AFTER_EXTENSION_S
+
+
 def metrics(run: Any) -> dict[str, Any]:
     """rudder.rate_rms_deg_s, rudder.straight_rms_deg, weave and heading_overshoot_deg of a
     run, by the definitions of docs/WORLD_AND_CAMPAIGN.md, from its samples. Choices: the
     completion step's safe command (rudders centred, not an NMPC command) is left out; the start
     of the mission counts as the switch that begins the first leg and the end of the run ends
-    the last; angles in degrees."""
+    the last; the path extension's S-curve and the minute after it are not straight running;
+    angles in degrees."""
     t = np.asarray(run["t"], dtype=np.float64)
     rudders = np.asarray(run["inputs"][:, 1:3], dtype=np.float64)
     mask = run.update_mask()
@@ -53,7 +70,7 @@ def metrics(run: Any) -> dict[str, Any]:
     for start, end in zip(bounds[:-1], bounds[1:]):
         if end - start >= STRAIGHT_MIN_LEG_S:
             straight |= (t >= start + STRAIGHT_AFTER_S) & (t < end)
-    straight &= mask
+    straight &= mask & ~_near_extension(t, np.asarray(run["extension_angle"]))
     straight_rms = _rms(rudders[straight].ravel() * deg)
 
     waypoints = run.mission.waypoints

@@ -364,7 +364,8 @@ def test_result_fields_follow_the_spec_definitions() -> None:
            Waypoint(720, 360, 600))
     data = {"t": t, "inputs": np.column_stack([np.zeros(n), rudder, rudder]),
             "state": np.column_stack([np.zeros((n, 2)), psi, np.zeros((n, 3))]),
-            "psi_d": psi_d, "switched": switched, "active_waypoint": active}
+            "psi_d": psi_d, "switched": switched, "active_waypoint": active,
+            "extension_angle": np.zeros(n)}
     run = _Run(data=data, mission=SimpleNamespace(waypoints=wps), sampling_time=dt)
     m = world_metrics.metrics(run)
     # straight parts: from 60 s after each leg's start to its end, legs >= 90 s (all three)
@@ -381,6 +382,16 @@ def test_result_fields_follow_the_spec_definitions() -> None:
     assert turns[0]["overshoot_deg"] == pytest.approx(7.0, abs=1e-9)
     assert turns[1]["overshoot_deg"] == pytest.approx(3.0, abs=1e-9)
     assert m["heading_overshoot_deg"]["max"] == pytest.approx(7.0, abs=1e-9)
+    # the path extension's S-curve (100-200 s of the first leg) and the minute after it are
+    # commanded zig-zags, not straight running
+    run.data["extension_angle"] = np.where((t >= 100.0) & (t < 200.0), 0.3, 0.0)
+    back = t[t < 200.0].max() + 60.0  # a minute after the S-curve's last sample
+    zigzag = ((t >= 60) & (t < 100)) | ((t >= back) & (t < 300)) | ((t >= 360) & (t < 500)) \
+        | (t >= 560)
+    want = math.sqrt(np.mean(np.degrees(rudder[zigzag]) ** 2))
+    assert world_metrics.metrics(run)["rudder"]["straight_rms_deg"] == pytest.approx(
+        want, rel=1e-9)
+    run.data["extension_angle"] = np.zeros(n)
     # a turn below 60 deg is not counted; a heading that never passes gives 0
     run.data["state"][:, 2] = np.minimum(psi_d, math.radians(80.0))
     assert world_metrics.metrics(run)["heading_overshoot_deg"]["max"] == 0.0
