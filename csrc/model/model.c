@@ -113,6 +113,13 @@ static const auvmpc_field_check coefficient_checks[] = {
     {offsetof(auvmpc_model_params, N_r), AUVMPC_FIELD_MODEL_N_R, AUVMPC_RULE_FINITE, 0, 0},
     {offsetof(auvmpc_model_params, D_quad), AUVMPC_FIELD_MODEL_D_QUAD, AUVMPC_RULE_NON_NEGATIVE, 0,
      0},
+    /* cross-flow drag: the direct terms dissipate, the cross couplings take any sign */
+    {offsetof(auvmpc_model_params, Y_vv), AUVMPC_FIELD_MODEL_Y_VV, AUVMPC_RULE_NON_POSITIVE, 0,
+     0},
+    {offsetof(auvmpc_model_params, Y_rr), AUVMPC_FIELD_MODEL_Y_RR, AUVMPC_RULE_FINITE, 0, 0},
+    {offsetof(auvmpc_model_params, N_vv), AUVMPC_FIELD_MODEL_N_VV, AUVMPC_RULE_FINITE, 0, 0},
+    {offsetof(auvmpc_model_params, N_rr), AUVMPC_FIELD_MODEL_N_RR, AUVMPC_RULE_NON_POSITIVE, 0,
+     0},
     {offsetof(auvmpc_model_params, C_L), AUVMPC_FIELD_MODEL_C_L, AUVMPC_RULE_NON_NEGATIVE, 0, 0},
     {offsetof(auvmpc_model_params, l_delta), AUVMPC_FIELD_MODEL_L_DELTA, AUVMPC_RULE_FINITE, 0, 0},
     {offsetof(auvmpc_model_params, K_T), AUVMPC_FIELD_MODEL_K_T, AUVMPC_RULE_POSITIVE, 0, 0},
@@ -207,6 +214,11 @@ auvmpc_status auvmpc_model_init(auvmpc_model *model, const auvmpc_model_params *
     built.sway_yaw_inv[1] = built.Minv[5];
     built.sway_yaw_inv[2] = built.Minv[7];
     built.sway_yaw_inv[3] = built.Minv[8];
+    /* The cross-flow terms are skipped when all four are zero, so that such a model costs and
+     * rounds exactly as the model without them (-0.0 counts as zero). */
+    built.cross_flow = AUVMPC_FABS(params->Y_vv) + AUVMPC_FABS(params->Y_rr) +
+                           AUVMPC_FABS(params->N_vv) + AUVMPC_FABS(params->N_rr) >
+                       AUVMPC_R(0.0);
     built.magic = MODEL_MAGIC;
     *model = built;
     return AUVMPC_STATUS_OK;

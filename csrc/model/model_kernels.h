@@ -100,10 +100,26 @@ static inline auvmpc_real model_surge_damping_force(const auvmpc_model *model,
     return (model->p.X_u - model->p.D_quad * pt->tanh10u * u) * u;
 }
 
-/* g = thrust + Coriolis + damping + rudder:
+/* Cross-flow drag (model.h; Fossen 2011's nonlinear damping): the sway force
+ * Y_vv |v| v + Y_rr |r| r and the yaw moment N_vv |v| v + N_rr |r| r, with the exact |.|. */
+static inline void model_cross_flow_force(const auvmpc_model *model,
+                                          const auvmpc_model_kinetics_point *pt,
+                                          auvmpc_real *sway, auvmpc_real *yaw)
+{
+    const auvmpc_model_params *p = &model->p;
+    const auvmpc_real vv = AUVMPC_FABS(pt->nu[1]) * pt->nu[1];
+    const auvmpc_real rr = AUVMPC_FABS(pt->nu[2]) * pt->nu[2];
+    *sway = p->Y_vv * vv + p->Y_rr * rr;
+    *yaw = p->N_vv * vv + p->N_rr * rr;
+}
+
+/* g = thrust + Coriolis + damping + rudder (+ cross-flow drag):
  *   g0 = F_T + (m - Y_vdot) r v + (m x_g - Y_rdot) r^2 + X_u u - D_quad tanh(10u) u^2
- *   g1 = Y_rudder - (m - X_udot) u r + Y_v v + Y_r r
- *   g2 = -l_delta Y_rudder + (Y_rdot - m x_g) u r + (Y_vdot - X_udot) u v + N_v v + N_r r */
+ *   g1 = Y_rudder - (m - X_udot) u r + Y_v v + Y_r r [+ Y_vv |v| v + Y_rr |r| r]
+ *   g2 = -l_delta Y_rudder + (Y_rdot - m x_g) u r + (Y_vdot - X_udot) u v + N_v v + N_r r
+ *        [+ N_vv |v| v + N_rr |r| r]
+ * The cross-flow terms are added last and only when the model has them (model->cross_flow),
+ * so that without them every sum is the seed paper's, in its order, bit for bit. */
 static inline void model_force_vector(const auvmpc_model *model, const auvmpc_model_kinetics_point *pt,
                          const auvmpc_real inputs[AUVMPC_NU], auvmpc_real g[3])
 {
@@ -115,6 +131,28 @@ static inline void model_force_vector(const auvmpc_model *model, const auvmpc_mo
     g[0] = model_thrust_force(inputs) + c[0] + model_surge_damping_force(model, pt);
     g[1] = y_rudder + c[1] + p->Y_v * v + p->Y_r * r;
     g[2] = -p->l_delta * y_rudder + c[2] + p->N_v * v + p->N_r * r;
+    if (model->cross_flow) {
+        auvmpc_real sway, yaw;
+        model_cross_flow_force(model, pt, &sway, &yaw);
+        g[1] += sway;
+        g[2] += yaw;
+    }
+}
+
+/* Partial derivatives of the cross-flow drag: d(|v| v)/dv = 2 |v| (continuous, so the
+ * kinetics stay C^1), and the same in r; the sway force's [d/dv, d/dr] and the yaw
+ * moment's. */
+static inline void model_cross_flow_gradient(const auvmpc_model *model,
+                                             const auvmpc_model_kinetics_point *pt,
+                                             auvmpc_real sway[2], auvmpc_real yaw[2])
+{
+    const auvmpc_model_params *p = &model->p;
+    const auvmpc_real dv = AUVMPC_R(2.0) * AUVMPC_FABS(pt->nu[1]);
+    const auvmpc_real dr = AUVMPC_R(2.0) * AUVMPC_FABS(pt->nu[2]);
+    sway[0] = p->Y_vv * dv;
+    sway[1] = p->Y_rr * dr;
+    yaw[0] = p->N_vv * dv;
+    yaw[1] = p->N_rr * dr;
 }
 
 /* Partial derivatives of the rudder sway force Y with respect to u and v. */
@@ -187,7 +225,8 @@ static inline void model_kinetics(const auvmpc_model *model, const auvmpc_real n
  *   atan(v / U_f) ~ beta_b + u_b (u_b dv - v_b du) / (U_b (U_b^2 + v_b^2)),
  * the second from d beta = u (u dv - v du) / (U_f (U_f^2 + v^2)) (differentiate
  * atan(v / sqrt(u^2 + v^2))). U_f^2 and U_f themselves are exact (a multiply-add and a square
- * root). Near rest, where the expansion of atan has no base, the point is filled exactly. */
+ * root), and so is the cross-flow drag, computed from nu itself (|v| v costs a multiply).
+ * Near rest, where the expansion of atan has no base, the point is filled exactly. */
 static inline void model_kinetics_point_near(const auvmpc_model_kinetics_point *base,
                                       const auvmpc_real nu[3],
                                       const auvmpc_real inputs[AUVMPC_NU],
@@ -230,6 +269,12 @@ static inline void model_kinetics_vjp(const auvmpc_model *model, const auvmpc_mo
                 (model->c_munk * u + p->N_v) * w[2];
     out_nu[2] = (model->c_vr * v + AUVMPC_R(2.0) * model->c_rr * r) * w[0] +
                 (p->Y_r - model->c_ur * u) * w[1] + (model->c_nur * u + p->N_r) * w[2];
+    if (model->cross_flow) { /* added last, as in model_force_vector */
+        auvmpc_real sway[2], yaw[2];
+        model_cross_flow_gradient(model, point, sway, yaw);
+        out_nu[1] += sway[0] * w[1] + yaw[0] * w[2];
+        out_nu[2] += sway[1] * w[1] + yaw[1] * w[2];
+    }
     out_inputs[0] = w[0];
     out_inputs[1] = -model->lift_gain * point->uf2 * lever;
     out_inputs[2] = -out_inputs[1];

@@ -26,6 +26,14 @@ static void force_jacobian(const auvmpc_model *model, const auvmpc_model_kinetic
     dg_dnu[6] = -p->l_delta * y_u + model->c_nur * r + model->c_munk * v;
     dg_dnu[7] = -p->l_delta * y_v + model->c_munk * u + p->N_v;
     dg_dnu[8] = model->c_nur * u + p->N_r;
+    if (model->cross_flow) { /* added last, as in model_force_vector */
+        auvmpc_real sway[2], yaw[2];
+        model_cross_flow_gradient(model, pt, sway, yaw);
+        dg_dnu[4] += sway[0];
+        dg_dnu[5] += sway[1];
+        dg_dnu[7] += yaw[0];
+        dg_dnu[8] += yaw[1];
+    }
     dg_din[0] = AUVMPC_R(1.0);
     dg_din[1] = AUVMPC_R(0.0);
     dg_din[2] = AUVMPC_R(0.0);

@@ -10,9 +10,21 @@
  * Kinetics (Fossen 2011, irrotational constant current):
  *   M nu_r_dot + C(nu_r) nu_r + D nu_r + D_q(nu_r) = tau(nu_r, inputs),  nu_r = nu - nu_c
  * with M = M_RB + M_A, C = C_RB + C_A in the form independent of linear velocity, D linear and
- * D_q = [D_quad tanh(10 u_r) u_r^2, 0, 0] (Eq. 4 without its double minus), and
+ * D_q = [D_quad tanh(10 u_r) u_r^2, -Y_vv |v_r| v_r - Y_rr |r| r, -N_vv |v_r| v_r - N_rr |r| r]
+ * (Eq. 4 without its double minus, plus the cross-flow drag of Fossen 2011's nonlinear
+ * damping: Y_{|v|v}, Y_{|r|r}, N_{|v|v}, N_{|r|r}, named Y_vv, Y_rr, N_vv, N_rr as in
+ * Prestero 2001), and
  *   tau = [F_T, q((d4 - d2) - 2 beta_f), q l_delta ((d2 - d4) + 2 beta_f)],
  *   q = 0.5 rho C_L U_f^2, U_f = sqrt(u_r^2 + v_r^2), beta_f = atan(v_r / U_f)   (Eq. 5).
+ * Written out, the sway and yaw rows of g = tau - C nu_r - D nu_r - D_q are
+ *   g1 = Y_rudder - (m - X_udot) u_r r + Y_v v_r + Y_r r + Y_vv |v_r| v_r + Y_rr |r| r
+ *   g2 = -l_delta Y_rudder + (Y_rdot - m x_g) u_r r + (Y_vdot - X_udot) u_r v_r + N_v v_r
+ *        + N_r r + N_vv |v_r| v_r + N_rr |r| r.
+ * The cross-flow terms use the exact |.| (AUVMPC_FABS), not a smooth surrogate: |v| v is C^1
+ * with the continuous derivative 2 |v|, which is all the optimality conditions of the
+ * solver need, and the forward differences of C/GMRES see a kink of size O(h) only where a
+ * step crosses v = 0 or r = 0. With all four zero (the C-AUV#4 surrogate, whose paper has
+ * none) the terms are skipped, and the model is the seed paper's bit for bit.
  * The controller's model is the same without current (nu_r = nu), as in the paper.
  */
 #ifndef AUVMPC_MODEL_H
@@ -54,6 +66,12 @@ typedef struct auvmpc_model_params {
     auvmpc_real N_v;
     auvmpc_real N_r;
     auvmpc_real D_quad;  /**< quadratic surge drag coefficient, N s^2/m^2 (>= 0) */
+    /* Cross-flow drag (Fossen 2011; Prestero 2001), 0 for none: sway force
+     * Y_vv |v| v + Y_rr |r| r, yaw moment N_vv |v| v + N_rr |r| r. */
+    auvmpc_real Y_vv;    /**< Y_{|v|v}, kg/m (<= 0: it dissipates) */
+    auvmpc_real Y_rr;    /**< Y_{|r|r}, kg m/rad^2 (any sign: a cross coupling) */
+    auvmpc_real N_vv;    /**< N_{|v|v}, kg (any sign: a cross coupling) */
+    auvmpc_real N_rr;    /**< N_{|r|r}, kg m^2/rad^2 (<= 0: it dissipates) */
     auvmpc_real C_L;     /**< lift coefficient of one rudder, including its area, m^2 (>= 0) */
     auvmpc_real l_delta; /**< distance of the rudder axis behind the origin, m */
     auvmpc_real K_T;     /**< propeller thrust coefficient (> 0) */
@@ -83,6 +101,7 @@ typedef struct auvmpc_model {
     auvmpc_real c_munk;       /**< Y_vdot - X_udot: yaw moment per u v (Munk moment) */
     auvmpc_real surge_inv;    /**< 1 / M[0][0] */
     auvmpc_real sway_yaw_inv[4]; /**< inverse of the sway-yaw block of M, row-major */
+    int cross_flow;           /**< 1 if any of Y_vv, Y_rr, N_vv, N_rr is nonzero, else 0 */
     unsigned int magic;       /**< set by auvmpc_model_init */
 } auvmpc_model;
 
@@ -94,7 +113,8 @@ typedef struct auvmpc_model_current {
 } auvmpc_model_current;
 
 /** Checks a parameter set field by field in declaration order: every value finite; rho, m,
- *  Iz, K_T, D_p positive; D_quad and C_L non-negative; X_u <= 0 (surge damping dissipates);
+ *  Iz, K_T, D_p positive; D_quad and C_L non-negative; X_u, Y_vv and N_rr <= 0 (surge damping
+ *  and the direct cross-flow drag dissipate; Y_rr and N_vv, cross couplings, take any sign);
  *  each min below its max, rudder bounds inside (-pi/2, pi/2); then M positive definite and
  *  the derived gains representable.
  * @param[in]  params parameters to check

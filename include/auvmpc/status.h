@@ -63,6 +63,10 @@ const char *auvmpc_status_name(auvmpc_status status);
     X(MODEL_N_V, "model.N_v")                                                                 \
     X(MODEL_N_R, "model.N_r")                                                                 \
     X(MODEL_D_QUAD, "model.D_quad")                                                           \
+    X(MODEL_Y_VV, "model.Y_vv")                                                               \
+    X(MODEL_Y_RR, "model.Y_rr")                                                               \
+    X(MODEL_N_VV, "model.N_vv")                                                               \
+    X(MODEL_N_RR, "model.N_rr")                                                               \
     X(MODEL_C_L, "model.C_L")                                                                 \
     X(MODEL_L_DELTA, "model.l_delta")                                                         \
     X(MODEL_K_T, "model.K_T")                                                                 \
