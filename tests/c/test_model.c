@@ -166,6 +166,161 @@ static void test_params_refused(void)
     CHECK_STATUS(auvmpc_model_init(&other, &p), AUVMPC_STATUS_NON_FINITE);
 }
 
+/* ---- cross-flow drag (model.h: Y_vv |v| v + Y_rr |r| r, N_vv |v| v + N_rr |r| r) ---------- */
+
+/* The C-AUV#4 with cross-flow drag of the size of its linear damping's (-200 kg/m against
+ * Y_v = -682 kg/s; the surrogate itself has none). */
+static auvmpc_model cross_flow_model(void)
+{
+    auvmpc_model_params p = AUVMPC_C_AUV4_SURROGATE_PARAMS;
+    auvmpc_model model;
+    memset(&model, 0, sizeof model);
+    p.Y_vv = AUVMPC_R(-200.0);
+    p.Y_rr = AUVMPC_R(2.0);
+    p.N_vv = AUVMPC_R(-5.0);
+    p.N_rr = AUVMPC_R(-30.0);
+    CHECK_STATUS(auvmpc_model_init(&model, &p), AUVMPC_STATUS_OK);
+    CHECK(model.cross_flow == 1);
+    return model;
+}
+
+/* The plant with and without current against tests/c/model_reference.py: Fossen's matrix form
+ * of the kinetics in 40-digit arithmetic, from the equations of model.h, not from this code.
+ * Double agrees to a few eps (the acceptance figure is 1e-12 relative); float to a few of its
+ * eps on the terms, which cancel to a tenth of their size in v_dot and r_dot. */
+static void test_cross_flow_reference(void)
+{
+    static const double still_water[AUVMPC_NX] = {
+        1.6024184342663046, 2.3399820837674182e-1, 1.2e-1, -5.7017609841403384e-2,
+        1.2612614337316058e-1, 2.1708288820807084e-2};
+    static const double in_current[AUVMPC_NX] = {
+        1.6024184342663046, 2.3399820837674182e-1, 1.2e-1, -4.1197701105926396e-2,
+        3.0511131776025543e-1, 5.2192108743552942e-2};
+    const auvmpc_model model = cross_flow_model();
+    const auvmpc_model_current current = {AUVMPC_R(0.4), AUVMPC_R(1.0)};
+    const auvmpc_real x[AUVMPC_NX] = {AUVMPC_R(12.0), AUVMPC_R(-7.5), AUVMPC_R(0.3),
+                                      AUVMPC_R(1.6),  AUVMPC_R(-0.25), AUVMPC_R(0.12)};
+    const auvmpc_real in[AUVMPC_NU] = {AUVMPC_R(110.0), AUVMPC_R(0.1), AUVMPC_R(-0.05)};
+    const double rel = AUVMPC_USE_FLOAT ? 1e-5 : 1e-12;
+    auvmpc_real xd[AUVMPC_NX], xc[AUVMPC_NX];
+    double worst = 0.0;
+    int i;
+    CHECK_STATUS(auvmpc_model_controller_derivative(&model, x, in, xd), AUVMPC_STATUS_OK);
+    CHECK_STATUS(auvmpc_model_plant_derivative(&model, x, in, &current, xc), AUVMPC_STATUS_OK);
+    for (i = 0; i < AUVMPC_NX; ++i) {
+        const double e1 = fabs((double)xd[i] - still_water[i]) / fabs(still_water[i]);
+        const double e2 = fabs((double)xc[i] - in_current[i]) / fabs(in_current[i]);
+        worst = e1 > worst ? e1 : worst;
+        worst = e2 > worst ? e2 : worst;
+        CHECK_CLOSE(xd[i], still_water[i], rel * fabs(still_water[i]));
+        CHECK_CLOSE(xc[i], in_current[i], rel * fabs(in_current[i]));
+    }
+    printf("cross-flow model against the 40-digit reference: %.2e relative at worst\n", worst);
+}
+
+/* The analytic Jacobians with the cross-flow terms against central differences, at a point
+ * of each sign of v and r (|v| v is C^1: its derivative 2 |v| is continuous, so central
+ * differences are second-order accurate away from v = 0 and r = 0). */
+static void test_cross_flow_jacobians(void)
+{
+    static const double velocities[2][3] = {{1.6, -0.25, 0.12}, {1.2, 0.3, -0.2}};
+    const auvmpc_model model = cross_flow_model();
+    const double h = AUVMPC_USE_FLOAT ? 1e-2 : 1e-5;
+    const double tol = AUVMPC_USE_FLOAT ? 2e-3 : 1e-7;
+    int k, i, j;
+    for (k = 0; k < 2; ++k) {
+        auvmpc_real x[AUVMPC_NX] = {0, 0, AUVMPC_R(0.4), 0, 0, 0};
+        auvmpc_real in[AUVMPC_NU] = {AUVMPC_R(90.0), AUVMPC_R(0.15), AUVMPC_R(-0.1)};
+        auvmpc_real dfdx[AUVMPC_NX * AUVMPC_NX], dfdu[AUVMPC_NX * AUVMPC_NU];
+        for (i = 0; i < 3; ++i) {
+            x[AUVMPC_U + i] = (auvmpc_real)velocities[k][i];
+        }
+        CHECK_STATUS(auvmpc_model_controller_jacobians(&model, x, in, dfdx, dfdu),
+                     AUVMPC_STATUS_OK);
+        for (j = AUVMPC_U; j < AUVMPC_NX; ++j) { /* the velocity columns carry the new terms */
+            auvmpc_real plus[AUVMPC_NX], minus[AUVMPC_NX], fp[AUVMPC_NX], fm[AUVMPC_NX];
+            double step;
+            memcpy(plus, x, sizeof plus);
+            memcpy(minus, x, sizeof minus);
+            plus[j] += (auvmpc_real)h;
+            minus[j] -= (auvmpc_real)h;
+            step = (double)plus[j] - (double)minus[j];
+            CHECK_STATUS(auvmpc_model_controller_derivative(&model, plus, in, fp),
+                         AUVMPC_STATUS_OK);
+            CHECK_STATUS(auvmpc_model_controller_derivative(&model, minus, in, fm),
+                         AUVMPC_STATUS_OK);
+            for (i = AUVMPC_U; i < AUVMPC_NX; ++i) {
+                const double fd = ((double)fp[i] - (double)fm[i]) / step;
+                const double an = (double)dfdx[i * AUVMPC_NX + j];
+                CHECK_CLOSE(an, fd, tol * (1.0 + fabs(fd)));
+            }
+        }
+    }
+}
+
+/* The cross-flow coefficients' rules: Y_vv and N_rr dissipate (<= 0), the cross couplings
+ * take any sign, each refusal names its field; all four zero (-0 too) leaves the terms off. */
+static void test_cross_flow_params(void)
+{
+    auvmpc_model_params p = AUVMPC_C_AUV4_SURROGATE_PARAMS;
+    auvmpc_status_detail detail;
+    auvmpc_model model;
+    volatile auvmpc_real zero = 0;
+    p.Y_vv = AUVMPC_R(1.0);
+    CHECK_STATUS(auvmpc_model_params_validate(&p, &detail), AUVMPC_STATUS_OUT_OF_DOMAIN);
+    CHECK(detail.field == AUVMPC_FIELD_MODEL_Y_VV && detail.rule == AUVMPC_RULE_NON_POSITIVE);
+    p = (auvmpc_model_params)AUVMPC_C_AUV4_SURROGATE_PARAMS;
+    p.N_rr = AUVMPC_R(1.0);
+    CHECK_STATUS(auvmpc_model_params_validate(&p, &detail), AUVMPC_STATUS_OUT_OF_DOMAIN);
+    CHECK(detail.field == AUVMPC_FIELD_MODEL_N_RR && detail.rule == AUVMPC_RULE_NON_POSITIVE);
+    p = (auvmpc_model_params)AUVMPC_C_AUV4_SURROGATE_PARAMS;
+    p.Y_rr = zero / zero;
+    CHECK_STATUS(auvmpc_model_params_validate(&p, &detail), AUVMPC_STATUS_NON_FINITE);
+    CHECK(detail.field == AUVMPC_FIELD_MODEL_Y_RR);
+    p.Y_rr = AUVMPC_R(40.0);
+    p.N_vv = AUVMPC_R(-1.0) / zero;
+    CHECK_STATUS(auvmpc_model_params_validate(&p, &detail), AUVMPC_STATUS_NON_FINITE);
+    CHECK(detail.field == AUVMPC_FIELD_MODEL_N_VV);
+    p.N_vv = AUVMPC_R(15.0); /* cross couplings of either sign */
+    CHECK_STATUS(auvmpc_model_init(&model, &p), AUVMPC_STATUS_OK);
+    CHECK(model.cross_flow == 1);
+    p = (auvmpc_model_params)AUVMPC_C_AUV4_SURROGATE_PARAMS;
+    CHECK_STATUS(auvmpc_model_init(&model, &p), AUVMPC_STATUS_OK);
+    CHECK(model.cross_flow == 0);
+    p.Y_vv = -zero;
+    p.N_rr = -zero;
+    CHECK_STATUS(auvmpc_model_init(&model, &p), AUVMPC_STATUS_OK);
+    CHECK(model.cross_flow == 0);
+}
+
+/* The steady-turn Newton (its Jacobian is the VJP's, cross-flow terms included) against the
+ * turn flown with RK4, at cruise: the extra sway and yaw drag widen the turn. */
+static void test_cross_flow_turn(const auvmpc_model *plain)
+{
+    const auvmpc_model model = cross_flow_model();
+    auvmpc_real x[AUVMPC_NX] = {0, 0, 0, AUVMPC_R(1.8), 0, 0};
+    auvmpc_real in[AUVMPC_NU], radius = 0, plain_radius = 0;
+    double flown;
+    int i;
+    CHECK_STATUS(auvmpc_model_turning_radius(&model, x[AUVMPC_U], &radius), AUVMPC_STATUS_OK);
+    CHECK_STATUS(auvmpc_model_turning_radius(plain, x[AUVMPC_U], &plain_radius),
+                 AUVMPC_STATUS_OK);
+    CHECK_STATUS(auvmpc_model_thrust_for_surge_speed(&model, x[AUVMPC_U], &in[AUVMPC_FT]),
+                 AUVMPC_STATUS_OK);
+    in[AUVMPC_D2] = model.p.delta2_min;
+    in[AUVMPC_D4] = model.p.delta4_max;
+    for (i = 0; i < 3000; ++i) {
+        CHECK_STATUS(auvmpc_model_plant_rk4_step(&model, x, in, NULL, AUVMPC_R(0.1), x),
+                     AUVMPC_STATUS_OK);
+    }
+    flown = sqrt((double)(x[AUVMPC_U] * x[AUVMPC_U] + x[AUVMPC_V] * x[AUVMPC_V])) /
+            fabs((double)x[AUVMPC_R]);
+    printf("cross-flow turning radius at 1.8 m/s: Newton %.4f m, flown %.4f m (none: %.4f m)\n",
+           (double)radius, flown, (double)plain_radius);
+    CHECK_CLOSE(radius, flown, (AUVMPC_USE_FLOAT ? 1e-3 : 1e-6) * flown);
+    CHECK(radius > plain_radius);
+}
+
 static void test_propeller(const auvmpc_model *model)
 {
     auvmpc_real n;
@@ -186,6 +341,10 @@ int main(void)
     test_current_is_relative(&model);
     test_params_refused();
     test_propeller(&model);
+    test_cross_flow_reference();
+    test_cross_flow_jacobians();
+    test_cross_flow_params();
+    test_cross_flow_turn(&model);
     (void)CLOSE_REL;
     return check_report("test_model");
 }
