@@ -5,8 +5,9 @@ A parameter file (see ``data/c_auv4_surrogate.json``) holds every coefficient of
 ``"bounds": {"F_T": [lo, hi], "delta2_deg": [lo, hi], "delta4_deg": [lo, hi]}``; a ``_deg`` suffix
 means degrees, converted to the radians the struct takes. ``name``, ``about`` and ``checks``
 are informational. The key names are read from the struct itself (``ffi.typeof``), so a field
-added to the C header is required here without editing this module. Range checks are the C
-library's (``auvmpc_model_params_validate``); this module only checks the file's shape.
+added to the C header is required here without editing this module, except the few of
+:data:`OPTIONAL_COEFFICIENTS`, which a file may leave out. Range checks are the C library's
+(``auvmpc_model_params_validate``); this module only checks the file's shape.
 """
 
 from __future__ import annotations
@@ -24,6 +25,10 @@ ParamsSource = Union[str, Path, Mapping[str, Any], None]
 """A parameter file, an already parsed mapping, or None for the shipped vehicle."""
 
 INFORMATIONAL_KEYS = frozenset({"name", "about", "checks"})
+OPTIONAL_COEFFICIENTS = {"Y_vv": 0.0, "Y_rr": 0.0, "N_vv": 0.0, "N_rr": 0.0}
+"""Coefficients a parameter file may leave out, and their value then: the cross-flow drag
+(issue 22), which a vehicle without it (the C-AUV#4 surrogate) does not have to spell out; 0
+is the model without the terms, bit for bit."""
 _BOUND_SUFFIXES = ("_min", "_max")
 _DEGREES = "_deg"
 
@@ -139,8 +144,11 @@ def struct_fields(native: Native, source: ParamsSource = None) -> dict[str, floa
     document = read_document(source)
     file = _label(source)
     coefficients, bounded = _field_names(native)
-    _check_keys(file, "", list(document), set(coefficients) | {"bounds"}, INFORMATIONAL_KEYS)
-    fields = {name: _number(file, name, document[name]) for name in coefficients}
+    optional = set(OPTIONAL_COEFFICIENTS)
+    _check_keys(file, "", list(document), (set(coefficients) - optional) | {"bounds"},
+                INFORMATIONAL_KEYS | optional)
+    fields = {name: _number(file, name, document[name]) if name in document
+              else OPTIONAL_COEFFICIENTS[name] for name in coefficients}
     fields.update(_bounds(file, document, bounded))
     return fields
 

@@ -258,15 +258,19 @@ def vehicle_schema() -> dict[str, Any]:
     props["name"] = {"type": "string", "description": "informational: the vehicle's name"}
     props["about"] = {"type": "string", "description": "informational: where it comes from"}
     for name in coefficients:
+        default = (f", optional (default {clean(params.OPTIONAL_COEFFICIENTS[name])})"
+                   if name in params.OPTIONAL_COEFFICIENTS else "")
         props[name] = number(f"coefficient {name} of auvmpc_model_params, SI units "
-                             "(data/PARAMETERS.md)")
+                             f"(data/PARAMETERS.md){default}")
     props["bounds"] = bounds
     out = head("vehicle", "auvmpc vehicle parameter file",
-               "Every coefficient of auvmpc_model_params and the input bounds "
+               "Every coefficient of auvmpc_model_params (the cross-flow drag Y_vv, Y_rr, "
+               "N_vv, N_rr optional, default 0) and the input bounds "
                "(data/c_auv4_surrogate.json, data/PARAMETERS.md); ranges are the C "
                "library's (auvmpc_model_params_validate).")
     out.update({"type": "object", "properties": props, "additionalProperties": False,
-                "required": [*coefficients, "bounds"]})
+                "required": [*(name for name in coefficients
+                               if name not in params.OPTIONAL_COEFFICIENTS), "bounds"]})
     return out
 
 

@@ -18,10 +18,10 @@ from pyharness import AuvmpcError, Model, Native, ParameterError, load, paths
 from pyharness.__main__ import main
 from pyharness.model import NU, NX, PSI, U, V
 from pyharness.native import ValidationError
-from pyharness.params import read_document, struct_fields
+from pyharness.params import OPTIONAL_COEFFICIENTS, read_document, read_vehicle, struct_fields
 from pyharness.testing import assert_within, f64, term_scale
 
-N_PARAMS = 25  # reals in auvmpc_model_params (model.h)
+N_PARAMS = 29  # reals in auvmpc_model_params (model.h)
 
 
 # ---- loading ---------------------------------------------------------------------------------
@@ -147,6 +147,25 @@ def test_parameters_from_a_dict_and_from_a_file(lib: Native, tmp_path: Path) -> 
     path.write_text(json.dumps(document))
     for source in (document, path, str(path)):
         assert float(Model(lib, source).ptr.p.m) == 600.0
+
+
+def test_cross_flow_coefficients_are_optional(lib: Native) -> None:
+    """The cross-flow drag coefficients may be left out of a file (the shipped one does): 0,
+    the model without the terms; given, they reach the struct; a misspelling is unknown; the
+    library's rules (Y_vv <= 0) are refused at the file's key."""
+    document = read_document()
+    assert not set(OPTIONAL_COEFFICIENTS) & set(document)
+    fields = struct_fields(lib)
+    assert all(fields[name] == 0.0 for name in OPTIONAL_COEFFICIENTS)
+    assert int(Model(lib).ptr.cross_flow) == 0
+    given = {"Y_vv": -200.0, "Y_rr": 2.0, "N_vv": -5.0, "N_rr": -30.0}
+    model = Model(lib, {**document, **given})
+    assert {name: float(getattr(model.ptr.p, name)) for name in given} == given
+    assert int(model.ptr.cross_flow) == 1
+    with pytest.raises(ParameterError, match=r"^\(inline\): Y_vvv: unknown field"):
+        Model(lib, {**document, "Y_vvv": -1.0})
+    with pytest.raises(ParameterError, match=r"^\(inline\): Y_vv: must be <= 0"):
+        read_vehicle(lib, {**document, "Y_vv": 1.0})
 
 
 def test_data_dir_adds_vehicles_and_keeps_the_shipped_ones(lib: Native, tmp_path: Path,
