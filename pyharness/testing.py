@@ -18,6 +18,10 @@ from pyharness.native import Native
 SENTINEL_BYTE = 0xA5
 """The byte a bad-input test fills an output with, to see that a refused call left it alone."""
 
+CROSS_FLOW = {"Y_vv": -200.0, "Y_rr": 2.0, "N_vv": -5.0, "N_rr": -30.0}
+"""Cross-flow drag coefficients of the tests' second vehicle (the C-AUV#4 surrogate has none):
+of the size of its linear sway and yaw damping's, both cross couplings nonzero."""
+
 
 def f64(values: object) -> np.ndarray:
     """@p values as float64, the type every error is computed in."""

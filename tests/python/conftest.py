@@ -34,6 +34,14 @@ def model(lib: Native) -> Model:
     return Model(lib)
 
 
+@pytest.fixture(scope="session")
+def cross_flow_model(lib: Native) -> Model:
+    """The shipped vehicle with the cross-flow drag of pyharness.testing.CROSS_FLOW."""
+    from pyharness.params import read_document
+    from pyharness.testing import CROSS_FLOW
+    return Model(lib, {**read_document(), **CROSS_FLOW})
+
+
 # ---- recording every document the checkers see (tests/python/test_schemas.py) -----------------
 # With AUVMPC_SCHEMA_RECORD=FILE, every mission document the mission checker judges and every
 # campaign document parse_campaign judges is appended to FILE as one JSON line with the verdict

@@ -73,6 +73,23 @@ def test_analytic_jacobians_match_central_differences(model: Model, x: np.ndarra
     # At rest U_f^2 atan(v/U_f) is C^1 but not C^2, so a central difference is not second-order
     # accurate there: stay 0.1 m/s (the FD scale of the velocities) away from it.
     assume(math.hypot(x[U], x[V]) >= 0.1)
+    check_jacobians(model, x, u)
+
+
+@settings(deadline=None, max_examples=EXAMPLES)
+@given(x=states, u=inputs)
+def test_cross_flow_jacobians_match_central_differences(cross_flow_model: Model, x: np.ndarray,
+                                                        u: np.ndarray) -> None:
+    """The same with the cross-flow drag: |v| v is C^1 (derivative 2 |v|) but not C^2 at
+    v = 0, where a central difference of step h errs by O(h) instead of O(h^2); it is exact
+    for the quadratic on either side, so only steps that cross 0 are left out."""
+    step = 2.0 * cross_flow_model.native.eps ** (1.0 / 3.0) * FD_SCALES[V]
+    assume(math.hypot(x[U], x[V]) >= 0.1)
+    assume(abs(x[V]) > step and abs(x[R]) > step)
+    check_jacobians(cross_flow_model, x, u)
+
+
+def check_jacobians(model: Model, x: np.ndarray, u: np.ndarray) -> None:
     x, u = as_real(model, x), as_real(model, u)
     dfdx, dfdu = model.jacobians(x, u)
     analytic = f64(np.hstack([dfdx, dfdu]))
@@ -88,12 +105,30 @@ def test_analytic_jacobians_match_central_differences(model: Model, x: np.ndarra
     assert_within(model, analytic, fd, tolerance)
 
 
+lambdas = st.tuples(_floats(-10, 10), _floats(-10, 10), _floats(-10, 10))
+
+
 @settings(deadline=None, max_examples=EXAMPLES)
-@given(x=states, u=inputs, lam=st.tuples(_floats(-10, 10), _floats(-10, 10), _floats(-10, 10)))
+@given(x=states, u=inputs, lam=lambdas)
 def test_kinetics_kernels_agree_with_checked_calls(model: Model, x: np.ndarray, u: np.ndarray,
                                                    lam: tuple[float, float, float]) -> None:
     """The unchecked kernels of the solver's sweeps are the checked model: the acceleration
     bit for bit, the vector-Jacobian products equal J^T lambda of the analytic Jacobian."""
+    check_kernels(model, x, u, lam)
+
+
+@settings(deadline=None, max_examples=EXAMPLES)
+@given(x=states, u=inputs, lam=lambdas)
+def test_cross_flow_kernels_agree_with_checked_calls(cross_flow_model: Model, x: np.ndarray,
+                                                     u: np.ndarray,
+                                                     lam: tuple[float, float, float]) -> None:
+    """The same with the cross-flow drag (the VJP adds its terms as the Jacobian does), which
+    the central differences above check against f itself."""
+    check_kernels(cross_flow_model, x, u, lam)
+
+
+def check_kernels(model: Model, x: np.ndarray, u: np.ndarray,
+                  lam: tuple[float, float, float]) -> None:
     x, u, lam_r = as_real(model, x), as_real(model, u), as_real(model, np.array(lam))
     nu = x[[U, V, R]]
     np.testing.assert_array_equal(model.kinetics(nu, u), model.controller_derivative(x, u)[U:])
@@ -161,6 +196,20 @@ def test_mirror_image_mirrors_the_derivative(model: Model, x: np.ndarray, u: np.
     change sign) reflects the motion. Negation is exact and every operation of the model is odd
     or even in the flipped quantities (sin, atan odd; cos, tanh(10 u) u^2 even), so the
     reflected derivative is equal bit for bit: a port turn mirrors a starboard turn exactly."""
+    check_mirror(model, x, u, current)
+
+
+@settings(deadline=None, max_examples=EXAMPLES)
+@given(x=states, u=inputs, current=currents)
+def test_cross_flow_mirror_image_mirrors_the_derivative(
+        cross_flow_model: Model, x: np.ndarray, u: np.ndarray,
+        current: tuple[float, float] | None) -> None:
+    """The same with the cross-flow drag: |v| v and |r| r are odd, exactly (fabs is exact)."""
+    check_mirror(cross_flow_model, x, u, current)
+
+
+def check_mirror(model: Model, x: np.ndarray, u: np.ndarray,
+                 current: tuple[float, float] | None) -> None:
     x, u = as_real(model, x), as_real(model, u)
     flip_x, flip_u = [Y, PSI, V, R], [D2, D4]
     mirror_current = None if current is None else (current[0], -current[1])
