@@ -24,7 +24,7 @@ from typing import Any
 
 import numpy as np
 import pytest
-from hypothesis import given, settings
+from hypothesis import example, given, settings
 from hypothesis import strategies as st
 
 casadi = pytest.importorskip("casadi")
@@ -50,7 +50,9 @@ EXAMPLES = 25
 # ---- the problem, written from the documentation -----------------------------------------------
 
 def kinetics(p: dict[str, float], nu: Any, inputs: Any) -> Any:
-    """nu_dot = M^-1 (tau - C_RB nu - C_A nu - D nu - D_q) of data/PARAMETERS.md, no current."""
+    """nu_dot = M^-1 (tau - C_RB nu - C_A nu - D nu - D_q) of data/PARAMETERS.md, no current;
+    D_q with the cross-flow drag (Y_vv |v| v + Y_rr |r| r in sway, N_vv |v| v + N_rr |r| r
+    in yaw, zero for the C-AUV#4 surrogate)."""
     ca = casadi
     u, v, r = nu[0], nu[1], nu[2]
     f_t, d2, d4 = inputs[0], inputs[1], inputs[2]
@@ -63,7 +65,9 @@ def kinetics(p: dict[str, float], nu: Any, inputs: Any) -> Any:
                      -p["X_udot"] * u * r,
                      (-p["Y_vdot"] * v - p["Y_rdot"] * r) * u + p["X_udot"] * u * v)
     damping = -ca.vertcat(p["X_u"] * u, p["Y_v"] * v + p["Y_r"] * r, p["N_v"] * v + p["N_r"] * r)
-    quadratic = ca.vertcat(p["D_quad"] * ca.tanh(10.0 * u) * u**2, 0.0, 0.0)
+    vv, rr = ca.fabs(v) * v, ca.fabs(r) * r
+    quadratic = ca.vertcat(p["D_quad"] * ca.tanh(10.0 * u) * u**2,
+                           -p["Y_vv"] * vv - p["Y_rr"] * rr, -p["N_vv"] * vv - p["N_rr"] * rr)
     uf2 = u**2 + v**2
     beta = ca.atan(v / ca.sqrt(uf2))
     q = 0.5 * p["rho"] * p["C_L"] * uf2
@@ -109,7 +113,8 @@ class Oracle:
         return out
 
 
-_ORACLES: dict[tuple[str, bool, tuple[float, float]], Oracle] = {}
+_ORACLES: dict[tuple[Any, ...], Oracle] = {}
+CROSS_FLOW_NAMES = ("Y_vv", "Y_rr", "N_vv", "N_rr")
 
 
 def vehicle(model: Model) -> dict[str, float]:
@@ -119,11 +124,11 @@ def vehicle(model: Model) -> dict[str, float]:
 
 
 def oracle(model: Model, dummies: bool, rate: tuple[float, float] = (0.0, 0.0)) -> Oracle:
-    key = (model.native.real, dummies, tuple(rate))
+    p = vehicle(model)
+    key = (model.native.real, dummies, tuple(rate), tuple(p[k] for k in CROSS_FLOW_NAMES))
     if key in _ORACLES:
         return _ORACLES[key]
     ca = casadi
-    p = vehicle(model)
     assert p["xg"] == 0.0, "the Coriolis forms of PARAMETERS.md are written for x_g = 0"
     lo, hi = (np.asarray(b, dtype=np.float64) for b in model.input_bounds)
     centre, half = 0.5 * (hi + lo), 0.5 * (hi - lo)
@@ -364,6 +369,23 @@ def test_cgmres_agrees_with_ipopt_with_rudder_rate(lib: Native, model: Model, u:
     ref = (u_d, psi_d, model.thrust_for_surge_speed(u_d) + offset)
     previous = (math.radians(previous_deg[0]), math.radians(previous_deg[1]))
     FIGURES.append(compare(lib, model, x, ref, rate, previous))
+
+
+@settings(max_examples=EXAMPLES // 2)
+@example(u=1.8, v=0.0, r=0.0, error_deg=45.0, psi_d=0.0, u_d=1.8, offset=0.0)  # from v = r = 0
+@given(u=_floats(1.2, 2.2), v=_floats(-0.3, 0.3), r=_floats(-0.15, 0.15),
+       error_deg=_floats(-60.0, 60.0), psi_d=_floats(-math.pi, math.pi),
+       u_d=_floats(1.2, 2.0), offset=_floats(-20.0, 20.0))
+def test_cgmres_agrees_with_ipopt_with_cross_flow(lib: Native, cross_flow_model: Model, u: float,
+                                                  v: float, r: float, error_deg: float,
+                                                  psi_d: float, u_d: float,
+                                                  offset: float) -> None:
+    """The C-AUV#4 with cross-flow drag (pyharness.testing.CROSS_FLOW): the same agreement.
+    Turns from up to 60 deg off the reference cross v = 0 and r = 0 along the horizon, where
+    |v| v is C^1 only, which is all the optimality conditions (and IPOPT) need."""
+    x = np.array([0.0, 0.0, psi_d + math.radians(error_deg), u, v, r])
+    ref = (u_d, psi_d, cross_flow_model.thrust_for_surge_speed(u_d) + offset)
+    FIGURES.append(compare(lib, cross_flow_model, x, ref))
 
 
 def test_rate_term_holds_the_first_rudder_near_the_previous_command(lib: Native,
