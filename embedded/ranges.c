@@ -13,7 +13,10 @@
  * the mission is not disturbed. Only the costate recursion itself is repeated here: keep it in
  * step with backward_sweep().
  *
- *   ranges [--markdown]     (built for double by cmake/auvmpc_embedded.cmake: auvmpc_ranges) */
+ * With --cross-flow the vehicle has cross-flow drag (Y_vv -200, Y_rr 2, N_vv -5, N_rr -30, the
+ * bench's; the C-AUV#4 surrogate has none), so that the ranges of its forces are seen too.
+ *
+ *   ranges [--markdown] [--cross-flow]   (built for double by cmake/auvmpc_embedded.cmake) */
 #include <math.h>
 #include <stdio.h>
 #include <string.h>
@@ -107,6 +110,20 @@ static void sweep_costates(const auvmpc_cgmres *s, const auvmpc_cgmres_work *wk,
     }
 }
 
+/* The cross-flow drag at a kinetics point (model_kernels.h): the products |v| v and |r| r, the
+ * derivatives 2 |v| and 2 |r|, and the sway force and yaw moment (zero without the terms). */
+static void cross_flow_ranges(const auvmpc_model *m, const auvmpc_model_kinetics_point *p)
+{
+    const auvmpc_real vv = AUVMPC_FABS(p->nu[1]) * p->nu[1];
+    const auvmpc_real rr = AUVMPC_FABS(p->nu[2]) * p->nu[2];
+    track1("cross-flow |v| v, |r| r", "kinetics point", vv);
+    track1("cross-flow |v| v, |r| r", "kinetics point", rr);
+    track1("cross-flow 2 |v|, 2 |r|", "kinetics point", AUVMPC_R(2.0) * p->nu[1]);
+    track1("cross-flow 2 |v|, 2 |r|", "kinetics point", AUVMPC_R(2.0) * p->nu[2]);
+    track1("cross-flow sway force", "kinetics point", m->p.Y_vv * vv + m->p.Y_rr * rr);
+    track1("cross-flow yaw moment", "kinetics point", m->p.N_vv * vv + m->p.N_rr * rr);
+}
+
 static void scan(const auvmpc_autopilot *ap, const auvmpc_real x[AUVMPC_NX],
                  const auvmpc_autopilot_output *out, auvmpc_real t)
 {
@@ -165,6 +182,7 @@ static void scan(const auvmpc_autopilot *ap, const auvmpc_real x[AUVMPC_NX],
         track1("points.uf", "kinetics point", p->uf);
         track1("points.beta_f", "kinetics point", p->beta_f);
         track1("points.rudder_diff", "kinetics point", p->rudder_diff);
+        cross_flow_ranges(&s->model, p);
     }
     for (i = 0; i <= kmax; ++i) {
         track("gmres.basis", "gmres", &g->basis[i * AUVMPC_GMRES_DIM_MAX], n, 1);
@@ -218,6 +236,10 @@ static void scan(const auvmpc_autopilot *ap, const auvmpc_real x[AUVMPC_NX],
     track1("model.c_* (coriolis/munk)", "model constant", ap->solver.model.c_ur);
     track1("model.c_* (coriolis/munk)", "model constant", ap->solver.model.c_nur);
     track1("model.c_* (coriolis/munk)", "model constant", ap->solver.model.c_munk);
+    track1("model.Y_vv/Y_rr/N_vv/N_rr (cross-flow)", "model constant", ap->solver.model.p.Y_vv);
+    track1("model.Y_vv/Y_rr/N_vv/N_rr (cross-flow)", "model constant", ap->solver.model.p.Y_rr);
+    track1("model.Y_vv/Y_rr/N_vv/N_rr (cross-flow)", "model constant", ap->solver.model.p.N_vv);
+    track1("model.Y_vv/Y_rr/N_vv/N_rr (cross-flow)", "model constant", ap->solver.model.p.N_rr);
     /* the costates and the optimality function at the updated solution, for the step's
      * reference (the one the update tracked) */
     ref.surge_speed = out->surge_speed_d;
@@ -242,15 +264,25 @@ int main(int argc, char **argv)
 {
     static const auvmpc_guidance_waypoint waypoints[] = AUVMPC_C_AUV4_TABLE2_WAYPOINTS;
     const int count = AUVMPC_C_AUV4_TABLE2_WAYPOINT_COUNT;
-    const auvmpc_model_params params = AUVMPC_C_AUV4_SURROGATE_PARAMS;
+    auvmpc_model_params params = AUVMPC_C_AUV4_SURROGATE_PARAMS;
     const auvmpc_real x0[AUVMPC_NX] = AUVMPC_C_AUV4_TABLE2_INITIAL_STATE;
-    const int markdown = argc > 1 && strcmp(argv[1], "--markdown") == 0;
+    int markdown = 0;
     auvmpc_model model;
     auvmpc_autopilot_settings settings;
     auvmpc_model_current current;
     auvmpc_real x[AUVMPC_NX], dt;
     int i, k, steps, completed = 0;
 
+    for (i = 1; i < argc; ++i) {
+        if (strcmp(argv[i], "--markdown") == 0) {
+            markdown = 1;
+        } else if (strcmp(argv[i], "--cross-flow") == 0) {
+            params.Y_vv = AUVMPC_R(-200.0);
+            params.Y_rr = AUVMPC_R(2.0);
+            params.N_vv = AUVMPC_R(-5.0);
+            params.N_rr = AUVMPC_R(-30.0);
+        }
+    }
     if (auvmpc_model_init(&model, &params) != AUVMPC_STATUS_OK ||
         auvmpc_autopilot_settings_default(AUVMPC_PRESET_DEFAULT, AUVMPC_GUIDANCE_LOS,
                                          &settings) != AUVMPC_STATUS_OK) {
@@ -298,9 +330,10 @@ int main(int argc, char **argv)
             }
         }
     }
-    printf(markdown ? "Table 2 mission, %s, %d steps, %s\n\n"
-                    : "# Table 2 mission, %s, %d steps, %s\n",
-           AUVMPC_REAL_NAME, k, completed ? "completed" : "NOT completed");
+    printf(markdown ? "Table 2 mission, %s, %d steps, %s%s\n\n"
+                    : "# Table 2 mission, %s, %d steps, %s%s\n",
+           AUVMPC_REAL_NAME, k, completed ? "completed" : "NOT completed",
+           model.cross_flow ? ", with cross-flow drag" : "");
     if (markdown) {
         printf("| quantity | where | max abs | integer bits (with sign) | fraction bits in 32 |\n");
         printf("|---|---|---:|---:|---:|\n");
