@@ -29,7 +29,7 @@ from pathlib import Path
 from pyharness import maneuvers
 from pyharness.model import Model
 from pyharness.native import REAL_TYPES, AuvmpcError, load
-from pyharness.params import read_document, read_vehicle
+from pyharness.params import ParamsSource, read_document, read_vehicle
 
 HELP = "speed, turning circle and time constants of a vehicle model"
 THRUST_STEPS = 5
@@ -129,7 +129,7 @@ def report(model: Model, args: argparse.Namespace) -> list[str]:
     ]
 
 
-def file_checks(source: object) -> list[str]:
+def file_checks(source: ParamsSource) -> list[str]:
     """The figures the vehicle file itself states (its informational ``checks``: for a mapped
     vehicle the source's own equations, tools/vehicle_sources.py), to read beside the above."""
     checks = read_document(source).get("checks")

@@ -38,9 +38,14 @@ def cruise_state(speed: float) -> np.ndarray:
 
 
 def simulated_steady_speed(model: Model, thrust: float, dt: float = 0.1,
-                           duration: float = 200.0) -> float:
-    """Surge speed after @p duration s straight ahead from rest at constant @p thrust (long
-    enough for the slowest surge time constant, about 7 s at 50 N, to die out)."""
+                           duration: float | None = None) -> float:
+    """Surge speed after @p duration s straight ahead from rest at constant @p thrust (default:
+    long enough for the surge time constant at that speed to die out, twenty of them and at
+    least 200 s; the C-AUV#4's is about 7 s at 50 N, a 5 t vehicle's 40 s and more)."""
+    if duration is None:
+        speed = model.steady_surge_speed(thrust)
+        tau = linear_surge_time_constant(model, speed) if speed > 0.0 else math.inf
+        duration = max(200.0, min(20.0 * tau, LAP_MAX_S))
     steps = round(duration / dt)
     trajectory = model.simulate(cruise_state(0.0), [thrust, 0.0, 0.0], dt, steps)
     return float(trajectory[-1, U])
@@ -57,12 +62,16 @@ def fit_circle(xy: np.ndarray) -> tuple[np.ndarray, float]:
 
 
 def turning_circle(model: Model, rudder: float, thrust: float, dt: float = 0.05,
-                   settle: float = 200.0) -> TurningCircle:
+                   settle: float | None = None) -> TurningCircle:
     """Steady turn with delta2 = +rudder, delta4 = -rudder (rad) at constant @p thrust, from a
-    straight run at the steady speed of that thrust. After @p settle s the path of one more
-    revolution is fitted with a circle."""
+    straight run at the steady speed of that thrust. After @p settle s (default: ten linearised
+    surge time constants, at least 200 s) the path of one more revolution is fitted with a
+    circle."""
     inputs = [thrust, rudder, -rudder]
     start = cruise_state(model.steady_surge_speed(thrust))
+    if settle is None:
+        settle = max(200.0, min(10.0 * linear_surge_time_constant(model, float(start[U])),
+                                LAP_MAX_S))
     settled = model.simulate(start, inputs, dt, round(settle / dt))[-1]
     u, v, r = (float(settled[i]) for i in (U, V, R))
     speed = math.hypot(u, v)
@@ -76,10 +85,21 @@ def turning_circle(model: Model, rudder: float, thrust: float, dt: float = 0.05,
                          drift_angle=math.atan2(v, u))
 
 
+def linear_surge_time_constant(model: Model, speed: float) -> float:
+    """-1 / (d u_dot / d u) of the C library's analytic Jacobian straight ahead at @p speed (s):
+    what sets how long the manoeuvres below must run for a vehicle of any size."""
+    dfdx, _ = model.jacobians(cruise_state(speed), [model.thrust_for_surge_speed(speed), 0, 0])
+    slope = float(dfdx[U, U])
+    return -1.0 / slope if slope < 0.0 else math.inf
+
+
 def surge_time_constant(model: Model, speed: float, relative_step: float = 0.01,
-                        dt: float = 0.02, duration: float = 40.0) -> float:
+                        dt: float = 0.02, duration: float | None = None) -> float:
     """Time (s) the surge speed takes to cover 1 - 1/e of its change after a small thrust step
-    (@p relative_step of the thrust that holds @p speed), i.e. the linearised time constant."""
+    (@p relative_step of the thrust that holds @p speed), i.e. the linearised time constant,
+    measured on a run of @p duration s (default: ten linearised time constants, at least 40)."""
+    if duration is None:
+        duration = max(40.0, min(10.0 * linear_surge_time_constant(model, speed), LAP_MAX_S))
     thrust = model.thrust_for_surge_speed(speed)
     stepped = thrust * (1.0 + relative_step)
     target = speed + RISE_FRACTION * (model.steady_surge_speed(stepped) - speed)

@@ -214,7 +214,7 @@ def prepare(mission: Mission, guidance: str, preset: str, real: str = "double") 
     model = _model(native, mission)
     builtin = mission.world is not None and mission.world.navigation_filter == "builtin"
     settings = autopilot_settings.build(native, mission.controller, guidance, preset,
-                                        mission.acceptance_radius, builtin)
+                                        mission.acceptance_radius, builtin, model)
     autopilot_settings.check(native, mission.file, mission.controller, settings)
     waypoints = native.ffi.new("auvmpc_guidance_waypoint[]", [
         {"x": w.x, "y": w.y, "t": w.t} for w in mission.waypoints])

@@ -53,15 +53,20 @@ def _flat(controller: Mapping[str, Any]) -> dict[str, Any]:
 
 
 def build(native: Native, controller: Mapping[str, Any], guidance: str, preset: str,
-          acceptance_radius: float, builtin_filter: bool = False) -> Any:
-    """The ``auvmpc_autopilot_settings *`` of @p preset and @p guidance with the checked
-    @p controller overrides; @p builtin_filter turns the autopilot's navigation filter on (the
-    run hands it the raw sensors)."""
+          acceptance_radius: float, builtin_filter: bool = False, model: Any = None) -> Any:
+    """The ``auvmpc_autopilot_settings *`` of @p preset and @p guidance for the vehicle
+    @p model (an ``auvmpc_model *``: ``auvmpc_autopilot_settings_for_vehicle``; None: the plain
+    preset, ``auvmpc_autopilot_settings_default``) with the checked @p controller overrides;
+    @p builtin_filter turns the autopilot's navigation filter on (the run hands it the raw
+    sensors)."""
     lib, ffi = native.lib, native.ffi
     settings = ffi.new("auvmpc_autopilot_settings *")
-    native.call("auvmpc_autopilot_settings_default",
-                getattr(lib, constants.PRESET_CONSTANTS[preset]),
-                getattr(lib, constants.GUIDANCE_LAW_CONSTANTS[guidance]), settings)
+    preset_c = getattr(lib, constants.PRESET_CONSTANTS[preset])
+    law_c = getattr(lib, constants.GUIDANCE_LAW_CONSTANTS[guidance])
+    if model is None:
+        native.call("auvmpc_autopilot_settings_default", preset_c, law_c, settings)
+    else:
+        native.call("auvmpc_autopilot_settings_for_vehicle", preset_c, law_c, model, settings)
     for key, value in _flat(controller).items():
         row = fields.setting(key)
         if row.kind == "choice" and row.member:

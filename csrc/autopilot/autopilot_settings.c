@@ -84,6 +84,49 @@ auvmpc_status auvmpc_autopilot_settings_default(auvmpc_preset preset, auvmpc_gui
     return AUVMPC_STATUS_OK;
 }
 
+/* The default preset's weights on the thrust in normalised form (docs/PRESETS.md, "Derived
+ * from the vehicle"): with h the thrust's half range, R_FT h^2 and r_FT h are what a thrust
+ * error of the whole half range costs against the heading's and the speed's terms, whatever
+ * the vehicle's size: the preset's R_FT and r scale with (h_paper / h)^2 and h_paper / h from
+ * the vehicle they were tuned for (the seed paper's, h_paper = 249.8 N), which keeps them
+ * bit for bit there (a ratio of exactly 1). */
+#define VEHICLE_THRUST_HALF_RANGE_PAPER AUVMPC_R(249.8)
+
+/* What the default preset derives from the vehicle @p model (the paper preset's settings are
+ * the paper's for any vehicle). */
+static void derive_for_vehicle(const auvmpc_model *model, auvmpc_autopilot_settings *s)
+{
+    const auvmpc_model_params *p = &model->p;
+    const auvmpc_real half = AUVMPC_R(0.5) * (p->F_T_max - p->F_T_min);
+    const auvmpc_real ratio = VEHICLE_THRUST_HALF_RANGE_PAPER / half;
+    s->solver.weights.thrust *= ratio * ratio;
+    s->solver.weights.dummy[0] *= ratio;
+}
+
+auvmpc_status auvmpc_autopilot_settings_for_vehicle(auvmpc_preset preset,
+                                                   auvmpc_guidance_law law,
+                                                   const auvmpc_model *model,
+                                                   auvmpc_autopilot_settings *settings)
+{
+    auvmpc_autopilot_settings s;
+    auvmpc_status status = auvmpc_model_check(model);
+    if (status != AUVMPC_STATUS_OK) {
+        return status;
+    }
+    if (settings == NULL) {
+        return AUVMPC_STATUS_INVALID_ARGUMENT;
+    }
+    status = auvmpc_autopilot_settings_default(preset, law, &s);
+    if (status != AUVMPC_STATUS_OK) {
+        return status;
+    }
+    if (preset == AUVMPC_PRESET_DEFAULT) {
+        derive_for_vehicle(model, &s);
+    }
+    *settings = s;
+    return AUVMPC_STATUS_OK;
+}
+
 auvmpc_status auvmpc_autopilot_settings_validate(const auvmpc_autopilot_settings *settings,
                                                 auvmpc_status_detail *detail)
 {

@@ -122,8 +122,8 @@ static int app_init(void)
     static auvmpc_autopilot_settings settings;
     auvmpc_status status = auvmpc_model_init(&model, &params);
     if (status == AUVMPC_STATUS_OK) {
-        status = auvmpc_autopilot_settings_default(AUVMPC_PRESET_DEFAULT, AUVMPC_GUIDANCE_LOS,
-                                                   &settings);
+        status = auvmpc_autopilot_settings_for_vehicle(AUVMPC_PRESET_DEFAULT,
+                                                       AUVMPC_GUIDANCE_LOS, &model, &settings);
     }
     if (status == AUVMPC_STATUS_OK) {
         settings.acceptance_radius = AUVMPC_C_AUV4_TABLE2_ACCEPTANCE_RADIUS;

@@ -203,6 +203,19 @@ typedef struct auvmpc_autopilot {
 auvmpc_status auvmpc_autopilot_settings_default(auvmpc_preset preset, auvmpc_guidance_law law,
                                                auvmpc_autopilot_settings *settings);
 
+/** auvmpc_autopilot_settings_default() for the vehicle @p model: the default preset's
+ *  quantities that depend on the vehicle computed from its coefficients and bounds (today the
+ *  thrust weight and its dummy penalty, normalised by the thrust's range; docs/PRESETS.md,
+ *  "Derived from the vehicle"); the paper preset as
+ *  auvmpc_autopilot_settings_default(). Use it for any vehicle; the plain default is the
+ *  C-AUV#4's tuning. @p settings is written only on success.
+ * @return OK; NOT_INITIALIZED for a model auvmpc_model_init did not make; INVALID_ARGUMENT for
+ *         NULL, an unknown preset or law */
+auvmpc_status auvmpc_autopilot_settings_for_vehicle(auvmpc_preset preset,
+                                                   auvmpc_guidance_law law,
+                                                   const auvmpc_model *model,
+                                                   auvmpc_autopilot_settings *settings);
+
 /** Checks every part of the settings, in declaration order: solver
  *  (auvmpc_cgmres_settings_validate), guidance, schedule, acceptance radius (finite, > 0),
  *  estimator, navigation.

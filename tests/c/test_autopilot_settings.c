@@ -161,8 +161,57 @@ static void test_update_settings(void)
     CHECK_CLOSE(autopilot.adapted.guidance.lookahead, 7.0, 0.0);
 }
 
+/* The default preset for a vehicle: on the C-AUV#4 (the thrust range the preset was tuned on)
+ * the plain preset bit for bit; a vehicle with a quarter of its thrust range gets 16 times
+ * the thrust weight and 4 times its dummy penalty, nothing else changes; the paper preset is
+ * the paper's for any vehicle; a model never initialised is refused, nothing written. */
+static void test_for_vehicle(void)
+{
+    const auvmpc_model model = fixture_model();
+    auvmpc_model_params p = model.p;
+    auvmpc_model small, never;
+    auvmpc_autopilot_settings plain, derived, out;
+    memset(&plain, 0, sizeof plain);
+    memset(&derived, 0, sizeof derived);
+    CHECK_STATUS(auvmpc_autopilot_settings_default(AUVMPC_PRESET_DEFAULT, AUVMPC_GUIDANCE_LOS,
+                                                   &plain), AUVMPC_STATUS_OK);
+    CHECK_STATUS(auvmpc_autopilot_settings_for_vehicle(AUVMPC_PRESET_DEFAULT,
+                                                       AUVMPC_GUIDANCE_LOS, &model, &derived),
+                 AUVMPC_STATUS_OK);
+    CHECK(memcmp(&plain, &derived, sizeof plain) == 0);
+    p.F_T_min = p.F_T_min / AUVMPC_R(4.0);
+    p.F_T_max = p.F_T_max / AUVMPC_R(4.0);
+    CHECK_STATUS(auvmpc_model_init(&small, &p), AUVMPC_STATUS_OK);
+    CHECK_STATUS(auvmpc_autopilot_settings_for_vehicle(AUVMPC_PRESET_DEFAULT,
+                                                       AUVMPC_GUIDANCE_LOS, &small, &derived),
+                 AUVMPC_STATUS_OK);
+    CHECK_CLOSE(derived.solver.weights.thrust, 16.0 * (double)plain.solver.weights.thrust,
+                1e-9 * (double)plain.solver.weights.thrust);
+    CHECK_CLOSE(derived.solver.weights.dummy[0], 4.0 * (double)plain.solver.weights.dummy[0],
+                1e-9 * (double)plain.solver.weights.dummy[0]);
+    derived.solver.weights.thrust = plain.solver.weights.thrust;
+    derived.solver.weights.dummy[0] = plain.solver.weights.dummy[0];
+    CHECK(memcmp(&plain, &derived, sizeof plain) == 0);
+    CHECK_STATUS(auvmpc_autopilot_settings_default(AUVMPC_PRESET_PAPER, AUVMPC_GUIDANCE_LOS,
+                                                   &plain), AUVMPC_STATUS_OK);
+    CHECK_STATUS(auvmpc_autopilot_settings_for_vehicle(AUVMPC_PRESET_PAPER, AUVMPC_GUIDANCE_LOS,
+                                                       &small, &derived), AUVMPC_STATUS_OK);
+    CHECK(memcmp(&plain, &derived, sizeof plain) == 0);
+    memset(&never, 0, sizeof never);
+    memset(&out, 0x5a, sizeof out);
+    derived = out;
+    CHECK_STATUS(auvmpc_autopilot_settings_for_vehicle(AUVMPC_PRESET_DEFAULT,
+                                                       AUVMPC_GUIDANCE_LOS, &never, &out),
+                 AUVMPC_STATUS_NOT_INITIALIZED);
+    CHECK(memcmp(&derived, &out, sizeof out) == 0);
+    CHECK_STATUS(auvmpc_autopilot_settings_for_vehicle(AUVMPC_PRESET_DEFAULT,
+                                                       AUVMPC_GUIDANCE_LOS, &model, NULL),
+                 AUVMPC_STATUS_INVALID_ARGUMENT);
+}
+
 int main(void)
 {
+    test_for_vehicle();
     fly(AUVMPC_PRESET_DEFAULT, AUVMPC_GUIDANCE_LOS, 0);
     fly(AUVMPC_PRESET_DEFAULT, AUVMPC_GUIDANCE_PURE_PURSUIT, 97);
     fly(AUVMPC_PRESET_PAPER, AUVMPC_GUIDANCE_LOS, 211);
