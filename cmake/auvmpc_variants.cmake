@@ -118,9 +118,9 @@ function(auvmpc_generate_params_header json out macro)
     string(JSON value GET "${text}" ${f})
     string(APPEND body "    .${f} = AUVMPC_R(${value}), \\\n")
   endforeach()
-  # The cross-flow drag coefficients are optional in a parameter file (absent: 0, the field's
-  # value when the designated initializer leaves it out).
-  foreach(f Y_vv Y_rr N_vv N_rr)
+  # The cross-flow drag and lift coefficients are optional in a parameter file (absent: 0,
+  # the field's value when the designated initializer leaves it out).
+  foreach(f Y_vv Y_rr N_vv N_rr Y_uv Y_ur N_uv N_ur)
     string(JSON value ERROR_VARIABLE missing GET "${text}" ${f})
     if(NOT missing)
       string(APPEND body "    .${f} = AUVMPC_R(${value}), \\\n")

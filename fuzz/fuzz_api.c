@@ -402,7 +402,8 @@ static auvmpc_real *param_field(auvmpc_model_params *p, int k)
         &p->rho,     &p->m,       &p->Iz,         &p->xg,         &p->X_udot,
         &p->Y_vdot,  &p->Y_rdot,  &p->N_vdot,     &p->N_rdot,     &p->X_u,
         &p->Y_v,     &p->Y_r,     &p->N_v,        &p->N_r,        &p->D_quad,
-        &p->Y_vv,    &p->Y_rr,    &p->N_vv,       &p->N_rr,
+        &p->Y_vv,    &p->Y_rr,    &p->N_vv,       &p->N_rr,       &p->Y_uv,
+        &p->Y_ur,    &p->N_uv,    &p->N_ur,
         &p->C_L,     &p->l_delta, &p->K_T,        &p->D_p,        &p->F_T_min,
         &p->F_T_max, &p->delta2_min, &p->delta2_max, &p->delta4_min, &p->delta4_max};
     const int count = (int)(sizeof fields / sizeof fields[0]);
@@ -427,7 +428,7 @@ static void op_params(reader *r)
     int i;
     const int changes = 1 + (int)(rd_byte(r) % 3u);
     for (i = 0; i < changes; ++i) {
-        auvmpc_real *f = param_field(&p, rd_int(r, 0, 28));
+        auvmpc_real *f = param_field(&p, rd_int(r, 0, 32));
         *f = rd_real(r, *f);
     }
     s = auvmpc_model_params_validate(&p, detail_or_null(r));

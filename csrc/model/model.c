@@ -120,6 +120,12 @@ static const auvmpc_field_check coefficient_checks[] = {
     {offsetof(auvmpc_model_params, N_vv), AUVMPC_FIELD_MODEL_N_VV, AUVMPC_RULE_FINITE, 0, 0},
     {offsetof(auvmpc_model_params, N_rr), AUVMPC_FIELD_MODEL_N_RR, AUVMPC_RULE_NON_POSITIVE, 0,
      0},
+    /* speed-proportional lift: lift derivatives of either sign occur (a fin ahead of the centre
+     * of gravity destabilises), and no derived quantity needs a sign, so finite is the rule */
+    {offsetof(auvmpc_model_params, Y_uv), AUVMPC_FIELD_MODEL_Y_UV, AUVMPC_RULE_FINITE, 0, 0},
+    {offsetof(auvmpc_model_params, Y_ur), AUVMPC_FIELD_MODEL_Y_UR, AUVMPC_RULE_FINITE, 0, 0},
+    {offsetof(auvmpc_model_params, N_uv), AUVMPC_FIELD_MODEL_N_UV, AUVMPC_RULE_FINITE, 0, 0},
+    {offsetof(auvmpc_model_params, N_ur), AUVMPC_FIELD_MODEL_N_UR, AUVMPC_RULE_FINITE, 0, 0},
     {offsetof(auvmpc_model_params, C_L), AUVMPC_FIELD_MODEL_C_L, AUVMPC_RULE_NON_NEGATIVE, 0, 0},
     {offsetof(auvmpc_model_params, l_delta), AUVMPC_FIELD_MODEL_L_DELTA, AUVMPC_RULE_FINITE, 0, 0},
     {offsetof(auvmpc_model_params, K_T), AUVMPC_FIELD_MODEL_K_T, AUVMPC_RULE_POSITIVE, 0, 0},
@@ -219,6 +225,10 @@ auvmpc_status auvmpc_model_init(auvmpc_model *model, const auvmpc_model_params *
     built.cross_flow = AUVMPC_FABS(params->Y_vv) + AUVMPC_FABS(params->Y_rr) +
                            AUVMPC_FABS(params->N_vv) + AUVMPC_FABS(params->N_rr) >
                        AUVMPC_R(0.0);
+    /* Likewise the speed-proportional lift terms. */
+    built.lift = AUVMPC_FABS(params->Y_uv) + AUVMPC_FABS(params->Y_ur) +
+                     AUVMPC_FABS(params->N_uv) + AUVMPC_FABS(params->N_ur) >
+                 AUVMPC_R(0.0);
     built.magic = MODEL_MAGIC;
     *model = built;
     return AUVMPC_STATUS_OK;

@@ -113,13 +113,27 @@ static inline void model_cross_flow_force(const auvmpc_model *model,
     *yaw = p->N_vv * vv + p->N_rr * rr;
 }
 
-/* g = thrust + Coriolis + damping + rudder (+ cross-flow drag):
+/* Speed-proportional lift (model.h; Prestero 2001's Y_uv, Y_ur, N_uv, N_ur): the sway force
+ * (Y_uv v + Y_ur r) u and the yaw moment (N_uv v + N_ur r) u, beyond the Munk and Coriolis
+ * terms of C_A and the rudders' incidence lift of Eq. 5, which the kinetics write themselves. */
+static inline void model_lift_force(const auvmpc_model *model,
+                                    const auvmpc_model_kinetics_point *pt, auvmpc_real *sway,
+                                    auvmpc_real *yaw)
+{
+    const auvmpc_model_params *p = &model->p;
+    const auvmpc_real u = pt->nu[0], v = pt->nu[1], r = pt->nu[2];
+    *sway = (p->Y_uv * v + p->Y_ur * r) * u;
+    *yaw = (p->N_uv * v + p->N_ur * r) * u;
+}
+
+/* g = thrust + Coriolis + damping + rudder (+ cross-flow drag) (+ lift):
  *   g0 = F_T + (m - Y_vdot) r v + (m x_g - Y_rdot) r^2 + X_u u - D_quad tanh(10u) u^2
  *   g1 = Y_rudder - (m - X_udot) u r + Y_v v + Y_r r [+ Y_vv |v| v + Y_rr |r| r]
  *   g2 = -l_delta Y_rudder + (Y_rdot - m x_g) u r + (Y_vdot - X_udot) u v + N_v v + N_r r
- *        [+ N_vv |v| v + N_rr |r| r]
- * The cross-flow terms are added last and only when the model has them (model->cross_flow),
- * so that without them every sum is the seed paper's, in its order, bit for bit. */
+ *        [+ N_vv |v| v + N_rr |r| r] [+ N_uv u v + N_ur u r]
+ * with [+ Y_uv u v + Y_ur u r] at the end of g1 too. The cross-flow terms and then the lift
+ * terms are added last and only when the model has them (model->cross_flow, model->lift), so
+ * that without them every sum is the seed paper's, in its order, bit for bit. */
 static inline void model_force_vector(const auvmpc_model *model, const auvmpc_model_kinetics_point *pt,
                          const auvmpc_real inputs[AUVMPC_NU], auvmpc_real g[3])
 {
@@ -134,6 +148,12 @@ static inline void model_force_vector(const auvmpc_model *model, const auvmpc_mo
     if (model->cross_flow) {
         auvmpc_real sway, yaw;
         model_cross_flow_force(model, pt, &sway, &yaw);
+        g[1] += sway;
+        g[2] += yaw;
+    }
+    if (model->lift) {
+        auvmpc_real sway, yaw;
+        model_lift_force(model, pt, &sway, &yaw);
         g[1] += sway;
         g[2] += yaw;
     }
@@ -153,6 +173,22 @@ static inline void model_cross_flow_gradient(const auvmpc_model *model,
     sway[1] = p->Y_rr * dr;
     yaw[0] = p->N_vv * dv;
     yaw[1] = p->N_rr * dr;
+}
+
+/* Partial derivatives of the lift terms, the sway force's [d/du, d/dv, d/dr] and the yaw
+ * moment's: d((Y_uv v + Y_ur r) u) = (Y_uv v + Y_ur r) du + Y_uv u dv + Y_ur u dr. */
+static inline void model_lift_gradient(const auvmpc_model *model,
+                                       const auvmpc_model_kinetics_point *pt,
+                                       auvmpc_real sway[3], auvmpc_real yaw[3])
+{
+    const auvmpc_model_params *p = &model->p;
+    const auvmpc_real u = pt->nu[0], v = pt->nu[1], r = pt->nu[2];
+    sway[0] = p->Y_uv * v + p->Y_ur * r;
+    sway[1] = p->Y_uv * u;
+    sway[2] = p->Y_ur * u;
+    yaw[0] = p->N_uv * v + p->N_ur * r;
+    yaw[1] = p->N_uv * u;
+    yaw[2] = p->N_ur * u;
 }
 
 /* Partial derivatives of the rudder sway force Y with respect to u and v. */
@@ -225,7 +261,8 @@ static inline void model_kinetics(const auvmpc_model *model, const auvmpc_real n
  *   atan(v / U_f) ~ beta_b + u_b (u_b dv - v_b du) / (U_b (U_b^2 + v_b^2)),
  * the second from d beta = u (u dv - v du) / (U_f (U_f^2 + v^2)) (differentiate
  * atan(v / sqrt(u^2 + v^2))). U_f^2 and U_f themselves are exact (a multiply-add and a square
- * root), and so is the cross-flow drag, computed from nu itself (|v| v costs a multiply).
+ * root), and so are the cross-flow drag and the lift terms, computed from nu itself (|v| v and
+ * u v cost a multiply each).
  * Near rest, where the expansion of atan has no base, the point is filled exactly. */
 static inline void model_kinetics_point_near(const auvmpc_model_kinetics_point *base,
                                       const auvmpc_real nu[3],
@@ -274,6 +311,13 @@ static inline void model_kinetics_vjp(const auvmpc_model *model, const auvmpc_mo
         model_cross_flow_gradient(model, point, sway, yaw);
         out_nu[1] += sway[0] * w[1] + yaw[0] * w[2];
         out_nu[2] += sway[1] * w[1] + yaw[1] * w[2];
+    }
+    if (model->lift) { /* added last, as in model_force_vector */
+        auvmpc_real sway[3], yaw[3];
+        model_lift_gradient(model, point, sway, yaw);
+        out_nu[0] += sway[0] * w[1] + yaw[0] * w[2];
+        out_nu[1] += sway[1] * w[1] + yaw[1] * w[2];
+        out_nu[2] += sway[2] * w[1] + yaw[2] * w[2];
     }
     out_inputs[0] = w[0];
     out_inputs[1] = -model->lift_gain * point->uf2 * lever;

@@ -34,6 +34,16 @@ static void force_jacobian(const auvmpc_model *model, const auvmpc_model_kinetic
         dg_dnu[7] += yaw[0];
         dg_dnu[8] += yaw[1];
     }
+    if (model->lift) { /* added last, as in model_force_vector */
+        auvmpc_real sway[3], yaw[3];
+        model_lift_gradient(model, pt, sway, yaw);
+        dg_dnu[3] += sway[0];
+        dg_dnu[4] += sway[1];
+        dg_dnu[5] += sway[2];
+        dg_dnu[6] += yaw[0];
+        dg_dnu[7] += yaw[1];
+        dg_dnu[8] += yaw[2];
+    }
     dg_din[0] = AUVMPC_R(1.0);
     dg_din[1] = AUVMPC_R(0.0);
     dg_din[2] = AUVMPC_R(0.0);

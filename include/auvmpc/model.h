@@ -16,15 +16,35 @@
  * Prestero 2001), and
  *   tau = [F_T, q((d4 - d2) - 2 beta_f), q l_delta ((d2 - d4) + 2 beta_f)],
  *   q = 0.5 rho C_L U_f^2, U_f = sqrt(u_r^2 + v_r^2), beta_f = atan(v_r / U_f)   (Eq. 5).
- * Written out, the sway and yaw rows of g = tau - C nu_r - D nu_r - D_q are
+ * The speed-proportional (body and fin) lift of the manoeuvring literature is added to tau:
+ *   tau_L = [0, Y_uv u_r v_r + Y_ur u_r r, N_uv u_r v_r + N_ur u_r r]
+ * (Prestero 2001's Y_uv, Y_ur, N_uv, N_ur; Healey and Lienard 1993's Y_v u v, Y_r u r,
+ * N_v u v, N_r u r). Written out, the sway and yaw rows of g = tau + tau_L - C nu_r - D nu_r
+ * - D_q are
  *   g1 = Y_rudder - (m - X_udot) u_r r + Y_v v_r + Y_r r + Y_vv |v_r| v_r + Y_rr |r| r
+ *        + Y_uv u_r v_r + Y_ur u_r r
  *   g2 = -l_delta Y_rudder + (Y_rdot - m x_g) u_r r + (Y_vdot - X_udot) u_r v_r + N_v v_r
- *        + N_r r + N_vv |v_r| v_r + N_rr |r| r.
+ *        + N_r r + N_vv |v_r| v_r + N_rr |r| r + N_uv u_r v_r + N_ur u_r r.
+ * Why: a published torpedo-AUV model writes its sway and yaw damping as lift proportional to
+ * the forward speed; the constant Y_v, Y_r, N_v, N_r can hold it at one design speed only, and
+ * a vehicle that slows in a turn then turns too wide.
+ * Mapping a source's table: Y_uv, Y_ur, N_uv, N_ur are what the source's lift derivatives hold
+ * BEYOND the parts this model writes itself, so take those parts out of the source's totals:
+ *  - the added-mass Coriolis and Munk terms of C_A, in g: X_udot u_r r in sway,
+ *    (Y_vdot - X_udot) u_r v_r + Y_rdot u_r r in yaw (and the rigid-body terms of C_RB,
+ *    -m u_r r and m x_g u_r r, if the source counted them in its derivatives);
+ *  - the rudders' incidence lift -2 q beta_f of Eq. 5, which at small beta_f is
+ *    -rho C_L u_r v_r in sway and +rho C_L l_delta u_r v_r in yaw (for this model's C_L and
+ *    l_delta, whatever the source's fin lift is).
+ * E.g. Y_uv = Y_uv(source, body + fins) + rho C_L; N_uv = N_uv(source) - (Y_vdot - X_udot)
+ * - rho C_L l_delta if the source's N_uv holds the Munk moment. data/PARAMETERS.md works it
+ * through. Any sign is accepted: stability is the user's model's property.
  * The cross-flow terms use the exact |.| (AUVMPC_FABS), not a smooth surrogate: |v| v is C^1
  * with the continuous derivative 2 |v|, which is all the optimality conditions of the
  * solver need, and the forward differences of C/GMRES see a kink of size O(h) only where a
  * step crosses v = 0 or r = 0. With all four zero (the C-AUV#4 surrogate, whose paper has
- * none) the terms are skipped, and the model is the seed paper's bit for bit.
+ * none) the terms are skipped, and the model is the seed paper's bit for bit; likewise the lift
+ * terms with all of Y_uv, Y_ur, N_uv, N_ur zero.
  * The controller's model is the same without current (nu_r = nu), as in the paper.
  */
 #ifndef AUVMPC_MODEL_H
@@ -72,6 +92,12 @@ typedef struct auvmpc_model_params {
     auvmpc_real Y_rr;    /**< Y_{|r|r}, kg m/rad^2 (any sign: a cross coupling) */
     auvmpc_real N_vv;    /**< N_{|v|v}, kg (any sign: a cross coupling) */
     auvmpc_real N_rr;    /**< N_{|r|r}, kg m^2/rad^2 (<= 0: it dissipates) */
+    /* Speed-proportional lift (Prestero 2001; see the mapping rule above), 0 for none: sway
+     * force Y_uv u v + Y_ur u r, yaw moment N_uv u v + N_ur u r. Any sign. */
+    auvmpc_real Y_uv;    /**< Y_{uv}, kg/m */
+    auvmpc_real Y_ur;    /**< Y_{ur}, kg/rad */
+    auvmpc_real N_uv;    /**< N_{uv}, kg */
+    auvmpc_real N_ur;    /**< N_{ur}, kg m/rad */
     auvmpc_real C_L;     /**< lift coefficient of one rudder, including its area, m^2 (>= 0) */
     auvmpc_real l_delta; /**< distance of the rudder axis behind the origin, m */
     auvmpc_real K_T;     /**< propeller thrust coefficient (> 0) */
@@ -102,6 +128,7 @@ typedef struct auvmpc_model {
     auvmpc_real surge_inv;    /**< 1 / M[0][0] */
     auvmpc_real sway_yaw_inv[4]; /**< inverse of the sway-yaw block of M, row-major */
     int cross_flow;           /**< 1 if any of Y_vv, Y_rr, N_vv, N_rr is nonzero, else 0 */
+    int lift;                 /**< 1 if any of Y_uv, Y_ur, N_uv, N_ur is nonzero, else 0 */
     unsigned int magic;       /**< set by auvmpc_model_init */
 } auvmpc_model;
 
@@ -114,7 +141,8 @@ typedef struct auvmpc_model_current {
 
 /** Checks a parameter set field by field in declaration order: every value finite; rho, m,
  *  Iz, K_T, D_p positive; D_quad and C_L non-negative; X_u, Y_vv and N_rr <= 0 (surge damping
- *  and the direct cross-flow drag dissipate; Y_rr and N_vv, cross couplings, take any sign);
+ *  and the direct cross-flow drag dissipate; Y_rr and N_vv, cross couplings, take any sign;
+ *  the lift terms Y_uv, Y_ur, N_uv, N_ur any sign, as lift derivatives of either occur);
  *  each min below its max, rudder bounds inside (-pi/2, pi/2); then M positive definite and
  *  the derived gains representable.
  * @param[in]  params parameters to check

@@ -67,6 +67,10 @@ const char *auvmpc_status_name(auvmpc_status status);
     X(MODEL_Y_RR, "model.Y_rr")                                                               \
     X(MODEL_N_VV, "model.N_vv")                                                               \
     X(MODEL_N_RR, "model.N_rr")                                                               \
+    X(MODEL_Y_UV, "model.Y_uv")                                                               \
+    X(MODEL_Y_UR, "model.Y_ur")                                                               \
+    X(MODEL_N_UV, "model.N_uv")                                                               \
+    X(MODEL_N_UR, "model.N_ur")                                                               \
     X(MODEL_C_L, "model.C_L")                                                                 \
     X(MODEL_L_DELTA, "model.l_delta")                                                         \
     X(MODEL_K_T, "model.K_T")                                                                 \
