@@ -187,7 +187,32 @@ static auvmpc_model cross_flow_model(void)
 /* The plant with and without current against tests/c/model_reference.py: Fossen's matrix form
  * of the kinetics in 40-digit arithmetic, from the equations of model.h, not from this code.
  * Double agrees to a few eps (the acceptance figure is 1e-12 relative); float to a few of its
- * eps on the terms, which cancel to a tenth of their size in v_dot and r_dot. */
+ * eps on the terms, which cancel to a tenth of their size in v_dot and r_dot. Prints the
+ * worst relative error. */
+static void check_reference(const auvmpc_model *model, const double still_water[AUVMPC_NX],
+                            const double in_current[AUVMPC_NX], const char *what)
+{
+    const auvmpc_model_current current = {AUVMPC_R(0.4), AUVMPC_R(1.0)};
+    const auvmpc_real x[AUVMPC_NX] = {AUVMPC_R(12.0), AUVMPC_R(-7.5), AUVMPC_R(0.3),
+                                      AUVMPC_R(1.6),  AUVMPC_R(-0.25), AUVMPC_R(0.12)};
+    const auvmpc_real in[AUVMPC_NU] = {AUVMPC_R(110.0), AUVMPC_R(0.1), AUVMPC_R(-0.05)};
+    const double rel = AUVMPC_USE_FLOAT ? 1e-5 : 1e-12;
+    auvmpc_real xd[AUVMPC_NX], xc[AUVMPC_NX];
+    double worst = 0.0;
+    int i;
+    CHECK_STATUS(auvmpc_model_controller_derivative(model, x, in, xd), AUVMPC_STATUS_OK);
+    CHECK_STATUS(auvmpc_model_plant_derivative(model, x, in, &current, xc), AUVMPC_STATUS_OK);
+    for (i = 0; i < AUVMPC_NX; ++i) {
+        const double e1 = fabs((double)xd[i] - still_water[i]) / fabs(still_water[i]);
+        const double e2 = fabs((double)xc[i] - in_current[i]) / fabs(in_current[i]);
+        worst = e1 > worst ? e1 : worst;
+        worst = e2 > worst ? e2 : worst;
+        CHECK_CLOSE(xd[i], still_water[i], rel * fabs(still_water[i]));
+        CHECK_CLOSE(xc[i], in_current[i], rel * fabs(in_current[i]));
+    }
+    printf("%s model against the 40-digit reference: %.2e relative at worst\n", what, worst);
+}
+
 static void test_cross_flow_reference(void)
 {
     static const double still_water[AUVMPC_NX] = {
@@ -197,34 +222,16 @@ static void test_cross_flow_reference(void)
         1.6024184342663046, 2.3399820837674182e-1, 1.2e-1, -4.1197701105926396e-2,
         3.0511131776025543e-1, 5.2192108743552942e-2};
     const auvmpc_model model = cross_flow_model();
-    const auvmpc_model_current current = {AUVMPC_R(0.4), AUVMPC_R(1.0)};
-    const auvmpc_real x[AUVMPC_NX] = {AUVMPC_R(12.0), AUVMPC_R(-7.5), AUVMPC_R(0.3),
-                                      AUVMPC_R(1.6),  AUVMPC_R(-0.25), AUVMPC_R(0.12)};
-    const auvmpc_real in[AUVMPC_NU] = {AUVMPC_R(110.0), AUVMPC_R(0.1), AUVMPC_R(-0.05)};
-    const double rel = AUVMPC_USE_FLOAT ? 1e-5 : 1e-12;
-    auvmpc_real xd[AUVMPC_NX], xc[AUVMPC_NX];
-    double worst = 0.0;
-    int i;
-    CHECK_STATUS(auvmpc_model_controller_derivative(&model, x, in, xd), AUVMPC_STATUS_OK);
-    CHECK_STATUS(auvmpc_model_plant_derivative(&model, x, in, &current, xc), AUVMPC_STATUS_OK);
-    for (i = 0; i < AUVMPC_NX; ++i) {
-        const double e1 = fabs((double)xd[i] - still_water[i]) / fabs(still_water[i]);
-        const double e2 = fabs((double)xc[i] - in_current[i]) / fabs(in_current[i]);
-        worst = e1 > worst ? e1 : worst;
-        worst = e2 > worst ? e2 : worst;
-        CHECK_CLOSE(xd[i], still_water[i], rel * fabs(still_water[i]));
-        CHECK_CLOSE(xc[i], in_current[i], rel * fabs(in_current[i]));
-    }
-    printf("cross-flow model against the 40-digit reference: %.2e relative at worst\n", worst);
+    check_reference(&model, still_water, in_current, "cross-flow");
 }
 
-/* The analytic Jacobians with the cross-flow terms against central differences, at a point
- * of each sign of v and r (|v| v is C^1: its derivative 2 |v| is continuous, so central
- * differences are second-order accurate away from v = 0 and r = 0). */
-static void test_cross_flow_jacobians(void)
+/* The analytic Jacobians with the cross-flow (and lift) terms against central differences, at
+ * a point of each sign of v and r (|v| v is C^1: its derivative 2 |v| is continuous, so
+ * central differences are second-order accurate away from v = 0 and r = 0; u v and u r are
+ * smooth). */
+static void check_velocity_jacobians(const auvmpc_model *model)
 {
     static const double velocities[2][3] = {{1.6, -0.25, 0.12}, {1.2, 0.3, -0.2}};
-    const auvmpc_model model = cross_flow_model();
     const double h = AUVMPC_USE_FLOAT ? 1e-2 : 1e-5;
     const double tol = AUVMPC_USE_FLOAT ? 2e-3 : 1e-7;
     int k, i, j;
@@ -235,7 +242,7 @@ static void test_cross_flow_jacobians(void)
         for (i = 0; i < 3; ++i) {
             x[AUVMPC_U + i] = (auvmpc_real)velocities[k][i];
         }
-        CHECK_STATUS(auvmpc_model_controller_jacobians(&model, x, in, dfdx, dfdu),
+        CHECK_STATUS(auvmpc_model_controller_jacobians(model, x, in, dfdx, dfdu),
                      AUVMPC_STATUS_OK);
         for (j = AUVMPC_U; j < AUVMPC_NX; ++j) { /* the velocity columns carry the new terms */
             auvmpc_real plus[AUVMPC_NX], minus[AUVMPC_NX], fp[AUVMPC_NX], fm[AUVMPC_NX];
@@ -245,9 +252,9 @@ static void test_cross_flow_jacobians(void)
             plus[j] += (auvmpc_real)h;
             minus[j] -= (auvmpc_real)h;
             step = (double)plus[j] - (double)minus[j];
-            CHECK_STATUS(auvmpc_model_controller_derivative(&model, plus, in, fp),
+            CHECK_STATUS(auvmpc_model_controller_derivative(model, plus, in, fp),
                          AUVMPC_STATUS_OK);
-            CHECK_STATUS(auvmpc_model_controller_derivative(&model, minus, in, fm),
+            CHECK_STATUS(auvmpc_model_controller_derivative(model, minus, in, fm),
                          AUVMPC_STATUS_OK);
             for (i = AUVMPC_U; i < AUVMPC_NX; ++i) {
                 const double fd = ((double)fp[i] - (double)fm[i]) / step;
@@ -256,6 +263,12 @@ static void test_cross_flow_jacobians(void)
             }
         }
     }
+}
+
+static void test_cross_flow_jacobians(void)
+{
+    const auvmpc_model model = cross_flow_model();
+    check_velocity_jacobians(&model);
 }
 
 /* The cross-flow coefficients' rules: Y_vv and N_rr dissipate (<= 0), the cross couplings
@@ -293,32 +306,124 @@ static void test_cross_flow_params(void)
     CHECK(model.cross_flow == 0);
 }
 
-/* The steady-turn Newton (its Jacobian is the VJP's, cross-flow terms included) against the
- * turn flown with RK4, at cruise: the extra sway and yaw drag widen the turn. */
-static void test_cross_flow_turn(const auvmpc_model *plain)
+/* The steady-turn Newton (its Jacobian is the VJP's, the added terms included) against the
+ * turn flown with RK4 at cruise, hard over; returns the Newton radius. */
+static double check_turn(const auvmpc_model *model, const auvmpc_model *plain, const char *what)
 {
-    const auvmpc_model model = cross_flow_model();
     auvmpc_real x[AUVMPC_NX] = {0, 0, 0, AUVMPC_R(1.8), 0, 0};
     auvmpc_real in[AUVMPC_NU], radius = 0, plain_radius = 0;
     double flown;
     int i;
-    CHECK_STATUS(auvmpc_model_turning_radius(&model, x[AUVMPC_U], &radius), AUVMPC_STATUS_OK);
+    CHECK_STATUS(auvmpc_model_turning_radius(model, x[AUVMPC_U], &radius), AUVMPC_STATUS_OK);
     CHECK_STATUS(auvmpc_model_turning_radius(plain, x[AUVMPC_U], &plain_radius),
                  AUVMPC_STATUS_OK);
-    CHECK_STATUS(auvmpc_model_thrust_for_surge_speed(&model, x[AUVMPC_U], &in[AUVMPC_FT]),
+    CHECK_STATUS(auvmpc_model_thrust_for_surge_speed(model, x[AUVMPC_U], &in[AUVMPC_FT]),
                  AUVMPC_STATUS_OK);
-    in[AUVMPC_D2] = model.p.delta2_min;
-    in[AUVMPC_D4] = model.p.delta4_max;
+    in[AUVMPC_D2] = model->p.delta2_min;
+    in[AUVMPC_D4] = model->p.delta4_max;
     for (i = 0; i < 3000; ++i) {
-        CHECK_STATUS(auvmpc_model_plant_rk4_step(&model, x, in, NULL, AUVMPC_R(0.1), x),
+        CHECK_STATUS(auvmpc_model_plant_rk4_step(model, x, in, NULL, AUVMPC_R(0.1), x),
                      AUVMPC_STATUS_OK);
     }
     flown = sqrt((double)(x[AUVMPC_U] * x[AUVMPC_U] + x[AUVMPC_V] * x[AUVMPC_V])) /
             fabs((double)x[AUVMPC_R]);
-    printf("cross-flow turning radius at 1.8 m/s: Newton %.4f m, flown %.4f m (none: %.4f m)\n",
+    printf("%s turning radius at 1.8 m/s: Newton %.4f m, flown %.4f m (none: %.4f m)\n", what,
            (double)radius, flown, (double)plain_radius);
     CHECK_CLOSE(radius, flown, (AUVMPC_USE_FLOAT ? 1e-3 : 1e-6) * flown);
-    CHECK(radius > plain_radius);
+    return (double)radius - (double)plain_radius;
+}
+
+/* With cross-flow drag: the extra sway and yaw drag widen the turn. */
+static void test_cross_flow_turn(const auvmpc_model *plain)
+{
+    const auvmpc_model model = cross_flow_model();
+    CHECK(check_turn(&model, plain, "cross-flow") > 0.0);
+}
+
+/* ---- speed-proportional lift (model.h: Y_uv u v + Y_ur u r, N_uv u v + N_ur u r) ----------- */
+
+/* The cross-flow model with lift terms of the size of the C-AUV#4's linear terms at 1.8 m/s
+ * (Y_uv u -540 against Y_v -682, N_uv u 270 against N_v 266, Y_ur u 360 against Y_r 542,
+ * N_ur u -1080 against N_r -1310), so that both sets of terms are on together. */
+static auvmpc_model lift_model(int cross_flow)
+{
+    auvmpc_model model = cross_flow_model();
+    auvmpc_model_params p = model.p;
+    if (!cross_flow) {
+        p.Y_vv = p.Y_rr = p.N_vv = p.N_rr = AUVMPC_R(0.0);
+    }
+    p.Y_uv = AUVMPC_R(-300.0);
+    p.Y_ur = AUVMPC_R(200.0);
+    p.N_uv = AUVMPC_R(150.0);
+    p.N_ur = AUVMPC_R(-600.0);
+    CHECK_STATUS(auvmpc_model_init(&model, &p), AUVMPC_STATUS_OK);
+    CHECK(model.lift == 1 && model.cross_flow == cross_flow);
+    return model;
+}
+
+/* The plant with cross-flow and lift against tests/c/model_reference.py (its second case). */
+static void test_lift_reference(void)
+{
+    static const double still_water[AUVMPC_NX] = {
+        1.6024184342663046, 2.3399820837674182e-1, 1.2e-1, -5.7017609841403384e-2,
+        2.4293694306255005e-1, -1.4407065933447631e-1};
+    static const double in_current[AUVMPC_NX] = {
+        1.6024184342663046, 2.3399820837674182e-1, 1.2e-1, -4.1197701105926396e-2,
+        4.7335961431621578e-1, -1.2921795230879917e-1};
+    const auvmpc_model model = lift_model(1);
+    check_reference(&model, still_water, in_current, "cross-flow + lift");
+}
+
+/* The Jacobians with lift, with and without the cross-flow drag (the u column gets
+ * Y_uv v + Y_ur r, which the cross-flow terms do not touch). */
+static void test_lift_jacobians(void)
+{
+    const auvmpc_model both = lift_model(1);
+    const auvmpc_model alone = lift_model(0);
+    check_velocity_jacobians(&both);
+    check_velocity_jacobians(&alone);
+}
+
+/* The lift coefficients' rules: finite, of either sign, each refusal naming its field; all
+ * four zero (-0 too) leaves the terms off, and one alone turns them on. */
+static void test_lift_params(void)
+{
+    static const int codes[4] = {AUVMPC_FIELD_MODEL_Y_UV, AUVMPC_FIELD_MODEL_Y_UR,
+                                 AUVMPC_FIELD_MODEL_N_UV, AUVMPC_FIELD_MODEL_N_UR};
+    auvmpc_model_params p = AUVMPC_C_AUV4_SURROGATE_PARAMS;
+    auvmpc_status_detail detail;
+    auvmpc_model model;
+    volatile auvmpc_real zero = 0;
+    int k;
+    for (k = 0; k < 4; ++k) {
+        auvmpc_real *const field[4] = {&p.Y_uv, &p.Y_ur, &p.N_uv, &p.N_ur};
+        p = (auvmpc_model_params)AUVMPC_C_AUV4_SURROGATE_PARAMS;
+        *field[k] = k % 2 ? zero / zero : AUVMPC_R(1.0) / zero;
+        CHECK_STATUS(auvmpc_model_params_validate(&p, &detail), AUVMPC_STATUS_NON_FINITE);
+        CHECK(detail.field == codes[k]);
+        *field[k] = k % 2 ? AUVMPC_R(-1e3) : AUVMPC_R(1e3); /* either sign */
+        CHECK_STATUS(auvmpc_model_init(&model, &p), AUVMPC_STATUS_OK);
+        CHECK(model.lift == 1 && model.cross_flow == 0);
+        *field[k] = -*field[k];
+        CHECK_STATUS(auvmpc_model_init(&model, &p), AUVMPC_STATUS_OK);
+        CHECK(model.lift == 1);
+    }
+    p = (auvmpc_model_params)AUVMPC_C_AUV4_SURROGATE_PARAMS;
+    CHECK_STATUS(auvmpc_model_init(&model, &p), AUVMPC_STATUS_OK);
+    CHECK(model.lift == 0);
+    p.Y_uv = p.Y_ur = p.N_uv = p.N_ur = -zero;
+    CHECK_STATUS(auvmpc_model_init(&model, &p), AUVMPC_STATUS_OK);
+    CHECK(model.lift == 0);
+}
+
+/* The steady turn with cross-flow and lift (the Newton's Jacobian is the VJP's, whose u
+ * column carries the lift's Y_uv v + Y_ur r): Newton against RK4. */
+static void test_lift_turn(const auvmpc_model *plain)
+{
+    const auvmpc_model model = lift_model(1);
+    const auvmpc_model alone = lift_model(0);
+    (void)check_turn(&model, plain, "cross-flow + lift");
+    (void)check_turn(&alone, plain, "lift");
 }
 
 static void test_propeller(const auvmpc_model *model)
@@ -345,6 +450,10 @@ int main(void)
     test_cross_flow_jacobians();
     test_cross_flow_params();
     test_cross_flow_turn(&model);
+    test_lift_reference();
+    test_lift_jacobians();
+    test_lift_params();
+    test_lift_turn(&model);
     (void)CLOSE_REL;
     return check_report("test_model");
 }
