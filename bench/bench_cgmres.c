@@ -8,7 +8,8 @@
  * (the solver's default settings, rudder rate term included) or "paper"; kmax "preset" keeps
  * the preset's own (3 default, 2 paper). With AUVMPC_BENCH_CROSS_FLOW=1 in the environment the
  * model has cross-flow drag (Y_vv -200, Y_rr 2, N_vv -5, N_rr -30: the cost of those terms;
- * the C-AUV#4 surrogate has none). */
+ * the C-AUV#4 surrogate has none); with AUVMPC_BENCH_LIFT=1 it has the speed-proportional lift
+ * terms (Y_uv -300, Y_ur 200, N_uv 150, N_ur -600: the cost of those; both switches may be on). */
 #define _POSIX_C_SOURCE 199309L
 #include <stdio.h>
 #include <stdlib.h>
@@ -92,6 +93,12 @@ int main(int argc, char **argv)
         params.N_vv = AUVMPC_R(-5.0);
         params.N_rr = AUVMPC_R(-30.0);
     }
+    if (getenv("AUVMPC_BENCH_LIFT") != NULL && strcmp(getenv("AUVMPC_BENCH_LIFT"), "1") == 0) {
+        params.Y_uv = AUVMPC_R(-300.0);
+        params.Y_ur = AUVMPC_R(200.0);
+        params.N_uv = AUVMPC_R(150.0);
+        params.N_ur = AUVMPC_R(-600.0);
+    }
     if (auvmpc_model_init(&model, &params) != AUVMPC_STATUS_OK ||
         auvmpc_cgmres_settings_default(preset, &set) != AUVMPC_STATUS_OK) {
         return 1;
@@ -131,8 +138,8 @@ int main(int argc, char **argv)
     qsort(times, (size_t)updates, sizeof times[0], compare_doubles);
     qsort(residuals, (size_t)updates, sizeof residuals[0], compare_doubles);
     printf("auvmpc_bench real=%s preset=%s N=%d kmax=%d updates=%d workspace=%zu bytes "
-           "cross_flow=%d\n", AUVMPC_REAL_NAME, preset_name, set.horizon_steps, set.kmax, updates,
-           sizeof solver, model.cross_flow);
+           "cross_flow=%d lift=%d\n", AUVMPC_REAL_NAME, preset_name, set.horizon_steps, set.kmax,
+           updates, sizeof solver, model.cross_flow, model.lift);
     printf("time_us median=%.2f p99=%.2f max=%.2f\n", percentile(times, updates, 0.5),
            percentile(times, updates, 0.99), times[updates - 1]);
     printf("f_evaluations/update=%.2f gmres_iterations/update=%.2f flops/update=%.0f\n",
