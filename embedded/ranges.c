@@ -14,9 +14,10 @@
  * step with backward_sweep().
  *
  * With --cross-flow the vehicle has cross-flow drag (Y_vv -200, Y_rr 2, N_vv -5, N_rr -30, the
- * bench's; the C-AUV#4 surrogate has none), so that the ranges of its forces are seen too.
+ * bench's; the C-AUV#4 surrogate has none), so that the ranges of its forces are seen too; with
+ * --lift the speed-proportional lift (Y_uv -300, Y_ur 200, N_uv 150, N_ur -600, the bench's).
  *
- *   ranges [--markdown] [--cross-flow]   (built for double by cmake/auvmpc_embedded.cmake) */
+ *   ranges [--markdown] [--cross-flow] [--lift]   (built for double by auvmpc_embedded.cmake) */
 #include <math.h>
 #include <stdio.h>
 #include <string.h>
@@ -124,6 +125,19 @@ static void cross_flow_ranges(const auvmpc_model *m, const auvmpc_model_kinetics
     track1("cross-flow yaw moment", "kinetics point", m->p.N_vv * vv + m->p.N_rr * rr);
 }
 
+/* The speed-proportional lift at a kinetics point (model_kernels.h): the products u v and u r
+ * (its derivatives in v and r are u itself, its derivative in u is the force over u) and the
+ * sway force and yaw moment (zero without the terms). */
+static void lift_ranges(const auvmpc_model *m, const auvmpc_model_kinetics_point *p)
+{
+    const auvmpc_real uv = p->nu[0] * p->nu[1];
+    const auvmpc_real ur = p->nu[0] * p->nu[2];
+    track1("lift u v, u r", "kinetics point", uv);
+    track1("lift u v, u r", "kinetics point", ur);
+    track1("lift sway force", "kinetics point", m->p.Y_uv * uv + m->p.Y_ur * ur);
+    track1("lift yaw moment", "kinetics point", m->p.N_uv * uv + m->p.N_ur * ur);
+}
+
 static void scan(const auvmpc_autopilot *ap, const auvmpc_real x[AUVMPC_NX],
                  const auvmpc_autopilot_output *out, auvmpc_real t)
 {
@@ -183,6 +197,7 @@ static void scan(const auvmpc_autopilot *ap, const auvmpc_real x[AUVMPC_NX],
         track1("points.beta_f", "kinetics point", p->beta_f);
         track1("points.rudder_diff", "kinetics point", p->rudder_diff);
         cross_flow_ranges(&s->model, p);
+        lift_ranges(&s->model, p);
     }
     for (i = 0; i <= kmax; ++i) {
         track("gmres.basis", "gmres", &g->basis[i * AUVMPC_GMRES_DIM_MAX], n, 1);
@@ -240,6 +255,10 @@ static void scan(const auvmpc_autopilot *ap, const auvmpc_real x[AUVMPC_NX],
     track1("model.Y_vv/Y_rr/N_vv/N_rr (cross-flow)", "model constant", ap->solver.model.p.Y_rr);
     track1("model.Y_vv/Y_rr/N_vv/N_rr (cross-flow)", "model constant", ap->solver.model.p.N_vv);
     track1("model.Y_vv/Y_rr/N_vv/N_rr (cross-flow)", "model constant", ap->solver.model.p.N_rr);
+    track1("model.Y_uv/Y_ur/N_uv/N_ur (lift)", "model constant", ap->solver.model.p.Y_uv);
+    track1("model.Y_uv/Y_ur/N_uv/N_ur (lift)", "model constant", ap->solver.model.p.Y_ur);
+    track1("model.Y_uv/Y_ur/N_uv/N_ur (lift)", "model constant", ap->solver.model.p.N_uv);
+    track1("model.Y_uv/Y_ur/N_uv/N_ur (lift)", "model constant", ap->solver.model.p.N_ur);
     /* the costates and the optimality function at the updated solution, for the step's
      * reference (the one the update tracked) */
     ref.surge_speed = out->surge_speed_d;
@@ -281,6 +300,11 @@ int main(int argc, char **argv)
             params.Y_rr = AUVMPC_R(2.0);
             params.N_vv = AUVMPC_R(-5.0);
             params.N_rr = AUVMPC_R(-30.0);
+        } else if (strcmp(argv[i], "--lift") == 0) {
+            params.Y_uv = AUVMPC_R(-300.0);
+            params.Y_ur = AUVMPC_R(200.0);
+            params.N_uv = AUVMPC_R(150.0);
+            params.N_ur = AUVMPC_R(-600.0);
         }
     }
     if (auvmpc_model_init(&model, &params) != AUVMPC_STATUS_OK ||
@@ -330,10 +354,10 @@ int main(int argc, char **argv)
             }
         }
     }
-    printf(markdown ? "Table 2 mission, %s, %d steps, %s%s\n\n"
-                    : "# Table 2 mission, %s, %d steps, %s%s\n",
+    printf(markdown ? "Table 2 mission, %s, %d steps, %s%s%s\n\n"
+                    : "# Table 2 mission, %s, %d steps, %s%s%s\n",
            AUVMPC_REAL_NAME, k, completed ? "completed" : "NOT completed",
-           model.cross_flow ? ", with cross-flow drag" : "");
+           model.cross_flow ? ", with cross-flow drag" : "", model.lift ? ", with lift" : "");
     if (markdown) {
         printf("| quantity | where | max abs | integer bits (with sign) | fraction bits in 32 |\n");
         printf("|---|---|---:|---:|---:|\n");
