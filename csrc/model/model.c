@@ -229,6 +229,9 @@ auvmpc_status auvmpc_model_init(auvmpc_model *model, const auvmpc_model_params *
     built.lift = AUVMPC_FABS(params->Y_uv) + AUVMPC_FABS(params->Y_ur) +
                      AUVMPC_FABS(params->N_uv) + AUVMPC_FABS(params->N_ur) >
                  AUVMPC_R(0.0);
+    /* The kernels test this one flag before either set, so that a model with neither pays
+     * one branch per evaluation, as before the lift terms. */
+    built.added_terms = built.cross_flow || built.lift;
     built.magic = MODEL_MAGIC;
     *model = built;
     return AUVMPC_STATUS_OK;

@@ -145,17 +145,18 @@ static inline void model_force_vector(const auvmpc_model *model, const auvmpc_mo
     g[0] = model_thrust_force(inputs) + c[0] + model_surge_damping_force(model, pt);
     g[1] = y_rudder + c[1] + p->Y_v * v + p->Y_r * r;
     g[2] = -p->l_delta * y_rudder + c[2] + p->N_v * v + p->N_r * r;
-    if (model->cross_flow) {
+    if (model->added_terms) { /* one test for both when the model has neither */
         auvmpc_real sway, yaw;
-        model_cross_flow_force(model, pt, &sway, &yaw);
-        g[1] += sway;
-        g[2] += yaw;
-    }
-    if (model->lift) {
-        auvmpc_real sway, yaw;
-        model_lift_force(model, pt, &sway, &yaw);
-        g[1] += sway;
-        g[2] += yaw;
+        if (model->cross_flow) {
+            model_cross_flow_force(model, pt, &sway, &yaw);
+            g[1] += sway;
+            g[2] += yaw;
+        }
+        if (model->lift) {
+            model_lift_force(model, pt, &sway, &yaw);
+            g[1] += sway;
+            g[2] += yaw;
+        }
     }
 }
 
@@ -306,18 +307,19 @@ static inline void model_kinetics_vjp(const auvmpc_model *model, const auvmpc_mo
                 (model->c_munk * u + p->N_v) * w[2];
     out_nu[2] = (model->c_vr * v + AUVMPC_R(2.0) * model->c_rr * r) * w[0] +
                 (p->Y_r - model->c_ur * u) * w[1] + (model->c_nur * u + p->N_r) * w[2];
-    if (model->cross_flow) { /* added last, as in model_force_vector */
-        auvmpc_real sway[2], yaw[2];
-        model_cross_flow_gradient(model, point, sway, yaw);
-        out_nu[1] += sway[0] * w[1] + yaw[0] * w[2];
-        out_nu[2] += sway[1] * w[1] + yaw[1] * w[2];
-    }
-    if (model->lift) { /* added last, as in model_force_vector */
+    if (model->added_terms) { /* added last, as in model_force_vector */
         auvmpc_real sway[3], yaw[3];
-        model_lift_gradient(model, point, sway, yaw);
-        out_nu[0] += sway[0] * w[1] + yaw[0] * w[2];
-        out_nu[1] += sway[1] * w[1] + yaw[1] * w[2];
-        out_nu[2] += sway[2] * w[1] + yaw[2] * w[2];
+        if (model->cross_flow) {
+            model_cross_flow_gradient(model, point, sway, yaw);
+            out_nu[1] += sway[0] * w[1] + yaw[0] * w[2];
+            out_nu[2] += sway[1] * w[1] + yaw[1] * w[2];
+        }
+        if (model->lift) {
+            model_lift_gradient(model, point, sway, yaw);
+            out_nu[0] += sway[0] * w[1] + yaw[0] * w[2];
+            out_nu[1] += sway[1] * w[1] + yaw[1] * w[2];
+            out_nu[2] += sway[2] * w[1] + yaw[2] * w[2];
+        }
     }
     out_inputs[0] = w[0];
     out_inputs[1] = -model->lift_gain * point->uf2 * lever;

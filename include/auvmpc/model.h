@@ -129,6 +129,7 @@ typedef struct auvmpc_model {
     auvmpc_real sway_yaw_inv[4]; /**< inverse of the sway-yaw block of M, row-major */
     int cross_flow;           /**< 1 if any of Y_vv, Y_rr, N_vv, N_rr is nonzero, else 0 */
     int lift;                 /**< 1 if any of Y_uv, Y_ur, N_uv, N_ur is nonzero, else 0 */
+    int added_terms;          /**< cross_flow || lift: one test skips both in the kernels */
     unsigned int magic;       /**< set by auvmpc_model_init */
 } auvmpc_model;
 
