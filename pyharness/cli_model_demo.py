@@ -113,11 +113,15 @@ def report(model: Model, args: argparse.Namespace) -> list[str]:
     p = model.ptr.p
     # Only a vehicle that has cross-flow drag says so: the C-AUV#4's report is as it was. Its
     # derivative 2 |v| vanishes straight ahead, so it shows in the turns, not the eigenvalues.
+    # The lift terms (derivatives Y_uv u ...) show in both; a vehicle with them says so too.
     cross_flow = ([f"cross-flow drag: Y_vv {p.Y_vv:g} kg/m, Y_rr {p.Y_rr:g} kg m/rad^2, "
                    f"N_vv {p.N_vv:g} kg, N_rr {p.N_rr:g} kg m^2/rad^2"]
                   if int(model.ptr.cross_flow) else [])
+    lift = ([f"speed-proportional lift: Y_uv {p.Y_uv:g} kg/m, Y_ur {p.Y_ur:g} kg/rad, "
+             f"N_uv {p.N_uv:g} kg, N_ur {p.N_ur:g} kg m/rad"] if int(model.ptr.lift) else [])
     return [
         *cross_flow,
+        *lift,
         *_speed_table(model, demo.thrusts, args.dt),
         f"thrust for {cruise:g} m/s: {thrust:.2f} N",
         f"turning circle at +-{demo.rudder_deg:g} deg rudders and {thrust:.2f} N:",

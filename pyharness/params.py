@@ -25,10 +25,11 @@ ParamsSource = Union[str, Path, Mapping[str, Any], None]
 """A parameter file, an already parsed mapping, or None for the shipped vehicle."""
 
 INFORMATIONAL_KEYS = frozenset({"name", "about", "checks"})
-OPTIONAL_COEFFICIENTS = {"Y_vv": 0.0, "Y_rr": 0.0, "N_vv": 0.0, "N_rr": 0.0}
-"""Coefficients a parameter file may leave out, and their value then: the cross-flow drag
-(issue 22), which a vehicle without it (the C-AUV#4 surrogate) does not have to spell out; 0
-is the model without the terms, bit for bit."""
+OPTIONAL_COEFFICIENTS = {"Y_vv": 0.0, "Y_rr": 0.0, "N_vv": 0.0, "N_rr": 0.0,
+                         "Y_uv": 0.0, "Y_ur": 0.0, "N_uv": 0.0, "N_ur": 0.0}
+"""Coefficients a parameter file may leave out, and their value then: the cross-flow drag and
+the speed-proportional lift (issue 22), which a vehicle without them (the C-AUV#4 surrogate)
+does not have to spell out; 0 is the model without the terms, bit for bit."""
 _BOUND_SUFFIXES = ("_min", "_max")
 _DEGREES = "_deg"
 

@@ -265,7 +265,8 @@ def vehicle_schema() -> dict[str, Any]:
     props["bounds"] = bounds
     out = head("vehicle", "auvmpc vehicle parameter file",
                "Every coefficient of auvmpc_model_params (the cross-flow drag Y_vv, Y_rr, "
-               "N_vv, N_rr optional, default 0) and the input bounds "
+               "N_vv, N_rr and the lift Y_uv, Y_ur, N_uv, N_ur optional, default 0) and the "
+               "input bounds "
                "(data/c_auv4_surrogate.json, data/PARAMETERS.md); ranges are the C "
                "library's (auvmpc_model_params_validate).")
     out.update({"type": "object", "properties": props, "additionalProperties": False,

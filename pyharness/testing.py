@@ -22,6 +22,11 @@ CROSS_FLOW = {"Y_vv": -200.0, "Y_rr": 2.0, "N_vv": -5.0, "N_rr": -30.0}
 """Cross-flow drag coefficients of the tests' second vehicle (the C-AUV#4 surrogate has none):
 of the size of its linear sway and yaw damping's, both cross couplings nonzero."""
 
+LIFT = {"Y_uv": -300.0, "Y_ur": 200.0, "N_uv": 150.0, "N_ur": -600.0}
+"""Speed-proportional lift coefficients of the tests' third vehicle (with CROSS_FLOW too): of
+the size of the C-AUV#4's linear terms at 1.8 m/s (Y_uv u -540 against Y_v -682, N_uv u 270
+against N_v 266, Y_ur u 360 against Y_r 542, N_ur u -1080 against N_r -1310)."""
+
 
 def f64(values: object) -> np.ndarray:
     """@p values as float64, the type every error is computed in."""

@@ -42,6 +42,15 @@ def cross_flow_model(lib: Native) -> Model:
     return Model(lib, {**read_document(), **CROSS_FLOW})
 
 
+@pytest.fixture(scope="session")
+def lift_model(lib: Native) -> Model:
+    """The shipped vehicle with the cross-flow drag and the speed-proportional lift of
+    pyharness.testing.CROSS_FLOW and LIFT."""
+    from pyharness.params import read_document
+    from pyharness.testing import CROSS_FLOW, LIFT
+    return Model(lib, {**read_document(), **CROSS_FLOW, **LIFT})
+
+
 # ---- recording every document the checkers see (tests/python/test_schemas.py) -----------------
 # With AUVMPC_SCHEMA_RECORD=FILE, every mission document the mission checker judges and every
 # campaign document parse_campaign judges is appended to FILE as one JSON line with the verdict

@@ -52,7 +52,8 @@ EXAMPLES = 25
 def kinetics(p: dict[str, float], nu: Any, inputs: Any) -> Any:
     """nu_dot = M^-1 (tau - C_RB nu - C_A nu - D nu - D_q) of data/PARAMETERS.md, no current;
     D_q with the cross-flow drag (Y_vv |v| v + Y_rr |r| r in sway, N_vv |v| v + N_rr |r| r
-    in yaw, zero for the C-AUV#4 surrogate)."""
+    in yaw), tau with the speed-proportional lift of model.h (Y_uv u v + Y_ur u r in sway,
+    N_uv u v + N_ur u r in yaw); both zero for the C-AUV#4 surrogate."""
     ca = casadi
     u, v, r = nu[0], nu[1], nu[2]
     f_t, d2, d4 = inputs[0], inputs[1], inputs[2]
@@ -72,7 +73,8 @@ def kinetics(p: dict[str, float], nu: Any, inputs: Any) -> Any:
     beta = ca.atan(v / ca.sqrt(uf2))
     q = 0.5 * p["rho"] * p["C_L"] * uf2
     tau = ca.vertcat(f_t, q * ((d4 - d2) - 2.0 * beta), q * p["l_delta"] * ((d2 - d4) + 2.0 * beta))
-    return ca.solve(mass, tau - c_rb - c_a - damping - quadratic)
+    lift = ca.vertcat(0.0, (p["Y_uv"] * v + p["Y_ur"] * r) * u, (p["N_uv"] * v + p["N_ur"] * r) * u)
+    return ca.solve(mass, tau + lift - c_rb - c_a - damping - quadratic)
 
 
 @dataclass
@@ -114,7 +116,8 @@ class Oracle:
 
 
 _ORACLES: dict[tuple[Any, ...], Oracle] = {}
-CROSS_FLOW_NAMES = ("Y_vv", "Y_rr", "N_vv", "N_rr")
+# the cross-flow and lift coefficients, which make a different problem per set
+ADDED_TERM_NAMES = ("Y_vv", "Y_rr", "N_vv", "N_rr", "Y_uv", "Y_ur", "N_uv", "N_ur")
 
 
 def vehicle(model: Model) -> dict[str, float]:
@@ -125,7 +128,7 @@ def vehicle(model: Model) -> dict[str, float]:
 
 def oracle(model: Model, dummies: bool, rate: tuple[float, float] = (0.0, 0.0)) -> Oracle:
     p = vehicle(model)
-    key = (model.native.real, dummies, tuple(rate), tuple(p[k] for k in CROSS_FLOW_NAMES))
+    key = (model.native.real, dummies, tuple(rate), tuple(p[k] for k in ADDED_TERM_NAMES))
     if key in _ORACLES:
         return _ORACLES[key]
     ca = casadi
@@ -386,6 +389,22 @@ def test_cgmres_agrees_with_ipopt_with_cross_flow(lib: Native, cross_flow_model:
     x = np.array([0.0, 0.0, psi_d + math.radians(error_deg), u, v, r])
     ref = (u_d, psi_d, cross_flow_model.thrust_for_surge_speed(u_d) + offset)
     FIGURES.append(compare(lib, cross_flow_model, x, ref))
+
+
+@settings(max_examples=EXAMPLES // 2)
+@example(u=1.8, v=0.0, r=0.0, error_deg=45.0, psi_d=0.0, u_d=1.8, offset=0.0)  # from v = r = 0
+@given(u=_floats(1.2, 2.2), v=_floats(-0.3, 0.3), r=_floats(-0.15, 0.15),
+       error_deg=_floats(-60.0, 60.0), psi_d=_floats(-math.pi, math.pi),
+       u_d=_floats(1.2, 2.0), offset=_floats(-20.0, 20.0))
+def test_cgmres_agrees_with_ipopt_with_lift(lib: Native, lift_model: Model, u: float, v: float,
+                                            r: float, error_deg: float, psi_d: float,
+                                            u_d: float, offset: float) -> None:
+    """The C-AUV#4 with cross-flow drag and speed-proportional lift (pyharness.testing.CROSS_FLOW
+    and LIFT: Y_uv -300, Y_ur 200, N_uv 150, N_ur -600, the size of its linear terms at
+    1.8 m/s): the same agreement, with the lift's u column in the costates."""
+    x = np.array([0.0, 0.0, psi_d + math.radians(error_deg), u, v, r])
+    ref = (u_d, psi_d, lift_model.thrust_for_surge_speed(u_d) + offset)
+    FIGURES.append(compare(lib, lift_model, x, ref))
 
 
 def test_rate_term_holds_the_first_rudder_near_the_previous_command(lib: Native,

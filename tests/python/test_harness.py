@@ -21,7 +21,7 @@ from pyharness.native import ValidationError
 from pyharness.params import OPTIONAL_COEFFICIENTS, read_document, read_vehicle, struct_fields
 from pyharness.testing import assert_within, f64, term_scale
 
-N_PARAMS = 29  # reals in auvmpc_model_params (model.h)
+N_PARAMS = 33  # reals in auvmpc_model_params (model.h)
 
 
 # ---- loading ---------------------------------------------------------------------------------
@@ -166,6 +166,20 @@ def test_cross_flow_coefficients_are_optional(lib: Native) -> None:
         Model(lib, {**document, "Y_vvv": -1.0})
     with pytest.raises(ParameterError, match=r"^\(inline\): Y_vv: must be <= 0"):
         read_vehicle(lib, {**document, "Y_vv": 1.0})
+
+
+def test_lift_coefficients_are_optional(lib: Native) -> None:
+    """The lift coefficients likewise: left out (the shipped file), 0 and the terms off; given,
+    they reach the struct and turn them on, of either sign (the library has no sign rule)."""
+    assert int(Model(lib).ptr.lift) == 0
+    given = {"Y_uv": -300.0, "Y_ur": 200.0, "N_uv": 150.0, "N_ur": -600.0}
+    for sign in (1.0, -1.0):
+        signed = {name: sign * value for name, value in given.items()}
+        model = Model(lib, {**read_document(), **signed})
+        assert {name: float(getattr(model.ptr.p, name)) for name in given} == signed
+        assert int(model.ptr.lift) == 1 and int(model.ptr.cross_flow) == 0
+    with pytest.raises(ParameterError, match=r"^\(inline\): Y_uvv: unknown field"):
+        Model(lib, {**read_document(), "Y_uvv": -1.0})
 
 
 def test_data_dir_adds_vehicles_and_keeps_the_shipped_ones(lib: Native, tmp_path: Path,

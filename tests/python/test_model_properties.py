@@ -89,6 +89,19 @@ def test_cross_flow_jacobians_match_central_differences(cross_flow_model: Model,
     check_jacobians(cross_flow_model, x, u)
 
 
+@settings(deadline=None, max_examples=EXAMPLES)
+@given(x=states, u=inputs)
+def test_lift_jacobians_match_central_differences(lift_model: Model, x: np.ndarray,
+                                                  u: np.ndarray) -> None:
+    """The same with the cross-flow drag and the speed-proportional lift on together: the
+    lift's u v and u r are smooth, so only the cross-flow's steps across v = 0, r = 0 are
+    left out."""
+    step = 2.0 * lift_model.native.eps ** (1.0 / 3.0) * FD_SCALES[V]
+    assume(math.hypot(x[U], x[V]) >= 0.1)
+    assume(abs(x[V]) > step and abs(x[R]) > step)
+    check_jacobians(lift_model, x, u)
+
+
 def check_jacobians(model: Model, x: np.ndarray, u: np.ndarray) -> None:
     x, u = as_real(model, x), as_real(model, u)
     dfdx, dfdu = model.jacobians(x, u)
@@ -125,6 +138,15 @@ def test_cross_flow_kernels_agree_with_checked_calls(cross_flow_model: Model, x:
     """The same with the cross-flow drag (the VJP adds its terms as the Jacobian does), which
     the central differences above check against f itself."""
     check_kernels(cross_flow_model, x, u, lam)
+
+
+@settings(deadline=None, max_examples=EXAMPLES)
+@given(x=states, u=inputs, lam=lambdas)
+def test_lift_kernels_agree_with_checked_calls(lift_model: Model, x: np.ndarray, u: np.ndarray,
+                                               lam: tuple[float, float, float]) -> None:
+    """The same with cross-flow and lift (the VJP adds the lift's u, v and r columns as the
+    Jacobian does)."""
+    check_kernels(lift_model, x, u, lam)
 
 
 def check_kernels(model: Model, x: np.ndarray, u: np.ndarray,
@@ -206,6 +228,15 @@ def test_cross_flow_mirror_image_mirrors_the_derivative(
         current: tuple[float, float] | None) -> None:
     """The same with the cross-flow drag: |v| v and |r| r are odd, exactly (fabs is exact)."""
     check_mirror(cross_flow_model, x, u, current)
+
+
+@settings(deadline=None, max_examples=EXAMPLES)
+@given(x=states, u=inputs, current=currents)
+def test_lift_mirror_image_mirrors_the_derivative(
+        lift_model: Model, x: np.ndarray, u: np.ndarray,
+        current: tuple[float, float] | None) -> None:
+    """The same with cross-flow and lift: u v and u r are odd in the flipped v and r, exactly."""
+    check_mirror(lift_model, x, u, current)
 
 
 def check_mirror(model: Model, x: np.ndarray, u: np.ndarray,
