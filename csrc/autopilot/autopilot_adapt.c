@@ -54,9 +54,33 @@ void auvmpc_autopilot_rudder_weights(auvmpc_autopilot *ap, const auvmpc_real z[A
     auvmpc_cgmres_set_rudder_weights(&ap->solver, rudder, dummy);
 }
 
-/* The LOS lookahead for the latest plan's speed (lookahead_turning_radii): k R(u_d) with
- * R(u) = R_max U_floor / u, never below Delta_0 nor evaluated below the floor. The scheduler's
- * path distance assumes the same lookahead. */
+/* The full-rudder turning radius at @p speed from the table of auvmpc_autopilot_adapted
+ * (linear in 1 / U between its speeds, exact for the 1 / U law; at its ends its end values);
+ * R_max U_floor / U where there is no table. */
+static auvmpc_real radius_at(const auvmpc_autopilot *ap, auvmpc_real speed)
+{
+    const auvmpc_autopilot_adapted *a = &ap->adapted;
+    const auvmpc_real *u = a->radius_speed, *r = a->radius;
+    int k;
+    if (!(u[0] > AUVMPC_R(0.0))) {
+        return ap->settings.turning_radius_max * a->steering_speed / speed;
+    }
+    if (speed <= u[0]) {
+        return r[0];
+    }
+    for (k = 1; k < AUVMPC_AUTOPILOT_RADIUS_SPEEDS; ++k) {
+        if (speed <= u[k]) {
+            const auvmpc_real w = (AUVMPC_R(1.0) / u[k - 1] - AUVMPC_R(1.0) / speed) /
+                                  (AUVMPC_R(1.0) / u[k - 1] - AUVMPC_R(1.0) / u[k]);
+            return r[k - 1] + w * (r[k] - r[k - 1]);
+        }
+    }
+    return r[AUVMPC_AUTOPILOT_RADIUS_SPEEDS - 1];
+}
+
+/* The LOS lookahead for the latest plan's speed (lookahead_turning_radii): k R(u_d) with R the
+ * model's full-rudder turning radius at u_d (radius_at), never below Delta_0 nor evaluated
+ * below the floor. The scheduler's path distance assumes the same lookahead. */
 void auvmpc_autopilot_adapt_lookahead(auvmpc_autopilot *ap)
 {
     const auvmpc_autopilot_settings *s = &ap->settings;
@@ -67,7 +91,7 @@ void auvmpc_autopilot_adapt_lookahead(auvmpc_autopilot *ap)
         return;
     }
     speed = ap->scheduler.plan.surge_speed > floor ? ap->scheduler.plan.surge_speed : floor;
-    lookahead = s->lookahead_turning_radii * s->turning_radius_max * floor / speed;
+    lookahead = s->lookahead_turning_radii * radius_at(ap, speed);
     if (lookahead < s->guidance.lookahead) {
         lookahead = s->guidance.lookahead;
     }

@@ -7,18 +7,46 @@
 
 #include "autopilot_internal.h"
 
-/* The slowest speed that still turns on turning_radius_max, or 0 (when that is 0, or when the
- * vehicle cannot turn that tightly): the scheduler's floor on u_d in place of its own. */
+/* The least speed the default preset plans, as a fraction of the steady speed of full thrust:
+ * the rudders' force falls with U^2, so there they hold 1/16 of their authority at the top
+ * speed over what does not fall with the speed (sensor noise, the servo's resolution, shear).
+ * Where the turning radius grows like 1 / U (linear damping holds the turn: the C-AUV#4, whose
+ * floor for a 25 m circle is 0.26 of its top speed) turning_radius_max sets a higher floor; a
+ * vehicle whose turn is held by cross-flow drag or lift turns on about the same circle at any
+ * speed, and this is its floor. */
+#define STEERING_SPEED_TOP_FRACTION AUVMPC_R(0.25)
+
+/* The scheduler's floor on u_d in place of its own: the slowest speed that still turns on
+ * turning_radius_max, at least STEERING_SPEED_TOP_FRACTION of the top speed; 0 when
+ * turning_radius_max is 0 or the vehicle cannot turn that tightly. */
 static auvmpc_real steering_speed(const auvmpc_model *model, const auvmpc_autopilot_settings *s)
 {
-    auvmpc_real speed = AUVMPC_R(0.0);
-    if (s->turning_radius_max > AUVMPC_R(0.0) &&
-        auvmpc_model_min_steering_speed(model, s->turning_radius_max, &speed) ==
-            AUVMPC_STATUS_OK &&
-        speed > AUVMPC_R(0.0) && speed <= AUVMPC_SCHEDULE_SPEED_MAX) {
-        return speed;
+    auvmpc_real speed = AUVMPC_R(0.0), top;
+    if (!(s->turning_radius_max > AUVMPC_R(0.0)) ||
+        auvmpc_model_min_steering_speed(model, s->turning_radius_max, &speed) !=
+            AUVMPC_STATUS_OK ||
+        !(speed >= AUVMPC_R(0.0)) || speed > AUVMPC_SCHEDULE_SPEED_MAX) {
+        return AUVMPC_R(0.0);
     }
-    return AUVMPC_R(0.0);
+    if (auvmpc_model_steady_surge_speed(model, model->p.F_T_max, &top) == AUVMPC_STATUS_OK &&
+        speed < STEERING_SPEED_TOP_FRACTION * top) {
+        speed = STEERING_SPEED_TOP_FRACTION * top;
+    }
+    return speed > AUVMPC_R(0.0) && speed <= AUVMPC_SCHEDULE_SPEED_MAX ? speed : AUVMPC_R(0.0);
+}
+
+/* R U at the floor @p floor for the scheduler's turns (turn_radius_speed): turning_radius_max
+ * U where the radius sets the floor (by the floor's definition), the model's own radius there
+ * where the top speed's fraction does (the vehicle turns tighter than turning_radius_max). */
+static auvmpc_real radius_speed_at_floor(const auvmpc_model *model,
+                                         const auvmpc_autopilot_settings *s, auvmpc_real floor)
+{
+    auvmpc_real radius;
+    if (auvmpc_model_turning_radius(model, floor, &radius) == AUVMPC_STATUS_OK &&
+        radius < s->turning_radius_max) {
+        return radius * floor;
+    }
+    return s->turning_radius_max * floor;
 }
 
 /* The scheduler's turn_speed_loss k from the model's steady full-rudder turn: 1 - ratio = k U^2
@@ -41,6 +69,35 @@ static auvmpc_real turn_speed_loss(const auvmpc_model *model, auvmpc_real floor,
     return auvmpc_clamp((AUVMPC_R(1.0) - ratio) / (speed * speed), AUVMPC_R(0.0), AUVMPC_R(1.0));
 }
 
+/* The model's turning radius at AUVMPC_AUTOPILOT_RADIUS_SPEEDS speeds from the floor @p floor
+ * to the steady speed of full thrust (auvmpc_autopilot_adapted.radius): where the model's
+ * turn does not settle at a speed, R_max floor / U stands in (the 1 / U law that defines the
+ * floor). Left 0 (not derived) when the top speed is not above the floor. */
+static void radius_table(const auvmpc_model *model, const auvmpc_autopilot_settings *s,
+                         auvmpc_real floor, auvmpc_autopilot_adapted *a)
+{
+    auvmpc_real top, ratio, speed, radius;
+    int k;
+    if (auvmpc_model_steady_surge_speed(model, model->p.F_T_max, &top) != AUVMPC_STATUS_OK ||
+        top > AUVMPC_MODEL_TURN_SPEED_MAX || !(top > floor)) {
+        return;
+    }
+    ratio = AUVMPC_EXP(AUVMPC_LOG(top / floor) /
+                       ((auvmpc_real)AUVMPC_AUTOPILOT_RADIUS_SPEEDS - AUVMPC_R(1.0)));
+    speed = floor;
+    for (k = 0; k < AUVMPC_AUTOPILOT_RADIUS_SPEEDS; ++k) {
+        if (k == AUVMPC_AUTOPILOT_RADIUS_SPEEDS - 1) {
+            speed = top;
+        }
+        if (auvmpc_model_turning_radius(model, speed, &radius) != AUVMPC_STATUS_OK) {
+            radius = s->turning_radius_max * floor / speed;
+        }
+        a->radius_speed[k] = speed;
+        a->radius[k] = radius;
+        speed *= ratio;
+    }
+}
+
 /* The guidance's and the scheduler's settings in use, from the caller's (auvmpc_autopilot_adapted);
  * the lookahead for the latest plan's speed follows (a plan may already exist). */
 static void derive(auvmpc_autopilot *ap, const auvmpc_model *model)
@@ -54,10 +111,12 @@ static void derive(auvmpc_autopilot *ap, const auvmpc_model *model)
     a->steering_speed = steering_speed(model, s);
     if (a->steering_speed > AUVMPC_R(0.0)) {
         a->schedule.min_surge_speed = a->steering_speed;
-        /* R U at the floor, where R is turning_radius_max by the floor's definition (a value
-         * of the caller's own is kept) */
+        if (s->lookahead_turning_radii > AUVMPC_R(0.0)) {
+            radius_table(model, s, a->steering_speed, a);
+        }
+        /* R U at the floor (a value of the caller's own is kept) */
         if (!(s->schedule.turn_radius_speed > AUVMPC_R(0.0))) {
-            a->schedule.turn_radius_speed = s->turning_radius_max * a->steering_speed;
+            a->schedule.turn_radius_speed = radius_speed_at_floor(model, s, a->steering_speed);
             a->schedule.turn_speed_loss = turn_speed_loss(model, a->steering_speed,
                                                           s->schedule.turn_speed_loss);
         }

@@ -143,6 +143,9 @@ typedef struct auvmpc_autopilot_output {
     int schedule_status;        /**< auvmpc_status of the scheduler step */
 } auvmpc_autopilot_output;
 
+/** Speeds at which auvmpc_autopilot_adapted holds the model's full-rudder turning radius. */
+#define AUVMPC_AUTOPILOT_RADIUS_SPEEDS 6
+
 /** What the autopilot derives from its settings at init and adapts in flight. The settings
  *  stay as the caller passed them; the guidance and the scheduler run with these. */
 typedef struct auvmpc_autopilot_adapted {
@@ -155,6 +158,13 @@ typedef struct auvmpc_autopilot_adapted {
     auvmpc_schedule_settings schedule;
     auvmpc_real steering_speed; /**< slowest speed turning on turning_radius_max, m/s; 0: not
                                      derived (then the schedule's own floor holds) */
+    /** The model's full-rudder turning radius (auvmpc_model_turning_radius, m) at speeds from
+     *  the steering speed to the steady speed of full thrust, spaced geometrically, for the
+     *  LOS lookahead (lookahead_turning_radii); radius_speed[0] = 0: not derived. How the
+     *  radius goes with speed is the vehicle's: about 1 / U where linear damping holds the
+     *  turn, about constant where cross-flow drag or speed-proportional lift does. */
+    auvmpc_real radius_speed[AUVMPC_AUTOPILOT_RADIUS_SPEEDS];
+    auvmpc_real radius[AUVMPC_AUTOPILOT_RADIUS_SPEEDS];
     auvmpc_real extension_angle; /**< S-curve angle of the latest plan, rad (0: none) */
     int extension_side;       /**< +1: S-curve steering to starboard of the path, -1: port */
     int approach_limited;     /**< 1 from a switch until the approach limit no longer binds

@@ -209,9 +209,58 @@ static void test_for_vehicle(void)
                  AUVMPC_STATUS_INVALID_ARGUMENT);
 }
 
+/* What init derives from the vehicle: the floor (the slowest speed turning on the acceptance
+ * circle, at least a quarter of the top speed) and the table of the model's own turning radius
+ * from the floor to the top speed that the LOS lookahead reads. On the C-AUV#4 the circle sets
+ * the floor; a vehicle whose turn cross-flow drag holds (linear sway-yaw damping ten times
+ * smaller, cross-flow drag added) turns tighter than the circle at any speed, and the quarter
+ * of its top speed is its floor. */
+static void test_derived_from_vehicle(void)
+{
+    const auvmpc_model model = fixture_model();
+    auvmpc_model_params p = model.p;
+    auvmpc_model drag;
+    auvmpc_autopilot_settings s = preset(AUVMPC_PRESET_DEFAULT, AUVMPC_GUIDANCE_LOS);
+    auvmpc_real top, radius, floor;
+    int k;
+    CHECK_STATUS(auvmpc_autopilot_init(&autopilot, &model, &s, fixture_table2,
+                                       FIXTURE_TABLE2_COUNT), AUVMPC_STATUS_OK);
+    CHECK_STATUS(auvmpc_model_min_steering_speed(&model, s.turning_radius_max, &floor),
+                 AUVMPC_STATUS_OK);
+    CHECK_CLOSE(autopilot.adapted.steering_speed, floor, 0.0);
+    CHECK_STATUS(auvmpc_model_steady_surge_speed(&model, model.p.F_T_max, &top),
+                 AUVMPC_STATUS_OK);
+    CHECK_CLOSE(autopilot.adapted.radius_speed[0], floor, 0.0);
+    CHECK_CLOSE(autopilot.adapted.radius_speed[AUVMPC_AUTOPILOT_RADIUS_SPEEDS - 1], top, 0.0);
+    for (k = 0; k < AUVMPC_AUTOPILOT_RADIUS_SPEEDS; ++k) {
+        CHECK_STATUS(auvmpc_model_turning_radius(&model, autopilot.adapted.radius_speed[k],
+                                                 &radius), AUVMPC_STATUS_OK);
+        CHECK_CLOSE(autopilot.adapted.radius[k], radius, 0.0);
+        CHECK(k == 0 || (autopilot.adapted.radius_speed[k] > autopilot.adapted.radius_speed[k - 1] &&
+                         autopilot.adapted.radius[k] < autopilot.adapted.radius[k - 1]));
+    }
+    p.Y_v /= AUVMPC_R(10.0);
+    p.Y_r /= AUVMPC_R(10.0);
+    p.N_v /= AUVMPC_R(10.0);
+    p.N_r /= AUVMPC_R(10.0);
+    p.Y_vv = AUVMPC_R(-1500.0);
+    p.N_rr = AUVMPC_R(-3000.0);
+    CHECK_STATUS(auvmpc_model_init(&drag, &p), AUVMPC_STATUS_OK);
+    CHECK_STATUS(auvmpc_autopilot_init(&autopilot, &drag, &s, fixture_table2,
+                                       FIXTURE_TABLE2_COUNT), AUVMPC_STATUS_OK);
+    CHECK_STATUS(auvmpc_model_steady_surge_speed(&drag, p.F_T_max, &top), AUVMPC_STATUS_OK);
+    CHECK_CLOSE(autopilot.adapted.steering_speed, 0.25 * (double)top, 1e-6);
+    CHECK_STATUS(auvmpc_model_turning_radius(&drag, autopilot.adapted.steering_speed, &radius),
+                 AUVMPC_STATUS_OK);
+    CHECK(radius < s.turning_radius_max);
+    CHECK_CLOSE(autopilot.adapted.schedule.turn_radius_speed,
+                (double)radius * (double)autopilot.adapted.steering_speed, 1e-6);
+}
+
 int main(void)
 {
     test_for_vehicle();
+    test_derived_from_vehicle();
     fly(AUVMPC_PRESET_DEFAULT, AUVMPC_GUIDANCE_LOS, 0);
     fly(AUVMPC_PRESET_DEFAULT, AUVMPC_GUIDANCE_PURE_PURSUIT, 97);
     fly(AUVMPC_PRESET_PAPER, AUVMPC_GUIDANCE_LOS, 211);
