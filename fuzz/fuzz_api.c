@@ -1041,7 +1041,7 @@ static void rd_guidance_settings(reader *r, auvmpc_guidance_settings *g)
 {
     *g = W.settings.guidance;
     if (rd_byte(r) % 4u == 0u) {
-        g->law = (auvmpc_guidance_law)rd_int(r, 0, 1);
+        g->law = rd_int(r, 0, 1);
         g->lookahead = rd_real(r, g->lookahead);
         g->min_speed = rd_real(r, g->min_speed);
     }
@@ -1250,7 +1250,7 @@ static void mutate_schedule_settings(reader *r, auvmpc_schedule_settings *s)
     case 0: s->period = rd_real(r, s->period); break;
     case 8: s->turn_radius_speed = rd_real(r, AUVMPC_R(16.0)); break;
     case 9: s->wait_for_lead = rd_int(r, 0, 2); break; /* 2: refused */
-    case 1: s->distance = (auvmpc_schedule_distance)rd_int(r, 0, 1); break;
+    case 1: s->distance = rd_int(r, 0, 1); break;
     case 2: s->use_current = rd_int(r, 0, 1); break;
     case 3: s->replan_at_switch = rd_int(r, 0, 1); break;
     case 4: s->min_surge_speed = rd_real(r, s->min_surge_speed); break;
@@ -1520,7 +1520,7 @@ static void mutate_autopilot_settings(reader *r, auvmpc_autopilot_settings *s)
     case 1: mutate_solver_settings(r, &s->solver); break;
     case 2: mutate_schedule_settings(r, &s->schedule); break;
     case 3:
-        s->guidance.law = (auvmpc_guidance_law)rd_int(r, 0, 1);
+        s->guidance.law = rd_int(r, 0, 1);
         s->guidance.lookahead = rd_real(r, s->guidance.lookahead);
         s->guidance.min_speed = rd_real(r, s->guidance.min_speed);
         break;
@@ -1606,8 +1606,8 @@ static void check_autopilot_output(const auvmpc_autopilot *ap, const auvmpc_auto
     CHECK(is_flag(o->schedule_updated) && is_flag(o->schedule_feasible));
     CHECK(o->saturated >= 0 && o->saturated <= 7);
     CHECK(o->complete == (s == AUVMPC_STATUS_MISSION_COMPLETE));
-    EXPECT(o->solver_status, solver_ok);
-    EXPECT(o->schedule_status, ST(OK) | ST(SCHEDULE_INFEASIBLE) | REJECTS);
+    EXPECT((auvmpc_status)o->solver_status, solver_ok);
+    EXPECT((auvmpc_status)o->schedule_status, ST(OK) | ST(SCHEDULE_INFEASIBLE) | REJECTS);
 }
 
 /* A measurement of the plant state, sometimes with a fault. */
