@@ -1,11 +1,14 @@
-# libFuzzer build of the API harness (docs/ROBUSTNESS.md). A project of its own, because it needs
+# libFuzzer build of the harnesses (docs/ROBUSTNESS.md). A project of its own, because it needs
 # clang while the main build may use gcc:
 #
 #   cmake -S fuzz -B build-fuzz -DCMAKE_C_COMPILER=clang -DCMAKE_BUILD_TYPE=RelWithDebInfo
 #   cmake --build build-fuzz -j2
-#   build-fuzz/fuzz_api_double -max_total_time=600 build-fuzz/corpus fuzz/corpus fuzz/regressions
+#   build-fuzz/fuzz_api_double -max_total_time=600 build-fuzz/corpus fuzz/corpus/api \
+#       fuzz/regressions/api
+#   python3 tools/fuzz_campaign.py --build-dir build-fuzz --seconds 60   # every harness
 #
-# ctest runs the same through cmake/run_fuzz.cmake (tests fuzz.build, fuzz.api.<real>).
+# ctest runs the same through cmake/run_fuzz.cmake (tests fuzz.build, fuzz.api.<real>,
+# fuzz.short.<harness>.<real>).
 cmake_minimum_required(VERSION 3.19)
 project(auvmpc_fuzz LANGUAGES C)
 
@@ -19,7 +22,12 @@ set(AUVMPC_REAL double CACHE STRING "Real type of the auvmpc target")
 # Our own harness: keep the project's -Werror (off by default under add_subdirectory).
 set(AUVMPC_WERROR ON CACHE BOOL "Treat warnings as errors")
 add_subdirectory(${CMAKE_CURRENT_SOURCE_DIR}/.. auvmpc EXCLUDE_FROM_ALL)
+# auvmpc_apply_c_settings() reads the warning list in the caller's scope: bring the project's
+# here, or the harnesses would build with no warnings at all.
+get_directory_property(AUVMPC_WARNING_FLAGS DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR}/..
+                       DEFINITION AUVMPC_WARNING_FLAGS)
 
+include(${CMAKE_CURRENT_SOURCE_DIR}/harnesses.cmake)
 set(sanitizers -fsanitize=address,undefined -fno-sanitize-recover=all -fno-omit-frame-pointer)
 foreach(real double float)
   set(core auvmpc_${real})
@@ -29,8 +37,16 @@ foreach(real double float)
     target_compile_options(${lib} PRIVATE -fsanitize=fuzzer-no-link ${sanitizers})
   endforeach()
   add_executable(fuzz_api_${real} fuzz_api.c)
-  auvmpc_apply_c_settings(fuzz_api_${real})
-  target_compile_options(fuzz_api_${real} PRIVATE -fsanitize=fuzzer ${sanitizers})
-  target_link_options(fuzz_api_${real} PRIVATE -fsanitize=fuzzer ${sanitizers})
-  target_link_libraries(fuzz_api_${real} PRIVATE ${sim} auvmpc_data)
+  # One program per entry point (fuzz_<harness>.c), sharing the decoder fuzz_decode.c.
+  set(programs fuzz_api_${real})
+  foreach(harness ${AUVMPC_FUZZ_HARNESSES})
+    add_executable(fuzz_${harness}_${real} fuzz_${harness}.c fuzz_decode.c)
+    list(APPEND programs fuzz_${harness}_${real})
+  endforeach()
+  foreach(exe ${programs})
+    auvmpc_apply_c_settings(${exe})
+    target_compile_options(${exe} PRIVATE -fsanitize=fuzzer ${sanitizers})
+    target_link_options(${exe} PRIVATE -fsanitize=fuzzer ${sanitizers})
+    target_link_libraries(${exe} PRIVATE ${sim} auvmpc_data)
+  endforeach()
 endforeach()
