@@ -171,7 +171,7 @@ auvmpc_status auvmpc_gmres_solve_core(auvmpc_gmres_workspace *ws, int n, auvmpc_
 {
     auvmpc_real *v0 = ws->basis;
     auvmpc_real beta, bnorm, residual;
-    int k, i, j, m = 0;
+    int k, i, m = 0;
     if (from_zero) {
         beta = AUVMPC_SQRT(dot(b, b, n));
         bnorm = beta;
@@ -219,23 +219,39 @@ auvmpc_status auvmpc_gmres_solve_core(auvmpc_gmres_workspace *ws, int n, auvmpc_
             return AUVMPC_STATUS_NON_FINITE;
         }
     }
-    /* x = x0 + V y; from zero, the first term is 0 + y_0 v_0, as if x had been zeroed */
-    j = 0;
-    if (from_zero && m > 0) {
-        const auvmpc_real y0 = ws->rhs[0];
-        for (i = 0; i < n; ++i) {
-            x[i] = AUVMPC_R(0.0) + y0 * v0[i];
+    /* x = x0 + V y; from zero, the first term is 0 + y_0 v_0, as if x had been zeroed. Formed
+     * in basis column m first (the last Arnoldi direction, dead once y is solved; m <= kmax,
+     * so the column exists): a sum of finite terms can still overflow (a nearly singular
+     * A gives a y near the limit), and x must stay untouched when the result is refused. */
+    if (m > 0) {
+        auvmpc_real *sum = &ws->basis[m * AUVMPC_GMRES_DIM_MAX];
+        int j = 0;
+        if (from_zero) {
+            const auvmpc_real y0 = ws->rhs[0];
+            for (i = 0; i < n; ++i) {
+                sum[i] = AUVMPC_R(0.0) + y0 * v0[i];
+            }
+            j = 1;
+        } else {
+            for (i = 0; i < n; ++i) {
+                sum[i] = x[i];
+            }
         }
-        j = 1;
+        for (; j < m; ++j) {
+            const auvmpc_real *vj = &ws->basis[j * AUVMPC_GMRES_DIM_MAX];
+            for (i = 0; i < n; ++i) {
+                sum[i] += ws->rhs[j] * vj[i];
+            }
+        }
+        if (!auvmpc_all_finite(sum, n)) {
+            return AUVMPC_STATUS_NON_FINITE;
+        }
+        for (i = 0; i < n; ++i) {
+            x[i] = sum[i];
+        }
     } else if (from_zero) {
         for (i = 0; i < n; ++i) {
             x[i] = AUVMPC_R(0.0);
-        }
-    }
-    for (; j < m; ++j) {
-        const auvmpc_real *vj = &ws->basis[j * AUVMPC_GMRES_DIM_MAX];
-        for (i = 0; i < n; ++i) {
-            x[i] += ws->rhs[j] * vj[i];
         }
     }
     /* The residuals are published only on success: a failed call leaves history untouched.
