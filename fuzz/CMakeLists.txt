@@ -32,9 +32,14 @@ set(sanitizers -fsanitize=address,undefined -fno-sanitize-recover=all -fno-omit-
 foreach(real double float)
   set(core auvmpc_${real})
   set(sim auvmpc_sim_${real})
-  # The library is instrumented for coverage feedback (fuzzer-no-link) and the sanitizers.
+  # The library is instrumented for coverage feedback (fuzzer-no-link) and the sanitizers,
+  # without trace-cmp: clang traces floating-point comparisons too, and in this numeric code
+  # that was half the run time of a solver update for feedback the fuzzer cannot use (it
+  # matches bit patterns of doubles). Edge coverage and the harnesses' own integer
+  # comparisons (their decoding) still guide it.
   foreach(lib ${core} ${sim})
-    target_compile_options(${lib} PRIVATE -fsanitize=fuzzer-no-link ${sanitizers})
+    target_compile_options(${lib} PRIVATE -fsanitize=fuzzer-no-link
+                           -fno-sanitize-coverage=trace-cmp ${sanitizers})
   endforeach()
   add_executable(fuzz_api_${real} fuzz_api.c)
   # One program per entry point (fuzz_<harness>.c), sharing the decoder fuzz_decode.c.

@@ -183,20 +183,20 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
     }
     fz_begin(r, data, size);
     /* the unstarted copy is picked rarely: its start-up is the costly Newton */
-    which = fz_pick(r, 16) == 0 ? SETUP : 1 + fz_pick(r, COPIES - 1);
+    which = fz_pick(r, 16) == 15 ? SETUP : 1 + fz_pick(r, COPIES - 1);
     sv = copies[which];
     t = (auvmpc_real)(which == TURNING ? 20 : 0) * sv.settings.sampling_time;
     fz_initial_state(x0);
-    if (fz_pick(r, 4) == 0) {
+    if (fz_pick(r, 4) == 3) {
         change_settings(r, which);
     }
-    if (which != SETUP && fz_pick(r, 4) == 0) {
+    if (which != SETUP && fz_pick(r, 4) == 3) {
         change_solution(r);
     }
     updates = 1 + fz_pick(r, 4);
     for (k = 0; k < updates; ++k) {
         const int start = which == SETUP && k == 0;
-        t = fz_pick(r, 8) == 0 ? fz_real(r, t) : t + sv.settings.sampling_time;
+        t = fz_pick(r, 8) == 7 ? fz_real(r, t) : t + sv.settings.sampling_time;
         fz_state(r, x0, x);
         ref.surge_speed = fz_real(r, nominal.surge_speed);
         ref.heading = fz_real(r, AUVMPC_R(1.0));

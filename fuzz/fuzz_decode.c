@@ -254,7 +254,7 @@ int fz_table2(auvmpc_guidance_waypoint w[FZ_MISSION_MAX])
 
 int fz_mission(fz_reader *r, auvmpc_guidance_waypoint w[FZ_MISSION_MAX])
 {
-    const int wide = fz_pick(r, 8) == 0;
+    const int wide = fz_pick(r, 8) == 7;
     const int drawn = wide ? fz_int(r, 0, AUVMPC_WAYPOINTS_MAX + 1) : fz_int(r, 2, 6);
     const int n = drawn >= 0 && drawn <= FZ_MISSION_MAX ? drawn : 2;
     const int edits = fz_pick(r, 4);

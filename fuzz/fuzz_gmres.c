@@ -69,11 +69,11 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
     auvmpc_real tolerance;
     auvmpc_status s;
     fz_begin(r, data, size);
-    big = fz_pick(r, 8) == 0;
+    big = fz_pick(r, 8) == 7;
     n = big ? fz_int(r, 1, AUVMPC_GMRES_DIM_MAX) : fz_int(r, 1, 8);
     kmax = fz_int(r, 1, AUVMPC_KMAX_MAX);
     tolerance = fz_real(r, AUVMPC_R(1.0e-6));
-    nan_at = fz_pick(r, 8) == 0 ? fz_int(r, 0, AUVMPC_KMAX_MAX) : -1;
+    nan_at = fz_pick(r, 8) == 7 ? fz_int(r, 0, AUVMPC_KMAX_MAX) : -1;
     use_history = fz_pick(r, 2);
     dim = n >= 1 && n <= AUVMPC_GMRES_DIM_MAX ? n : 8;
     fill(r, dim);

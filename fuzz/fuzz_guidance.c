@@ -26,7 +26,7 @@ static void check_ref(const auvmpc_guidance_ref *ref)
 static void decode_settings(fz_reader *r, auvmpc_guidance_settings *g)
 {
     FZ_MUST(auvmpc_guidance_settings_default(g));
-    if (fz_pick(r, 2) == 0) {
+    if (fz_pick(r, 2) == 1) {
         g->law = fz_int(r, 0, 1);
         g->lookahead = fz_real(r, AUVMPC_R(20.0));
         g->lookahead_far_ratio = fz_range(r, AUVMPC_R(0.05), AUVMPC_R(1.0));
@@ -137,7 +137,7 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
     steps = 1 + fz_pick(r, 24);
     for (k = 0; k < steps; ++k) {
         const int active = m.active, complete = m.complete;
-        t = fz_pick(r, 8) == 0 ? fz_real(r, t) : t + fz_range(r, AUVMPC_R(0.0), AUVMPC_R(40.0));
+        t = fz_pick(r, 8) == 7 ? fz_real(r, t) : t + fz_range(r, AUVMPC_R(0.0), AUVMPC_R(40.0));
         decode_position(r, &m, x);
         copy = m;
         memset(&out, 0x5a, sizeof out);

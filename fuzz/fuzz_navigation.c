@@ -6,7 +6,7 @@
  * non-finite readings); then an estimator with its time constant and up to 8 DVL samples.
  * Asserts: validate and init agree; a refused call changes nothing (memcmp of the filter or
  * estimator); after every accepted call the state is finite, the covariance exactly symmetric
- * with a positive diagonal, the rejection runs below gate_reset, the counters never go
+ * with its diagonal in (0, 1e12] (the floor and ceiling navigation_update.c keeps), the rejection runs below gate_reset, the counters never go
  * back; the estimate is finite; the estimator's current stays finite and bounded. */
 #include "fuzz_decode.h"
 
@@ -16,7 +16,7 @@ static void check_filter(const auvmpc_navigation *f, const auvmpc_navigation *be
     FZ_CHECK(fz_all_finite(f->s, AUVMPC_NAV_NS));
     for (i = 0; i < AUVMPC_NAV_NS; ++i) {
         const auvmpc_real d = f->P[i * AUVMPC_NAV_NS + i];
-        FZ_CHECK(fz_finite(d) && d > AUVMPC_R(0.0));
+        FZ_CHECK(fz_finite(d) && d > AUVMPC_R(0.0) && d <= AUVMPC_R(1.0e12));
         for (j = 0; j < AUVMPC_NAV_NS; ++j) {
             FZ_CHECK(fz_finite(f->P[i * AUVMPC_NAV_NS + j]));
             FZ_CHECK(FZ_SAME(f->P[i * AUVMPC_NAV_NS + j], f->P[j * AUVMPC_NAV_NS + i]));
@@ -32,8 +32,8 @@ static void check_filter(const auvmpc_navigation *f, const auvmpc_navigation *be
 static auvmpc_real reading(fz_reader *r, auvmpc_real truth, auvmpc_real outlier)
 {
     switch (fz_pick(r, 4)) {
-    case 0: return truth + outlier * fz_range(r, AUVMPC_R(-1.0), AUVMPC_R(1.0));
-    case 1: return fz_real(r, truth);
+    case 2: return truth + outlier * fz_range(r, AUVMPC_R(-1.0), AUVMPC_R(1.0));
+    case 3: return fz_real(r, truth);
     default: return truth;
     }
 }
@@ -124,7 +124,7 @@ static void check_navigation(fz_reader *r, const auvmpc_model *model)
     }
     periods = 1 + fz_pick(r, 12);
     for (i = 0; i < periods; ++i) {
-        const auvmpc_real dt = fz_pick(r, 8) == 0 ? fz_real(r, AUVMPC_R(0.1)) : AUVMPC_R(0.1);
+        const auvmpc_real dt = fz_pick(r, 8) == 7 ? fz_real(r, AUVMPC_R(0.1)) : AUVMPC_R(0.1);
         fz_inputs(r, &model->p, in);
         copy = f;
         s = auvmpc_navigation_predict(&f, model, in, dt);

@@ -108,8 +108,8 @@ static void check_scheduler(fz_reader *r, const auvmpc_model *m,
     FZ_MUST(auvmpc_schedule_init(&sc));
     fz_initial_state(x);
     for (k = 0; k < steps; ++k) {
-        const auvmpc_real *est = fz_pick(r, 4) == 0 ? NULL : current;
-        t = fz_pick(r, 8) == 0 ? fz_real(r, t) : t + fz_range(r, AUVMPC_R(0.0), AUVMPC_R(30.0));
+        const auvmpc_real *est = fz_pick(r, 4) == 3 ? NULL : current;
+        t = fz_pick(r, 8) == 7 ? fz_real(r, t) : t + fz_range(r, AUVMPC_R(0.0), AUVMPC_R(30.0));
         x[AUVMPC_X] = fz_real(r, w[mg.active].x - AUVMPC_R(30.0));
         x[AUVMPC_Y] = fz_real(r, w[mg.active].y);
         x[AUVMPC_U] = fz_real(r, AUVMPC_R(1.6));
