@@ -15,11 +15,15 @@
 #   sanitize.c_tests         configures, builds and runs the C tests (whole missions included)
 #                            in <build>/sanitize with -DAUVMPC_SANITIZE=ON
 #   valgrind.mission         valgrind memcheck of whole missions with faults (test_faults)
-#   fuzz.build               the libFuzzer harness fuzz/fuzz_api.c, built with clang in
-#                            <build>/fuzz (fuzz/CMakeLists.txt)
-#   fuzz.api.<real>          runs it for AUVMPC_FUZZ_SECONDS from fuzz/corpus
-#   fuzz.regressions.<real>  replays fuzz/corpus and fuzz/regressions through the same harness
+#   fuzz.build               the libFuzzer harnesses, fuzz/fuzz_api.c and one per entry point
+#                            (fuzz/harnesses.cmake), built with clang in <build>/fuzz
+#                            (fuzz/CMakeLists.txt)
+#   fuzz.api.<real>          runs fuzz_api for AUVMPC_FUZZ_SECONDS from fuzz/corpus/api
+#   fuzz.short.<h>.<real>    runs harness <h> for AUVMPC_FUZZ_SHORT_SECONDS from fuzz/corpus/<h>
+#   fuzz.regressions.<real>  replays fuzz/corpus/api and fuzz/regressions/api through fuzz_api.c
 #                            built with the project's compiler (also in the sanitized build)
+#   fuzz.replay.<h>.<real>   the same for harness <h>: fuzz/corpus/<h>, fuzz/regressions/<h>
+#                            (label fuzz_replay: the coverage of the campaign's corpus)
 #   static.cppcheck          cppcheck on csrc/ and include/ (.cppcheck-suppressions)
 #   static.clang_tidy        clang-tidy on csrc/ and include/ (.clang-tidy)
 #
@@ -35,6 +39,9 @@ set(AUVMPC_SANITIZE_FLAGS
 set(AUVMPC_COVERAGE_FLAGS "--coverage" CACHE STRING
     "Compile and link flags of AUVMPC_COVERAGE (a CMake list)")
 set(AUVMPC_FUZZ_SECONDS 60 CACHE STRING "Seconds each fuzz.api.<real> test fuzzes")
+set(AUVMPC_FUZZ_SHORT_SECONDS 2 CACHE STRING
+    "Seconds each fuzz.short.<harness>.<real> test fuzzes (16 tests)")
+include(${CMAKE_CURRENT_LIST_DIR}/../fuzz/harnesses.cmake OPTIONAL)
 set(AUVMPC_SANITIZE_BUILD_TYPE "RelWithDebInfo" CACHE STRING
     "CMake build type of the sanitized sub-build of sanitize.c_tests")
 
@@ -119,8 +126,30 @@ function(auvmpc_add_fuzz_replay)
     auvmpc_apply_c_settings(${exe})
     target_link_libraries(${exe} PRIVATE ${sim} auvmpc_data)
     add_test(NAME fuzz.regressions.${real}
-      COMMAND ${exe} ${PROJECT_SOURCE_DIR}/fuzz/corpus ${PROJECT_SOURCE_DIR}/fuzz/regressions)
+      COMMAND ${exe} ${PROJECT_SOURCE_DIR}/fuzz/corpus/api
+              ${PROJECT_SOURCE_DIR}/fuzz/regressions/api)
     set_tests_properties(fuzz.regressions.${real} PROPERTIES LABELS "c;fuzz;${real}")
+    # One replay program per entry-point harness; its test replays the directories that exist
+    # (a harness without findings has no regressions directory).
+    foreach(harness ${AUVMPC_FUZZ_HARNESSES})
+      set(exe fuzz_replay_${harness}_${real})
+      add_executable(${exe} ${PROJECT_SOURCE_DIR}/fuzz/fuzz_${harness}.c
+                            ${PROJECT_SOURCE_DIR}/fuzz/fuzz_decode.c
+                            ${PROJECT_SOURCE_DIR}/fuzz/replay_main.c)
+      auvmpc_apply_c_settings(${exe})
+      target_link_libraries(${exe} PRIVATE ${sim} auvmpc_data)
+      set(dirs "")
+      foreach(dir corpus regressions)
+        if(IS_DIRECTORY ${PROJECT_SOURCE_DIR}/fuzz/${dir}/${harness})
+          list(APPEND dirs ${PROJECT_SOURCE_DIR}/fuzz/${dir}/${harness})
+        endif()
+      endforeach()
+      if(dirs)
+        add_test(NAME fuzz.replay.${harness}.${real} COMMAND ${exe} ${dirs})
+        set_tests_properties(fuzz.replay.${harness}.${real} PROPERTIES
+          LABELS "c;fuzz;fuzz_replay;${real}")
+      endif()
+    endforeach()
   endforeach()
 endfunction()
 
@@ -176,10 +205,22 @@ function(auvmpc_add_tool_tests)
       set_tests_properties(fuzz.api.${real} PROPERTIES
         LABELS "robustness;fuzz;${real}" TIMEOUT 900 COST 700
         FIXTURES_REQUIRED auvmpc_fuzzer)
+      # a short run of every entry-point harness: the corpus replayed under the sanitizers,
+      # then a few seconds of new inputs
+      foreach(harness ${AUVMPC_FUZZ_HARNESSES})
+        add_test(NAME fuzz.short.${harness}.${real}
+          COMMAND ${CMAKE_COMMAND} -DMODE=run -DHARNESS=${harness} -DREAL=${real}
+                  -DSECONDS=${AUVMPC_FUZZ_SHORT_SECONDS} ${fuzz_args}
+                  -P ${src}/cmake/run_fuzz.cmake)
+        set_tests_properties(fuzz.short.${harness}.${real} PROPERTIES
+          LABELS "robustness;fuzz;${real}" TIMEOUT 300 FIXTURES_REQUIRED auvmpc_fuzzer)
+      endforeach()
     endforeach()
   else()
-    auvmpc_skipped_test(fuzz.api
-      "clang with libFuzzer not found (Debian: clang libclang-rt-14-dev, or the clang version's rt package)")
+    foreach(name fuzz.api fuzz.short)
+      auvmpc_skipped_test(${name}
+        "clang with libFuzzer not found (Debian: clang libclang-rt-14-dev, or the clang version's rt package)")
+    endforeach()
   endif()
 
   # ---- static analysis ------------------------------------------------------------------------
@@ -226,6 +267,9 @@ function(auvmpc_robustness_register)
     set(targets "")
     foreach(real ${AUVMPC_REALS})
       list(APPEND targets auvmpc_${real} auvmpc_sim_${real} fuzz_replay_${real})
+      foreach(harness ${AUVMPC_FUZZ_HARNESSES})
+        list(APPEND targets fuzz_replay_${harness}_${real})
+      endforeach()
     endforeach()
     if(AUVMPC_BUILD_TESTS AND EXISTS ${PROJECT_SOURCE_DIR}/tests/CMakeLists.txt)
       get_property(test_targets DIRECTORY ${PROJECT_SOURCE_DIR}/tests

@@ -1,5 +1,5 @@
 #!/usr/bin/env python3
-"""Writes the seed corpus fuzz/corpus/ of the API harness fuzz/fuzz_api.c (docs/ROBUSTNESS.md).
+"""Writes the seed corpus fuzz/corpus/api/ of the API harness fuzz/fuzz_api.c (docs/ROBUSTNESS.md).
 
 The harness reads its input as a program: byte 0 picks the baseline, then each byte picks an
 operation (index modulo the operation count) whose arguments follow. A zero byte always means
@@ -68,7 +68,7 @@ SEEDS = {
 
 def main():
     here = os.path.dirname(os.path.abspath(__file__))
-    out = os.path.join(here, "corpus")
+    out = os.path.join(here, "corpus", "api")
     os.makedirs(out, exist_ok=True)
     for name, data in SEEDS.items():
         with open(os.path.join(out, name), "wb") as f:

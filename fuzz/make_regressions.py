@@ -1,5 +1,5 @@
 #!/usr/bin/env python3
-"""Writes fuzz/regressions/: one input per bug the fuzz harness found (docs/ROBUSTNESS.md).
+"""Writes fuzz/regressions/api/: one input per bug the API harness found (docs/ROBUSTNESS.md).
 
 Each input is the smallest call sequence that fails a check of fuzz/fuzz_api.c against the
 library as it was before its fix, and passes after it. They are written out byte by byte, with
@@ -126,7 +126,7 @@ REGRESSIONS = {
 
 def main():
     here = os.path.dirname(os.path.abspath(__file__))
-    out = os.path.join(here, "regressions")
+    out = os.path.join(here, "regressions", "api")
     os.makedirs(out, exist_ok=True)
     for name in os.listdir(out):
         if name not in REGRESSIONS and not name.startswith("."):
