@@ -92,6 +92,9 @@ void auvmpc_navigation_start_core(auvmpc_navigation *filter, const auvmpc_real x
     f->s[AUVMPC_NAV_CN] = c * du - s * dv;
     f->s[AUVMPC_NAV_CE] = s * du + c * dv;
     reset_covariance(f, current_sigma);
+    /* floored like after every other call: a sigma the settings accept (any value > 0) may
+     * square to below the floor, down to 0 (a subnormal sigma), which no update could undo */
+    condition(f);
     for (i = 0; i < AUVMPC_NAV_CHANNELS; ++i) {
         f->rejected_run[i] = 0;
     }
