@@ -142,23 +142,48 @@ static void apply_transition(auvmpc_real *M, const nav_jacobian *a, auvmpc_real 
 #undef E
 }
 
+/* The kinetics at state @p s: nu_dot and the kinetic block @p k of the Jacobian; 0 when
+ * either is not finite. Shared by a sub-step and its dry run (substeps_finite), so that both
+ * see the same numbers. */
+static int kinetics_at(const auvmpc_model *model, const auvmpc_real *s,
+                       const auvmpc_real inputs[AUVMPC_NU], auvmpc_real nu_dot[3],
+                       auvmpc_real k[9])
+{
+    auvmpc_model_kinetics_point pt;
+    auvmpc_real nu[3];
+    nu[0] = s[AUVMPC_NAV_UR];
+    nu[1] = s[AUVMPC_NAV_VR];
+    nu[2] = s[AUVMPC_NAV_R];
+    auvmpc_model_kinetics(model, nu, inputs, &pt, nu_dot);
+    auvmpc_model_kinetics_jacobian(model, &pt, k);
+    return auvmpc_all_finite(nu_dot, 3) && auvmpc_all_finite(k, 9);
+}
+
+/* The Euler step of the state over h, from the kinetics nu_dot at it and the cosine and sine
+ * of its heading. */
+static void euler_state(auvmpc_real *s, auvmpc_real h, auvmpc_real cp, auvmpc_real sp,
+                        const auvmpc_real nu_dot[3])
+{
+    const auvmpc_real ur = s[AUVMPC_NAV_UR], vr = s[AUVMPC_NAV_VR], r = s[AUVMPC_NAV_R];
+    s[AUVMPC_NAV_X] += h * (ur * cp - vr * sp + s[AUVMPC_NAV_CN]);
+    s[AUVMPC_NAV_Y] += h * (ur * sp + vr * cp + s[AUVMPC_NAV_CE]);
+    s[AUVMPC_NAV_PSI] += h * r;
+    s[AUVMPC_NAV_UR] += h * nu_dot[0];
+    s[AUVMPC_NAV_VR] += h * nu_dot[1];
+    s[AUVMPC_NAV_R] += h * nu_dot[2];
+}
+
 /* One Euler sub-step of the state and its covariance over h. */
 static auvmpc_status predict_step(auvmpc_navigation *f, const auvmpc_model *model,
                                   const auvmpc_real inputs[AUVMPC_NU], auvmpc_real h)
 {
     const auvmpc_navigation_settings *c = &f->settings;
     auvmpc_real *s = f->s;
-    auvmpc_model_kinetics_point pt;
     nav_jacobian a;
-    auvmpc_real nu[3], nu_dot[3];
+    auvmpc_real nu_dot[3];
     const auvmpc_real cp = AUVMPC_COS(s[AUVMPC_NAV_PSI]), sp = AUVMPC_SIN(s[AUVMPC_NAV_PSI]);
     const auvmpc_real ur = s[AUVMPC_NAV_UR], vr = s[AUVMPC_NAV_VR];
-    nu[0] = ur;
-    nu[1] = vr;
-    nu[2] = s[AUVMPC_NAV_R];
-    auvmpc_model_kinetics(model, nu, inputs, &pt, nu_dot);
-    auvmpc_model_kinetics_jacobian(model, &pt, a.k);
-    if (!auvmpc_all_finite(nu_dot, 3) || !auvmpc_all_finite(a.k, 9)) {
+    if (!kinetics_at(model, s, inputs, nu_dot, a.k)) {
         return AUVMPC_STATUS_NON_FINITE;
     }
     a.xp = -ur * sp - vr * cp;
@@ -177,12 +202,7 @@ static auvmpc_status predict_step(auvmpc_navigation *f, const auvmpc_model *mode
     f->P[AT(5, 5)] += square(c->accel_yaw) * h;
     f->P[AT(6, 6)] += square(c->current_walk) * h;
     f->P[AT(7, 7)] += square(c->current_walk) * h;
-    s[AUVMPC_NAV_X] += h * (ur * cp - vr * sp + s[AUVMPC_NAV_CN]);
-    s[AUVMPC_NAV_Y] += h * (ur * sp + vr * cp + s[AUVMPC_NAV_CE]);
-    s[AUVMPC_NAV_PSI] += h * nu[2];
-    s[AUVMPC_NAV_UR] += h * nu_dot[0];
-    s[AUVMPC_NAV_VR] += h * nu_dot[1];
-    s[AUVMPC_NAV_R] += h * nu_dot[2];
+    euler_state(s, h, cp, sp, nu_dot);
     return AUVMPC_STATUS_OK;
 }
 
@@ -205,6 +225,30 @@ static void bound_state(auvmpc_real *s)
     s[AUVMPC_NAV_CE] = auvmpc_clamp(s[AUVMPC_NAV_CE], -vmax, vmax);
 }
 
+/* Whether every one of @p n sub-steps keeps the kinetics finite: the state's sub-steps alone,
+ * on a copy (no covariance). The first sub-step checks before it changes anything, but a later
+ * one can still fail (a command far outside the bounds, once the state has moved), and a refused
+ * prediction must leave the filter as it was. Only for n > 1: the control period's single
+ * sub-step costs nothing more. */
+static int substeps_finite(const auvmpc_navigation *f, const auvmpc_model *model,
+                           const auvmpc_real inputs[AUVMPC_NU], auvmpc_real h, int n)
+{
+    auvmpc_real s[NS], nu_dot[3], k[9];
+    int i;
+    for (i = 0; i < NS; ++i) {
+        s[i] = f->s[i];
+    }
+    for (i = 0; i < n; ++i) {
+        const auvmpc_real cp = AUVMPC_COS(s[AUVMPC_NAV_PSI]), sp = AUVMPC_SIN(s[AUVMPC_NAV_PSI]);
+        if (!kinetics_at(model, s, inputs, nu_dot, k)) {
+            return 0;
+        }
+        euler_state(s, h, cp, sp, nu_dot);
+        bound_state(s);
+    }
+    return 1;
+}
+
 auvmpc_status auvmpc_navigation_predict_core(auvmpc_navigation *filter,
                                              const auvmpc_model *model,
                                              const auvmpc_real inputs[AUVMPC_NU],
@@ -217,11 +261,14 @@ auvmpc_status auvmpc_navigation_predict_core(auvmpc_navigation *filter,
     int k;
     n = n < 1 ? 1 : (n > SUBSTEPS_MAX ? SUBSTEPS_MAX : n);
     h = dt / (auvmpc_real)n;
+    if (n > 1 && !substeps_finite(filter, model, inputs, h, n)) {
+        return AUVMPC_STATUS_NON_FINITE;
+    }
     for (k = 0; k < n; ++k) {
         const auvmpc_status status = predict_step(filter, model, inputs, h);
         if (status != AUVMPC_STATUS_OK) {
-            /* the bounded state keeps the kinetics finite: unreachable in practice, and the
-             * first sub-step checks before it changes anything */
+            /* unreachable: the first sub-step checks before it changes anything, and
+             * substeps_finite ran the later ones */
             condition(filter);
             return status;
         }
