@@ -55,6 +55,11 @@ static inline auvmpc_real auvmpc_guidance_lookahead_at(auvmpc_real cross, auvmpc
         return lookahead;
     }
     far = far_ratio * lookahead;
+    if (!(far > AUVMPC_R(0.0))) {
+        /* f Delta underflowed (a subnormal Delta): 0 / 0 would make the course NaN, and no
+         * lookahead but Delta itself is positive at this scale */
+        return lookahead;
+    }
     q = AUVMPC_FABS(cross) / far;
     if (q >= AUVMPC_GUIDANCE_LOOKAHEAD_FAR_EDGE) {
         return far;
