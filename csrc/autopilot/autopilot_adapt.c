@@ -192,7 +192,11 @@ void auvmpc_autopilot_plan_extension(auvmpc_autopilot *ap)
         return;
     }
     ratio = auvmpc_clamp(plan->distance / plan->covered, AUVMPC_COS(limit), AUVMPC_R(1.0));
-    ap->adapted.extension_angle = AUVMPC_ATAN2(AUVMPC_SQRT(AUVMPC_R(1.0) - ratio * ratio), ratio);
+    /* at the clamp, 1 - cos^2 rounds with an error relative to the small angle's square: the
+     * angle could come out a few ulps above the limit it is bounded by */
+    ap->adapted.extension_angle =
+        auvmpc_clamp(AUVMPC_ATAN2(AUVMPC_SQRT(AUVMPC_R(1.0) - ratio * ratio), ratio),
+                     AUVMPC_R(0.0), limit);
 }
 
 /* The S-curve on this step's course and heading: the side flips once the cross-track error

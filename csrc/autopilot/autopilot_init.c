@@ -42,7 +42,9 @@ static auvmpc_real turn_speed_loss(const auvmpc_model *model, auvmpc_real floor,
 }
 
 /* The guidance's and the scheduler's settings in use, from the caller's (auvmpc_autopilot_adapted);
- * the lookahead for the latest plan's speed follows (a plan may already exist). */
+ * the lookahead for the latest plan's speed and the S-curve angle for its surplus time follow (a
+ * plan may already exist: update_settings, whose new extension_angle_max must bound the angle
+ * flown from now on, not from the next plan on). */
 static void derive(auvmpc_autopilot *ap, const auvmpc_model *model)
 {
     const auvmpc_autopilot_settings *s = &ap->settings;
@@ -67,6 +69,7 @@ static void derive(auvmpc_autopilot *ap, const auvmpc_model *model)
         a->schedule.path_lookahead_far_ratio = s->guidance.lookahead_far_ratio;
     }
     auvmpc_autopilot_adapt_lookahead(ap);
+    auvmpc_autopilot_plan_extension(ap);
 }
 
 auvmpc_status auvmpc_autopilot_init(auvmpc_autopilot *autopilot, const auvmpc_model *model,
