@@ -48,8 +48,8 @@ static void reset_covariance(auvmpc_navigation *f, auvmpc_real current_sigma)
 }
 
 /* Symmetric, diagonal within [floor, VARIANCE_MAX], finite; a covariance that is not finite
- * (it cannot become so from checked inputs, but a filter must not pass it on) restarts from
- * the start covariance. */
+ * (a filter driven to its state limits by outliers gets there) restarts from the start
+ * covariance, within the same limits. */
 static void condition(auvmpc_navigation *f)
 {
     int i, j, finite = 1;
@@ -65,6 +65,10 @@ static void condition(auvmpc_navigation *f)
     }
     if (!finite) {
         reset_covariance(f, f->settings.current_initial);
+        /* the start covariance is diagonal: its diagonal within the same limits */
+        for (i = 0; i < NS; ++i) {
+            f->P[AT(i, i)] = auvmpc_clamp(f->P[AT(i, i)], variance_floor[i], VARIANCE_MAX);
+        }
     }
 }
 
