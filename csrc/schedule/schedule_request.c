@@ -12,13 +12,33 @@
 
 /* ---- request from the mission state ------------------------------------------------------- */
 
+/* Beyond this |e| / Delta, sqrt(1 + a^2) is a to the last bit (1 / (2 a^2) below half an ulp),
+ * while a^2 may overflow. */
+#if AUVMPC_USE_FLOAT
+#define APPROACH_ROOT_EXACT AUVMPC_R(1.0e4)
+#else
+#define APPROACH_ROOT_EXACT AUVMPC_R(1.0e8)
+#endif
+
 /* The excess over the along-track distance of the kinematic LOS approach from |e| with a
- * constant lookahead: Delta G(|e| / Delta) (schedule.h, path_lookahead). */
+ * constant lookahead: Delta G(|e| / Delta) (schedule.h, path_lookahead). A lookahead tiny
+ * against |e| (a subnormal one: a = inf) made it inf - inf, a NaN distance: there the root is a,
+ * Delta a = |e|, and the excess tends to |e|. */
 static auvmpc_real constant_approach(auvmpc_real cross, auvmpc_real lookahead)
 {
-    const auvmpc_real a = AUVMPC_FABS(cross) / lookahead;
-    const auvmpc_real root = AUVMPC_SQRT(AUVMPC_R(1.0) + a * a);
-    return lookahead * (root - AUVMPC_R(1.0) - AUVMPC_LOG(AUVMPC_R(0.5) * (AUVMPC_R(1.0) + root)));
+    const auvmpc_real e = AUVMPC_FABS(cross);
+    const auvmpc_real a = e / lookahead;
+    if (a > APPROACH_ROOT_EXACT) {
+        if (!AUVMPC_ISFINITE(a)) {
+            return e;
+        }
+        return e - lookahead * (AUVMPC_R(1.0) + AUVMPC_LOG(AUVMPC_R(0.5) * (AUVMPC_R(1.0) + a)));
+    }
+    {
+        const auvmpc_real root = AUVMPC_SQRT(AUVMPC_R(1.0) + a * a);
+        return lookahead *
+               (root - AUVMPC_R(1.0) - AUVMPC_LOG(AUVMPC_R(0.5) * (AUVMPC_R(1.0) + root)));
+    }
 }
 
 /* The far ratio's edge of the quadrature, in far lookaheads (schedule.h). */
