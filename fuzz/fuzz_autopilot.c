@@ -249,7 +249,7 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
         built = 1;
     }
     fz_begin(r, data, size);
-    which = fz_pick(r, 32) == 31 ? SETUP : 1 + fz_pick(r, FLIGHTS - 1);
+    which = fz_pick(r, 128) == 127 ? SETUP : 1 + fz_pick(r, FLIGHTS - 1);
     f = flights[which];
     if (fz_pick(r, 4) == 3) {
         change_settings(r, which);

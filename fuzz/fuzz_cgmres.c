@@ -116,7 +116,8 @@ static void change_solution(fz_reader *r)
         const int which = fz_pick(r, 3), at = fz_pick(r, n);
         auvmpc_real *a = which == 0 ? sv.solution.u : (which == 1 ? sv.solution.w : sv.solution.mu);
         const auvmpc_real v = fz_real(r, a[at] + AUVMPC_R(1.0e3));
-        if (fz_finite(v) && (which == 0 || v > AUVMPC_R(0.0) || (which == 2 && !(v < AUVMPC_R(0.0))))) {
+        const int allowed = which == 0 || v > AUVMPC_R(0.0) || (which == 2 && !(v < AUVMPC_R(0.0)));
+        if (fz_finite(v) && allowed) {
             a[at] = v;
         }
     }
@@ -183,7 +184,7 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
     }
     fz_begin(r, data, size);
     /* the unstarted copy is picked rarely: its start-up is the costly Newton */
-    which = fz_pick(r, 16) == 15 ? SETUP : 1 + fz_pick(r, COPIES - 1);
+    which = fz_pick(r, 128) == 127 ? SETUP : 1 + fz_pick(r, COPIES - 1);
     sv = copies[which];
     t = (auvmpc_real)(which == TURNING ? 20 : 0) * sv.settings.sampling_time;
     fz_initial_state(x0);

@@ -6,8 +6,9 @@
  * non-finite readings); then an estimator with its time constant and up to 8 DVL samples.
  * Asserts: validate and init agree; a refused call changes nothing (memcmp of the filter or
  * estimator); after every accepted call the state is finite, the covariance exactly symmetric
- * with its diagonal in (0, 1e12] (the floor and ceiling navigation_update.c keeps), the rejection runs below gate_reset, the counters never go
- * back; the estimate is finite; the estimator's current stays finite and bounded. */
+ * with its diagonal in (0, 1e12] (the floor and ceiling navigation_update.c keeps), the
+ * rejection runs below gate_reset, the counters never go back; the estimate is finite; the
+ * estimator's current stays finite and bounded. */
 #include "fuzz_decode.h"
 
 static void check_filter(const auvmpc_navigation *f, const auvmpc_navigation *before)
