@@ -323,7 +323,16 @@ static auvmpc_status check_build_args(const auvmpc_schedule_settings *settings,
     if (!AUVMPC_ISFINITE(t) || (current != NULL && !auvmpc_all_finite(current, 2))) {
         return AUVMPC_STATUS_NON_FINITE;
     }
-    return auvmpc_all_finite(x, AUVMPC_NX) ? AUVMPC_STATUS_OK : AUVMPC_STATUS_NON_FINITE;
+    if (!auvmpc_all_finite(x, AUVMPC_NX)) {
+        return AUVMPC_STATUS_NON_FINITE;
+    }
+    /* a current the plans would refuse (schedule.h, AUVMPC_SCHEDULE_SPEED_MAX) is refused here:
+     * in float its products with a distance overflowed into an infinite current_along */
+    if (uses_current(settings, current) && (AUVMPC_FABS(current[0]) > AUVMPC_SCHEDULE_SPEED_MAX ||
+                                            AUVMPC_FABS(current[1]) > AUVMPC_SCHEDULE_SPEED_MAX)) {
+        return AUVMPC_STATUS_OUT_OF_DOMAIN;
+    }
+    return AUVMPC_STATUS_OK;
 }
 
 /* Preconditions: schedule_internal.h. */
