@@ -4,7 +4,7 @@
  * paper preset started) and every input begins from a copy of one of them. Decodes: which
  * copy; settings changed through update_settings (or, for the unstarted one, init with changed
  * settings); the solution replaced through set_solution or corrupted in place within the
- * domain the solver keeps it in (a forced divergence); then 1..4 updates, each a time step,
+ * domain the solver keeps it in (a forced divergence, values up to 1e6); then 1..4 updates, each a time step,
  * a state around the trajectory and a reference; then one inspection call. Asserts: an
  * allowed status; a refused call leaves the solver byte for byte as it was and writes no
  * output; every output is finite, in the model's bounds and consistent with its status; the
@@ -87,7 +87,10 @@ static void change_settings(fz_reader *r, int which)
 }
 
 /* The solution replaced (raw units through set_solution) or corrupted in place within the
- * domain the solver keeps it in: inputs any finite value, dummies > 0, multipliers >= 0. */
+ * domain the solver keeps it in: dummies > 0, multipliers >= 0, and every value of a
+ * magnitude up to 1e6 (test_faults' forced divergence): a normalised input of 1e149 maps to a
+ * raw one beyond AUVMPC_BIG, which get_solution then reports as it is (set_solution, the way in
+ * through the API, takes raw inputs strictly inside the bounds). */
 static void change_solution(fz_reader *r)
 {
     static auvmpc_real u[AUVMPC_GMRES_DIM_MAX], w[AUVMPC_GMRES_DIM_MAX], mu[AUVMPC_GMRES_DIM_MAX];
@@ -117,7 +120,7 @@ static void change_solution(fz_reader *r)
         auvmpc_real *a = which == 0 ? sv.solution.u : (which == 1 ? sv.solution.w : sv.solution.mu);
         const auvmpc_real v = fz_real(r, a[at] + AUVMPC_R(1.0e3));
         const int allowed = which == 0 || v > AUVMPC_R(0.0) || (which == 2 && !(v < AUVMPC_R(0.0)));
-        if (fz_finite(v) && allowed) {
+        if (fz_finite(v) && AUVMPC_FABS(v) <= AUVMPC_R(1.0e6) && allowed) {
             a[at] = v;
         }
     }
