@@ -5,7 +5,7 @@
  * (default preset); flying a mission planned too early, so that the S-curve extension is on;
  * pure pursuit without the filter (paper preset, the current estimator instead); a mission
  * just completed. Decodes: which copy; settings changed through update_settings (through init
- * for the copy set up only); then 1..4 steps, each a time and a measurement of the plant state
+ * for the copy set up only); then 1..3 steps, each a time and a measurement of the plant state
  * (sometimes with a fault: a component replaced, the DVL water track, a jump next to the active
  * waypoint so the mission moves on) or raw sensors. Asserts: validate and init agree, refused
  * calls change nothing (memcmp of the autopilot, ~100 KB); NON_FINITE writes the safe command
@@ -262,7 +262,7 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
         FZ_EXPECT(s, FZ_ST(OK) | FZ_ST(SCHEDULE_INFEASIBLE) | FZ_REJECTS);
         FZ_CHECK(!fz_is_rejection(s) || FZ_SAME(f.ap, copy));
     }
-    steps = 1 + fz_pick(r, 4);
+    steps = 1 + fz_pick(r, 3);
     for (k = 0; k < steps; ++k) {
         const auvmpc_real t = fz_pick(r, 8) == 7 ? fz_real(r, f.t) : f.t;
         if (fz_pick(r, 8) == 7) {

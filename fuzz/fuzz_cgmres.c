@@ -4,8 +4,9 @@
  * paper preset started) and every input begins from a copy of one of them. Decodes: which
  * copy; settings changed through update_settings (or, for the unstarted one, init with changed
  * settings); the solution replaced through set_solution or corrupted in place within the
- * domain the solver keeps it in (a forced divergence, values up to 1e6); then 1..4 updates, each a time step,
- * a state around the trajectory and a reference; then one inspection call. Asserts: an
+ * domain the solver keeps it in (a forced divergence, values up to 1e6); then 1..3 updates,
+ * each a time step, a state around the trajectory and a reference; then one inspection call
+ * (few updates: an input stays cheap, 2,000 a second under the sanitizers). Asserts: an
  * allowed status; a refused call leaves the solver byte for byte as it was and writes no
  * output; every output is finite, in the model's bounds and consistent with its status; the
  * inspection calls never change the solver and write nothing past 3N (9N) values. */
@@ -197,7 +198,7 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
     if (which != SETUP && fz_pick(r, 4) == 3) {
         change_solution(r);
     }
-    updates = 1 + fz_pick(r, 4);
+    updates = 1 + fz_pick(r, 3);
     for (k = 0; k < updates; ++k) {
         const int start = which == SETUP && k == 0;
         t = fz_pick(r, 8) == 7 ? fz_real(r, t) : t + sv.settings.sampling_time;
