@@ -116,9 +116,10 @@ def fuzz_one(exe: Path, harness: str, real: str, args, work: Path) -> dict:
 
 
 def merge(exes: dict[str, Path], harness: str, works: dict[str, Path], args, report: Path) -> dict:
-    """Minimises fuzz/corpus/<harness> with the new inputs of every real type into a fresh
-    directory (one -merge=1 pass per real type: an input new to either build stays), which then
-    replaces the corpus; returns its size and the edges and features one replay of it reaches."""
+    """Minimises fuzz/corpus/<harness> with the new inputs into a fresh directory, which then
+    replaces the corpus; returns its size and the edges and features one replay of it reaches.
+    One -merge=1 pass per real type built (@p exes: both, even when only one was fuzzed), so an
+    input that only the other build needs stays."""
     target = ROOT / "fuzz" / "corpus" / harness
     fresh = report / f"{harness}-merged"
     shutil.rmtree(fresh, ignore_errors=True)
@@ -210,7 +211,9 @@ def main() -> int:
         if args.no_merge:
             merged = {"corpus": 0, "replay": {}}
         else:
-            merged = merge(exes, harness, works, args, report)
+            built = {real: build_dir / f"fuzz_{harness}_{real}" for real in ("double", "float")}
+            built = {real: exe for real, exe in built.items() if exe.exists()}
+            merged = merge(built, harness, works, args, report)
         for row in rows:
             if row["harness"] == harness:
                 row["corpus"] = merged["corpus"]
