@@ -16,7 +16,8 @@
 
 static auvmpc_model model;
 static auvmpc_autopilot started, ap, ap_copy;
-static auvmpc_sim_sample samples[4];
+#define FZ_WORLD_SAMPLES 4
+static auvmpc_sim_sample samples[FZ_WORLD_SAMPLES];
 
 static void check_rng(fz_reader *r)
 {
@@ -167,7 +168,7 @@ static void run(fz_reader *r, const auvmpc_sim_world_settings *w, int world_ok)
     ap_copy = ap;
     memset(&result, 0x5a, sizeof result);
     result_copy = result;
-    s = auvmpc_sim_run_world(&ap, &model, &c, w, samples, 4, &result);
+    s = auvmpc_sim_run_world(&ap, &model, &c, w, samples, FZ_WORLD_SAMPLES, &result);
     FZ_EXPECT(s, FZ_ST(OK) | FZ_REJECTS);
     if (s != AUVMPC_STATUS_OK) {
         FZ_CHECK(FZ_SAME(result, result_copy));
@@ -182,7 +183,8 @@ static void run(fz_reader *r, const auvmpc_sim_world_settings *w, int world_ok)
         sum += result.status_counts[k];
     }
     FZ_CHECK(sum == result.steps && result.samples == result.steps);
-    for (k = 0; k < result.samples; ++k) {
+    FZ_CHECK(result.samples <= FZ_WORLD_SAMPLES);
+    for (k = 0; k < result.samples && k < FZ_WORLD_SAMPLES; ++k) {
         FZ_CHECK(fz_in_bounds(&model.p, samples[k].inputs) && fz_finite(samples[k].t));
     }
 }
