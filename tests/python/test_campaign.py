@@ -157,13 +157,15 @@ def test_the_shipped_campaigns_load() -> None:
     files = sorted(SHIPPED.glob("*.json"))
     assert [f.stem for f in files] == ["c1_currents", "g3_generated_surveys",
                                        "m1_model_mismatch", "n1_state_noise",
-                                       "n2_state_noise_2m", "r1_realistic", "s1_raw_sensors"]
+                                       "n2_state_noise_2m", "nps_auv2_r1", "r1_realistic",
+                                       "remus100_r1", "s1_raw_sensors"]
     for path in files:
         c = cf.load_campaign(path)
         first = c.missions[0]
-        assert first.name == ("survey" if first.generator is not None else "c_auv4_table2")
+        vehicle = path.stem.removesuffix("_r1") if path.stem.endswith("_r1") else "c_auv4"
+        assert first.name == ("survey" if first.generator is not None else f"{vehicle}_table2")
         assert c.guidance == ("los", "pp")
-        assert len(cf.run_specs(c)) == 2 * c.draws
+        assert len(cf.run_specs(c)) == 2 * c.draws * len(c.missions)
 
 
 def test_a_mission_path_relative_to_the_campaign_file(tmp_path: Path) -> None:

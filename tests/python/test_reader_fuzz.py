@@ -361,8 +361,9 @@ def test_a_vehicle_the_library_refuses_exits_2_from_model_demo(lib: Native,
 @pytest.mark.parametrize("changes, status, words", [
     # AuvmpcError: auvmpc_model_plant_rk4_step returned non_finite, a traceback
     ({"rho": 1e16}, 1, "cannot be measured in"),
-    # ValueError: the surge speed did not rise through its target, a traceback
-    ({"D_quad": 1e-320}, 1, "the surge speed did not rise"),
+    # ValueError: the surge speed did not rise through its target in 40 s, a traceback; the
+    # run now lasts ten of the vehicle's surge time constants (here 60 s): measured
+    ({"D_quad": 1e-320}, 0, ""),
     # a hang: the turning circle's lap of 1.1e6 s, 22 million steps of 0.05 s
     ({"C_L": 1e-6}, 0, ""),
 ])
