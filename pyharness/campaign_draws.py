@@ -24,21 +24,13 @@ from typing import Any
 
 import numpy as np
 
-from pyharness.json_files import number_text, one_line
+from pyharness.json_files import FileRuleError, number_text
 
 DISTRIBUTIONS = ("uniform", "normal", "choice")
 
 
-class CampaignError(ValueError):
+class CampaignError(FileRuleError):
     """A campaign file breaks a rule; ``str()`` is ``"<file>: <field>: <rule>"``."""
-
-    def __init__(self, file: str, field_path: str, rule: str) -> None:
-        # one line whatever the file held: a key or value may carry a line break
-        file, field_path, rule = one_line(file), one_line(field_path), one_line(rule)
-        super().__init__(f"{file}: {field_path}: {rule}")
-        self.file = file
-        self.field = field_path
-        self.rule = rule
 
 
 Fail = Callable[[str, str], CampaignError]

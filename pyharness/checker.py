@@ -14,7 +14,7 @@ from typing import Any, Optional, Union
 
 from pyharness import paths
 from pyharness.json_files import Object as Object
-from pyharness.json_files import key_path, kind, number_text, one_line
+from pyharness.json_files import FileRuleError, key_path, kind, number_text
 from pyharness.json_files import object_pairs as object_pairs
 from pyharness.mission_files import _is_name, _model_path, known_models, model_file
 
@@ -22,17 +22,9 @@ INT_MAX = 2 ** 31 - 1
 """The largest C int (an int32 platform's: every target of the library)."""
 
 
-class MissionError(ValueError):
+class MissionError(FileRuleError):
     """A mission file breaks a rule of docs/MISSION_FORMAT.md. ``str()`` is
     ``"<file>: <field>: <rule>"``; the parts are kept as attributes."""
-
-    def __init__(self, file: str, field_path: str, rule: str) -> None:
-        # one line whatever the file held: a key or value may carry a line break
-        file, field_path, rule = one_line(file), one_line(field_path), one_line(rule)
-        super().__init__(f"{file}: {field_path}: {rule}")
-        self.file = file
-        self.field = field_path
-        self.rule = rule
 
 
 def fmt(value: float) -> str:

@@ -94,6 +94,19 @@ def _integer(text: str) -> Union[int, float]:
 
 
 # ---- messages ----------------------------------------------------------------------------------
+class FileRuleError(ValueError):
+    """A file breaks a rule: ``str()`` is one line ``"FILE: FIELD: RULE"``, the parts kept as
+    attributes. The readers' own errors (mission, campaign, vehicle) are its kinds."""
+
+    def __init__(self, file: str, field_path: str, rule: str) -> None:
+        # one line whatever the file held: a key or value may carry a line break
+        file, field_path, rule = one_line(file), one_line(field_path), one_line(rule)
+        super().__init__(f"{file}: {field_path}: {rule}")
+        self.file = file
+        self.field = field_path
+        self.rule = rule
+
+
 def one_line(text: str) -> str:
     """@p text with every character that is not printable (line breaks and separators,
     control characters, lone surrogates) written as its escape: a message stays one line."""

@@ -18,7 +18,7 @@ from pathlib import Path
 from typing import AbstractSet, Any, Union
 
 from pyharness import json_files, paths
-from pyharness.json_files import key_path, kind, number_text, one_line
+from pyharness.json_files import FileRuleError, key_path, kind, number_text
 from pyharness.native import AuvmpcError, Native, ValidationError
 
 ParamsSource = Union[str, Path, Mapping[str, Any], None]
@@ -34,19 +34,11 @@ _BOUND_SUFFIXES = ("_min", "_max")
 _DEGREES = "_deg"
 
 
-class ParameterError(ValueError):
+class ParameterError(FileRuleError):
     """A parameter file has the wrong shape (unknown or missing keys, a non-number...), or the
     library refuses its numbers (:func:`read_vehicle`). ``str()`` is ``"FILE: FIELD: RULE"``
     (one line), FILE :data:`INLINE` for a vehicle given as an object; the parts are kept as
     attributes."""
-
-    def __init__(self, file: str, field: str, rule: str) -> None:
-        # one line whatever the file held: a key may carry a line break
-        file, field, rule = one_line(file), one_line(field), one_line(rule)
-        super().__init__(f"{file}: {field}: {rule}")
-        self.file = file
-        self.field = field
-        self.rule = rule
 
     def in_mission(self, where: str) -> tuple[str, str]:
         """(field, rule) of this error in a mission whose @p where ("model", "plant.model")
