@@ -26,6 +26,7 @@ from pyharness import paths, preflight
 from pyharness.model import Model
 from pyharness.native import load
 from pyharness.params import read_document
+from vehicle_sources import write_or_check  # the same folder: tools/
 
 DATA = paths.REPO_ROOT / "data"
 REFERENCE = "c_auv4_surrogate"
@@ -136,19 +137,7 @@ def main(argv: list[str] | None = None) -> int:
     parser.add_argument("--check", action="store_true",
                         help="compare with the files in data/ instead of writing them")
     args = parser.parse_args(argv)
-    stale = []
-    for path, document in documents(args.vehicles).items():
-        text = json.dumps(document, indent=1) + "\n"
-        if args.check:
-            if not path.is_file() or path.read_text(encoding="utf-8") != text:
-                stale.append(path.name)
-        else:
-            path.write_text(text, encoding="utf-8")
-            print(f"wrote {path}")
-    if stale:
-        print(f"differ from tools/vehicle_missions.py: {', '.join(stale)}", file=sys.stderr)
-        return 1
-    return 0
+    return write_or_check(documents(args.vehicles), args.check, "tools/vehicle_missions.py")
 
 
 if __name__ == "__main__":

@@ -265,25 +265,31 @@ def documents() -> dict[str, dict[str, Any]]:
     }
 
 
+def write_or_check(files: dict[Path, dict[str, Any]], check: bool, tool: str) -> int:
+    """Writes each document of @p files as JSON (1-space indent), or with @p check only compares
+    it with the file there: 1, naming the files that differ, when any does."""
+    stale = []
+    for path, document in files.items():
+        text = json.dumps(document, indent=1) + "\n"
+        if check:
+            if not path.is_file() or path.read_text(encoding="utf-8") != text:
+                stale.append(path.name)
+        else:
+            path.write_text(text, encoding="utf-8")
+            print(f"wrote {path}")
+    if stale:
+        print(f"differ from {tool}: {', '.join(stale)}", file=sys.stderr)
+        return 1
+    return 0
+
+
 def main(argv: list[str] | None = None) -> int:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--check", action="store_true",
                         help="compare with the files in data/ instead of writing them")
     args = parser.parse_args(argv)
-    stale = []
-    for name, document in documents().items():
-        text = json.dumps(document, indent=1) + "\n"
-        path = DATA / name
-        if args.check:
-            if not path.is_file() or path.read_text(encoding="utf-8") != text:
-                stale.append(name)
-        else:
-            path.write_text(text, encoding="utf-8")
-            print(f"wrote {path}")
-    if stale:
-        print(f"differ from tools/vehicle_sources.py: {', '.join(stale)}", file=sys.stderr)
-        return 1
-    return 0
+    files = {DATA / name: document for name, document in documents().items()}
+    return write_or_check(files, args.check, "tools/vehicle_sources.py")
 
 
 if __name__ == "__main__":
